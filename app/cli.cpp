@@ -17,7 +17,8 @@ int run(int argc, char** argv) {
   app.add_option("--data-path", globals.dataPath,
                  "Extra folders (colon-separated) where mesh paths are looked for, before VALO_DATA_PATH");
 
-  std::vector<Command> commands = {addSceneInfo(app, globals), addReference(app, globals), addRaster(app, globals), addDemo(app, globals)};
+  std::vector<Command> commands = {addSceneInfo(app, globals), addReference(app, globals), addRaster(app, globals), addCompare(app),
+                                   addDemo(app, globals)};
   for (Command& c : addPlannedCommands(app)) commands.push_back(std::move(c));
 
   try {

@@ -28,6 +28,7 @@ Command addSceneInfo(CLI::App& app, const GlobalOptions& globals);
 Command addDemo(CLI::App& app, const GlobalOptions& globals);
 Command addReference(CLI::App& app, const GlobalOptions& globals);
 Command addRaster(CLI::App& app, const GlobalOptions& globals);
+Command addCompare(CLI::App& app);
 std::vector<Command> addPlannedCommands(CLI::App& app);
 
 int run(int argc, char** argv);

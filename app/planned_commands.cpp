@@ -9,7 +9,6 @@ namespace {
 
 struct Planned {
   std::string file, output;
-  std::string ref, test, heatmap, signedMap, strip, json, gate, mask, flipExposures;
   std::string shard, baseline, cache, regress;
   std::vector<std::string> inputs;
   bool incremental = false;
@@ -27,18 +26,6 @@ Command planned(CLI::App* sub) {
 std::vector<Command> addPlannedCommands(CLI::App& app) {
   static Planned o;  // option storage outlives parsing
   std::vector<Command> commands;
-
-  CLI::App* compare = app.add_subcommand("compare", "Compare a test image against a reference");
-  compare->add_option("ref", o.ref, "Reference image")->required();
-  compare->add_option("test", o.test, "Test image")->required();
-  compare->add_option("--heatmap", o.heatmap, "Write an |error| heatmap PNG");
-  compare->add_option("--signed", o.signedMap, "Write a signed error PNG");
-  compare->add_option("--strip", o.strip, "Write reference | test | heatmap side by side");
-  compare->add_option("--json", o.json, "Write every metric as JSON");
-  compare->add_option("--gate", o.gate, "Pass/fail expression, e.g. interior.max<2e-4,flip.mean<0.05");
-  compare->add_option("--mask", o.mask, "interior | silhouette | all")->check(CLI::IsMember({"interior", "silhouette", "all"}));
-  compare->add_option("--flip-exposures", o.flipExposures, "HDR-FLIP exposure range START:STOP");
-  commands.push_back(planned(compare));
 
   CLI::App* suite = app.add_subcommand("suite", "Run a suite of cases: render, compare, gate, report");
   suite->add_option("suite", o.file, "Suite file")->required();

@@ -10,3 +10,7 @@ if(VALO_GL)
   target_include_directories(valo_raster_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(valo_raster_bench PRIVATE valo::realtime_gl)
 endif()
+
+add_executable(valo_compare_bench compare_bench.cpp)
+target_include_directories(valo_compare_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(valo_compare_bench PRIVATE valo::compare valo::reference valo::realtime valo::scene valo::options benchmark::benchmark)

@@ -3,6 +3,7 @@ add_library(valo_scene
   camera.cpp
   data_path.cpp
   image.cpp
+  image_draw.cpp
   image_io.cpp
   json_reader.cpp
   lighting_kernel.cpp

@@ -42,7 +42,7 @@ void writeExr(const Image& image, const std::filesystem::path& file) {
   writeWith(file, "openexr", spec, OIIO::TypeDesc::FLOAT, image.pixels().data());
 }
 
-void writePng(const Image& image, const std::filesystem::path& file) {
+void writePng(const Image& image, const std::filesystem::path& file, PngValues values) {
   const int r = image.channel("R"), g = image.channel("G"), b = image.channel("B");
   std::vector<unsigned char> rgb(std::size_t(image.width()) * image.height() * 3);
   for (int y = 0; y < image.height(); ++y)
@@ -52,7 +52,7 @@ void writePng(const Image& image, const std::filesystem::path& file) {
         float v = channel < 0 ? 0.0f : image.at(x, y, channel);
         v = std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f);
         rgb[(std::size_t(y) * image.width() + x) * 3 + c] =
-            static_cast<unsigned char>(std::lround(srgbFromLinear(v) * 255.0f));
+            static_cast<unsigned char>(std::lround((values == PngValues::Linear ? srgbFromLinear(v) : v) * 255.0f));
       }
   OIIO::ImageSpec spec(image.width(), image.height(), 3, OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:ColorSpace", "sRGB");

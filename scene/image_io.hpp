@@ -12,8 +12,10 @@ namespace valo::scene {
 void writeExr(const Image& image, const std::filesystem::path& file);
 
 // Display PNG: R, G, B clamped to [0, 1], sRGB-encoded (IEC 61966-2-1), 8 bit. For looking at
-// only; comparisons use the linear data.
-void writePng(const Image& image, const std::filesystem::path& file);
+// only; comparisons use the linear data. Display values (heatmaps, colour bars, text drawn by
+// image_draw.hpp) are already encoded and are written as they are.
+enum class PngValues { Linear, Display };
+void writePng(const Image& image, const std::filesystem::path& file, PngValues values = PngValues::Linear);
 
 // Any image OpenImageIO reads (EXR, PNG, HDR, TIFF, ...), as float. 8- and 16-bit files keep their
 // encoded values in [0, 1]; `encoding` tells which transfer function the file declared.

@@ -1,0 +1,143 @@
+// valo compare REF TEST [--heatmap F] [--signed F] [--strip F] [--json F] [--gate EXPR]
+//              [--mask M] [--flip-exposures START:STOP] [--flip auto|ldr|hdr] [--ppd N]
+//              [--threshold T]... [--colormap NAME] [--scale linear|log] [--heatmap-max V]
+#include <charconv>
+
+#include <fmt/format.h>
+
+#include "app/cli.hpp"
+#include "compare/compare.hpp"
+#include "compare/heatmap.hpp"
+#include "scene/atomic_file.hpp"
+#include "scene/error.hpp"
+#include "scene/image_io.hpp"
+
+namespace valo::app {
+namespace {
+
+compare::ComparedImage load(const std::string& file) {
+  scene::LoadedImage loaded = scene::readImage(file);
+  // 8- and 16-bit files declare sRGB (OpenImageIO's oiio:ColorSpace); float files are linear.
+  const bool display = loaded.encoding == "sRGB" || loaded.encoding == "srgb";
+  return {std::move(loaded.image), display ? compare::Encoding::Display : compare::Encoding::Linear, file};
+}
+
+std::pair<double, double> parseExposures(const std::string& text) {
+  const auto colon = text.find(':');
+  double a = 0, b = 0;
+  const char* s = text.data();
+  const bool ok = colon != std::string::npos &&
+                  std::from_chars(s, s + colon, a).ptr == s + colon &&
+                  std::from_chars(s + colon + 1, s + text.size(), b).ptr == s + text.size() && std::isfinite(a) &&
+                  std::isfinite(b) && a <= b;
+  if (!ok) throw scene::InputError(fmt::format("--flip-exposures: expected START:STOP with START <= STOP (got '{}')", text));
+  return {a, b};
+}
+
+std::string value(const nlohmann::json& v) {
+  const auto d = compare::numberFromJson(v);
+  return d ? fmt::format("{:.4g}", *d) : "-";
+}
+
+}  // namespace
+
+Command addCompare(CLI::App& app) {
+  struct Options {
+    std::string ref, test, heatmap, signedMap, strip, json, gate, mask = "all", flipExposures, flipMode = "auto";
+    std::string colormap = "magma", scale = "linear";
+    double ppd = compare::FlipOptions{}.pixelsPerDegree, heatmapMax = 0;
+    std::vector<double> thresholds = {0.01};
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("compare", "Compare a test image against a reference: metrics, heatmaps, gates");
+  sub->add_option("ref", o->ref, "Reference image (EXR, PNG, HDR, TIFF, ...)")->required();
+  sub->add_option("test", o->test, "Test image, the same size and channels")->required();
+  sub->add_option("--heatmap", o->heatmap, "Write the |error| heatmap PNG, with its colour bar");
+  sub->add_option("--signed", o->signedMap, "Write the signed luminance error PNG (blue: test darker, red: brighter)");
+  sub->add_option("--strip", o->strip, "Write reference | test | heatmap side by side (PNG)");
+  sub->add_option("--json", o->json, "Write every metric of every mask as JSON (schema valo.compare/1)");
+  sub->add_option("--gate", o->gate, "Pass/fail terms, e.g. interior.max<2e-4,flip.mean<0.05 (exit 1 on failure)");
+  sub->add_option("--mask", o->mask, "The mask the summary and maps show")
+      ->check(CLI::IsMember({"all", "interior", "silhouette", "background"}))
+      ->capture_default_str();
+  sub->add_option("--flip", o->flipMode, "FLIP variant: auto (LDR for display images, else HDR), ldr or hdr")
+      ->check(CLI::IsMember({"auto", "ldr", "hdr"}))
+      ->capture_default_str();
+  sub->add_option("--flip-exposures", o->flipExposures, "HDR-FLIP exposure range START:STOP in stops (default automatic)");
+  sub->add_option("--ppd", o->ppd, "FLIP's pixels per degree")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
+  sub->add_option("--threshold", o->thresholds, "Count pixels with |error| above T (repeatable)")->capture_default_str();
+  sub->add_option("--colormap", o->colormap, "Heatmap colormap")
+      ->check(CLI::IsMember({"magma", "viridis", "inferno"}))
+      ->capture_default_str();
+  sub->add_option("--scale", o->scale, "Heatmap scale")->check(CLI::IsMember({"linear", "log"}))->capture_default_str();
+  sub->add_option("--heatmap-max", o->heatmapMax, "Top of the heatmap scale (default: the largest error)")
+      ->check(CLI::PositiveNumber);
+  return {sub, [o] {
+            const std::vector<compare::GateTerm> gate = o->gate.empty() ? std::vector<compare::GateTerm>{}
+                                                                        : compare::parseGate(o->gate);
+            compare::CompareOptions options;
+            options.thresholds = o->thresholds;
+            for (double t : compare::overThresholds(gate)) options.thresholds.push_back(t);
+            options.flipOptions.pixelsPerDegree = o->ppd;
+            options.flipOptions.mode = o->flipMode == "ldr"   ? compare::FlipMode::Ldr
+                                       : o->flipMode == "hdr" ? compare::FlipMode::Hdr
+                                                              : compare::FlipMode::Auto;
+            if (!o->flipExposures.empty()) options.flipOptions.exposures = parseExposures(o->flipExposures);
+
+            const compare::ComparedImage ref = load(o->ref), test = load(o->test);
+            const compare::ImagePair pair(ref, test);
+            const compare::Comparison comparison = compare::compareImages(pair, options);
+            nlohmann::json j = compare::toJson(comparison, ref, test, pair);
+            const std::vector<compare::GateResult> results = compare::evaluateGate(gate, j["metrics"]);
+            bool pass = true;
+            j["gates"] = nlohmann::json::array();
+            for (const compare::GateResult& r : results) {
+              pass = pass && r.pass;
+              j["gates"].push_back({{"term", r.term},
+                                    {"value", r.value ? compare::jsonNumber(*r.value) : nlohmann::json()},
+                                    {"pass", r.pass},
+                                    {"reason", r.reason}});
+            }
+            j["pass"] = pass;
+
+            compare::HeatmapOptions heat;
+            heat.colormap = o->colormap;
+            heat.scale = o->scale == "log" ? compare::HeatScale::Log : compare::HeatScale::Linear;
+            heat.max = o->heatmapMax;
+            if (!o->heatmap.empty() || !o->strip.empty()) {
+              const scene::Image map = compare::heatmap(pair, heat);
+              if (!o->heatmap.empty()) scene::writePng(map, o->heatmap, scene::PngValues::Display);
+              if (!o->strip.empty())
+                scene::writePng(compare::strip(pair, map, fmt::format("|error| ({})", o->colormap)), o->strip,
+                                scene::PngValues::Display);
+            }
+            if (!o->signedMap.empty()) scene::writePng(compare::signedMap(pair, heat), o->signedMap, scene::PngValues::Display);
+            if (!o->json.empty()) scene::writeTextAtomically(o->json, j.dump(2) + "\n");
+
+            fmt::print("valo compare: {} vs {} ({}x{}; {})\n", o->ref, o->test, pair.width(), pair.height(),
+                       j["coverage"].get<std::string>());
+            if (comparison.hasFlip) {
+              const auto& f = j["flip"];
+              fmt::print("  FLIP: {}", f["mode"].get<std::string>() == "hdr" ? "HDR" : "LDR");
+              if (f.contains("exposures"))
+                fmt::print(", exposures {:.4g}:{:.4g} ({}) from {}", f["exposures"]["start"].get<double>(),
+                           f["exposures"]["stop"].get<double>(), f["exposures"]["count"].get<int>(),
+                           f["exposures"]["source"].get<std::string>());
+              fmt::print(", {:.2f} pixels per degree\n", f["pixels_per_degree"].get<double>());
+            }
+            fmt::print("  {:<11}{:>9} {:>10} {:>10} {:>10} {:>8} {:>8} {:>8}\n", "mask", "pixels", "mae", "rmse", "max",
+                       "psnr", "ssim", "flip");
+            for (const char* mask : {"all", "interior", "silhouette", "background"}) {
+              if (o->mask != "all" && o->mask != mask) continue;
+              const auto& m = j["metrics"][mask];
+              fmt::print("  {:<11}{:>9} {:>10} {:>10} {:>10} {:>8} {:>8} {:>8}\n", mask, m["pixels"].get<std::size_t>(),
+                         value(m["rgb"]["mae"]), value(m["rgb"]["rmse"]), value(m["rgb"]["max"]),
+                         value(m["rgb"]["psnr"]), value(m["ssim"]), m.contains("flip") ? value(m["flip"]["mean"]) : "-");
+            }
+            for (const compare::GateResult& r : results)
+              fmt::print("  gate {}: {}{}\n", r.term, r.pass ? "pass" : "FAIL", r.pass ? "" : " (" + r.reason + ")");
+            return pass ? int(kOk) : int(kGateFailed);
+          }};
+}
+
+}  // namespace valo::app

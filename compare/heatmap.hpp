@@ -1,0 +1,34 @@
+#pragma once
+// Error maps as display images (sRGB-encoded RGB, for writePng with PngValues::Display), each with
+// a colour bar and its numeric scale drawn to the right (docs/compare.md, "Heatmaps").
+
+#include <string>
+#include <string_view>
+
+#include "compare/image_pair.hpp"
+#include "scene/image.hpp"
+
+namespace valo::compare {
+
+enum class HeatScale { Linear, Log };
+
+struct HeatmapOptions {
+  std::string colormap = "magma";  // perceptually uniform: magma, viridis or inferno
+  HeatScale scale = HeatScale::Linear;
+  double max = 0;                  // top of the scale; 0: the largest finite |Δ| of the pair
+  double decades = 4;              // log scale: the bar spans [max · 10^−decades, max]
+};
+
+inline constexpr int kColourBarWidth = 110;  // pixels the colour bar adds to the right of a map
+
+// |Δ| = max over R, G, B of |test − ref| (linear). Pixels holding NaN or Inf are pure green.
+scene::Image heatmap(const ImagePair& pair, const HeatmapOptions& options);
+
+// test − ref of luminance through a diverging map: blue where the test is darker, red where it
+// is brighter, grey where they agree; symmetric scale ±max (0: the largest finite |ΔY|).
+scene::Image signedMap(const ImagePair& pair, const HeatmapOptions& options);
+
+// reference | test | map side by side under a row of labels.
+scene::Image strip(const ImagePair& pair, const scene::Image& map, std::string_view mapLabel);
+
+}  // namespace valo::compare

@@ -1,0 +1,109 @@
+#include "compare/image_pair.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <tbb/parallel_for.h>
+
+#include "scene/error.hpp"
+#include "scene/image_io.hpp"
+
+namespace valo::compare {
+namespace {
+
+// The colour channels of `image`: R, G, B, or one grey channel three times; empty if neither.
+std::array<int, 3> colourChannels(const scene::Image& image) {
+  const int r = image.channel("R"), g = image.channel("G"), b = image.channel("B");
+  if (r >= 0 && g >= 0 && b >= 0) return {r, g, b};
+  if (image.channelCount() - (image.channel("A") >= 0 ? 1 : 0) == 1) {
+    const int grey = image.channels()[0] == "A" ? 1 : 0;
+    return {grey, grey, grey};
+  }
+  return {-1, -1, -1};
+}
+
+// sRGB decoding of 8-bit values goes through a table (the files' values are exactly k/255).
+float decode(float encoded, const std::array<float, 256>& table) {
+  const float k = std::nearbyint(encoded * 255.0f);
+  if (k >= 0.0f && k <= 255.0f && encoded == k / 255.0f) return table[std::size_t(k)];
+  return scene::linearFromSrgb(encoded);
+}
+
+}  // namespace
+
+const char* maskName(Mask mask) {
+  switch (mask) {
+    case Mask::Interior: return "interior";
+    case Mask::Silhouette: return "silhouette";
+    case Mask::Background: return "background";
+    case Mask::All: return "all";
+  }
+  return "?";
+}
+
+const char* channelName(Channel channel) {
+  switch (channel) {
+    case Channel::R: return "r";
+    case Channel::G: return "g";
+    case Channel::B: return "b";
+    case Channel::Y: return "y";
+  }
+  return "?";
+}
+
+ImagePair::ImagePair(const ComparedImage& reference, const ComparedImage& test)
+    : width_(reference.image.width()), height_(reference.image.height()),
+      display_(reference.encoding == Encoding::Display && test.encoding == Encoding::Display) {
+  const scene::Image& ref = reference.image;
+  const scene::Image& tst = test.image;
+  if (ref.width() != tst.width() || ref.height() != tst.height())
+    throw scene::InputError(fmt::format("{}: size {}x{} differs from the reference {} ({}x{})", test.label,
+                                        tst.width(), tst.height(), reference.label, ref.width(), ref.height()));
+  const std::array<std::array<int, 3>, 2> colour = {colourChannels(ref), colourChannels(tst)};
+  for (int i = 0; i < 2; ++i)
+    if (colour[i][0] < 0)
+      throw scene::InputError(fmt::format("{}: no colour channels (needs R, G, B or a single grey channel)",
+                                          (i ? test : reference).label));
+  if ((colour[0][0] == colour[0][1]) != (colour[1][0] == colour[1][1]))
+    throw scene::InputError(fmt::format("{}: channel set ({}) differs from the reference {} ({})", test.label,
+                                        fmt::join(tst.channels(), ","), reference.label,
+                                        fmt::join(ref.channels(), ",")));
+
+  std::array<float, 256> table;
+  for (int k = 0; k < 256; ++k) table[k] = scene::linearFromSrgb(float(k) / 255.0f);
+  const std::array<int, 2> alpha = {ref.channel("A"), tst.channel("A")};
+  coverage_ = {alpha[0] >= 0, alpha[1] >= 0};
+  for (auto& planes : planes_)
+    for (auto& plane : planes) plane.resize(pixels());
+  masks_.resize(pixels());
+  referenceCovers_.resize(pixels());
+
+  tbb::parallel_for(0, height_, [&](int y) {
+    for (int i = 0; i < 2; ++i) {
+      const scene::Image& image = i ? tst : ref;
+      const bool display = (i ? test : reference).encoding == Encoding::Display;
+      const float* row = image.row(y);
+      const int stride = image.channelCount();
+      for (int x = 0; x < width_; ++x) {
+        const std::size_t p = std::size_t(y) * width_ + x;
+        float rgb[3];
+        for (int c = 0; c < 3; ++c) {
+          const float v = row[x * stride + colour[i][c]];
+          rgb[c] = display ? decode(v, table) : v;
+          planes_[i][c][p] = rgb[c];
+        }
+        planes_[i][int(Channel::Y)][p] = 0.2126f * rgb[0] + 0.7152f * rgb[1] + 0.0722f * rgb[2];
+      }
+    }
+    for (int x = 0; x < width_; ++x) {
+      // Coverage is A > 0 (DESIGN.md: A is 1 where a surface was hit, fractional where partly).
+      const bool a = alpha[0] < 0 || ref.at(x, y, alpha[0]) > 0.0f;
+      const bool b = alpha[1] < 0 || tst.at(x, y, alpha[1]) > 0.0f;
+      referenceCovers_[std::size_t(y) * width_ + x] = a;
+      masks_[std::size_t(y) * width_ + x] = a && b ? Mask::Interior : a || b ? Mask::Silhouette : Mask::Background;
+    }
+  });
+}
+
+}  // namespace valo::compare

@@ -1,0 +1,66 @@
+#pragma once
+// A reference and a test image prepared for comparison: the same size, colour as linear planar
+// float planes (one contiguous plane per channel, so every metric streams through memory and
+// vectorizes), Rec. 709 luminance, and each pixel's mask from the two coverage channels.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "scene/image.hpp"
+
+namespace valo::compare {
+
+// Which pixels a metric covers (DESIGN.md, "Compare"). Interior: covered in both images;
+// silhouette: covered in exactly one; background: in neither. `All` is their union.
+enum class Mask : std::uint8_t { Interior, Silhouette, Background, All };
+inline constexpr std::array<Mask, 4> kMasks = {Mask::All, Mask::Interior, Mask::Silhouette, Mask::Background};
+const char* maskName(Mask mask);
+
+// Colour channels and luminance Y = 0.2126 R + 0.7152 G + 0.0722 B (ITU-R BT.709, linear light).
+enum class Channel : std::uint8_t { R, G, B, Y };
+inline constexpr int kChannels = 4;
+const char* channelName(Channel channel);
+
+// How an input stores its values: Display images (8/16-bit sRGB files such as PNG) are decoded
+// to linear light for every metric and use LDR-FLIP; Linear images (EXR, HDR, float TIFF) are
+// HDR data and use HDR-FLIP.
+enum class Encoding : std::uint8_t { Linear, Display };
+
+struct ComparedImage {
+  scene::Image image;           // as read (display images keep their encoded values)
+  Encoding encoding = Encoding::Linear;
+  std::string label;            // file name or caller's name, for messages and the JSON
+};
+
+class ImagePair {
+ public:
+  // Throws scene::InputError when the sizes differ, or the images do not both hold colour
+  // (R, G, B) or both hold grey (one channel, replicated).
+  ImagePair(const ComparedImage& reference, const ComparedImage& test);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  std::size_t pixels() const { return std::size_t(width_) * height_; }
+  // Plane of channel c (linear light) of the reference (`test` false) or the test image.
+  const float* plane(bool test, Channel c) const { return planes_[test][int(c)].data(); }
+  // Mask of each pixel: Interior, Silhouette or Background.
+  const std::vector<Mask>& masks() const { return masks_; }
+  // Whether the reference covers pixel p (A > 0; everywhere without a coverage channel).
+  bool referenceCovers(std::size_t p) const { return referenceCovers_[p] != 0; }
+  // Whether each image had a coverage channel A (an image without one counts as covered).
+  bool coverage(bool test) const { return coverage_[test]; }
+  // Both inputs display-encoded: FLIP compares them as LDR images.
+  bool display() const { return display_; }
+
+ private:
+  int width_ = 0, height_ = 0;
+  std::array<std::array<std::vector<float>, kChannels>, 2> planes_;
+  std::vector<Mask> masks_;
+  std::vector<std::uint8_t> referenceCovers_;
+  std::array<bool, 2> coverage_{};
+  bool display_ = false;
+};
+
+}  // namespace valo::compare

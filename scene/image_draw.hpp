@@ -1,0 +1,27 @@
+#pragma once
+// Drawing into display images (values already sRGB-encoded, as written by writePng with
+// PngValues::Display): named colormaps and text. OpenImageIO does both (ImageBufAlgo::color_map,
+// ImageBufAlgo::render_text through FreeType); this is the only drawing code that includes it.
+
+#include <array>
+#include <string_view>
+#include <vector>
+
+#include "scene/image.hpp"
+
+namespace valo::scene {
+
+using Rgb = std::array<float, 3>;
+
+// `samples` evenly spaced entries of a named OpenImageIO colormap ("magma", "viridis",
+// "inferno", "plasma", "turbo"), from its value at 0 to its value at 1. Throws InputError for an
+// unknown name.
+std::vector<Rgb> colormap(std::string_view name, int samples);
+
+enum class TextAlign { Left, Center, Right };
+
+// Draws one line of text with DejaVu Sans (Debian's fonts-dejavu-core) at `size` pixels, its top
+// at row y. Throws std::runtime_error when the font cannot be loaded.
+void drawText(Image& image, int x, int y, std::string_view text, int size, Rgb colour, TextAlign align = TextAlign::Left);
+
+}  // namespace valo::scene
