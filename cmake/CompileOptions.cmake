@@ -8,5 +8,8 @@ target_compile_options(valo_options INTERFACE
   # No fused multiply-add contraction: results stay bit-identical across machines, with or
   # without FMA units, and equal to the written arithmetic.
   $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>
+  # valo never reads errno: without it sqrt needs no error branch, and loops over it vectorize.
+  # Results are unchanged.
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>
   # valo is built where it runs (README); the rasterizer's vector lanes need the machine's SIMD.
   $<$<AND:$<BOOL:${VALO_NATIVE}>,$<CXX_COMPILER_ID:GNU,Clang>>:-march=native>)

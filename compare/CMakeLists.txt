@@ -11,3 +11,7 @@ target_include_directories(valo_compare PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURC
 target_link_libraries(valo_compare
   PUBLIC valo::scene nlohmann_json::nlohmann_json
   PRIVATE valo::options TBB::tbb fmt::fmt)
+# FP exceptions are never inspected: with them off the per-pixel colour pipeline's selects
+# (clamps, CIELAB's two-piece f, the exposure remap) need no branches and the loops vectorize.
+# No value changes (no reassociation, no finite-math assumptions).
+target_compile_options(valo_compare PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-trapping-math>)

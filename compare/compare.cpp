@@ -48,22 +48,14 @@ nlohmann::json inputJson(const ComparedImage& image, bool coverage) {
 Comparison compareImages(const ImagePair& pair, const CompareOptions& options) {
   Comparison c;
   c.width = pair.width(), c.height = pair.height();
-  for (std::size_t p = 0; p < pair.pixels(); ++p) {
-    const int m = int(pair.masks()[p]);
-    bool finite = true;
-    for (int i = 0; i < 2; ++i)
-      for (int ch = 0; ch < 3; ++ch) finite = finite && std::isfinite(pair.plane(i == 1, Channel(ch))[p]);
-    ++c.pixels[m];
-    c.nonfinitePixels[m] += !finite;
-  }
-  for (int m = 0; m < 3; ++m) {
-    c.pixels[int(Mask::All)] += c.pixels[m];
-    c.nonfinitePixels[int(Mask::All)] += c.nonfinitePixels[m];
-  }
   std::vector<double> thresholds = options.thresholds;
   std::sort(thresholds.begin(), thresholds.end());
   thresholds.erase(std::unique(thresholds.begin(), thresholds.end()), thresholds.end());
   c.stats = errorStats(pair, thresholds);
+  for (Mask mask : kMasks) {
+    c.pixels[int(mask)] = c.stats[int(mask)][kPooled].pixels;
+    c.nonfinitePixels[int(mask)] = c.stats[int(mask)][kPooled].nonfinitePixels;
+  }
   if (options.ssim) c.ssim = meanSsim(pair);
   if (options.flip) {
     c.hasFlip = true;

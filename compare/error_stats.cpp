@@ -4,6 +4,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <limits>
 #include <map>
 
 #include <tbb/blocked_range.h>
@@ -19,7 +21,7 @@ constexpr int kSubMasks = 3;     // Interior, Silhouette, Background; All is the
 constexpr double kRelEpsilon = 0.01;
 
 struct Sums {
-  std::size_t values = 0, nonfinite = 0, zeros = 0;
+  std::size_t values = 0, nonfinite = 0, zeros = 0, nonfinitePixels = 0;
   double abs = 0, sq = 0, rel = 0, smape = 0;
   float peak = 0;
   float max = -1;
@@ -35,7 +37,7 @@ struct Sums {
     }
   }
   void add(const Sums& o) {
-    values += o.values, nonfinite += o.nonfinite, zeros += o.zeros;
+    values += o.values, nonfinite += o.nonfinite, zeros += o.zeros, nonfinitePixels += o.nonfinitePixels;
     abs += o.abs, sq += o.sq, rel += o.rel, smape += o.smape;
     peak = std::max(peak, o.peak);
     if (o.max >= 0) offerMax(o.max, o.maxIndex, o.maxChannel, o.maxRef, o.maxTest);
@@ -52,6 +54,115 @@ struct Histogram {
   std::vector<std::uint32_t> counts = std::vector<std::uint32_t>(std::size_t(kSubMasks) * kChannels * kBins, 0);
   std::uint32_t* bins(int mask, int channel) { return counts.data() + (std::size_t(mask) * kChannels + channel) * kBins; }
 };
+
+// Eight values at a time through GCC's vector extensions: the sums are kept per lane (in double)
+// and added in a fixed order, so results do not depend on the compiler's vectorization.
+using F8 = float __attribute__((vector_size(32)));
+using I8 = std::int32_t __attribute__((vector_size(32)));
+using D8 = double __attribute__((vector_size(64)));
+using L8 = std::int64_t __attribute__((vector_size(64)));
+
+F8 load8(const float* p) {
+  F8 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+I8 finite8(F8 v) {  // −1 where v is finite
+  I8 bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  return (bits & 0x7f800000) != 0x7f800000;
+}
+F8 abs8(F8 v) {
+  I8 bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  bits &= 0x7fffffff;
+  std::memcpy(&v, &bits, sizeof v);
+  return v;
+}
+D8 absD8(D8 v) { return v < 0 ? -v : v; }
+template <class V>
+double sumLanes(V v) {
+  double s = 0;
+  for (int i = 0; i < 8; ++i) s += double(v[i]);
+  return s;
+}
+
+// Adds a run of n values of one channel and one mask to `s`; writes |Δ| (0 where non-finite) to
+// `delta` and raises `pixelMax` (pooled channels) to it, +Inf where non-finite.
+// Returns how many of the values are not zero (non-finite ones included).
+std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_t index, int channel,
+                          const std::vector<double>& thresholds, Sums& s, float* delta, float* pixelMax) {
+  const std::size_t nt = thresholds.size();
+  D8 abs = {}, sq = {}, rel = {}, smape = {};
+  I8 nonfinite = {}, zeros = {};
+  F8 peak = {}, max = F8{} - 1.0f;
+  std::vector<I8> over(nt, I8{});
+  const float inf = std::numeric_limits<float>::infinity();
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const F8 r0 = load8(ref + i), t0 = load8(test + i);
+    const I8 fin = finite8(r0) & finite8(t0);
+    const F8 r = fin ? r0 : F8{}, t = fin ? t0 : F8{};
+    const F8 d = abs8(t - r);
+    const D8 dd = __builtin_convertvector(d, D8), rd = __builtin_convertvector(r, D8), td = __builtin_convertvector(t, D8);
+    abs += dd;
+    sq += dd * dd;
+    rel += dd * dd / (rd * rd + kRelEpsilon);
+    const D8 den = absD8(rd) + absD8(td);
+    smape += den > 0 ? 2.0 * dd / (den > 0 ? den : 1.0) : D8{};
+    const F8 ar = abs8(r), at = abs8(t);
+    const F8 larger = ar > at ? ar : at;
+    peak = larger > peak ? larger : peak;
+    max = d > max ? d : max;
+    nonfinite -= ~fin;
+    zeros -= fin & (d == 0.0f);
+    for (std::size_t k = 0; k < nt; ++k) over[k] -= ~fin | (d > float(thresholds[k]));
+    std::memcpy(delta + i, &d, sizeof d);
+    if (pixelMax) {
+      const F8 pd = fin ? d : F8{} + inf;
+      const F8 pm = load8(pixelMax + i);
+      const F8 raised = pd > pm ? pd : pm;
+      std::memcpy(pixelMax + i, &raised, sizeof raised);
+    }
+  }
+  double tailAbs = 0, tailSq = 0, tailRel = 0, tailSmape = 0;
+  float tailPeak = 0, tailMax = -1;
+  for (; i < n; ++i) {
+    const bool fin = std::isfinite(ref[i]) && std::isfinite(test[i]);
+    const float r = fin ? ref[i] : 0.0f, t = fin ? test[i] : 0.0f;
+    const float d = std::fabs(t - r);
+    const double dd = d, den = std::fabs(double(r)) + std::fabs(double(t));
+    tailAbs += dd, tailSq += dd * dd, tailRel += dd * dd / (double(r) * r + kRelEpsilon);
+    if (den > 0) tailSmape += 2.0 * dd / den;
+    tailPeak = std::max(tailPeak, std::max(std::fabs(r), std::fabs(t)));
+    tailMax = std::max(tailMax, d);
+    s.nonfinite += !fin;
+    s.zeros += fin && d == 0.0f;
+    for (std::size_t k = 0; k < nt; ++k) s.over[k] += !fin || d > float(thresholds[k]);
+    delta[i] = d;
+    if (pixelMax) pixelMax[i] = std::max(pixelMax[i], fin ? d : inf);
+  }
+  const std::size_t zerosBefore = s.zeros;
+  s.values += std::size_t(n);
+  s.abs += sumLanes(abs) + tailAbs;
+  s.sq += sumLanes(sq) + tailSq;
+  s.rel += sumLanes(rel) + tailRel;
+  s.smape += sumLanes(smape) + tailSmape;
+  s.nonfinite += std::size_t(sumLanes(nonfinite));
+  s.zeros += std::size_t(sumLanes(zeros));
+  for (std::size_t k = 0; k < nt; ++k) s.over[k] += std::size_t(sumLanes(over[k]));
+  float runPeak = tailPeak, runMax = tailMax;
+  for (int l = 0; l < 8; ++l) runPeak = std::max(runPeak, peak[l]), runMax = std::max(runMax, max[l]);
+  s.peak = std::max(s.peak, runPeak);
+  // The first value holding the run's maximum, when it can be the channel's.
+  if (runMax >= 0 && runMax >= s.max)
+    for (int j = 0; j < n; ++j)
+      if (delta[j] == runMax && std::isfinite(ref[j]) && std::isfinite(test[j])) {
+        s.offerMax(runMax, index + std::size_t(j), channel, ref[j], test[j]);
+        break;
+      }
+  return std::size_t(n) - (s.zeros - zerosBefore);
+}
 
 std::uint32_t bitsOf(float magnitude) { return std::bit_cast<std::uint32_t>(magnitude); }
 
@@ -89,43 +200,39 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
   tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t b) {
     Histogram& acc = local.local();
     BlockSums& block = blocks[b];
-    std::vector<char> anyOver(nt);
+    std::vector<float> delta(static_cast<std::size_t>(w)), pixelMax(static_cast<std::size_t>(w));
     const int y0 = int(b) * kBlockRows, y1 = std::min(h, y0 + kBlockRows);
-    for (int y = y0; y < y1; ++y)
-      for (int x = 0; x < w; ++x) {
-        const std::size_t p = std::size_t(y) * w + x;
-        const int m = int(masks[p]);
-        std::fill(anyOver.begin(), anyOver.end(), 0);
+    for (int y = y0; y < y1; ++y) {
+      const std::size_t row = std::size_t(y) * w;
+      // Runs of one mask: a row of an object on a background has a handful.
+      for (int x0 = 0; x0 < w;) {
+        const Mask mask = masks[row + x0];
+        int x1 = x0 + 1;
+        while (x1 < w && masks[row + x1] == mask) ++x1;
+        const int m = int(mask), n = x1 - x0;
+        std::fill(pixelMax.begin(), pixelMax.begin() + n, 0.0f);
+        std::size_t nonzero = 0;
         for (int c = 0; c < kChannels; ++c) {
-          Sums& s = block[m][c];
-          const float r = plane[0][c][p], t = plane[1][c][p];
-          ++s.values;
-          if (!std::isfinite(r) || !std::isfinite(t)) {
-            ++s.nonfinite;
-            for (std::size_t k = 0; k < nt; ++k) ++s.over[k];
-            if (c < 3) std::fill(anyOver.begin(), anyOver.end(), 1);
-            continue;
+          const std::size_t runNonzero = accumulateRun(plane[0][c] + row + x0, plane[1][c] + row + x0, n, row + x0, c,
+                                                       thresholds, block[m][c], delta.data(),
+                                                       c < 3 ? pixelMax.data() : nullptr);
+          nonzero += runNonzero;
+          if (runNonzero == 0) continue;  // a run of agreeing pixels (the background, mostly)
+          std::uint32_t* bins = acc.bins(m, c);
+          for (int i = 0; i < n; ++i) {
+            const std::uint32_t bits = bitsOf(delta[std::size_t(i)]);
+            if (bits != 0) ++bins[bits >> 16];  // zeros (and non-finite values, stored as 0) are counted apart
           }
-          const float d = std::fabs(t - r);
-          const double dd = d;
-          s.abs += dd;
-          s.sq += dd * dd;
-          s.rel += dd * dd / (double(r) * r + kRelEpsilon);
-          const double sum = std::fabs(double(r)) + std::fabs(double(t));
-          if (sum > 0) s.smape += 2.0 * dd / sum;
-          s.peak = std::max(s.peak, std::max(std::fabs(r), std::fabs(t)));
-          s.offerMax(d, p, c, r, t);
-          s.zeros += d == 0.0f;
-          ++acc.bins(m, c)[bitsOf(d) >> 16];
-          for (std::size_t k = 0; k < nt; ++k)
-            if (d > thresholds[k]) {
-              ++s.over[k];
-              if (c < 3) anyOver[k] = 1;
-            }
         }
         Sums& pooled = block[m][kPooled];
-        for (std::size_t k = 0; k < nt; ++k) pooled.over[k] += std::size_t(anyOver[k]);
+        for (int i = 0; i < n && nonzero > 0; ++i) {
+          const float d = pixelMax[std::size_t(i)];
+          pooled.nonfinitePixels += std::isinf(d);
+          for (std::size_t k = 0; k < nt; ++k) pooled.over[k] += d > thresholds[k];
+        }
+        x0 = x1;
       }
+    }
   });
 
   BlockSums sums;
@@ -135,8 +242,9 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
     for (int m = 0; m < kSubMasks; ++m)
       for (int c = 0; c < kStatChannels; ++c) {
         if (c == kPooled) {
-          // Pooled per-value sums are the channels' sums; only the pixel over-counts are its own.
+          // Pooled per-value sums are the channels' sums; only the per-pixel counts are its own.
           for (std::size_t k = 0; k < nt; ++k) sums[m][c].over[k] += block[m][c].over[k];
+          sums[m][c].nonfinitePixels += block[m][c].nonfinitePixels;
         } else {
           sums[m][c].add(block[m][c]);
         }
@@ -145,10 +253,11 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
   for (const Histogram& acc : local)
     for (std::size_t i = 0; i < histogram.size(); ++i) histogram[i] += acc.counts[i];
   for (int m = 0; m < kSubMasks; ++m) {
-    std::vector<std::size_t> pixelOver = sums[m][kPooled].over;
+    const Sums pixel = sums[m][kPooled];
     sums[m][kPooled] = Sums{};
     for (int c = 0; c < 3; ++c) sums[m][kPooled].add(sums[m][c]);
-    sums[m][kPooled].over = pixelOver;
+    sums[m][kPooled].over = pixel.over;
+    sums[m][kPooled].nonfinitePixels = pixel.nonfinitePixels;
   }
 
   // Percentiles: find each rank's bin, then select exactly within that bin (pass 2).
@@ -159,7 +268,11 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
     std::uint64_t rank;  // within the bin, zeros first
   };
   std::vector<Target> targets;
-  std::array<std::array<std::vector<char>, kChannels>, kSubMasks> wanted;
+  struct Wanted {
+    std::vector<char> bins;  // empty: nothing to collect
+    std::uint32_t low = kBins, high = 0;
+  };
+  std::array<std::array<Wanted, kChannels>, kSubMasks> wanted;
   MaskedStats stats;
   for (Mask mask : kMasks)
     for (int c = 0; c < kStatChannels; ++c) {
@@ -169,9 +282,12 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
       for (const auto& [m, ch] : members) total.add(sums[m][ch]);
       if (c == kPooled) {
         total.over.assign(nt, 0);
+        total.nonfinitePixels = 0;
         for (int m = 0; m < kSubMasks; ++m)
-          if (mask == Mask::All || m == int(mask))
+          if (mask == Mask::All || m == int(mask)) {
             for (std::size_t k = 0; k < nt; ++k) total.over[k] += sums[m][kPooled].over[k];
+            total.nonfinitePixels += sums[m][kPooled].nonfinitePixels;
+          }
       }
       ErrorStats& e = stats[int(mask)][c];
       e.values = total.values;
@@ -191,6 +307,8 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
       }
       if (total.nonfinite > 0) e.max = std::numeric_limits<double>::infinity();
       const std::size_t pixels = c == kPooled ? total.values / 3 : total.values;
+      e.pixels = pixels;
+      e.nonfinitePixels = c == kPooled ? total.nonfinitePixels : total.nonfinite;
       for (std::size_t k = 0; k < nt; ++k)
         e.over.push_back({thresholds[k], total.over[k], pixels ? double(total.over[k]) / double(pixels) : 0.0});
 
@@ -206,10 +324,14 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
         for (const auto& [m, ch] : members) count += histogram[(std::size_t(m) * kChannels + ch) * kBins + bin];
         while (next < ranks.size() && ranks[next] < below + count) {
           targets.push_back({mask, c, int(next), bin, ranks[next] - below});
-          for (const auto& [m, ch] : members) {
-            if (wanted[m][ch].empty()) wanted[m][ch].assign(kBins, 0);
-            wanted[m][ch][bin] = 1;
-          }
+          // A rank among the zeros of bin 0 needs no values collected.
+          if (bin != 0 || ranks[next] - below >= total.zeros)
+            for (const auto& [m, ch] : members) {
+              Wanted& want = wanted[m][ch];
+              if (want.bins.empty()) want.bins.assign(kBins, 0);
+              want.bins[bin] = 1;
+              want.low = std::min(want.low, bin), want.high = std::max(want.high, bin);
+            }
           ++next;
         }
         below += count;
@@ -222,18 +344,42 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
   tbb::enumerable_thread_specific<Collection> collections;
   tbb::parallel_for(tbb::blocked_range<int>(0, h, 16), [&](const tbb::blocked_range<int>& rows) {
     Collection& col = collections.local();
-    for (int y = rows.begin(); y < rows.end(); ++y)
-      for (int x = 0; x < w; ++x) {
-        const std::size_t p = std::size_t(y) * w + x;
-        const int m = int(masks[p]);
+    for (int y = rows.begin(); y < rows.end(); ++y) {
+      const std::size_t row = std::size_t(y) * w;
+      for (int x0 = 0; x0 < w;) {
+        const int m = int(masks[row + x0]);
+        int x1 = x0 + 1;
+        while (x1 < w && int(masks[row + x1]) == m) ++x1;
         for (int c = 0; c < kChannels; ++c) {
-          if (wanted[m][c].empty()) continue;
-          const float r = plane[0][c][p], t = plane[1][c][p];
-          if (!std::isfinite(r) || !std::isfinite(t)) continue;
-          const std::uint32_t bits = bitsOf(std::fabs(t - r));
-          if (bits != 0 && wanted[m][c][bits >> 16]) col[m][c][bits >> 16].push_back(bits);
+          const Wanted& want = wanted[m][c];
+          if (want.bins.empty()) continue;
+          const float* ref = plane[0][c] + row;
+          const float* test = plane[1][c] + row;
+          for (int x = x0; x < x1; x += 8) {
+            const int end = std::min(x + 8, x1);
+            if (end - x == 8) {  // skip eight values at once when none falls in the wanted bins' range
+              I8 bits;
+              const F8 d = abs8(load8(test + x) - load8(ref + x));
+              std::memcpy(&bits, &d, sizeof bits);
+              const I8 bin = bits >> 16;
+              const I8 hit = (bin >= std::int32_t(want.low)) & (bin <= std::int32_t(want.high));
+              bool any = false;
+              for (int l = 0; l < 8; ++l) any = any || hit[l] != 0;
+              if (!any) continue;
+            }
+            for (int i = x; i < end; ++i) {
+              const std::uint32_t bits = bitsOf(std::fabs(test[i] - ref[i]));
+              const std::uint32_t bin = bits >> 16;
+              // Non-finite values have the exponent bits set: above every finite bin, never wanted.
+              if (bin >= want.low && bin <= want.high && want.bins[bin] && bits != 0 && std::isfinite(ref[i]) &&
+                  std::isfinite(test[i]))
+                col[m][c][bin].push_back(bits);
+            }
+          }
         }
+        x0 = x1;
       }
+    }
   });
   for (const Target& target : targets) {
     std::uint64_t zeros = 0;

@@ -28,6 +28,8 @@ struct OverCount {
 };
 
 struct ErrorStats {
+  std::size_t pixels = 0;           // pixels of the mask
+  std::size_t nonfinitePixels = 0;  // pixels with NaN or ±Inf in a compared channel of either image
   std::size_t values = 0;     // pixel values compared (pixels, or 3 × pixels pooled)
   std::size_t nonfinite = 0;  // values where either image holds NaN or ±Inf: left out of every sum
   double mae = 0, mse = 0, rmse = 0;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 namespace valo::compare {
@@ -36,7 +37,10 @@ constexpr float kWhiteZ = 0.0193308f + 0.1191948f + 0.9505322f;
 // pixel; the C library's scalar calls would dominate). Relative error below 1e-6, tested
 // against <cmath> in compare_test.
 inline float cubeRoot(float x) {  // x > 0
-  float y = std::bit_cast<float>(std::bit_cast<std::uint32_t>(x) / 3u + 709921077u);
+  // First guess: a third of the exponent (Kahan's bit trick; the division in float so that
+  // it vectorizes), then three Newton steps.
+  const auto third = std::int32_t(float(std::bit_cast<std::int32_t>(x)) * (1.0f / 3.0f));
+  float y = std::bit_cast<float>(third + 709921077);
   for (int i = 0; i < 3; ++i) y = y - (y * y * y - x) / (3.0f * y * y);
   return y;
 }
@@ -71,7 +75,8 @@ inline float powPositive(float x, float y) {
 // CIELAB's f(t) (CIE 15:2004).
 inline float labF(float t) {
   constexpr float d = 6.0f / 29.0f;
-  return t > d * d * d ? cubeRoot(t) : t / (3.0f * d * d) + 4.0f / 29.0f;
+  const float root = cubeRoot(std::max(t, d * d * d));  // both branches computed: no control flow, so it vectorizes
+  return t > d * d * d ? root : t / (3.0f * d * d) + 4.0f / 29.0f;
 }
 
 struct LabHunt {
@@ -140,29 +145,50 @@ Filters makeFilters(float ppd) {
 }
 
 // out[x] = Σ_j k[j] in[x + j], in padded by the kernel's radius on both sides.
-inline void convolve(const float* in, const std::vector<float>& k, int w, float* out) {
+inline void convolve(const float* __restrict in, const std::vector<float>& k, int w, float* __restrict out) {
   std::fill(out, out + w, 0.0f);
   for (std::size_t j = 0; j < k.size(); ++j) {
     const float kj = k[j];
-    const float* src = in + j;
+    const float* __restrict src = in + j;
     for (int x = 0; x < w; ++x) out[x] += kj * src[x];
   }
 }
 
-// The horizontal pass of one image row: YyCxCz (kept padded by clamping to the edge), then the
-// four CSF filters and the three feature filters on normalized luminance.
-struct HorizontalRows {
-  std::vector<float> y, cx, cz1, cz2, d, dd, g;  // [row][w]
+// A band's working memory, kept per thread and reused across bands and exposures (allocating
+// and zeroing it per band cost more than the filtering).
+struct BandBuffers {
+  struct Image {
+    std::vector<float> y, cx, cz1, cz2, d, dd, g;  // horizontal pass: [row][w]
+    std::vector<float> fy, fcx, fcz1, fcz2, dx, ddx, dy, ddy;  // vertical pass of one row
+    std::vector<float> l, a, b, edge, point;                   // per-pixel values of one row
+  };
+  std::array<Image, 2> image;
+  std::vector<float> yPad, cxPad, czPad, grey;
+  void size(std::size_t rows, int w, int radius) {
+    for (Image& i : image) {
+      for (auto* v : {&i.y, &i.cx, &i.cz1, &i.cz2, &i.d, &i.dd, &i.g}) v->resize(rows * w);
+      for (auto* v : {&i.fy, &i.fcx, &i.fcz1, &i.fcz2, &i.dx, &i.ddx, &i.dy, &i.ddy, &i.l, &i.a, &i.b, &i.edge, &i.point})
+        v->resize(std::size_t(w));
+    }
+    for (auto* v : {&yPad, &cxPad, &czPad, &grey}) v->resize(std::size_t(w + 2 * radius));
+  }
 };
+using Buffers = tbb::enumerable_thread_specific<BandBuffers>;
 
-void horizontal(const std::array<const float*, 3>& rgb, int w, int row, const Filters& f, std::vector<float>& yPad,
-                std::vector<float>& cxPad, std::vector<float>& czPad, std::vector<float>& grey, HorizontalRows& out,
-                std::size_t offset) {
+// The horizontal pass of one image row: YyCxCz (padded by clamping to the edge), then the four
+// CSF filters and the three feature filters on normalized luminance.
+template <class Input>
+void horizontal(const std::array<const float*, 3>& rgb, const Input& input, int w, int row, const Filters& f,
+                BandBuffers& buffers, BandBuffers::Image& out, std::size_t offset) {
   const int R = f.radius;
   const std::size_t base = std::size_t(row) * w;
+  float* yPad = buffers.yPad.data();
+  float* cxPad = buffers.cxPad.data();
+  float* czPad = buffers.czPad.data();
+  float* grey = buffers.grey.data();
   for (int i = 0; i < w + 2 * R; ++i) {
     const std::size_t p = base + std::size_t(std::clamp(i - R, 0, w - 1));
-    const float r = rgb[0][p], g = rgb[1][p], b = rgb[2][p];
+    const float r = input(rgb[0][p]), g = input(rgb[1][p]), b = input(rgb[2][p]);
     const float x = (kXyzFromRgb[0] * r + kXyzFromRgb[1] * g + kXyzFromRgb[2] * b) / kWhiteX;
     const float y = kXyzFromRgb[3] * r + kXyzFromRgb[4] * g + kXyzFromRgb[5] * b;
     const float z = (kXyzFromRgb[6] * r + kXyzFromRgb[7] * g + kXyzFromRgb[8] * b) / kWhiteZ;
@@ -172,82 +198,109 @@ void horizontal(const std::array<const float*, 3>& rgb, int w, int row, const Fi
     grey[i] = y;  // (Yy + 16) / 116: luminance normalized to [0, 1]
   }
   const int s = R - f.spatialRadius, t = R - f.featureRadius;
-  convolve(yPad.data() + s, f.y, w, out.y.data() + offset);
-  convolve(cxPad.data() + s, f.cx, w, out.cx.data() + offset);
-  convolve(czPad.data() + s, f.cz1, w, out.cz1.data() + offset);
-  convolve(czPad.data() + s, f.cz2, w, out.cz2.data() + offset);
-  convolve(grey.data() + t, f.dg, w, out.d.data() + offset);
-  convolve(grey.data() + t, f.ddg, w, out.dd.data() + offset);
-  convolve(grey.data() + t, f.g, w, out.g.data() + offset);
+  convolve(yPad + s, f.y, w, out.y.data() + offset);
+  convolve(cxPad + s, f.cx, w, out.cx.data() + offset);
+  convolve(czPad + s, f.cz1, w, out.cz1.data() + offset);
+  convolve(czPad + s, f.cz2, w, out.cz2.data() + offset);
+  convolve(grey + t, f.dg, w, out.d.data() + offset);
+  convolve(grey + t, f.ddg, w, out.dd.data() + offset);
+  convolve(grey + t, f.g, w, out.g.data() + offset);
 }
 
 // out[x] = Σ_j k[j] rows[clamp(y + j − r)][x], rows held from image row `first`.
 inline void vertical(const std::vector<float>& rows, const std::vector<float>& k, int y, int h, int first, int w,
-                     float* out) {
+                     std::vector<float>& out) {
   const int r = int(k.size() / 2);
-  std::fill(out, out + w, 0.0f);
+  float* o = out.data();
+  std::fill(o, o + w, 0.0f);
   for (std::size_t j = 0; j < k.size(); ++j) {
     const float kj = k[j];
     const float* src = rows.data() + std::size_t(std::clamp(y + int(j) - r, 0, h - 1) - first) * w;
-    for (int x = 0; x < w; ++x) out[x] += kj * src[x];
+    for (int x = 0; x < w; ++x) o[x] += kj * src[x];
   }
 }
 
-// LDR-FLIP of two linear RGB images with values in [0, 1].
-void ldrFlip(const std::array<std::array<const float*, 3>, 2>& rgb, int w, int h, const Filters& f, float* error) {
+// The per-pixel stages of a row, each a loop over restrict-qualified rows so that it vectorizes.
+
+// Filtered YyCxCz back to linear RGB, clamped to the displayable range, then to Hunt-adjusted L*a*b*.
+void toLab(const float* __restrict fy, const float* __restrict fcx, const float* __restrict fcz1,
+           const float* __restrict fcz2, float* __restrict l, float* __restrict a, float* __restrict b, int w) {
+  for (int x = 0; x < w; ++x) {
+    const float yy = (fy[x] + 16.0f) / 116.0f;
+    const float xx = (yy + fcx[x] / 500.0f) * kWhiteX;
+    const float zz = (yy - (fcz1[x] + fcz2[x]) / 200.0f) * kWhiteZ;
+    const float r = std::clamp(kRgbFromXyz[0] * xx + kRgbFromXyz[1] * yy + kRgbFromXyz[2] * zz, 0.0f, 1.0f);
+    const float g = std::clamp(kRgbFromXyz[3] * xx + kRgbFromXyz[4] * yy + kRgbFromXyz[5] * zz, 0.0f, 1.0f);
+    const float bl = std::clamp(kRgbFromXyz[6] * xx + kRgbFromXyz[7] * yy + kRgbFromXyz[8] * zz, 0.0f, 1.0f);
+    const LabHunt lab = labHunt(r, g, bl);
+    l[x] = lab.l, a[x] = lab.a, b[x] = lab.b;
+  }
+}
+
+void magnitudes(const float* __restrict u, const float* __restrict v, float* __restrict out, int w) {
+  for (int x = 0; x < w; ++x) out[x] = std::sqrt(u[x] * u[x] + v[x] * v[x]);
+}
+
+struct PixelRow {
+  const float* __restrict l;
+  const float* __restrict a;
+  const float* __restrict b;
+  const float* __restrict edge;
+  const float* __restrict point;
+};
+
+// ΔE_c (HyAB, compressed by q_c and remapped so that p_c · cmax maps to p_t), ΔE_f, and the
+// FLIP error ΔE_c^(1 − ΔE_f) (paper, sections 4.1–4.3).
+void combine(PixelRow p, PixelRow q, float cmax, bool keepMax, int w, float* __restrict out) {
+  const float pccmax = kPc * cmax;
+  for (int x = 0; x < w; ++x) {
+    const float e = std::fabs(p.l[x] - q.l[x]) +
+                    std::sqrt((p.a[x] - q.a[x]) * (p.a[x] - q.a[x]) + (p.b[x] - q.b[x]) * (p.b[x] - q.b[x]));
+    float c = powPositive(e, kQc);
+    c = c < pccmax ? c * (kPt / pccmax) : kPt + (c - pccmax) / (cmax - pccmax) * (1.0f - kPt);
+    const float feature =
+        std::sqrt(std::max(std::fabs(p.edge[x] - q.edge[x]), std::fabs(p.point[x] - q.point[x])) * 0.70710678f);
+    const float flip = powPositive(std::min(c, 1.0f), 1.0f - std::min(feature, 1.0f));
+    out[x] = std::max(keepMax ? out[x] : 0.0f, flip);
+  }
+}
+
+// LDR-FLIP of two linear RGB images, each value passed through `input` (clamping to [0, 1], or
+// exposing and tone mapping for HDR-FLIP) as it is read. Each pixel's error is written to `error`,
+// or with `keepMax` the larger of it and the value there.
+template <class Input>
+void ldrFlip(const std::array<std::array<const float*, 3>, 2>& rgb, const Input& input, int w, int h, const Filters& f,
+             Buffers& buffers, bool keepMax, float* error) {
   // The colour difference's maximum: between pure green and pure blue (paper, section 4.1).
   const float cmax = std::pow(hyab(labHunt(0, 1, 0), labHunt(0, 0, 1)), kQc);
-  const float pccmax = kPc * cmax;
   const int bands = (h + kBand - 1) / kBand;
   tbb::parallel_for(0, bands, [&](int band) {
     const int y0 = band * kBand, y1 = std::min(h, y0 + kBand);
     const int first = std::max(0, y0 - f.radius), last = std::min(h, y1 + f.radius);
-    const std::size_t rows = std::size_t(last - first);
-    std::array<HorizontalRows, 2> hr;
-    std::vector<float> yPad(w + 2 * f.radius), cxPad(yPad.size()), czPad(yPad.size()), grey(yPad.size());
-    for (int i = 0; i < 2; ++i) {
-      for (auto* v : {&hr[i].y, &hr[i].cx, &hr[i].cz1, &hr[i].cz2, &hr[i].d, &hr[i].dd, &hr[i].g})
-        v->resize(rows * w);
-      for (int row = first; row < last; ++row)
-        horizontal(rgb[i], w, row, f, yPad, cxPad, czPad, grey, hr[i], std::size_t(row - first) * w);
-    }
-    std::array<std::vector<float>, 2> fy, fcx, fcz, fcz2, dx, ddx, dy, ddy;
+    BandBuffers& buf = buffers.local();
+    buf.size(std::size_t(last - first), w, f.radius);
     for (int i = 0; i < 2; ++i)
-      for (auto* v : {&fy[i], &fcx[i], &fcz[i], &fcz2[i], &dx[i], &ddx[i], &dy[i], &ddy[i]}) v->resize(w);
+      for (int row = first; row < last; ++row)
+        horizontal(rgb[i], input, w, row, f, buf, buf.image[i], std::size_t(row - first) * w);
     for (int y = y0; y < y1; ++y) {
-      for (int i = 0; i < 2; ++i) {
-        vertical(hr[i].y, f.y, y, h, first, w, fy[i].data());
-        vertical(hr[i].cx, f.cx, y, h, first, w, fcx[i].data());
-        vertical(hr[i].cz1, f.cz1, y, h, first, w, fcz[i].data());
-        vertical(hr[i].cz2, f.cz2, y, h, first, w, fcz2[i].data());
-        vertical(hr[i].d, f.g, y, h, first, w, dx[i].data());
-        vertical(hr[i].dd, f.g, y, h, first, w, ddx[i].data());
-        vertical(hr[i].g, f.dg, y, h, first, w, dy[i].data());
-        vertical(hr[i].g, f.ddg, y, h, first, w, ddy[i].data());
+      for (BandBuffers::Image& im : buf.image) {
+        vertical(im.y, f.y, y, h, first, w, im.fy);
+        vertical(im.cx, f.cx, y, h, first, w, im.fcx);
+        vertical(im.cz1, f.cz1, y, h, first, w, im.fcz1);
+        vertical(im.cz2, f.cz2, y, h, first, w, im.fcz2);
+        vertical(im.d, f.g, y, h, first, w, im.dx);
+        vertical(im.dd, f.g, y, h, first, w, im.ddx);
+        vertical(im.g, f.dg, y, h, first, w, im.dy);
+        vertical(im.g, f.ddg, y, h, first, w, im.ddy);
+        toLab(im.fy.data(), im.fcx.data(), im.fcz1.data(), im.fcz2.data(), im.l.data(), im.a.data(), im.b.data(), w);
+        magnitudes(im.dx.data(), im.dy.data(), im.edge.data(), w);
+        magnitudes(im.ddx.data(), im.ddy.data(), im.point.data(), w);
       }
-      float* out = error + std::size_t(y) * w;
-      for (int x = 0; x < w; ++x) {
-        LabHunt lab[2];
-        float edge[2], point[2];
-        for (int i = 0; i < 2; ++i) {
-          // Filtered YyCxCz back to linear RGB, clamped to the displayable range, then to L*a*b*.
-          const float yy = (fy[i][x] + 16.0f) / 116.0f;
-          const float xx = (yy + fcx[i][x] / 500.0f) * kWhiteX;
-          const float zz = (yy - (fcz[i][x] + fcz2[i][x]) / 200.0f) * kWhiteZ;
-          const float r = std::clamp(kRgbFromXyz[0] * xx + kRgbFromXyz[1] * yy + kRgbFromXyz[2] * zz, 0.0f, 1.0f);
-          const float g = std::clamp(kRgbFromXyz[3] * xx + kRgbFromXyz[4] * yy + kRgbFromXyz[5] * zz, 0.0f, 1.0f);
-          const float b = std::clamp(kRgbFromXyz[6] * xx + kRgbFromXyz[7] * yy + kRgbFromXyz[8] * zz, 0.0f, 1.0f);
-          lab[i] = labHunt(r, g, b);
-          edge[i] = std::sqrt(dx[i][x] * dx[i][x] + dy[i][x] * dy[i][x]);
-          point[i] = std::sqrt(ddx[i][x] * ddx[i][x] + ddy[i][x] * ddy[i][x]);
-        }
-        // Colour difference, compressed and remapped so that p_c · cmax maps to p_t.
-        float c = powPositive(hyab(lab[0], lab[1]), kQc);
-        c = c < pccmax ? c * (kPt / pccmax) : kPt + (c - pccmax) / (cmax - pccmax) * (1.0f - kPt);
-        const float feature =
-            std::sqrt(std::max(std::fabs(edge[0] - edge[1]), std::fabs(point[0] - point[1])) / std::sqrt(2.0f));
-        out[x] = powPositive(std::min(c, 1.0f), 1.0f - std::min(feature, 1.0f));
-      }
+      const BandBuffers::Image& p = buf.image[0];
+      const BandBuffers::Image& q = buf.image[1];
+      combine({p.l.data(), p.a.data(), p.b.data(), p.edge.data(), p.point.data()},
+              {q.l.data(), q.a.data(), q.b.data(), q.edge.data(), q.point.data()}, cmax, keepMax, w,
+              error + std::size_t(y) * w);
     }
   });
 }
@@ -306,32 +359,17 @@ FlipResult flip(const ImagePair& pair, const FlipOptions& options) {
   FlipResult result;
   result.pixelsPerDegree = options.pixelsPerDegree;
   result.hdr = options.mode == FlipMode::Hdr || (options.mode == FlipMode::Auto && !pair.display());
-  result.error.assign(pair.pixels(), 0.0f);
+  result.error.resize(pair.pixels());
   const Filters filters = makeFilters(float(options.pixelsPerDegree));
-  std::array<std::array<std::vector<float>, 3>, 2> planes;
-  for (auto& image : planes)
-    for (auto& plane : image) plane.resize(pair.pixels());
+  Buffers buffers;
   std::array<std::array<const float*, 3>, 2> rgb;
   for (int i = 0; i < 2; ++i)
-    for (int c = 0; c < 3; ++c) rgb[i][c] = planes[i][c].data();
-  // Inputs with NaN or Inf have no defined FLIP: those pixels are NaN in the error map.
-  auto prepare = [&](float scale, bool toneMap) {
-    tbb::parallel_for(std::size_t(0), pair.pixels(), std::size_t(1 << 14), [&](std::size_t begin) {
-      const std::size_t end = std::min(pair.pixels(), begin + (1 << 14));
-      for (int i = 0; i < 2; ++i)
-        for (int c = 0; c < 3; ++c) {
-          const float* src = pair.plane(i == 1, Channel(c));
-          float* dst = planes[i][c].data();
-          for (std::size_t p = begin; p < end; ++p) {
-            const float v = toneMap ? aces(std::max(0.0f, src[p] * scale)) : src[p];
-            dst[p] = std::clamp(std::isfinite(v) ? v : 0.0f, 0.0f, 1.0f);
-          }
-        }
-    });
-  };
+    for (int c = 0; c < 3; ++c) rgb[i][c] = pair.plane(i == 1, Channel(c));
+  // NaN and Inf enter the filters as 0; those pixels are NaN in the error map (below).
+  auto finite = [](float v) { return std::isfinite(v) ? v : 0.0f; };
   if (!result.hdr) {
-    prepare(1.0f, false);
-    ldrFlip(rgb, w, h, filters, result.error.data());
+    ldrFlip(rgb, [&](float v) { return std::clamp(finite(v), 0.0f, 1.0f); }, w, h, filters, buffers, false,
+            result.error.data());
   } else {
     if (options.exposures) {
       result.startExposure = options.exposures->first, result.stopExposure = options.exposures->second;
@@ -342,13 +380,12 @@ FlipResult flip(const ImagePair& pair, const FlipOptions& options) {
     result.exposureCount = options.exposureCount > 0
                                ? options.exposureCount
                                : std::max(2, int(std::ceil(result.stopExposure - result.startExposure)));
-    std::vector<float> exposure(pair.pixels());
     for (int k = 0; k < result.exposureCount; ++k) {
       const double e = result.startExposure +
                        k * (result.stopExposure - result.startExposure) / std::max(1, result.exposureCount - 1);
-      prepare(float(std::exp2(e)), true);
-      ldrFlip(rgb, w, h, filters, exposure.data());
-      for (std::size_t p = 0; p < pair.pixels(); ++p) result.error[p] = std::max(result.error[p], exposure[p]);
+      const float scale = float(std::exp2(e));
+      ldrFlip(rgb, [&](float v) { return std::clamp(aces(std::max(0.0f, finite(v) * scale)), 0.0f, 1.0f); }, w, h,
+              filters, buffers, k > 0, result.error.data());
     }
   }
   for (int i = 0; i < 2; ++i)
