@@ -15,13 +15,6 @@
 namespace valo::app {
 namespace {
 
-compare::ComparedImage load(const std::string& file) {
-  scene::LoadedImage loaded = scene::readImage(file);
-  // 8- and 16-bit files declare sRGB (OpenImageIO's oiio:ColorSpace); float files are linear.
-  const bool display = loaded.encoding == "sRGB" || loaded.encoding == "srgb";
-  return {std::move(loaded.image), display ? compare::Encoding::Display : compare::Encoding::Linear, file};
-}
-
 std::pair<double, double> parseExposures(const std::string& text) {
   const auto colon = text.find(':');
   double a = 0, b = 0;
@@ -84,7 +77,7 @@ Command addCompare(CLI::App& app) {
                                                               : compare::FlipMode::Auto;
             if (!o->flipExposures.empty()) options.flipOptions.exposures = parseExposures(o->flipExposures);
 
-            const compare::ComparedImage ref = load(o->ref), test = load(o->test);
+            const compare::ComparedImage ref = compare::loadComparedImage(o->ref), test = compare::loadComparedImage(o->test);
             const compare::ImagePair pair(ref, test);
             const compare::Comparison comparison = compare::compareImages(pair, options);
             nlohmann::json j = compare::toJson(comparison, ref, test, pair);

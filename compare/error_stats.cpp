@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <bit>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
-#include <map>
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -249,7 +249,7 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
           sums[m][c].add(block[m][c]);
         }
       }
-  std::vector<std::uint64_t> histogram(std::size_t(kSubMasks) * kChannels * kBins, 0);
+  std::vector<std::uint32_t> histogram(std::size_t(kSubMasks) * kChannels * kBins, 0);
   for (const Histogram& acc : local)
     for (std::size_t i = 0; i < histogram.size(); ++i) histogram[i] += acc.counts[i];
   for (int m = 0; m < kSubMasks; ++m) {
@@ -269,9 +269,10 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
   };
   std::vector<Target> targets;
   struct Wanted {
-    std::vector<char> bins;  // empty: nothing to collect
+    std::vector<std::uint16_t> slot;  // per bin: 1 + the slot its values are collected in; empty: none wanted
     std::uint32_t low = kBins, high = 0;
   };
+  std::size_t slots = 0;
   std::array<std::array<Wanted, kChannels>, kSubMasks> wanted;
   MaskedStats stats;
   for (Mask mask : kMasks)
@@ -322,14 +323,15 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
       for (std::uint32_t bin = 0; bin < kBins && next < ranks.size(); ++bin) {
         std::uint64_t count = 0;
         for (const auto& [m, ch] : members) count += histogram[(std::size_t(m) * kChannels + ch) * kBins + bin];
+        if (bin == 0) count += total.zeros;  // zeros are counted apart from the histogram
         while (next < ranks.size() && ranks[next] < below + count) {
           targets.push_back({mask, c, int(next), bin, ranks[next] - below});
           // A rank among the zeros of bin 0 needs no values collected.
           if (bin != 0 || ranks[next] - below >= total.zeros)
             for (const auto& [m, ch] : members) {
               Wanted& want = wanted[m][ch];
-              if (want.bins.empty()) want.bins.assign(kBins, 0);
-              want.bins[bin] = 1;
+              if (want.slot.empty()) want.slot.assign(kBins, 0);
+              if (want.slot[bin] == 0) want.slot[bin] = std::uint16_t(++slots);
               want.low = std::min(want.low, bin), want.high = std::max(want.high, bin);
             }
           ++next;
@@ -338,13 +340,14 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
       }
     }
 
-  // Pass 2: collect the values of the wanted bins (bin 0's zeros are counted, not collected).
-  using Collected = std::map<std::uint32_t, std::vector<std::uint32_t>>;  // bin -> value bits
-  using Collection = std::array<std::array<Collected, kChannels>, kSubMasks>;
-  tbb::enumerable_thread_specific<Collection> collections;
-  tbb::parallel_for(tbb::blocked_range<int>(0, h, 16), [&](const tbb::blocked_range<int>& rows) {
+  // Pass 2: collect the values of the wanted bins (bin 0's zeros are counted, not collected),
+  // skipping the blocks where pass 1 saw only zeros for a mask and channel.
+  using Collection = std::vector<std::vector<std::uint32_t>>;  // per slot: value bits
+  tbb::enumerable_thread_specific<Collection> collections([slots] { return Collection(slots); });
+  tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t b) {
     Collection& col = collections.local();
-    for (int y = rows.begin(); y < rows.end(); ++y) {
+    const int y0 = int(b) * kBlockRows, y1 = std::min(h, y0 + kBlockRows);
+    for (int y = y0; y < y1; ++y) {
       const std::size_t row = std::size_t(y) * w;
       for (int x0 = 0; x0 < w;) {
         const int m = int(masks[row + x0]);
@@ -352,7 +355,8 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
         while (x1 < w && int(masks[row + x1]) == m) ++x1;
         for (int c = 0; c < kChannels; ++c) {
           const Wanted& want = wanted[m][c];
-          if (want.bins.empty()) continue;
+          const Sums& seen = blocks[b][m][c];
+          if (want.slot.empty() || seen.zeros + seen.nonfinite == seen.values) continue;
           const float* ref = plane[0][c] + row;
           const float* test = plane[1][c] + row;
           for (int x = x0; x < x1; x += 8) {
@@ -371,9 +375,8 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
               const std::uint32_t bits = bitsOf(std::fabs(test[i] - ref[i]));
               const std::uint32_t bin = bits >> 16;
               // Non-finite values have the exponent bits set: above every finite bin, never wanted.
-              if (bin >= want.low && bin <= want.high && want.bins[bin] && bits != 0 && std::isfinite(ref[i]) &&
-                  std::isfinite(test[i]))
-                col[m][c][bin].push_back(bits);
+              if (bin < want.low || bin > want.high || bits == 0 || want.slot[bin] == 0) continue;
+              if (std::isfinite(ref[i]) && std::isfinite(test[i])) col[want.slot[bin] - 1u].push_back(bits);
             }
           }
         }
@@ -386,14 +389,17 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
     std::vector<std::uint32_t> values;
     for (const auto& [m, ch] : parts(target.mask, target.channel)) {
       if (target.bin == 0) zeros += sums[m][ch].zeros;
-      for (Collection& col : collections) {
-        const auto it = col[m][ch].find(target.bin);
-        if (it != col[m][ch].end()) values.insert(values.end(), it->second.begin(), it->second.end());
+      const Wanted& want = wanted[m][ch];
+      if (want.slot.empty() || want.slot[target.bin] == 0) continue;
+      for (const Collection& col : collections) {
+        const std::vector<std::uint32_t>& v = col[want.slot[target.bin] - 1u];
+        values.insert(values.end(), v.begin(), v.end());
       }
     }
     float value = 0.0f;
     if (target.rank >= zeros) {
       const auto k = std::ptrdiff_t(target.rank - zeros);
+      assert(std::size_t(k) < values.size());
       std::nth_element(values.begin(), values.begin() + k, values.end());
       value = std::bit_cast<float>(values[std::size_t(k)]);
     }

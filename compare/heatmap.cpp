@@ -44,8 +44,7 @@ void fill(scene::Image& image, const scene::Rgb& c) {
 template <class Colour>
 void colourBar(scene::Image& image, int w, Colour colour, const std::array<std::string, 3>& labels) {
   const int h = image.height();
-  const int top = std::min(8, h / 8), bottom = h - 1 - top;
-  const int x0 = w + 10, x1 = w + 30;
+  const auto [x0, x1, top, bottom] = colourBarOf(w, h);
   for (int y = top; y <= bottom; ++y) {
     const float f = bottom > top ? float(bottom - y) / float(bottom - top) : 1.0f;
     const scene::Rgb c = colour(f);
@@ -60,6 +59,11 @@ void colourBar(scene::Image& image, int w, Colour colour, const std::array<std::
 std::string number(double v) { return fmt::format("{:.3g}", v); }
 
 }  // namespace
+
+ColourBar colourBarOf(int w, int h) {
+  const int top = std::min(8, h / 8);
+  return {w + 10, w + 30, top, h - 1 - top};
+}
 
 scene::Image heatmap(const ImagePair& pair, const HeatmapOptions& options) {
   const int w = pair.width(), h = pair.height();

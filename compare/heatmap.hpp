@@ -21,6 +21,13 @@ struct HeatmapOptions {
 
 inline constexpr int kColourBarWidth = 110;  // pixels the colour bar adds to the right of a map
 
+// Where the bar of a map w pixels wide and h high is drawn: columns [x0, x1), rows top (the
+// scale's top, the colormap's end) to bottom (its start), inclusive.
+struct ColourBar {
+  int x0, x1, top, bottom;
+};
+ColourBar colourBarOf(int w, int h);
+
 // |Δ| = max over R, G, B of |test − ref| (linear). Pixels holding NaN or Inf are pure green.
 scene::Image heatmap(const ImagePair& pair, const HeatmapOptions& options);
 

@@ -32,6 +32,12 @@ float decode(float encoded, const std::array<float, 256>& table) {
 
 }  // namespace
 
+ComparedImage loadComparedImage(const std::filesystem::path& file) {
+  scene::LoadedImage loaded = scene::readImage(file);
+  const bool display = loaded.encoding == "sRGB" || loaded.encoding == "srgb";  // OpenImageIO's oiio:ColorSpace
+  return {std::move(loaded.image), display ? Encoding::Display : Encoding::Linear, file.string()};
+}
+
 const char* maskName(Mask mask) {
   switch (mask) {
     case Mask::Interior: return "interior";

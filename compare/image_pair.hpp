@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,10 @@ struct ComparedImage {
   Encoding encoding = Encoding::Linear;
   std::string label;            // file name or caller's name, for messages and the JSON
 };
+
+// Reads an image file (scene::readImage): files that declare sRGB (8- and 16-bit PNG, TIFF, ...)
+// are display images, float files linear. Throws scene::InputError for an unreadable file.
+ComparedImage loadComparedImage(const std::filesystem::path& file);
 
 class ImagePair {
  public:

@@ -47,3 +47,15 @@ if(VALO_GL)
   gtest_discover_tests(valo_gl_tests DISCOVERY_TIMEOUT 60)
   target_compile_definitions(valo_app_tests PRIVATE VALO_HAS_GL=1)
 endif()
+
+# compare/ against OpenImageIO's compare, sort-based percentiles, a direct SSIM and the FLIP
+# reference values in ../shared/flip.
+add_executable(valo_compare_tests
+  compare/error_stats_test.cpp
+  compare/flip_test.cpp
+  compare/gate_test.cpp
+  compare/heatmap_test.cpp
+  compare/ssim_test.cpp)
+target_compile_definitions(valo_compare_tests PRIVATE ${VALO_TEST_DEFINITIONS} VALO_SHARED_FLIP="${PROJECT_SOURCE_DIR}/../shared/flip")
+target_link_libraries(valo_compare_tests PRIVATE valo::compare valo::scene valo::options OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json GTest::gtest_main)
+gtest_discover_tests(valo_compare_tests DISCOVERY_TIMEOUT 60)

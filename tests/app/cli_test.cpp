@@ -122,6 +122,50 @@ TEST(Cli, GlBackendWithAnImpossibleEglPlatformExitsTwoAndSaysWhy) {
 }
 #endif
 
+TEST(Cli, CompareWritesMetricsMapsAndGates) {
+  const fs::path dir = fs::temp_directory_path() / "valo-cli-compare";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string scene = kData + "/scenes/thesis-sphere.json";
+  const std::string ref = (dir / "ref.exr").string(), test = (dir / "test.exr").string();
+  ASSERT_EQ(valo("reference " + scene + " -o " + ref + " --size 96x64 --surface gouraud").code, 0);
+  ASSERT_EQ(valo("raster " + scene + " -o " + test + " --size 96x64 --shading gouraud").code, 0);
+  ASSERT_EQ(valo("raster " + scene + " -o " + (dir / "small.exr").string() + " --size 48x32 --shading gouraud").code, 0);
+
+  const Result r = valo("compare " + ref + " " + test + " --heatmap " + (dir / "h.png").string() + " --signed " +
+                        (dir / "s.png").string() + " --strip " + (dir / "strip.png").string() + " --json " +
+                        (dir / "m.json").string() + " --gate 'interior.max<0.5,flip.mean<1'");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"h.png", "s.png", "strip.png"}) EXPECT_TRUE(fs::exists(dir / f)) << f;
+  std::ifstream in(dir / "m.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["schema"], "valo.compare/1");
+  EXPECT_EQ(j["pass"], true);
+  EXPECT_EQ(j["gates"].size(), 2u);
+  EXPECT_EQ(j["flip"]["mode"], "hdr");
+  for (const char* mask : {"all", "interior", "silhouette", "background"})
+    for (const char* key : {"pixels", "rgb", "r", "g", "b", "y", "ssim", "flip"})
+      EXPECT_TRUE(j["metrics"][mask].contains(key)) << mask << "." << key;
+
+  // A failing term: exit 1, and the output names it with its value.
+  const Result fail = valo("compare " + ref + " " + test + " --gate 'interior.max<0.5,interior.rmse<1e-12'");
+  EXPECT_EQ(fail.code, 1) << fail.out;
+  EXPECT_NE(fail.out.find("gate interior.rmse<1e-12: FAIL"), std::string::npos) << fail.out;
+  EXPECT_NE(fail.out.find("gate interior.max<0.5: pass"), std::string::npos) << fail.out;
+
+  // Bad input: exit 2 with one line naming the file or the term.
+  const Result size = valo("compare " + ref + " " + (dir / "small.exr").string());
+  EXPECT_EQ(size.code, 2);
+  EXPECT_NE(size.out.find("small.exr: size 48x32 differs from the reference"), std::string::npos) << size.out;
+  const Result missing = valo("compare " + ref + " " + (dir / "none.exr").string());
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.out.find("none.exr: no such file"), std::string::npos) << missing.out;
+  const Result typo = valo("compare " + ref + " " + test + " --gate 'interior.rsme<1'");
+  EXPECT_EQ(typo.code, 2);
+  EXPECT_NE(typo.out.find("gate term 'interior.rsme<1': unknown metric 'rsme'"), std::string::npos) << typo.out;
+  EXPECT_EQ(valo("compare " + ref + " " + test + " --flip-exposures 3:1").code, 2);
+}
+
 TEST(Cli, UnbuiltSubcommandsSaySoAndExitTwo) {
   const Result r = valo("stress -o /tmp/valo-stress");
   EXPECT_EQ(r.code, 2);

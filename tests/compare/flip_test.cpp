@@ -1,0 +1,125 @@
+// FLIP against the values NVIDIA's reference implementation computes for the pairs in
+// ../shared/flip (README there), and its behaviour on constructed pairs.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "compare/compare.hpp"
+#include "compare/flip.hpp"
+
+namespace valo::compare {
+namespace {
+
+const std::string kFlipData = VALO_SHARED_FLIP;
+
+struct Expected {
+  const char* pair;
+  std::optional<std::pair<double, double>> exposures;
+  double mean, max;
+};
+
+class FlipReferenceValues : public ::testing::TestWithParam<Expected> {};
+
+TEST_P(FlipReferenceValues, MeanAndMaxMatchTheReferenceImplementation) {
+  const Expected& e = GetParam();
+  const bool hdr = e.pair[0] == 'h';
+  const std::string ext = hdr ? ".exr" : ".png";
+  const ComparedImage ref = loadComparedImage(kFlipData + "/" + e.pair + "_ref" + ext);
+  const ComparedImage test = loadComparedImage(kFlipData + "/" + e.pair + "_test" + ext);
+  ASSERT_EQ(ref.encoding, hdr ? Encoding::Linear : Encoding::Display);
+  const ImagePair pair(ref, test);
+  CompareOptions options;
+  options.flipOptions.exposures = e.exposures;
+  const Comparison c = compareImages(pair, options);
+  EXPECT_EQ(c.flip.hdr, hdr);
+  EXPECT_NEAR(c.flipStats[int(Mask::All)].mean, e.mean, 1e-3) << e.pair;
+  EXPECT_NEAR(c.flipStats[int(Mask::All)].max, e.max, 1e-2) << e.pair;
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedFlipPairs, FlipReferenceValues,
+                         ::testing::Values(Expected{"p1", {}, 0.096780, 0.345652}, Expected{"p2", {}, 0.081444, 0.302652},
+                                           Expected{"p3", {}, 0.0, 0.0}, Expected{"p4", {}, 0.245091, 0.957461},
+                                           Expected{"h1", std::pair{-2.0, 1.0}, 0.152060, 0.628350},
+                                           Expected{"h2", std::pair{-2.0, 1.0}, 0.598751, 0.964508}));
+
+TEST(Flip, AutomaticExposuresOfAFullyCoveredImageAreTheReferenceImplementations) {
+  // h1 has no coverage channel: every pixel counts, as in the reference implementation.
+  const ImagePair pair(loadComparedImage(kFlipData + "/h1_ref.exr"), loadComparedImage(kFlipData + "/h1_test.exr"));
+  const FlipResult r = flip(pair, {});
+  EXPECT_NEAR(r.startExposure, -1.4194, 1e-3);
+  EXPECT_NEAR(r.stopExposure, 0.6080, 1e-3);
+  EXPECT_EQ(r.exposureCount, 3);
+  double mean = 0;
+  for (float e : r.error) mean += e;
+  EXPECT_NEAR(mean / double(r.error.size()), 0.149988, 1e-3);
+}
+
+scene::Image objectOnBlack(int w, int h, float value, float noise) {
+  scene::Image img(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const bool covered = x >= 100 && x < 140 && y >= 100 && y < 140;
+      for (int c = 0; c < 3; ++c)
+        img.at(x, y, c) = covered ? value * (1.0f + noise * float(((x * 7 + y * 13 + c) % 11) - 5) / 5.0f) : 0.0f;
+      img.at(x, y, 3) = covered ? 1.0f : 0.0f;
+    }
+  return img;
+}
+
+TEST(Flip, MostlyBlackHdrPairIsStillEvaluated) {
+  // The object covers 2.4 % of the image: the reference's median luminance is 0, which collapses
+  // the reference implementation's automatic range. valo takes it from the covered pixels.
+  const ComparedImage ref{objectOnBlack(256, 256, 2.0f, 0.0f), Encoding::Linear, "ref"};
+  const ComparedImage test{objectOnBlack(256, 256, 2.0f, 0.3f), Encoding::Linear, "test"};
+  const ImagePair pair(ref, test);
+  const Comparison c = compareImages(pair, {});
+  EXPECT_TRUE(c.flip.hdr);
+  EXPECT_NE(c.flip.exposureSource.find("covered"), std::string::npos) << c.flip.exposureSource;
+  EXPECT_GT(c.flipStats[int(Mask::All)].mean, 1e-3);
+  EXPECT_GT(c.flipStats[int(Mask::Interior)].mean, 0.01);
+  const nlohmann::json j = toJson(c, ref, test, pair);
+  const auto gate = evaluateGate(parseGate("flip.mean<1e-6"), j["metrics"]);
+  ASSERT_EQ(gate.size(), 1u);
+  EXPECT_FALSE(gate[0].pass) << gate[0].reason;
+
+  // Without coverage channels the statistics come from the pixels of non-zero luminance.
+  scene::Image r3(256, 256, {"R", "G", "B"}), t3(256, 256, {"R", "G", "B"});
+  for (int y = 0; y < 256; ++y)
+    for (int x = 0; x < 256; ++x)
+      for (int ch = 0; ch < 3; ++ch) r3.at(x, y, ch) = ref.image.at(x, y, ch), t3.at(x, y, ch) = test.image.at(x, y, ch);
+  const ImagePair noCoverage({r3, Encoding::Linear, "ref"}, {t3, Encoding::Linear, "test"});
+  const FlipResult f = flip(noCoverage, {});
+  EXPECT_NE(f.exposureSource.find("non-zero"), std::string::npos) << f.exposureSource;
+  double mean = 0;
+  for (float e : f.error) mean += e;
+  EXPECT_GT(mean / double(f.error.size()), 1e-3);
+}
+
+TEST(Flip, IdenticalImagesGiveZeroAndAOnePixelChangeMovesTheMaxThere) {
+  const ComparedImage a = loadComparedImage(kFlipData + "/p1_ref.png");
+  ComparedImage b = a;
+  const ImagePair same(a, b);
+  const FlipResult zero = flip(same, {});
+  EXPECT_EQ(*std::max_element(zero.error.begin(), zero.error.end()), 0.0f);
+
+  const int x = 201, y = 77;
+  for (int c = 0; c < 3; ++c) b.image.at(x, y, c) = 1.0f - b.image.at(x, y, c);
+  const ImagePair changed(a, b);
+  const FlipResult one = flip(changed, {});
+  const auto at = std::size_t(std::max_element(one.error.begin(), one.error.end()) - one.error.begin());
+  EXPECT_EQ(at, std::size_t(y) * a.image.width() + x);
+  EXPECT_GT(one.error[at], 0.1f);
+}
+
+TEST(Flip, NonFiniteInputIsNaNInTheErrorMap) {
+  ComparedImage a = loadComparedImage(kFlipData + "/h1_ref.exr");
+  ComparedImage b = loadComparedImage(kFlipData + "/h1_test.exr");
+  b.image.at(5, 6, 1) = std::numeric_limits<float>::quiet_NaN();
+  const ImagePair pair(a, b);
+  const FlipResult r = flip(pair, {});
+  EXPECT_TRUE(std::isnan(r.error[std::size_t(6) * a.image.width() + 5]));
+  EXPECT_FALSE(std::isnan(r.error[0]));
+}
+
+}  // namespace
+}  // namespace valo::compare

@@ -1,0 +1,93 @@
+// Gate expressions: parsing, the errors that point at a term, and NaN never passing.
+#include <gtest/gtest.h>
+
+#include "compare/gate.hpp"
+#include "scene/error.hpp"
+
+namespace valo::compare {
+namespace {
+
+nlohmann::json metrics(double rmse, double max, std::size_t nonfinite = 0) {
+  return {{"all",
+           {{"nonfinite_pixels", nonfinite},
+            {"rgb", {{"rmse", rmse}, {"max", jsonNumber(max)}, {"over", {{"0.01", {{"count", 3}, {"fraction", 0.25}}}}}}},
+            {"y", {{"rmse", rmse / 2}}},
+            {"flip", {{"mean", 0.04}, {"max", 0.5}}},
+            {"ssim", 0.97}}},
+          {"interior", {{"nonfinite_pixels", 0}, {"rgb", {{"max", 1e-4}, {"rmse", 1e-6}}}}}};
+}
+
+TEST(Gate, ParsesTheIssuesExample) {
+  const auto terms = parseGate("interior.max<2e-4,interior.rmse<1e-5,flip.mean<0.05,over(0.01).fraction<0.001");
+  ASSERT_EQ(terms.size(), 4u);
+  EXPECT_EQ(terms[0].mask, "interior");
+  EXPECT_EQ(terms[0].channel, "rgb");
+  EXPECT_EQ(terms[0].metric, "max");
+  EXPECT_EQ(terms[0].bound, 2e-4);
+  EXPECT_EQ(terms[2].mask, "all");
+  EXPECT_EQ(terms[2].metric, "flip");
+  EXPECT_EQ(terms[2].statistic, "mean");
+  EXPECT_EQ(terms[3].metric, "over");
+  EXPECT_EQ(terms[3].overThreshold, 0.01);
+  EXPECT_EQ(overThresholds(terms), std::vector<double>{0.01});
+}
+
+TEST(Gate, EvaluatesEveryTermAndNamesTheFailingOnes) {
+  const auto results = evaluateGate(
+      parseGate("interior.max<2e-4,rmse<=0.001,flip.mean<0.05,over(0.01).fraction<0.001,ssim>=0.99,y.rmse<1"),
+      metrics(0.002, 0.3));
+  ASSERT_EQ(results.size(), 6u);
+  EXPECT_TRUE(results[0].pass);
+  EXPECT_FALSE(results[1].pass);
+  EXPECT_NE(results[1].reason.find("0.002"), std::string::npos) << results[1].reason;
+  EXPECT_TRUE(results[2].pass);
+  EXPECT_FALSE(results[3].pass);
+  EXPECT_EQ(*results[3].value, 0.25);
+  EXPECT_FALSE(results[4].pass);
+  EXPECT_TRUE(results[5].pass);
+}
+
+TEST(Gate, NaNNeverPasses) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const char* term : {"max<1", "max>1", "max<=1", "max>=1"}) {
+    const auto r = evaluateGate(parseGate(term), metrics(0.1, nan));
+    EXPECT_FALSE(r[0].pass) << term;
+    EXPECT_NE(r[0].reason.find("NaN"), std::string::npos) << r[0].reason;
+  }
+  // A finite value on a mask holding a non-finite pixel fails too.
+  const auto r = evaluateGate(parseGate("rmse<1"), metrics(0.1, 0.2, 1));
+  EXPECT_FALSE(r[0].pass);
+  EXPECT_NE(r[0].reason.find("NaN or Inf"), std::string::npos) << r[0].reason;
+  // Infinity compares as a number.
+  EXPECT_FALSE(evaluateGate(parseGate("max<1e30"), metrics(0.1, INFINITY))[0].pass);
+}
+
+TEST(Gate, TyposAreReportedWithTheTerm) {
+  auto message = [](const std::string& gate) {
+    try {
+      parseGate(gate);
+    } catch (const scene::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("interior.mxa<2e-4").find("gate term 'interior.mxa<2e-4': unknown metric 'mxa'"), std::string::npos)
+      << message("interior.mxa<2e-4");
+  EXPECT_NE(message("interior.max<2e-4x").find("'2e-4x' is not a finite number"), std::string::npos);
+  EXPECT_NE(message("interior.max").find("no comparison"), std::string::npos);
+  EXPECT_NE(message("over(abc).fraction<1").find("over(T) needs a threshold"), std::string::npos);
+  EXPECT_NE(message("flip.median<1").find("unknown statistic 'median' of flip"), std::string::npos);
+  EXPECT_NE(message("r.flip<1").find("not per channel"), std::string::npos);
+  EXPECT_NE(message("max<1,,rmse<1").find("empty term"), std::string::npos);
+  EXPECT_NE(message("max<nan").find("not a finite number"), std::string::npos);
+}
+
+TEST(Gate, JsonNumbersRoundTripNonFiniteValues) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  for (double v : {1.5, 0.0, inf, -inf}) EXPECT_EQ(*numberFromJson(jsonNumber(v)), v);
+  EXPECT_TRUE(std::isnan(*numberFromJson(jsonNumber(std::numeric_limits<double>::quiet_NaN()))));
+  EXPECT_FALSE(numberFromJson(nlohmann::json("text")).has_value());
+}
+
+}  // namespace
+}  // namespace valo::compare
