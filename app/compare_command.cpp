@@ -77,8 +77,12 @@ Command addCompare(CLI::App& app) {
                                                               : compare::FlipMode::Auto;
             if (!o->flipExposures.empty()) options.flipOptions.exposures = parseExposures(o->flipExposures);
 
-            const compare::ComparedImage ref = compare::loadComparedImage(o->ref), test = compare::loadComparedImage(o->test);
+            compare::ComparedImage ref = compare::loadComparedImage(o->ref), test = compare::loadComparedImage(o->test);
             const compare::ImagePair pair(ref, test);
+            // The pair holds what is compared; the files' pixels are not needed again (their
+            // memory goes to the maps below).
+            std::vector<float>().swap(ref.image.pixels());
+            std::vector<float>().swap(test.image.pixels());
             const compare::Comparison comparison = compare::compareImages(pair, options);
             nlohmann::json j = compare::toJson(comparison, ref, test, pair);
             const std::vector<compare::GateResult> results = compare::evaluateGate(gate, j["metrics"]);

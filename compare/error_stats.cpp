@@ -164,6 +164,25 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
   return std::size_t(n) - (s.zeros - zerosBefore);
 }
 
+// Per pixel of a run, from the largest |Δ| of R, G, B (+Inf where non-finite): the pooled
+// over-threshold counts and the non-finite pixels.
+void countPixels(const float* pixelMax, int n, const std::vector<double>& thresholds, Sums& pooled) {
+  I8 inf = {};
+  std::vector<I8> over(thresholds.size(), I8{});
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const F8 d = load8(pixelMax + i);
+    inf -= d == std::numeric_limits<float>::infinity();
+    for (std::size_t k = 0; k < thresholds.size(); ++k) over[k] -= d > float(thresholds[k]);
+  }
+  for (; i < n; ++i) {
+    pooled.nonfinitePixels += std::isinf(pixelMax[i]);
+    for (std::size_t k = 0; k < thresholds.size(); ++k) pooled.over[k] += pixelMax[i] > float(thresholds[k]);
+  }
+  pooled.nonfinitePixels += std::size_t(sumLanes(inf));
+  for (std::size_t k = 0; k < thresholds.size(); ++k) pooled.over[k] += std::size_t(sumLanes(over[k]));
+}
+
 std::uint32_t bitsOf(float magnitude) { return std::bit_cast<std::uint32_t>(magnitude); }
 
 // Which (sub-mask, channel) populations a stat population is made of.
@@ -186,7 +205,7 @@ const char* statChannelName(int channel) { return channel == kPooled ? "rgb" : c
 MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresholds) {
   const int w = pair.width(), h = pair.height();
   const std::size_t nt = thresholds.size();
-  const std::vector<Mask>& masks = pair.masks();
+  const Mask* masks = pair.masks();
   std::array<std::array<const float*, kChannels>, 2> plane;
   for (int i = 0; i < 2; ++i)
     for (int c = 0; c < kChannels; ++c) plane[i][c] = pair.plane(i == 1, Channel(c));
@@ -224,12 +243,7 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
             if (bits != 0) ++bins[bits >> 16];  // zeros (and non-finite values, stored as 0) are counted apart
           }
         }
-        Sums& pooled = block[m][kPooled];
-        for (int i = 0; i < n && nonzero > 0; ++i) {
-          const float d = pixelMax[std::size_t(i)];
-          pooled.nonfinitePixels += std::isinf(d);
-          for (std::size_t k = 0; k < nt; ++k) pooled.over[k] += d > thresholds[k];
-        }
+        if (nonzero > 0) countPixels(pixelMax.data(), n, thresholds, block[m][kPooled]);
         x0 = x1;
       }
     }
@@ -270,7 +284,7 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
   std::vector<Target> targets;
   struct Wanted {
     std::vector<std::uint16_t> slot;  // per bin: 1 + the slot its values are collected in; empty: none wanted
-    std::uint32_t low = kBins, high = 0;
+    std::vector<std::int32_t> bins;   // the wanted bins (a few: one per percentile of each population)
   };
   std::size_t slots = 0;
   std::array<std::array<Wanted, kChannels>, kSubMasks> wanted;
@@ -331,8 +345,10 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
             for (const auto& [m, ch] : members) {
               Wanted& want = wanted[m][ch];
               if (want.slot.empty()) want.slot.assign(kBins, 0);
-              if (want.slot[bin] == 0) want.slot[bin] = std::uint16_t(++slots);
-              want.low = std::min(want.low, bin), want.high = std::max(want.high, bin);
+              if (want.slot[bin] == 0) {
+                want.slot[bin] = std::uint16_t(++slots);
+                want.bins.push_back(std::int32_t(bin));
+              }
             }
           ++next;
         }
@@ -361,12 +377,13 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
           const float* test = plane[1][c] + row;
           for (int x = x0; x < x1; x += 8) {
             const int end = std::min(x + 8, x1);
-            if (end - x == 8) {  // skip eight values at once when none falls in the wanted bins' range
+            if (end - x == 8) {  // skip eight values at once when none falls in a wanted bin
               I8 bits;
               const F8 d = abs8(load8(test + x) - load8(ref + x));
               std::memcpy(&bits, &d, sizeof bits);
               const I8 bin = bits >> 16;
-              const I8 hit = (bin >= std::int32_t(want.low)) & (bin <= std::int32_t(want.high));
+              I8 hit = {};
+              for (const std::int32_t wantedBin : want.bins) hit |= bin == wantedBin;
               bool any = false;
               for (int l = 0; l < 8; ++l) any = any || hit[l] != 0;
               if (!any) continue;
@@ -375,7 +392,7 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
               const std::uint32_t bits = bitsOf(std::fabs(test[i] - ref[i]));
               const std::uint32_t bin = bits >> 16;
               // Non-finite values have the exponent bits set: above every finite bin, never wanted.
-              if (bin < want.low || bin > want.high || bits == 0 || want.slot[bin] == 0) continue;
+              if (bits == 0 || want.slot[bin] == 0) continue;
               if (std::isfinite(ref[i]) && std::isfinite(test[i])) col[want.slot[bin] - 1u].push_back(bits);
             }
           }

@@ -4,6 +4,7 @@
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include <tbb/enumerable_thread_specific.h>
@@ -22,7 +23,7 @@ constexpr std::array<float, 3> kA1 = {1.0f, 1.0f, 34.1f}, kB1 = {0.0047f, 0.0053
 constexpr std::array<float, 3> kA2 = {0.0f, 0.0f, 13.5f}, kB2 = {1e-5f, 1e-5f, 0.025f};
 constexpr float kPi = 3.14159265358979f;
 
-constexpr int kBand = 32;  // output rows per task; the horizontal results of a band stay in cache
+constexpr int kBand = 64;  // output rows per task (each also filters 2 × 10 rows of its neighbours)
 
 // Linear sRGB (BT.709 primaries, D65) to CIE XYZ (IEC 61966-2-1), and its inverse.
 constexpr std::array<float, 9> kXyzFromRgb = {0.4123908f, 0.3575843f, 0.1804808f, 0.2126390f, 0.7151687f,
@@ -145,12 +146,36 @@ Filters makeFilters(float ppd) {
 }
 
 // out[x] = Σ_j k[j] in[x + j], in padded by the kernel's radius on both sides.
+// Sixteen columns at a time are summed over every tap in a register and stored once (summing
+// tap by tap over the whole row instead is bound by loading and storing the partial sums).
+using F16 = float __attribute__((vector_size(64)));
+inline F16 load16(const float* p) {
+  F16 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
 inline void convolve(const float* __restrict in, const std::vector<float>& k, int w, float* __restrict out) {
-  std::fill(out, out + w, 0.0f);
-  for (std::size_t j = 0; j < k.size(); ++j) {
-    const float kj = k[j];
-    const float* __restrict src = in + j;
-    for (int x = 0; x < w; ++x) out[x] += kj * src[x];
+  const std::size_t taps = k.size();
+  int x = 0;
+  for (; x + 64 <= w; x += 64) {  // four independent sums hide the adds' latency
+    F16 s0 = {}, s1 = {}, s2 = {}, s3 = {};
+    for (std::size_t j = 0; j < taps; ++j) {
+      const float* p = in + x + j;
+      s0 += k[j] * load16(p), s1 += k[j] * load16(p + 16), s2 += k[j] * load16(p + 32), s3 += k[j] * load16(p + 48);
+    }
+    std::memcpy(out + x, &s0, sizeof s0), std::memcpy(out + x + 16, &s1, sizeof s1);
+    std::memcpy(out + x + 32, &s2, sizeof s2), std::memcpy(out + x + 48, &s3, sizeof s3);
+  }
+  for (; x + 16 <= w; x += 16) {
+    F16 sum = {};
+    for (std::size_t j = 0; j < taps; ++j) sum += k[j] * load16(in + x + j);
+    std::memcpy(out + x, &sum, sizeof sum);
+  }
+  for (; x < w; ++x) {
+    float sum = 0;
+    for (std::size_t j = 0; j < taps; ++j) sum += k[j] * in[x + j];
+    out[x] = sum;
   }
 }
 
@@ -186,9 +211,11 @@ void horizontal(const std::array<const float*, 3>& rgb, const Input& input, int 
   float* cxPad = buffers.cxPad.data();
   float* czPad = buffers.czPad.data();
   float* grey = buffers.grey.data();
-  for (int i = 0; i < w + 2 * R; ++i) {
-    const std::size_t p = base + std::size_t(std::clamp(i - R, 0, w - 1));
-    const float r = input(rgb[0][p]), g = input(rgb[1][p]), b = input(rgb[2][p]);
+  const float* __restrict red = rgb[0] + base;
+  const float* __restrict green = rgb[1] + base;
+  const float* __restrict blue = rgb[2] + base;
+  auto put = [&](int i, int p) {
+    const float r = input(red[p]), g = input(green[p]), b = input(blue[p]);
     const float x = (kXyzFromRgb[0] * r + kXyzFromRgb[1] * g + kXyzFromRgb[2] * b) / kWhiteX;
     const float y = kXyzFromRgb[3] * r + kXyzFromRgb[4] * g + kXyzFromRgb[5] * b;
     const float z = (kXyzFromRgb[6] * r + kXyzFromRgb[7] * g + kXyzFromRgb[8] * b) / kWhiteZ;
@@ -196,7 +223,10 @@ void horizontal(const std::array<const float*, 3>& rgb, const Input& input, int 
     cxPad[i] = 500.0f * (x - y);
     czPad[i] = 200.0f * (y - z);
     grey[i] = y;  // (Yy + 16) / 116: luminance normalized to [0, 1]
-  }
+  };
+  for (int i = 0; i < R; ++i) put(i, 0);  // clamped to the edge
+  for (int i = 0; i < w; ++i) put(R + i, i);
+  for (int i = 0; i < R; ++i) put(R + w + i, w - 1);
   const int s = R - f.spatialRadius, t = R - f.featureRadius;
   convolve(yPad + s, f.y, w, out.y.data() + offset);
   convolve(cxPad + s, f.cx, w, out.cx.data() + offset);
@@ -211,12 +241,30 @@ void horizontal(const std::array<const float*, 3>& rgb, const Input& input, int 
 inline void vertical(const std::vector<float>& rows, const std::vector<float>& k, int y, int h, int first, int w,
                      std::vector<float>& out) {
   const int r = int(k.size() / 2);
-  float* o = out.data();
-  std::fill(o, o + w, 0.0f);
-  for (std::size_t j = 0; j < k.size(); ++j) {
-    const float kj = k[j];
-    const float* src = rows.data() + std::size_t(std::clamp(y + int(j) - r, 0, h - 1) - first) * w;
-    for (int x = 0; x < w; ++x) o[x] += kj * src[x];
+  std::array<const float*, 64> src;  // the kernel's rows (radius < 32 up to 290 pixels per degree)
+  const std::size_t taps = std::min(k.size(), src.size());
+  for (std::size_t j = 0; j < taps; ++j)
+    src[j] = rows.data() + std::size_t(std::clamp(y + int(j) - r, 0, h - 1) - first) * w;
+  float* __restrict o = out.data();
+  int x = 0;
+  for (; x + 64 <= w; x += 64) {  // four independent sums hide the adds' latency
+    F16 s0 = {}, s1 = {}, s2 = {}, s3 = {};
+    for (std::size_t j = 0; j < taps; ++j) {
+      const float* p = src[j] + x;
+      s0 += k[j] * load16(p), s1 += k[j] * load16(p + 16), s2 += k[j] * load16(p + 32), s3 += k[j] * load16(p + 48);
+    }
+    std::memcpy(o + x, &s0, sizeof s0), std::memcpy(o + x + 16, &s1, sizeof s1);
+    std::memcpy(o + x + 32, &s2, sizeof s2), std::memcpy(o + x + 48, &s3, sizeof s3);
+  }
+  for (; x + 16 <= w; x += 16) {
+    F16 sum = {};
+    for (std::size_t j = 0; j < taps; ++j) sum += k[j] * load16(src[j] + x);
+    std::memcpy(o + x, &sum, sizeof sum);
+  }
+  for (; x < w; ++x) {
+    float sum = 0;
+    for (std::size_t j = 0; j < taps; ++j) sum += k[j] * src[j][x];
+    o[x] = sum;
   }
 }
 
@@ -388,7 +436,7 @@ FlipResult flip(const ImagePair& pair, const FlipOptions& options) {
               filters, buffers, k > 0, result.error.data());
     }
   }
-  for (int i = 0; i < 2; ++i)
+  for (int i = 0; i < 2 && !pair.finite(); ++i)
     for (int c = 0; c < 3; ++c) {
       const float* src = pair.plane(i == 1, Channel(c));
       for (std::size_t p = 0; p < pair.pixels(); ++p)

@@ -1,5 +1,6 @@
 #include "compare/image_pair.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -80,11 +81,11 @@ ImagePair::ImagePair(const ComparedImage& reference, const ComparedImage& test)
   for (int k = 0; k < 256; ++k) table[k] = scene::linearFromSrgb(float(k) / 255.0f);
   const std::array<int, 2> alpha = {ref.channel("A"), tst.channel("A")};
   coverage_ = {alpha[0] >= 0, alpha[1] >= 0};
-  for (auto& planes : planes_)
-    for (auto& plane : planes) plane.resize(pixels());
-  masks_.resize(pixels());
-  referenceCovers_.resize(pixels());
+  planes_ = scene::BigArray<float>(2 * kChannels * pixels());
+  masks_ = scene::BigArray<Mask>(pixels());
+  referenceCovers_ = scene::BigArray<std::uint8_t>(pixels());
 
+  std::vector<char> rowFinite(std::size_t(height_), 1);
   tbb::parallel_for(0, height_, [&](int y) {
     for (int i = 0; i < 2; ++i) {
       const scene::Image& image = i ? tst : ref;
@@ -97,9 +98,12 @@ ImagePair::ImagePair(const ComparedImage& reference, const ComparedImage& test)
         for (int c = 0; c < 3; ++c) {
           const float v = row[x * stride + colour[i][c]];
           rgb[c] = display ? decode(v, table) : v;
-          planes_[i][c][p] = rgb[c];
+          planes_[(std::size_t(i) * kChannels + c) * pixels() + p] = rgb[c];
         }
-        planes_[i][int(Channel::Y)][p] = 0.2126f * rgb[0] + 0.7152f * rgb[1] + 0.0722f * rgb[2];
+        const float lum = 0.2126f * rgb[0] + 0.7152f * rgb[1] + 0.0722f * rgb[2];
+        planes_[(std::size_t(i) * kChannels + int(Channel::Y)) * pixels() + p] = lum;
+        if (!(std::isfinite(rgb[0]) && std::isfinite(rgb[1]) && std::isfinite(rgb[2]) && std::isfinite(lum)))
+          rowFinite[std::size_t(y)] = 0;
       }
     }
     for (int x = 0; x < width_; ++x) {
@@ -110,6 +114,7 @@ ImagePair::ImagePair(const ComparedImage& reference, const ComparedImage& test)
       masks_[std::size_t(y) * width_ + x] = a && b ? Mask::Interior : a || b ? Mask::Silhouette : Mask::Background;
     }
   });
+  finite_ = std::all_of(rowFinite.begin(), rowFinite.end(), [](char f) { return f != 0; });
 }
 
 }  // namespace valo::compare

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "scene/big_array.hpp"
 #include "scene/image.hpp"
 
 namespace valo::compare {
@@ -49,23 +50,26 @@ class ImagePair {
   int height() const { return height_; }
   std::size_t pixels() const { return std::size_t(width_) * height_; }
   // Plane of channel c (linear light) of the reference (`test` false) or the test image.
-  const float* plane(bool test, Channel c) const { return planes_[test][int(c)].data(); }
+  const float* plane(bool test, Channel c) const { return planes_.data() + (std::size_t(test) * kChannels + int(c)) * pixels(); }
   // Mask of each pixel: Interior, Silhouette or Background.
-  const std::vector<Mask>& masks() const { return masks_; }
+  const Mask* masks() const { return masks_.data(); }
   // Whether the reference covers pixel p (A > 0; everywhere without a coverage channel).
   bool referenceCovers(std::size_t p) const { return referenceCovers_[p] != 0; }
   // Whether each image had a coverage channel A (an image without one counts as covered).
   bool coverage(bool test) const { return coverage_[test]; }
+  // No NaN or Inf in any compared value of either image.
+  bool finite() const { return finite_; }
   // Both inputs display-encoded: FLIP compares them as LDR images.
   bool display() const { return display_; }
 
  private:
   int width_ = 0, height_ = 0;
-  std::array<std::array<std::vector<float>, kChannels>, 2> planes_;
-  std::vector<Mask> masks_;
-  std::vector<std::uint8_t> referenceCovers_;
+  scene::BigArray<float> planes_;  // [image][channel][pixel]
+  scene::BigArray<Mask> masks_;
+  scene::BigArray<std::uint8_t> referenceCovers_;
   std::array<bool, 2> coverage_{};
   bool display_ = false;
+  bool finite_ = true;
 };
 
 }  // namespace valo::compare

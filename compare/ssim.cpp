@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 namespace valo::compare {
@@ -15,14 +16,77 @@ constexpr int kRadius = 5;  // 11 taps
 constexpr double kSigma = 1.5;
 constexpr double kC1 = (0.01 * 1.0) * (0.01 * 1.0);
 constexpr double kC2 = (0.03 * 1.0) * (0.03 * 1.0);
-constexpr int kBand = 32;   // output rows per task: the horizontal pass of a band stays in cache
+constexpr int kBand = 64;   // output rows per task (each task recomputes 10 rows of the horizontal pass)
 
-std::array<double, 2 * kRadius + 1> window() {
-  std::array<double, 2 * kRadius + 1> g;
+using Window = std::array<double, 2 * kRadius + 1>;
+
+Window window() {
+  Window g;
   double sum = 0;
   for (int i = -kRadius; i <= kRadius; ++i) sum += g[i + kRadius] = std::exp(-(i * i) / (2 * kSigma * kSigma));
   for (double& v : g) v /= sum;
   return g;
+}
+
+// Per thread, reused across bands: a ring of the horizontal pass's last 11 rows (means and second
+// moments of both images), small enough to stay in cache, and one row of SSIM values.
+constexpr int kTaps = 2 * kRadius + 1;
+struct BandBuffers {
+  std::array<std::vector<double>, 5> ring;  // [plane][slot * n + column]
+  std::array<std::vector<double>, 5> sums;  // one output row of each plane's vertical sums
+  std::vector<double> ssim;
+  void size(std::size_t n) {
+    for (auto& v : ring) v.resize(kTaps * n);
+    for (auto& v : sums) v.resize(n);
+    ssim.resize(n);
+  }
+  double* slot(int plane, int row, std::size_t n) { return ring[std::size_t(plane)].data() + std::size_t(row % kTaps) * n; }
+};
+
+// The window's horizontal sums of x, y, x², y² and xy at each of n output columns (the k loop is
+// unrolled: the loop over columns vectorizes).
+void horizontal(const float* __restrict x, const float* __restrict y, const Window& g, int n, double* __restrict sx,
+                double* __restrict sy, double* __restrict sxx, double* __restrict syy, double* __restrict sxy) {
+  for (int c = 0; c < n; ++c) {
+    double ax = 0, ay = 0, axx = 0, ayy = 0, axy = 0;
+#pragma GCC unroll 11
+    for (int k = 0; k < kTaps; ++k) {
+      const double a = x[c + k], b = y[c + k];
+      ax += g[k] * a, ay += g[k] * b, axx += g[k] * (a * a), ayy += g[k] * (b * b), axy += g[k] * (a * b);
+    }
+    sx[c] = ax, sy[c] = ay, sxx[c] = axx, syy[c] = ayy, sxy[c] = axy;
+  }
+}
+
+// One plane's vertical sums over the ring's rows top .. top + 10 (one plane at a time keeps the
+// eleven row pointers in registers).
+void vertical(BandBuffers& buf, int plane, int top, int n, const Window& g, double* __restrict out) {
+  std::array<const double*, kTaps> rows;
+  for (int k = 0; k < kTaps; ++k) rows[std::size_t(k)] = buf.slot(plane, top + k, std::size_t(n));
+  for (int c = 0; c < n; ++c) {
+    double sum = 0;
+#pragma GCC unroll 11
+    for (int k = 0; k < kTaps; ++k) sum += g[k] * rows[k][c];
+    out[c] = sum;
+  }
+}
+
+// The SSIM of each window from its means and second moments (eq. 13).
+void ssimRow(const double* __restrict mx, const double* __restrict my, const double* __restrict sxx,
+             const double* __restrict syy, const double* __restrict sxy, int n, double* __restrict out) {
+  for (int c = 0; c < n; ++c) {
+    const double vx = sxx[c] - mx[c] * mx[c], vy = syy[c] - my[c] * my[c], cov = sxy[c] - mx[c] * my[c];
+    out[c] = ((2 * mx[c] * my[c] + kC1) * (2 * cov + kC2)) / ((mx[c] * mx[c] + my[c] * my[c] + kC1) * (vx + vy + kC2));
+  }
+}
+
+// Σ v[c] over a run, in four interleaved partial sums (a fixed order, and no add latency chain).
+double sumRun(const double* v, int n) {
+  double a = 0, b = 0, c = 0, d = 0;
+  int i = 0;
+  for (; i + 4 <= n; i += 4) a += v[i], b += v[i + 1], c += v[i + 2], d += v[i + 3];
+  for (; i < n; ++i) a += v[i];
+  return (a + b) + (c + d);
 }
 
 struct Sums {
@@ -42,61 +106,34 @@ std::array<SsimMean, 4> meanSsim(const ImagePair& pair) {
   const auto g = window();
   const float* x = pair.plane(false, Channel::Y);
   const float* y = pair.plane(true, Channel::Y);
-  const std::vector<Mask>& masks = pair.masks();
+  const Mask* masks = pair.masks();
   // Sums per band, added in band order: the mean does not depend on the threads' split.
   std::vector<Sums> bands(std::size_t((oh + kBand - 1) / kBand));
+  tbb::enumerable_thread_specific<BandBuffers> buffers;
   tbb::parallel_for(std::size_t(0), bands.size(), [&](std::size_t index) {
-    const tbb::blocked_range<int> band(int(index) * kBand, std::min(oh, int(index + 1) * kBand));
-    // Horizontal pass over the band's input rows: means and second moments of both images.
-    const int rows = int(band.size()) + 2 * kRadius;
-    std::vector<double> hx(std::size_t(rows) * ow), hy(hx.size()), hxx(hx.size()), hyy(hx.size()), hxy(hx.size());
-    for (int r = 0; r < rows; ++r) {
-      const std::size_t in = std::size_t(band.begin() + r) * w;
-      double* ox = &hx[std::size_t(r) * ow];
-      double* oy = &hy[std::size_t(r) * ow];
-      double* oxx = &hxx[std::size_t(r) * ow];
-      double* oyy = &hyy[std::size_t(r) * ow];
-      double* oxy = &hxy[std::size_t(r) * ow];
-      for (int c = 0; c < ow; ++c) ox[c] = oy[c] = oxx[c] = oyy[c] = oxy[c] = 0;
-      for (int k = 0; k <= 2 * kRadius; ++k) {
-        const double gk = g[k];
-        const float* px = x + in + k;
-        const float* py = y + in + k;
-        for (int c = 0; c < ow; ++c) {
-          const double a = px[c], b = py[c];
-          ox[c] += gk * a;
-          oy[c] += gk * b;
-          oxx[c] += gk * (a * a);
-          oyy[c] += gk * (b * b);
-          oxy[c] += gk * (a * b);
-        }
-      }
-    }
-    // Vertical pass and the SSIM of each window.
+    const int first = int(index) * kBand, last = std::min(oh, first + kBand);
+    BandBuffers& buf = buffers.local();
+    const std::size_t n = std::size_t(ow);
+    buf.size(n);
+    auto addRow = [&](int r) {  // the horizontal pass of input row r into its ring slot
+      const std::size_t in = std::size_t(r) * w;
+      horizontal(x + in, y + in, g, ow, buf.slot(0, r, n), buf.slot(1, r, n), buf.slot(2, r, n), buf.slot(3, r, n),
+                 buf.slot(4, r, n));
+    };
+    for (int r = first; r < first + kTaps - 1; ++r) addRow(r);
     Sums& sums = bands[index];
-    std::vector<double> mx(ow), my(ow), sxx(ow), syy(ow), sxy(ow);
-    for (int r = band.begin(); r < band.end(); ++r) {
-      const int r0 = r - band.begin();
-      for (int c = 0; c < ow; ++c) mx[c] = my[c] = sxx[c] = syy[c] = sxy[c] = 0;
-      for (int k = 0; k <= 2 * kRadius; ++k) {
-        const double gk = g[k];
-        const std::size_t row = std::size_t(r0 + k) * ow;
-        for (int c = 0; c < ow; ++c) {
-          mx[c] += gk * hx[row + c];
-          my[c] += gk * hy[row + c];
-          sxx[c] += gk * hxx[row + c];
-          syy[c] += gk * hyy[row + c];
-          sxy[c] += gk * hxy[row + c];
-        }
-      }
-      const std::size_t maskRow = std::size_t(r + kRadius) * w + kRadius;
-      for (int c = 0; c < ow; ++c) {
-        const double vx = sxx[c] - mx[c] * mx[c], vy = syy[c] - my[c] * my[c], cov = sxy[c] - mx[c] * my[c];
-        const double s = ((2 * mx[c] * my[c] + kC1) * (2 * cov + kC2)) /
-                         ((mx[c] * mx[c] + my[c] * my[c] + kC1) * (vx + vy + kC2));
-        const int m = int(masks[maskRow + c]);
-        sums.sum[m] += s;
-        ++sums.count[m];
+    for (int r = first; r < last; ++r) {
+      addRow(r + kTaps - 1);
+      for (int p = 0; p < 5; ++p) vertical(buf, p, r, ow, g, buf.sums[std::size_t(p)].data());
+      ssimRow(buf.sums[0].data(), buf.sums[1].data(), buf.sums[2].data(), buf.sums[3].data(), buf.sums[4].data(), ow,
+              buf.ssim.data());
+      const Mask* mask = masks + std::size_t(r + kRadius) * w + kRadius;
+      for (int c0 = 0; c0 < ow;) {
+        int c1 = c0 + 1;
+        while (c1 < ow && mask[c1] == mask[c0]) ++c1;
+        sums.sum[int(mask[c0])] += sumRun(buf.ssim.data() + c0, c1 - c0);
+        sums.count[int(mask[c0])] += std::size_t(c1 - c0);
+        c0 = c1;
       }
     }
   });

@@ -56,6 +56,9 @@ void writePng(const Image& image, const std::filesystem::path& file, PngValues v
       }
   OIIO::ImageSpec spec(image.width(), image.height(), 3, OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:ColorSpace", "sRGB");
+  // zlib's fastest level: display PNGs are for looking at, and level 6 costs 3x the time for
+  // files about a fifth smaller.
+  spec.attribute("png:compressionLevel", 1);
   writeWith(file, "png", spec, OIIO::TypeDesc::UINT8, rgb.data());
 }
 

@@ -40,7 +40,8 @@ INSTANTIATE_TEST_SUITE_P(SharedFlipPairs, FlipReferenceValues,
                          ::testing::Values(Expected{"p1", {}, 0.096780, 0.345652}, Expected{"p2", {}, 0.081444, 0.302652},
                                            Expected{"p3", {}, 0.0, 0.0}, Expected{"p4", {}, 0.245091, 0.957461},
                                            Expected{"h1", std::pair{-2.0, 1.0}, 0.152060, 0.628350},
-                                           Expected{"h2", std::pair{-2.0, 1.0}, 0.598751, 0.964508}));
+                                           Expected{"h2", std::pair{-2.0, 1.0}, 0.598751, 0.964508}),
+                         [](const ::testing::TestParamInfo<Expected>& param) { return std::string(param.param.pair); });
 
 TEST(Flip, AutomaticExposuresOfAFullyCoveredImageAreTheReferenceImplementations) {
   // h1 has no coverage channel: every pixel counts, as in the reference implementation.
