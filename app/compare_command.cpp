@@ -81,8 +81,8 @@ Command addCompare(CLI::App& app) {
             const compare::ImagePair pair(ref, test);
             // The pair holds what is compared; the files' pixels are not needed again (their
             // memory goes to the maps below).
-            std::vector<float>().swap(ref.image.pixels());
-            std::vector<float>().swap(test.image.pixels());
+            scene::Image::Pixels().swap(ref.image.pixels());
+            scene::Image::Pixels().swap(test.image.pixels());
             const compare::Comparison comparison = compare::compareImages(pair, options);
             nlohmann::json j = compare::toJson(comparison, ref, test, pair);
             const std::vector<compare::GateResult> results = compare::evaluateGate(gate, j["metrics"]);

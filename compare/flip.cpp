@@ -189,6 +189,7 @@ struct BandBuffers {
   };
   std::array<Image, 2> image;
   std::vector<float> yPad, cxPad, czPad, grey;
+  std::vector<const float*> rows;
   void size(std::size_t rows, int w, int radius) {
     for (Image& i : image) {
       for (auto* v : {&i.y, &i.cx, &i.cz1, &i.cz2, &i.d, &i.dd, &i.g}) v->resize(rows * w);
@@ -202,9 +203,10 @@ using Buffers = tbb::enumerable_thread_specific<BandBuffers>;
 
 // The horizontal pass of one image row: YyCxCz (padded by clamping to the edge), then the four
 // CSF filters and the three feature filters on normalized luminance.
+// Only the columns [x0, x0 + n) are filtered; inputs beyond the image are clamped to its edge.
 template <class Input>
-void horizontal(const std::array<const float*, 3>& rgb, const Input& input, int w, int row, const Filters& f,
-                BandBuffers& buffers, BandBuffers::Image& out, std::size_t offset) {
+void horizontal(const std::array<const float*, 3>& rgb, const Input& input, int w, int x0, int n, int row,
+                const Filters& f, BandBuffers& buffers, BandBuffers::Image& out, std::size_t offset) {
   const int R = f.radius;
   const std::size_t base = std::size_t(row) * w;
   float* yPad = buffers.yPad.data();
@@ -224,25 +226,27 @@ void horizontal(const std::array<const float*, 3>& rgb, const Input& input, int 
     czPad[i] = 200.0f * (y - z);
     grey[i] = y;  // (Yy + 16) / 116: luminance normalized to [0, 1]
   };
-  for (int i = 0; i < R; ++i) put(i, 0);  // clamped to the edge
-  for (int i = 0; i < w; ++i) put(R + i, i);
-  for (int i = 0; i < R; ++i) put(R + w + i, w - 1);
+  // Padded positions i read column x0 − R + i: clamped on the left, direct, clamped on the right.
+  const int total = n + 2 * R, left = std::clamp(R - x0, 0, total), right = std::clamp(w - x0 + R, left, total);
+  for (int i = 0; i < left; ++i) put(i, 0);
+  for (int i = left; i < right; ++i) put(i, x0 - R + i);
+  for (int i = right; i < total; ++i) put(i, w - 1);
   const int s = R - f.spatialRadius, t = R - f.featureRadius;
-  convolve(yPad + s, f.y, w, out.y.data() + offset);
-  convolve(cxPad + s, f.cx, w, out.cx.data() + offset);
-  convolve(czPad + s, f.cz1, w, out.cz1.data() + offset);
-  convolve(czPad + s, f.cz2, w, out.cz2.data() + offset);
-  convolve(grey + t, f.dg, w, out.d.data() + offset);
-  convolve(grey + t, f.ddg, w, out.dd.data() + offset);
-  convolve(grey + t, f.g, w, out.g.data() + offset);
+  convolve(yPad + s, f.y, n, out.y.data() + offset);
+  convolve(cxPad + s, f.cx, n, out.cx.data() + offset);
+  convolve(czPad + s, f.cz1, n, out.cz1.data() + offset);
+  convolve(czPad + s, f.cz2, n, out.cz2.data() + offset);
+  convolve(grey + t, f.dg, n, out.d.data() + offset);
+  convolve(grey + t, f.ddg, n, out.dd.data() + offset);
+  convolve(grey + t, f.g, n, out.g.data() + offset);
 }
 
 // out[x] = Σ_j k[j] rows[clamp(y + j − r)][x], rows held from image row `first`.
 inline void vertical(const std::vector<float>& rows, const std::vector<float>& k, int y, int h, int first, int w,
-                     std::vector<float>& out) {
+                     std::vector<const float*>& src, std::vector<float>& out) {
   const int r = int(k.size() / 2);
-  std::array<const float*, 64> src;  // the kernel's rows (radius < 32 up to 290 pixels per degree)
-  const std::size_t taps = std::min(k.size(), src.size());
+  const std::size_t taps = k.size();
+  src.resize(taps);  // the kernel's rows
   for (std::size_t j = 0; j < taps; ++j)
     src[j] = rows.data() + std::size_t(std::clamp(y + int(j) - r, 0, h - 1) - first) * w;
   float* __restrict o = out.data();
@@ -316,39 +320,55 @@ void combine(PixelRow p, PixelRow q, float cmax, bool keepMax, int w, float* __r
 // LDR-FLIP of two linear RGB images, each value passed through `input` (clamping to [0, 1], or
 // exposing and tone mapping for HDR-FLIP) as it is read. Each pixel's error is written to `error`,
 // or with `keepMax` the larger of it and the value there.
+//
+// A pixel whose filter windows (radius f.radius) hold the same inputs in both images has error 0
+// exactly: identical filtered colours and features. `differing[y]` is the column range where row
+// y differs; each band evaluates only the columns within f.radius of a difference in its rows
+// and their neighbours (for an object on a black background, most of the image is skipped).
 template <class Input>
 void ldrFlip(const std::array<std::array<const float*, 3>, 2>& rgb, const Input& input, int w, int h, const Filters& f,
-             Buffers& buffers, bool keepMax, float* error) {
+             const std::vector<std::pair<int, int>>& differing, Buffers& buffers, bool keepMax, float* error) {
   // The colour difference's maximum: between pure green and pure blue (paper, section 4.1).
   const float cmax = std::pow(hyab(labHunt(0, 1, 0), labHunt(0, 0, 1)), kQc);
   const int bands = (h + kBand - 1) / kBand;
   tbb::parallel_for(0, bands, [&](int band) {
     const int y0 = band * kBand, y1 = std::min(h, y0 + kBand);
     const int first = std::max(0, y0 - f.radius), last = std::min(h, y1 + f.radius);
+    int lo = w, hi = 0;
+    for (int y = first; y < last; ++y) lo = std::min(lo, differing[std::size_t(y)].first), hi = std::max(hi, differing[std::size_t(y)].second);
+    const int x0 = std::max(0, lo - f.radius), x1 = std::min(w, hi + f.radius);
+    if (!keepMax)
+      for (int y = y0; y < y1; ++y) {
+        float* row = error + std::size_t(y) * w;
+        std::fill(row, row + x0, 0.0f);
+        std::fill(row + std::max(x0, x1), row + w, 0.0f);
+      }
+    if (x1 <= x0) return;  // the band's pixels agree in both images
+    const int n = x1 - x0;
     BandBuffers& buf = buffers.local();
     buf.size(std::size_t(last - first), w, f.radius);
     for (int i = 0; i < 2; ++i)
       for (int row = first; row < last; ++row)
-        horizontal(rgb[i], input, w, row, f, buf, buf.image[i], std::size_t(row - first) * w);
+        horizontal(rgb[i], input, w, x0, n, row, f, buf, buf.image[i], std::size_t(row - first) * n);
     for (int y = y0; y < y1; ++y) {
       for (BandBuffers::Image& im : buf.image) {
-        vertical(im.y, f.y, y, h, first, w, im.fy);
-        vertical(im.cx, f.cx, y, h, first, w, im.fcx);
-        vertical(im.cz1, f.cz1, y, h, first, w, im.fcz1);
-        vertical(im.cz2, f.cz2, y, h, first, w, im.fcz2);
-        vertical(im.d, f.g, y, h, first, w, im.dx);
-        vertical(im.dd, f.g, y, h, first, w, im.ddx);
-        vertical(im.g, f.dg, y, h, first, w, im.dy);
-        vertical(im.g, f.ddg, y, h, first, w, im.ddy);
-        toLab(im.fy.data(), im.fcx.data(), im.fcz1.data(), im.fcz2.data(), im.l.data(), im.a.data(), im.b.data(), w);
-        magnitudes(im.dx.data(), im.dy.data(), im.edge.data(), w);
-        magnitudes(im.ddx.data(), im.ddy.data(), im.point.data(), w);
+        vertical(im.y, f.y, y, h, first, n, buf.rows, im.fy);
+        vertical(im.cx, f.cx, y, h, first, n, buf.rows, im.fcx);
+        vertical(im.cz1, f.cz1, y, h, first, n, buf.rows, im.fcz1);
+        vertical(im.cz2, f.cz2, y, h, first, n, buf.rows, im.fcz2);
+        vertical(im.d, f.g, y, h, first, n, buf.rows, im.dx);
+        vertical(im.dd, f.g, y, h, first, n, buf.rows, im.ddx);
+        vertical(im.g, f.dg, y, h, first, n, buf.rows, im.dy);
+        vertical(im.g, f.ddg, y, h, first, n, buf.rows, im.ddy);
+        toLab(im.fy.data(), im.fcx.data(), im.fcz1.data(), im.fcz2.data(), im.l.data(), im.a.data(), im.b.data(), n);
+        magnitudes(im.dx.data(), im.dy.data(), im.edge.data(), n);
+        magnitudes(im.ddx.data(), im.ddy.data(), im.point.data(), n);
       }
       const BandBuffers::Image& p = buf.image[0];
       const BandBuffers::Image& q = buf.image[1];
       combine({p.l.data(), p.a.data(), p.b.data(), p.edge.data(), p.point.data()},
-              {q.l.data(), q.a.data(), q.b.data(), q.edge.data(), q.point.data()}, cmax, keepMax, w,
-              error + std::size_t(y) * w);
+              {q.l.data(), q.a.data(), q.b.data(), q.edge.data(), q.point.data()}, cmax, keepMax, n,
+              error + std::size_t(y) * w + x0);
     }
   });
 }
@@ -413,10 +433,26 @@ FlipResult flip(const ImagePair& pair, const FlipOptions& options) {
   std::array<std::array<const float*, 3>, 2> rgb;
   for (int i = 0; i < 2; ++i)
     for (int c = 0; c < 3; ++c) rgb[i][c] = pair.plane(i == 1, Channel(c));
+  // Where each row differs between the images (bitwise: NaN always differs).
+  std::vector<std::pair<int, int>> differing(static_cast<std::size_t>(h));
+  tbb::parallel_for(0, h, [&](int y) {
+    int lo = w, hi = 0;
+    for (int c = 0; c < 3; ++c) {
+      const float* a = rgb[0][c] + std::size_t(y) * w;
+      const float* b = rgb[1][c] + std::size_t(y) * w;
+      int x = 0;
+      while (x < lo && std::memcmp(a + x, b + x, sizeof(float)) == 0) ++x;
+      lo = std::min(lo, x);
+      int e = w;
+      while (e > std::max(hi, lo) && std::memcmp(a + e - 1, b + e - 1, sizeof(float)) == 0) --e;
+      hi = std::max(hi, e);
+    }
+    differing[std::size_t(y)] = {lo, std::max(lo, hi)};
+  });
   // NaN and Inf enter the filters as 0; those pixels are NaN in the error map (below).
   auto finite = [](float v) { return std::isfinite(v) ? v : 0.0f; };
   if (!result.hdr) {
-    ldrFlip(rgb, [&](float v) { return std::clamp(finite(v), 0.0f, 1.0f); }, w, h, filters, buffers, false,
+    ldrFlip(rgb, [&](float v) { return std::clamp(finite(v), 0.0f, 1.0f); }, w, h, filters, differing, buffers, false,
             result.error.data());
   } else {
     if (options.exposures) {
@@ -433,7 +469,7 @@ FlipResult flip(const ImagePair& pair, const FlipOptions& options) {
                        k * (result.stopExposure - result.startExposure) / std::max(1, result.exposureCount - 1);
       const float scale = float(std::exp2(e));
       ldrFlip(rgb, [&](float v) { return std::clamp(aces(std::max(0.0f, finite(v) * scale)), 0.0f, 1.0f); }, w, h,
-              filters, buffers, k > 0, result.error.data());
+              filters, differing, buffers, k > 0, result.error.data());
     }
   }
   for (int i = 0; i < 2 && !pair.finite(); ++i)

@@ -23,4 +23,4 @@ target_include_directories(valo_scene PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_
 target_compile_definitions(valo_scene PRIVATE VALO_DEFAULT_DATA_PATH="${VALO_DEFAULT_DATA_PATH}")
 target_link_libraries(valo_scene
   PUBLIC glm::glm nlohmann_json::nlohmann_json
-  PRIVATE valo::options fmt::fmt assimp::assimp OpenImageIO::OpenImageIO ZLIB::ZLIB)
+  PRIVATE valo::options fmt::fmt assimp::assimp OpenImageIO::OpenImageIO ZLIB::ZLIB TBB::tbb)

@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "scene/big_array.hpp"
+
 namespace valo::scene {
 
 // The channels every renderer writes: colour and coverage, and with `aov` the AOVs in this order
@@ -31,8 +33,10 @@ class Image {
   float at(int x, int y, int c) const { return pixels_[index(x, y, c)]; }
   float* row(int y) { return pixels_.data() + std::size_t(y) * width_ * channelCount(); }
   const float* row(int y) const { return pixels_.data() + std::size_t(y) * width_ * channelCount(); }
-  std::vector<float>& pixels() { return pixels_; }
-  const std::vector<float>& pixels() const { return pixels_; }
+  // Interleaved values, row-major; image-sized buffers use huge pages (scene/big_array.hpp).
+  using Pixels = std::vector<float, BigAllocator<float>>;
+  Pixels& pixels() { return pixels_; }
+  const Pixels& pixels() const { return pixels_; }
 
   // String attributes stored in the file's header (e.g. "valo:leaks").
   std::map<std::string, std::string> metadata;
@@ -45,7 +49,7 @@ class Image {
   int width_ = 0;
   int height_ = 0;
   std::vector<std::string> channels_;
-  std::vector<float> pixels_;
+  Pixels pixels_;
 };
 
 }  // namespace valo::scene

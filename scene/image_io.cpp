@@ -1,10 +1,12 @@
 #include "scene/image_io.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
+#include <tbb/parallel_for.h>
 
 #include "scene/atomic_file.hpp"
 #include "scene/error.hpp"
@@ -44,21 +46,28 @@ void writeExr(const Image& image, const std::filesystem::path& file) {
 
 void writePng(const Image& image, const std::filesystem::path& file, PngValues values) {
   const int r = image.channel("R"), g = image.channel("G"), b = image.channel("B");
+  const std::array<int, 3> channels = {r, g, b};
+  const int stride = image.channelCount();
   std::vector<unsigned char> rgb(std::size_t(image.width()) * image.height() * 3);
-  for (int y = 0; y < image.height(); ++y)
-    for (int x = 0; x < image.width(); ++x)
-      for (int c = 0; c < 3; ++c) {
-        const int channel = (c == 0 ? r : c == 1 ? g : b);
-        float v = channel < 0 ? 0.0f : image.at(x, y, channel);
-        v = std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f);
-        rgb[(std::size_t(y) * image.width() + x) * 3 + c] =
-            static_cast<unsigned char>(std::lround((values == PngValues::Linear ? srgbFromLinear(v) : v) * 255.0f));
+  tbb::parallel_for(0, image.height(), [&](int y) {
+    const float* row = image.row(y);
+    unsigned char* out = rgb.data() + std::size_t(y) * image.width() * 3;
+    for (int c = 0; c < 3; ++c) {
+      const int channel = channels[std::size_t(c)];
+      for (int x = 0; x < image.width(); ++x) {
+        float v = channel < 0 ? 0.0f : row[x * stride + channel];
+        v = v >= 0.0f ? std::min(v, 1.0f) : 0.0f;  // NaN to 0
+        if (values == PngValues::Linear) v = srgbFromLinear(v);
+        out[x * 3 + c] = static_cast<unsigned char>(v * 255.0f + 0.5f);  // round to nearest (v ≥ 0)
       }
+    }
+  });
   OIIO::ImageSpec spec(image.width(), image.height(), 3, OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:ColorSpace", "sRGB");
-  // zlib's fastest level: display PNGs are for looking at, and level 6 costs 3x the time for
-  // files about a fifth smaller.
+  // zlib's fastest level with libpng's "sub" filter only: about 5x faster to write than the
+  // defaults (every filter tried per row, level 6), for files about 1.5x larger.
   spec.attribute("png:compressionLevel", 1);
+  spec.attribute("png:filter", 0x10);  // PNG_FILTER_SUB
   writeWith(file, "png", spec, OIIO::TypeDesc::UINT8, rgb.data());
 }
 

@@ -19,7 +19,7 @@ constexpr int kW = 203, kH = 117;  // odd sizes: partial SIMD blocks and row blo
 
 ComparedImage image(const std::vector<float>& rgba, std::vector<std::string> channels = {"R", "G", "B", "A"}) {
   scene::Image img(kW, kH, std::move(channels));
-  img.pixels() = rgba;
+  img.pixels().assign(rgba.begin(), rgba.end());
   return {img, Encoding::Linear, "generated"};
 }
 
