@@ -102,6 +102,20 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
   for (; i + 8 <= n; i += 8) {
     const F8 r0 = load8(ref + i), t0 = load8(test + i);
     const I8 fin = finite8(r0) & finite8(t0);
+    // Eight equal finite values (most of a background): Δ = 0 adds nothing to the sums.
+    I8 rb, tb;
+    std::memcpy(&rb, &r0, sizeof rb), std::memcpy(&tb, &t0, sizeof tb);
+    const I8 same = (rb == tb) & fin;
+    bool allSame = true;
+    for (int l = 0; l < 8; ++l) allSame = allSame && same[l] != 0;
+    if (allSame) {
+      const F8 a = abs8(r0);
+      peak = a > peak ? a : peak;
+      max = max > 0.0f ? max : F8{};
+      zeros -= same;
+      std::memset(delta + i, 0, 8 * sizeof(float));
+      continue;
+    }
     const F8 r = fin ? r0 : F8{}, t = fin ? t0 : F8{};
     const F8 d = abs8(t - r);
     const D8 dd = __builtin_convertvector(d, D8), rd = __builtin_convertvector(r, D8), td = __builtin_convertvector(t, D8);

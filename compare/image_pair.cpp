@@ -81,7 +81,8 @@ ImagePair::ImagePair(const ComparedImage& reference, const ComparedImage& test)
   for (int k = 0; k < 256; ++k) table[k] = scene::linearFromSrgb(float(k) / 255.0f);
   const std::array<int, 2> alpha = {ref.channel("A"), tst.channel("A")};
   coverage_ = {alpha[0] >= 0, alpha[1] >= 0};
-  planes_ = scene::BigArray<float>(2 * kChannels * pixels());
+  stride_ = (pixels() + 1023) / 1024 * 1024 + 272;
+  planes_ = scene::BigArray<float>(2 * kChannels * stride_);
   masks_ = scene::BigArray<Mask>(pixels());
   referenceCovers_ = scene::BigArray<std::uint8_t>(pixels());
 
@@ -98,10 +99,10 @@ ImagePair::ImagePair(const ComparedImage& reference, const ComparedImage& test)
         for (int c = 0; c < 3; ++c) {
           const float v = row[x * stride + colour[i][c]];
           rgb[c] = display ? decode(v, table) : v;
-          planes_[(std::size_t(i) * kChannels + c) * pixels() + p] = rgb[c];
+          planes_[(std::size_t(i) * kChannels + c) * stride_ + p] = rgb[c];
         }
         const float lum = 0.2126f * rgb[0] + 0.7152f * rgb[1] + 0.0722f * rgb[2];
-        planes_[(std::size_t(i) * kChannels + int(Channel::Y)) * pixels() + p] = lum;
+        planes_[(std::size_t(i) * kChannels + int(Channel::Y)) * stride_ + p] = lum;
         if (!(std::isfinite(rgb[0]) && std::isfinite(rgb[1]) && std::isfinite(rgb[2]) && std::isfinite(lum)))
           rowFinite[std::size_t(y)] = 0;
       }

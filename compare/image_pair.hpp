@@ -50,7 +50,7 @@ class ImagePair {
   int height() const { return height_; }
   std::size_t pixels() const { return std::size_t(width_) * height_; }
   // Plane of channel c (linear light) of the reference (`test` false) or the test image.
-  const float* plane(bool test, Channel c) const { return planes_.data() + (std::size_t(test) * kChannels + int(c)) * pixels(); }
+  const float* plane(bool test, Channel c) const { return planes_.data() + (std::size_t(test) * kChannels + int(c)) * stride_; }
   // Mask of each pixel: Interior, Silhouette or Background.
   const Mask* masks() const { return masks_.data(); }
   // Whether the reference covers pixel p (A > 0; everywhere without a coverage channel).
@@ -64,7 +64,10 @@ class ImagePair {
 
  private:
   int width_ = 0, height_ = 0;
-  scene::BigArray<float> planes_;  // [image][channel][pixel]
+  // [image][channel][pixel], each plane starting 1088 bytes further into a 4 KiB page than the
+  // last: planes an exact multiple of the page size apart would fight over the same cache sets.
+  std::size_t stride_ = 0;
+  scene::BigArray<float> planes_;
   scene::BigArray<Mask> masks_;
   scene::BigArray<std::uint8_t> referenceCovers_;
   std::array<bool, 2> coverage_{};
