@@ -58,12 +58,12 @@ void horizontal(const float* __restrict x, const float* __restrict y, const Wind
   }
 }
 
-// One plane's vertical sums over the ring's rows top .. top + 10 (one plane at a time keeps the
-// eleven row pointers in registers).
-void vertical(BandBuffers& buf, int plane, int top, int n, const Window& g, double* __restrict out) {
+// One plane's vertical sums over the ring's rows top .. top + 10, for columns [c0, c1) of n (one
+// plane at a time keeps the eleven row pointers in registers).
+void vertical(BandBuffers& buf, int plane, int top, int n, int c0, int c1, const Window& g, double* __restrict out) {
   std::array<const double*, kTaps> rows;
   for (int k = 0; k < kTaps; ++k) rows[std::size_t(k)] = buf.slot(plane, top + k, std::size_t(n));
-  for (int c = 0; c < n; ++c) {
+  for (int c = c0; c < c1; ++c) {
     double sum = 0;
 #pragma GCC unroll 11
     for (int k = 0; k < kTaps; ++k) sum += g[k] * rows[k][c];
@@ -110,30 +110,51 @@ std::array<SsimMean, 4> meanSsim(const ImagePair& pair) {
   // Sums per band, added in band order: the mean does not depend on the threads' split.
   std::vector<Sums> bands(std::size_t((oh + kBand - 1) / kBand));
   tbb::enumerable_thread_specific<BandBuffers> buffers;
+  // Where each row's luminance differs between the images (NaN always differs). A window whose
+  // values are equal in both has SSIM exactly 1 (numerator and denominator of eq. 13 are then
+  // computed from equal terms), so only windows within reach of a difference are evaluated.
+  std::vector<std::pair<int, int>> differing(static_cast<std::size_t>(h));
+  tbb::parallel_for(0, h, [&](int r) {
+    const float* a = x + std::size_t(r) * w;
+    const float* b = y + std::size_t(r) * w;
+    int lo = 0, hi = w;
+    while (lo < w && a[lo] == b[lo]) ++lo;
+    while (hi > lo && a[hi - 1] == b[hi - 1]) --hi;
+    differing[std::size_t(r)] = {lo, hi};
+  });
   tbb::parallel_for(std::size_t(0), bands.size(), [&](std::size_t index) {
     const int first = int(index) * kBand, last = std::min(oh, first + kBand);
+    int lo = w, hi = 0;
+    for (int r = first; r < last + kTaps - 1; ++r)
+      lo = std::min(lo, differing[std::size_t(r)].first), hi = std::max(hi, differing[std::size_t(r)].second);
+    // Output column c's window covers input columns c .. c + 10.
+    const int c0 = std::max(0, lo - (kTaps - 1)), c1 = std::max(c0, std::min(ow, hi));
     BandBuffers& buf = buffers.local();
     const std::size_t n = std::size_t(ow);
     buf.size(n);
+    std::fill(buf.ssim.begin(), buf.ssim.end(), 1.0);
     auto addRow = [&](int r) {  // the horizontal pass of input row r into its ring slot
-      const std::size_t in = std::size_t(r) * w;
-      horizontal(x + in, y + in, g, ow, buf.slot(0, r, n), buf.slot(1, r, n), buf.slot(2, r, n), buf.slot(3, r, n),
-                 buf.slot(4, r, n));
+      if (c1 <= c0) return;
+      const std::size_t in = std::size_t(r) * w + c0;
+      horizontal(x + in, y + in, g, c1 - c0, buf.slot(0, r, n) + c0, buf.slot(1, r, n) + c0, buf.slot(2, r, n) + c0,
+                 buf.slot(3, r, n) + c0, buf.slot(4, r, n) + c0);
     };
     for (int r = first; r < first + kTaps - 1; ++r) addRow(r);
     Sums& sums = bands[index];
     for (int r = first; r < last; ++r) {
       addRow(r + kTaps - 1);
-      for (int p = 0; p < 5; ++p) vertical(buf, p, r, ow, g, buf.sums[std::size_t(p)].data());
-      ssimRow(buf.sums[0].data(), buf.sums[1].data(), buf.sums[2].data(), buf.sums[3].data(), buf.sums[4].data(), ow,
-              buf.ssim.data());
+      if (c1 > c0) {
+        for (int p = 0; p < 5; ++p) vertical(buf, p, r, ow, c0, c1, g, buf.sums[std::size_t(p)].data());
+        ssimRow(buf.sums[0].data() + c0, buf.sums[1].data() + c0, buf.sums[2].data() + c0, buf.sums[3].data() + c0,
+                buf.sums[4].data() + c0, c1 - c0, buf.ssim.data() + c0);
+      }
       const Mask* mask = masks + std::size_t(r + kRadius) * w + kRadius;
-      for (int c0 = 0; c0 < ow;) {
-        int c1 = c0 + 1;
-        while (c1 < ow && mask[c1] == mask[c0]) ++c1;
-        sums.sum[int(mask[c0])] += sumRun(buf.ssim.data() + c0, c1 - c0);
-        sums.count[int(mask[c0])] += std::size_t(c1 - c0);
-        c0 = c1;
+      for (int m0 = 0; m0 < ow;) {
+        int m1 = m0 + 1;
+        while (m1 < ow && mask[m1] == mask[m0]) ++m1;
+        sums.sum[int(mask[m0])] += sumRun(buf.ssim.data() + m0, m1 - m0);
+        sums.count[int(mask[m0])] += std::size_t(m1 - m0);
+        m0 = m1;
       }
     }
   });

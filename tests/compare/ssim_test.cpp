@@ -59,6 +59,21 @@ TEST(Ssim, EqualsADirectEvaluationOfEveryWindow) {
   EXPECT_EQ(ssim[int(Mask::All)].pixels, std::size_t(w - 10) * (h - 10));
 }
 
+TEST(Ssim, ImagesDifferingInOneRegionEqualTheDirectEvaluation) {
+  // Most windows are equal in both images: valo evaluates only those near the difference.
+  const int w = 90, h = 150;
+  std::vector<float> a(std::size_t(w) * h), b;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) a[std::size_t(y) * w + x] = 0.3f + 0.2f * std::sin(0.17f * float(x + 2 * y));
+  b = a;
+  for (int y = 70; y < 76; ++y)
+    for (int x = 40; x < 44; ++x) b[std::size_t(y) * w + x] += 0.1f;
+  const ImagePair pair(grey(w, h, a), grey(w, h, b));
+  std::vector<float> ya(pair.plane(false, Channel::Y), pair.plane(false, Channel::Y) + pair.pixels());
+  std::vector<float> yb(pair.plane(true, Channel::Y), pair.plane(true, Channel::Y) + pair.pixels());
+  EXPECT_NEAR(meanSsim(pair)[int(Mask::All)].mean, directMeanSsim(ya, yb, w, h), 1e-6);
+}
+
 TEST(Ssim, IdenticalImagesGiveOne) {
   const int w = 40, h = 30;
   std::vector<float> a(std::size_t(w) * h);
