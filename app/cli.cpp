@@ -16,16 +16,19 @@ int run(int argc, char** argv) {
   GlobalOptions globals;
   app.add_option("--data-path", globals.dataPath,
                  "Extra folders (colon-separated) where mesh paths are looked for, before VALO_DATA_PATH");
+  app.add_option("--max-pixels", globals.maxPixels, "Largest image, in pixels, valo renders or reads (default 64Mi)")
+      ->check(CLI::PositiveNumber);
 
-  std::vector<Command> commands = {addSceneInfo(app, globals), addReference(app, globals), addRaster(app, globals), addCompare(app),
+  std::vector<Command> commands = {addSceneInfo(app, globals), addReference(app, globals), addRaster(app, globals), addCompare(app, globals),
                                    addDemo(app, globals)};
   for (Command& c : addPlannedCommands(app)) commands.push_back(std::move(c));
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);  // prints help, the version or the error
-    return code == 0 ? kOk : kBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    fmt::print(stderr, "valo: {} (see --help)\n", e.what());  // one line, as every bad input
+    return kBadInput;
   }
   try {
     for (const Command& c : commands)

@@ -15,6 +15,9 @@ enum ExitCode : int { kOk = 0, kGateFailed = 1, kBadInput = 2, kInternalError = 
 // Options every subcommand understands.
 struct GlobalOptions {
   std::string dataPath;  // --data-path DIR[:DIR]
+  // --max-pixels: the largest image (rendered or read) valo accepts, so that a typo in a size
+  // is an error rather than gigabytes of allocation (64 Mi pixels: 1 GiB of RGBA float).
+  std::size_t maxPixels = std::size_t(64) << 20;
 };
 
 // A registered subcommand: its CLI11 parser and what runs when it was chosen.
@@ -28,7 +31,7 @@ Command addSceneInfo(CLI::App& app, const GlobalOptions& globals);
 Command addDemo(CLI::App& app, const GlobalOptions& globals);
 Command addReference(CLI::App& app, const GlobalOptions& globals);
 Command addRaster(CLI::App& app, const GlobalOptions& globals);
-Command addCompare(CLI::App& app);
+Command addCompare(CLI::App& app, const GlobalOptions& globals);
 std::vector<Command> addPlannedCommands(CLI::App& app);
 
 int run(int argc, char** argv);

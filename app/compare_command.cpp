@@ -34,7 +34,7 @@ std::string value(const nlohmann::json& v) {
 
 }  // namespace
 
-Command addCompare(CLI::App& app) {
+Command addCompare(CLI::App& app, const GlobalOptions& globals) {
   struct Options {
     std::string ref, test, heatmap, signedMap, strip, json, gate, mask = "all", flipExposures, flipMode = "auto";
     std::string colormap = "magma", scale = "linear";
@@ -65,7 +65,7 @@ Command addCompare(CLI::App& app) {
   sub->add_option("--scale", o->scale, "Heatmap scale")->check(CLI::IsMember({"linear", "log"}))->capture_default_str();
   sub->add_option("--heatmap-max", o->heatmapMax, "Top of the heatmap scale (default: the largest error)")
       ->check(CLI::PositiveNumber);
-  return {sub, [o] {
+  return {sub, [o, &globals] {
             const std::vector<compare::GateTerm> gate = o->gate.empty() ? std::vector<compare::GateTerm>{}
                                                                         : compare::parseGate(o->gate);
             compare::CompareOptions options;
@@ -77,7 +77,8 @@ Command addCompare(CLI::App& app) {
                                                               : compare::FlipMode::Auto;
             if (!o->flipExposures.empty()) options.flipOptions.exposures = parseExposures(o->flipExposures);
 
-            compare::ComparedImage ref = compare::loadComparedImage(o->ref), test = compare::loadComparedImage(o->test);
+            compare::ComparedImage ref = compare::loadComparedImage(o->ref, globals.maxPixels),
+                                   test = compare::loadComparedImage(o->test, globals.maxPixels);
             const compare::ImagePair pair(ref, test);
             // The pair holds what is compared; the files' pixels are not needed again (their
             // memory goes to the maps below).

@@ -20,15 +20,25 @@ struct ImageSize {
   int width = 0, height = 0;  // 0: the scene camera's
 };
 
-// "WxH" with each in 1..16384.
+// "WxH" with each in 1..65536.
 inline ImageSize parseSize(const std::string& text) {
   ImageSize s;
   char x = 0, extra = 0;
   if (text.empty()) return s;
   if (std::sscanf(text.c_str(), "%d%c%d%c", &s.width, &x, &s.height, &extra) != 3 || (x != 'x' && x != 'X') ||
-      s.width < 1 || s.height < 1 || s.width > 16384 || s.height > 16384)
-    throw scene::InputError(fmt::format("--size: expected WxH with each in 1..16384 (got \"{}\")", text));
+      s.width < 1 || s.height < 1 || s.width > 65536 || s.height > 65536)
+    throw scene::InputError(fmt::format("--size: expected WxH with each in 1..65536 (got \"{}\")", text));
   return s;
+}
+
+// The frame's size (`size`, or the scene camera's) against --max-pixels, before anything is allocated.
+inline void checkPixels(const ImageSize& size, int cameraWidth, int cameraHeight, std::size_t maxPixels,
+                        const std::string& what) {
+  const std::size_t w = std::size_t(size.width ? size.width : cameraWidth);
+  const std::size_t h = std::size_t(size.height ? size.height : cameraHeight);
+  if (w * h > maxPixels)
+    throw scene::InputError(
+        fmt::format("{}: {}x{} is {} pixels, more than --max-pixels {}", what, w, h, w * h, maxPixels));
 }
 
 // The median of each stage over repeated frames.

@@ -51,6 +51,8 @@ Command addRaster(CLI::App& app, const GlobalOptions& globals) {
 #endif
             const scene::Scene s = scene::loadScene(o->scene, scene::DataPath::fromEnvironment(globals.dataPath));
             const ImageSize size = parseSize(o->size);
+            checkPixels(size, s.camera.width, s.camera.height, globals.maxPixels,
+                        o->size.empty() ? o->scene : "--size " + o->size);
             realtime::RasterOptions options;
             const std::string& sh = o->shading;
             options.shading = sh == "flat" ? realtime::Shading::Flat : sh == "gouraud" ? realtime::Shading::Gouraud

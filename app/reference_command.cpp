@@ -35,6 +35,8 @@ Command addReference(CLI::App& app, const GlobalOptions& globals) {
   return {sub, [o, &globals] {
             const scene::Scene s = scene::loadScene(o->scene, scene::DataPath::fromEnvironment(globals.dataPath));
             const ImageSize size = parseSize(o->size);
+            checkPixels(size, s.camera.width, s.camera.height, globals.maxPixels,
+                        o->size.empty() ? o->scene : "--size " + o->size);
             reference::ReferenceOptions options;
             const std::string& surf = o->surface;
             options.surface = surf == "exact" ? reference::Surface::Exact : surf == "flat" ? reference::Surface::Flat

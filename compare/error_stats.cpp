@@ -79,7 +79,6 @@ F8 abs8(F8 v) {
   std::memcpy(&v, &bits, sizeof v);
   return v;
 }
-D8 absD8(D8 v) { return v < 0 ? -v : v; }
 template <class V>
 double sumLanes(V v) {
   double s = 0;
@@ -118,13 +117,13 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
     }
     const F8 r = fin ? r0 : F8{}, t = fin ? t0 : F8{};
     const F8 d = abs8(t - r);
-    const D8 dd = __builtin_convertvector(d, D8), rd = __builtin_convertvector(r, D8), td = __builtin_convertvector(t, D8);
+    const D8 dd = __builtin_convertvector(d, D8);
     abs += dd;
     sq += dd * dd;
-    rel += dd * dd / (rd * rd + kRelEpsilon);
-    const D8 den = absD8(rd) + absD8(td);
-    smape += den > 0 ? 2.0 * dd / (den > 0 ? den : 1.0) : D8{};
-    const F8 ar = abs8(r), at = abs8(t);
+    // The relative terms are divided in float (a third of the time in double), summed in double.
+    const F8 ar = abs8(r), at = abs8(t), den = ar + at;
+    rel += __builtin_convertvector(d * d / (r * r + float(kRelEpsilon)), D8);
+    smape += __builtin_convertvector(den > 0.0f ? 2.0f * d / (den > 0.0f ? den : 1.0f) : F8{}, D8);
     const F8 larger = ar > at ? ar : at;
     peak = larger > peak ? larger : peak;
     max = d > max ? d : max;
@@ -145,9 +144,10 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
     const bool fin = std::isfinite(ref[i]) && std::isfinite(test[i]);
     const float r = fin ? ref[i] : 0.0f, t = fin ? test[i] : 0.0f;
     const float d = std::fabs(t - r);
-    const double dd = d, den = std::fabs(double(r)) + std::fabs(double(t));
-    tailAbs += dd, tailSq += dd * dd, tailRel += dd * dd / (double(r) * r + kRelEpsilon);
-    if (den > 0) tailSmape += 2.0 * dd / den;
+    const double dd = d;
+    const float den = std::fabs(r) + std::fabs(t);
+    tailAbs += dd, tailSq += dd * dd, tailRel += d * d / (r * r + float(kRelEpsilon));
+    if (den > 0.0f) tailSmape += 2.0f * d / den;
     tailPeak = std::max(tailPeak, std::max(std::fabs(r), std::fabs(t)));
     tailMax = std::max(tailMax, d);
     s.nonfinite += !fin;

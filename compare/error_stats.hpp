@@ -1,6 +1,7 @@
 #pragma once
 // Error statistics of |Δ| = |test − ref| per mask and channel (docs/compare.md, "Metrics").
-// Δ is formed in float, as OpenImageIO's compare does, and summed in double.
+// Δ is formed in float, as OpenImageIO's compare does, and summed in double (the relMSE and
+// SMAPE terms are divided in float).
 
 #include <array>
 #include <cstddef>

@@ -190,9 +190,9 @@ struct BandBuffers {
   std::array<Image, 2> image;
   std::vector<float> yPad, cxPad, czPad, grey;
   std::vector<const float*> rows;
-  void size(std::size_t rows, int w, int radius) {
+  void size(std::size_t bandRows, int w, int radius) {
     for (Image& i : image) {
-      for (auto* v : {&i.y, &i.cx, &i.cz1, &i.cz2, &i.d, &i.dd, &i.g}) v->resize(rows * w);
+      for (auto* v : {&i.y, &i.cx, &i.cz1, &i.cz2, &i.d, &i.dd, &i.g}) v->resize(bandRows * w);
       for (auto* v : {&i.fy, &i.fcx, &i.fcz1, &i.fcz2, &i.dx, &i.ddx, &i.dy, &i.ddy, &i.l, &i.a, &i.b, &i.edge, &i.point})
         v->resize(std::size_t(w));
     }

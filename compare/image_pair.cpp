@@ -33,8 +33,8 @@ float decode(float encoded, const std::array<float, 256>& table) {
 
 }  // namespace
 
-ComparedImage loadComparedImage(const std::filesystem::path& file) {
-  scene::LoadedImage loaded = scene::readImage(file);
+ComparedImage loadComparedImage(const std::filesystem::path& file, std::size_t maxPixels) {
+  scene::LoadedImage loaded = scene::readImage(file, maxPixels);
   const bool display = loaded.encoding == "sRGB" || loaded.encoding == "srgb";  // OpenImageIO's oiio:ColorSpace
   return {std::move(loaded.image), display ? Encoding::Display : Encoding::Linear, file.string()};
 }

@@ -38,7 +38,8 @@ struct ComparedImage {
 
 // Reads an image file (scene::readImage): files that declare sRGB (8- and 16-bit PNG, TIFF, ...)
 // are display images, float files linear. Throws scene::InputError for an unreadable file.
-ComparedImage loadComparedImage(const std::filesystem::path& file);
+// A file of more than `maxPixels` pixels (0: no limit) is an InputError, found before reading.
+ComparedImage loadComparedImage(const std::filesystem::path& file, std::size_t maxPixels = 0);
 
 class ImagePair {
  public:

@@ -23,7 +23,8 @@ struct LoadedImage {
   Image image;
   std::string encoding;  // OpenImageIO's oiio:ColorSpace ("Linear", "sRGB", ...), "" if none
 };
-LoadedImage readImage(const std::filesystem::path& file);
+// A file of more than `maxPixels` pixels (0: no limit) is an InputError, found before reading.
+LoadedImage readImage(const std::filesystem::path& file, std::size_t maxPixels = 0);
 
 // The sRGB transfer function (IEC 61966-2-1) and its inverse, on [0, 1].
 float srgbFromLinear(float linear);

@@ -117,6 +117,8 @@ std::string formatNumber(double x) { return fmt::format("{:g}", x); }
 
 std::shared_ptr<const JsonDocument> JsonDocument::load(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) throw InputError(fmt::format("{}: no such file", file.string()));
   if (!in) throw InputError(fmt::format("{}: cannot open", file.string()));
   std::ostringstream text;
   text << in.rdbuf();

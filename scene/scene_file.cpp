@@ -172,7 +172,7 @@ class SceneReader {
     }
     const auto resolved = dataPath_.resolve(m.path, sceneDir_);
     if (!resolved) {
-      std::string searched = sceneDir_.string();
+      std::string searched = sceneDir_.empty() ? "." : sceneDir_.string();
       for (const auto& d : dataPath_.dirs()) searched += ", " + d.string();
       n.at("path").fail(fmt::format("mesh file \"{}\" not found (searched: {})", m.path.string(), searched));
     }

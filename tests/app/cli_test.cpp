@@ -6,28 +6,15 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
+
+#include "tests/app/run_valo.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out;  // stdout and stderr together
-};
-
-Result valo(const std::string& args, const std::string& environment = "") {
-  const std::string command =
-      environment + " VALO_DATA_PATH=" + VALO_SHARED_MESHES + " " + VALO_EXECUTABLE + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer;
-  std::size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using valo::test::Result;
+using valo::test::valo;
 
 const std::string kData = VALO_DATA_DIR;
 
@@ -71,7 +58,7 @@ TEST(Cli, BadSceneExitsTwoWithOneLineNamingTheFile) {
   EXPECT_EQ(r.out, "valo: " + bad.string() + ":1: camera: missing required key \"position\"\n");
   const Result missing = valo("scene-info /nonexistent/scene.json");
   EXPECT_EQ(missing.code, 2);
-  EXPECT_EQ(missing.out, "valo: /nonexistent/scene.json: cannot open\n");
+  EXPECT_EQ(missing.out, "valo: /nonexistent/scene.json: no such file\n");
 }
 
 TEST(Cli, ReferenceWritesTheImageAndItsStats) {

@@ -215,25 +215,6 @@ TEST(Interpolation, ScreenLinearIsTheThesisScanlineFormula) {
   EXPECT_GT(largestDifference, 0.05) << "at a grazing angle perspective-correct interpolation differs";
 }
 
-TEST(Determinism, BitIdenticalBetweenRunsAndThreadCounts) {
-  const scene::Scene s = scene::loadScene(fs::path(VALO_DATA_DIR) / "scenes" / "meshes.json", scene::DataPath({VALO_SHARED_MESHES}));
-  for (Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::Wireframe}) {
-    RasterOptions options;
-    options.shading = shading;
-    options.aov = true;
-    options.threads = 1;
-    const scene::Image one = rasterize(s, options).image;
-    options.threads = 2;
-    const Rasterizer r(s, options);
-    const scene::Image two = r.render().image, again = r.render().image;
-    ASSERT_EQ(one.pixels().size(), two.pixels().size());
-    EXPECT_EQ(std::memcmp(one.pixels().data(), two.pixels().data(), one.pixels().size() * sizeof(float)), 0)
-        << shadingName(shading) << ": 1 vs 2 threads";
-    EXPECT_EQ(std::memcmp(two.pixels().data(), again.pixels().data(), two.pixels().size() * sizeof(float)), 0)
-        << shadingName(shading) << ": run to run";
-  }
-}
-
 TEST(Clipping, TrianglesCrossingTheNearPlaneAreClippedNotDropped) {
   // A floor running from behind the camera to far ahead: it crosses the near plane.
   scene::Scene s = flatCamera(64);

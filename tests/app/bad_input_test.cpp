@@ -1,0 +1,153 @@
+// The bad-input catalogue: every way a user can get input wrong exits 2 with one line that names
+// the file (and the key, term or option) and what is wrong — and a failed run loses nothing.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/app/run_valo.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using valo::test::Result;
+using valo::test::valo;
+
+const fs::path kDir = fs::temp_directory_path() / "valo-bad-input";
+const std::string kSphere = std::string(VALO_DATA_DIR) + "/scenes/thesis-sphere.json";
+
+std::string write(const std::string& name, const std::string& text) {
+  std::ofstream(kDir / name, std::ios::binary) << text;
+  return (kDir / name).string();
+}
+
+// The thesis sphere with one change, as a scene file in kDir.
+std::string sphereWith(const std::string& name, const std::function<void(nlohmann::json&)>& change) {
+  std::ifstream in(kSphere);
+  nlohmann::json j = nlohmann::json::parse(in);
+  change(j);
+  return write(name, j.dump(1));
+}
+
+struct Case {
+  const char* what;
+  std::function<std::string()> command;  // prepares the files, returns the arguments
+  std::vector<std::string> message;     // substrings of the one line on stderr
+};
+
+class BadInput : public ::testing::TestWithParam<Case> {
+ protected:
+  static void SetUpTestSuite() {
+    fs::remove_all(kDir);
+    fs::create_directories(kDir);
+  }
+};
+
+TEST_P(BadInput, ExitsTwoWithOneLineNamingTheProblem) {
+  const Case& c = GetParam();
+  const Result r = valo(c.command());
+  EXPECT_EQ(r.code, 2) << c.what << ": " << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << c.what << ": not one line: " << r.out;
+  EXPECT_EQ(r.out.rfind("valo: ", 0), 0u) << c.what << ": " << r.out;
+  for (const std::string& part : c.message) EXPECT_NE(r.out.find(part), std::string::npos) << c.what << ": " << r.out;
+}
+
+std::string exr(const std::string& name, const std::string& size) {
+  const std::string file = (kDir / name).string();
+  valo("raster " + kSphere + " -o " + file + " --shading flat --size " + size);
+  return file;
+}
+
+const Case kCases[] = {
+    {"malformed JSON", [] { return "scene-info " + write("malformed.json", "{\"camera\": {\n  \"fov_y_deg\": 40,,\n}"); },
+     {"malformed.json", "line 2, column 19"}},
+    {"unknown key", [] { return "scene-info " + sphereWith("unknown.json", [](auto& j) { j["colour"] = 1; }); },
+     {"unknown.json:", "colour: unknown key"}},
+    {"wrong type",
+     [] { return "scene-info " + sphereWith("type.json", [](auto& j) { j["objects"][0]["material"]["shininess"] = "high"; }); },
+     {"type.json:", "objects[0].material.shininess: must be a number (got string)"}},
+    {"out-of-range value",
+     [] { return "scene-info " + sphereWith("range.json", [](auto& j) { j["objects"][0]["material"]["shininess"] = -3; }); },
+     {"range.json:", "objects[0].material.shininess: must be > 0 (got -3)"}},
+    {"missing scene file", [] { return "scene-info " + (kDir / "none.json").string(); }, {"none.json: no such file"}},
+    {"missing mesh file",
+     [] {
+       return "scene-info " + sphereWith("missing-mesh.json", [](auto& j) {
+                j["objects"][0]["shape"] = {{"type", "mesh"}, {"path", "nothere.obj"}};
+              });
+     },
+     {"missing-mesh.json:", "objects[0].shape.path: mesh file \"nothere.obj\" not found"}},
+    {"unreadable mesh file",
+     [] {
+       write("garbage.obj", std::string("\x00\x01 not a mesh \xff", 15));
+       return "scene-info " + sphereWith("garbage.json", [](auto& j) {
+                j["objects"][0]["shape"] = {{"type", "mesh"}, {"path", "garbage.obj"}};
+              });
+     },
+     {"garbage.obj: cannot import"}},
+    {"mesh with an out-of-range index",
+     [] {
+       write("bad-index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+       return "scene-info " + sphereWith("bad-index.json", [](auto& j) {
+                j["objects"][0]["shape"] = {{"type", "mesh"}, {"path", "bad-index.obj"}};
+              });
+     },
+     {"bad-index.obj:", "index out of range"}},
+    {"mesh with a NaN coordinate",
+     [] {
+       write("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
+       return "scene-info " + sphereWith("nan.json", [](auto& j) {
+                j["objects"][0]["shape"] = {{"type", "mesh"}, {"path", "nan.obj"}};
+              });
+     },
+     {"nan.obj: vertex 1 has a non-finite coordinate"}},
+    {"image pair of different sizes",
+     [] { return "compare " + exr("a.exr", "64x48") + " " + exr("b.exr", "32x24"); },
+     {"b.exr: size 32x24 differs from the reference", "a.exr"}},
+    {"image pair of different channel sets",
+     [] {
+       // A one-channel (grey) PNG against an RGB one.
+       return "compare " + write("grey.pgm", "P2\n2 2\n255\n0 10\n20 30\n") + " " +
+              write("colour.ppm", "P3\n2 2\n255\n0 0 0 10 10 10\n20 20 20 30 30 30\n");
+     },
+     {"colour.ppm: channel set", "differs from the reference"}},
+    {"unreadable image", [] { return "compare " + (kDir / "none.exr").string() + " " + exr("c.exr", "8x8"); },
+     {"none.exr: no such file"}},
+    {"unsupported image format", [] { return "compare " + write("notes.txt", "hello") + " " + exr("d.exr", "8x8"); },
+     {"notes.txt: cannot read image"}},
+    {"size above --max-pixels", [] { return "reference " + kSphere + " -o " + (kDir / "big.exr").string() + " --size 20000x20000"; },
+     {"--size 20000x20000: 20000x20000 is 400000000 pixels, more than --max-pixels 67108864"}},
+    {"image above --max-pixels",
+     [] { return "--max-pixels 1000 compare " + exr("e.exr", "64x48") + " " + exr("f.exr", "64x48"); },
+     {"e.exr: 64x48 is 3072 pixels, more than --max-pixels 1000"}},
+    {"gate expression with a typo",
+     [] { return "compare " + exr("g.exr", "16x16") + " " + exr("h.exr", "16x16") + " --gate 'interior.max<1,rmse<1e-3x'"; },
+     {"gate term 'rmse<1e-3x': '1e-3x' is not a finite number"}},
+    {"bad option value", [] { return "raster " + kSphere + " -o x.exr --shading toon"; }, {"--shading"}},
+};
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, BadInput, ::testing::ValuesIn(kCases), [](const ::testing::TestParamInfo<Case>& p) {
+  std::string name = p.param.what;
+  for (char& ch : name)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return name;
+});
+
+TEST(BadInput, AFailedRunLeavesEarlierOutputsIntactAndNoPartialFile) {
+  fs::create_directories(kDir);
+  const fs::path out = kDir / "kept.exr";
+  ASSERT_EQ(valo("raster " + kSphere + " -o " + out.string() + " --shading flat --size 32x24").code, 0);
+  const auto before = fs::file_size(out);
+  const std::string json = sphereWith("broken.json", [](auto& j) { j["objects"][0]["material"]["shininess"] = -1; });
+  EXPECT_EQ(valo("raster " + json + " -o " + out.string() + " --shading flat").code, 2);
+  EXPECT_EQ(fs::file_size(out), before);
+  // A compare whose gate fails still writes its outputs whole; one that cannot read leaves none.
+  const fs::path metrics = kDir / "metrics.json";
+  EXPECT_EQ(valo("compare " + out.string() + " " + (kDir / "none.exr").string() + " --json " + metrics.string()).code, 2);
+  EXPECT_FALSE(fs::exists(metrics));
+  for (const auto& entry : fs::directory_iterator(kDir))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
+}
+
+}  // namespace

@@ -1,0 +1,75 @@
+// Determinism: every data/ scene rendered twice, and with one and with two threads, gives
+// bit-identical EXR files, from the reference and from the software rasterizer.
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include <gtest/gtest.h>
+
+#include "realtime/rasterizer.hpp"
+#include "reference/reference.hpp"
+#include "scene/image_io.hpp"
+#include "scene/scene_file.hpp"
+#include "tests/realtime/raycast_agreement.hpp"
+
+namespace valo::realtime {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string bytes(const scene::Image& image, const std::string& name) {
+  const fs::path file = fs::temp_directory_path() / ("valo-determinism-" + name + ".exr");
+  scene::writeExr(image, file);
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+scene::Scene dataScene(const std::string& file) {
+  return scene::loadScene(fs::path(VALO_DATA_DIR) / "scenes" / file, scene::DataPath({VALO_SHARED_MESHES}));
+}
+
+class DeterministicFrames : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(DeterministicFrames, ReferenceIsBitIdenticalAcrossRunsAndThreadCounts) {
+  const scene::Scene s = dataScene(GetParam());
+  for (const reference::Surface surface : {reference::Surface::Exact, reference::Surface::Phong}) {
+    std::vector<std::string> runs;
+    for (const int threads : {1, 2, 2}) {
+      reference::ReferenceOptions o;
+      o.surface = surface;
+      o.width = 240, o.height = 135;
+      o.aov = true;
+      o.threads = threads;
+      runs.push_back(bytes(reference::Reference(s, o).render().image, "reference"));
+    }
+    EXPECT_EQ(runs[0], runs[1]) << GetParam() << ": 1 and 2 threads differ";
+    EXPECT_EQ(runs[1], runs[2]) << GetParam() << ": two runs differ";
+  }
+}
+
+TEST_P(DeterministicFrames, RasterizerIsBitIdenticalAcrossRunsAndThreadCounts) {
+  const scene::Scene s = dataScene(GetParam());
+  for (const Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::Unlit, Shading::Wireframe}) {
+    std::vector<std::string> runs;
+    for (const int threads : {1, 2, 2}) {
+      RasterOptions o;
+      o.shading = shading;
+      o.width = 240, o.height = 135;
+      o.aov = true;
+      o.threads = threads;
+      runs.push_back(bytes(Rasterizer(s, o).render().image, "raster"));
+    }
+    EXPECT_EQ(runs[0], runs[1]) << GetParam() << " " << shadingName(shading) << ": 1 and 2 threads differ";
+    EXPECT_EQ(runs[1], runs[2]) << GetParam() << " " << shadingName(shading) << ": two runs differ";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(DataScenes, DeterministicFrames, ::testing::ValuesIn(kDataScenes),
+                         [](const ::testing::TestParamInfo<std::string>& param) {
+                           std::string name = param.param.substr(0, param.param.find('.'));
+                           std::erase(name, '-');
+                           return name;
+                         });
+
+}  // namespace
+}  // namespace valo::realtime
