@@ -40,6 +40,9 @@ void writeExr(const Image& image, const std::filesystem::path& file) {
   const int z = image.channel("Z");
   spec.z_channel = z;
   spec.attribute("compression", "zip");
+  // No write time in the header (OpenImageIO adds one unless told otherwise): the same image
+  // gives the same file, byte for byte, so outputs can be compared and cached by content.
+  spec.attribute("DateTime", "");
   for (const auto& [key, value] : image.metadata) spec.attribute(key, value);
   writeWith(file, "openexr", spec, OIIO::TypeDesc::FLOAT, image.pixels().data());
 }
