@@ -14,7 +14,21 @@ namespace fs = std::filesystem;
 using valo::test::Result;
 using valo::test::valo;
 
-const fs::path kDir = fs::temp_directory_path() / "valo-bad-input";
+// Each case writes into a folder of its own (ctest runs cases in parallel processes).
+fs::path kDir;
+
+void useFolder(const std::string& name) {
+  kDir = fs::temp_directory_path() / "valo-bad-input" / name;
+  fs::remove_all(kDir);
+  fs::create_directories(kDir);
+}
+
+std::string caseName(const std::string& what) {
+  std::string name = what;
+  for (char& ch : name)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return name;
+}
 const std::string kSphere = std::string(VALO_DATA_DIR) + "/scenes/thesis-sphere.json";
 
 std::string write(const std::string& name, const std::string& text) {
@@ -36,16 +50,13 @@ struct Case {
   std::vector<std::string> message;     // substrings of the one line on stderr
 };
 
-class BadInput : public ::testing::TestWithParam<Case> {
- protected:
-  static void SetUpTestSuite() {
-    fs::remove_all(kDir);
-    fs::create_directories(kDir);
-  }
-};
+void PrintTo(const Case& c, std::ostream* os) { *os << c.what; }
+
+class BadInput : public ::testing::TestWithParam<Case> {};
 
 TEST_P(BadInput, ExitsTwoWithOneLineNamingTheProblem) {
   const Case& c = GetParam();
+  useFolder(caseName(c.what));
   const Result r = valo(c.command());
   EXPECT_EQ(r.code, 2) << c.what << ": " << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << c.what << ": not one line: " << r.out;
@@ -127,15 +138,11 @@ const Case kCases[] = {
     {"bad option value", [] { return "raster " + kSphere + " -o x.exr --shading toon"; }, {"--shading"}},
 };
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, BadInput, ::testing::ValuesIn(kCases), [](const ::testing::TestParamInfo<Case>& p) {
-  std::string name = p.param.what;
-  for (char& ch : name)
-    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-  return name;
-});
+INSTANTIATE_TEST_SUITE_P(Catalogue, BadInput, ::testing::ValuesIn(kCases),
+                         [](const ::testing::TestParamInfo<Case>& p) { return caseName(p.param.what); });
 
 TEST(BadInput, AFailedRunLeavesEarlierOutputsIntactAndNoPartialFile) {
-  fs::create_directories(kDir);
+  useFolder("atomic");
   const fs::path out = kDir / "kept.exr";
   ASSERT_EQ(valo("raster " + kSphere + " -o " + out.string() + " --shading flat --size 32x24").code, 0);
   const auto before = fs::file_size(out);

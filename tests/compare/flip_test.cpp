@@ -18,6 +18,8 @@ struct Expected {
   double mean, max;
 };
 
+void PrintTo(const Expected& e, std::ostream* os) { *os << e.pair; }
+
 class FlipReferenceValues : public ::testing::TestWithParam<Expected> {};
 
 TEST_P(FlipReferenceValues, MeanAndMaxMatchTheReferenceImplementation) {
