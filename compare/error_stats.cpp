@@ -50,8 +50,12 @@ using BlockSums = std::array<std::array<Sums, kStatChannels>, kSubMasks>;
 constexpr int kBlockRows = 16;  // sums are kept per block of rows and added in block order: the
                                 // results do not depend on how the threads split the image
 
+constexpr std::size_t kHistogramSize = std::size_t(kSubMasks) * kChannels * kBins;  // 3 MiB of counts
+
+// In huge pages: 3 MiB of fresh small pages per thread cost more in page faults than the counting.
 struct Histogram {
-  std::vector<std::uint32_t> counts = std::vector<std::uint32_t>(std::size_t(kSubMasks) * kChannels * kBins, 0);
+  Histogram() { std::fill(counts.data(), counts.data() + kHistogramSize, 0u); }
+  scene::BigArray<std::uint32_t> counts{kHistogramSize};
   std::uint32_t* bins(int mask, int channel) { return counts.data() + (std::size_t(mask) * kChannels + channel) * kBins; }
 };
 
@@ -277,9 +281,9 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
           sums[m][c].add(block[m][c]);
         }
       }
-  std::vector<std::uint32_t> histogram(std::size_t(kSubMasks) * kChannels * kBins, 0);
+  Histogram histogram;
   for (const Histogram& acc : local)
-    for (std::size_t i = 0; i < histogram.size(); ++i) histogram[i] += acc.counts[i];
+    for (std::size_t i = 0; i < kHistogramSize; ++i) histogram.counts[i] += acc.counts[i];
   for (int m = 0; m < kSubMasks; ++m) {
     const Sums pixel = sums[m][kPooled];
     sums[m][kPooled] = Sums{};
@@ -350,7 +354,7 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
         ranks[i] = std::uint64_t(std::ceil(kPercentiles[i] / 100.0 * double(finite))) - 1;
       for (std::uint32_t bin = 0; bin < kBins && next < ranks.size(); ++bin) {
         std::uint64_t count = 0;
-        for (const auto& [m, ch] : members) count += histogram[(std::size_t(m) * kChannels + ch) * kBins + bin];
+        for (const auto& [m, ch] : members) count += histogram.counts[(std::size_t(m) * kChannels + ch) * kBins + bin];
         if (bin == 0) count += total.zeros;  // zeros are counted apart from the histogram
         while (next < ranks.size() && ranks[next] < below + count) {
           targets.push_back({mask, c, int(next), bin, ranks[next] - below});
