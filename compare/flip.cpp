@@ -433,7 +433,8 @@ FlipResult flip(const ImagePair& pair, const FlipOptions& options) {
   std::array<std::array<const float*, 3>, 2> rgb;
   for (int i = 0; i < 2; ++i)
     for (int c = 0; c < 3; ++c) rgb[i][c] = pair.plane(i == 1, Channel(c));
-  // Where each row differs between the images (bitwise: NaN always differs).
+  // Where each row differs between the images, bit for bit (non-finite pixels are NaN in the map
+  // whatever their neighbourhood, below).
   std::vector<std::pair<int, int>> differing(static_cast<std::size_t>(h));
   tbb::parallel_for(0, h, [&](int y) {
     int lo = w, hi = 0;
