@@ -1,14 +1,18 @@
-// valo demo: the default run on data/, into out/ (README's first command). Until compare/ and
-// the suite exist, it ray-casts every data/ scene (the exact surface, and the thesis' sphere as
-// each shading technique sees it), rasterizes each with the realtime techniques, and says what it
-// wrote.
+// valo demo: the default run on data/, into out/ (README's first command). Until the suite
+// exists, it ray-casts every data/ scene (the exact surface, and the thesis' sphere as each
+// shading technique sees it), rasterizes each with the realtime techniques, compares every
+// shaded image with the exact reference (what the technique costs) and with the ray-cast of the
+// same technique (whether it is implemented correctly), and says what it wrote.
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <map>
 
 #include <fmt/format.h>
 
 #include "app/cli.hpp"
+#include "compare/compare.hpp"
+#include "compare/heatmap.hpp"
 #include "realtime/rasterizer.hpp"
 #include "reference/reference.hpp"
 #include "scene/atomic_file.hpp"
@@ -44,8 +48,14 @@ Command addDemo(CLI::App& app, const GlobalOptions& globals) {
             fs::create_directories(out / "scenes");
             fs::create_directories(out / "reference");
             fs::create_directories(out / "raster");
+            fs::create_directories(out / "compare");
             const scene::DataPath dataPath = scene::DataPath::fromEnvironment(globals.dataPath);
             std::string index = "# valo demo\n\n| scene | objects | triangles | image of | files | ms per frame | leaks |\n|---|---|---|---|---|---|---|\n";
+            std::string comparisons =
+                "\n## Realtime against reference\n\nAgainst **exact**: what the technique costs. Against the ray-cast of the "
+                "**same technique** on the same mesh: implementation error (near float epsilon when correct).\n\n"
+                "| scene | technique | against | interior RMSE | interior max | silhouette pixels | FLIP mean | heatmap |\n"
+                "|---|---|---|---|---|---|---|---|\n";
             std::size_t images = 0;
             for (const fs::path& file : scenes) {
               const scene::Scene s = scene::loadScene(file, dataPath);
@@ -56,6 +66,7 @@ Command addDemo(CLI::App& app, const GlobalOptions& globals) {
               std::vector<reference::Surface> surfaces = {reference::Surface::Exact};
               if (name.starts_with("thesis-sphere"))
                 surfaces.insert(surfaces.end(), {reference::Surface::Flat, reference::Surface::Gouraud, reference::Surface::Phong});
+              std::map<std::string, compare::ComparedImage> references;
               for (reference::Surface surface : surfaces) {
                 reference::ReferenceOptions options;
                 options.surface = surface;
@@ -64,6 +75,7 @@ Command addDemo(CLI::App& app, const GlobalOptions& globals) {
                 const std::string stem = fmt::format("{}.{}", name, reference::surfaceName(surface));
                 scene::writeExr(r.image, out / "reference" / (stem + ".exr"));
                 scene::writePng(r.image, out / "reference" / (stem + ".png"));
+                references[reference::surfaceName(surface)] = {r.image, compare::Encoding::Linear, stem};
                 images += 2;
                 index += fmt::format("| {} | {} | {} | reference {} | [png](reference/{}.png) [exr](reference/{}.exr) | {:.1f} | {} |\n", name,
                                      s.objects.size(), info["triangles"].get<std::size_t>(), reference::surfaceName(surface), stem,
@@ -92,13 +104,32 @@ Command addDemo(CLI::App& app, const GlobalOptions& globals) {
                                      stem, r.stats.frameMs);
                 fmt::print("  {:<28} {:<16} {:>5}x{:<5} {:8.1f} ms\n", name, fmt::format("raster {}", realtime::shadingName(shading)),
                            r.image.width(), r.image.height(), r.stats.frameMs);
+                if (shading == realtime::Shading::Wireframe || shading == realtime::Shading::Unlit) continue;
+                const compare::ComparedImage test{r.image, compare::Encoding::Linear, stem};
+                for (const char* against : {"exact", realtime::shadingName(shading)}) {
+                  const auto ref = references.find(against);
+                  if (ref == references.end()) continue;  // technique surfaces: the thesis' sphere only
+                  const compare::ImagePair pair(ref->second, test);
+                  const compare::Comparison c = compare::compareImages(pair, {});
+                  const std::string base = fmt::format("{}.vs-{}", stem, against);
+                  scene::writePng(compare::heatmap(pair, {}), out / "compare" / (base + ".png"), scene::PngValues::Display);
+                  scene::writeTextAtomically(out / "compare" / (base + ".json"),
+                                             compare::toJson(c, ref->second, test, pair).dump(2) + "\n");
+                  const compare::ErrorStats& interior = c.stats[int(compare::Mask::Interior)][compare::kPooled];
+                  comparisons += fmt::format("| {} | {} | {} | {:.3g} | {:.3g} | {} | {:.4f} | [png](compare/{}.png) [json](compare/{}.json) |\n",
+                                             name, realtime::shadingName(shading), against, interior.rmse, interior.max,
+                                             c.pixels[int(compare::Mask::Silhouette)],
+                                             c.flipStats[int(compare::Mask::All)].mean, base, base);
+                  images += 1;
+                }
               }
             }
-            scene::writeTextAtomically(out / "index.md", index);
+            scene::writeTextAtomically(out / "index.md", index + comparisons);
             const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             fmt::print("valo demo: {} scenes from {}, {} images in {:.1f} s\n", scenes.size(), data.string(), images, seconds);
-            fmt::print("valo demo: look at {} (links to every image), {}/reference/*.png, {}/raster/*.png\n",
-                       (out / "index.md").string(), out.string(), out.string());
+            fmt::print("valo demo: look at {} (links to every image and the accuracy table), {}/reference/*.png, "
+                       "{}/raster/*.png, {}/compare/*.png\n",
+                       (out / "index.md").string(), out.string(), out.string(), out.string());
             return int(kOk);
           }};
 }

@@ -171,6 +171,22 @@ TEST(Cli, DemoWritesWhatItSays) {
   for (const char* shading : {"wireframe", "unlit", "flat", "gouraud", "phong"})
     EXPECT_TRUE(fs::exists(out / "raster" / (std::string("thesis-sphere.") + shading + ".png"))) << shading;
   EXPECT_NE(r.out.find((out / "index.md").string()), std::string::npos) << "demo says where to look";
+  // Each shaded image judged against the exact reference and against the ray-cast of its own
+  // technique: the second is implementation error, far below the first.
+  for (const char* shading : {"flat", "gouraud", "phong"})
+    for (const std::string& against : {std::string("exact"), std::string(shading)}) {
+      const fs::path base = out / "compare" / (std::string("thesis-sphere.") + shading + ".vs-" + against);
+      EXPECT_TRUE(fs::exists(base.string() + ".png")) << base;
+      EXPECT_TRUE(fs::exists(base.string() + ".json")) << base;
+    }
+  auto interiorRmse = [&](const std::string& against) {
+    std::ifstream in(out / "compare" / ("thesis-sphere.gouraud.vs-" + against + ".json"));
+    return nlohmann::json::parse(in)["metrics"]["interior"]["rgb"]["rmse"].get<double>();
+  };
+  EXPECT_LT(interiorRmse("gouraud"), interiorRmse("exact") / 10);
+  std::ifstream index(out / "index.md");
+  const std::string text{std::istreambuf_iterator<char>(index), std::istreambuf_iterator<char>()};
+  EXPECT_NE(text.find("| thesis-sphere | gouraud | exact |"), std::string::npos) << text;
 }
 
 }  // namespace
