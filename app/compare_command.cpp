@@ -86,17 +86,8 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
             scene::Image::Pixels().swap(test.image.pixels());
             const compare::Comparison comparison = compare::compareImages(pair, options);
             nlohmann::json j = compare::toJson(comparison, ref, test, pair);
-            const std::vector<compare::GateResult> results = compare::evaluateGate(gate, j["metrics"]);
-            bool pass = true;
-            j["gates"] = nlohmann::json::array();
-            for (const compare::GateResult& r : results) {
-              pass = pass && r.pass;
-              j["gates"].push_back({{"term", r.term},
-                                    {"value", r.value ? compare::jsonNumber(*r.value) : nlohmann::json()},
-                                    {"pass", r.pass},
-                                    {"reason", r.reason}});
-            }
-            j["pass"] = pass;
+            const std::vector<compare::GateResult> results = compare::addGate(gate, j);
+            const bool pass = j["pass"].get<bool>();
 
             compare::HeatmapOptions heat;
             heat.colormap = o->colormap;

@@ -241,11 +241,7 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
     const int y0 = int(b) * kBlockRows, y1 = std::min(h, y0 + kBlockRows);
     for (int y = y0; y < y1; ++y) {
       const std::size_t row = std::size_t(y) * w;
-      // Runs of one mask: a row of an object on a background has a handful.
-      for (int x0 = 0; x0 < w;) {
-        const Mask mask = masks[row + x0];
-        int x1 = x0 + 1;
-        while (x1 < w && masks[row + x1] == mask) ++x1;
+      forEachMaskRun(masks + row, w, [&](int x0, int x1, Mask mask) {
         const int m = int(mask), n = x1 - x0;
         std::fill(pixelMax.begin(), pixelMax.begin() + n, 0.0f);
         std::size_t nonzero = 0;
@@ -262,8 +258,7 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
           }
         }
         if (nonzero > 0) countPixels(pixelMax.data(), n, thresholds, block[m][kPooled]);
-        x0 = x1;
-      }
+      });
     }
   });
 
@@ -383,10 +378,8 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
     const int y0 = int(b) * kBlockRows, y1 = std::min(h, y0 + kBlockRows);
     for (int y = y0; y < y1; ++y) {
       const std::size_t row = std::size_t(y) * w;
-      for (int x0 = 0; x0 < w;) {
-        const int m = int(masks[row + x0]);
-        int x1 = x0 + 1;
-        while (x1 < w && int(masks[row + x1]) == m) ++x1;
+      forEachMaskRun(masks + row, w, [&](int x0, int x1, Mask mask) {
+        const int m = int(mask);
         for (int c = 0; c < kChannels; ++c) {
           const Wanted& want = wanted[m][c];
           const Sums& seen = blocks[b][m][c];
@@ -415,8 +408,7 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
             }
           }
         }
-        x0 = x1;
-      }
+      });
     }
   });
   for (const Target& target : targets) {

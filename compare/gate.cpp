@@ -210,4 +210,17 @@ std::vector<GateResult> evaluateGate(const std::vector<GateTerm>& terms, const n
   return results;
 }
 
+std::vector<GateResult> addGate(const std::vector<GateTerm>& terms, nlohmann::json& comparison) {
+  std::vector<GateResult> results = evaluateGate(terms, comparison["metrics"]);
+  bool pass = true;
+  comparison["gates"] = nlohmann::json::array();
+  for (const GateResult& r : results) {
+    pass = pass && r.pass;
+    comparison["gates"].push_back(
+        {{"term", r.term}, {"value", r.value ? jsonNumber(*r.value) : nlohmann::json()}, {"pass", r.pass}, {"reason", r.reason}});
+  }
+  comparison["pass"] = pass;
+  return results;
+}
+
 }  // namespace valo::compare

@@ -48,6 +48,10 @@ struct GateResult {
 
 std::vector<GateResult> evaluateGate(const std::vector<GateTerm>& terms, const nlohmann::json& metrics);
 
+// Evaluates `terms` on a comparison's JSON (compare.hpp) and adds "gates" (each term with its value,
+// pass and reason) and "pass" (every term passed) to it. Returns the results.
+std::vector<GateResult> addGate(const std::vector<GateTerm>& terms, nlohmann::json& comparison);
+
 // JSON number or, for NaN and ±Inf (which JSON lacks), the strings above; and back.
 nlohmann::json jsonNumber(double value);
 std::optional<double> numberFromJson(const nlohmann::json& value);

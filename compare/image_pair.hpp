@@ -25,6 +25,18 @@ enum class Channel : std::uint8_t { R, G, B, Y };
 inline constexpr int kChannels = 4;
 const char* channelName(Channel channel);
 
+// Calls run(x0, x1, mask) for each maximal run [x0, x1) of one mask in a row of n pixels: a row
+// of an object on a background has a handful, and each is processed with no per-pixel branch.
+template <class Run>
+void forEachMaskRun(const Mask* row, int n, Run run) {
+  for (int x0 = 0; x0 < n;) {
+    int x1 = x0 + 1;
+    while (x1 < n && row[x1] == row[x0]) ++x1;
+    run(x0, x1, row[x0]);
+    x0 = x1;
+  }
+}
+
 // How an input stores its values: Display images (8/16-bit sRGB files such as PNG) are decoded
 // to linear light for every metric and use LDR-FLIP; Linear images (EXR, HDR, float TIFF) are
 // HDR data and use HDR-FLIP.

@@ -149,13 +149,10 @@ std::array<SsimMean, 4> meanSsim(const ImagePair& pair) {
                 buf.sums[4].data() + c0, c1 - c0, buf.ssim.data() + c0);
       }
       const Mask* mask = masks + std::size_t(r + kRadius) * w + kRadius;
-      for (int m0 = 0; m0 < ow;) {
-        int m1 = m0 + 1;
-        while (m1 < ow && mask[m1] == mask[m0]) ++m1;
-        sums.sum[int(mask[m0])] += sumRun(buf.ssim.data() + m0, m1 - m0);
-        sums.count[int(mask[m0])] += std::size_t(m1 - m0);
-        m0 = m1;
-      }
+      forEachMaskRun(mask, ow, [&](int r0, int r1, Mask m) {
+        sums.sum[int(m)] += sumRun(buf.ssim.data() + r0, r1 - r0);
+        sums.count[int(m)] += std::size_t(r1 - r0);
+      });
     }
   });
   Sums total;
