@@ -4,6 +4,8 @@
 #include <fstream>
 #include <iterator>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "realtime/rasterizer.hpp"
@@ -17,8 +19,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The EXR file of `image`, as bytes. The file is named per process: ctest runs the cases in
+// parallel processes.
 std::string bytes(const scene::Image& image, const std::string& name) {
-  const fs::path file = fs::temp_directory_path() / ("valo-determinism-" + name + ".exr");
+  const fs::path file = fs::temp_directory_path() / ("valo-determinism-" + name + "-" + std::to_string(getpid()) + ".exr");
   scene::writeExr(image, file);
   std::ifstream in(file, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
