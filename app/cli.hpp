@@ -8,6 +8,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/suite/run_suite.hpp"
+
 namespace valo::app {
 
 enum ExitCode : int { kOk = 0, kGateFailed = 1, kBadInput = 2, kInternalError = 3 };
@@ -32,8 +34,13 @@ Command addDemo(CLI::App& app, const GlobalOptions& globals);
 Command addReference(CLI::App& app, const GlobalOptions& globals);
 Command addRaster(CLI::App& app, const GlobalOptions& globals);
 Command addCompare(CLI::App& app, const GlobalOptions& globals);
+Command addSuite(CLI::App& app, const GlobalOptions& globals);
+Command addMerge(CLI::App& app, const GlobalOptions& globals);
 std::vector<Command> addPlannedCommands(CLI::App& app);
 
 int run(int argc, char** argv);
+
+// Runs a suite file and writes its outputs (valo suite, valo demo); returns the exit code.
+int runSuiteFile(const std::string& file, const suite::RunOptions& options, const GlobalOptions& globals);
 
 }  // namespace valo::app

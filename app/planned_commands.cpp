@@ -9,9 +9,6 @@ namespace {
 
 struct Planned {
   std::string file, output;
-  std::string shard, baseline, cache, regress;
-  std::vector<std::string> inputs;
-  bool incremental = false;
 };
 
 Command planned(CLI::App* sub) {
@@ -26,21 +23,6 @@ Command planned(CLI::App* sub) {
 std::vector<Command> addPlannedCommands(CLI::App& app) {
   static Planned o;  // option storage outlives parsing
   std::vector<Command> commands;
-
-  CLI::App* suite = app.add_subcommand("suite", "Run a suite of cases: render, compare, gate, report");
-  suite->add_option("suite", o.file, "Suite file")->required();
-  suite->add_option("-o,--output", o.output, "Output folder")->required();
-  suite->add_option("--shard", o.shard, "Run shard K of N (K/N)");
-  suite->add_option("--baseline", o.baseline, "Earlier results.json to gate regressions against");
-  suite->add_option("--regress", o.regress, "Metric and tolerance, e.g. interior.rmse:5%");
-  suite->add_option("--cache", o.cache, "Reference cache folder");
-  suite->add_flag("--incremental", o.incremental, "Skip cases whose inputs and code are unchanged");
-  commands.push_back(planned(suite));
-
-  CLI::App* merge = app.add_subcommand("merge", "Merge shard outputs into one result");
-  merge->add_option("inputs", o.inputs, "Shard output folders")->required();
-  merge->add_option("-o,--output", o.output, "Output folder")->required();
-  commands.push_back(planned(merge));
 
   CLI::App* bench = app.add_subcommand("bench", "Time against error over tessellation and technique");
   bench->add_option("scene", o.file, "Scene file")->required();

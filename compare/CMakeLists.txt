@@ -1,5 +1,6 @@
 add_library(valo_compare
   compare.cpp
+  error_histogram.cpp
   error_stats.cpp
   flip.cpp
   gate.cpp

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -159,34 +160,26 @@ TEST(Cli, UnbuiltSubcommandsSaySoAndExitTwo) {
   EXPECT_NE(r.out.find("not implemented"), std::string::npos) << r.out;
 }
 
-TEST(Cli, DemoWritesWhatItSays) {
+TEST(Cli, DemoRunsTheDefaultSuiteAndSaysWhereTheReportIs) {
   const fs::path out = fs::temp_directory_path() / "valo-cli-demo";
   fs::remove_all(out);
   const Result r = valo("demo --data " + kData + " -o " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(fs::exists(out / "scenes" / "thesis-sphere.json")) << r.out;
-  for (const char* surface : {"exact", "flat", "gouraud", "phong"})
-    EXPECT_TRUE(fs::exists(out / "reference" / (std::string("thesis-sphere.") + surface + ".exr"))) << surface;
-  EXPECT_TRUE(fs::exists(out / "reference" / "meshes.exact.png"));
-  for (const char* shading : {"wireframe", "unlit", "flat", "gouraud", "phong"})
-    EXPECT_TRUE(fs::exists(out / "raster" / (std::string("thesis-sphere.") + shading + ".png"))) << shading;
-  EXPECT_NE(r.out.find((out / "index.md").string()), std::string::npos) << "demo says where to look";
-  // Each shaded image judged against the exact reference and against the ray-cast of its own
-  // technique: the second is implementation error, far below the first.
-  for (const char* shading : {"flat", "gouraud", "phong"})
-    for (const std::string& against : {std::string("exact"), std::string(shading)}) {
-      const fs::path base = out / "compare" / (std::string("thesis-sphere.") + shading + ".vs-" + against);
-      EXPECT_TRUE(fs::exists(base.string() + ".png")) << base;
-      EXPECT_TRUE(fs::exists(base.string() + ".json")) << base;
-    }
-  auto interiorRmse = [&](const std::string& against) {
-    std::ifstream in(out / "compare" / ("thesis-sphere.gouraud.vs-" + against + ".json"));
-    return nlohmann::json::parse(in)["metrics"]["interior"]["rgb"]["rmse"].get<double>();
-  };
-  EXPECT_LT(interiorRmse("gouraud"), interiorRmse("exact") / 10);
-  std::ifstream index(out / "index.md");
-  const std::string text{std::istreambuf_iterator<char>(index), std::istreambuf_iterator<char>()};
-  EXPECT_NE(text.find("| thesis-sphere | gouraud | exact |"), std::string::npos) << text;
+  EXPECT_NE(r.out.find((out / "report" / "index.html").string()), std::string::npos) << "demo says where to look";
+  for (const char* file : {"results.json", "junit.xml", "summary.md", "report/index.html"})
+    EXPECT_TRUE(fs::exists(out / file)) << file;
+  std::ifstream in(out / "results.json");
+  const auto results = nlohmann::json::parse(in);
+  EXPECT_EQ(results["summary"]["passed"], results["cases"].size());
+  // Each technique judged against the exact sphere and against the ray-cast of its own technique
+  // on the same mesh: the second is implementation error, far below the first.
+  std::map<std::string, double> rmse;
+  for (const auto& c : results["cases"]) rmse[c["id"].get<std::string>()] = c["metrics"]["interior"]["rgb"]["rmse"].get<double>();
+  for (const char* technique : {"flat", "gouraud", "phong"}) {
+    const std::string id = std::string("thesis-sphere.") + technique + ".phong.soft.t16.640x480.vs-";
+    ASSERT_TRUE(rmse.count(id + "exact") && rmse.count(id + "same")) << id;
+    EXPECT_LT(rmse[id + "same"], rmse[id + "exact"] / 10) << id;
+  }
 }
 
 }  // namespace

@@ -1,0 +1,16 @@
+#pragma once
+// report/index.html from results.json (docs/suite.md, "Report"): one self-contained page, the
+// results and every image of the cases inlined, Chart.js (from npm, embedded at build time) and
+// the page's own script (report/report.js) with it. It opens from disk with no network.
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace valo::suite {
+
+// `output` is the folder the results' file paths are relative to; a missing image is left out
+// (the page says so when that case is opened).
+std::string htmlReport(const nlohmann::json& results, const std::filesystem::path& output);
+
+}  // namespace valo::suite

@@ -1,0 +1,85 @@
+#include "app/suite/merge.hpp"
+
+#include <algorithm>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "app/suite/results.hpp"
+#include "scene/atomic_file.hpp"
+#include "scene/error.hpp"
+
+namespace valo::suite {
+namespace fs = std::filesystem;
+namespace {
+
+// Every file a case names, relative to its output folder.
+std::vector<std::string> caseFiles(const nlohmann::json& c) {
+  std::vector<std::string> files;
+  for (const char* part : {"reference", "realtime"})
+    if (c.contains(part))
+      for (const char* f : {"exr", "png"}) files.push_back(c[part][f].get<std::string>());
+  if (c.contains("files"))
+    for (const auto& [k, f] : c["files"].items()) files.push_back(f.get<std::string>());
+  return files;
+}
+
+}  // namespace
+
+nlohmann::json mergeShards(const std::vector<fs::path>& inputs, const fs::path& output) {
+  if (inputs.empty()) throw scene::InputError("valo merge: no shard folders given");
+  nlohmann::json merged, cases = nlohmann::json::array(), shards = nlohmann::json::array();
+  std::set<int> seen;
+  std::set<std::string> ids;
+  int count = 0;
+  double seconds = 0;
+  for (const fs::path& dir : inputs) {
+    const nlohmann::json r = readResults(dir / "results.json");
+    if (merged.is_null()) {
+      merged = r;
+    } else {
+      if (r["suite"]["hash"] != merged["suite"]["hash"])
+        throw scene::InputError(fmt::format("{}: ran a different suite file than {} ({} vs {})", dir.string(),
+                                            inputs.front().string(), r["suite"]["file"].get<std::string>(),
+                                            merged["suite"]["file"].get<std::string>()));
+      if (r["valo"]["code"] != merged["valo"]["code"])
+        throw scene::InputError(fmt::format("{}: made by a different valo build than {}", dir.string(), inputs.front().string()));
+    }
+    for (const auto& s : r["shards"]) {
+      const int index = s["index"], n = s["count"];
+      if (count && n != count)
+        throw scene::InputError(fmt::format("{}: shard {}/{} does not match the others' count {}", dir.string(), index, n, count));
+      count = n;
+      if (!seen.insert(index).second)
+        throw scene::InputError(fmt::format("{}: shard {}/{} is given twice", dir.string(), index, n));
+      shards.push_back(s);
+    }
+    seconds += r.value("seconds", 0.0);
+    for (const auto& c : r["cases"]) {
+      if (!ids.insert(c["id"].get<std::string>()).second)
+        throw scene::InputError(fmt::format("{}: case {} is in two shards", dir.string(), c["id"].get<std::string>()));
+      for (const std::string& f : caseFiles(c)) {
+        const fs::path from = dir / f, to = output / f;
+        if (!fs::exists(from)) throw scene::InputError(fmt::format("{}: {} is missing", dir.string(), f));
+        if (fs::exists(to) && fs::equivalent(from, to)) continue;
+        fs::create_directories(to.parent_path());
+        scene::writeAtomically(to, [&](const fs::path& tmp) { fs::copy_file(from, tmp, fs::copy_options::overwrite_existing); });
+      }
+      cases.push_back(c);
+    }
+  }
+  std::string missing;
+  for (int k = 1; k <= count; ++k)
+    if (!seen.count(k)) missing += fmt::format("{}{}/{}", missing.empty() ? "" : ", ", k, count);
+  if (!missing.empty()) throw scene::InputError(fmt::format("valo merge: shard {} not given", missing));
+
+  std::sort(cases.begin(), cases.end(), [](const auto& a, const auto& b) { return a["index"] < b["index"]; });
+  std::sort(shards.begin(), shards.end(), [](const auto& a, const auto& b) { return a["index"] < b["index"]; });
+  merged["cases"] = cases;
+  merged["shards"] = shards;
+  merged["seconds"] = seconds;
+  merged["summary"] = summarize(merged["cases"]);
+  return merged;
+}
+
+}  // namespace valo::suite

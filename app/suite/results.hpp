@@ -1,0 +1,25 @@
+#pragma once
+// results.json (schema valo.results/1, docs/suite.md) and the files made from it: junit.xml,
+// summary.md and report/index.html, written together so that they always agree.
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+namespace valo::suite {
+
+inline constexpr const char* kResultsSchema = "valo.results/1";
+
+// Throws scene::InputError naming the file when it cannot be read, is not JSON or is not a
+// valo.results/1 document.
+nlohmann::json readResults(const std::filesystem::path& file);
+
+// Counts of the cases by status and of the references by where they came from.
+nlohmann::json summarize(const nlohmann::json& cases);
+
+// results.json, junit.xml, summary.md and report/index.html into `output` (each atomically).
+void writeSuiteOutputs(const nlohmann::json& results, const std::filesystem::path& output);
+
+// 0 when every case passed, 1 when any failed or could not be run.
+int exitCodeOf(const nlohmann::json& results);
+
+}  // namespace valo::suite

@@ -1,0 +1,344 @@
+#include "app/suite/run_suite.hpp"
+
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "app/frame_options.hpp"
+#include "app/suite/code_version.hpp"
+#include "app/suite/content_hash.hpp"
+#include "app/suite/results.hpp"
+#include "compare/compare.hpp"
+#include "compare/error_histogram.hpp"
+#include "compare/heatmap.hpp"
+#include "realtime/rasterizer.hpp"
+#ifdef VALO_HAS_GL
+#include "realtime/gl/gl_rasterizer.hpp"
+#endif
+#include "scene/atomic_file.hpp"
+#include "scene/error.hpp"
+#include "scene/image_io.hpp"
+
+namespace valo::suite {
+namespace fs = std::filesystem;
+namespace {
+
+// The readable name of a case's reference in OUTPUT/references (unique within a run).
+std::string referenceName(const SuiteCase& c) {
+  const RealtimeConfig& r = c.realtime;
+  return fmt::format("{}.{}.{}{}.{}x{}", c.scene->name, reference::surfaceName(c.against), scene::lightingModelName(r.lighting),
+                     c.againstSame && r.tessellation ? fmt::format(".t{}", r.tessellation) : "", r.width, r.height);
+}
+
+// What decides whether a case's result can be reused unchanged (--incremental).
+std::string caseKey(const Suite& suite, const SuiteCase& c) {
+  const RealtimeConfig& r = c.realtime;
+  ContentHash h;
+  h.add("valo.case/1").add(kCode).add(c.id).add(c.gate).add(suite.frames).add(referenceKey(c));
+  h.add(realtime::shadingName(r.technique)).add(r.backend).add(interpolationName(r.interpolation));
+  return h.hex();
+}
+
+struct Reference {
+  scene::Image image;
+  nlohmann::json info;  // key, name, source, ms, leaks, files
+};
+
+// The references of one run: each rendered or read from the cache once, kept while a case of
+// this run still needs it, then dropped.
+class References {
+ public:
+  References(fs::path cache, fs::path output) : cache_(std::move(cache)), output_(std::move(output)) {}
+
+  void expect(const std::string& key) { ++uses_[key]; }
+
+  const Reference& get(const SuiteCase& c, const std::string& key) {
+    auto it = run_.find(key);
+    if (it != run_.end()) {
+      it->second.info["source"] = "run";
+      return it->second;
+    }
+    Reference ref;
+    const std::string name = referenceName(c);
+    const fs::path cached = cache_ / (key + ".exr");
+    std::string source = "cache";
+    if (fs::exists(cached)) {
+      ref.image = scene::readImage(cached).image;
+    } else {
+      source = "rendered";
+      reference::ReferenceOptions options;
+      options.surface = c.against;
+      options.width = c.realtime.width, options.height = c.realtime.height;
+      options.segments = c.againstSame ? c.realtime.tessellation : 0;
+      const reference::ReferenceResult r =
+          reference::renderReference(scene::sceneForFrame(c.scene->scene, 0, 0, c.realtime.lighting), options);
+      ref.image = r.image;
+      ref.image.metadata["valo:frame_ms"] = fmt::format("{}", r.stats.frameMs);
+      ref.image.metadata["valo:key"] = key;
+      scene::writeExr(ref.image, cached);
+    }
+    const auto meta = [&](const char* k) {
+      auto m = ref.image.metadata.find(k);
+      return m == ref.image.metadata.end() ? std::string() : m->second;
+    };
+    const std::string exr = "references/" + name + ".exr", png = "references/" + name + ".png";
+    scene::writeExr(ref.image, output_ / exr);
+    scene::writePng(ref.image, output_ / png);
+    ref.info = {{"key", key}, {"name", name}, {"source", source}, {"surface", reference::surfaceName(c.against)},
+                {"ms", std::strtod(meta("valo:frame_ms").c_str(), nullptr)},
+                {"leaks", std::strtoull(meta("valo:leaks").c_str(), nullptr, 10)}, {"exr", exr}, {"png", png}};
+    return run_.emplace(key, std::move(ref)).first->second;
+  }
+
+  // A case is done with `key`: the image is dropped after its last use.
+  void release(const std::string& key) {
+    if (--uses_[key] == 0) run_.erase(key);
+  }
+
+ private:
+  fs::path cache_, output_;
+  std::map<std::string, int> uses_;
+  std::map<std::string, Reference> run_;
+};
+
+struct RealtimeFrame {
+  std::string id;
+  scene::Image image;
+  nlohmann::json info;
+};
+
+RealtimeFrame renderRealtime(const SuiteCase& c, int frames, const fs::path& output) {
+  const RealtimeConfig& r = c.realtime;
+  realtime::RasterOptions options;
+  options.shading = r.technique;
+  options.lighting = r.lighting;
+  options.interpolation = r.interpolation;
+  options.segments = r.tessellation;
+  options.width = r.width, options.height = r.height;
+  std::function<realtime::RasterResult(scene::Image)> frame;
+  std::unique_ptr<realtime::Rasterizer> soft;
+#ifdef VALO_HAS_GL
+  std::unique_ptr<realtime::gl::GlRasterizer> gl;
+  if (r.backend == "gl") {
+    gl = std::make_unique<realtime::gl::GlRasterizer>(c.scene->scene, options);
+    frame = [&](scene::Image) { return gl->render(); };
+  }
+#else
+  if (r.backend == "gl") throw std::runtime_error("this valo was built without the OpenGL backend");
+#endif
+  if (!frame) {
+    soft = std::make_unique<realtime::Rasterizer>(c.scene->scene, options);
+    frame = [&](scene::Image reuse) { return soft->render(std::move(reuse)); };
+  }
+  app::StageTimes times;
+  realtime::RasterResult result;
+  for (int i = 0; i < frames; ++i) {
+    result = frame(std::move(result.image));
+    const realtime::RasterStats& st = result.stats;
+    times.add({{"vertex", st.vertexMs}, {"setup", st.setupMs}, {"raster", st.rasterMs}, {"shade", st.shadeMs},
+               {"frame", st.frameMs}, {"gpu", st.gpuMs}});
+  }
+  RealtimeFrame f{c.realtimeId, std::move(result.image), {}};
+  const std::string exr = "realtime/" + f.id + ".exr", png = "realtime/" + f.id + ".png";
+  scene::writeExr(f.image, output / exr);
+  scene::writePng(f.image, output / png);
+  f.info = {{"id", f.id}, {"ms", times.median("frame")}, {"stages_ms", times.medians()}, {"frames", frames},
+            {"triangles", result.stats.triangles}, {"drawn", result.stats.drawn}, {"exr", exr}, {"png", png}};
+  return f;
+}
+
+nlohmann::json histogramJson(const compare::ErrorHistogram& h) {
+  return {{"mask", "interior"}, {"log10_min", h.log10Min}, {"log10_max", h.log10Max},
+          {"bins_per_decade", h.binsPerDecade}, {"counts", h.counts}, {"zero", h.zero},
+          {"below", h.below}, {"above", h.above}, {"nonfinite", h.nonfinite}};
+}
+
+// Renders, compares and gates one case; fills `entry`.
+void runCase(const SuiteCase& c, const Reference& ref, const RealtimeFrame& rt, const fs::path& output, nlohmann::json& entry) {
+  const std::vector<compare::GateTerm> terms = c.gate.empty() ? std::vector<compare::GateTerm>{} : compare::parseGate(c.gate);
+  compare::CompareOptions options;
+  for (double t : compare::overThresholds(terms)) options.thresholds.push_back(t);
+  const compare::ComparedImage a{ref.image, compare::Encoding::Linear, ref.info["name"].get<std::string>()};
+  const compare::ComparedImage b{rt.image, compare::Encoding::Linear, rt.id};
+  const compare::ImagePair pair(a, b);
+  const compare::Comparison comparison = compare::compareImages(pair, options);
+  nlohmann::json doc = compare::toJson(comparison, a, b, pair);
+  compare::addGate(terms, doc);
+
+  const std::string stem = "cases/" + c.id;
+  const compare::HeatmapOptions heat;
+  const scene::Image map = compare::heatmap(pair, heat);
+  scene::writePng(map, output / (stem + ".heatmap.png"), scene::PngValues::Display);
+  scene::writePng(compare::signedMap(pair, heat), output / (stem + ".signed.png"), scene::PngValues::Display);
+  scene::writePng(compare::strip(pair, map, "|error| (magma)"), output / (stem + ".strip.png"), scene::PngValues::Display);
+  scene::writeTextAtomically(output / (stem + ".json"), doc.dump(2) + "\n");
+
+  entry["files"] = {{"heatmap", stem + ".heatmap.png"}, {"signed", stem + ".signed.png"},
+                    {"strip", stem + ".strip.png"}, {"metrics", stem + ".json"}};
+  entry["coverage"] = doc["coverage"];
+  entry["metrics"] = doc["metrics"];
+  entry["flip"] = doc["flip"];
+  entry["histogram"] = histogramJson(compare::errorHistogram(pair, compare::Mask::Interior));
+  entry["gates"] = doc["gates"];
+}
+
+nlohmann::json caseHeader(const SuiteCase& c, const std::string& key) {
+  const RealtimeConfig& r = c.realtime;
+  return {{"index", c.index},
+          {"id", c.id},
+          {"key", key},
+          {"scene", c.scene->name},
+          {"scene_file", c.scene->file.string()},
+          {"technique", realtime::shadingName(r.technique)},
+          {"lighting", scene::lightingModelName(r.lighting)},
+          {"backend", r.backend},
+          {"interpolation", interpolationName(r.interpolation)},
+          {"tessellation", r.tessellation},
+          {"width", r.width},
+          {"height", r.height},
+          {"against", c.againstSame ? "same" : "exact"},
+          {"surface", reference::surfaceName(c.against)},
+          {"gate", c.gate}};
+}
+
+// A case's status from its gates and regressions ("error" is set where it is thrown).
+void settle(nlohmann::json& entry) {
+  nlohmann::json failures = nlohmann::json::array();
+  for (const auto& g : entry.value("gates", nlohmann::json::array()))
+    if (!g["pass"].get<bool>()) failures.push_back(fmt::format("{} (value {})", g["term"].get<std::string>(),
+                                                               g["value"].is_null() ? "missing" : g["value"].dump()));
+  for (const auto& r : entry.value("regressions", nlohmann::json::array()))
+    if (!r["pass"].get<bool>())
+      failures.push_back(fmt::format("regression {}: {}", r["term"].get<std::string>(), r.value("reason", "")));
+  entry["failures"] = failures;
+  entry["status"] = failures.empty() ? "pass" : "fail";
+}
+
+std::map<std::string, nlohmann::json> casesById(const nlohmann::json& results) {
+  std::map<std::string, nlohmann::json> byId;
+  for (const auto& c : results.value("cases", nlohmann::json::array())) byId[c["id"].get<std::string>()] = c;
+  return byId;
+}
+
+bool filesExist(const fs::path& output, const nlohmann::json& entry) {
+  for (const char* part : {"reference", "realtime"})
+    for (const char* f : {"exr", "png"})
+      if (!entry.contains(part) || !fs::exists(output / entry[part].value(f, ""))) return false;
+  if (!entry.contains("files")) return false;
+  for (const auto& [k, f] : entry["files"].items())
+    if (!fs::exists(output / f.get<std::string>())) return false;
+  return true;
+}
+
+}  // namespace
+
+std::string referenceKey(const SuiteCase& c) {
+  const RealtimeConfig& r = c.realtime;
+  ContentHash h;
+  h.add("valo.reference/1").add(kReferenceCode).add(c.scene->contentHash).add(reference::surfaceName(c.against));
+  h.add(scene::lightingModelName(r.lighting)).add(r.width).add(r.height).add(c.againstSame ? r.tessellation : 0);
+  return h.hex();
+}
+
+nlohmann::json runSuite(const Suite& suite, const RunOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const fs::path& out = options.output;
+  const fs::path cache = options.cache.empty() ? out / "cache" : options.cache;
+  for (const char* dir : {"references", "realtime", "cases"}) fs::create_directories(out / dir);
+  fs::create_directories(cache);
+
+  std::vector<const SuiteCase*> cases;
+  for (const SuiteCase& c : suite.cases)
+    if (int(c.index % std::size_t(options.shards)) == options.shard - 1) {
+      app::checkPixels({c.realtime.width, c.realtime.height}, 0, 0, options.maxPixels,
+                       fmt::format("{}: case {}", suite.file.string(), c.id));
+      cases.push_back(&c);
+    }
+
+  std::map<std::string, nlohmann::json> previous, baseline;
+  if (options.incremental && fs::exists(out / "results.json")) previous = casesById(readResults(out / "results.json"));
+  nlohmann::json baselineInfo;
+  if (!options.baselineFile.empty()) {
+    const nlohmann::json b = readResults(options.baselineFile);
+    baseline = casesById(b);
+    baselineInfo = {{"file", options.baselineFile.string()}, {"suite", b["suite"]["name"]},
+                    {"regress", nlohmann::json::array()}};
+    for (const RegressTerm& t : options.regress) baselineInfo["regress"].push_back(t.text);
+  }
+
+  // What each case needs: its key, and whether an earlier result can stand for it.
+  References references(cache, out);
+  std::vector<std::string> keys, refKeys;
+  std::vector<const nlohmann::json*> reuse;
+  for (const SuiteCase* c : cases) {
+    keys.push_back(caseKey(suite, *c));
+    refKeys.push_back(referenceKey(*c));
+    const auto p = previous.find(c->id);
+    const bool reusable = p != previous.end() && p->second.value("key", "") == keys.back() &&
+                          p->second.value("status", "") != "error" && filesExist(out, p->second);
+    reuse.push_back(reusable ? &p->second : nullptr);
+    if (!reusable) references.expect(refKeys.back());
+  }
+
+  nlohmann::json entries = nlohmann::json::array();
+  std::optional<RealtimeFrame> frame;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const SuiteCase& c = *cases[i];
+    const auto caseStart = std::chrono::steady_clock::now();
+    nlohmann::json entry;
+    if (reuse[i]) {
+      entry = *reuse[i];
+      entry["incremental"] = true;
+    } else {
+      entry = caseHeader(c, keys[i]);
+      entry["incremental"] = false;
+      try {
+        if (!frame || frame->id != c.realtimeId) {
+          frame.reset();
+          frame = renderRealtime(c, suite.frames, out);
+        }
+        const Reference& ref = references.get(c, refKeys[i]);
+        entry["reference"] = ref.info;
+        entry["realtime"] = frame->info;
+        runCase(c, ref, *frame, out, entry);
+        references.release(refKeys[i]);
+      } catch (const std::exception& e) {
+        entry["status"] = "error";
+        entry["error"] = e.what();
+      }
+      entry["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - caseStart).count();
+    }
+    if (!baselineInfo.is_null() && entry.contains("metrics")) {
+      const auto b = baseline.find(c.id);
+      entry["regressions"] = checkRegressions(options.regress, entry["metrics"],
+                                              b == baseline.end() ? nullptr : &b->second["metrics"]);
+      entry["baseline_status"] = b == baseline.end() ? "new" : b->second.value("status", "");
+    } else {
+      entry.erase("regressions");
+      entry.erase("baseline_status");
+    }
+    if (entry.value("status", "") != "error") settle(entry);
+    if (options.progress)
+      options.progress(fmt::format("[{:>{}}/{}] {:<5} {}{}", i + 1, std::to_string(cases.size()).size(), cases.size(),
+                                   entry["status"].get<std::string>(), c.id, entry["incremental"].get<bool>() ? " (unchanged)" : ""));
+    entries.push_back(std::move(entry));
+  }
+
+  nlohmann::json results = {
+      {"schema", kResultsSchema},
+      {"suite", {{"name", suite.name}, {"file", suite.file.string()}, {"hash", suite.contentHash}, {"cases", suite.cases.size()},
+                 {"frames", suite.frames}}},
+      {"valo", {{"version", VALO_VERSION}, {"code", kCode}, {"reference_code", kReferenceCode}}},
+      {"shards", nlohmann::json::array({{{"index", options.shard}, {"count", options.shards}}})},
+      {"cache", cache.string()},
+      {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()},
+      {"baseline", baselineInfo},
+      {"cases", entries}};
+  results["summary"] = summarize(results["cases"]);
+  return results;
+}
+
+}  // namespace valo::suite

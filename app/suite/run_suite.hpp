@@ -1,0 +1,36 @@
+#pragma once
+// Running a suite (docs/suite.md): for each case of this shard, the realtime frame is rendered
+// (once per realtime configuration), the reference taken from this run, the on-disk cache or a
+// fresh ray-cast, the two compared, gated and checked against a baseline; images, maps and the
+// metrics of each case are written under the output folder. Returns results.json's content
+// (schema valo.results/1); results.hpp writes it and the reports.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "app/suite/baseline.hpp"
+#include "app/suite/suite_file.hpp"
+
+namespace valo::suite {
+
+struct RunOptions {
+  std::filesystem::path output;
+  std::filesystem::path cache;  // "": OUTPUT/cache
+  int shard = 1, shards = 1;    // --shard K/N: the cases whose index is K−1 modulo N
+  bool incremental = false;     // reuse a case of OUTPUT/results.json whose key is unchanged
+  std::filesystem::path baselineFile;  // "": no baseline
+  std::vector<RegressTerm> regress;
+  std::size_t maxPixels = std::size_t(64) << 20;
+  std::function<void(const std::string&)> progress;  // one line per case; may be empty
+};
+
+nlohmann::json runSuite(const Suite& suite, const RunOptions& options);
+
+// The content address of a case's reference: scene content, camera size, lighting model,
+// surface (and the tessellation for the technique surfaces) and the reference code.
+std::string referenceKey(const SuiteCase& c);
+
+}  // namespace valo::suite

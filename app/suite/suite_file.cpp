@@ -1,0 +1,193 @@
+#include "app/suite/suite_file.hpp"
+
+#include <set>
+
+#include <fmt/format.h>
+
+#include "app/suite/content_hash.hpp"
+#include "compare/gate.hpp"
+#include "scene/error.hpp"
+#include "scene/json_reader.hpp"
+#include "scene/scene_file.hpp"
+
+namespace valo::suite {
+namespace {
+
+using scene::JsonNode;
+
+// The matrix of one scene entry: the suite's defaults with the entry's keys over them.
+struct Matrix {
+  std::vector<std::string> techniques = {"flat", "gouraud", "phong"};
+  std::vector<std::string> lighting = {"scene"};
+  std::vector<std::string> backends = {"soft"};
+  std::vector<std::string> interpolations = {"perspective"};
+  std::vector<int> tessellations = {0};
+  std::vector<std::string> sizes = {"scene"};
+  std::vector<std::string> against = {"exact", "same"};
+  std::map<std::string, std::string> gates;  // key: "*", "exact", "same", "TECHNIQUE.AGAINST"
+};
+
+
+std::vector<std::string> choices(const JsonNode& node, std::initializer_list<std::string_view> options) {
+  const std::size_t n = node.expectArray();
+  if (n == 0) node.fail("must list at least one value");
+  std::vector<std::string> values;
+  for (std::size_t i = 0; i < n; ++i) values.push_back(node[i].choice(options));
+  return values;
+}
+
+void readMatrix(const JsonNode& node, Matrix& m) {
+  if (auto v = node.find("techniques")) m.techniques = choices(*v, {"flat", "gouraud", "phong"});
+  if (auto v = node.find("lighting")) m.lighting = choices(*v, {"scene", "phong", "blinn-phong"});
+  if (auto v = node.find("backends")) m.backends = choices(*v, {"soft", "gl"});
+  if (auto v = node.find("interpolations")) m.interpolations = choices(*v, {"perspective", "screen"});
+  if (auto v = node.find("against")) m.against = choices(*v, {"exact", "same"});
+  if (auto v = node.find("tessellations")) {
+    const std::size_t n = v->expectArray();
+    if (n == 0) v->fail("must list at least one value");
+    m.tessellations.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      const int t = (*v)[i].integer(0, 1 << 16);
+      if (t > 0 && t < 3) (*v)[i].fail(fmt::format("must be 0 (the scene's own) or at least 3 segments (got {})", t));
+      m.tessellations.push_back(t);
+    }
+  }
+  if (auto v = node.find("sizes")) {
+    const std::size_t n = v->expectArray();
+    if (n == 0) v->fail("must list at least one value");
+    m.sizes.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::string s = (*v)[i].string();
+      int w = 0, h = 0;
+      char x = 0, extra = 0;
+      if (s != "scene" && (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x' || w < 1 || h < 1 ||
+                           w > 65536 || h > 65536))
+        (*v)[i].fail(fmt::format("expected \"scene\" or WxH with each in 1..65536 (got \"{}\")", s));
+      m.sizes.push_back(s);
+    }
+  }
+  if (auto v = node.find("gates")) {
+    if (!v->json().is_object()) v->fail("must be an object of gate expressions");
+    for (const auto& [key, value] : v->json().items()) {
+      const JsonNode gate = v->at(key);
+      const auto dot = key.find('.');
+      const std::string against = dot == std::string::npos ? key : key.substr(dot + 1);
+      const std::string technique = dot == std::string::npos ? "" : key.substr(0, dot);
+      const bool known = key == "*" || ((against == "exact" || against == "same") &&
+                                        (technique.empty() || technique == "flat" || technique == "gouraud" ||
+                                         technique == "phong"));
+      if (!known)
+        gate.fail("unknown gate key (expected \"*\", \"exact\", \"same\" or TECHNIQUE.exact|same, e.g. \"flat.exact\")");
+      const std::string expression = gate.string();
+      try {
+        compare::parseGate(expression);
+      } catch (const scene::InputError& e) {
+        gate.fail(e.what());
+      }
+      m.gates[key] = expression;
+    }
+  }
+}
+
+// The most specific gate for a case: TECHNIQUE.AGAINST, then AGAINST, then "*".
+std::string gateFor(const Matrix& m, const std::string& technique, const std::string& against) {
+  for (const std::string& key : {technique + "." + against, against, std::string("*")})
+    if (auto it = m.gates.find(key); it != m.gates.end()) return it->second;
+  return "";
+}
+
+realtime::Shading shadingOf(const std::string& name) {
+  return name == "flat" ? realtime::Shading::Flat : name == "gouraud" ? realtime::Shading::Gouraud : realtime::Shading::Phong;
+}
+
+reference::Surface surfaceOf(realtime::Shading s) {
+  return s == realtime::Shading::Flat      ? reference::Surface::Flat
+         : s == realtime::Shading::Gouraud ? reference::Surface::Gouraud
+                                           : reference::Surface::Phong;
+}
+
+}  // namespace
+
+const char* interpolationName(realtime::Interpolation interpolation) {
+  return interpolation == realtime::Interpolation::Screen ? "screen" : "perspective";
+}
+
+Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPath) {
+  const auto doc = scene::JsonDocument::load(file);
+  const JsonNode root = doc->root();
+  root.expectObject({"name", "description", "frames", "defaults", "scenes"});
+  Suite suite;
+  suite.file = file;
+  suite.name = root.has("name") ? root.at("name").string() : file.stem().string();
+  suite.contentHash = ContentHash().addFile(file).hex();
+  if (auto v = root.find("frames")) suite.frames = v->integer(1, 1000);
+  Matrix defaults;
+  if (auto v = root.find("defaults")) {
+    v->expectObject({"techniques", "lighting", "backends", "interpolations", "tessellations", "sizes", "against", "gates"});
+    readMatrix(*v, defaults);
+  }
+
+  const JsonNode entries = root.at("scenes");
+  const std::size_t n = entries.expectArray();
+  if (n == 0) entries.fail("must list at least one scene");
+  std::set<std::string> ids, names;
+  for (std::size_t e = 0; e < n; ++e) {
+    const JsonNode entry = entries[e];
+    entry.expectObject({"scene", "name", "techniques", "lighting", "backends", "interpolations", "tessellations", "sizes",
+                        "against", "gates"});
+    Matrix m = defaults;
+    const auto gates = m.gates;
+    m.gates.clear();
+    readMatrix(entry, m);
+    for (const auto& [key, expression] : gates) m.gates.try_emplace(key, expression);  // the entry's win
+
+    const JsonNode sceneNode = entry.at("scene");
+    const std::string path = sceneNode.string();
+    const auto resolved = dataPath.resolve(path, file.parent_path());
+    if (!resolved) sceneNode.fail(fmt::format("scene file '{}' not found (looked beside the suite and on the data path)", path));
+    auto s = std::make_shared<SuiteScene>();
+    s->file = *resolved;
+    s->name = entry.has("name") ? entry.at("name").string() : resolved->stem().string();
+    if (!names.insert(s->name).second)
+      sceneNode.fail(fmt::format("a second scene named '{}' (give one a different \"name\")", s->name));
+    s->scene = scene::loadScene(*resolved, dataPath);
+    s->contentHash = sceneContentHash(*resolved, s->scene);
+    suite.scenes.push_back(s);
+
+    for (const std::string& technique : m.techniques)
+      for (const std::string& lighting : m.lighting)
+        for (const std::string& backend : m.backends)
+          for (const std::string& interpolation : m.interpolations)
+            for (int tessellation : m.tessellations)
+              for (const std::string& size : m.sizes) {
+                SuiteCase c;
+                c.scene = s;
+                RealtimeConfig& r = c.realtime;
+                r.technique = shadingOf(technique);
+                r.lighting = lighting == "scene"   ? s->scene.lightingModel
+                             : lighting == "phong" ? scene::LightingModel::Phong
+                                                   : scene::LightingModel::BlinnPhong;
+                r.backend = backend;
+                r.interpolation = interpolation == "screen" ? realtime::Interpolation::Screen : realtime::Interpolation::Perspective;
+                r.tessellation = tessellation;
+                r.width = s->scene.camera.width, r.height = s->scene.camera.height;
+                if (size != "scene") std::sscanf(size.c_str(), "%dx%d", &r.width, &r.height);
+                c.realtimeId = fmt::format("{}.{}.{}.{}{}{}.{}x{}", s->name, technique, scene::lightingModelName(r.lighting),
+                                           backend, interpolation == "screen" ? ".screen" : "",
+                                           tessellation ? fmt::format(".t{}", tessellation) : "", r.width, r.height);
+                for (const std::string& against : m.against) {
+                  c.againstSame = against == "same";
+                  c.against = c.againstSame ? surfaceOf(r.technique) : reference::Surface::Exact;
+                  c.gate = gateFor(m, technique, against);
+                  c.id = fmt::format("{}.vs-{}", c.realtimeId, against);
+                  if (!ids.insert(c.id).second)
+                    entry.fail(fmt::format("case '{}' appears twice (a value repeated in the matrix?)", c.id));
+                  c.index = suite.cases.size();
+                  suite.cases.push_back(c);
+                }
+              }
+  }
+  return suite;
+}
+
+}  // namespace valo::suite

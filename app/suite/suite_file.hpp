@@ -1,0 +1,66 @@
+#pragma once
+// Suite files (docs/suite.md): the scenes to run and, per scene, the matrix of techniques,
+// lighting models, backends, interpolations, tessellations, sizes and references to judge
+// against, with gate expressions per suite and per scene. Loading validates everything (every
+// scene file is read and every gate parsed) before anything is rendered, and expands the matrix
+// into cases in a fixed order, so that shards and merges agree on it.
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "realtime/raster_options.hpp"
+#include "reference/reference.hpp"
+#include "scene/data_path.hpp"
+#include "scene/scene.hpp"
+
+namespace valo::suite {
+
+// One scene of the suite, loaded once and shared by its cases.
+struct SuiteScene {
+  std::string name;             // the entry's "name", or the scene file's stem
+  std::filesystem::path file;   // resolved
+  scene::Scene scene;
+  std::string contentHash;      // the scene file and every mesh it names (content_hash.hpp)
+};
+
+// What a case renders on the realtime side. Cases that differ only in what they are judged
+// against share one realtime frame.
+struct RealtimeConfig {
+  realtime::Shading technique = realtime::Shading::Phong;
+  scene::LightingModel lighting = scene::LightingModel::Phong;
+  std::string backend = "soft";  // soft | gl
+  realtime::Interpolation interpolation = realtime::Interpolation::Perspective;
+  int tessellation = 0;          // segments; 0: each object's own
+  int width = 0, height = 0;     // resolved: never 0
+};
+
+struct SuiteCase {
+  std::size_t index = 0;  // position in the expanded matrix
+  std::string id;         // unique, also the stem of the case's files
+  std::string realtimeId; // shared by the cases of one realtime frame
+  std::shared_ptr<const SuiteScene> scene;
+  RealtimeConfig realtime;
+  bool againstSame = false;  // judged against the ray-cast of its own technique, else exact
+  reference::Surface against = reference::Surface::Exact;
+  std::string gate;          // "" when no gate applies
+};
+
+struct Suite {
+  std::string name;
+  std::filesystem::path file;
+  std::string contentHash;  // the suite file's text
+  int frames = 3;           // realtime frames timed per case (the median is reported)
+  std::vector<std::shared_ptr<const SuiteScene>> scenes;
+  std::vector<SuiteCase> cases;
+};
+
+// Throws scene::InputError naming the suite file, line and key (or the scene file and its
+// problem) for anything wrong, including a scene file that does not exist.
+Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPath);
+
+const char* interpolationName(realtime::Interpolation interpolation);
+
+}  // namespace valo::suite

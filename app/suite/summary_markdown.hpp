@@ -1,0 +1,13 @@
+#pragma once
+// summary.md from results.json: what a CI job summary shows (GitHub's $GITHUB_STEP_SUMMARY, or
+// any Markdown viewer): the counts, every failing case with its failing terms, then one line per
+// case with its headline numbers.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace valo::suite {
+
+std::string summaryMarkdown(const nlohmann::json& results);
+
+}  // namespace valo::suite

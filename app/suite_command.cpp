@@ -1,0 +1,96 @@
+// valo suite SUITE.json -o OUTDIR [--shard K/N] [--baseline OLD/results.json] [--regress M:TOL]...
+//            [--cache DIR] [--incremental]
+// valo merge OUTDIR... -o OUTDIR
+#include <fmt/format.h>
+
+#include "app/cli.hpp"
+#include "app/suite/merge.hpp"
+#include "app/suite/results.hpp"
+#include "app/suite/run_suite.hpp"
+#include "scene/error.hpp"
+
+namespace valo::app {
+namespace {
+
+// "K/N" with 1 ≤ K ≤ N.
+void parseShard(const std::string& text, int& k, int& n) {
+  char slash = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &k, &slash, &n, &extra) != 3 || slash != '/' || n < 1 || k < 1 || k > n)
+    throw scene::InputError(fmt::format("--shard: expected K/N with 1 <= K <= N (got \"{}\")", text));
+}
+
+void printOutcome(const char* command, const nlohmann::json& results, const std::filesystem::path& out) {
+  const nlohmann::json& s = results["summary"];
+  fmt::print("valo {}: {} cases, {} passed, {} failed, {} could not run; references {} rendered, {} cached, {} reused\n",
+             command, s["cases"].get<std::size_t>(), s["passed"].get<std::size_t>(), s["failed"].get<std::size_t>(),
+             s["errors"].get<std::size_t>(), s["references"]["rendered"].get<std::size_t>(),
+             s["references"]["cache"].get<std::size_t>(), s["references"]["run"].get<std::size_t>());
+  for (const auto& c : results["cases"])
+    if (c["status"] != "pass")
+      for (const auto& f : c.value("failures", nlohmann::json::array({c.value("error", "")})))
+        fmt::print("  {} {}: {}\n", c["status"].get<std::string>(), c["id"].get<std::string>(), f.get<std::string>());
+  fmt::print("valo {}: report {}\n", command, (out / "report" / "index.html").string());
+}
+
+}  // namespace
+
+int runSuiteFile(const std::string& file, const suite::RunOptions& options, const GlobalOptions& globals) {
+  const suite::Suite s = suite::loadSuite(file, scene::DataPath::fromEnvironment(globals.dataPath));
+  const nlohmann::json results = suite::runSuite(s, options);
+  suite::writeSuiteOutputs(results, options.output);
+  printOutcome("suite", results, options.output);
+  return suite::exitCodeOf(results);
+}
+
+Command addSuite(CLI::App& app, const GlobalOptions& globals) {
+  struct Options {
+    std::string file, output, shard = "1/1", baseline, cache;
+    std::vector<std::string> regress;
+    bool incremental = false, quiet = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("suite", "Run a suite of cases: render, compare, gate, report");
+  sub->add_option("suite", o->file, "Suite file")->required();
+  sub->add_option("-o,--output", o->output, "Output folder")->required();
+  sub->add_option("--shard", o->shard, "Run shard K of N (K/N): the cases whose index is K-1 modulo N")->capture_default_str();
+  sub->add_option("--baseline", o->baseline, "An earlier results.json to gate regressions against");
+  sub->add_option("--regress", o->regress, "METRIC:TOLERANCE that may not get worse than the baseline, e.g. interior.rmse:5%");
+  sub->add_option("--cache", o->cache, "Reference cache folder (default: OUTDIR/cache)");
+  sub->add_flag("--incremental", o->incremental, "Keep the results of cases whose inputs and code are unchanged");
+  sub->add_flag("-q,--quiet", o->quiet, "No line per case");
+  return {sub, [o, &globals] {
+            suite::RunOptions options;
+            options.output = o->output;
+            options.cache = o->cache;
+            parseShard(o->shard, options.shard, options.shards);
+            options.incremental = o->incremental;
+            options.baselineFile = o->baseline;
+            if (!o->regress.empty() && o->baseline.empty()) throw scene::InputError("--regress needs --baseline");
+            for (const std::string& r : o->regress) options.regress.push_back(suite::parseRegress(r));
+            if (!o->baseline.empty() && options.regress.empty())
+              options.regress.push_back(suite::parseRegress("interior.rmse:5%"));
+            options.maxPixels = globals.maxPixels;
+            if (!o->quiet) options.progress = [](const std::string& line) { fmt::print("  {}\n", line); };
+            return runSuiteFile(o->file, options, globals);
+          }};
+}
+
+Command addMerge(CLI::App& app, const GlobalOptions&) {
+  struct Options {
+    std::vector<std::string> inputs;
+    std::string output;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("merge", "Merge shard outputs into one results.json, junit.xml and report");
+  sub->add_option("inputs", o->inputs, "Shard output folders")->required();
+  sub->add_option("-o,--output", o->output, "Output folder")->required();
+  return {sub, [o] {
+            std::vector<std::filesystem::path> inputs(o->inputs.begin(), o->inputs.end());
+            const nlohmann::json results = suite::mergeShards(inputs, o->output);
+            suite::writeSuiteOutputs(results, o->output);
+            printOutcome("merge", results, o->output);
+            return suite::exitCodeOf(results);
+          }};
+}
+
+}  // namespace valo::app

@@ -1,0 +1,248 @@
+// valo suite and valo merge end to end, as CI runs them: the outputs checked by tools other than
+// valo (python3-jsonschema for results.json, Python's XML parser for junit.xml, headless
+// Chromium for the report), the cache and --incremental asserted from results.json, shards
+// merged against the unsharded run, a broken realtime case and a regression failing by name.
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/app/run_valo.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using valo::test::Result;
+using valo::test::valo;
+
+const std::string kData = VALO_DATA_DIR;
+
+// A folder of its own per test (ctest runs tests in parallel processes).
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("valo-suite-test-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// Flat and Phong shading of the thesis' sphere at two tessellations, judged against the exact
+// sphere and against the ray-cast of the same technique: 8 cases, 5 references.
+fs::path writeSmallSuite(const fs::path& dir, const std::string& extraScene = "") {
+  const fs::path file = dir / "small.json";
+  std::ofstream(file) << R"({
+  "name": "small",
+  "frames": 1,
+  "defaults": {
+    "techniques": ["flat", "phong"], "tessellations": [8, 32], "sizes": ["160x120"],
+    "gates": {"same": "interior.p999<1e-4,interior.over(0.001).fraction<0.002", "exact": "interior.rmse<0.2"}
+  },
+  "scenes": [{"scene": ")" << kData << R"(/scenes/thesis-sphere.json"})"
+                      << extraScene << "]\n}\n";
+  return file;
+}
+
+nlohmann::json readJson(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+// The checks of tests/app/validate_results.py: {"testcases", "failures", ...}, or a failure.
+nlohmann::json validateOutputs(const fs::path& out) {
+  const std::string command = std::string("/usr/bin/python3 ") + VALO_SOURCE_DIR + "/tests/app/validate_results.py " +
+                              VALO_SOURCE_DIR + "/docs/results.schema.json " + (out / "results.json").string() + " " +
+                              (out / "junit.xml").string() + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string text;
+  char buffer[4096];
+  std::size_t n;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) text.append(buffer, n);
+  const int status = pclose(pipe);
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0) << text;
+  const auto j = nlohmann::json::parse(text, nullptr, false);
+  EXPECT_FALSE(j.is_discarded()) << text;
+  return j.is_discarded() ? nlohmann::json::object() : j;
+}
+
+// What must agree between two runs of the same cases: everything but timings and provenance.
+nlohmann::json comparable(const nlohmann::json& results) {
+  nlohmann::json cases = nlohmann::json::array();
+  for (nlohmann::json c : results["cases"]) {
+    for (const char* k : {"seconds", "incremental"}) c.erase(k);
+    c["reference"].erase("source");
+    c["reference"].erase("ms");
+    c["realtime"].erase("ms");
+    c["realtime"].erase("stages_ms");
+    cases.push_back(c);
+  }
+  return cases;
+}
+
+TEST(Suite, SmallSuiteRunsEndToEndAndItsOutputsValidate) {
+  const fs::path dir = scratch("small");
+  const Result r = valo("suite " + writeSmallSuite(dir).string() + " -o " + (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json results = readJson(dir / "out" / "results.json");
+  ASSERT_EQ(results["cases"].size(), 8u);
+  EXPECT_EQ(results["summary"]["passed"], 8);
+  EXPECT_EQ(results["summary"]["references"]["rendered"], 5) << "(flat, phong) x 2 tessellations, and exact once";
+  const nlohmann::json checked = validateOutputs(dir / "out");
+  EXPECT_EQ(checked["testcases"], 8);
+  EXPECT_EQ(checked["declared_tests"], 8);
+  EXPECT_EQ(checked["failures"], 0);
+  for (const auto& c : results["cases"]) {
+    for (const char* part : {"reference", "realtime"})
+      for (const char* f : {"exr", "png"}) EXPECT_TRUE(fs::exists(dir / "out" / c[part][f].get<std::string>())) << c["id"];
+    for (const auto& [k, f] : c["files"].items()) EXPECT_TRUE(fs::exists(dir / "out" / f.get<std::string>())) << f;
+    // The case's metrics file is the same comparison valo compare writes.
+    EXPECT_EQ(readJson(dir / "out" / c["files"]["metrics"].get<std::string>())["metrics"], c["metrics"]);
+  }
+  std::ifstream summary(dir / "out" / "summary.md");
+  const std::string md{std::istreambuf_iterator<char>(summary), std::istreambuf_iterator<char>()};
+  EXPECT_NE(md.find("8 cases: **8 passed**"), std::string::npos) << md;
+}
+
+TEST(Suite, BrokenRealtimeCaseFailsNamingTheTerm) {
+  // Gouraud colours interpolated linearly in the image (noperspective) while the reference
+  // interpolates them perspective-correctly: an implementation error the same-technique gate
+  // must catch.
+  const fs::path dir = scratch("broken");
+  const fs::path file = dir / "broken.json";
+  std::ofstream(file) << R"({"name": "broken", "frames": 1,
+    "defaults": {"techniques": ["gouraud"], "against": ["same"], "sizes": ["160x120"], "tessellations": [8],
+                 "gates": {"same": "interior.p999<1e-4"}},
+    "scenes": [{"scene": ")" << kData << R"(/scenes/thesis-sphere.json", "interpolations": ["perspective", "screen"]}]})";
+  const Result r = valo("suite " + file.string() + " -o " + (dir / "out").string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("fail thesis-sphere.gouraud.phong.soft.screen.t8.160x120.vs-same: interior.p999<1e-4"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("pass  thesis-sphere.gouraud.phong.soft.t8.160x120.vs-same"), std::string::npos) << r.out;
+  const nlohmann::json checked = validateOutputs(dir / "out");
+  EXPECT_EQ(checked["testcases"], 2);
+  ASSERT_EQ(checked["failures"], 1);
+  EXPECT_NE(checked["failure_messages"][0].get<std::string>().find("interior.p999<1e-4 (value "), std::string::npos);
+}
+
+TEST(Suite, ReRunWithTheCacheRendersNoReferenceAndIncrementalSkipsUnchangedCases) {
+  const fs::path dir = scratch("cache");
+  const fs::path suite = writeSmallSuite(dir);
+  ASSERT_EQ(valo("suite " + suite.string() + " -o " + (dir / "a").string() + " -q").code, 0);
+  // A new output folder sharing the first run's cache: every reference comes from the cache or
+  // from this run, none is rendered.
+  const Result again = valo("suite " + suite.string() + " -o " + (dir / "b").string() + " --cache " + (dir / "a" / "cache").string());
+  ASSERT_EQ(again.code, 0) << again.out;
+  const nlohmann::json b = readJson(dir / "b" / "results.json");
+  EXPECT_EQ(b["summary"]["references"]["rendered"], 0);
+  EXPECT_EQ(b["summary"]["references"]["cache"], 5);
+  for (const auto& c : b["cases"]) EXPECT_NE(c["reference"]["source"], "rendered") << c["id"];
+  EXPECT_EQ(comparable(b), comparable(readJson(dir / "a" / "results.json")));
+
+  // --incremental in the same folder: nothing rendered, every case kept.
+  const Result inc = valo("suite " + suite.string() + " -o " + (dir / "b").string() + " --incremental");
+  ASSERT_EQ(inc.code, 0) << inc.out;
+  const nlohmann::json c = readJson(dir / "b" / "results.json");
+  EXPECT_EQ(c["summary"]["unchanged"], 8);
+  for (const auto& e : c["cases"]) EXPECT_TRUE(e["incremental"].get<bool>()) << e["id"];
+  // A changed gate changes that case's key: only it runs again.
+  std::ifstream in(suite);
+  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  text.replace(text.find("interior.rmse<0.2"), 17, "interior.rmse<0.3");
+  std::ofstream(suite) << text;
+  ASSERT_EQ(valo("suite " + suite.string() + " -o " + (dir / "b").string() + " --incremental -q").code, 0);
+  EXPECT_EQ(readJson(dir / "b" / "results.json")["summary"]["unchanged"], 4) << "the 4 cases judged against exact ran again";
+}
+
+TEST(Suite, ShardsMergedEqualTheUnshardedRun) {
+  const fs::path dir = scratch("shards");
+  const fs::path suite = writeSmallSuite(dir);
+  ASSERT_EQ(valo("suite " + suite.string() + " -o " + (dir / "all").string() + " -q").code, 0);
+  std::string shards;
+  for (int k = 1; k <= 3; ++k) {
+    const fs::path out = dir / ("shard" + std::to_string(k));
+    const Result r = valo("suite " + suite.string() + " -o " + out.string() + " -q --shard " + std::to_string(k) + "/3");
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_LT(readJson(out / "results.json")["cases"].size(), 8u);
+    shards += " " + out.string();
+  }
+  const Result merged = valo("merge" + shards + " -o " + (dir / "merged").string());
+  ASSERT_EQ(merged.code, 0) << merged.out;
+  const nlohmann::json m = readJson(dir / "merged" / "results.json");
+  EXPECT_EQ(comparable(m), comparable(readJson(dir / "all" / "results.json")));
+  EXPECT_EQ(m["shards"].size(), 3u);
+  EXPECT_EQ(validateOutputs(dir / "merged")["testcases"], 8);
+  for (const auto& c : m["cases"]) EXPECT_TRUE(fs::exists(dir / "merged" / c["files"]["heatmap"].get<std::string>()));
+
+  // A missing or repeated shard is an error that names it.
+  const Result missing = valo("merge " + (dir / "shard1").string() + " " + (dir / "shard3").string() + " -o " + (dir / "m2").string());
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.out.find("shard 2/3 not given"), std::string::npos) << missing.out;
+  const Result twice = valo("merge" + shards + " " + (dir / "shard2").string() + " -o " + (dir / "m3").string());
+  EXPECT_EQ(twice.code, 2);
+  EXPECT_NE(twice.out.find("shard 2/3 is given twice"), std::string::npos) << twice.out;
+}
+
+TEST(Suite, BaselineRegressionFailsNamingTheMetric) {
+  const fs::path dir = scratch("baseline");
+  const fs::path suite = writeSmallSuite(dir);
+  ASSERT_EQ(valo("suite " + suite.string() + " -o " + (dir / "old").string() + " -q").code, 0);
+  const std::string old = (dir / "old" / "results.json").string();
+  const Result same = valo("suite " + suite.string() + " -o " + (dir / "new").string() + " -q --baseline " + old +
+                           " --regress interior.rmse:5% --regress ssim:0.001");
+  ASSERT_EQ(same.code, 0) << same.out;
+  for (const auto& c : readJson(dir / "new" / "results.json")["cases"]) {
+    ASSERT_EQ(c["regressions"].size(), 2u);
+    EXPECT_EQ(c["regressions"][0]["change"], 0.0) << "an identical rerun changes nothing";
+  }
+
+  // A baseline in which one case was better than now.
+  nlohmann::json better = readJson(old);
+  nlohmann::json& rmse = better["cases"][0]["metrics"]["interior"]["rgb"]["rmse"];
+  rmse = rmse.get<double>() / 2;
+  const fs::path edited = dir / "better.json";
+  std::ofstream(edited) << better.dump();
+  const Result worse = valo("suite " + suite.string() + " -o " + (dir / "worse").string() + " -q --baseline " + edited.string() +
+                            " --regress interior.rmse:5%");
+  EXPECT_EQ(worse.code, 1) << worse.out;
+  const std::string id = better["cases"][0]["id"];
+  EXPECT_NE(worse.out.find("fail " + id + ": regression interior.rmse:5%"), std::string::npos) << worse.out;
+  EXPECT_EQ(readJson(dir / "worse" / "results.json")["summary"]["failed"], 1);
+}
+
+TEST(Suite, ReportLoadsInHeadlessChromiumWithoutErrorsAndDrawsItsPlots) {
+  const fs::path dir = scratch("report");
+  ASSERT_EQ(valo("suite " + writeSmallSuite(dir).string() + " -o " + (dir / "out").string() + " -q").code, 0);
+  ASSERT_TRUE(fs::exists("/usr/bin/chromium")) << "Debian's chromium (scripts/install-deps.sh installs it)";
+  // The flags a sandboxed, offline machine needs; --dump-dom prints the DOM once the page and
+  // its timers have run (virtual time), with the report's own record of errors and plots on <html>.
+  const fs::path profile = dir / "profile";
+  const std::string command =
+      "/usr/bin/chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking "
+      "--disable-component-update --disable-sync --user-data-dir=" + profile.string() +
+      " --enable-logging=stderr --v=0 --virtual-time-budget=10000 --dump-dom file://" +
+      fs::absolute(dir / "out" / "report" / "index.html").string() + " 2>" + (dir / "console.txt").string();
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string dom;
+  char buffer[65536];
+  std::size_t n;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) dom.append(buffer, n);
+  ASSERT_EQ(pclose(pipe), 0);
+  std::smatch m;
+  const std::string html = dom.substr(0, dom.find("<head>"));
+  ASSERT_TRUE(std::regex_search(html, m, std::regex(R"re(data-errors="(\d+)")re"))) << html;
+  EXPECT_EQ(m[1], "0") << html;
+  ASSERT_TRUE(std::regex_search(html, m, std::regex(R"re(data-charts="([^"]*)")re"))) << html;
+  const std::string charts = std::regex_replace(m[1].str(), std::regex("&quot;"), "\"");
+  const auto painted = nlohmann::json::parse(charts);
+  for (const char* chart : {"time", "tessellation", "histogram"}) {
+    ASSERT_TRUE(painted.contains(chart)) << charts;
+    EXPECT_GT(painted[chart].get<int>(), 1000) << chart << " drew (almost) nothing";
+  }
+  EXPECT_NE(html.find("data-shown=\"thesis-sphere."), std::string::npos) << "the first case's images decoded: " << html;
+  // Chromium's own log of the page's console: no uncaught errors.
+  std::ifstream console(dir / "console.txt");
+  const std::string log{std::istreambuf_iterator<char>(console), std::istreambuf_iterator<char>()};
+  EXPECT_EQ(log.find("Uncaught"), std::string::npos) << log;
+}
+
+}  // namespace
