@@ -136,6 +136,31 @@ const Case kCases[] = {
      [] { return "compare " + exr("g.exr", "16x16") + " " + exr("h.exr", "16x16") + " --gate 'interior.max<1,rmse<1e-3x'"; },
      {"gate term 'rmse<1e-3x': '1e-3x' is not a finite number"}},
     {"bad option value", [] { return "raster " + kSphere + " -o x.exr --shading toon"; }, {"--shading"}},
+    {"suite that names a missing scene",
+     [] {
+       return "suite " + write("missing-scene.json", "{\"scenes\": [\n  {\"scene\": \"nowhere.json\"}\n]}") + " -o " +
+              (kDir / "out").string();
+     },
+     {"missing-scene.json:2:", "scenes[0].scene: scene file 'nowhere.json' not found"}},
+    {"suite with an unknown key",
+     [] {
+       return "suite " + write("suite-key.json", "{\"scenes\": [{\"scene\": \"" + kSphere + "\", \"technique\": [\"flat\"]}]}") +
+              " -o " + (kDir / "out").string();
+     },
+     {"suite-key.json:1:", "scenes[0].technique: unknown key"}},
+    {"suite with a gate typo",
+     [] {
+       return "suite " + write("suite-gate.json", "{\"defaults\": {\"gates\": {\"exact\": \"interior.rsme<1\"}}, \"scenes\": [{\"scene\": \"" +
+                               kSphere + "\"}]}") + " -o " + (kDir / "out").string();
+     },
+     {"suite-gate.json:1:", "defaults.gates.exact: gate term 'interior.rsme<1': unknown metric 'rsme'"}},
+    {"suite with a bad --shard", [] { return "suite " + write("s.json", "{}") + " -o " + (kDir / "out").string() + " --shard 4/3"; },
+     {"--shard: expected K/N with 1 <= K <= N (got \"4/3\")"}},
+    {"merge of a folder without results", [] { return "merge " + kDir.string() + " -o " + (kDir / "out").string(); },
+     {"results.json: cannot be read"}},
+    {"regression term with a typo",
+     [] { return "suite " + write("r.json", "{}") + " -o x --baseline b.json --regress interior.rmse:5p"; },
+     {"--regress 'interior.rmse:5p': tolerance '5p' is not a number"}},
 };
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, BadInput, ::testing::ValuesIn(kCases),

@@ -36,7 +36,7 @@ function fmt(v) {
   v = num(v);
   if (v === null) return '–';
   if (!Number.isFinite(v)) return String(v);
-  if (v === 0) return '0';
+  if (Number.isInteger(v) && Math.abs(v) < 1e9) return String(v);
   const a = Math.abs(v);
   return a >= 1e-3 && a < 1e5 ? String(Number(v.toPrecision(3))) : v.toExponential(2);
 }
@@ -136,7 +136,10 @@ function renderTable() {
     }
     tr.append(el('td', {}, c.realtime ? c.realtime.ms.toFixed(2) : '–'));
     tr.append(el('td', {}, value(c, 'reference')));
-    tr.addEventListener('click', () => showCase(i));
+    tr.addEventListener('click', () => {
+      showCase(i).catch((e) => noteError(String(e)));
+      document.getElementById('detail').scrollIntoView({behavior: 'smooth'});
+    });
     table.append(tr);
   }
 }
@@ -290,7 +293,8 @@ function plotTessellation() {
     options: {
       scales: {x: {type: 'logarithmic', title: {display: true, text: 'tessellation (segments)'}},
                y: {type: 'logarithmic', title: {display: true, text: 'interior RMSE'}}},
-      plugins: {tooltip: {callbacks: {label: (t) => `${t.raw.id}: ${fmt(t.raw.y)}`}}},
+      plugins: {legend: {position: 'right', labels: {boxWidth: 10, font: {size: 10}}},
+                tooltip: {callbacks: {label: (t) => `${t.raw.id}: ${fmt(t.raw.y)}`}}},
     },
   });
 }
