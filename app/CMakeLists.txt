@@ -1,10 +1,12 @@
 add_subdirectory(suite)
+add_subdirectory(studies)
 
 add_executable(valo
   main.cpp
   cli.cpp
   compare_command.cpp
   demo_command.cpp
+  figures_command.cpp
   planned_commands.cpp
   raster_command.cpp
   reference_command.cpp
@@ -12,7 +14,7 @@ add_executable(valo
   suite_command.cpp)
 target_include_directories(valo PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(valo PRIVATE VALO_VERSION="${PROJECT_VERSION}" VALO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(valo PRIVATE valo::scene valo::reference valo::realtime valo::compare valo::suite valo::options CLI11::CLI11 fmt::fmt)
+target_link_libraries(valo PRIVATE valo::scene valo::reference valo::realtime valo::compare valo::suite valo::studies valo::options CLI11::CLI11 fmt::fmt)
 if(VALO_GL)
   target_link_libraries(valo PRIVATE valo::realtime_gl)
 endif()

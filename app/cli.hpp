@@ -2,6 +2,7 @@
 // The subcommand table and the mapping of failures to exit codes:
 // 0 ok, 1 a gate failed, 2 bad usage or bad input, 3 internal error.
 
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -36,9 +37,13 @@ Command addRaster(CLI::App& app, const GlobalOptions& globals);
 Command addCompare(CLI::App& app, const GlobalOptions& globals);
 Command addSuite(CLI::App& app, const GlobalOptions& globals);
 Command addMerge(CLI::App& app, const GlobalOptions& globals);
+Command addFigures(CLI::App& app, const GlobalOptions& globals);
 std::vector<Command> addPlannedCommands(CLI::App& app);
 
 int run(int argc, char** argv);
+
+// --data DIR, else ./data when it has scenes, else the source tree's data/.
+std::filesystem::path defaultDataDir(const std::string& option);
 
 // Runs a suite file and writes its outputs (valo suite, valo demo); returns the exit code.
 int runSuiteFile(const std::string& file, const suite::RunOptions& options, const GlobalOptions& globals);

@@ -33,10 +33,6 @@ std::vector<Command> addPlannedCommands(CLI::App& app) {
   stress->add_option("-o,--output", o.output, "Output folder")->required();
   commands.push_back(planned(stress));
 
-  CLI::App* figures = app.add_subcommand("figures", "Regenerate the thesis' figures with error maps");
-  figures->add_option("-o,--output", o.output, "Output folder")->required();
-  commands.push_back(planned(figures));
-
   return commands;
 }
 

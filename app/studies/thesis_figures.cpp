@@ -1,0 +1,322 @@
+#include "app/studies/thesis_figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include "compare/compare.hpp"
+#include "compare/heatmap.hpp"
+#include "realtime/rasterizer.hpp"
+#include "reference/reference.hpp"
+#include "scene/atomic_file.hpp"
+#include "scene/image_io.hpp"
+#include "scene/scene_file.hpp"
+
+namespace valo::studies {
+namespace fs = std::filesystem;
+namespace {
+
+using realtime::Shading;
+
+scene::Image exact(const scene::Scene& s, bool aov = false) {
+  reference::ReferenceOptions o;
+  o.aov = aov;
+  return reference::renderReference(s, o).image;
+}
+
+scene::Image raster(const scene::Scene& s, Shading shading, bool aov = false) {
+  realtime::RasterOptions o;
+  o.shading = shading;
+  o.aov = aov;
+  return realtime::rasterize(s, o).image;
+}
+
+scene::Scene rotated(scene::Scene s, double degrees) {
+  for (scene::Object& o : s.objects) o.transform.rotateDeg.y = degrees;
+  return s;
+}
+
+double luminance(const scene::Image& image, int x, int y, const char* prefix = "") {
+  const std::string p = prefix;
+  const int r = image.channel(p + "R"), g = image.channel(p + "G"), b = image.channel(p + "B");
+  return 0.2126 * image.at(x, y, r) + 0.7152 * image.at(x, y, g) + 0.0722 * image.at(x, y, b);
+}
+
+bool covered(const scene::Image& image, int x, int y) { return image.at(x, y, image.channel("A")) > 0; }
+
+double interiorRmse(const scene::Image& reference, const scene::Image& test) {
+  const compare::ComparedImage a{reference, compare::Encoding::Linear, "reference"}, b{test, compare::Encoding::Linear, "test"};
+  const compare::ImagePair pair(a, b);
+  compare::CompareOptions o;
+  o.ssim = o.flip = false;
+  return compare::compareImages(pair, o).stats[int(compare::Mask::Interior)][compare::kPooled].rmse;
+}
+
+// The triangle of the rasterized mesh seen at each pixel centre (−1: background), from the
+// reference's ray-cast of the flat surface, which intersects exactly that mesh.
+std::vector<std::int64_t> triangleIds(const scene::Scene& s) {
+  reference::ReferenceOptions o;
+  o.surface = reference::Surface::Flat;
+  const reference::Reference ref(s, o);
+  const int w = s.camera.width, h = s.camera.height;
+  std::vector<std::int64_t> ids(std::size_t(w) * h, -1);
+  tbb::parallel_for(0, h, [&](int y) {
+    for (int x = 0; x < w; ++x)
+      if (const auto hit = ref.probe(x + 0.5, y + 0.5)) ids[std::size_t(y) * w + x] = hit->triangle;
+  });
+  return ids;
+}
+
+// Claim 1 (figs. 7 and 9): flat shading shows the mesh. Over each pair of neighbouring pixels on
+// different triangles, the mean luminance step of each technique's image and of the exact one;
+// and where flat's error changes: the mean step of its error |e(p) − e(q)| (e = Y_flat − Y_exact)
+// across triangle edges against between neighbours on one triangle. For information, the mean
+// |error| next to an edge against at least 3 pixels from every edge.
+nlohmann::json meshVisibility(const scene::Scene& matte, const scene::Image& reference,
+                              const std::map<std::string, scene::Image>& images) {
+  const std::vector<std::int64_t> ids = triangleIds(matte);
+  const int w = reference.width(), h = reference.height();
+  const auto id = [&](int x, int y) { return ids[std::size_t(y) * w + x]; };
+  const scene::Image& flat = images.at("flat");
+  const auto error = [&](int x, int y) { return luminance(flat, x, y) - luminance(reference, x, y); };
+  std::map<std::string, double> steps;
+  double errorStepAcross = 0, errorStepWithin = 0;
+  std::size_t across = 0, within = 0;
+  for (int y = 0; y + 1 < h; ++y)
+    for (int x = 0; x + 1 < w; ++x)
+      for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}}) {
+        const std::int64_t a = id(x, y), b = id(x + dx, y + dy);
+        if (a < 0 || b < 0 || !covered(flat, x, y) || !covered(flat, x + dx, y + dy)) continue;
+        const double errorStep = std::fabs(error(x, y) - error(x + dx, y + dy));
+        if (a == b) {
+          errorStepWithin += errorStep, ++within;
+          continue;
+        }
+        errorStepAcross += errorStep, ++across;
+        steps["exact"] += std::fabs(luminance(reference, x, y) - luminance(reference, x + dx, y + dy));
+        for (const auto& [name, image] : images)
+          steps[name] += std::fabs(luminance(image, x, y) - luminance(image, x + dx, y + dy));
+      }
+  nlohmann::json stepJson;
+  for (auto& [name, sum] : steps) stepJson[name] = sum / double(std::max<std::size_t>(across, 1));
+  errorStepAcross /= double(std::max<std::size_t>(across, 1));
+  errorStepWithin /= double(std::max<std::size_t>(within, 1));
+
+  double edgeError = 0, farError = 0;
+  std::size_t edgePixels = 0, farPixels = 0;
+  for (int y = 3; y + 3 < h; ++y)
+    for (int x = 3; x + 3 < w; ++x) {
+      const std::int64_t t = id(x, y);
+      if (t < 0 || !covered(flat, x, y) || !covered(reference, x, y)) continue;
+      const bool edge = id(x - 1, y) != t || id(x + 1, y) != t || id(x, y - 1) != t || id(x, y + 1) != t;
+      bool far = true;
+      for (int j = -3; j <= 3 && far; ++j)
+        for (int i = -3; i <= 3 && far; ++i) far = id(x + i, y + j) == t;
+      if (edge) edgeError += std::fabs(error(x, y)), ++edgePixels;
+      if (far) farError += std::fabs(error(x, y)), ++farPixels;
+    }
+  const double edgeMean = edgeError / double(std::max<std::size_t>(edgePixels, 1));
+  const double farMean = farError / double(std::max<std::size_t>(farPixels, 1));
+  const double stepRatio = stepJson["flat"].get<double>() / stepJson["exact"].get<double>();
+  const double concentration = errorStepAcross / errorStepWithin;
+  return {{"claim", "flat shading shows the mesh"},
+          {"criterion", "flat's mean luminance step across triangle edges is at least 3x the exact image's there, "
+                        "and its error changes at least 3x as much across an edge as between neighbours on one triangle"},
+          {"holds", stepRatio >= 3 && concentration >= 3},
+          {"numbers",
+           {{"pixel_pairs_across_edges", across},
+            {"pixel_pairs_within_triangles", within},
+            {"mean_luminance_step_across_edges", stepJson},
+            {"flat_step_over_exact_step", stepRatio},
+            {"flat_error_step_across_edges", errorStepAcross},
+            {"flat_error_step_within_triangles", errorStepWithin},
+            {"error_step_across_over_within", concentration},
+            {"flat_mean_abs_error_next_to_edges", edgeMean},
+            {"flat_mean_abs_error_far_from_edges", farMean}}}};
+}
+
+// Claim 2 (figs. 9 and 10): Gouraud suffices for matte surfaces. Gouraud's interior RMSE against
+// exact over Phong's, on the matte sphere and on the sphere with its highlight.
+nlohmann::json gouraudForMatte(double matteGouraud, double mattePhong, double shinyGouraud, double shinyPhong) {
+  const double matte = matteGouraud / mattePhong, shiny = shinyGouraud / shinyPhong;
+  return {{"claim", "Gouraud shading suffices for matte surfaces"},
+          {"criterion", "on the matte sphere Gouraud's interior RMSE is within 2x of Phong's; with the highlight it is "
+                        "more than 2x Phong's and more than twice the matte ratio"},
+          {"holds", matte <= 2 && shiny > 2 && shiny > 2 * matte},
+          {"numbers",
+           {{"matte", {{"gouraud_rmse", matteGouraud}, {"phong_rmse", mattePhong}, {"gouraud_over_phong", matte}}},
+            {"specular", {{"gouraud_rmse", shinyGouraud}, {"phong_rmse", shinyPhong}, {"gouraud_over_phong", shiny}}}}}};
+}
+
+// The highlight of an image: pixels whose specular luminance is above half the exact
+// highlight's peak; its area in pixels.
+std::size_t highlightArea(const scene::Image& image, double threshold) {
+  std::size_t n = 0;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) n += luminance(image, x, y, "specular.") > threshold;
+  return n;
+}
+
+double peakSpecular(const scene::Image& image) {
+  double peak = 0;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) peak = std::max(peak, luminance(image, x, y, "specular."));
+  return peak;
+}
+
+}  // namespace
+
+nlohmann::json thesisFigures(const fs::path& dataDir, const scene::DataPath& dataPath, const fs::path& out) {
+  const scene::Scene shiny = scene::loadScene(dataDir / "scenes" / "thesis-sphere.json", dataPath);
+  const scene::Scene matte = scene::loadScene(dataDir / "scenes" / "thesis-sphere-matte.json", dataPath);
+  fs::create_directories(out);
+  nlohmann::json figures = nlohmann::json::array(), claims = nlohmann::json::array();
+
+  // Each figure: the technique's image, and exact | technique | |error| as a strip.
+  const auto figure = [&](int number, const std::string& name, const std::string& title, const scene::Image& reference,
+                          const scene::Image& image) {
+    const std::string stem = fmt::format("fig{:02}-{}", number, name);
+    scene::writePng(image, out / (stem + ".png"));
+    const compare::ComparedImage a{reference, compare::Encoding::Linear, "exact"}, b{image, compare::Encoding::Linear, name};
+    const compare::ImagePair pair(a, b);
+    const compare::Comparison c = compare::compareImages(pair, {});
+    const scene::Image map = compare::heatmap(pair, {});
+    scene::writePng(compare::strip(pair, map, "|error| against exact"), out / (stem + ".strip.png"), scene::PngValues::Display);
+    const auto& interior = c.stats[int(compare::Mask::Interior)][compare::kPooled];
+    figures.push_back({{"figure", number}, {"title", title}, {"image", stem + ".png"}, {"strip", stem + ".strip.png"},
+                       {"interior_rmse", interior.rmse}, {"interior_max", interior.max},
+                       {"silhouette_pixels", c.pixels[int(compare::Mask::Silhouette)]},
+                       {"flip_mean", c.flipStats[int(compare::Mask::All)].mean}});
+    return interior.rmse;
+  };
+
+  const scene::Image shinyExact = exact(shiny), matteExact = exact(matte);
+  figure(1, "wireframe", "The sphere as triangles", shinyExact, raster(shiny, Shading::Wireframe));
+  figure(3, "unlit", "The sphere unlit: one colour, no shape", shinyExact, raster(shiny, Shading::Unlit));
+  std::map<std::string, scene::Image> matteImages = {{"flat", raster(matte, Shading::Flat)},
+                                                     {"gouraud", raster(matte, Shading::Gouraud)},
+                                                     {"phong", raster(matte, Shading::Phong)}};
+  figure(7, "flat-matte", "Flat shading without specular", matteExact, matteImages["flat"]);
+  const double matteGouraud = figure(9, "gouraud-matte", "Gouraud shading without specular", matteExact, matteImages["gouraud"]);
+  const double mattePhong = interiorRmse(matteExact, matteImages["phong"]);
+  const double shinyPhong = figure(12, "phong", "Phong shading", shinyExact, raster(shiny, Shading::Phong));
+  const double shinyGouraud = interiorRmse(shinyExact, raster(shiny, Shading::Gouraud));
+
+  claims.push_back(meshVisibility(matte, matteExact, matteImages));
+  claims.push_back(gouraudForMatte(matteGouraud, mattePhong, shinyGouraud, shinyPhong));
+
+  // Claim 3 (fig. 10): over a turn of one segment (18° for the sphere's 20), Gouraud's highlight
+  // changes shape and Phong's does not. The exact image does not change (a sphere); the highlight
+  // area of each technique and its image's RMSE against its own image at 0° are measured.
+  {
+    const int segments = 20;
+    const double period = 360.0 / segments;
+    const scene::Image exactAov = exact(shiny, true);
+    const double threshold = 0.5 * peakSpecular(exactAov);
+    const double exactArea = double(highlightArea(exactAov, threshold));
+    nlohmann::json rows = nlohmann::json::array();
+    std::map<std::string, std::vector<double>> areas, drift;
+    std::map<std::string, scene::Image> first;
+    for (int k = 0; k <= 5; ++k) {
+      const double degrees = period * k / 6;
+      const scene::Scene s = rotated(shiny, degrees);
+      nlohmann::json row = {{"rotation_deg", degrees}};
+      for (const auto& [name, shading] : {std::pair{"gouraud", Shading::Gouraud}, std::pair{"phong", Shading::Phong}}) {
+        const scene::Image image = raster(s, shading, true);
+        areas[name].push_back(double(highlightArea(image, threshold)));
+        if (k == 0) first[name] = image;
+        drift[name].push_back(interiorRmse(first[name], image));
+        row[name] = {{"highlight_area_px", areas[name].back()}, {"rmse_against_0deg", drift[name].back()},
+                     {"rmse_against_exact", interiorRmse(shinyExact, image)}};
+        if (name == std::string("gouraud") && (k == 0 || k == 2 || k == 4))
+          figure(10, fmt::format("gouraud-rot{:02}", int(std::lround(degrees))),
+                 fmt::format("Gouraud shading with specular, turned {:.0f} degrees", degrees), exact(s), image);
+      }
+      rows.push_back(row);
+    }
+    const auto spread = [&](const std::vector<double>& v) {
+      const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+      return (*hi - *lo) / exactArea;
+    };
+    const double gouraudSpread = spread(areas["gouraud"]), phongSpread = spread(areas["phong"]);
+    const double gouraudDrift = *std::max_element(drift["gouraud"].begin(), drift["gouraud"].end());
+    const double phongDrift = *std::max_element(drift["phong"].begin(), drift["phong"].end());
+    claims.push_back({{"claim", "Gouraud's highlight changes shape as the sphere rotates, Phong's does not"},
+                      {"criterion", "over one segment's turn, the spread (max − min) of Gouraud's highlight area is at "
+                                    "least 3x Phong's, and Gouraud's image drifts at least 3x as much (RMSE against 0°)"},
+                      {"holds", gouraudSpread >= 3 * phongSpread && gouraudDrift >= 3 * phongDrift},
+                      {"numbers",
+                       {{"exact_highlight_area_px", exactArea},
+                        {"highlight_threshold", threshold},
+                        {"gouraud_area_spread_over_exact_area", gouraudSpread},
+                        {"phong_area_spread_over_exact_area", phongSpread},
+                        {"gouraud_max_rmse_against_0deg", gouraudDrift},
+                        {"phong_max_rmse_against_0deg", phongDrift},
+                        {"rotations", rows}}}});
+  }
+
+  // Claim 4: the Blinn-Phong exponent whose highlight best matches Phong's, fitted on the exact
+  // sphere (golden-section search on log n over the specular term's RMSE).
+  {
+    nlohmann::json fits = nlohmann::json::array();
+    bool holds = true;
+    for (double phongExponent : {10.0, 30.0, 100.0}) {
+      scene::Scene s = shiny;
+      s.objects[0].material.shininess = phongExponent;
+      s.lightingModel = scene::LightingModel::Phong;
+      const scene::Image target = exact(s, true);
+      const int spec[3] = {target.channel("specular.R"), target.channel("specular.G"), target.channel("specular.B")};
+      const auto cost = [&](double logN) {
+        scene::Scene blinn = s;
+        blinn.lightingModel = scene::LightingModel::BlinnPhong;
+        blinn.objects[0].material.shininess = std::exp(logN);
+        const scene::Image image = exact(blinn, true);
+        double sum = 0;
+        std::size_t n = 0;
+        for (int y = 0; y < image.height(); ++y)
+          for (int x = 0; x < image.width(); ++x) {
+            if (!covered(image, x, y)) continue;
+            for (int c : spec) sum += std::pow(double(image.at(x, y, c)) - double(target.at(x, y, c)), 2), ++n;
+          }
+        return std::sqrt(sum / double(n));
+      };
+      double lo = std::log(phongExponent / 2), hi = std::log(phongExponent * 16);
+      const double g = (std::sqrt(5.0) - 1) / 2;
+      double a = hi - g * (hi - lo), b = lo + g * (hi - lo), fa = cost(a), fb = cost(b);
+      for (int i = 0; i < 40 && hi - lo > 1e-4; ++i) {
+        if (fa < fb) hi = b, b = a, fb = fa, a = hi - g * (hi - lo), fa = cost(a);
+        else lo = a, a = b, fa = fb, b = lo + g * (hi - lo), fb = cost(b);
+      }
+      const double fitted = std::exp(0.5 * (lo + hi));
+      const double sameExponentRmse = cost(std::log(phongExponent)), fittedRmse = cost(std::log(fitted));
+      holds = holds && fitted >= 2 * phongExponent && fittedRmse < sameExponentRmse;
+      fits.push_back({{"phong_exponent", phongExponent}, {"fitted_blinn_exponent", fitted},
+                      {"ratio", fitted / phongExponent}, {"specular_rmse_at_fitted", fittedRmse},
+                      {"specular_rmse_with_phong_exponent", sameExponentRmse}});
+    }
+    claims.push_back({{"claim", "Blinn-Phong needs a different exponent than Phong for the same highlight"},
+                      {"criterion", "the best-matching Blinn-Phong exponent is at least twice Phong's and matches better than "
+                                    "Phong's own exponent (the known relation: n_blinn ≈ 4 n_phong)"},
+                      {"holds", holds},
+                      {"numbers", {{"known_ratio", 4}, {"fits", fits}}}});
+  }
+
+  const nlohmann::json result = {{"schema", "valo.figures/1"}, {"figures", figures}, {"claims", claims}};
+  scene::writeTextAtomically(out / "figures.json", result.dump(2) + "\n");
+  std::string md = "# The thesis' figures, regenerated\n\n| fig. | what | image | beside exact | interior RMSE | FLIP mean |\n|---|---|---|---|---|---|\n";
+  for (const auto& f : figures)
+    md += fmt::format("| {} | {} | [png]({}) | [strip]({}) | {:.3g} | {:.4f} |\n", f["figure"].get<int>(),
+                      f["title"].get<std::string>(), f["image"].get<std::string>(), f["strip"].get<std::string>(),
+                      f["interior_rmse"].get<double>(), f["flip_mean"].get<double>());
+  md += "\n## The claims, measured\n\n";
+  for (const auto& c : claims)
+    md += fmt::format("- **{}**: {}. Criterion: {}.\n  Numbers: `{}`\n", c["claim"].get<std::string>(),
+                      c["holds"].get<bool>() ? "holds" : "DOES NOT HOLD", c["criterion"].get<std::string>(), c["numbers"].dump());
+  scene::writeTextAtomically(out / "figures.md", md);
+  return result;
+}
+
+}  // namespace valo::studies
