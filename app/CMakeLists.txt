@@ -1,8 +1,10 @@
+add_subdirectory(web)
 add_subdirectory(suite)
 add_subdirectory(studies)
 
 add_executable(valo
   main.cpp
+  bench_command.cpp
   cli.cpp
   compare_command.cpp
   demo_command.cpp

@@ -38,6 +38,7 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals);
 Command addSuite(CLI::App& app, const GlobalOptions& globals);
 Command addMerge(CLI::App& app, const GlobalOptions& globals);
 Command addFigures(CLI::App& app, const GlobalOptions& globals);
+Command addBench(CLI::App& app, const GlobalOptions& globals);
 std::vector<Command> addPlannedCommands(CLI::App& app);
 
 int run(int argc, char** argv);

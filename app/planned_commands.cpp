@@ -24,11 +24,6 @@ std::vector<Command> addPlannedCommands(CLI::App& app) {
   static Planned o;  // option storage outlives parsing
   std::vector<Command> commands;
 
-  CLI::App* bench = app.add_subcommand("bench", "Time against error over tessellation and technique");
-  bench->add_option("scene", o.file, "Scene file")->required();
-  bench->add_option("-o,--output", o.output, "Output folder")->required();
-  commands.push_back(planned(bench));
-
   CLI::App* stress = app.add_subcommand("stress", "Run the numerical-stability catalogue");
   stress->add_option("-o,--output", o.output, "Output folder")->required();
   commands.push_back(planned(stress));

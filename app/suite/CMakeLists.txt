@@ -1,17 +1,6 @@
 # The suite runner and its outputs (docs/suite.md): suite files, the reference cache, results.json,
-# junit.xml, summary.md and the HTML report.
-include(${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake)
-
-# The report's page, styles and script, and Chart.js from npm (package.json; installed by
-# scripts/install-deps.sh), embedded so a report needs nothing beside valo.
-set(_chartjs ${PROJECT_SOURCE_DIR}/node_modules/chart.js/dist/chart.umd.js)
-if(NOT EXISTS ${_chartjs})
-  message(FATAL_ERROR "${_chartjs} is missing: run scripts/install-deps.sh (it runs npm ci for the report's Chart.js)")
-endif()
+# junit.xml, summary.md and the HTML report (its page: app/web/).
 set(_generated ${CMAKE_CURRENT_BINARY_DIR}/generated)
-valo_embed_text(${_generated}/suite_report_assets.hpp valo::suite::html
-  ${CMAKE_CURRENT_SOURCE_DIR}/report/report.html ${CMAKE_CURRENT_SOURCE_DIR}/report/report.css
-  ${CMAKE_CURRENT_SOURCE_DIR}/report/report.js ${_chartjs})
 
 # Digests of the sources, rewritten at every build when they change (cmake/CodeHash.cmake).
 add_custom_target(valo_code_version
@@ -39,7 +28,7 @@ pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 find_package(pugixml CONFIG REQUIRED)
 target_link_libraries(valo_suite
   PUBLIC valo::scene valo::reference valo::realtime valo::compare nlohmann_json::nlohmann_json CLI11::CLI11
-  PRIVATE valo::options PkgConfig::XXHASH pugixml::pugixml fmt::fmt)
+  PRIVATE valo::web valo::options PkgConfig::XXHASH pugixml::pugixml fmt::fmt)
 if(VALO_GL)
   target_link_libraries(valo_suite PRIVATE valo::realtime_gl)
 endif()

@@ -1,7 +1,7 @@
 #pragma once
 // report/index.html from results.json (docs/suite.md, "Report"): one self-contained page, the
 // results and every image of the cases inlined, Chart.js (from npm, embedded at build time) and
-// the page's own script (report/report.js) with it. It opens from disk with no network.
+// the page's own script (app/web/report.js) with it. It opens from disk with no network.
 #include <filesystem>
 #include <string>
 

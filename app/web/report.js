@@ -1,52 +1,9 @@
 // valo's suite report (docs/suite.md, "Report"): a page that needs no network. The results and
 // every image arrive inlined (images as data: URLs, so canvases can read their pixels from a
-// file:// page); Chart.js, inlined before this script, draws the plots.
-//
-// For the browser test and for anyone debugging the page, <html> carries data-errors (errors
-// seen: uncaught exceptions and console.error calls) and data-charts (painted pixels per chart).
-'use strict';
+// file:// page); common.js, inlined before this script, holds the shared helpers.
 
-const valoErrors = [];
-function noteError(message) {
-  valoErrors.push(message);
-  document.documentElement.dataset.errors = String(valoErrors.length);
-  document.documentElement.dataset.errorMessages = valoErrors.join(' | ');
-}
-document.documentElement.dataset.errors = '0';
-window.addEventListener('error', (e) => noteError(String(e.message)));
-window.addEventListener('unhandledrejection', (e) => noteError(String(e.reason)));
-const consoleError = console.error.bind(console);
-console.error = (...args) => { noteError(args.map(String).join(' ')); consoleError(...args); };
-
-const data = JSON.parse(document.getElementById('valo-data').textContent);
 const results = data.results;
 const cases = results.cases;
-const charts = {};
-
-// Values as results.json stores them: numbers, or "nan" / "inf" / "-inf".
-function num(v) {
-  if (typeof v === 'number') return v;
-  if (v === 'nan') return NaN;
-  if (v === 'inf') return Infinity;
-  if (v === '-inf') return -Infinity;
-  return null;
-}
-
-function fmt(v) {
-  v = num(v);
-  if (v === null) return '–';
-  if (!Number.isFinite(v)) return String(v);
-  if (Number.isInteger(v) && Math.abs(v) < 1e9) return String(v);
-  const a = Math.abs(v);
-  return a >= 1e-3 && a < 1e5 ? String(Number(v.toPrecision(3))) : v.toExponential(2);
-}
-
-function el(tag, attrs = {}, text = '') {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-  if (text !== '') e.textContent = text;
-  return e;
-}
 
 function stat(c, mask, channel, name) {
   const m = c.metrics && c.metrics[mask];
@@ -233,9 +190,6 @@ async function showCase(i) {
 }
 
 // ---- plots -----------------------------------------------------------------------------------
-const palette = ['#0969da', '#cf222e', '#1a7f37', '#8250df', '#bf8700', '#57606a', '#e16f24', '#1b7c83'];
-Chart.defaults.animation = false;  // drawn at once: the page's state is final when it has loaded
-Chart.defaults.maintainAspectRatio = false;
 
 function exactCases() {
   const judged = cases.filter((c) => c.metrics && c.realtime);
@@ -243,20 +197,7 @@ function exactCases() {
   return exact.length ? exact : judged;
 }
 
-function groupBy(list, key) {
-  const groups = new Map();
-  for (const x of list) {
-    const k = key(x);
-    if (!groups.has(k)) groups.set(k, []);
-    groups.get(k).push(x);
-  }
-  return groups;
-}
 
-function positive(v) {
-  v = num(v);
-  return v !== null && Number.isFinite(v) && v > 0 ? v : null;
-}
 
 function plotTime() {
   const datasets = [...groupBy(exactCases(), (c) => `${c.technique} · ${c.backend}`)].map(([label, list], k) => ({
@@ -325,18 +266,6 @@ function showHistogram(c) {
   });
 }
 
-// Painted (non-transparent) pixels of each chart's canvas.
-function paintedPixels() {
-  const painted = {};
-  for (const [name, chart] of Object.entries(charts)) {
-    const canvas = chart.canvas;
-    const d = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height).data;
-    let n = 0;
-    for (let i = 3; i < d.length; i += 4) n += d[i] !== 0;
-    painted[name] = n;
-  }
-  return painted;
-}
 
 for (const id of ['mask', 'channel', 'filter']) document.getElementById(id).addEventListener('change', renderTable);
 try {
