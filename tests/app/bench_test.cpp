@@ -59,16 +59,9 @@ TEST(Bench, SweepReportsEveryPointWithAParetoFrontierAndCheapestAnswersThatCheck
   }
 
   // The page: no errors, three plots drawn.
-  const std::string command =
-      "/usr/bin/chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking "
-      "--disable-component-update --disable-sync --user-data-dir=" + (out / "profile").string() +
-      " --virtual-time-budget=5000 --dump-dom file://" + fs::absolute(out / "index.html").string() + " 2>/dev/null";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string dom;
-  char buffer[65536];
-  std::size_t n;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) dom.append(buffer, n);
-  ASSERT_EQ(pclose(pipe), 0);
+  const valo::test::Result page = valo::test::chromiumDom(out / "index.html", out / "profile", out / "chromium.log");
+  ASSERT_EQ(page.code, 0) << page.out;
+  const std::string& dom = page.out;
   const std::string html = dom.substr(0, dom.find("<head>"));
   EXPECT_NE(html.find("data-errors=\"0\""), std::string::npos) << html;
   std::smatch m;

@@ -1,28 +1,43 @@
 #pragma once
-// Runs the valo executable as a user does and captures its exit code and output.
+// Runs the valo executable (and the other programs the app tests need) as a user does, and
+// captures the exit code and output.
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <string>
-
 #include <sys/wait.h>
 
 namespace valo::test {
 
 struct Result {
   int code;
-  std::string out;  // stdout and stderr together
+  std::string out;  // what the command printed (stdout; stderr too where the command says 2>&1)
 };
 
-inline Result valo(const std::string& args, const std::string& environment = "") {
-  const std::string command =
-      environment + " VALO_DATA_PATH=" + VALO_SHARED_MESHES + " " + VALO_EXECUTABLE + " " + args + " 2>&1";
+inline Result run(const std::string& command) {
   FILE* pipe = popen(command.c_str(), "r");
   std::string out;
-  std::array<char, 4096> buffer;
+  std::array<char, 65536> buffer;
   std::size_t n;
   while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
   const int status = pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// valo with `args`, stdout and stderr together.
+inline Result valo(const std::string& args, const std::string& environment = "") {
+  return run(environment + " VALO_DATA_PATH=" + VALO_SHARED_MESHES + " " + VALO_EXECUTABLE + " " + args + " 2>&1");
+}
+
+// The DOM of a page opened from disk in Debian's headless Chromium once its scripts and timers
+// have run (virtual time), with the flags a sandboxed, offline machine needs. Chromium's log,
+// which holds the page's console messages, goes to `log`.
+inline Result chromiumDom(const std::filesystem::path& page, const std::filesystem::path& profile,
+                          const std::filesystem::path& log) {
+  return run("/usr/bin/chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+             "--disable-background-networking --disable-component-update --disable-sync --user-data-dir=" +
+             profile.string() + " --enable-logging=stderr --v=0 --virtual-time-budget=10000 --dump-dom file://" +
+             std::filesystem::absolute(page).string() + " 2>" + log.string());
 }
 
 }  // namespace valo::test

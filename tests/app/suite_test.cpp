@@ -50,18 +50,12 @@ nlohmann::json readJson(const fs::path& file) {
 
 // The checks of tests/app/validate_results.py: {"testcases", "failures", ...}, or a failure.
 nlohmann::json validateOutputs(const fs::path& out) {
-  const std::string command = std::string("/usr/bin/python3 ") + VALO_SOURCE_DIR + "/tests/app/validate_results.py " +
-                              VALO_SOURCE_DIR + "/docs/results.schema.json " + (out / "results.json").string() + " " +
-                              (out / "junit.xml").string() + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string text;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) text.append(buffer, n);
-  const int status = pclose(pipe);
-  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0) << text;
-  const auto j = nlohmann::json::parse(text, nullptr, false);
-  EXPECT_FALSE(j.is_discarded()) << text;
+  const Result r = valo::test::run(std::string("/usr/bin/python3 ") + VALO_SOURCE_DIR + "/tests/app/validate_results.py " +
+                                   VALO_SOURCE_DIR + "/docs/results.schema.json " + (out / "results.json").string() + " " +
+                                   (out / "junit.xml").string() + " 2>&1");
+  EXPECT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out, nullptr, false);
+  EXPECT_FALSE(j.is_discarded()) << r.out;
   return j.is_discarded() ? nlohmann::json::object() : j;
 }
 
@@ -213,20 +207,10 @@ TEST(Suite, ReportLoadsInHeadlessChromiumWithoutErrorsAndDrawsItsPlots) {
   const fs::path dir = scratch("report");
   ASSERT_EQ(valo("suite " + writeSmallSuite(dir).string() + " -o " + (dir / "out").string() + " -q").code, 0);
   ASSERT_TRUE(fs::exists("/usr/bin/chromium")) << "Debian's chromium (scripts/install-deps.sh installs it)";
-  // The flags a sandboxed, offline machine needs; --dump-dom prints the DOM once the page and
-  // its timers have run (virtual time), with the report's own record of errors and plots on <html>.
-  const fs::path profile = dir / "profile";
-  const std::string command =
-      "/usr/bin/chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking "
-      "--disable-component-update --disable-sync --user-data-dir=" + profile.string() +
-      " --enable-logging=stderr --v=0 --virtual-time-budget=10000 --dump-dom file://" +
-      fs::absolute(dir / "out" / "report" / "index.html").string() + " 2>" + (dir / "console.txt").string();
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string dom;
-  char buffer[65536];
-  std::size_t n;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) dom.append(buffer, n);
-  ASSERT_EQ(pclose(pipe), 0);
+  // The report records its own errors and plots on <html> (docs/suite.md, "The report").
+  const Result page = valo::test::chromiumDom(dir / "out" / "report" / "index.html", dir / "profile", dir / "console.txt");
+  ASSERT_EQ(page.code, 0) << page.out;
+  const std::string& dom = page.out;
   std::smatch m;
   const std::string html = dom.substr(0, dom.find("<head>"));
   ASSERT_TRUE(std::regex_search(html, m, std::regex(R"re(data-errors="(\d+)")re"))) << html;
