@@ -10,6 +10,7 @@ endif()
 
 option(VALO_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VALO_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(VALO_FUZZ "Build the libFuzzer targets (tests/fuzz; clang only: the fuzz preset)" OFF)
 
 # Where valo looks for meshes that scene files name by relative path, after the scene's own folder
 # and --data-path / VALO_DATA_PATH. The public test meshes live beside the checkout (../shared/meshes).
@@ -56,6 +57,10 @@ add_subdirectory(app)
 if(VALO_BUILD_BENCH)
   find_package(benchmark CONFIG REQUIRED)
   add_subdirectory(bench)
+endif()
+
+if(VALO_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(VALO_BUILD_TESTS)

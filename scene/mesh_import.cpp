@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <string_view>
 #include <tuple>
 #include <unordered_map>
 
@@ -39,6 +40,27 @@ std::string gunzip(const std::filesystem::path& file) {
   return data;
 }
 
+// Assimp's PLY reader loops forever on a header that never ends (found by
+// tests/fuzz/mesh_import_fuzz.cpp). A header is a few lines, so a PLY file whose first 64 KiB
+// hold no end_header line is refused before Assimp sees it.
+void checkPlyHeader(std::string_view head, const std::filesystem::path& file) {
+  if (!head.starts_with("ply")) return;
+  head = head.substr(0, std::size_t(1) << 16);
+  for (std::size_t at = 0; (at = head.find("\nend_header", at)) != std::string_view::npos; ++at) {
+    const std::string_view rest = head.substr(at + 11);
+    if (rest.empty() || rest.front() == '\n' || rest.starts_with("\r\n")) return;
+  }
+  fail(file, "PLY header has no end_header line in its first 64 KiB");
+}
+
+std::string fileStart(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string head(std::size_t(1) << 16, '\0');
+  in.read(head.data(), std::streamsize(head.size()));
+  head.resize(std::size_t(in.gcount()));
+  return head;
+}
+
 // The triangles of every mesh in the file, node transforms applied, as one corner list.
 struct Corners {
   std::vector<glm::vec3> positions;
@@ -56,9 +78,11 @@ Corners readCorners(const std::filesystem::path& file) {
   const aiScene* scene = nullptr;
   if (file.extension() == ".gz") {
     const std::string data = gunzip(file);
+    checkPlyHeader(data, file);
     const std::string hint = file.stem().extension().string();  // "x.ply.gz" -> ".ply"
     scene = importer.ReadFileFromMemory(data.data(), data.size(), flags, hint.empty() ? "" : hint.c_str() + 1);
   } else {
+    checkPlyHeader(fileStart(file), file);
     scene = importer.ReadFile(file.string(), flags);
   }
   if (!scene || !scene->mRootNode) fail(file, fmt::format("cannot import: {}", importer.GetErrorString()));
