@@ -207,9 +207,12 @@ nlohmann::json caseHeader(const SuiteCase& c, const std::string& key) {
 // A case's status from its gates and regressions ("error" is set where it is thrown).
 void settle(nlohmann::json& entry) {
   nlohmann::json failures = nlohmann::json::array();
-  for (const auto& g : entry.value("gates", nlohmann::json::array()))
-    if (!g["pass"].get<bool>()) failures.push_back(fmt::format("{} (value {})", g["term"].get<std::string>(),
-                                                               g["value"].is_null() ? "missing" : g["value"].dump()));
+  for (const auto& g : entry.value("gates", nlohmann::json::array())) {
+    if (g["pass"].get<bool>()) continue;
+    const nlohmann::json& v = g["value"];
+    failures.push_back(fmt::format("{} (value {})", g["term"].get<std::string>(),
+                                   v.is_null() ? "missing" : v.is_number() ? fmt::format("{:.6g}", v.get<double>()) : v.get<std::string>()));
+  }
   for (const auto& r : entry.value("regressions", nlohmann::json::array()))
     if (!r["pass"].get<bool>())
       failures.push_back(fmt::format("regression {}: {}", r["term"].get<std::string>(), r.value("reason", "")));

@@ -2,6 +2,7 @@
 // the file (and the key, term or option) and what is wrong — and a failed run loses nothing.
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -14,11 +15,12 @@ namespace fs = std::filesystem;
 using valo::test::Result;
 using valo::test::valo;
 
-// Each case writes into a folder of its own (ctest runs cases in parallel processes).
+// Each case writes into a folder of its own (ctest runs cases in parallel processes, and two
+// builds' test runs may overlap).
 fs::path kDir;
 
 void useFolder(const std::string& name) {
-  kDir = fs::temp_directory_path() / "valo-bad-input" / name;
+  kDir = fs::temp_directory_path() / ("valo-bad-input-" + std::to_string(::getpid())) / name;
   fs::remove_all(kDir);
   fs::create_directories(kDir);
 }

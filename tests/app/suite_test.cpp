@@ -184,7 +184,8 @@ TEST(Suite, BaselineRegressionFailsNamingTheMetric) {
   const Result same = valo("suite " + suite.string() + " -o " + (dir / "new").string() + " -q --baseline " + old +
                            " --regress interior.rmse:5% --regress ssim:0.001");
   ASSERT_EQ(same.code, 0) << same.out;
-  for (const auto& c : readJson(dir / "new" / "results.json")["cases"]) {
+  const nlohmann::json rerun = readJson(dir / "new" / "results.json");
+  for (const auto& c : rerun["cases"]) {
     ASSERT_EQ(c["regressions"].size(), 2u);
     EXPECT_EQ(c["regressions"][0]["change"], 0.0) << "an identical rerun changes nothing";
   }
