@@ -130,11 +130,15 @@ function paint(canvas, img) {
   canvas.getContext('2d').putImageData(img instanceof ImageData ? img : imageData(img), 0, 0);
 }
 
+// The first image shows the reference; while the pointer is over it, the realtime image (a
+// hover flip); a click swaps which one is shown at rest.
+let hovering = false;
 function drawToggle() {
-  const which = showingTest ? 'test' : 'reference';
+  const test = showingTest !== hovering;
+  const which = test ? 'test' : 'reference';
   if (pixels[which]) paint(views.toggle, pixels[which]);
   document.getElementById('toggle-label').textContent =
-      showingTest ? 'realtime (click: reference)' : 'reference (click: realtime)';
+      `${test ? 'realtime' : 'reference'} (hover: ${test ? 'reference' : 'realtime'}; click: swap)`;
 }
 
 const srgbToLinear = (v) => { v /= 255; return v <= 0.04045 ? v / 12.92 : Math.pow((v + 0.055) / 1.055, 2.4); };
@@ -155,6 +159,8 @@ function probe(event) {
 
 for (const canvas of Object.values(views)) canvas.addEventListener('mousemove', probe);
 views.toggle.addEventListener('click', () => { showingTest = !showingTest; drawToggle(); });
+views.toggle.addEventListener('mouseenter', () => { hovering = true; drawToggle(); });
+views.toggle.addEventListener('mouseleave', () => { hovering = false; drawToggle(); });
 
 async function showCase(i) {
   selected = i;

@@ -204,6 +204,27 @@ TEST(Suite, BaselineRegressionFailsNamingTheMetric) {
   EXPECT_EQ(readJson(dir / "worse" / "results.json")["summary"]["failed"], 1);
 }
 
+#ifdef VALO_HAS_GL
+TEST(Suite, GlBackendCasesAreJudgedLikeSoftOnesAndOneThatCannotRunIsAnErrorNotAPass) {
+  const fs::path dir = scratch("gl");
+  const fs::path file = dir / "gl.json";
+  std::ofstream(file) << R"({"name": "gl", "frames": 1,
+    "defaults": {"techniques": ["phong"], "backends": ["soft", "gl"], "against": ["same"], "sizes": ["160x120"],
+                 "tessellations": [16], "gates": {"same": "interior.p999<1e-4"}},
+    "scenes": [{"scene": ")" << kData << R"(/scenes/thesis-sphere.json"}]})";
+  const Result r = valo("suite " + file.string() + " -o " + (dir / "ok").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(readJson(dir / "ok" / "results.json")["summary"]["references"]["run"], 1) << "both backends share one reference";
+  // No EGL display: the GL case cannot run; it is an error in every output, and the run fails.
+  const Result broken = valo("suite " + file.string() + " -o " + (dir / "broken").string(), "VALO_EGL_PLATFORM=no-such-platform");
+  EXPECT_EQ(broken.code, 1) << broken.out;
+  EXPECT_NE(broken.out.find("error thesis-sphere.phong.phong.gl.t16.160x120.vs-same: no EGL display"), std::string::npos) << broken.out;
+  const nlohmann::json checked = validateOutputs(dir / "broken");
+  EXPECT_EQ(checked["errors"], 1);
+  EXPECT_EQ(checked["testcases"], 2);
+}
+#endif
+
 TEST(Suite, ReportLoadsInHeadlessChromiumWithoutErrorsAndDrawsItsPlots) {
   const fs::path dir = scratch("report");
   ASSERT_EQ(valo("suite " + writeSmallSuite(dir).string() + " -o " + (dir / "out").string() + " -q").code, 0);
