@@ -1,5 +1,8 @@
 #include "app/suite/suite_file.hpp"
 
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
 #include <set>
 
 #include <fmt/format.h>
@@ -147,7 +150,14 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
     if (!resolved) sceneNode.fail(fmt::format("scene file '{}' not found (looked beside the suite and on the data path)", path));
     auto s = std::make_shared<SuiteScene>();
     s->file = *resolved;
-    s->name = entry.has("name") ? entry.at("name").string() : resolved->stem().string();
+    s->name = resolved->stem().string();
+    if (auto v = entry.find("name")) {
+      s->name = v->string();
+      const bool fileSafe = !s->name.empty() && std::all_of(s->name.begin(), s->name.end(), [](unsigned char ch) {
+        return std::isalnum(ch) || ch == '-' || ch == '_' || ch == '.';
+      }) && s->name.front() != '.';
+      if (!fileSafe) v->fail("must be letters, digits, '-', '_' and '.' (not leading): it names the case's files");
+    }
     if (!names.insert(s->name).second)
       sceneNode.fail(fmt::format("a second scene named '{}' (give one a different \"name\")", s->name));
     s->scene = scene::loadScene(*resolved, dataPath);

@@ -164,6 +164,12 @@ const Case kCases[] = {
                                kSphere + "\"}]}") + " -o " + (kDir / "out").string();
      },
      {"suite-gate.json:1:", "defaults.gates.exact: gate term 'interior.rsme<1': unknown metric 'rsme'"}},
+    {"suite scene name that is not a file name",
+     [] {
+       return "suite " + write("suite-name.json", "{\"scenes\": [{\"scene\": \"" + kSphere + "\", \"name\": \"../x\"}]}") +
+              " -o " + (kDir / "out").string();
+     },
+     {"suite-name.json:1:", "scenes[0].name: must be letters, digits"}},
     {"suite with a bad --shard", [] { return "suite " + write("s.json", "{}") + " -o " + (kDir / "out").string() + " --shard 4/3"; },
      {"--shard: expected K/N with 1 <= K <= N (got \"4/3\")"}},
     {"merge of a folder without results", [] { return "merge " + kDir.string() + " -o " + (kDir / "out").string(); },
