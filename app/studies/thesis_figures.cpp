@@ -39,10 +39,15 @@ scene::Scene rotated(scene::Scene s, double degrees) {
   return s;
 }
 
-double luminance(const scene::Image& image, int x, int y, const char* prefix = "") {
-  const std::string p = prefix;
-  const int r = image.channel(p + "R"), g = image.channel(p + "G"), b = image.channel(p + "B");
-  return 0.2126 * image.at(x, y, r) + 0.7152 * image.at(x, y, g) + 0.0722 * image.at(x, y, b);
+// BT.709 luminance of the image's R, G, B channels (or of PREFIX.R, ... such as the specular AOV),
+// row-major.
+std::vector<double> luminance(const scene::Image& image, const std::string& prefix = "") {
+  const int r = image.channel(prefix + "R"), g = image.channel(prefix + "G"), b = image.channel(prefix + "B");
+  std::vector<double> y(std::size_t(image.width()) * image.height());
+  for (int j = 0; j < image.height(); ++j)
+    for (int i = 0; i < image.width(); ++i)
+      y[std::size_t(j) * image.width() + i] = 0.2126 * image.at(i, j, r) + 0.7152 * image.at(i, j, g) + 0.0722 * image.at(i, j, b);
+  return y;
 }
 
 bool covered(const scene::Image& image, int x, int y) { return image.at(x, y, image.channel("A")) > 0; }
@@ -81,7 +86,10 @@ nlohmann::json meshVisibility(const scene::Scene& matte, const scene::Image& ref
   const int w = reference.width(), h = reference.height();
   const auto id = [&](int x, int y) { return ids[std::size_t(y) * w + x]; };
   const scene::Image& flat = images.at("flat");
-  const auto error = [&](int x, int y) { return luminance(flat, x, y) - luminance(reference, x, y); };
+  std::map<std::string, std::vector<double>> Y = {{"exact", luminance(reference)}};
+  for (const auto& [name, image] : images) Y[name] = luminance(image);
+  const std::vector<double>& yFlat = Y["flat"], &yExact = Y["exact"];
+  const auto error = [&](int x, int y) { return yFlat[std::size_t(y) * w + x] - yExact[std::size_t(y) * w + x]; };
   std::map<std::string, double> steps;
   double errorStepAcross = 0, errorStepWithin = 0;
   std::size_t across = 0, within = 0;
@@ -96,9 +104,8 @@ nlohmann::json meshVisibility(const scene::Scene& matte, const scene::Image& ref
           continue;
         }
         errorStepAcross += errorStep, ++across;
-        steps["exact"] += std::fabs(luminance(reference, x, y) - luminance(reference, x + dx, y + dy));
-        for (const auto& [name, image] : images)
-          steps[name] += std::fabs(luminance(image, x, y) - luminance(image, x + dx, y + dy));
+        for (const auto& [name, plane] : Y)
+          steps[name] += std::fabs(plane[std::size_t(y) * w + x] - plane[std::size_t(y + dy) * w + x + dx]);
       }
   nlohmann::json stepJson;
   for (auto& [name, sum] : steps) stepJson[name] = sum / double(std::max<std::size_t>(across, 1));
@@ -154,17 +161,13 @@ nlohmann::json gouraudForMatte(double matteGouraud, double mattePhong, double sh
 // The highlight of an image: pixels whose specular luminance is above half the exact
 // highlight's peak; its area in pixels.
 std::size_t highlightArea(const scene::Image& image, double threshold) {
-  std::size_t n = 0;
-  for (int y = 0; y < image.height(); ++y)
-    for (int x = 0; x < image.width(); ++x) n += luminance(image, x, y, "specular.") > threshold;
-  return n;
+  const std::vector<double> specular = luminance(image, "specular.");
+  return std::size_t(std::count_if(specular.begin(), specular.end(), [&](double v) { return v > threshold; }));
 }
 
 double peakSpecular(const scene::Image& image) {
-  double peak = 0;
-  for (int y = 0; y < image.height(); ++y)
-    for (int x = 0; x < image.width(); ++x) peak = std::max(peak, luminance(image, x, y, "specular."));
-  return peak;
+  const std::vector<double> specular = luminance(image, "specular.");
+  return *std::max_element(specular.begin(), specular.end());
 }
 
 }  // namespace
