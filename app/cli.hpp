@@ -47,6 +47,8 @@ int run(int argc, char** argv);
 std::filesystem::path defaultDataDir(const std::string& option);
 
 // Runs a suite file and writes its outputs (valo suite, valo demo); returns the exit code.
-int runSuiteFile(const std::string& file, const suite::RunOptions& options, const GlobalOptions& globals);
+// `command` names the subcommand in what it prints.
+int runSuiteFile(const std::string& file, const suite::RunOptions& options, const GlobalOptions& globals,
+                 const char* command = "suite");
 
 }  // namespace valo::app

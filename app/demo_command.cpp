@@ -30,7 +30,7 @@ Command addDemo(CLI::App& app, const GlobalOptions& globals) {
             options.output = o->output;
             options.maxPixels = globals.maxPixels;
             options.progress = [](const std::string& line) { fmt::print("  {}\n", line); };
-            return runSuiteFile(file.string(), options, globals);
+            return runSuiteFile(file.string(), options, globals, "demo");
           }};
 }
 

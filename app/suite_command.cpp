@@ -34,11 +34,12 @@ void printOutcome(const char* command, const nlohmann::json& results, const std:
 
 }  // namespace
 
-int runSuiteFile(const std::string& file, const suite::RunOptions& options, const GlobalOptions& globals) {
+int runSuiteFile(const std::string& file, const suite::RunOptions& options, const GlobalOptions& globals,
+                 const char* command) {
   const suite::Suite s = suite::loadSuite(file, scene::DataPath::fromEnvironment(globals.dataPath));
   const nlohmann::json results = suite::runSuite(s, options);
   suite::writeSuiteOutputs(results, options.output);
-  printOutcome("suite", results, options.output);
+  printOutcome(command, results, options.output);
   return suite::exitCodeOf(results);
 }
 
