@@ -41,12 +41,15 @@ std::string page(Page which, const nlohmann::json& data) {
   // Inside <script>, "</" could end the element; "<\/" is the same JSON string.
   for (std::size_t at = 0; (at = payload.find("</", at)) != std::string::npos; at += 3) payload.replace(at, 2, "<\\/");
   const bool report = which == Page::SuiteReport;
-  // Last marker first: each one searched for lies before everything inserted so far.
-  std::string html = report ? assets::report_html : assets::bench_html;
+  // The shell (page.html) around the page's body; last marker first: each one searched for lies
+  // before everything inserted so far.
+  std::string html = assets::page_html;
   replace(html, "/*VALO_JS*/", std::string(assets::common_js) + (report ? assets::report_js : assets::bench_js));
   replace(html, "/*VALO_DATA*/", payload);
   replace(html, "/*VALO_CHARTJS*/", assets::chart_umd_js);
+  replace(html, "/*VALO_BODY*/", report ? assets::report_html : assets::bench_html);
   replace(html, "/*VALO_CSS*/", std::string(assets::page_css) + (report ? assets::report_css : ""));
+  replace(html, "/*VALO_TITLE*/", report ? "valo report" : "valo bench");
   return html;
 }
 
