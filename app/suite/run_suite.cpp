@@ -85,7 +85,8 @@ class References {
       return m == ref.image.metadata.end() ? std::string() : m->second;
     };
     const std::string exr = "references/" + name + ".exr", png = "references/" + name + ".png";
-    scene::writeExr(ref.image, output_ / exr);
+    // The cache's file is the output's: copied, not encoded again.
+    scene::writeAtomically(output_ / exr, [&](const fs::path& tmp) { fs::copy_file(cached, tmp, fs::copy_options::overwrite_existing); });
     scene::writePng(ref.image, output_ / png);
     ref.info = {{"key", key}, {"name", name}, {"source", source}, {"surface", reference::surfaceName(c.against)},
                 {"ms", std::strtod(meta("valo:frame_ms").c_str(), nullptr)},

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -18,6 +19,12 @@ using valo::test::Result;
 using valo::test::valo;
 
 const std::string kData = VALO_DATA_DIR;
+
+// A path of this process's own under the temporary folder (ctest runs tests in parallel
+// processes, and two builds' test runs may overlap).
+fs::path scratch(const std::string& name) {
+  return fs::temp_directory_path() / ("valo-cli-" + std::to_string(::getpid()) + "-" + name);
+}
 
 TEST(Cli, HelpAndVersionSucceed) {
   EXPECT_EQ(valo("--help").code, 0);
@@ -52,7 +59,7 @@ TEST(Cli, SceneInfoResolvesMeshesThroughTheDataPath) {
 }
 
 TEST(Cli, BadSceneExitsTwoWithOneLineNamingTheFile) {
-  const fs::path bad = fs::temp_directory_path() / "valo-cli-bad.json";
+  const fs::path bad = scratch("bad.json");
   std::ofstream(bad) << "{\"camera\": {}, \"objects\": []}";
   const Result r = valo("scene-info " + bad.string());
   EXPECT_EQ(r.code, 2);
@@ -63,7 +70,7 @@ TEST(Cli, BadSceneExitsTwoWithOneLineNamingTheFile) {
 }
 
 TEST(Cli, ReferenceWritesTheImageAndItsStats) {
-  const fs::path dir = fs::temp_directory_path() / "valo-cli-reference";
+  const fs::path dir = scratch("reference");
   fs::remove_all(dir);
   fs::create_directories(dir);
   const Result r = valo("reference " + kData + "/scenes/thesis-sphere.json -o " + (dir / "ref.exr").string() +
@@ -83,7 +90,7 @@ TEST(Cli, ReferenceWritesTheImageAndItsStats) {
 }
 
 TEST(Cli, RasterWritesTheImageAndRejectsBadOptions) {
-  const fs::path dir = fs::temp_directory_path() / "valo-cli-raster";
+  const fs::path dir = scratch("raster");
   fs::remove_all(dir);
   fs::create_directories(dir);
   const Result r = valo("raster " + kData + "/scenes/multi-object.json -o " + (dir / "out.exr").string() +
@@ -100,18 +107,18 @@ TEST(Cli, RasterWritesTheImageAndRejectsBadOptions) {
 
 #ifdef VALO_HAS_GL
 TEST(Cli, GlBackendWithAnImpossibleEglPlatformExitsTwoAndSaysWhy) {
-  const Result r = valo("raster " + kData + "/scenes/thesis-sphere.json -o /tmp/valo-cli-gl.exr --shading phong --backend gl",
+  const Result r = valo("raster " + kData + "/scenes/thesis-sphere.json -o " + scratch("gl.exr").string() + " --shading phong --backend gl",
                         "VALO_EGL_PLATFORM=no-such-platform");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_EQ(r.out.rfind("valo: no EGL display: ", 0), 0u) << r.out;
-  const Result ok = valo("raster " + kData + "/scenes/thesis-sphere.json -o /tmp/valo-cli-gl.exr --shading phong --backend gl --explain");
+  const Result ok = valo("raster " + kData + "/scenes/thesis-sphere.json -o " + scratch("gl.exr").string() + " --shading phong --backend gl --explain");
   EXPECT_EQ(ok.code, 0) << ok.out;
   EXPECT_NE(ok.out.find("OpenGL"), std::string::npos) << ok.out;
 }
 #endif
 
 TEST(Cli, CompareWritesMetricsMapsAndGates) {
-  const fs::path dir = fs::temp_directory_path() / "valo-cli-compare";
+  const fs::path dir = scratch("compare");
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string scene = kData + "/scenes/thesis-sphere.json";
@@ -161,7 +168,7 @@ TEST(Cli, UnbuiltSubcommandsSaySoAndExitTwo) {
 }
 
 TEST(Cli, DemoRunsTheDefaultSuiteAndSaysWhereTheReportIs) {
-  const fs::path out = fs::temp_directory_path() / "valo-cli-demo";
+  const fs::path out = scratch("demo");
   fs::remove_all(out);
   const Result r = valo("demo --data " + kData + " -o " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
