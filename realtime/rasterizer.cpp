@@ -117,12 +117,13 @@ Rasterizer::Rasterizer(const scene::Scene& s, const RasterOptions& options) : im
   m.features = scene::LightingFeatures::select(m.scene, options.specialize);
   m.lights = scene::PreparedLights<float>::of(m.scene);
   m.arena = options.threads > 0 ? std::make_unique<tbb::task_arena>(options.threads) : std::make_unique<tbb::task_arena>();
-  m.objects.resize(s.objects.size());
+  m.objects.resize(m.scene.objects.size());
   m.arena->execute([&] {
-    tbb::parallel_for(std::size_t(0), s.objects.size(), [&](std::size_t i) {
-      m.objects[i].mesh = scene::objectMesh(s.objects[i], options.segments);
-      m.objects[i].material = s.objects[i].material.cast<float>();
-      m.objects[i].kd = glm::vec3(s.objects[i].material.kd);
+    tbb::parallel_for(std::size_t(0), m.scene.objects.size(), [&](std::size_t i) {
+      const scene::Object& object = m.scene.objects[i];
+      m.objects[i].mesh = scene::objectMesh(object, options.segments);
+      m.objects[i].material = object.material.cast<float>();
+      m.objects[i].kd = glm::vec3(object.material.kd);
     });
   });
 }

@@ -1,4 +1,5 @@
 add_library(valo_reference
+  agreement.cpp
   analytic_intersect.cpp
   embree_scene.cpp
   reference.cpp)

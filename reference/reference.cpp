@@ -114,7 +114,8 @@ const char* surfaceName(Surface s) {
 }
 
 struct Reference::Impl {
-  scene::Scene scene;
+  scene::Scene scene;  // in render space (scene::eyeCentered)
+  glm::dvec3 worldEye;  // the camera's world position: render space + worldEye = world space
   ReferenceOptions options;
   int width, height;
   std::vector<ObjectData> objects;
@@ -138,6 +139,7 @@ struct Reference::Impl {
 Reference::Reference(const scene::Scene& s, const ReferenceOptions& options) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.scene = scene::sceneForFrame(s, options.width, options.height);
+  m.worldEye = s.camera.position;
   m.options = options;
   m.width = m.scene.camera.width;
   m.height = m.scene.camera.height;
@@ -463,7 +465,9 @@ std::optional<Sample> Reference::probe(double x, double y) const {
   PrimaryHit hit;
   m.embree->traceSingle(cam.position, d, cam.near, cam.far, hit);
   if (hit.triangleObject == kNoObject && hit.analyticObject == kNoObject) return std::nullopt;
-  return scene::dispatchLighting(m.features, [&](auto kernel) { return m.evaluate<decltype(kernel)>(hit, d); });
+  Sample sample = scene::dispatchLighting(m.features, [&](auto kernel) { return m.evaluate<decltype(kernel)>(hit, d); });
+  sample.position += m.worldEye;
+  return sample;
 }
 
 ReferenceResult Reference::render(scene::Image reuse) const {

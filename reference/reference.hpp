@@ -64,7 +64,7 @@ struct ReferenceResult {
 struct Sample {
   std::uint32_t object = 0;  // index into scene.objects
   double t = 0;              // the ray parameter: the view depth of the hit
-  glm::dvec3 position{0}, normal{0};
+  glm::dvec3 position{0}, normal{0};  // world space
   scene::LightingTerms<double> terms;  // colour = terms.total()
   std::uint32_t triangle = 0;          // meshes: the hit triangle and its barycentrics
   glm::dvec3 barycentric{0};

@@ -45,7 +45,13 @@ Tessellation effectiveTessellation(const Object& object, int segments = 0);
 
 const char* lightingModelName(LightingModel model);
 
-// The scene as a renderer draws it: the camera resized to width x height (0 keeps the scene's;
+// The scene in render space: translated, in double, so that the camera sits at the origin (the
+// world's axes are kept). Every renderer works there, so the float positions of the rasterizers
+// and V = eye - P lose nothing when the scene is far from the world's origin: this is
+// camera-relative rendering (docs/conventions.md, "Render space"), not luck.
+Scene eyeCentered(Scene scene);
+
+// The scene as a renderer draws it: in render space (eyeCentered), the camera resized to width x height (0 keeps the scene's;
 // the field of view is kept) and the lighting model overridden when one is given.
 Scene sceneForFrame(Scene scene, int width, int height, std::optional<LightingModel> model = std::nullopt);
 

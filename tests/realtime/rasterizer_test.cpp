@@ -229,18 +229,10 @@ TEST(Clipping, TrianglesCrossingTheNearPlaneAreClippedNotDropped) {
   const RasterResult r = rasterize(s, options);
   EXPECT_GT(r.stats.clipped, 0u);
   const reference::Reference ref(s, {reference::Surface::Phong});
-  const scene::Image refImage = ref.render().image;
-  std::size_t covered = 0, differ = 0;
-  for (int y = 0; y < 64; ++y)
-    for (int x = 0; x < 64; ++x) {
-      covered += r.image.at(x, y, 3) > 0;
-      differ += (r.image.at(x, y, 3) > 0) != (refImage.at(x, y, 3) > 0) && !nearSilhouette(ref, x, y, 1.5 / 256);
-      if (r.image.at(x, y, 3) > 0 && refImage.at(x, y, 3) > 0) {
-        EXPECT_NEAR(r.image.at(x, y, 0), refImage.at(x, y, 0), 2e-4) << "pixel " << x << "," << y;
-      }
-    }
-  EXPECT_GT(covered, 1000u);
-  EXPECT_EQ(differ, 0u);
+  const reference::Agreement a = reference::measureAgreement(ref, ref.render().image, r.image);
+  EXPECT_GT(a.interior, 1000u);
+  EXPECT_LE(a.maxError, 2e-4) << "at pixel " << a.maxX << "," << a.maxY;
+  EXPECT_EQ(a.unexplainedCoverage, 0u) << "pixel " << a.unexplainedX << "," << a.unexplainedY;
 }
 
 }  // namespace
