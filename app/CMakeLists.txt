@@ -1,3 +1,12 @@
+# The realtime backends by name (soft, gl), for the suite and the studies.
+add_library(valo_backend realtime_backend.cpp)
+add_library(valo::backend ALIAS valo_backend)
+target_include_directories(valo_backend PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(valo_backend PUBLIC valo::realtime PRIVATE valo::options)
+if(VALO_GL)
+  target_link_libraries(valo_backend PRIVATE valo::realtime_gl)
+endif()
+
 add_subdirectory(web)
 add_subdirectory(suite)
 add_subdirectory(studies)

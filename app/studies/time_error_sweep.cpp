@@ -9,12 +9,9 @@
 
 #include <fmt/format.h>
 
+#include "app/realtime_backend.hpp"
 #include "app/web/web_page.hpp"
 #include "compare/compare.hpp"
-#include "realtime/rasterizer.hpp"
-#ifdef VALO_HAS_GL
-#include "realtime/gl/gl_rasterizer.hpp"
-#endif
 #include "reference/reference.hpp"
 #include "scene/atomic_file.hpp"
 
@@ -30,24 +27,6 @@ double median(std::vector<double> v) {
 bool hasAnalyticShape(const scene::Scene& s) {
   return std::any_of(s.objects.begin(), s.objects.end(),
                      [](const scene::Object& o) { return !std::holds_alternative<scene::MeshShape>(o.shape); });
-}
-
-// One frame renderer of either backend, built once per point (tessellation and uploads outside
-// the timing).
-std::function<realtime::RasterResult(scene::Image)> renderer(const scene::Scene& s, const realtime::RasterOptions& o,
-                                                             const std::string& backend,
-                                                             std::shared_ptr<void>& keep) {
-#ifdef VALO_HAS_GL
-  if (backend == "gl") {
-    auto gl = std::make_shared<realtime::gl::GlRasterizer>(s, o);
-    keep = gl;
-    return [gl](scene::Image) { return gl->render(); };
-  }
-#endif
-  if (backend != "soft") throw std::runtime_error("this valo was built without the OpenGL backend");
-  auto soft = std::make_shared<realtime::Rasterizer>(s, o);
-  keep = soft;
-  return [soft](scene::Image reuse) { return soft->render(std::move(reuse)); };
 }
 
 // log-log interpolation of y at x between (x0, y0) and (x1, y1).
@@ -119,8 +98,8 @@ nlohmann::json timeErrorSweep(const scene::Scene& scene, const SweepOptions& o, 
           options.shading = technique;
           options.segments = tessellation;
           try {
-            std::shared_ptr<void> keep;
-            const auto frame = renderer(s, options, backend, keep);
+            const app::RealtimeBackend b = app::makeBackend(s, options, backend);
+            const auto& frame = b.render;
             realtime::RasterResult r = frame({});  // warm-up: first-touch page faults, GL compilation
             std::map<std::string, std::vector<double>> stages;
             for (int i = 0; i < o.frames; ++i) {

@@ -28,7 +28,5 @@ pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 find_package(pugixml CONFIG REQUIRED)
 target_link_libraries(valo_suite
   PUBLIC valo::scene valo::reference valo::realtime valo::compare nlohmann_json::nlohmann_json CLI11::CLI11
-  PRIVATE valo::web valo::options PkgConfig::XXHASH pugixml::pugixml fmt::fmt)
-if(VALO_GL)
-  target_link_libraries(valo_suite PRIVATE valo::realtime_gl)
-endif()
+  PRIVATE valo::backend valo::web valo::options PkgConfig::XXHASH pugixml::pugixml fmt::fmt)
+

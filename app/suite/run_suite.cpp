@@ -15,9 +15,7 @@
 #include "compare/error_histogram.hpp"
 #include "compare/heatmap.hpp"
 #include "realtime/rasterizer.hpp"
-#ifdef VALO_HAS_GL
-#include "realtime/gl/gl_rasterizer.hpp"
-#endif
+#include "app/realtime_backend.hpp"
 #include "scene/atomic_file.hpp"
 #include "scene/error.hpp"
 #include "scene/image_io.hpp"
@@ -119,21 +117,8 @@ RealtimeFrame renderRealtime(const SuiteCase& c, int frames, const fs::path& out
   options.interpolation = r.interpolation;
   options.segments = r.tessellation;
   options.width = r.width, options.height = r.height;
-  std::function<realtime::RasterResult(scene::Image)> frame;
-  std::unique_ptr<realtime::Rasterizer> soft;
-#ifdef VALO_HAS_GL
-  std::unique_ptr<realtime::gl::GlRasterizer> gl;
-  if (r.backend == "gl") {
-    gl = std::make_unique<realtime::gl::GlRasterizer>(c.scene->scene, options);
-    frame = [&](scene::Image) { return gl->render(); };
-  }
-#else
-  if (r.backend == "gl") throw std::runtime_error("this valo was built without the OpenGL backend");
-#endif
-  if (!frame) {
-    soft = std::make_unique<realtime::Rasterizer>(c.scene->scene, options);
-    frame = [&](scene::Image reuse) { return soft->render(std::move(reuse)); };
-  }
+  const app::RealtimeBackend backend = app::makeBackend(c.scene->scene, options, r.backend);
+  const auto& frame = backend.render;
   app::StageTimes times;
   realtime::RasterResult result;
   for (int i = 0; i < frames; ++i) {
