@@ -18,10 +18,10 @@ add_executable(valo
   compare_command.cpp
   demo_command.cpp
   figures_command.cpp
-  planned_commands.cpp
   raster_command.cpp
   reference_command.cpp
   scene_info_command.cpp
+  stress_command.cpp
   suite_command.cpp)
 target_include_directories(valo PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(valo PRIVATE VALO_VERSION="${PROJECT_VERSION}" VALO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

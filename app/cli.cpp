@@ -21,8 +21,7 @@ int run(int argc, char** argv) {
 
   std::vector<Command> commands = {addSceneInfo(app, globals), addReference(app, globals), addRaster(app, globals), addCompare(app, globals),
                                    addSuite(app, globals),     addMerge(app, globals),     addFigures(app, globals),   addBench(app, globals),
-                                   addDemo(app, globals)};
-  for (Command& c : addPlannedCommands(app)) commands.push_back(std::move(c));
+                                   addStress(app, globals),    addDemo(app, globals)};
 
   try {
     app.parse(argc, argv);

@@ -29,7 +29,7 @@ struct Command {
   std::function<int()> run;
 };
 
-// Each adds one subcommand (or the not-yet-built ones) to `app`.
+// Each adds one subcommand to `app`.
 Command addSceneInfo(CLI::App& app, const GlobalOptions& globals);
 Command addDemo(CLI::App& app, const GlobalOptions& globals);
 Command addReference(CLI::App& app, const GlobalOptions& globals);
@@ -39,7 +39,7 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals);
 Command addMerge(CLI::App& app, const GlobalOptions& globals);
 Command addFigures(CLI::App& app, const GlobalOptions& globals);
 Command addBench(CLI::App& app, const GlobalOptions& globals);
-std::vector<Command> addPlannedCommands(CLI::App& app);
+Command addStress(CLI::App& app, const GlobalOptions& globals);
 
 int run(int argc, char** argv);
 

@@ -100,6 +100,7 @@ Agreement measureAgreement(const Reference& ray, const scene::Image& against, co
           continue;
         }
         ++a.interior;
+        a.overBudget += d > options.budget;
         if (!(d <= a.maxError)) a.maxError = d, a.maxX = x, a.maxY = y;
         sum += mean;
       } else if (covered || refCovered) {

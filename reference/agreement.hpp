@@ -28,6 +28,7 @@ struct Agreement {
   int maxX = -1, maxY = -1;
   double meanError = 0;
   std::size_t interior = 0;            // covered in both and counted
+  std::size_t overBudget = 0;          // ... of which over the budget
   std::size_t atEdges = 0;             // covered in both, over the budget, explained by snapping
   std::size_t coverageDiffers = 0;     // covered in one only
   std::size_t unexplainedCoverage = 0; // ... with no silhouette within the snapping distance

@@ -49,6 +49,9 @@ template <typename T>
 LightSample<T> sampleLight(const PointLightT<T>& light, const Vec3<T>& position) {
   const Vec3<T> d = light.position - position;
   const T distance = glm::length(d);
+  // A light at the shaded point has no direction (N.L has no limit there): it adds nothing,
+  // rather than the NaN of 0 / 0 (valo stress, point-light-on-surface).
+  if (!(distance > T(0))) return {Vec3<T>(0), Vec3<T>(0)};
   const Vec3<T>& a = light.attenuation;
   const T factor = T(1) / (a.x + a.y * distance + a.z * distance * distance);
   return {d / distance, light.intensity * factor};

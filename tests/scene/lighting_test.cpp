@@ -81,6 +81,20 @@ TEST(Lighting, PointLightAttenuationAndDirection) {
   EXPECT_EQ(d.toLight, glm::dvec3(0, 1, 0));
 }
 
+TEST(Lighting, PointLightAtTheShadedPointAddsNothing) {
+  // Found by valo stress (point-light-on-surface): 0 / 0 gave L = NaN, hidden only by the N.L > 0 test.
+  const PointLight p{{0.25, -1.5, 3}, {1, 1, 1}, {1, 0, 0}};
+  const LightSample<double> d = sampleLight(p, p.position);
+  const LightSample<float> f = sampleLight(PointLightT<float>{glm::vec3(p.position)}, glm::vec3(p.position));
+  EXPECT_EQ(d.toLight, glm::dvec3(0));
+  EXPECT_EQ(d.intensity, glm::dvec3(0));
+  EXPECT_EQ(f.toLight, glm::vec3(0));
+  EXPECT_EQ(f.intensity, glm::vec3(0));
+  const std::vector<Light> lights = {p};
+  const auto t = evaluateLighting<M::Phong>(testMaterial(), glm::dvec3(0), std::span(lights), p.position, {0, 0, 1}, {0, 0, 1});
+  EXPECT_EQ(t.total(), glm::dvec3(0));
+}
+
 TEST(Lighting, WholeEquationSumsAmbientAndEveryLight) {
   const Material m = testMaterial();
   const std::vector<Light> lights = {DirectionalLight{{0, 0, -1}, {1, 1, 1}}, DirectionalLight{{0, 0, -1}, {0.5, 0.5, 0.5}}};

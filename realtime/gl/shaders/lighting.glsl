@@ -62,6 +62,7 @@ Terms shade(vec3 P, vec3 N, vec3 V) {
     // sampleLight(PointLight): L and the attenuated intensity.
     vec3 d = uPointPosition[i] - P;
     float distance = length(d);
+    if (!(distance > 0.0)) continue;  // a light at the shaded point adds nothing
     vec3 a = uPointAttenuation[i];
     float factor = 1.0 / (a.x + a.y * distance + a.z * distance * distance);
     addLight(terms, N, V, d / distance, uPointIntensity[i] * factor);

@@ -1,0 +1,318 @@
+#include "app/studies/stress_catalogue.hpp"
+
+#include <array>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "scene/atomic_file.hpp"
+#include "scene/scene_file.hpp"
+
+namespace valo::studies {
+namespace {
+
+namespace fs = std::filesystem;
+using realtime::Shading;
+
+scene::Object object(std::string name, scene::Shape shape, const scene::Material& material) {
+  scene::Object o;
+  o.name = std::move(name);
+  o.shape = std::move(shape);
+  o.material = material;
+  o.tessellation = scene::defaultTessellation(o.shape);
+  return o;
+}
+
+scene::Material material(const glm::dvec3& kd, double ks, double shininess) {
+  return {kd, kd, glm::dvec3(ks), shininess};
+}
+
+scene::Camera camera(const glm::dvec3& position, const glm::dvec3& target, int width = 160, int height = 120) {
+  scene::Camera c;
+  c.position = position, c.target = target;
+  c.fovYDeg = 36;
+  c.width = width, c.height = height;
+  c.near = 0.1, c.far = 100;
+  return c;
+}
+
+// The thesis' sphere with a second, point light (no attenuation, so that scaling the scene keeps
+// the image).
+scene::Scene sphereScene() {
+  scene::Scene s;
+  s.camera = camera({0, 0, 4}, {0, 0, 0});
+  s.ambient = {0.1, 0.1, 0.1};
+  s.lights = {scene::DirectionalLight{{-1, -1, -1.5}, {1, 1, 1}}, scene::PointLight{{2, 3, 4}, {0.5, 0.5, 0.5}}};
+  scene::Object ball = object("sphere", scene::Sphere{{0, 0, 0}, 1}, material({0.75, 0.12, 0.1}, 0.6, 30));
+  ball.tessellation = scene::UvSphereTessellation{32, 16};
+  s.objects = {ball};
+  return s;
+}
+
+// A 2 x 2 floor seen from above and in front, lit by one directional light.
+scene::Scene floorScene(const glm::dvec3& lightDirection) {
+  scene::Scene s;
+  s.camera = camera({0, 1.6, 1.6}, {0, 0, 0});
+  s.ambient = {0.05, 0.05, 0.05};
+  s.lights = {scene::DirectionalLight{lightDirection, {1, 1, 1}}};
+  scene::Object floor = object("floor", scene::Plane{{0, 0, 0}, {0, 1, 0}, {2, 2}}, material({0.7, 0.7, 0.7}, 0.3, 20));
+  floor.tessellation = scene::PlaneTessellation{8};
+  s.objects = {floor};
+  return s;
+}
+
+// The scene moved by `offset` (camera, lights, objects), or scaled about the origin by `scale`
+// (positions, sizes and the clipping planes).
+scene::Scene moved(scene::Scene s, const glm::dvec3& offset, double scale = 1) {
+  s.camera.position = s.camera.position * scale + offset;
+  s.camera.target = s.camera.target * scale + offset;
+  s.camera.near *= scale, s.camera.far *= scale;
+  for (scene::Light& light : s.lights)
+    if (auto* p = std::get_if<scene::PointLight>(&light)) p->position = p->position * scale + offset;
+  for (scene::Object& o : s.objects) {
+    o.transform.translate = o.transform.translate * scale + offset;
+    o.transform.scale *= scale;
+  }
+  return s;
+}
+
+StressCase make(std::string category, std::string name, std::string description, scene::Scene scene) {
+  StressCase c;
+  c.category = std::move(category);
+  c.name = std::move(name);
+  c.description = std::move(description);
+  c.scene = std::move(scene);
+  return c;
+}
+
+// --- Mesh files: a height field y = h(x, z) over [-1, 1]^2, written as OBJ with analytic normals,
+// in the variants the mesh cases need. ---
+
+constexpr int kGrid = 16;
+
+double height(double x, double z) { return 0.15 * std::sin(3 * x) * std::cos(2 * z); }
+glm::dvec3 heightNormal(double x, double z) {
+  return glm::normalize(glm::dvec3(-0.45 * std::cos(3 * x) * std::cos(2 * z), 1, 0.3 * std::sin(3 * x) * std::sin(2 * z)));
+}
+
+struct ObjWriter {
+  std::string text;
+  int vertices = 0;
+
+  int vertex(const glm::dvec3& p, const glm::dvec3& normal) {
+    text += fmt::format("v {:.9g} {:.9g} {:.9g}\nvn {:.9g} {:.9g} {:.9g}\n", p.x, p.y, p.z, normal.x, normal.y, normal.z);
+    return ++vertices;  // OBJ indices start at 1
+  }
+  // Counter-clockwise seen from above (+y), the front of the height field.
+  void face(int a, int b, int c) { text += fmt::format("f {0}//{0} {1}//{1} {2}//{2}\n", a, b, c); }
+};
+
+enum class MeshVariant { Clean, Degenerate, DuplicateVertices, ZeroNormals, NonUnitNormals };
+
+std::string heightFieldObj(MeshVariant variant) {
+  ObjWriter w;
+  w.text = "# valo stress: height field y = 0.15 sin(3x) cos(2z)\n";
+  const auto at = [](int i) { return -1 + 2.0 * i / kGrid; };
+  const auto point = [&](int i, int j) { return glm::dvec3(at(i), height(at(i), at(j)), at(j)); };
+  int counter = 0;
+  // Each grid vertex once (twice for DuplicateVertices: faces alternate between the copies).
+  std::vector<int> id((kGrid + 1) * (kGrid + 1)), copy(id.size());
+  for (int j = 0; j <= kGrid; ++j)
+    for (int i = 0; i <= kGrid; ++i) {
+      glm::dvec3 n = heightNormal(at(i), at(j));
+      if (variant == MeshVariant::ZeroNormals && counter % 7 == 3) n = glm::dvec3(0);
+      if (variant == MeshVariant::NonUnitNormals) n *= std::array{1e3, 1e-3, 1e-18}[counter % 3];
+      ++counter;
+      id[j * (kGrid + 1) + i] = w.vertex(point(i, j), n);
+      copy[j * (kGrid + 1) + i] = variant == MeshVariant::DuplicateVertices ? w.vertex(point(i, j), n) : id[j * (kGrid + 1) + i];
+    }
+  for (int j = 0; j < kGrid; ++j)
+    for (int i = 0; i < kGrid; ++i) {
+      const bool alt = (i + j) % 2;
+      const std::vector<int>& v = alt ? copy : id;
+      // Corners a (i, j), b (i, j+1), c (i+1, j+1), d (i+1, j): counter-clockwise seen from +y.
+      const int a = v[j * (kGrid + 1) + i], b = v[(j + 1) * (kGrid + 1) + i], c = v[(j + 1) * (kGrid + 1) + i + 1],
+                d = v[j * (kGrid + 1) + i + 1];
+      if (variant != MeshVariant::Degenerate) {
+        w.face(a, b, c), w.face(a, c, d);
+        continue;
+      }
+      // A sliver: m sits 1e-6 inside the cell from the midpoint of edge a-b, so (a, b, m) is a
+      // triangle 1e-6 high; three more triangles cover the rest. Then two zero-area triangles:
+      // one with a repeated corner and one with three collinear corners (on the diagonal a-c).
+      const glm::dvec3 pa = point(i, j), pb = point(i, j + 1), pc = point(i + 1, j + 1);
+      const glm::dvec3 ab = (pa + pb) / 2.0, ac = (pa + pc) / 2.0;
+      const int m = w.vertex(ab + glm::dvec3(1e-6, 0, 0), heightNormal(ab.x, ab.z));
+      w.face(a, b, m), w.face(m, b, c), w.face(m, c, d), w.face(a, m, d);
+      w.face(a, a, c);
+      w.face(a, w.vertex(ac, heightNormal(ac.x, ac.z)), c);
+    }
+  return w.text;
+}
+
+// A scene around one height-field file, loaded through the scene loader (import, welding, normal
+// checks).
+scene::Scene heightFieldScene(const fs::path& meshDir, const std::string& name, MeshVariant variant) {
+  const fs::path file = meshDir / (name + ".obj");
+  scene::writeTextAtomically(file, heightFieldObj(variant));
+  const std::string json = fmt::format(R"({{
+  "camera": {{"position": [0, 2, 2.2], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y_deg": 40,
+             "width": 160, "height": 120, "near": 0.1, "far": 100}},
+  "ambient": [0.05, 0.05, 0.05],
+  "lights": [{{"type": "directional", "direction": [-1, -1.5, -0.5], "intensity": [1, 1, 1]}},
+             {{"type": "point", "position": [0.5, 1, 1], "intensity": [0.4, 0.4, 0.4]}}],
+  "objects": [{{"name": "field", "shape": {{"type": "mesh", "path": "{}"}},
+               "material": {{"kd": [0.3, 0.6, 0.3], "ks": [0.4, 0.4, 0.4], "shininess": 25}}}}]
+}})",
+                                       file.filename().string());
+  return scene::parseScene(json, meshDir / (name + ".json"), scene::DataPath(std::vector<fs::path>{}));
+}
+
+}  // namespace
+
+std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
+  std::vector<StressCase> cases;
+  const auto add = [&](StressCase c) -> StressCase& { return cases.emplace_back(std::move(c)); };
+
+  // Grazing light: N.L = s exactly on the floor (normal +y) for a light travelling along
+  // (-sqrt(1 - s^2), -s, 0); tangent (s = 0) and behind it (s < 0).
+  for (const double s : {1e-3, 1e-5, 1e-7, 0.0, -1e-7}) {
+    const std::string which = s > 0 ? fmt::format("N.L = {:g}", s) : s == 0 ? "exactly tangent" : "behind by 1e-7";
+    add(make("grazing", s > 0 ? fmt::format("grazing-light-{:g}", s) : s == 0 ? "light-tangent" : "light-behind-1e-7",
+             "directional light " + which + " on a floor",
+             floorScene({-std::sqrt(1 - s * s), -s, 0})));
+  }
+  add(make("grazing", "light-behind", "directional light from below the floor", floorScene({0.3, 1, 0.2})));
+  {
+    // A floor to the horizon: N.V = 0.1 / distance falls to 1e-7 at the far plane.
+    scene::Scene s;
+    s.camera = camera({0, 0.1, 0}, {0, 0.1, -1});
+    s.camera.far = 1e6;
+    s.ambient = {0.05, 0.05, 0.05};
+    s.lights = {scene::DirectionalLight{{0.2, -1, -0.5}, {1, 1, 1}}};
+    scene::Object floor = object("floor", scene::Plane{{0, 0, 0}, {0, 1, 0}, {2e6, 2e6}}, material({0.7, 0.7, 0.7}, 0.3, 20));
+    floor.tessellation = scene::PlaneTessellation{16};
+    s.objects = {floor};
+    add(make("grazing", "view-to-horizon", "a floor from under the camera to the far plane: N.V from 1 down to 1e-7", s));
+  }
+
+  // Shininess: pow underflow, and a highlight narrower than a pixel. The exponent multiplies the
+  // float rounding of the specular base (~2^-24 relative): n * 2^-22 is the slack it needs.
+  for (const double n : {1.0, 10.0, 100.0, 1e3, 1e4, 1e5}) {
+    scene::Scene s = sphereScene();
+    s.objects[0].material.shininess = n;
+    StressCase& c = add(make("shininess", fmt::format("shininess-{:g}", n), fmt::format("Phong, n = {:g}", n), s));
+    c.bounds.realtime = std::max(2e-4, 0.6 * n * 0x1p-22);
+    c.bounds.floatEvaluation = std::max(1e-5, 0.6 * n * 0x1p-22);
+  }
+  for (const double n : {1e4, 1e5}) {
+    scene::Scene s = sphereScene();
+    s.lightingModel = scene::LightingModel::BlinnPhong;
+    s.objects[0].material.shininess = n;
+    StressCase& c = add(make("shininess", fmt::format("blinn-shininess-{:g}", n), fmt::format("Blinn-Phong, n = {:g}", n), s));
+    c.bounds.realtime = std::max(2e-4, 0.6 * n * 0x1p-22);
+    c.bounds.floatEvaluation = std::max(1e-5, 0.6 * n * 0x1p-22);
+  }
+
+  // L = -V: a floor seen from its back, lit from behind along the viewing axis; at the centre pixel
+  // of the odd-sized image (and the floor's centre vertex) L + V = 0 exactly.
+  for (const double tilt : {0.0, 1e-7}) {
+    scene::Scene s;
+    s.camera = camera({0, 0, 3}, {0, 0, 0}, 161, 121);
+    s.lightingModel = scene::LightingModel::BlinnPhong;
+    s.ambient = {0.05, 0.05, 0.05};
+    s.lights = {scene::DirectionalLight{{tilt, 0, 1}, {1, 1, 1}}};
+    scene::Object back = object("back", scene::Plane{{0, 0, 0}, {0, 0, -1}, {2, 2}}, material({0.7, 0.7, 0.7}, 0.5, 1));
+    back.tessellation = scene::PlaneTessellation{8};
+    s.objects = {back};
+    add(make("half-vector", tilt == 0 ? "l-equals-minus-v" : "l-nearly-minus-v",
+             tilt == 0 ? "Blinn-Phong (n = 1) with L = -V exactly at the centre pixel: H undefined"
+                       : "Blinn-Phong (n = 1) with L = -V but for 1e-7 rad: |L + V| = 1e-7",
+             s));
+  }
+
+  // Far from the origin and scaled: the same image as at the origin.
+  add(make("far-from-origin", "origin", "the sphere scene at the origin (what the moved and scaled cases must match)",
+           sphereScene()));
+  for (const double d : {1e4, 1e6, 1e7}) {
+    StressCase& c = add(make("far-from-origin", fmt::format("translated-{:g}", d),
+                             fmt::format("the whole scene moved {:g} from the origin", d),
+                             moved(sphereScene(), d * glm::dvec3(0.7316829, -0.4182736, 0.5381904))));
+    c.invariantTo = "origin";
+  }
+  for (const double k : {1e-4, 1e4}) {
+    StressCase& c = add(make("far-from-origin", fmt::format("scaled-{:g}", k), fmt::format("the whole scene scaled by {:g}", k),
+                             moved(sphereScene(), glm::dvec3(0), k)));
+    c.invariantTo = "origin";
+  }
+
+  // A point light on the floor, and 1e-9 above it, at the point the centre pixel of the odd-sized
+  // image sees (the floor is shifted so that no vertex lies there). Both are below float's
+  // position resolution at that distance (|P| 2^-24 ~ 1.3e-7), and on the surface N.L has no
+  // limit: at that one pixel the renderers cannot agree, and the bound is the value's physical
+  // range (k_d I + k_s I = 1). Around it the light lies nearly in the floor's plane, where the
+  // sign of N.L decides whether the specular term is there (StressBounds::specularGate).
+  for (const double h : {0.0, 1e-9}) {
+    scene::Scene s = floorScene({0, -1, 0});
+    s.camera.width = 161, s.camera.height = 121;
+    std::get<scene::Plane>(s.objects[0].shape).center = {0.0173, 0, -0.0291};
+    s.lights = {scene::PointLight{{0, h, 0}, {1, 1, 1}}};
+    StressCase& c = add(make("point-light", h == 0 ? "point-light-on-surface" : "point-light-1e-9-above",
+                             h == 0 ? "a point light exactly on the floor, where the centre pixel's ray meets it"
+                                    : "a point light 1e-9 above the floor, over the centre pixel's hit",
+                             s));
+    c.bounds.outliers = 1;
+    c.bounds.outlierMax = 1;
+    c.bounds.specularGate = true;
+  }
+  {
+    scene::Scene s = sphereScene();
+    s.ambient = {100, 100, 100};
+    for (scene::Light& l : s.lights)
+      std::visit([](auto& light) { light.intensity = glm::dvec3(1e4); }, l);
+    add(make("hdr", "intensity-1e4", "both lights at intensity 1e4, ambient 100 (HDR)", s));
+  }
+
+  // Mesh files.
+  fs::create_directories(meshDir);
+  add(make("mesh", "mesh-clean", "a height field OBJ with unit normals (what the other mesh cases are measured against)",
+           heightFieldScene(meshDir, "mesh-clean", MeshVariant::Clean)));
+  add(make("mesh", "mesh-degenerate-and-sliver", "the height field with a 1e-6-high sliver and two zero-area triangles per cell",
+           heightFieldScene(meshDir, "mesh-degenerate-and-sliver", MeshVariant::Degenerate)));
+  StressCase& duplicates = add(make("mesh", "mesh-duplicate-vertices", "every vertex written twice, the faces alternating between the copies",
+                                    heightFieldScene(meshDir, "mesh-duplicate-vertices", MeshVariant::DuplicateVertices)));
+  duplicates.invariantTo = "mesh-clean";
+  add(make("mesh", "mesh-zero-normals", "every 7th vertex normal (0, 0, 0): valo generates the mesh's normals instead",
+           heightFieldScene(meshDir, "mesh-zero-normals", MeshVariant::ZeroNormals)));
+  StressCase& nonUnit = add(make("mesh", "mesh-non-unit-normals", "vertex normals of length 1e3, 1e-3 and 1e-18",
+                                 heightFieldScene(meshDir, "mesh-non-unit-normals", MeshVariant::NonUnitNormals)));
+  nonUnit.invariantTo = "mesh-clean";
+  if (large) {
+    // 3163 x 1581 UV sphere: 10.0M triangles.
+    StressCase& c = add(make("mesh", "mesh-10m-triangles", "the sphere tessellated into 10.0M triangles", sphereScene()));
+    c.segments = 3163;
+    c.techniques = {Shading::Phong};
+    c.bounds.peakMiB = 4096;
+  }
+
+  // Depth: near/far = 1e6 with two surfaces crossing, and triangles crossing the near plane.
+  {
+    scene::Scene s = sphereScene();
+    s.camera.near = 1e-4, s.camera.far = 100;
+    scene::Object slab = object("slab", scene::Plane{{0, -0.2, 0}, glm::normalize(glm::dvec3(0, 1, 0.4)), {3, 3}},
+                                material({0.2, 0.3, 0.7}, 0.2, 10));
+    slab.tessellation = scene::PlaneTessellation{6};
+    s.objects.push_back(slab);
+    add(make("depth", "near-far-1e6", "near 1e-4, far 100: a tilted plane through the sphere, 32-bit float depth", s));
+  }
+  {
+    scene::Scene s = floorScene({-0.4, -1, -0.6});
+    s.camera = camera({0, 0.5, 1}, {0, 0.2, -1});
+    std::get<scene::Plane>(s.objects[0].shape).size = {20, 20};
+    s.objects[0].tessellation = scene::PlaneTessellation{4};
+    add(make("depth", "crossing-near-plane", "a 20 x 20 floor of 5 x 5 cells running under and behind the camera", s));
+  }
+  return cases;
+}
+
+}  // namespace valo::studies
