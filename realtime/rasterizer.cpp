@@ -14,6 +14,7 @@
 
 #include "realtime/clipper.hpp"
 #include "realtime/fixed_point.hpp"
+#include "realtime/reversed_depth.hpp"
 #include "scene/lighting_kernel.hpp"
 
 namespace valo::realtime {
@@ -173,6 +174,7 @@ Chunk Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std:
   const ObjectDraw& o = objects[object];
   Chunk chunk;
   const double W = width, H = height;
+  const ReversedDepth depth = ReversedDepth::of(scene.camera);
   const auto emit = [&](const glm::dvec4 (&clip)[3], const glm::dvec3 (&bary)[3], std::uint32_t triangle) {
     SetupTriangle t;
     double sx[3], sy[3], z[3];
@@ -181,7 +183,7 @@ Chunk Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std:
       const double invW = 1.0 / clip[k].w;
       sx[k] = (clip[k].x * invW + 1) * 0.5 * W;
       sy[k] = (1 - clip[k].y * invW) * 0.5 * H;
-      z[k] = (clip[k].z * invW + 1) * 0.5;
+      z[k] = depth.window(invW);
       t.v[k] = {snap(sx[k]), snap(sy[k])};
       t.invW[k] = float(invW);
       t.bary[k] = glm::vec3(bary[k]);
@@ -284,10 +286,10 @@ void Rasterizer::Impl::drawTile(int tile, const std::vector<Chunk>& chunks, scen
   constexpr int kRow = kTile + kLanes;
   alignas(64) float depth[kTile * kRow];
   alignas(64) const SetupTriangle* visible[kTile * kRow];
-  std::fill(depth, depth + kTile * kRow, 1.0f);  // glClearDepth(1)
+  std::fill(depth, depth + kTile * kRow, 0.0f);  // reversed depth (realtime/reversed_depth.hpp): far is 0
   std::fill(visible, visible + kTile * kRow, nullptr);
 
-  // Rasterization: coverage by exact edge functions, then the depth test LESS.
+  // Rasterization: coverage by exact edge functions, then the depth test GREATER on reversed depth.
   const auto rasterStart = Clock::now();
   for (const Chunk& chunk : chunks)
     for (std::uint32_t b = chunk.binStart[tile]; b < chunk.binStart[tile + 1]; ++b) {
@@ -305,7 +307,7 @@ void Rasterizer::Impl::drawTile(int tile, const std::vector<Chunk>& chunks, scen
               if (writes) ++writes[std::size_t(y) * width + x];
               const float z = zRow + t.zDx * float(x - t.x0);
               const int p = (y - ty0) * kRow + (x - tx0);
-              if (z < depth[p] && z >= 0.0f) depth[p] = z, visible[p] = &t;
+              if (z > depth[p] && z <= 1.0f) depth[p] = z, visible[p] = &t;
             }
             w0 += e[0].A * kSubpixel, w1 += e[1].A * kSubpixel, w2 += e[2].A * kSubpixel;
           }
@@ -330,7 +332,7 @@ void Rasterizer::Impl::drawTile(int tile, const std::vector<Chunk>& chunks, scen
           const F32x z = (zRow + t.zDx * float(x - t.x0)) + t.zDx * kLaneIndexF;
           F32x d;
           std::memcpy(&d, depthRow + (x - tx0), sizeof d);
-          const I32x pass = __builtin_convertvector(inside, I32x) & (z < d) & (z >= 0.0f);
+          const I32x pass = __builtin_convertvector(inside, I32x) & (z > d) & (z <= 1.0f);
           if (writes)
             for (int l = 0; l < kLanes; ++l)
               if (inside[l]) ++writes[std::size_t(y) * width + x + l];  // lanes past x1 are outside the image
@@ -363,14 +365,19 @@ void Rasterizer::Impl::drawTile(int tile, const std::vector<Chunk>& chunks, scen
       const glm::uvec3 tri = o.mesh.triangles[t->triangle];
       // Screen-space barycentrics at the pixel centre, from the unsnapped vertices.
       const float dx = float(x - t->x0), dy = float(y - t->y0);
-      glm::vec3 lambda = t->lambdaAt(dx, dy);
+      glm::vec3 lambda;
       float viewDepth;
       {
-        // Perspective-correct weights (GL 4.6 eq. 14.9): lambda_i / w_i, normalized.
-        const glm::vec3 q(lambda.x * t->invW[0], lambda.y * t->invW[1], lambda.z * t->invW[2]);
+        // Perspective-correct weights (GL 4.6 eq. 14.9): lambda_i / w_i, normalized. A centre
+        // covered by the snapped triangle may lie just outside the unsnapped one; its weights
+        // are clamped onto the triangle (as GL's `centroid` moves a sample inside) rather than
+        // extrapolated, which near a horizon, where 1/256 px spans a vast depth range, would
+        // give values the surface never takes (valo stress, view-to-horizon).
+        const glm::vec3 l = glm::max(t->lambdaAt(dx, dy), glm::vec3(0));
+        const glm::vec3 q(l.x * t->invW[0], l.y * t->invW[1], l.z * t->invW[2]);
         const float qs = q.x + q.y + q.z;
         viewDepth = 1.0f / qs;
-        if constexpr (Perspective) lambda = q / qs;
+        lambda = Perspective ? q / qs : l / (l.x + l.y + l.z);
       }
       const glm::vec3 beta = lambda.x * t->bary[0] + lambda.y * t->bary[1] + lambda.z * t->bary[2];
       const glm::vec3 N = glm::normalize(beta.x * o.mesh.normals[tri.x] + beta.y * o.mesh.normals[tri.y] + beta.z * o.mesh.normals[tri.z]);

@@ -184,13 +184,18 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
   }
   add(make("grazing", "light-behind", "directional light from below the floor", floorScene({0.3, 1, 0.2})));
   {
-    // A floor to the horizon: N.V = 0.1 / distance falls to 1e-7 at the far plane.
+    // A floor to the horizon, 0.1 below the camera: N.V = 0.1 / distance. The camera is tilted up
+    // so that the centres of row 60 run 1e-7 rad below the horizon, meeting the floor 1e6 away
+    // with N.V = 1e-7; near 0.1 and far 4e6 make it a near/far ratio of 4e7 too.
+    const double t = std::tan(glm::radians(18.0));
+    const double v = (1 - 2 * 60.5 / 120) * t, u = (2 * 80.5 / 160 - 1) * t * 160 / 120;
+    const double pitch = std::atan(-v) - std::asin(1e-7 * std::sqrt(1 + u * u + v * v) / std::sqrt(1 + v * v));
     scene::Scene s;
-    s.camera = camera({0, 0.1, 0}, {0, 0.1, -1});
-    s.camera.far = 1e6;
+    s.camera = camera({0, 0.1, 0}, {0, 0.1 + std::sin(pitch), -std::cos(pitch)});
+    s.camera.far = 4e6;
     s.ambient = {0.05, 0.05, 0.05};
     s.lights = {scene::DirectionalLight{{0.2, -1, -0.5}, {1, 1, 1}}};
-    scene::Object floor = object("floor", scene::Plane{{0, 0, 0}, {0, 1, 0}, {2e6, 2e6}}, material({0.7, 0.7, 0.7}, 0.3, 20));
+    scene::Object floor = object("floor", scene::Plane{{0, 0, 0}, {0, 1, 0}, {1e7, 1e7}}, material({0.7, 0.7, 0.7}, 0.3, 20));
     floor.tessellation = scene::PlaneTessellation{16};
     s.objects = {floor};
     add(make("grazing", "view-to-horizon", "a floor from under the camera to the far plane: N.V from 1 down to 1e-7", s));
@@ -239,11 +244,15 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
                              fmt::format("the whole scene moved {:g} from the origin", d),
                              moved(sphereScene(), d * glm::dvec3(0.7316829, -0.4182736, 0.5381904))));
     c.invariantTo = "origin";
+    c.bounds.invariance = 1e-6;  // render space is the same scene to double precision
   }
   for (const double k : {1e-4, 1e4}) {
     StressCase& c = add(make("far-from-origin", fmt::format("scaled-{:g}", k), fmt::format("the whole scene scaled by {:g}", k),
                              moved(sphereScene(), glm::dvec3(0), k)));
     c.invariantTo = "origin";
+    // Scaled float vertices round differently from the unscaled ones: the two frames are float
+    // renderings of slightly different inputs, held to the realtime budget.
+    c.bounds.invariance = 2e-4;
   }
 
   // A point light on the floor, and 1e-9 above it, at the point the centre pixel of the odd-sized
@@ -288,11 +297,13 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
                                  heightFieldScene(meshDir, "mesh-non-unit-normals", MeshVariant::NonUnitNormals)));
   nonUnit.invariantTo = "mesh-clean";
   if (large) {
-    // 3163 x 1581 UV sphere: 10.0M triangles.
+    // A 3163 x 1581 UV sphere: 10.0M triangles. The memory bound is 300 B per triangle: the mesh
+    // (24 B), the reference's copy, welding, adjacency and Embree's BVH, the rasterizer's
+    // clip-space vertices and set-up triangles, and the GL buffers.
     StressCase& c = add(make("mesh", "mesh-10m-triangles", "the sphere tessellated into 10.0M triangles", sphereScene()));
     c.segments = 3163;
     c.techniques = {Shading::Phong};
-    c.bounds.peakMiB = 4096;
+    c.bounds.peakMiB = 300.0 * 9995080 / (1 << 20);
   }
 
   // Depth: near/far = 1e6 with two surfaces crossing, and triangles crossing the near plane.

@@ -106,6 +106,9 @@ GlContext::GlContext() {
     throw GlUnavailable("cannot make the OpenGL context current: " + eglErrorName(eglGetError()));
   description_ = fmt::format("{} / {}", reinterpret_cast<const char*>(glGetString(GL_VERSION)),
                              reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
+  // Reversed depth (realtime/reversed_depth.hpp) needs glClipControl: core in 4.5.
+  if (version_ < 45 && !epoxy_has_gl_extension("GL_ARB_clip_control"))
+    throw GlUnavailable("the OpenGL context (" + description_ + ") has no glClipControl (GL 4.5 or ARB_clip_control)");
 }
 
 GlContext::~GlContext() {

@@ -12,6 +12,7 @@
 
 #include "realtime/gl/gl_context.hpp"
 #include "realtime/gl/shaders.hpp"
+#include "realtime/reversed_depth.hpp"
 #include "scene/lighting_kernel.hpp"
 
 namespace valo::realtime::gl {
@@ -168,6 +169,8 @@ void GlRasterizer::Impl::setUniforms() const {
   const auto loc = [&](const char* name) { return glGetUniformLocation(program, name); };
   const glm::mat4 clipFromWorld(scene.camera.clipFromWorld());
   glUniformMatrix4fv(loc("uClipFromWorld"), 1, GL_FALSE, glm::value_ptr(clipFromWorld));
+  const ReversedDepth depth = ReversedDepth::of(scene.camera);
+  glUniform2f(loc("uDepth"), float(depth.a), float(depth.b));
   glUniform3fv(loc("uEye"), 1, glm::value_ptr(glm::vec3(scene.camera.position)));
   glUniform3fv(loc("uBackground"), 1, glm::value_ptr(glm::vec3(scene.background)));
   const scene::PreparedLights<float> lights = scene::PreparedLights<float>::of(scene);
@@ -230,7 +233,9 @@ RasterResult GlRasterizer::render() const {
   glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
   glViewport(0, 0, m.width, m.height);
   glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
+  // Reversed depth (realtime/reversed_depth.hpp): clip z in [0, w], 1 at the near plane.
+  glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
+  glDepthFunc(GL_GREATER);
   glFrontFace(GL_CCW);
   glCullFace(GL_BACK);
   glDisable(GL_BLEND);
@@ -240,8 +245,8 @@ RasterResult GlRasterizer::render() const {
   const float none[4] = {0, 0, 0, 0}, noObject[4] = {-1, 0, 0, 0};
   if (m.options.aov)
     for (int i = 0; i < kAovTargets; ++i) glClearBufferfv(GL_COLOR, 1 + i, i == 1 ? noObject : none);
-  const float one = 1.0f;
-  glClearBufferfv(GL_DEPTH, 0, &one);
+  const float far = 0.0f;
+  glClearBufferfv(GL_DEPTH, 0, &far);
 
   glUseProgram(m.program);
   m.setUniforms();

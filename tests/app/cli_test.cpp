@@ -161,12 +161,6 @@ TEST(Cli, CompareWritesMetricsMapsAndGates) {
   EXPECT_EQ(valo("compare " + ref + " " + test + " --flip-exposures 3:1").code, 2);
 }
 
-TEST(Cli, UnbuiltSubcommandsSaySoAndExitTwo) {
-  const Result r = valo("stress -o /tmp/valo-stress");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("not implemented"), std::string::npos) << r.out;
-}
-
 TEST(Cli, DemoRunsTheDefaultSuiteAndSaysWhereTheReportIs) {
   const fs::path out = scratch("demo");
   fs::remove_all(out);

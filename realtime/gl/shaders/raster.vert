@@ -11,6 +11,7 @@ layout(location = 3) in vec3 aCorner;
 #endif
 
 uniform mat4 uClipFromWorld;
+uniform vec2 uDepth;  // reversed depth: z_clip = A + B w (realtime/reversed_depth.hpp)
 uniform vec3 uEye;
 
 smooth out float vViewDepth;  // w_clip, interpolated perspective-correctly: the view depth
@@ -31,6 +32,7 @@ INTERP out vec3 vCorner;
 
 void main() {
   gl_Position = uClipFromWorld * vec4(aPosition, 1.0);
+  gl_Position.z = uDepth.x + uDepth.y * gl_Position.w;
   vViewDepth = gl_Position.w;
   vNormal = aNormal;
 #if defined(SHADING_PHONG)

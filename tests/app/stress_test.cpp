@@ -1,0 +1,122 @@
+// valo stress: every adversarial configuration issue 8 names is in the report with its numbers,
+// through the reference, the software rasterizer and (where built) GL, and every case keeps the
+// bounds it states. The expected list is written here from the issue, not read from valo.
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/app/run_valo.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  return fs::temp_directory_path() / ("valo-stress-" + name + "-" + std::to_string(::getpid()));
+}
+
+nlohmann::json readJson(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+// Every frame rendered, NaN-free and within its case's bounds (the exit code says the same; this
+// checks the report's numbers against the report's bounds independently).
+void expectCaseHolds(const nlohmann::json& c, const std::set<std::string>& backends) {
+  const std::string name = c["name"];
+  EXPECT_TRUE(c["passed"].get<bool>()) << name << ": " << c["failures"].dump();
+  EXPECT_EQ(c["reference_non_finite"], 0) << name;
+  EXPECT_EQ(c["float_evaluation"]["non_finite"], 0) << name;
+  EXPECT_GT(c["float_evaluation"]["samples"].get<int>(), 100) << name;
+  std::set<std::string> seen;
+  for (const auto& r : c["realtime"]) {
+    ASSERT_FALSE(r.contains("error")) << name << ": " << r.dump();
+    seen.insert(r["backend"].get<std::string>());
+    EXPECT_EQ(r["non_finite"], 0) << name;
+    EXPECT_GT(r["interior"].get<int>(), 100) << name << ": too few pixels compared";
+    const double bound = c["bounds"]["realtime"], error = r["max_error"];
+    if (error > bound) {
+      EXPECT_LE(r["over_bound"].get<int>(), c["bounds"]["outliers"].get<int>()) << name;
+      EXPECT_LE(error, c["bounds"]["outlier_max"].get<double>()) << name;
+    }
+  }
+  EXPECT_EQ(seen, backends) << name;
+  if (c.contains("invariant_to"))
+    for (const auto& [k, v] : c["invariance"].items()) EXPECT_LE(v.get<double>(), c["bounds"]["invariance"].get<double>()) << name << " " << k;
+}
+
+std::set<std::string> builtBackends() {
+#ifdef VALO_HAS_GL
+  return {"soft", "gl"};
+#else
+  return {"soft"};
+#endif
+}
+
+TEST(Stress, EveryCaseOfTheIssueIsReportedAndKeepsItsBounds) {
+  const fs::path out = scratch("catalogue");
+  fs::remove_all(out);
+  const valo::test::Result r = valo::test::valo("stress --no-large -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json report = readJson(out / "stress.json");
+  EXPECT_EQ(report["schema"], "valo.stress/1");
+  EXPECT_TRUE(report["passed"].get<bool>());
+
+  std::set<std::string> names;
+  for (const auto& c : report["cases"]) {
+    names.insert(c["name"].get<std::string>());
+    expectCaseHolds(c, builtBackends());
+  }
+  for (const char* expected : {
+           "grazing-light-1e-07", "light-tangent", "light-behind", "view-to-horizon",               // N.L, N.V to 1e-7
+           "shininess-1", "shininess-10", "shininess-100", "shininess-1000", "shininess-10000",
+           "shininess-100000",                                                                       // pow underflow
+           "l-equals-minus-v", "l-nearly-minus-v",                                                   // |L + V| -> 0
+           "translated-10000", "translated-1e+06", "translated-1e+07", "scaled-0.0001", "scaled-10000",
+           "point-light-on-surface", "point-light-1e-9-above", "intensity-1e4",
+           "mesh-degenerate-and-sliver", "mesh-zero-normals", "mesh-non-unit-normals", "mesh-duplicate-vertices",
+           "near-far-1e6", "crossing-near-plane"})
+    EXPECT_TRUE(names.count(expected)) << "missing case " << expected;
+
+  // The grazing cases reach what they claim, measured on the reference's own samples.
+  for (const auto& c : report["cases"]) {
+    if (c["name"] == "grazing-light-1e-07") EXPECT_NEAR(c["min_n_dot_l"].get<double>(), 1e-7, 1e-9);
+    if (c["name"] == "view-to-horizon") EXPECT_LT(c["min_n_dot_v"].get<double>(), 1e-6);
+    // Camera-relative evaluation is what keeps the far cases exact: in world space the float
+    // evaluation would be far off.
+    if (c["name"] == "translated-1e+07") EXPECT_GT(c["float_evaluation"]["world_space_max_error"].get<double>(), 1e-2);
+  }
+  const std::set<std::string> categories = {"grazing", "shininess", "half-vector", "far-from-origin", "point-light", "hdr", "mesh", "depth"};
+  for (const std::string& category : categories) EXPECT_TRUE(report["worst"].contains(category)) << category;
+
+  std::ifstream md(out / "stress.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  for (const std::string& name : names) EXPECT_NE(text.find("| " + name + " |"), std::string::npos) << name << " not in stress.md";
+}
+
+#ifndef __SANITIZE_ADDRESS__  // ASan's shadow memory would be measured too
+TEST(Stress, TenMillionTrianglesStayWithinTheirMemoryBound) {
+  const fs::path out = scratch("large");
+  fs::remove_all(out);
+  const valo::test::Result r = valo::test::valo("stress --only mesh-10m-triangles -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json c = readJson(out / "stress.json")["cases"][0];
+  EXPECT_GT(c["triangles"].get<int>(), 9'900'000);
+  EXPECT_GT(c["peak_mib"].get<double>(), 0);
+  EXPECT_LE(c["peak_mib"].get<double>(), c["bounds"]["peak_mib"].get<double>());
+  expectCaseHolds(c, builtBackends());
+}
+#endif
+
+TEST(Stress, AnUnknownCaseIsBadInput) {
+  const valo::test::Result r = valo::test::valo("stress --only no-such-case -o " + scratch("unknown").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--only: no stress case or category is called 'no-such-case'"), std::string::npos) << r.out;
+}
+
+}  // namespace
