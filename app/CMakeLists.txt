@@ -2,7 +2,7 @@
 add_library(valo_backend realtime_backend.cpp)
 add_library(valo::backend ALIAS valo_backend)
 target_include_directories(valo_backend PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(valo_backend PUBLIC valo::realtime PRIVATE valo::options)
+target_link_libraries(valo_backend PUBLIC valo::realtime valo::reference PRIVATE valo::options)
 if(VALO_GL)
   target_link_libraries(valo_backend PRIVATE valo::realtime_gl)
 endif()

@@ -1,5 +1,6 @@
 #include "app/realtime_backend.hpp"
 
+#include <memory>
 #include <stdexcept>
 
 #ifdef VALO_HAS_GL
@@ -8,16 +9,22 @@
 
 namespace valo::app {
 
-RealtimeBackend makeBackend(const scene::Scene& scene, const realtime::RasterOptions& options, const std::string& backend) {
+FrameRenderer makeRenderer(const scene::Scene& scene, const realtime::RasterOptions& options, const std::string& backend) {
 #ifdef VALO_HAS_GL
   if (backend == "gl") {
     auto gl = std::make_shared<realtime::gl::GlRasterizer>(scene, options);
-    return {gl, [gl](scene::Image) { return gl->render(); }};
+    return [gl](scene::Image) { return gl->render(); };
   }
 #endif
   if (backend != "soft") throw std::runtime_error("this valo was built without the OpenGL backend");
   auto soft = std::make_shared<realtime::Rasterizer>(scene, options);
-  return {soft, [soft](scene::Image reuse) { return soft->render(std::move(reuse)); }};
+  return [soft](scene::Image reuse) { return soft->render(std::move(reuse)); };
+}
+
+reference::Surface techniqueSurface(realtime::Shading shading) {
+  return shading == realtime::Shading::Flat      ? reference::Surface::Flat
+         : shading == realtime::Shading::Gouraud ? reference::Surface::Gouraud
+                                                 : reference::Surface::Phong;
 }
 
 }  // namespace valo::app

@@ -105,12 +105,6 @@ FloatEvaluation evaluateInFloat(const scene::Scene& s, const reference::Referenc
   return f;
 }
 
-reference::Surface surfaceOf(realtime::Shading shading) {
-  return shading == realtime::Shading::Flat ? reference::Surface::Flat
-         : shading == realtime::Shading::Gouraud ? reference::Surface::Gouraud
-                                                 : reference::Surface::Phong;
-}
-
 // What a later case compares with when it must render as this one.
 struct Frames {
   scene::Image exact;
@@ -119,7 +113,7 @@ struct Frames {
 
 class Runner {
  public:
-  Runner(const StressOptions& options) : options_(options) {}
+  explicit Runner(const StressOptions& options) : options_(options) {}
 
   nlohmann::json run(const StressCase& c) {
     const auto start = Clock::now();
@@ -169,7 +163,7 @@ class Runner {
     std::size_t triangles = 0;
     for (const realtime::Shading technique : c.techniques) {
       reference::ReferenceOptions ro;
-      ro.surface = surfaceOf(technique);
+      ro.surface = app::techniqueSurface(technique);
       ro.segments = c.segments;
       const reference::Reference ray(c.scene, ro);
       const scene::Image rayImage = ray.render().image;
@@ -181,7 +175,7 @@ class Runner {
           realtime::RasterOptions o;
           o.shading = technique;
           o.segments = c.segments;
-          const realtime::RasterResult frame = app::makeBackend(c.scene, o, backend).render({});
+          const realtime::RasterResult frame = app::makeRenderer(c.scene, o, backend)({});
           triangles = std::max(triangles, frame.stats.triangles);
           reference::AgreementOptions ao;
           ao.budget = b.realtime;

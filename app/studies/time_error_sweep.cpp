@@ -98,8 +98,7 @@ nlohmann::json timeErrorSweep(const scene::Scene& scene, const SweepOptions& o, 
           options.shading = technique;
           options.segments = tessellation;
           try {
-            const app::RealtimeBackend b = app::makeBackend(s, options, backend);
-            const auto& frame = b.render;
+            const app::FrameRenderer frame = app::makeRenderer(s, options, backend);
             realtime::RasterResult r = frame({});  // warm-up: first-touch page faults, GL compilation
             std::map<std::string, std::vector<double>> stages;
             for (int i = 0; i < o.frames; ++i) {

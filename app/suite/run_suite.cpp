@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "app/frame_options.hpp"
+#include "app/realtime_backend.hpp"
 #include "app/suite/code_version.hpp"
 #include "app/suite/content_hash.hpp"
 #include "app/suite/results.hpp"
@@ -15,7 +16,6 @@
 #include "compare/error_histogram.hpp"
 #include "compare/heatmap.hpp"
 #include "realtime/rasterizer.hpp"
-#include "app/realtime_backend.hpp"
 #include "scene/atomic_file.hpp"
 #include "scene/error.hpp"
 #include "scene/image_io.hpp"
@@ -117,8 +117,7 @@ RealtimeFrame renderRealtime(const SuiteCase& c, int frames, const fs::path& out
   options.interpolation = r.interpolation;
   options.segments = r.tessellation;
   options.width = r.width, options.height = r.height;
-  const app::RealtimeBackend backend = app::makeBackend(c.scene->scene, options, r.backend);
-  const auto& frame = backend.render;
+  const app::FrameRenderer frame = app::makeRenderer(c.scene->scene, options, r.backend);
   app::StageTimes times;
   realtime::RasterResult result;
   for (int i = 0; i < frames; ++i) {

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "app/realtime_backend.hpp"
 #include "app/suite/content_hash.hpp"
 #include "compare/gate.hpp"
 #include "scene/error.hpp"
@@ -103,12 +104,6 @@ realtime::Shading shadingOf(const std::string& name) {
   return name == "flat" ? realtime::Shading::Flat : name == "gouraud" ? realtime::Shading::Gouraud : realtime::Shading::Phong;
 }
 
-reference::Surface surfaceOf(realtime::Shading s) {
-  return s == realtime::Shading::Flat      ? reference::Surface::Flat
-         : s == realtime::Shading::Gouraud ? reference::Surface::Gouraud
-                                           : reference::Surface::Phong;
-}
-
 }  // namespace
 
 const char* interpolationName(realtime::Interpolation interpolation) {
@@ -187,7 +182,7 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
                                            tessellation ? fmt::format(".t{}", tessellation) : "", r.width, r.height);
                 for (const std::string& against : m.against) {
                   c.againstSame = against == "same";
-                  c.against = c.againstSame ? surfaceOf(r.technique) : reference::Surface::Exact;
+                  c.against = c.againstSame ? app::techniqueSurface(r.technique) : reference::Surface::Exact;
                   c.gate = gateFor(m, technique, against);
                   c.id = fmt::format("{}.vs-{}", c.realtimeId, against);
                   if (!ids.insert(c.id).second)

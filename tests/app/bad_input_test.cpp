@@ -2,7 +2,6 @@
 // the file (and the key, term or option) and what is wrong — and a failed run loses nothing.
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -20,7 +19,7 @@ using valo::test::valo;
 fs::path kDir;
 
 void useFolder(const std::string& name) {
-  kDir = fs::temp_directory_path() / ("valo-bad-input-" + std::to_string(::getpid())) / name;
+  kDir = valo::test::scratchPath("bad-input") / name;
   fs::remove_all(kDir);
   fs::create_directories(kDir);
 }

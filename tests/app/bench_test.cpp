@@ -14,7 +14,7 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(Bench, SweepReportsEveryPointWithAParetoFrontierAndCheapestAnswersThatCheckOut) {
-  const fs::path out = fs::temp_directory_path() / ("valo-bench-" + std::to_string(::getpid()));
+  const fs::path out = valo::test::scratchPath("bench");
   fs::remove_all(out);
   const valo::test::Result r =
       valo::test::valo("bench " + std::string(VALO_DATA_DIR) + "/scenes/thesis-sphere.json -o " + out.string() +

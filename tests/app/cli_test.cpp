@@ -4,7 +4,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -20,11 +19,7 @@ using valo::test::valo;
 
 const std::string kData = VALO_DATA_DIR;
 
-// A path of this process's own under the temporary folder (ctest runs tests in parallel
-// processes, and two builds' test runs may overlap).
-fs::path scratch(const std::string& name) {
-  return fs::temp_directory_path() / ("valo-cli-" + std::to_string(::getpid()) + "-" + name);
-}
+fs::path scratch(const std::string& name) { return valo::test::scratchPath("cli-" + name); }
 
 TEST(Cli, HelpAndVersionSucceed) {
   EXPECT_EQ(valo("--help").code, 0);

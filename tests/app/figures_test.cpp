@@ -15,7 +15,7 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
-  const fs::path out = fs::temp_directory_path() / ("valo-figures-" + std::to_string(::getpid()));
+  const fs::path out = valo::test::scratchPath("figures");
   fs::remove_all(out);
   const valo::test::Result r = valo::test::valo("figures --data " + std::string(VALO_DATA_DIR) + " -o " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;

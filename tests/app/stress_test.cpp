@@ -5,8 +5,6 @@
 #include <fstream>
 #include <set>
 
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -16,9 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
-  return fs::temp_directory_path() / ("valo-stress-" + name + "-" + std::to_string(::getpid()));
-}
+fs::path scratch(const std::string& name) { return valo::test::scratchPath("stress-" + name); }
 
 nlohmann::json readJson(const fs::path& file) {
   std::ifstream in(file);
@@ -46,8 +42,10 @@ void expectCaseHolds(const nlohmann::json& c, const std::set<std::string>& backe
     }
   }
   EXPECT_EQ(seen, backends) << name;
-  if (c.contains("invariant_to"))
-    for (const auto& [k, v] : c["invariance"].items()) EXPECT_LE(v.get<double>(), c["bounds"]["invariance"].get<double>()) << name << " " << k;
+  if (c.contains("invariant_to")) {
+    for (const auto& [k, v] : c["invariance"].items())
+      EXPECT_LE(v.get<double>(), c["bounds"]["invariance"].get<double>()) << name << " " << k;
+  }
 }
 
 std::set<std::string> builtBackends() {
@@ -85,11 +83,15 @@ TEST(Stress, EveryCaseOfTheIssueIsReportedAndKeepsItsBounds) {
 
   // The grazing cases reach what they claim, measured on the reference's own samples.
   for (const auto& c : report["cases"]) {
-    if (c["name"] == "grazing-light-1e-07") EXPECT_NEAR(c["min_n_dot_l"].get<double>(), 1e-7, 1e-9);
-    if (c["name"] == "view-to-horizon") EXPECT_LT(c["min_n_dot_v"].get<double>(), 1e-6);
-    // Camera-relative evaluation is what keeps the far cases exact: in world space the float
-    // evaluation would be far off.
-    if (c["name"] == "translated-1e+07") EXPECT_GT(c["float_evaluation"]["world_space_max_error"].get<double>(), 1e-2);
+    if (c["name"] == "grazing-light-1e-07") {
+      EXPECT_NEAR(c["min_n_dot_l"].get<double>(), 1e-7, 1e-9);
+    } else if (c["name"] == "view-to-horizon") {
+      EXPECT_LT(c["min_n_dot_v"].get<double>(), 1e-6);
+    } else if (c["name"] == "translated-1e+07") {
+      // Camera-relative evaluation is what keeps the far cases exact: in world space the float
+      // evaluation would be far off.
+      EXPECT_GT(c["float_evaluation"]["world_space_max_error"].get<double>(), 1e-2);
+    }
   }
   const std::set<std::string> categories = {"grazing", "shininess", "half-vector", "far-from-origin", "point-light", "hdr", "mesh", "depth"};
   for (const std::string& category : categories) EXPECT_TRUE(report["worst"].contains(category)) << category;

@@ -21,7 +21,7 @@ const std::string kData = VALO_DATA_DIR;
 
 // A folder of its own per test (ctest runs tests in parallel processes).
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("valo-suite-test-" + name + "-" + std::to_string(::getpid()));
+  const fs::path dir = valo::test::scratchPath("suite-" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
