@@ -14,6 +14,7 @@
 
 #include "realtime/clipper.hpp"
 #include "realtime/fixed_point.hpp"
+#include "realtime/lighting_lanes.hpp"
 #include "realtime/reversed_depth.hpp"
 #include "scene/lighting_kernel.hpp"
 
@@ -27,18 +28,10 @@ using Terms = LightingTerms<float>;
 double msSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
 
 constexpr int kTile = 64;               // screen tiles of 64 x 64 pixels
-constexpr int kLanes = 8;               // pixels rasterized at once
-
-// SIMD lanes through the compiler's vector extensions (GCC, Clang): the compiler maps them onto
-// the target's vector registers, or splits them where those are narrower.
-using I64x = std::int64_t __attribute__((vector_size(8 * kLanes)));
-using I32x = std::int32_t __attribute__((vector_size(4 * kLanes)));
-using F32x = float __attribute__((vector_size(4 * kLanes)));
+static_assert(kTile % kLanes == 0);
 struct I64s {
   std::int64_t x, y, z;
 };
-constexpr I64x kLaneIndex64 = {0, 1, 2, 3, 4, 5, 6, 7};
-constexpr F32x kLaneIndexF = {0, 1, 2, 3, 4, 5, 6, 7};
 constexpr std::size_t kChunk = 1 << 14; // triangles per setup task; bins keep chunk order
 // Guard band: vertices up to this many viewports away need no clipping (x, y <= G w in clip
 // space); at 16384 px images it keeps fixed-point coordinates below 2^36 and edge products below 2^63.
@@ -66,6 +59,7 @@ struct SetupTriangle {
 struct ObjectDraw {
   scene::Mesh mesh;  // world space
   scene::MaterialT<float> material;
+  LaneMaterial lane{material};
   glm::vec3 kd;
   // Per frame: clip-space vertices, and the lighting terms the technique needs.
   mutable std::vector<glm::dvec4> clip;
@@ -101,10 +95,16 @@ struct Rasterizer::Impl {
   std::unique_ptr<tbb::task_arena> arena;
 
   void vertexStage() const;
-  Chunk setupChunk(std::uint32_t object, std::size_t first, std::size_t last) const;
+  // Per frame, kept between frames so that their storage is reused: a fresh 1M-triangle frame
+  // would spend more time in page faults than in setup.
+  mutable std::vector<Chunk> chunks;
+
+  void setupChunk(std::uint32_t object, std::size_t first, std::size_t last, Chunk& chunk) const;
   Terms flatTerms(const ObjectDraw& o, std::uint32_t triangle) const;
   template <Shading S, bool Perspective, typename Kernel>
-  void drawTile(int tile, const std::vector<Chunk>& chunks, scene::Image& image, std::uint32_t* writes, double& rasterMs, double& shadeMs) const;
+  void drawTile(int tile, scene::Image& image, std::uint32_t* writes, double& rasterMs, double& shadeMs) const;
+  template <Shading S, bool Perspective, typename Kernel>
+  void shadeSpan(const SetupTriangle* const* visible, int count, int x, int y, float* out, int stride) const;
 };
 
 Rasterizer::Rasterizer(const scene::Scene& s, const RasterOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -124,6 +124,7 @@ Rasterizer::Rasterizer(const scene::Scene& s, const RasterOptions& options) : im
       const scene::Object& object = m.scene.objects[i];
       m.objects[i].mesh = scene::objectMesh(object, options.segments);
       m.objects[i].material = object.material.cast<float>();
+      m.objects[i].lane = LaneMaterial(m.objects[i].material);
       m.objects[i].kd = glm::vec3(object.material.kd);
     });
   });
@@ -170,9 +171,10 @@ Terms Rasterizer::Impl::flatTerms(const ObjectDraw& o, std::uint32_t triangle) c
   });
 }
 
-Chunk Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::size_t last) const {
+void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::size_t last, Chunk& chunk) const {
   const ObjectDraw& o = objects[object];
-  Chunk chunk;
+  chunk.triangles.clear();
+  chunk.backCulled = chunk.frustumCulled = chunk.clipped = 0;
   const double W = width, H = height;
   const ReversedDepth depth = ReversedDepth::of(scene.camera);
   const auto emit = [&](const glm::dvec4 (&clip)[3], const glm::dvec3 (&bary)[3], std::uint32_t triangle) {
@@ -216,18 +218,14 @@ Chunk Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std:
     const double area2 = edgeAt(0, 1, sx[2], sy[2]);
     if (!(area2 != 0)) return ++chunk.frustumCulled, void();
     const int next[3] = {1, 2, 0}, prev[3] = {2, 0, 1};
-    for (int k = 0; k < 3; ++k) {
-      const int a = next[k], b = prev[k];
-      t.lambda0[k] = float(edgeAt(a, b, cx, cy) / area2);
-      t.lambdaDx[k] = float(-(sy[b] - sy[a]) / area2);
-      t.lambdaDy[k] = float((sx[b] - sx[a]) / area2);
-    }
+    const double inverseArea = 1.0 / area2;  // one division: setup is most of a 1M-triangle frame
     double z0 = 0, zDx = 0, zDy = 0;
     for (int k = 0; k < 3; ++k) {
       const int a = next[k], b = prev[k];
-      z0 += z[k] * edgeAt(a, b, cx, cy) / area2;
-      zDx += z[k] * -(sy[b] - sy[a]) / area2;
-      zDy += z[k] * (sx[b] - sx[a]) / area2;
+      const double l0 = edgeAt(a, b, cx, cy) * inverseArea, lx = -(sy[b] - sy[a]) * inverseArea,
+                   ly = (sx[b] - sx[a]) * inverseArea;
+      t.lambda0[k] = float(l0), t.lambdaDx[k] = float(lx), t.lambdaDy[k] = float(ly);
+      z0 += z[k] * l0, zDx += z[k] * lx, zDy += z[k] * ly;
     }
     t.z0 = float(z0), t.zDx = float(zDx), t.zDy = float(zDy);
     t.object = object;
@@ -275,11 +273,10 @@ Chunk Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std:
   std::vector<std::uint32_t> fill(chunk.binStart.begin(), chunk.binStart.end() - 1);
   for (std::uint32_t i = 0; i < chunk.triangles.size(); ++i)
     forTiles(chunk.triangles[i], [&](std::size_t tile) { chunk.binTriangles[fill[tile]++] = i; });
-  return chunk;
 }
 
 template <Shading S, bool Perspective, typename Kernel>
-void Rasterizer::Impl::drawTile(int tile, const std::vector<Chunk>& chunks, scene::Image& image, std::uint32_t* writes, double& rasterMs, double& shadeMs) const {
+void Rasterizer::Impl::drawTile(int tile, scene::Image& image, std::uint32_t* writes, double& rasterMs, double& shadeMs) const {
   const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
   const int tx1 = std::min(width, tx0 + kTile) - 1, ty1 = std::min(height, ty0 + kTile) - 1;
   // Rows padded by one SIMD span, so a span starting at the tile's last pixel stays in its row.
@@ -349,84 +346,142 @@ void Rasterizer::Impl::drawTile(int tile, const std::vector<Chunk>& chunks, scen
   const auto shadeStart = Clock::now();
   rasterMs += std::chrono::duration<double, std::milli>(shadeStart - rasterStart).count();
 
-  // Per-pixel stage: each visible pixel shaded once (visibility first).
-  const glm::vec3 eye(scene.camera.position), background(scene.background);
+  // Per-pixel stage: each visible pixel shaded once (visibility first), kLanes pixels at a time.
   const int stride = image.channelCount();
-  for (int y = ty0; y <= ty1; ++y)
-    for (int x = tx0; x <= tx1; ++x) {
-      float* px = image.row(y) + std::size_t(x) * stride;
-      const SetupTriangle* t = visible[(y - ty0) * kRow + (x - tx0)];
-      if (!t) {
-        px[0] = background.x, px[1] = background.y, px[2] = background.z, px[3] = 0;
-        if (options.aov) std::fill(px + 4, px + stride, 0.0f), px[8] = -1;
-        continue;
-      }
-      const ObjectDraw& o = objects[t->object];
-      const glm::uvec3 tri = o.mesh.triangles[t->triangle];
-      // Screen-space barycentrics at the pixel centre, from the unsnapped vertices.
-      const float dx = float(x - t->x0), dy = float(y - t->y0);
-      glm::vec3 lambda;
-      float viewDepth;
-      {
-        // Perspective-correct weights (GL 4.6 eq. 14.9): lambda_i / w_i, normalized. A centre
-        // covered by the snapped triangle may lie just outside the unsnapped one; its weights
-        // are clamped onto the triangle (as GL's `centroid` moves a sample inside) rather than
-        // extrapolated, which near a horizon, where 1/256 px spans a vast depth range, would
-        // give values the surface never takes (valo stress, view-to-horizon).
-        const glm::vec3 l = glm::max(t->lambdaAt(dx, dy), glm::vec3(0));
-        const glm::vec3 q(l.x * t->invW[0], l.y * t->invW[1], l.z * t->invW[2]);
-        const float qs = q.x + q.y + q.z;
-        viewDepth = 1.0f / qs;
-        lambda = Perspective ? q / qs : l / (l.x + l.y + l.z);
-      }
-      const glm::vec3 beta = lambda.x * t->bary[0] + lambda.y * t->bary[1] + lambda.z * t->bary[2];
-      const glm::vec3 N = glm::normalize(beta.x * o.mesh.normals[tri.x] + beta.y * o.mesh.normals[tri.y] + beta.z * o.mesh.normals[tri.z]);
-      Terms terms;
-      glm::vec3 colour;
-      glm::vec3 shadingNormal = N;
-      if constexpr (S == Shading::Phong) {
-        const glm::vec3 P = beta.x * o.mesh.positions[tri.x] + beta.y * o.mesh.positions[tri.y] + beta.z * o.mesh.positions[tri.z];
-        terms = Kernel::shade(lights, o.material, P, N, glm::normalize(eye - P));
-        colour = terms.total();
-      } else if constexpr (S == Shading::Gouraud) {
-        const Terms &a = o.vertexTerms[tri.x], &b = o.vertexTerms[tri.y], &c = o.vertexTerms[tri.z];
-        terms.ambient = beta.x * a.ambient + beta.y * b.ambient + beta.z * c.ambient;
-        terms.diffuse = beta.x * a.diffuse + beta.y * b.diffuse + beta.z * c.diffuse;
-        terms.specular = beta.x * a.specular + beta.y * b.specular + beta.z * c.specular;
-        colour = terms.total();
-      } else if constexpr (S == Shading::Flat) {
-        terms = t->flat;
-        colour = terms.total();
-        const glm::vec3 a = o.mesh.positions[tri.x];
-        const glm::vec3 n = glm::cross(o.mesh.positions[tri.y] - a, o.mesh.positions[tri.z] - a);
-        shadingNormal = glm::length(n) > 0 ? glm::normalize(n) : glm::vec3(0);
-      } else if constexpr (S == Shading::Unlit) {
-        colour = o.kd;  // the thesis' figure 3
-      } else {
-        // Wireframe (the thesis' figure 1): k_d on pixels within half a pixel of one of the
-        // original triangle's edges (beta_i = 0), the background elsewhere.
-        const auto betaAt = [&](float ox, float oy) {
-          glm::vec3 l = t->lambdaAt(dx + ox, dy + oy);
-          if constexpr (Perspective) {
-            l *= glm::vec3(t->invW[0], t->invW[1], t->invW[2]);
-            l /= l.x + l.y + l.z;
-          }
-          return l.x * t->bary[0] + l.y * t->bary[1] + l.z * t->bary[2];
-        };
-        const glm::vec3 gx = betaAt(1, 0) - beta, gy = betaAt(0, 1) - beta;
-        float distance = INFINITY;
-        for (int i = 0; i < 3; ++i) distance = std::min(distance, beta[i] / std::max(1e-20f, std::hypot(gx[i], gy[i])));
-        colour = distance < 0.5f ? o.kd : background;
-      }
-      px[0] = colour.x, px[1] = colour.y, px[2] = colour.z, px[3] = 1;
-      if (options.aov) {
-        px[4] = viewDepth;
-        px[5] = shadingNormal.x, px[6] = shadingNormal.y, px[7] = shadingNormal.z;
-        px[8] = float(t->object);
-        for (int c = 0; c < 3; ++c) px[9 + c] = terms.ambient[c], px[12 + c] = terms.diffuse[c], px[15 + c] = terms.specular[c];
-      }
-    }
+  for (int y = ty0; y <= ty1; ++y) {
+    const SetupTriangle* const* row = visible + (y - ty0) * kRow;
+    float* out = image.row(y);
+    for (int x = tx0; x <= tx1; x += kLanes)
+      shadeSpan<S, Perspective, Kernel>(row + (x - tx0), std::min(kLanes, tx1 - x + 1), x, y, out + std::size_t(x) * stride, stride);
+  }
   shadeMs += msSince(shadeStart);
+}
+
+template <Shading S, bool Perspective, typename Kernel>
+void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count, int x, int y, float* out, int stride) const {
+  I64x triangle;  // each lane's SetupTriangle*, 0 for the background
+  std::memcpy(&triangle, visible, sizeof triangle);
+  I64x pending = (triangle != 0) & (kLaneIndex64 < count);
+  const Vec3x eye = splat(glm::vec3(scene.camera.position));
+  Vec3x colour = splat(glm::vec3(scene.background)), normal{};
+  TermsX terms;
+  F32x viewDepth{}, object = F32x{} - 1.0f;
+  Vec3x position{}, interpolated{};  // Phong: each lane's P and (unnormalized) N
+  I32x objectIndex{};
+  // Once per triangle among the lanes: with broadcast triangle data, as many passes as the span
+  // holds triangles (one inside a large triangle, up to kLanes on a dense mesh).
+  while (anyLane(__builtin_convertvector(pending, I32x))) {
+    int first = 0;
+    while (!pending[first]) ++first;
+    const I64x wide = pending & (triangle == triangle[first]);
+    pending &= ~wide;
+    const I32x mine = __builtin_convertvector(wide, I32x);
+    const auto& t = *reinterpret_cast<const SetupTriangle*>(triangle[first]);
+    const ObjectDraw& o = objects[t.object];
+    const glm::uvec3 tri = o.mesh.triangles[t.triangle];
+    // Screen-space barycentrics at the pixel centres, from the unsnapped vertices.
+    const F32x dx = float(x - t.x0) + kLaneIndexF;
+    const float dy = float(y - t.y0);
+    const auto lambdaAt = [&](F32x ox, float oy) {
+      return Vec3x{(t.lambda0.x + ox * t.lambdaDx.x) + oy * t.lambdaDy.x, (t.lambda0.y + ox * t.lambdaDx.y) + oy * t.lambdaDy.y,
+                   (t.lambda0.z + ox * t.lambdaDx.z) + oy * t.lambdaDy.z};
+    };
+    const auto weighted = [&](const Vec3x& l) { return Vec3x{l.x * t.invW[0], l.y * t.invW[1], l.z * t.invW[2]}; };
+    const auto baryOf = [&](const Vec3x& l) {
+      return splat(t.bary[0]) * l.x + splat(t.bary[1]) * l.y + splat(t.bary[2]) * l.z;
+    };
+    // Perspective-correct weights (GL 4.6 eq. 14.9): lambda_i / w_i, normalized. A centre covered
+    // by the snapped triangle may lie just outside the unsnapped one; its weights are clamped onto
+    // the triangle (as GL's `centroid` moves a sample inside) rather than extrapolated, which near
+    // a horizon, where 1/256 px spans a vast depth range, would give values the surface never takes
+    // (valo stress, view-to-horizon).
+    Vec3x l = lambdaAt(dx, dy);
+    l = {l.x < 0.0f ? F32x{} : l.x, l.y < 0.0f ? F32x{} : l.y, l.z < 0.0f ? F32x{} : l.z};
+    const Vec3x q = weighted(l);
+    const F32x qs = q.x + q.y + q.z;
+    const Vec3x lambda = Perspective ? q / qs : l / (l.x + l.y + l.z);
+    const Vec3x beta = baryOf(lambda);
+    const auto interpolate = [&](const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+      return splat(a) * beta.x + splat(b) * beta.y + splat(c) * beta.z;
+    };
+    const Vec3x n = interpolate(o.mesh.normals[tri.x], o.mesh.normals[tri.y], o.mesh.normals[tri.z]);
+    TermsX tt;
+    Vec3x c;
+    if constexpr (S == Shading::Phong) {  // lit below, once per object
+      position = select(mine, interpolate(o.mesh.positions[tri.x], o.mesh.positions[tri.y], o.mesh.positions[tri.z]), position);
+      interpolated = select(mine, n, interpolated);
+      objectIndex = mine ? std::int32_t(t.object) : objectIndex;
+    } else if constexpr (S == Shading::Gouraud) {
+      const Terms &a = o.vertexTerms[tri.x], &b = o.vertexTerms[tri.y], &d = o.vertexTerms[tri.z];
+      tt = {interpolate(a.ambient, b.ambient, d.ambient), interpolate(a.diffuse, b.diffuse, d.diffuse),
+            interpolate(a.specular, b.specular, d.specular)};
+      c = tt.ambient + tt.diffuse + tt.specular;
+    } else if constexpr (S == Shading::Flat) {
+      tt = {splat(t.flat.ambient), splat(t.flat.diffuse), splat(t.flat.specular)};
+      c = tt.ambient + tt.diffuse + tt.specular;
+    } else if constexpr (S == Shading::Unlit) {
+      c = splat(o.kd);  // the thesis' figure 3
+    } else {
+      // Wireframe (the thesis' figure 1): k_d on pixels within half a pixel of one of the original
+      // triangle's edges (beta_i = 0), the background elsewhere.
+      const auto betaAt = [&](float ox, float oy) {
+        Vec3x lo = lambdaAt(dx + ox, dy + oy);
+        if constexpr (Perspective) {
+          lo = weighted(lo);
+          lo = lo / (lo.x + lo.y + lo.z);
+        }
+        return baryOf(lo);
+      };
+      const Vec3x gx = betaAt(1, 0) - beta, gy = betaAt(0, 1) - beta;
+      F32x distance = F32x{} + INFINITY;
+      for (int i = 0; i < kLanes; ++i)
+        for (int k = 0; k < 3; ++k) {
+          const float g = std::max(1e-20f, std::hypot(component(gx, k)[i], component(gy, k)[i]));
+          distance[i] = std::min(distance[i], component(beta, k)[i] / g);
+        }
+      c = select(distance < 0.5f, splat(o.kd), splat(glm::vec3(scene.background)));
+    }
+    if constexpr (S != Shading::Phong) colour = select(mine, c, colour);
+    if (options.aov) {
+      Vec3x shadingNormal = normalize(n);
+      if constexpr (S == Shading::Flat) {
+        const glm::vec3 a = o.mesh.positions[tri.x];
+        const glm::vec3 face = glm::cross(o.mesh.positions[tri.y] - a, o.mesh.positions[tri.z] - a);
+        shadingNormal = splat(glm::length(face) > 0 ? glm::normalize(face) : glm::vec3(0));
+      }
+      normal = select(mine, shadingNormal, normal);
+      if constexpr (S != Shading::Phong) terms = select(mine, tt, terms);
+      viewDepth = mine ? 1.0f / qs : viewDepth;
+      object = mine ? F32x{} + float(t.object) : object;
+    }
+  }
+  const I32x covered = __builtin_convertvector(triangle != 0, I32x);
+  if constexpr (S == Shading::Phong) {
+    // Per-pixel lighting (lighting_lanes.hpp), once per object among the lanes (one, but at an
+    // object's silhouette).
+    const Vec3x N = normalize(interpolated), V = normalize(eye - position);
+    I32x unlit = covered;
+    while (anyLane(unlit)) {
+      int first = 0;
+      while (!unlit[first]) ++first;
+      const I32x mine = unlit & (objectIndex == objectIndex[first]);
+      unlit &= ~mine;
+      const TermsX tt = shadeLanes<Kernel>(lights, objects[std::size_t(objectIndex[first])].lane, position, N, V);
+      colour = select(mine, tt.ambient + tt.diffuse + tt.specular, colour);
+      terms = select(mine, tt, terms);
+    }
+  }
+  for (int i = 0; i < count; ++i) {
+    float* px = out + std::size_t(i) * stride;
+    px[0] = colour.x[i], px[1] = colour.y[i], px[2] = colour.z[i], px[3] = covered[i] ? 1.0f : 0.0f;
+    if (!options.aov) continue;
+    px[4] = viewDepth[i];
+    px[5] = normal.x[i], px[6] = normal.y[i], px[7] = normal.z[i];
+    px[8] = object[i];
+    px[9] = terms.ambient.x[i], px[10] = terms.ambient.y[i], px[11] = terms.ambient.z[i];
+    px[12] = terms.diffuse.x[i], px[13] = terms.diffuse.y[i], px[14] = terms.diffuse.z[i];
+    px[15] = terms.specular.x[i], px[16] = terms.specular.y[i], px[17] = terms.specular.z[i];
+  }
 }
 
 RasterResult Rasterizer::render(scene::Image reuse) const {
@@ -453,10 +508,11 @@ RasterResult Rasterizer::render(scene::Image reuse) const {
       stats.triangles += m.objects[i].mesh.triangleCount();
       for (std::size_t first = 0; first < m.objects[i].mesh.triangleCount(); first += kChunk) ranges.emplace_back(i, first);
     }
-    std::vector<Chunk> chunks(ranges.size());
+    std::vector<Chunk>& chunks = m.chunks;
+    chunks.resize(ranges.size());
     tbb::parallel_for(std::size_t(0), ranges.size(), [&](std::size_t c) {
       const auto [object, first] = ranges[c];
-      chunks[c] = m.setupChunk(object, first, std::min(first + kChunk, m.objects[object].mesh.triangleCount()));
+      m.setupChunk(object, first, std::min(first + kChunk, m.objects[object].mesh.triangleCount()), chunks[c]);
     });
     for (const Chunk& c : chunks) {
       stats.backCulled += c.backCulled, stats.frustumCulled += c.frustumCulled, stats.clipped += c.clipped;
@@ -484,9 +540,9 @@ RasterResult Rasterizer::render(scene::Image reuse) const {
       constexpr Shading S = decltype(shading)::value;
       using Kernel = decltype(kernel);
       if (perspective)
-        run([&](int tile, double& r, double& s) { m.drawTile<S, true, Kernel>(tile, chunks, result.image, writes, r, s); });
+        run([&](int tile, double& r, double& s) { m.drawTile<S, true, Kernel>(tile, result.image, writes, r, s); });
       else
-        run([&](int tile, double& r, double& s) { m.drawTile<S, false, Kernel>(tile, chunks, result.image, writes, r, s); });
+        run([&](int tile, double& r, double& s) { m.drawTile<S, false, Kernel>(tile, result.image, writes, r, s); });
     };
     using Unused = scene::LightingKernel<scene::LightingModel::Phong, true, true, scene::LightSet::Mixed>;
     switch (m.options.shading) {

@@ -60,6 +60,8 @@ struct PreparedLights {
 template <LightingModel M, bool Specular, bool Ambient, LightSet S>
 struct LightingKernel {
   static constexpr LightingModel model = M;
+  static constexpr bool specular = Specular, ambient = Ambient;
+  static constexpr LightSet lightSet = S;
 
   template <typename T>
   static LightingTerms<T> shade(const PreparedLights<T>& lights, const MaterialT<T>& material, const Vec3<T>& P,
