@@ -4,6 +4,8 @@
 // vectorizes), Rec. 709 luminance, and each pixel's mask from the two coverage channels.
 
 #include <array>
+#include <bit>
+#include <cstring>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -27,12 +29,26 @@ const char* channelName(Channel channel);
 
 // Calls run(x0, x1, mask) for each maximal run [x0, x1) of one mask in a row of n pixels: a row
 // of an object on a background has a handful, and each is processed with no per-pixel branch.
+// The end of a run is found eight masks at a time (the first byte that differs from the run's).
+static_assert(std::endian::native == std::endian::little, "forEachMaskRun reads masks as little-endian words");
 template <class Run>
 void forEachMaskRun(const Mask* row, int n, Run run) {
   for (int x0 = 0; x0 < n;) {
+    const Mask mask = row[x0];
+    const std::uint64_t repeated = 0x0101010101010101ull * std::uint8_t(mask);
     int x1 = x0 + 1;
-    while (x1 < n && row[x1] == row[x0]) ++x1;
-    run(x0, x1, row[x0]);
+    for (; x1 + 8 <= n; x1 += 8) {
+      std::uint64_t word;
+      std::memcpy(&word, row + x1, sizeof word);
+      if (const std::uint64_t differs = word ^ repeated) {
+        // Little-endian: the lowest set byte is the first pixel of another mask.
+        x1 += std::countr_zero(differs) / 8;
+        break;
+      }
+    }
+    if (x1 + 8 > n)
+      while (x1 < n && row[x1] == mask) ++x1;
+    run(x0, x1, mask);
     x0 = x1;
   }
 }

@@ -1,5 +1,6 @@
 #include "compare/ssim.hpp"
 
+#include <array>
 #include <cmath>
 #include <algorithm>
 #include <limits>
@@ -29,32 +30,47 @@ Window window() {
 }
 
 // Per thread, reused across bands: a ring of the horizontal pass's last 11 rows (means and second
-// moments of both images), small enough to stay in cache, and one row of SSIM values.
+// moments of both images), small enough to stay in cache, one row of SSIM values, and one input
+// row's x, y, x², y² and xy in double (products of floats are exact in double, so forming them
+// once per pixel instead of once per tap changes nothing).
 constexpr int kTaps = 2 * kRadius + 1;
 struct BandBuffers {
   std::array<std::vector<double>, 5> ring;  // [plane][slot * n + column]
   std::array<std::vector<double>, 5> sums;  // one output row of each plane's vertical sums
+  std::array<std::vector<double>, 5> input;
   std::vector<double> ssim;
   void size(std::size_t n) {
     for (auto& v : ring) v.resize(kTaps * n);
     for (auto& v : sums) v.resize(n);
+    for (auto& v : input) v.resize(n + kTaps - 1);
     ssim.resize(n);
   }
   double* slot(int plane, int row, std::size_t n) { return ring[std::size_t(plane)].data() + std::size_t(row % kTaps) * n; }
 };
 
-// The window's horizontal sums of x, y, x², y² and xy at each of n output columns (the k loop is
-// unrolled: the loop over columns vectorizes).
-void horizontal(const float* __restrict x, const float* __restrict y, const Window& g, int n, double* __restrict sx,
-                double* __restrict sy, double* __restrict sxx, double* __restrict syy, double* __restrict sxy) {
-  for (int c = 0; c < n; ++c) {
-    double ax = 0, ay = 0, axx = 0, ayy = 0, axy = 0;
-#pragma GCC unroll 11
-    for (int k = 0; k < kTaps; ++k) {
-      const double a = x[c + k], b = y[c + k];
-      ax += g[k] * a, ay += g[k] * b, axx += g[k] * (a * a), ayy += g[k] * (b * b), axy += g[k] * (a * b);
-    }
-    sx[c] = ax, sy[c] = ay, sxx[c] = axx, syy[c] = ayy, sxy[c] = axy;
+// The window is symmetric: tap k and tap 10 - k share a weight, so each pair is added before it
+// is weighted (six products per output instead of eleven). `at(k)` is tap k's value.
+template <class At>
+double weighted(const Window& g, At at) {
+  double sum = g[kRadius] * at(kRadius);
+#pragma GCC unroll 5
+  for (int k = 0; k < kRadius; ++k) sum += g[k] * (at(k) + at(kTaps - 1 - k));
+  return sum;
+}
+
+// The window's horizontal sums of x, y, x², y² and xy at each of n output columns.
+void horizontal(BandBuffers& buf, const float* __restrict x, const float* __restrict y, const Window& g, int n,
+                const std::array<double*, 5>& out) {
+  double* __restrict in[5];
+  for (int p = 0; p < 5; ++p) in[p] = buf.input[std::size_t(p)].data();
+  for (int c = 0; c < n + kTaps - 1; ++c) {
+    const double a = x[c], b = y[c];
+    in[0][c] = a, in[1][c] = b, in[2][c] = a * a, in[3][c] = b * b, in[4][c] = a * b;
+  }
+  for (int p = 0; p < 5; ++p) {
+    const double* __restrict v = in[p];
+    double* __restrict o = out[std::size_t(p)];
+    for (int c = 0; c < n; ++c) o[c] = weighted(g, [&](int k) { return v[c + k]; });
   }
 }
 
@@ -63,12 +79,7 @@ void horizontal(const float* __restrict x, const float* __restrict y, const Wind
 void vertical(BandBuffers& buf, int plane, int top, int n, int c0, int c1, const Window& g, double* __restrict out) {
   std::array<const double*, kTaps> rows;
   for (int k = 0; k < kTaps; ++k) rows[std::size_t(k)] = buf.slot(plane, top + k, std::size_t(n));
-  for (int c = c0; c < c1; ++c) {
-    double sum = 0;
-#pragma GCC unroll 11
-    for (int k = 0; k < kTaps; ++k) sum += g[k] * rows[k][c];
-    out[c] = sum;
-  }
+  for (int c = c0; c < c1; ++c) out[c] = weighted(g, [&](int k) { return rows[std::size_t(k)][c]; });
 }
 
 // The SSIM of each window from its means and second moments (eq. 13).
@@ -136,8 +147,9 @@ std::array<SsimMean, 4> meanSsim(const ImagePair& pair) {
     auto addRow = [&](int r) {  // the horizontal pass of input row r into its ring slot
       if (c1 <= c0) return;
       const std::size_t in = std::size_t(r) * w + c0;
-      horizontal(x + in, y + in, g, c1 - c0, buf.slot(0, r, n) + c0, buf.slot(1, r, n) + c0, buf.slot(2, r, n) + c0,
-                 buf.slot(3, r, n) + c0, buf.slot(4, r, n) + c0);
+      horizontal(buf, x + in, y + in, g, c1 - c0,
+                 {buf.slot(0, r, n) + c0, buf.slot(1, r, n) + c0, buf.slot(2, r, n) + c0, buf.slot(3, r, n) + c0,
+                  buf.slot(4, r, n) + c0});
     };
     for (int r = first; r < first + kTaps - 1; ++r) addRow(r);
     Sums& sums = bands[index];
