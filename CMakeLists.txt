@@ -41,6 +41,10 @@ pkg_check_modules(EPOXY IMPORTED_TARGET epoxy)
 option(VALO_GL "Build the OpenGL/EGL backend (realtime/gl/)" ${EPOXY_FOUND})
 
 include(cmake/CompileOptions.cmake)
+# GLM's functions always inlined (GLM_FORCE_INLINE): in the large specialized kernels GCC's inlining
+# limits otherwise leave glm's vector operators as calls (a fifth of the reference's frame time).
+# For every target, so that every translation unit sees the same GLM.
+add_compile_definitions(GLM_FORCE_INLINE)
 
 add_subdirectory(scene)
 add_subdirectory(reference)

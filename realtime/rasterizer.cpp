@@ -354,6 +354,7 @@ void Rasterizer::Impl::drawTile(int tile, scene::Image& image, std::uint32_t* wr
     for (int x = tx0; x <= tx1; x += kLanes)
       shadeSpan<S, Perspective, Kernel>(row + (x - tx0), std::min(kLanes, tx1 - x + 1), x, y, out + std::size_t(x) * stride, stride);
   }
+  streamFence();
   shadeMs += msSince(shadeStart);
 }
 
@@ -456,6 +457,7 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
     }
   }
   const I32x covered = __builtin_convertvector(triangle != 0, I32x);
+  const F32x alpha = covered ? F32x{} + 1.0f : F32x{};
   if constexpr (S == Shading::Phong) {
     // Per-pixel lighting (lighting_lanes.hpp), once per object among the lanes (one, but at an
     // object's silhouette).
@@ -471,9 +473,10 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
       terms = select(mine, tt, terms);
     }
   }
+  if (stride == 4 && count == kLanes && streamPixels(out, colour.x, colour.y, colour.z, alpha)) return;
   for (int i = 0; i < count; ++i) {
     float* px = out + std::size_t(i) * stride;
-    px[0] = colour.x[i], px[1] = colour.y[i], px[2] = colour.z[i], px[3] = covered[i] ? 1.0f : 0.0f;
+    px[0] = colour.x[i], px[1] = colour.y[i], px[2] = colour.z[i], px[3] = alpha[i];
     if (!options.aov) continue;
     px[4] = viewDepth[i];
     px[5] = normal.x[i], px[6] = normal.y[i], px[7] = normal.z[i];

@@ -169,8 +169,8 @@ void GlRasterizer::Impl::setUniforms() const {
   const auto loc = [&](const char* name) { return glGetUniformLocation(program, name); };
   const glm::mat4 clipFromWorld(scene.camera.clipFromWorld());
   glUniformMatrix4fv(loc("uClipFromWorld"), 1, GL_FALSE, glm::value_ptr(clipFromWorld));
-  const ReversedDepth depth = ReversedDepth::of(scene.camera);
-  glUniform2f(loc("uDepth"), float(depth.a), float(depth.b));
+  const ReversedDepth reversed = ReversedDepth::of(scene.camera);
+  glUniform2f(loc("uDepth"), float(reversed.a), float(reversed.b));
   glUniform3fv(loc("uEye"), 1, glm::value_ptr(glm::vec3(scene.camera.position)));
   glUniform3fv(loc("uBackground"), 1, glm::value_ptr(glm::vec3(scene.background)));
   const scene::PreparedLights<float> lights = scene::PreparedLights<float>::of(scene);
