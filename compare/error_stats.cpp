@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <iterator>
 #include <limits>
 
 #include <tbb/blocked_range.h>
@@ -15,8 +16,9 @@
 namespace valo::compare {
 namespace {
 
-constexpr int kBins = 1 << 16;  // percentiles: a histogram of the top 16 bits of |Δ|, then an exact
-                                 // selection among the values of the bin that holds the rank
+constexpr int kBins = 1 << 15;  // percentiles: a histogram of the top 16 bits of |Δ| (the sign bit is
+                                 // clear: 15 bits), then an exact selection among the values of the
+                                 // bin that holds the rank
 constexpr int kSubMasks = 3;     // Interior, Silhouette, Background; All is their union
 constexpr double kRelEpsilon = 0.01;
 
@@ -50,9 +52,9 @@ using BlockSums = std::array<std::array<Sums, kStatChannels>, kSubMasks>;
 constexpr int kBlockRows = 16;  // sums are kept per block of rows and added in block order: the
                                 // results do not depend on how the threads split the image
 
-constexpr std::size_t kHistogramSize = std::size_t(kSubMasks) * kChannels * kBins;  // 3 MiB of counts
+constexpr std::size_t kHistogramSize = std::size_t(kSubMasks) * kChannels * kBins;  // 1.5 MiB of counts
 
-// In huge pages: 3 MiB of fresh small pages per thread cost more in page faults than the counting.
+// In huge pages: 1.5 MiB of fresh small pages per thread cost more in page faults than the counting.
 struct Histogram {
   Histogram() { std::fill(counts.data(), counts.data() + kHistogramSize, 0u); }
   scene::BigArray<std::uint32_t> counts{kHistogramSize};
@@ -276,9 +278,11 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
           sums[m][c].add(block[m][c]);
         }
       }
-  Histogram histogram;
-  for (const Histogram& acc : local)
-    for (std::size_t i = 0; i < kHistogramSize; ++i) histogram.counts[i] += acc.counts[i];
+  // The threads' histograms added into the first one.
+  if (local.empty()) local.local();
+  Histogram& histogram = *local.begin();
+  for (auto acc = std::next(local.begin()); acc != local.end(); ++acc)
+    for (std::size_t i = 0; i < kHistogramSize; ++i) histogram.counts[i] += acc->counts[i];
   for (int m = 0; m < kSubMasks; ++m) {
     const Sums pixel = sums[m][kPooled];
     sums[m][kPooled] = Sums{};

@@ -43,7 +43,7 @@ std::string summaryMarkdown(const nlohmann::json& results) {
     if (!header) md += "## Failures\n\n| case | what failed |\n|---|---|\n", header = true;
     std::string what = status == "error" ? "error: " + c.value("error", "") : "";
     if (status == "fail")
-      for (const auto& f : c["failures"]) what += (what.empty() ? "" : "<br>") + ("`" + f.get<std::string>() + "`");
+      for (const auto& f : c["failures"]) what += fmt::format("{}`{}`", what.empty() ? "" : "<br>", f.get<std::string>());
     md += fmt::format("| `{}` | {} |\n", c["id"].get<std::string>(), what);
   }
   md += "\n## Cases\n\n| case | status | interior RMSE | interior max | silhouette px | FLIP mean | ms |\n"
