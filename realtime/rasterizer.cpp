@@ -67,8 +67,14 @@ struct ObjectDraw {
 };
 
 // What setup produced for one chunk of one object's triangles.
+// The tiles a triangle's candidate pixels touch (inclusive).
+struct TileRange {
+  std::uint16_t x0, y0, x1, y1;
+};
+
 struct Chunk {
   std::vector<SetupTriangle> triangles;
+  std::vector<TileRange> tiles;         // per triangle: binning reads these, not the triangles
   std::vector<std::uint32_t> binStart;  // CSR over tiles: binTriangles[binStart[t] .. binStart[t + 1]]
   std::vector<std::uint32_t> binTriangles;
   std::size_t backCulled = 0, frustumCulled = 0, clipped = 0;
@@ -174,6 +180,10 @@ Terms Rasterizer::Impl::flatTerms(const ObjectDraw& o, std::uint32_t triangle) c
 void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::size_t last, Chunk& chunk) const {
   const ObjectDraw& o = objects[object];
   chunk.triangles.clear();
+  chunk.tiles.clear();
+  // Binning counts each triangle's tiles as it is emitted, while it is in cache.
+  const std::size_t tiles = std::size_t(tilesX) * tilesY;
+  chunk.binStart.assign(tiles + 1, 0);
   chunk.backCulled = chunk.frustumCulled = chunk.clipped = 0;
   const double W = width, H = height;
   const ReversedDepth depth = ReversedDepth::of(scene.camera);
@@ -232,6 +242,11 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
     t.triangle = triangle;
     if (options.shading == Shading::Flat) t.flat = flatTerms(o, triangle);
     chunk.triangles.push_back(t);
+    const TileRange range = {std::uint16_t(t.x0 / kTile), std::uint16_t(t.y0 / kTile), std::uint16_t(t.x1 / kTile),
+                             std::uint16_t(t.y1 / kTile)};
+    chunk.tiles.push_back(range);
+    for (int ty = range.y0; ty <= range.y1; ++ty)
+      for (int tx = range.x0; tx <= range.x1; ++tx) ++chunk.binStart[std::size_t(ty) * tilesX + tx + 1];
   };
 
   for (std::size_t i = first; i < last; ++i) {
@@ -261,18 +276,14 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
   }
 
   // Binning: each triangle into every tile its candidate pixels touch, in submission order.
-  const std::size_t tiles = std::size_t(tilesX) * tilesY;
-  chunk.binStart.assign(tiles + 1, 0);
-  const auto forTiles = [&](const SetupTriangle& t, auto&& f) {
-    for (int ty = t.y0 / kTile; ty <= t.y1 / kTile; ++ty)
-      for (int tx = t.x0 / kTile; tx <= t.x1 / kTile; ++tx) f(std::size_t(ty) * tilesX + tx);
-  };
-  for (const SetupTriangle& t : chunk.triangles) forTiles(t, [&](std::size_t tile) { ++chunk.binStart[tile + 1]; });
   for (std::size_t i = 0; i < tiles; ++i) chunk.binStart[i + 1] += chunk.binStart[i];
   chunk.binTriangles.resize(chunk.binStart.back());
   std::vector<std::uint32_t> fill(chunk.binStart.begin(), chunk.binStart.end() - 1);
-  for (std::uint32_t i = 0; i < chunk.triangles.size(); ++i)
-    forTiles(chunk.triangles[i], [&](std::size_t tile) { chunk.binTriangles[fill[tile]++] = i; });
+  for (std::uint32_t i = 0; i < chunk.tiles.size(); ++i) {
+    const TileRange& range = chunk.tiles[i];
+    for (int ty = range.y0; ty <= range.y1; ++ty)
+      for (int tx = range.x0; tx <= range.x1; ++tx) chunk.binTriangles[fill[std::size_t(ty) * tilesX + tx]++] = i;
+  }
 }
 
 template <Shading S, bool Perspective, typename Kernel>
