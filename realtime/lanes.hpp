@@ -93,6 +93,7 @@ struct Vec3x {
   F32x x, y, z;
 };
 inline const F32x& component(const Vec3x& v, int k) { return k == 0 ? v.x : k == 1 ? v.y : v.z; }
+inline F32x& component(Vec3x& v, int k) { return k == 0 ? v.x : k == 1 ? v.y : v.z; }
 inline Vec3x operator+(const Vec3x& a, const Vec3x& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 inline Vec3x operator-(const Vec3x& a, const Vec3x& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 inline Vec3x operator*(const Vec3x& a, F32x s) { return {a.x * s, a.y * s, a.z * s}; }

@@ -153,10 +153,21 @@ void Rasterizer::Impl::vertexStage() const {
       using Kernel = decltype(kernel);
       if (options.shading == Shading::Gouraud) {
         o.vertexTerms.resize(mesh.vertexCount());
+        // kLanes vertices at a time, with the per-pixel stage's lane kernel (lighting_lanes.hpp).
+        const Vec3x eyeLanes = splat(eye);
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.vertexCount(), 4096), [&](const auto& r) {
-          for (std::size_t v = r.begin(); v < r.end(); ++v) {
-            const glm::vec3 P = mesh.positions[v];
-            o.vertexTerms[v] = Kernel::shade(lights, o.material, P, glm::normalize(mesh.normals[v]), glm::normalize(eye - P));
+          for (std::size_t v0 = r.begin(); v0 < r.end(); v0 += kLanes) {
+            const int count = int(std::min<std::size_t>(kLanes, r.end() - v0));
+            Vec3x P, N;
+            for (int l = 0; l < kLanes; ++l) {
+              const std::size_t v = v0 + std::size_t(std::min(l, count - 1));
+              for (int c = 0; c < 3; ++c) component(P, c)[l] = mesh.positions[v][c], component(N, c)[l] = mesh.normals[v][c];
+            }
+            const TermsX t = shadeLanes<Kernel>(lights, o.lane, P, normalize(N), normalize(eyeLanes - P));
+            for (int l = 0; l < count; ++l)
+              o.vertexTerms[v0 + std::size_t(l)] = {{t.ambient.x[l], t.ambient.y[l], t.ambient.z[l]},
+                                                    {t.diffuse.x[l], t.diffuse.y[l], t.diffuse.z[l]},
+                                                    {t.specular.x[l], t.specular.y[l], t.specular.z[l]}};
           }
         });
       }
