@@ -61,6 +61,23 @@ std::string fileStart(const std::filesystem::path& file) {
   return head;
 }
 
+// What Assimp's validation lets through and its triangulation then aborts on (an assertion in
+// Debian's build): faces without indices, and a mesh marked as holding polygons that holds none
+// (both from truncated PLY face lists, found by the mesh-import fuzz target).
+void checkFaces(const aiScene& scene, const std::filesystem::path& file) {
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+    const aiMesh& mesh = *scene.mMeshes[m];
+    bool polygons = false;
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const unsigned n = mesh.mFaces[f].mNumIndices;
+      if (n == 0) fail(file, fmt::format("face {} has no vertex indices (a malformed face list)", f));
+      polygons = polygons || n > 3;
+    }
+    if ((mesh.mPrimitiveTypes & aiPrimitiveType_POLYGON) && !polygons)
+      fail(file, "is marked as holding polygons but holds none (a malformed face list)");
+  }
+}
+
 // The triangles of every mesh in the file, node transforms applied, as one corner list.
 struct Corners {
   std::vector<glm::vec3> positions;
@@ -72,9 +89,10 @@ Corners readCorners(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) fail(file, "no such file");
   Assimp::Importer importer;
-  // Triangulate polygons, flatten the node hierarchy into world coordinates, and have Assimp
-  // check its own output (it rejects, for example, face indices past the vertex count).
-  const unsigned flags = aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure;
+  // Read and have Assimp check its own output (it rejects, for example, face indices past the
+  // vertex count); then valo's own checks; then triangulate polygons and flatten the node
+  // hierarchy into world coordinates.
+  const unsigned flags = aiProcess_ValidateDataStructure;
   const aiScene* scene = nullptr;
   if (file.extension() == ".gz") {
     const std::string data = gunzip(file);
@@ -85,6 +103,9 @@ Corners readCorners(const std::filesystem::path& file) {
     checkPlyHeader(fileStart(file), file);
     scene = importer.ReadFile(file.string(), flags);
   }
+  if (!scene || !scene->mRootNode) fail(file, fmt::format("cannot import: {}", importer.GetErrorString()));
+  checkFaces(*scene, file);
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_PreTransformVertices);
   if (!scene || !scene->mRootNode) fail(file, fmt::format("cannot import: {}", importer.GetErrorString()));
 
   Corners c;

@@ -114,6 +114,16 @@ const Case kCases[] = {
               });
      },
      {"endless.ply: PLY header has no end_header line"}},
+    {"PLY face list without indices",  // found by tests/fuzz/mesh_import_fuzz.cpp: Assimp's triangulation aborted
+     [] {
+       write("no-indices.ply",
+             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+             "element face 2\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\nx 0 1 2\n");
+       return "scene-info " + sphereWith("no-indices.json", [](auto& j) {
+                j["objects"][0]["shape"] = {{"type", "mesh"}, {"path", "no-indices.ply"}};
+              });
+     },
+     {"no-indices.ply: face 0 has no vertex indices"}},
     {"mesh with a NaN coordinate",
      [] {
        write("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
