@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 
 #if defined(__AVX__)
 #include <immintrin.h>
@@ -29,13 +28,6 @@ using F32x = float __attribute__((vector_size(4 * kLanes)));
 
 inline constexpr I64x kLaneIndex64 = {0, 1, 2, 3, 4, 5, 6, 7};
 inline constexpr F32x kLaneIndexF = {0, 1, 2, 3, 4, 5, 6, 7};
-
-inline F32x loadLanes(const float* p) {
-  F32x v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-inline void storeLanes(float* p, F32x v) { std::memcpy(p, &v, sizeof v); }
 
 inline F32x sqrtLanes(F32x v) {
   F32x r;

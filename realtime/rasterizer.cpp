@@ -52,8 +52,6 @@ struct SetupTriangle {
   glm::vec3 bary[3];    // each setup vertex in barycentrics of the original triangle
   std::uint32_t object, triangle;
   Terms flat;           // flat shading: the triangle's lighting, at its centroid with the face normal
-
-  glm::vec3 lambdaAt(float dx, float dy) const { return lambda0 + dx * lambdaDx + dy * lambdaDy; }
 };
 
 struct ObjectDraw {
