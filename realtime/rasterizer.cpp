@@ -14,7 +14,7 @@
 
 #include "realtime/clipper.hpp"
 #include "realtime/fixed_point.hpp"
-#include "realtime/lighting_lanes.hpp"
+#include "realtime/lanes.hpp"
 #include "realtime/reversed_depth.hpp"
 #include "scene/lighting_kernel.hpp"
 

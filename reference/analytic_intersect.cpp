@@ -3,9 +3,15 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <type_traits>
 
 namespace valo::reference {
 namespace {
+
+using Lanes = scene::Lanes<double>;
+using Mask = scene::LaneMask<double>;
 
 // Roots of a t^2 + 2 b t + c = 0 given its discriminant b^2 - a c >= 0, smallest first, with the
 // cancellation-free pairing q = -(b + sign(b) sqrt(disc)): t0 = c / q, t1 = q / a
@@ -15,12 +21,6 @@ std::array<double, 2> quadraticRoots(double a, double b, double c, double disc) 
   double t0 = q / a, t1 = q != 0 ? c / q : -b / a;
   if (t0 > t1) std::swap(t0, t1);
   return {t0, t1};
-}
-
-std::optional<double> firstIn(std::array<double, 2> roots, double tMin, double tMax) {
-  for (double t : roots)
-    if (t > tMin && t < tMax) return t;
-  return std::nullopt;
 }
 
 // The torus' implicit function in its axis frame (ring around +y), on the ray point p:
@@ -93,30 +93,46 @@ int polynomialRoots(const std::array<double, N>& c, double lo, double hi, double
 
 }  // namespace
 
-std::optional<double> intersect(const scene::Sphere& s, const Ray& ray, double tMin, double tMax) {
+LaneHits intersectLanes(const scene::Sphere& s, const glm::dvec3& origin, const scene::Vec3L<double>& d, double tMin,
+                        Lanes tMax) {
   // Haines et al., "Precision Improvements for Ray/Sphere Intersection" (Ray Tracing Gems, 2019):
   // b^2 - a c = a (r^2 - |f - (b / a) d|^2) with f = o - centre, b = f.d, which avoids the
   // cancellation of b^2 - a c for rays that pass far from the centre or graze the sphere.
-  const glm::dvec3 f = ray.origin - s.center;
-  const glm::dvec3& d = ray.direction;
-  const double a = glm::dot(d, d), b = glm::dot(f, d), c = glm::dot(f, f) - s.radius * s.radius;
-  const glm::dvec3 closest = f - (b / a) * d;
-  const double disc = a * (s.radius * s.radius - glm::dot(closest, closest));
-  if (disc < 0) return std::nullopt;
-  return firstIn(quadraticRoots(a, b, c, disc), tMin, tMax);
+  const scene::Vec3L<double> f = scene::splat(origin - s.center);
+  const Lanes a = dot(d, d), b = dot(f, d), c = dot(f, f) - s.radius * s.radius;
+  const scene::Vec3L<double> closest = f - d * (b / a);
+  const Lanes disc = a * (s.radius * s.radius - dot(closest, closest));
+  // Roots smallest first with the cancellation-free pairing q = -(b + sign(b) sqrt(disc)):
+  // t0 = c / q, t1 = q / a (Press et al., Numerical Recipes, 5.6). sign(b) is b's sign bit, as
+  // copysign takes it.
+  const Mask sign = Mask(b) & std::numeric_limits<std::int64_t>::min();
+  const Lanes q = -(b + Lanes(Mask(scene::sqrtLanes(disc)) | sign));
+  const Lanes r0 = q / a, r1 = q != 0 ? c / q : -b / a;
+  const Lanes t0 = r0 > r1 ? r1 : r0, t1 = r0 > r1 ? r0 : r1;
+  const Mask in0 = t0 > tMin && t0 < tMax, in1 = t1 > tMin && t1 < tMax, real = disc >= 0;
+  return {in0 ? t0 : t1, real & (in0 | in1)};
+}
+
+LaneHits intersectLanes(const scene::Plane& p, const glm::dvec3& origin, const scene::Vec3L<double>& d, double tMin,
+                        Lanes tMax) {
+  const Lanes denom = dot(d, scene::splat(p.normal));
+  const glm::dvec3 toCenter = p.center - origin;
+  const Lanes t = glm::dot(toCenter, p.normal) / denom;
+  const scene::AxisFrame f = scene::axisFrame(p.normal);
+  const scene::Vec3L<double> offset = d * t - scene::splat(toCenter);  // hit - centre
+  const Lanes u = dot(offset, scene::splat(f.u)), w = dot(offset, scene::splat(f.w));
+  const Mask inside = (u < 0 ? -u : u) <= 0.5 * p.size.x && (w < 0 ? -w : w) <= 0.5 * p.size.y;
+  return {t, denom != 0 && t > tMin && t < tMax && inside};
+}
+
+std::optional<double> intersect(const scene::Sphere& s, const Ray& ray, double tMin, double tMax) {
+  const LaneHits h = intersectLanes(s, ray.origin, scene::splat(ray.direction), tMin, Lanes{} + tMax);
+  return h.hit[0] ? std::optional(h.t[0]) : std::nullopt;
 }
 
 std::optional<double> intersect(const scene::Plane& p, const Ray& ray, double tMin, double tMax) {
-  const double denom = glm::dot(ray.direction, p.normal);
-  if (denom == 0) return std::nullopt;
-  const glm::dvec3 toCenter = p.center - ray.origin;
-  const double t = glm::dot(toCenter, p.normal) / denom;
-  if (!(t > tMin && t < tMax)) return std::nullopt;
-  const scene::AxisFrame f = scene::axisFrame(p.normal);
-  const glm::dvec3 offset = t * ray.direction - toCenter;  // hit - centre
-  if (std::abs(glm::dot(offset, f.u)) > 0.5 * p.size.x || std::abs(glm::dot(offset, f.w)) > 0.5 * p.size.y)
-    return std::nullopt;
-  return t;
+  const LaneHits h = intersectLanes(p, ray.origin, scene::splat(ray.direction), tMin, Lanes{} + tMax);
+  return h.hit[0] ? std::optional(h.t[0]) : std::nullopt;
 }
 
 std::optional<double> intersect(const scene::Torus& torus, const Ray& ray, double tMin, double tMax) {
@@ -163,15 +179,22 @@ std::optional<double> intersect(const scene::Torus& torus, const Ray& ray, doubl
   return std::nullopt;
 }
 
-std::optional<double> PlacedShape::intersect(const glm::dvec3& localOrigin, const glm::dvec3& worldDirection,
-                                             double tMin, double tMax) const {
-  const Ray ray{localOrigin, objectFromWorldLinear * worldDirection};
+LaneHits PlacedShape::intersect(const glm::dvec3& localOrigin, const scene::Vec3L<double>& worldDirection, double tMin,
+                               Lanes tMax) const {
+  const scene::Vec3L<double> d = objectFromWorldLinear * worldDirection;
   return std::visit(
-      [&](const auto& s) -> std::optional<double> {
-        if constexpr (requires { reference::intersect(s, ray, tMin, tMax); })
-          return reference::intersect(s, ray, tMin, tMax);
-        else
-          return std::nullopt;  // meshes are triangles, never placed shapes
+      [&](const auto& s) -> LaneHits {
+        using S = std::decay_t<decltype(s)>;
+        if constexpr (requires { intersectLanes(s, localOrigin, d, tMin, tMax); }) {
+          return intersectLanes(s, localOrigin, d, tMin, tMax);
+        } else {
+          LaneHits h{tMax, Mask{}};
+          if constexpr (!std::is_same_v<S, scene::MeshShape>)  // meshes are triangles, never placed shapes
+            for (int k = 0; k < scene::kLanes; ++k)
+              if (const auto t = reference::intersect(s, Ray{localOrigin, {d.x[k], d.y[k], d.z[k]}}, tMin, tMax[k]))
+                h.t[k] = *t, h.hit[k] = -1;
+          return h;
+        }
       },
       *shape);
 }

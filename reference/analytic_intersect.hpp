@@ -7,6 +7,7 @@
 
 #include <glm/glm.hpp>
 
+#include "scene/lanes.hpp"
 #include "scene/shape.hpp"
 
 namespace valo::reference {
@@ -21,6 +22,17 @@ struct Ray {
 std::optional<double> intersect(const scene::Sphere& sphere, const Ray& ray, double tMin, double tMax);
 std::optional<double> intersect(const scene::Plane& plane, const Ray& ray, double tMin, double tMax);
 std::optional<double> intersect(const scene::Torus& torus, const Ray& ray, double tMin, double tMax);
+
+// kLanes rays from one origin at once: lane k's t is what intersect() returns for ray k, from the
+// same operations lane by lane (intersect() is lane 0 of it); `hit` is set where it found one.
+struct LaneHits {
+  scene::Lanes<double> t;
+  scene::LaneMask<double> hit;
+};
+LaneHits intersectLanes(const scene::Sphere& sphere, const glm::dvec3& origin, const scene::Vec3L<double>& direction,
+                        double tMin, scene::Lanes<double> tMax);
+LaneHits intersectLanes(const scene::Plane& plane, const glm::dvec3& origin, const scene::Vec3L<double>& direction,
+                        double tMin, scene::Lanes<double> tMax);
 
 // The outward unit normal at a point on the shape (the plane's is its `normal`).
 glm::dvec3 normalAt(const scene::Sphere& sphere, const glm::dvec3& p);
@@ -42,11 +54,11 @@ struct PlacedShape {
 
   glm::dvec3 localPoint(const glm::dvec3& p) const { return glm::dvec3(objectFromWorld * glm::dvec4(p, 1.0)); }
 
-  // The smallest world-space t in (tMin, tMax) where the world-space ray meets the shape. Affine
-  // maps keep the ray parameter, so the object-space solution is the world-space t. The caller
-  // passes the ray origin already in object space (localPoint), as rays of a frame share it.
-  std::optional<double> intersect(const glm::dvec3& localOrigin, const glm::dvec3& worldDirection, double tMin,
-                                  double tMax) const;
+  // For kLanes world-space rays, the smallest world-space t in (tMin, tMax) where each meets the
+  // shape. Affine maps keep the ray parameter, so the object-space solution is the world-space t.
+  // The caller passes the rays' shared origin already in object space (localPoint).
+  LaneHits intersect(const glm::dvec3& localOrigin, const scene::Vec3L<double>& worldDirection, double tMin,
+                     scene::Lanes<double> tMax) const;
 };
 
 }  // namespace valo::reference

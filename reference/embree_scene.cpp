@@ -47,24 +47,40 @@ void intersectCallback(const RTCIntersectFunctionNArguments* args) {
   RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, args->N);
   RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, args->N);
   const glm::dvec3 localOrigin = g.shape.localPoint(ctx->origin);  // rays of a call share their origin
-  for (unsigned i = 0; i < args->N; ++i) {
-    if (!args->valid[i]) continue;
-    const unsigned lane = RTCRayN_id(rays, args->N, i);
-    const std::optional<double> t = g.shape.intersect(localOrigin, ctx->direction[lane], ctx->tMin, ctx->analyticTMax[lane]);
-    if (!t) continue;
-    ctx->analyticTMax[lane] = *t;
-    ctx->hits[lane].analyticObject = args->geomID;
-    ctx->hits[lane].analyticT = *t;
-    // Tell Embree, rounding up so that no candidate nearer in double is culled by float rounding.
-    RTCRayN_tfar(rays, args->N, i) = std::nextafter(float(*t), std::numeric_limits<float>::infinity());
-    RTCHitN_geomID(hits, args->N, i) = args->geomID;
-    RTCHitN_primID(hits, args->N, i) = 0;
-    RTCHitN_u(hits, args->N, i) = 0;
-    RTCHitN_v(hits, args->N, i) = 0;
-    RTCHitN_Ng_x(hits, args->N, i) = 0;
-    RTCHitN_Ng_y(hits, args->N, i) = 0;
-    RTCHitN_Ng_z(hits, args->N, i) = 1;
-    RTCHitN_instID(hits, args->N, i, 0) = args->context->instID[0];
+  // kLanes rays at a time; a lane of the call's last group without a ray repeats ray 0's.
+  for (unsigned first = 0; first < args->N; first += scene::kLanes) {
+    unsigned lanes[scene::kLanes];
+    scene::Vec3L<double> d;
+    scene::Lanes<double> tMax;
+    unsigned active = 0;
+    for (unsigned k = 0; k < unsigned(scene::kLanes); ++k) {
+      const unsigned i = first + k < args->N ? first + k : 0;
+      lanes[k] = RTCRayN_id(rays, args->N, i);
+      active |= unsigned(first + k < args->N && args->valid[i] != 0) << k;
+      const glm::dvec3& dk = ctx->direction[lanes[k]];
+      d.x[k] = dk.x, d.y[k] = dk.y, d.z[k] = dk.z;
+      tMax[k] = ctx->analyticTMax[lanes[k]];
+    }
+    if (active == 0) continue;
+    const LaneHits found = g.shape.intersect(localOrigin, d, ctx->tMin, tMax);
+    for (unsigned k = 0; k < unsigned(scene::kLanes); ++k) {
+      if (!((active >> k) & 1u) || !found.hit[k]) continue;
+      const unsigned i = first + k, lane = lanes[k];
+      const double t = found.t[k];
+      ctx->analyticTMax[lane] = t;
+      ctx->hits[lane].analyticObject = args->geomID;
+      ctx->hits[lane].analyticT = t;
+      // Tell Embree, rounding up so that no candidate nearer in double is culled by float rounding.
+      RTCRayN_tfar(rays, args->N, i) = std::nextafter(float(t), std::numeric_limits<float>::infinity());
+      RTCHitN_geomID(hits, args->N, i) = args->geomID;
+      RTCHitN_primID(hits, args->N, i) = 0;
+      RTCHitN_u(hits, args->N, i) = 0;
+      RTCHitN_v(hits, args->N, i) = 0;
+      RTCHitN_Ng_x(hits, args->N, i) = 0;
+      RTCHitN_Ng_y(hits, args->N, i) = 0;
+      RTCHitN_Ng_z(hits, args->N, i) = 1;
+      RTCHitN_instID(hits, args->N, i, 0) = args->context->instID[0];
+    }
   }
 }
 

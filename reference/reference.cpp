@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cmath>
 
@@ -14,7 +15,7 @@
 
 #include "reference/embree_scene.hpp"
 #include "reference/triangle_intersect.hpp"
-#include "scene/lighting_kernel.hpp"
+#include "scene/lighting_lanes.hpp"
 #include "scene/weld.hpp"
 
 namespace valo::reference {
@@ -121,6 +122,7 @@ struct Reference::Impl {
   std::vector<ObjectData> objects;
   scene::LightingFeatures features;
   scene::PreparedLights<double> lights;
+  std::vector<scene::LaneMaterial<double>> laneMaterials;  // per object
   std::unique_ptr<EmbreeScene> embree;
   std::unique_ptr<tbb::task_arena> arena;
   double buildMs = 0, setupMs = 0;
@@ -130,8 +132,13 @@ struct Reference::Impl {
   void precomputeTerms(Kernel);
   template <typename Kernel>
   ReferenceResult renderWith(Kernel, scene::Image&& reuse) const;
+  // The hit recomputed in double: position, normal and, for flat and gouraud, the lighting terms.
+  Sample surfaceAt(const PrimaryHit& hit, const glm::dvec3& direction) const;
+  // Whether surfaceAt leaves the lighting to light(): exact and phong light every hit.
+  bool lightsPerPixel() const { return options.surface == Surface::Exact || options.surface == Surface::Phong; }
+  // The lighting terms of samples[k] for each bit k of hitMask (k < kLanes).
   template <typename Kernel>
-  Sample evaluate(const PrimaryHit& hit, const glm::dvec3& direction) const;
+  void light(Sample* samples, const glm::dvec3* directions, std::uint32_t hitMask) const;
   void fillPacket(RayPacket& p, const scene::Camera::PrimaryRays& rays, int bx, int by, int xEnd, int yEnd,
                   const PixelRect& rect) const;
 };
@@ -146,6 +153,7 @@ Reference::Reference(const scene::Scene& s, const ReferenceOptions& options) : i
   m.arena = options.threads > 0 ? std::make_unique<tbb::task_arena>(options.threads) : std::make_unique<tbb::task_arena>();
   m.features = scene::LightingFeatures::select(m.scene, options.specialize);
   m.lights = scene::PreparedLights<double>::of(m.scene);
+  for (const scene::Object& obj : m.scene.objects) m.laneMaterials.emplace_back(obj.material);
 
   const auto buildStart = Clock::now();
   m.objects.resize(s.objects.size());
@@ -243,12 +251,10 @@ PixelRect Reference::Impl::screenRect() const {
           clampTo(std::ceil(y1) + 1, height)};
 }
 
-template <typename Kernel>
-Sample Reference::Impl::evaluate(const PrimaryHit& h, const glm::dvec3& d) const {
+Sample Reference::Impl::surfaceAt(const PrimaryHit& h, const glm::dvec3& d) const {
   const glm::dvec3 eye = scene.camera.position;
   const Ray ray{eye, d};
   const double tMin = scene.camera.near;
-  const glm::dvec3 V = -glm::normalize(d);  // towards the eye
 
   std::optional<MeshHit> mesh;
   if (h.triangleObject != kNoObject) mesh = refineHit(objects[h.triangleObject], h.triangle, ray, tMin, options.refine);
@@ -256,7 +262,6 @@ Sample Reference::Impl::evaluate(const PrimaryHit& h, const glm::dvec3& d) const
   Sample out;
   out.object = useMesh ? h.triangleObject : h.analyticObject;
   const ObjectData& o = objects[out.object];
-  const scene::Material& mat = o.object->material;
   if (!useMesh) {
     out.t = h.analyticT;
     out.position = eye + h.analyticT * d;
@@ -268,7 +273,6 @@ Sample Reference::Impl::evaluate(const PrimaryHit& h, const glm::dvec3& d) const
         },
         o.object->shape);
     out.normal = glm::normalize(o.normalWorldFromObject * localN);
-    out.terms = Kernel::shade(lights, mat, out.position, out.normal, V);
     return out;
   }
   const MeshHit& mh = *mesh;
@@ -301,11 +305,38 @@ Sample Reference::Impl::evaluate(const PrimaryHit& h, const glm::dvec3& d) const
       out.normal = interpolatedNormal;
       break;
     }
-    default:  // phong, and meshes under exact: the interpolated normal, renormalized
+    default:  // phong, and meshes under exact: the interpolated normal, renormalized (lit by light())
       out.normal = interpolatedNormal;
-      out.terms = Kernel::shade(lights, mat, out.position, out.normal, V);
   }
   return out;
+}
+
+template <typename Kernel>
+void Reference::Impl::light(Sample* samples, const glm::dvec3* directions, std::uint32_t hitMask) const {
+  // kLanes samples at once (scene/lighting_lanes.hpp); lanes without a hit are lit with N = 0,
+  // which lights nothing, and their result is not kept.
+  scene::Vec3L<double> P{}, N{}, D{};
+  for (int k = 0; k < scene::kLanes; ++k) {
+    const bool hit = (hitMask >> k) & 1u;
+    const glm::dvec3 p = hit ? samples[k].position : glm::dvec3(0), n = hit ? samples[k].normal : glm::dvec3(0),
+                     d = hit ? directions[k] : glm::dvec3(0, 0, -1);
+    P.x[k] = p.x, P.y[k] = p.y, P.z[k] = p.z;
+    N.x[k] = n.x, N.y[k] = n.y, N.z[k] = n.z;
+    D.x[k] = d.x, D.y[k] = d.y, D.z[k] = d.z;
+  }
+  const scene::Vec3L<double> V = -scene::normalize(D);  // towards the eye
+  // One pass per object among the lanes: its material is broadcast.
+  for (std::uint32_t pending = hitMask; pending != 0;) {
+    const std::uint32_t object = samples[std::countr_zero(pending)].object;
+    const scene::TermsL<double> t = scene::shadeLanes<Kernel>(lights, laneMaterials[object], P, N, V);
+    for (int k = 0; k < scene::kLanes; ++k) {
+      if (!((pending >> k) & 1u) || samples[k].object != object) continue;
+      pending &= ~(1u << k);
+      samples[k].terms = {{t.ambient.x[k], t.ambient.y[k], t.ambient.z[k]},
+                          {t.diffuse.x[k], t.diffuse.y[k], t.diffuse.z[k]},
+                          {t.specular.x[k], t.specular.y[k], t.specular.z[k]}};
+    }
+  }
 }
 
 template <typename Kernel>
@@ -365,39 +396,51 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
       const auto shadeStart = Clock::now();
       n.hitMs += std::chrono::duration<double, std::milli>(shadeStart - hitStart).count();
 
-      // Shade stage: every hit recomputed in double and lit in double.
+      // Shade stage: every hit recomputed in double and lit in double, kLanes pixels of a row at
+      // a time.
       for (int y = ty0; y < ty1; ++y)
-        for (int x = tx0; x < tx1; ++x) {
-          const PrimaryHit& h = hits[(y - ty0) * tileW + (x - tx0)];
-          float* px = image.row(y) + std::size_t(x) * stride;
-          if (h.triangleObject == kNoObject && h.analyticObject == kNoObject) {
-            px[0] = float(scene.background.x), px[1] = float(scene.background.y), px[2] = float(scene.background.z);
-            px[3] = 0;
-            if (options.aov) {
-              std::fill(px + 4, px + stride, 0.0f);
-              px[8] = -1;  // id: no object
-            }
-            continue;
+        for (int x0 = tx0; x0 < tx1; x0 += scene::kLanes) {
+          const int count = std::min(scene::kLanes, tx1 - x0);
+          const int at = (y - ty0) * tileW + (x0 - tx0);
+          Sample samples[scene::kLanes];
+          std::uint32_t hitMask = 0;
+          for (int k = 0; k < count; ++k) {
+            const PrimaryHit& h = hits[at + k];
+            if (h.triangleObject == kNoObject && h.analyticObject == kNoObject) continue;
+            samples[k] = surfaceAt(h, directions[at + k]);
+            hitMask |= 1u << k;
           }
-          const Sample sample = evaluate<Kernel>(h, directions[(y - ty0) * tileW + (x - tx0)]);
-          n.moved += sample.moved;
-          n.unresolved += sample.unresolved;
-          n.outside += sample.outside;
-          n.leaks += sample.leak;
-          const glm::dvec3& N = sample.normal;
-          const LightingTerms<double>& terms = sample.terms;
-          const std::uint32_t id = sample.object;
-          ++n.hits;
-          const glm::dvec3 colour = terms.total();
-          px[0] = float(colour.x), px[1] = float(colour.y), px[2] = float(colour.z), px[3] = 1;
-          if (options.aov) {
-            px[4] = float(sample.t);  // the ray parameter is the view depth
-            px[5] = float(N.x), px[6] = float(N.y), px[7] = float(N.z);
-            px[8] = float(id);
-            for (int c = 0; c < 3; ++c) {
-              px[9 + c] = float(terms.ambient[c]);
-              px[12 + c] = float(terms.diffuse[c]);
-              px[15 + c] = float(terms.specular[c]);
+          if (lightsPerPixel() && hitMask != 0) light<Kernel>(samples, directions + at, hitMask);
+          for (int k = 0; k < count; ++k) {
+            float* px = image.row(y) + std::size_t(x0 + k) * stride;
+            if (!((hitMask >> k) & 1u)) {
+              px[0] = float(scene.background.x), px[1] = float(scene.background.y), px[2] = float(scene.background.z);
+              px[3] = 0;
+              if (options.aov) {
+                std::fill(px + 4, px + stride, 0.0f);
+                px[8] = -1;  // id: no object
+              }
+              continue;
+            }
+            const Sample& sample = samples[k];
+            n.moved += sample.moved;
+            n.unresolved += sample.unresolved;
+            n.outside += sample.outside;
+            n.leaks += sample.leak;
+            ++n.hits;
+            const LightingTerms<double>& terms = sample.terms;
+            const glm::dvec3 colour = terms.total();
+            px[0] = float(colour.x), px[1] = float(colour.y), px[2] = float(colour.z), px[3] = 1;
+            if (options.aov) {
+              const glm::dvec3& N = sample.normal;
+              px[4] = float(sample.t);  // the ray parameter is the view depth
+              px[5] = float(N.x), px[6] = float(N.y), px[7] = float(N.z);
+              px[8] = float(sample.object);
+              for (int c = 0; c < 3; ++c) {
+                px[9 + c] = float(terms.ambient[c]);
+                px[12 + c] = float(terms.diffuse[c]);
+                px[15 + c] = float(terms.specular[c]);
+              }
             }
           }
         }
@@ -465,7 +508,8 @@ std::optional<Sample> Reference::probe(double x, double y) const {
   PrimaryHit hit;
   m.embree->traceSingle(cam.position, d, cam.near, cam.far, hit);
   if (hit.triangleObject == kNoObject && hit.analyticObject == kNoObject) return std::nullopt;
-  Sample sample = scene::dispatchLighting(m.features, [&](auto kernel) { return m.evaluate<decltype(kernel)>(hit, d); });
+  Sample sample = m.surfaceAt(hit, d);
+  if (m.lightsPerPixel()) scene::dispatchLighting(m.features, [&](auto kernel) { m.light<decltype(kernel)>(&sample, &d, 1u); });
   sample.position += m.worldEye;
   return sample;
 }

@@ -24,3 +24,10 @@ target_compile_definitions(valo_scene PRIVATE VALO_DEFAULT_DATA_PATH="${VALO_DEF
 target_link_libraries(valo_scene
   PUBLIC glm::glm nlohmann_json::nlohmann_json
   PRIVATE valo::options fmt::fmt assimp::assimp OpenImageIO::OpenImageIO ZLIB::ZLIB TBB::tbb)
+# scene/lanes.hpp, for whoever includes it: OpenMP's simd directives only (no OpenMP runtime), and
+# glibc's vector math library, whose pow and powf the vectorized lighting calls.
+target_compile_options(valo_scene PUBLIC $<$<CXX_COMPILER_ID:GNU,Clang>:-fopenmp-simd>)
+find_library(VALO_LIBMVEC mvec)
+if(VALO_LIBMVEC)
+  target_link_libraries(valo_scene PUBLIC ${VALO_LIBMVEC})
+endif()

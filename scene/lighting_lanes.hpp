@@ -1,0 +1,107 @@
+#pragma once
+// The lighting equations of scene/lighting.hpp for kLanes points at once, specialized by the same
+// LightingKernel (scene/lighting_kernel.hpp): the rasterizer's Phong per-pixel stage in float, the
+// reference's shading in double. Each lane computes what LightingKernel::shade<T> computes for
+// its point, operation for operation; where the scalar code branches, the lanes compute both sides
+// and keep one by a mask, and a term no lane needs is skipped.
+
+#include <cmath>
+#include <limits>
+
+#include <glm/glm.hpp>
+
+#include "scene/lanes.hpp"
+#include "scene/lighting_kernel.hpp"
+
+namespace valo::scene {
+
+template <typename T>
+struct TermsL {
+  Vec3L<T> ambient{}, diffuse{}, specular{};
+};
+
+template <typename T>
+TermsL<T> select(LaneMask<T> mask, const TermsL<T>& a, const TermsL<T>& b) {
+  return {select<T>(mask, a.ambient, b.ambient), select<T>(mask, a.diffuse, b.diffuse),
+          select<T>(mask, a.specular, b.specular)};
+}
+
+// A material for the lanes. Below smallestBase = 2^(min_exponent/n) the power base^n is not a
+// normal number; libmvec's pow then takes its scalar path for the whole vector (a third of a
+// sphere's pixels at n = 60 in float), so such a term is taken as 0 instead of the subnormal pow
+// would return: a difference below 1.2e-38 in float, 2.3e-308 in double (docs/realtime.md).
+template <typename T>
+struct LaneMaterial {
+  MaterialT<T> material;
+  T smallestBase;
+  explicit LaneMaterial(const MaterialT<T>& m)
+      : material(m), smallestBase(std::exp2(T(std::numeric_limits<T>::min_exponent - 1) / m.shininess)) {}
+};
+
+template <typename T>
+struct LightSampleL {
+  Vec3L<T> toLight, intensity;
+};
+
+template <typename T>
+LightSampleL<T> sampleLight(const LightSample<T>& directional) {
+  return {splat(directional.toLight), splat(directional.intensity)};
+}
+
+// scene::sampleLight for a point light: no light where the light is at the shaded point.
+template <typename T>
+LightSampleL<T> sampleLight(const PointLightT<T>& light, const Vec3L<T>& P) {
+  const Vec3L<T> d = splat(light.position) - P;
+  const Lanes<T> distance = sqrtLanes(dot(d, d));
+  const LaneMask<T> away = distance > T(0);
+  const Vec3<T>& a = light.attenuation;
+  const Lanes<T> factor = T(1) / (a.x + a.y * distance + a.z * distance * distance);
+  const Vec3L<T> none{};
+  return {select<T>(away, d / distance, none), select<T>(away, splat(light.intensity) * factor, none)};
+}
+
+// scene::addLight: I_v [k_d max(0, N.L) + k_s max(0, base)^n], base = V.R or N.H.
+template <LightingModel M, bool Specular, typename T>
+void addLight(TermsL<T>& terms, const LaneMaterial<T>& lane, const Vec3L<T>& N, const Vec3L<T>& V,
+              const LightSampleL<T>& light) {
+  const MaterialT<T>& material = lane.material;
+  const Lanes<T> NdotL = dot(N, light.toLight);
+  const LaneMask<T> lit = NdotL > T(0);  // false on the unlit side and for NaN
+  if (!anyLane(lit)) return;
+  terms.diffuse = select<T>(lit, terms.diffuse + light.intensity * material.kd * NdotL, terms.diffuse);
+  if constexpr (Specular) {
+    Lanes<T> base;
+    if constexpr (M == LightingModel::Phong) {
+      const Vec3L<T> R = N * (T(2) * NdotL) - light.toLight;
+      base = dot(V, R);
+    } else {
+      const Vec3L<T> sum = light.toLight + V;
+      const Lanes<T> length = sqrtLanes(dot(sum, sum));
+      base = length > T(0) ? dot(N, sum) / length : Lanes<T>{};  // L = -V: no specular
+    }
+    const LaneMask<T> shiny = lit & (base >= lane.smallestBase);
+    if (!anyLane(shiny)) return;
+    const Lanes<T> power = powLanes(shiny ? base : Lanes<T>{} + T(1), material.shininess);
+    terms.specular = select<T>(shiny, terms.specular + light.intensity * material.ks * power, terms.specular);
+  }
+}
+
+// LightingKernel::shade for kLanes points of one material.
+template <typename Kernel, typename T>
+TermsL<T> shadeLanes(const PreparedLights<T>& lights, const LaneMaterial<T>& material, const Vec3L<T>& P,
+                     const Vec3L<T>& N, const Vec3L<T>& V) {
+  constexpr LightingModel M = Kernel::model;
+  constexpr bool S = Kernel::specular;
+  TermsL<T> terms;
+  if constexpr (Kernel::ambient) terms.ambient = splat<T>(material.material.ka * lights.ambient);
+  if constexpr (Kernel::lightSet == LightSet::SingleDirectional) {
+    addLight<M, S>(terms, material, N, V, sampleLight(lights.directional[0]));
+  } else {
+    for (const LightSample<T>& d : lights.directional) addLight<M, S>(terms, material, N, V, sampleLight(d));
+    if constexpr (Kernel::lightSet == LightSet::Mixed)
+      for (const PointLightT<T>& p : lights.point) addLight<M, S>(terms, material, N, V, sampleLight(p, P));
+  }
+  return terms;
+}
+
+}  // namespace valo::scene
