@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
 #include <tbb/blocked_range2d.h>
 #include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
@@ -360,18 +361,26 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
     double hitMs = 0, shadeMs = 0;  // thread time
   };
   tbb::combinable<Counts> counts;
+  // 32x32-pixel tiles at multiples of 32, so a row's groups of kLanes pixels start 32-byte aligned
+  // in an RGBA image (scene::streamPixels).
   constexpr int kTile = 32;
+  const int tilesX = (width + kTile - 1) / kTile, tilesY = (height + kTile - 1) / kTile;
+  const glm::vec3 background(scene.background);
   arena->execute([&] {
-    tbb::parallel_for(tbb::blocked_range2d<int>(0, height, kTile, 0, width, kTile), [&](const auto& r) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1), [&](const tbb::blocked_range<int>& tiles) {
+     for (int tile = tiles.begin(); tile < tiles.end(); ++tile) {
       Counts& n = counts.local();
-      const int tx0 = r.cols().begin(), tx1 = r.cols().end(), ty0 = r.rows().begin(), ty1 = r.rows().end();
+      const int tx0 = tile % tilesX * kTile, ty0 = tile / tilesX * kTile;
+      const int tx1 = std::min(width, tx0 + kTile), ty1 = std::min(height, ty0 + kTile);
       const int tileW = tx1 - tx0;
       // Hit stage for this tile: Embree over 4x4-pixel packets, pixels outside the geometry's
-      // screen bounds left inactive.
+      // screen bounds left inactive (a tile wholly outside casts nothing).
       PrimaryHit hits[kTile * kTile];
       glm::dvec3 directions[kTile * kTile];
       const auto hitStart = Clock::now();
-      for (int by = ty0; by < ty1; by += 4)
+      const bool cast = tx0 < rect.x1 && rect.x0 < tx1 && ty0 < rect.y1 && rect.y0 < ty1;
+      if (!cast) std::fill(std::begin(hits), std::end(hits), PrimaryHit{});
+      for (int by = ty0; cast && by < ty1; by += 4)
         for (int bx = tx0; bx < tx1; bx += 4) {
           RayPacket p;
           fillPacket(p, rays, bx, by, tx1, ty1, rect);
@@ -398,11 +407,11 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
 
       // Shade stage: every hit recomputed in double and lit in double, kLanes pixels of a row at
       // a time.
+      Sample samples[scene::kLanes];
       for (int y = ty0; y < ty1; ++y)
         for (int x0 = tx0; x0 < tx1; x0 += scene::kLanes) {
           const int count = std::min(scene::kLanes, tx1 - x0);
           const int at = (y - ty0) * tileW + (x0 - tx0);
-          Sample samples[scene::kLanes];
           std::uint32_t hitMask = 0;
           for (int k = 0; k < count; ++k) {
             const PrimaryHit& h = hits[at + k];
@@ -412,9 +421,27 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
           }
           if (lightsPerPixel() && hitMask != 0) light<Kernel>(samples, directions + at, hitMask);
           for (int k = 0; k < count; ++k) {
-            float* px = image.row(y) + std::size_t(x0 + k) * stride;
+            if (!((hitMask >> k) & 1u)) continue;
+            const Sample& sample = samples[k];
+            n.moved += sample.moved;
+            n.unresolved += sample.unresolved;
+            n.outside += sample.outside;
+            n.leaks += sample.leak;
+            ++n.hits;
+          }
+          float* px = image.row(y) + std::size_t(x0) * stride;
+          if (!options.aov && count == scene::kLanes) {
+            scene::Lanes<float> r, g, b, a;
+            for (int k = 0; k < scene::kLanes; ++k) {
+              const bool hit = (hitMask >> k) & 1u;
+              const glm::vec3 c = hit ? glm::vec3(samples[k].terms.total()) : background;
+              r[k] = c.x, g[k] = c.y, b[k] = c.z, a[k] = hit ? 1.0f : 0.0f;
+            }
+            if (scene::streamPixels(px, r, g, b, a)) continue;
+          }
+          for (int k = 0; k < count; ++k, px += stride) {
             if (!((hitMask >> k) & 1u)) {
-              px[0] = float(scene.background.x), px[1] = float(scene.background.y), px[2] = float(scene.background.z);
+              px[0] = background.x, px[1] = background.y, px[2] = background.z;
               px[3] = 0;
               if (options.aov) {
                 std::fill(px + 4, px + stride, 0.0f);
@@ -423,11 +450,6 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
               continue;
             }
             const Sample& sample = samples[k];
-            n.moved += sample.moved;
-            n.unresolved += sample.unresolved;
-            n.outside += sample.outside;
-            n.leaks += sample.leak;
-            ++n.hits;
             const LightingTerms<double>& terms = sample.terms;
             const glm::dvec3 colour = terms.total();
             px[0] = float(colour.x), px[1] = float(colour.y), px[2] = float(colour.z), px[3] = 1;
@@ -444,8 +466,10 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
             }
           }
         }
+      scene::streamFence();  // the streamed pixels are visible once the tile is done
       n.shadeMs += msSince(shadeStart);
-    }, tbb::simple_partitioner{});  // tiles of at most kTile x kTile: the hit array above is that size
+     }
+    });
   });
 
   ReferenceStats stats;

@@ -7,6 +7,10 @@
 #include <cmath>
 #include <cstdint>
 
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
+
 #include <glm/glm.hpp>
 
 // glibc's vector math library (libmvec) has pow and powf for 2 to 16 lanes; declaring them
@@ -67,6 +71,36 @@ bool anyLane(M mask) {
   bool any = false;
   for (int i = 0; i < kLanes; ++i) any = any || mask[i] != 0;
   return any;
+}
+
+// Writes eight RGBA pixels, interleaved, to 32-byte-aligned `out`, with non-temporal stores where
+// the target has AVX: a frame is written once and read by someone else, so its cache lines need
+// not be read in first (a 1080p RGBA32F frame is 33 MB). Returns false where it wrote nothing
+// (no AVX, or `out` unaligned): the caller writes the pixels itself. Call streamFence() before
+// another thread reads them.
+inline bool streamPixels(float* out, Lanes<float> r, Lanes<float> g, Lanes<float> b, Lanes<float> a) {
+#if defined(__AVX__)
+  static_assert(kLanes == 8);
+  if (reinterpret_cast<std::uintptr_t>(out) % 32 != 0) return false;
+  // The 4 x 8 transpose: pixel i's R, G, B, A next to each other.
+  const __m256 rg0 = _mm256_unpacklo_ps(__m256(r), __m256(g)), rg1 = _mm256_unpackhi_ps(__m256(r), __m256(g));
+  const __m256 ba0 = _mm256_unpacklo_ps(__m256(b), __m256(a)), ba1 = _mm256_unpackhi_ps(__m256(b), __m256(a));
+  const __m256 p04 = _mm256_shuffle_ps(rg0, ba0, 0x44), p15 = _mm256_shuffle_ps(rg0, ba0, 0xee);
+  const __m256 p26 = _mm256_shuffle_ps(rg1, ba1, 0x44), p37 = _mm256_shuffle_ps(rg1, ba1, 0xee);
+  _mm256_stream_ps(out, _mm256_permute2f128_ps(p04, p15, 0x20));
+  _mm256_stream_ps(out + 8, _mm256_permute2f128_ps(p26, p37, 0x20));
+  _mm256_stream_ps(out + 16, _mm256_permute2f128_ps(p04, p15, 0x31));
+  _mm256_stream_ps(out + 24, _mm256_permute2f128_ps(p26, p37, 0x31));
+  return true;
+#else
+  (void)out, (void)r, (void)g, (void)b, (void)a;
+  return false;
+#endif
+}
+inline void streamFence() {
+#if defined(__AVX__)
+  _mm_sfence();
+#endif
 }
 
 // A 3-vector per lane, and glm's operations on it with glm's evaluation order.
