@@ -134,7 +134,8 @@ struct Reference::Impl {
   template <typename Kernel>
   ReferenceResult renderWith(Kernel, scene::Image&& reuse) const;
   // The hit recomputed in double: position, normal and, for flat and gouraud, the lighting terms.
-  Sample surfaceAt(const PrimaryHit& hit, const glm::dvec3& direction) const;
+  // Written into `out` in place: a sample is 200 bytes, and copying one out of a call stalls.
+  void surfaceAt(const PrimaryHit& hit, const glm::dvec3& direction, Sample& out) const;
   // Whether surfaceAt leaves the lighting to light(): exact and phong light every hit.
   bool lightsPerPixel() const { return options.surface == Surface::Exact || options.surface == Surface::Phong; }
   // The lighting terms of samples[k] for each bit k of hitMask (k < kLanes).
@@ -252,7 +253,7 @@ PixelRect Reference::Impl::screenRect() const {
           clampTo(std::ceil(y1) + 1, height)};
 }
 
-Sample Reference::Impl::surfaceAt(const PrimaryHit& h, const glm::dvec3& d) const {
+void Reference::Impl::surfaceAt(const PrimaryHit& h, const glm::dvec3& d, Sample& out) const {
   const glm::dvec3 eye = scene.camera.position;
   const Ray ray{eye, d};
   const double tMin = scene.camera.near;
@@ -260,7 +261,7 @@ Sample Reference::Impl::surfaceAt(const PrimaryHit& h, const glm::dvec3& d) cons
   std::optional<MeshHit> mesh;
   if (h.triangleObject != kNoObject) mesh = refineHit(objects[h.triangleObject], h.triangle, ray, tMin, options.refine);
   const bool useMesh = mesh && (h.analyticObject == kNoObject || mesh->hit.t < h.analyticT);
-  Sample out;
+  out = Sample{};
   out.object = useMesh ? h.triangleObject : h.analyticObject;
   const ObjectData& o = objects[out.object];
   if (!useMesh) {
@@ -274,7 +275,7 @@ Sample Reference::Impl::surfaceAt(const PrimaryHit& h, const glm::dvec3& d) cons
         },
         o.object->shape);
     out.normal = glm::normalize(o.normalWorldFromObject * localN);
-    return out;
+    return;
   }
   const MeshHit& mh = *mesh;
   const glm::uvec3 tri = o.mesh.triangles[mh.triangle];
@@ -309,7 +310,6 @@ Sample Reference::Impl::surfaceAt(const PrimaryHit& h, const glm::dvec3& d) cons
     default:  // phong, and meshes under exact: the interpolated normal, renormalized (lit by light())
       out.normal = interpolatedNormal;
   }
-  return out;
 }
 
 template <typename Kernel>
@@ -368,6 +368,10 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
   const glm::vec3 background(scene.background);
   arena->execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1), [&](const tbb::blocked_range<int>& tiles) {
+     // Per task, not per tile: the arrays' constructors would otherwise write them for every tile.
+     PrimaryHit hits[kTile * kTile];
+     glm::dvec3 directions[kTile * kTile];
+     Sample samples[scene::kLanes];
      for (int tile = tiles.begin(); tile < tiles.end(); ++tile) {
       Counts& n = counts.local();
       const int tx0 = tile % tilesX * kTile, ty0 = tile / tilesX * kTile;
@@ -375,8 +379,6 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
       const int tileW = tx1 - tx0;
       // Hit stage for this tile: Embree over 4x4-pixel packets, pixels outside the geometry's
       // screen bounds left inactive (a tile wholly outside casts nothing).
-      PrimaryHit hits[kTile * kTile];
-      glm::dvec3 directions[kTile * kTile];
       const auto hitStart = Clock::now();
       const bool cast = tx0 < rect.x1 && rect.x0 < tx1 && ty0 < rect.y1 && rect.y0 < ty1;
       if (!cast) std::fill(std::begin(hits), std::end(hits), PrimaryHit{});
@@ -407,7 +409,6 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
 
       // Shade stage: every hit recomputed in double and lit in double, kLanes pixels of a row at
       // a time.
-      Sample samples[scene::kLanes];
       for (int y = ty0; y < ty1; ++y)
         for (int x0 = tx0; x0 < tx1; x0 += scene::kLanes) {
           const int count = std::min(scene::kLanes, tx1 - x0);
@@ -416,7 +417,7 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
           for (int k = 0; k < count; ++k) {
             const PrimaryHit& h = hits[at + k];
             if (h.triangleObject == kNoObject && h.analyticObject == kNoObject) continue;
-            samples[k] = surfaceAt(h, directions[at + k]);
+            surfaceAt(h, directions[at + k], samples[k]);
             hitMask |= 1u << k;
           }
           if (lightsPerPixel() && hitMask != 0) light<Kernel>(samples, directions + at, hitMask);
@@ -532,7 +533,8 @@ std::optional<Sample> Reference::probe(double x, double y) const {
   PrimaryHit hit;
   m.embree->traceSingle(cam.position, d, cam.near, cam.far, hit);
   if (hit.triangleObject == kNoObject && hit.analyticObject == kNoObject) return std::nullopt;
-  Sample sample = m.surfaceAt(hit, d);
+  Sample sample;
+  m.surfaceAt(hit, d, sample);
   if (m.lightsPerPixel()) scene::dispatchLighting(m.features, [&](auto kernel) { m.light<decltype(kernel)>(&sample, &d, 1u); });
   sample.position += m.worldEye;
   return sample;
