@@ -519,10 +519,19 @@ void Reference::Impl::fillPacket(RayPacket& p, const scene::Camera::PrimaryRays&
   p.origin = scene.camera.position;
   p.tMin = scene.camera.near;
   p.tMax = scene.camera.far;
-  for (int k = 0; k < RayPacket::kSize; ++k) {
-    const int x = bx + (k & 3), y = by + (k >> 2);
-    p.active[k] = x < xEnd && y < yEnd && rect.contains(x, y);
-    p.direction[k] = rays.throughPixel(x + 0.5, y + 0.5);
+  // PrimaryRays::throughPixel, kLanes pixels (two rows of the block) at a time, in its order.
+  static_assert(RayPacket::kSize == 2 * scene::kLanes);
+  using Lanes = scene::Lanes<double>;
+  constexpr Lanes column = {0.5, 1.5, 2.5, 3.5, 0.5, 1.5, 2.5, 3.5}, row = {0.5, 0.5, 0.5, 0.5, 1.5, 1.5, 1.5, 1.5};
+  for (int half = 0; half < 2; ++half) {
+    const Lanes sx = ((double(bx) + column) - rays.halfWidth) * rays.scaleX;
+    const Lanes sy = (rays.halfHeight - (double(by + 2 * half) + row)) * rays.scaleY;
+    const scene::Vec3L<double> d = (scene::splat(rays.right) * sx + scene::splat(rays.up) * sy) - scene::splat(rays.back);
+    for (int k = 0; k < scene::kLanes; ++k) {
+      const int i = half * scene::kLanes + k, x = bx + (i & 3), y = by + (i >> 2);
+      p.active[i] = x < xEnd && y < yEnd && rect.contains(x, y);
+      p.direction[i] = {d.x[k], d.y[k], d.z[k]};
+    }
   }
 }
 
