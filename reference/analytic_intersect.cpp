@@ -199,15 +199,17 @@ LaneHits PlacedShape::intersect(const glm::dvec3& localOrigin, const scene::Vec3
       *shape);
 }
 
-glm::dvec3 normalAt(const scene::Sphere& s, const glm::dvec3& p) { return glm::normalize(p - s.center); }
+scene::Vec3L<double> normalAt(const scene::Sphere& s, const scene::Vec3L<double>& p) {
+  return normalize(p - scene::splat(s.center));
+}
 
-glm::dvec3 normalAt(const scene::Plane& plane, const glm::dvec3&) { return plane.normal; }
+scene::Vec3L<double> normalAt(const scene::Plane& plane, const scene::Vec3L<double>&) { return scene::splat(plane.normal); }
 
-glm::dvec3 normalAt(const scene::Torus& t, const glm::dvec3& p) {
+scene::Vec3L<double> normalAt(const scene::Torus& t, const scene::Vec3L<double>& p) {
   // Away from the nearest point of the core circle.
-  const glm::dvec3 q = p - t.center;
-  const glm::dvec3 inPlane = q - glm::dot(q, t.axis) * t.axis;
-  return glm::normalize(q - t.majorRadius * glm::normalize(inPlane));
+  const scene::Vec3L<double> q = p - scene::splat(t.center), axis = scene::splat(t.axis);
+  const scene::Vec3L<double> inPlane = q - axis * dot(q, axis);
+  return normalize(q - normalize(inPlane) * (Lanes{} + t.majorRadius));
 }
 
 scene::Bounds boundsOf(const scene::Sphere& s) { return {s.center - s.radius, s.center + s.radius}; }

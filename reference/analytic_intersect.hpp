@@ -34,10 +34,10 @@ LaneHits intersectLanes(const scene::Sphere& sphere, const glm::dvec3& origin, c
 LaneHits intersectLanes(const scene::Plane& plane, const glm::dvec3& origin, const scene::Vec3L<double>& direction,
                         double tMin, scene::Lanes<double> tMax);
 
-// The outward unit normal at a point on the shape (the plane's is its `normal`).
-glm::dvec3 normalAt(const scene::Sphere& sphere, const glm::dvec3& p);
-glm::dvec3 normalAt(const scene::Plane& plane, const glm::dvec3& p);
-glm::dvec3 normalAt(const scene::Torus& torus, const glm::dvec3& p);
+// The outward unit normal at kLanes points on the shape (the plane's is its `normal`).
+scene::Vec3L<double> normalAt(const scene::Sphere& sphere, const scene::Vec3L<double>& p);
+scene::Vec3L<double> normalAt(const scene::Plane& plane, const scene::Vec3L<double>& p);
+scene::Vec3L<double> normalAt(const scene::Torus& torus, const scene::Vec3L<double>& p);
 
 // An axis-aligned box that contains the shape.
 scene::Bounds boundsOf(const scene::Sphere& sphere);

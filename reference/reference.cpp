@@ -135,7 +135,10 @@ struct Reference::Impl {
   ReferenceResult renderWith(Kernel, scene::Image&& reuse) const;
   // The hit recomputed in double: position, normal and, for flat and gouraud, the lighting terms.
   // Written into `out` in place: a sample is 200 bytes, and copying one out of a call stalls.
-  void surfaceAt(const PrimaryHit& hit, const glm::dvec3& direction, Sample& out) const;
+  // Returns false where the hit is an analytic shape's: its position and normal are then left
+  // to analyticSurfaces(), kLanes at a time.
+  bool surfaceAt(const PrimaryHit& hit, const glm::dvec3& direction, Sample& out) const;
+  void analyticSurfaces(Sample* samples, const glm::dvec3* directions, std::uint32_t analyticMask) const;
   // Whether surfaceAt leaves the lighting to light(): exact and phong light every hit.
   bool lightsPerPixel() const { return options.surface == Surface::Exact || options.surface == Surface::Phong; }
   // The lighting terms of samples[k] for each bit k of hitMask (k < kLanes).
@@ -253,7 +256,7 @@ PixelRect Reference::Impl::screenRect() const {
           clampTo(std::ceil(y1) + 1, height)};
 }
 
-void Reference::Impl::surfaceAt(const PrimaryHit& h, const glm::dvec3& d, Sample& out) const {
+bool Reference::Impl::surfaceAt(const PrimaryHit& h, const glm::dvec3& d, Sample& out) const {
   const glm::dvec3 eye = scene.camera.position;
   const Ray ray{eye, d};
   const double tMin = scene.camera.near;
@@ -263,20 +266,11 @@ void Reference::Impl::surfaceAt(const PrimaryHit& h, const glm::dvec3& d, Sample
   const bool useMesh = mesh && (h.analyticObject == kNoObject || mesh->hit.t < h.analyticT);
   out = Sample{};
   out.object = useMesh ? h.triangleObject : h.analyticObject;
-  const ObjectData& o = objects[out.object];
   if (!useMesh) {
-    out.t = h.analyticT;
-    out.position = eye + h.analyticT * d;
-    const glm::dvec3 local(o.objectFromWorld * glm::dvec4(out.position, 1.0));
-    const glm::dvec3 localN = std::visit(
-        [&](const auto& shape) -> glm::dvec3 {
-          if constexpr (requires { normalAt(shape, local); }) return normalAt(shape, local);
-          else return glm::dvec3(0, 0, 1);
-        },
-        o.object->shape);
-    out.normal = glm::normalize(o.normalWorldFromObject * localN);
-    return;
+    out.t = h.analyticT;  // position and normal: analyticSurfaces()
+    return false;
   }
+  const ObjectData& o = objects[out.object];
   const MeshHit& mh = *mesh;
   const glm::uvec3 tri = o.mesh.triangles[mh.triangle];
   const glm::dvec3& b = mh.hit.barycentric;
@@ -309,6 +303,35 @@ void Reference::Impl::surfaceAt(const PrimaryHit& h, const glm::dvec3& d, Sample
     }
     default:  // phong, and meshes under exact: the interpolated normal, renormalized (lit by light())
       out.normal = interpolatedNormal;
+  }
+  return true;
+}
+
+void Reference::Impl::analyticSurfaces(Sample* samples, const glm::dvec3* directions, std::uint32_t analyticMask) const {
+  // One pass per object among the lanes; lanes of other objects compute what is not kept.
+  const glm::dvec3 eye = scene.camera.position;
+  scene::Vec3L<double> D{};
+  scene::Lanes<double> t{};
+  for (int k = 0; k < scene::kLanes; ++k)
+    if ((analyticMask >> k) & 1u) D.x[k] = directions[k].x, D.y[k] = directions[k].y, D.z[k] = directions[k].z, t[k] = samples[k].t;
+  const scene::Vec3L<double> P = scene::splat(eye) + D * t;
+  for (std::uint32_t pending = analyticMask; pending != 0;) {
+    const std::uint32_t object = samples[std::countr_zero(pending)].object;
+    const ObjectData& o = objects[object];
+    const scene::Vec3L<double> local = scene::transformPoint(o.objectFromWorld, P);
+    const scene::Vec3L<double> localN = std::visit(
+        [&](const auto& shape) -> scene::Vec3L<double> {
+          if constexpr (requires { normalAt(shape, local); }) return normalAt(shape, local);
+          else return scene::splat(glm::dvec3(0, 0, 1));
+        },
+        o.object->shape);
+    const scene::Vec3L<double> N = normalize(o.normalWorldFromObject * localN);
+    for (int k = 0; k < scene::kLanes; ++k) {
+      if (!((pending >> k) & 1u) || samples[k].object != object) continue;
+      pending &= ~(1u << k);
+      samples[k].position = {P.x[k], P.y[k], P.z[k]};
+      samples[k].normal = {N.x[k], N.y[k], N.z[k]};
+    }
   }
 }
 
@@ -413,13 +436,14 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
         for (int x0 = tx0; x0 < tx1; x0 += scene::kLanes) {
           const int count = std::min(scene::kLanes, tx1 - x0);
           const int at = (y - ty0) * tileW + (x0 - tx0);
-          std::uint32_t hitMask = 0;
+          std::uint32_t hitMask = 0, analyticMask = 0;
           for (int k = 0; k < count; ++k) {
             const PrimaryHit& h = hits[at + k];
             if (h.triangleObject == kNoObject && h.analyticObject == kNoObject) continue;
-            surfaceAt(h, directions[at + k], samples[k]);
+            if (!surfaceAt(h, directions[at + k], samples[k])) analyticMask |= 1u << k;
             hitMask |= 1u << k;
           }
+          if (analyticMask != 0) analyticSurfaces(samples, directions + at, analyticMask);
           if (lightsPerPixel() && hitMask != 0) light<Kernel>(samples, directions + at, hitMask);
           for (int k = 0; k < count; ++k) {
             if (!((hitMask >> k) & 1u)) continue;
@@ -543,7 +567,7 @@ std::optional<Sample> Reference::probe(double x, double y) const {
   m.embree->traceSingle(cam.position, d, cam.near, cam.far, hit);
   if (hit.triangleObject == kNoObject && hit.analyticObject == kNoObject) return std::nullopt;
   Sample sample;
-  m.surfaceAt(hit, d, sample);
+  if (!m.surfaceAt(hit, d, sample)) m.analyticSurfaces(&sample, &d, 1u);
   if (m.lightsPerPixel()) scene::dispatchLighting(m.features, [&](auto kernel) { m.light<decltype(kernel)>(&sample, &d, 1u); });
   sample.position += m.worldEye;
   return sample;

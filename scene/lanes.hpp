@@ -144,4 +144,12 @@ Vec3L<T> operator*(const glm::mat<3, 3, T>& m, const Vec3L<T>& v) {
           m[0][2] * v.x + m[1][2] * v.y + m[2][2] * v.z};
 }
 
+// glm's mat4 * vec4(p, 1), its xyz: (m0 x + m1 y) + (m2 z + m3).
+template <typename T>
+Vec3L<T> transformPoint(const glm::mat<4, 4, T>& m, const Vec3L<T>& p) {
+  return {(m[0][0] * p.x + m[1][0] * p.y) + (m[2][0] * p.z + m[3][0]),
+          (m[0][1] * p.x + m[1][1] * p.y) + (m[2][1] * p.z + m[3][1]),
+          (m[0][2] * p.x + m[1][2] * p.y) + (m[2][2] * p.z + m[3][2])};
+}
+
 }  // namespace valo::scene
