@@ -1,6 +1,8 @@
 #include "reference/embree_scene.hpp"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -70,8 +72,9 @@ void intersectCallback(const RTCIntersectFunctionNArguments* args) {
       ctx->analyticTMax[lane] = t;
       ctx->hits[lane].analyticObject = args->geomID;
       ctx->hits[lane].analyticT = t;
-      // Tell Embree, rounding up so that no candidate nearer in double is culled by float rounding.
-      RTCRayN_tfar(rays, args->N, i) = std::nextafter(float(t), std::numeric_limits<float>::infinity());
+      // Tell Embree, rounding up so that no candidate nearer in double is culled by float rounding:
+      // t > tMin > 0, and the next float above a positive one is its bit pattern plus one.
+      RTCRayN_tfar(rays, args->N, i) = std::bit_cast<float>(std::bit_cast<std::uint32_t>(float(t)) + 1u);
       RTCHitN_geomID(hits, args->N, i) = args->geomID;
       RTCHitN_primID(hits, args->N, i) = 0;
       RTCHitN_u(hits, args->N, i) = 0;
