@@ -13,12 +13,10 @@
 
 #include <glm/glm.hpp>
 
-// glibc's vector math library (libmvec) has pow and powf for 2 to 16 lanes; declaring them
-// `simd` (OpenMP 4.0 §2.8.2, as glibc's own math-vector.h does under -ffast-math) lets the
-// compiler call them from a vectorized loop. Without libmvec the loop calls the scalar function.
+// glibc's vector math library (libmvec) has pow for 2 to 8 lanes; declaring it `simd` (OpenMP
+// 4.0 §2.8.2, as glibc's own math-vector.h does under -ffast-math) lets the compiler call it from
+// a vectorized loop. Without libmvec the loop calls the scalar pow.
 extern "C" {
-#pragma omp declare simd notinbranch
-float powf(float, float) noexcept;
 #pragma omp declare simd notinbranch
 double pow(double, double) noexcept;
 }
@@ -52,13 +50,49 @@ V sqrtLanes(V v) {
   return r;
 }
 
-// x^n per lane (libmvec's where the compiler vectorizes the loop).
+// x^n per lane in float, for x > 0 and a normal result, as GLSL defines pow: exp2(n · log2(x))
+// (GLSL 4.60 §8.2; its precision is "inherited from exp2 and log2", §4.7.1), which is how GPUs
+// and llvmpipe evaluate it. log2 and exp2 are Cephes' logf and exp2f polynomials (Moshier,
+// "Methods and Programs for Mathematical Functions", 1989), a few ulp each. For x <= 1 and
+// n <= 10^4 the result is within 1e-7 of x^n, and within 2e-5 relatively: float's rounding of
+// n log2 x is what grows with the exponent (tests/scene/lanes_test.cpp). It needs no special
+// cases (a GPU makes none), which is what made libmvec's powf the frame's most costly call.
 inline Lanes<float> powLanes(Lanes<float> x, float n) {
-  Lanes<float> r{};
-#pragma omp simd
-  for (int i = 0; i < kLanes; ++i) r[i] = powf(x[i], n);
-  return r;
+  using I = LaneMask<float>;
+  // x = 2^e m with m in [sqrt(1/2), sqrt(2)): log2 x = e + log2(1 + f), f = m - 1.
+  const I bits = I(x);
+  I e = ((bits >> 23) & 0xff) - 127;
+  Lanes<float> m = Lanes<float>((bits & 0x007fffff) | 0x3f800000);
+  const I high = m > 1.41421356f;
+  e -= high;  // high is -1 where m is halved
+  m = high ? m * 0.5f : m;
+  const Lanes<float> f = m - 1.0f, z = f * f;
+  Lanes<float> p = Lanes<float>{} + 7.0376836292e-2f;
+  p = p * f - 1.1514610310e-1f;
+  p = p * f + 1.1676998740e-1f;
+  p = p * f - 1.2420140846e-1f;
+  p = p * f + 1.4249322787e-1f;
+  p = p * f - 1.6668057665e-1f;
+  p = p * f + 2.0000714765e-1f;
+  p = p * f - 2.4999993993e-1f;
+  p = p * f + 3.3333331174e-1f;
+  const Lanes<float> ln1p = f + (p * f * z - 0.5f * z);
+  const Lanes<float> y = n * (__builtin_convertvector(e, Lanes<float>) + ln1p * 1.44269504089f);
+  // 2^y = 2^i 2^g with i = round(y) and g in [-1/2, 1/2]; y is clamped to float's normal range.
+  const Lanes<float> clamped = y < -126.0f ? Lanes<float>{} - 126.0f : y > 127.0f ? Lanes<float>{} + 127.0f : y;
+  const I i = __builtin_convertvector(clamped + 127.5f, I) - 127;  // positive before truncation: floor
+  const Lanes<float> g = clamped - __builtin_convertvector(i, Lanes<float>);
+  Lanes<float> q = Lanes<float>{} + 1.535336188319500e-4f;
+  q = q * g + 1.339887440266574e-3f;
+  q = q * g + 9.618437357674640e-3f;
+  q = q * g + 5.550332471162809e-2f;
+  q = q * g + 2.402264791363012e-1f;
+  q = q * g + 6.931472028550421e-1f;
+  q = q * g + 1.0f;
+  return q * Lanes<float>((i + 127) << 23);
 }
+
+// x^n per lane in double: libmvec's pow where the compiler vectorizes the loop.
 inline Lanes<double> powLanes(Lanes<double> x, double n) {
   Lanes<double> r{};
 #pragma omp simd

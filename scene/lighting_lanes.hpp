@@ -27,15 +27,16 @@ TermsL<T> select(LaneMask<T> mask, const TermsL<T>& a, const TermsL<T>& b) {
 }
 
 // A material for the lanes. Below smallestBase = 2^(min_exponent/n) the power base^n is not a
-// normal number; libmvec's pow then takes its scalar path for the whole vector (a third of a
-// sphere's pixels at n = 60 in float), so such a term is taken as 0 instead of the subnormal pow
-// would return: a difference below 1.2e-38 in float, 2.3e-308 in double (docs/realtime.md).
+// normal number (nor twice the smallest); such a term is taken as 0 instead of the subnormal
+// scene::addLight's pow would return: a difference below 2.4e-38 in float, 4.5e-308 in double
+// (docs/realtime.md). Subnormals cost a microcode assist per operation in float, and send
+// libmvec's pow down its scalar path in double.
 template <typename T>
 struct LaneMaterial {
   MaterialT<T> material;
   T smallestBase;
   explicit LaneMaterial(const MaterialT<T>& m)
-      : material(m), smallestBase(std::exp2(T(std::numeric_limits<T>::min_exponent - 1) / m.shininess)) {}
+      : material(m), smallestBase(std::exp2(T(std::numeric_limits<T>::min_exponent) / m.shininess)) {}
 };
 
 template <typename T>

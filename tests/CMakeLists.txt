@@ -10,6 +10,7 @@ add_executable(valo_scene_tests
   scene/camera_test.cpp
   scene/data_path_test.cpp
   scene/image_io_test.cpp
+  scene/lanes_test.cpp
   scene/lighting_test.cpp
   scene/mesh_import_test.cpp
   scene/mesh_topology_test.cpp

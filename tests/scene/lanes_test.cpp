@@ -1,0 +1,51 @@
+// The lanes' float pow (exp2(n log2 x), as GLSL defines pow) against std::pow in double, over the
+// bases the lighting passes it: [2^(-125/n), 1] and a little above 1 (a dot product of unit
+// vectors rounds up), for exponents from 1 to the stress catalogue's 10^4. The bounds are
+// docs/realtime.md's: 1e-7 absolutely, 2e-5 relatively.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "scene/lanes.hpp"
+
+namespace valo::scene {
+namespace {
+
+TEST(Lanes, FloatPowIsWithinItsStatedErrorOfDoublePow) {
+  std::mt19937 rng(7);
+  for (const float n : {1.0f, 2.0f, 10.0f, 60.0f, 100.0f, 1000.0f, 10000.0f}) {
+    const double lo = std::exp2(-125.0 / n);
+    std::uniform_real_distribution<double> base(lo, 1.0 + 1e-6);
+    double worstAbs = 0, worstRel = 0;
+    float worstX = 0;
+    for (int round = 0; round < 20000; ++round) {
+      Lanes<float> x;
+      for (int k = 0; k < kLanes; ++k) x[k] = float(base(rng));
+      if (round == 0) x[0] = float(lo) * 1.0001f, x[1] = 1.0f, x[2] = std::max(0.5f, float(0.5 * (lo + 1))), x[3] = std::nextafter(1.0f, 0.0f);
+      const Lanes<float> r = powLanes(x, n);
+      for (int k = 0; k < kLanes; ++k) {
+        const double exact = std::pow(double(x[k]), double(n));
+        ASSERT_TRUE(std::isfinite(r[k])) << "x = " << x[k] << ", n = " << n;
+        const double abs = std::abs(double(r[k]) - exact), rel = abs / exact;
+        if (rel > worstRel) worstRel = rel, worstX = x[k];
+        worstAbs = std::max(worstAbs, abs);
+      }
+    }
+    EXPECT_LE(worstAbs, 1e-7) << "n = " << n;
+    // Relative: float's rounding of y = n log2 x alone is |y| 2^-24, up to 7.5e-6 at y = -125.
+    EXPECT_LE(worstRel, 2e-5) << "n = " << n << ", at x = " << worstX;
+  }
+}
+
+TEST(Lanes, FloatPowOfOneIsOne) {
+  for (const float n : {1.0f, 60.0f, 10000.0f}) {
+    const Lanes<float> r = powLanes(Lanes<float>{} + 1.0f, n);
+    for (int k = 0; k < kLanes; ++k) EXPECT_EQ(r[k], 1.0f) << "n = " << n;
+  }
+}
+
+}  // namespace
+}  // namespace valo::scene
