@@ -49,9 +49,13 @@ struct SetupTriangle {
   glm::vec3 lambdaDx, lambdaDy;  // their change per pixel
   float z0, zDx, zDy;   // window depth, likewise (linear in the image, GL 4.6 §14.6.1)
   float invW[3];        // 1 / w_clip per vertex
-  glm::vec3 bary[3];    // each setup vertex in barycentrics of the original triangle
   std::uint32_t object, triangle;
-  Terms flat;           // flat shading: the triangle's lighting, at its centroid with the face normal
+  // Each setup vertex in barycentrics of the original triangle: three values in the chunk for a
+  // clipped triangle; null where the vertices are the original's, in their order or, `swapped`,
+  // with the last two exchanged. Setup writes and shading reads every triangle, so what only a
+  // few need is kept apart (on a 1M-triangle frame setup is most of the time).
+  const glm::vec3* bary = nullptr;
+  bool swapped = false;
 };
 
 struct ObjectDraw {
@@ -62,6 +66,7 @@ struct ObjectDraw {
   // Per frame: clip-space vertices, and the lighting terms the technique needs.
   mutable std::vector<glm::dvec4> clip;
   mutable std::vector<Terms> vertexTerms;
+  mutable std::vector<Terms> faceTerms;  // flat: per triangle, at its centroid with the face normal
 };
 
 // What setup produced for one chunk of one object's triangles.
@@ -72,6 +77,8 @@ struct TileRange {
 
 struct Chunk {
   std::vector<SetupTriangle> triangles;
+  std::vector<glm::vec3> bary;             // clipped triangles' SetupTriangle::bary, three each
+  std::vector<std::uint32_t> clippedIndex;  // the triangles they belong to
   std::vector<TileRange> tiles;         // per triangle: binning reads these, not the triangles
   std::vector<std::uint32_t> binStart;  // CSR over tiles: binTriangles[binStart[t] .. binStart[t + 1]]
   std::vector<std::uint32_t> binTriangles;
@@ -149,6 +156,7 @@ void Rasterizer::Impl::vertexStage() const {
     });
     scene::dispatchLighting(features, [&](auto kernel) {
       using Kernel = decltype(kernel);
+      if (options.shading == Shading::Flat) o.faceTerms.resize(mesh.triangleCount());  // written by setup
       if (options.shading == Shading::Gouraud) {
         o.vertexTerms.resize(mesh.vertexCount());
         // kLanes vertices at a time, with the per-pixel stage's lane kernel (lighting_lanes.hpp).
@@ -190,14 +198,18 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
   const ObjectDraw& o = objects[object];
   chunk.triangles.clear();
   chunk.tiles.clear();
+  chunk.bary.clear();
+  chunk.clippedIndex.clear();
   // Binning counts each triangle's tiles as it is emitted, while it is in cache.
   const std::size_t tiles = std::size_t(tilesX) * tilesY;
   chunk.binStart.assign(tiles + 1, 0);
   chunk.backCulled = chunk.frustumCulled = chunk.clipped = 0;
   const double W = width, H = height;
   const ReversedDepth depth = ReversedDepth::of(scene.camera);
-  const auto emit = [&](const glm::dvec4 (&clip)[3], const glm::dvec3 (&bary)[3], std::uint32_t triangle) {
+  // `bary`: the clipped vertices' barycentrics in the original triangle; null for the original's.
+  const auto emit = [&](const glm::dvec4 (&clip)[3], const glm::dvec3* bary, std::uint32_t triangle) {
     SetupTriangle t;
+    glm::vec3 clippedBary[3];
     double sx[3], sy[3], z[3];
     for (int k = 0; k < 3; ++k) {
       // Viewport transform (GL 4.6 §13.8.1) with valo's row flip: row 0 at the top.
@@ -207,7 +219,7 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
       z[k] = depth.window(invW);
       t.v[k] = {snap(sx[k]), snap(sy[k])};
       t.invW[k] = float(invW);
-      t.bary[k] = glm::vec3(bary[k]);
+      if (bary) clippedBary[k] = glm::vec3(bary[k]);
     }
     const std::int64_t area = doubleArea(t.v[0], t.v[1], t.v[2]);
     if (area == 0) return ++chunk.frustumCulled, void();  // covers no pixel centre
@@ -218,7 +230,8 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
       std::swap(t.v[1], t.v[2]);
       std::swap(sx[1], sx[2]), std::swap(sy[1], sy[2]), std::swap(z[1], z[2]);
       std::swap(t.invW[1], t.invW[2]);
-      std::swap(t.bary[1], t.bary[2]);
+      std::swap(clippedBary[1], clippedBary[2]);
+      t.swapped = true;
     }
     const std::int64_t minX = std::min({t.v[0].x, t.v[1].x, t.v[2].x}), maxX = std::max({t.v[0].x, t.v[1].x, t.v[2].x});
     const std::int64_t minY = std::min({t.v[0].y, t.v[1].y, t.v[2].y}), maxY = std::max({t.v[0].y, t.v[1].y, t.v[2].y});
@@ -249,7 +262,11 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
     t.z0 = float(z0), t.zDx = float(zDx), t.zDy = float(zDy);
     t.object = object;
     t.triangle = triangle;
-    if (options.shading == Shading::Flat) t.flat = flatTerms(o, triangle);
+    if (options.shading == Shading::Flat) o.faceTerms[triangle] = flatTerms(o, triangle);  // this chunk's triangle
+    if (bary) {
+      chunk.clippedIndex.push_back(std::uint32_t(chunk.triangles.size()));
+      chunk.bary.insert(chunk.bary.end(), clippedBary, clippedBary + 3);
+    }
     chunk.triangles.push_back(t);
     const TileRange range = {std::uint16_t(t.x0 / kTile), std::uint16_t(t.y0 / kTile), std::uint16_t(t.x1 / kTile),
                              std::uint16_t(t.y1 / kTile)};
@@ -275,14 +292,18 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
       needsClip |= v.z < -v.w || std::abs(v.x) > kGuardBand * v.w || std::abs(v.y) > kGuardBand * v.w;
     const auto triangle = static_cast<std::uint32_t>(i);
     if (!needsClip) {
-      emit(c, {glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1)}, triangle);
+      emit(c, nullptr, triangle);
       continue;
     }
     ++chunk.clipped;
     const ClipPolygon poly = clipTriangle(c[0], c[1], c[2], kGuardBand);
-    for (int k = 1; k + 1 < poly.count; ++k)
-      emit({poly.v[0].clip, poly.v[k].clip, poly.v[k + 1].clip}, {poly.v[0].bary, poly.v[k].bary, poly.v[k + 1].bary}, triangle);
+    for (int k = 1; k + 1 < poly.count; ++k) {
+      const glm::dvec3 bary[3] = {poly.v[0].bary, poly.v[k].bary, poly.v[k + 1].bary};
+      emit({poly.v[0].clip, poly.v[k].clip, poly.v[k + 1].clip}, bary, triangle);
+    }
   }
+  // Now that chunk.bary no longer grows.
+  for (std::size_t i = 0; i < chunk.clippedIndex.size(); ++i) chunk.triangles[chunk.clippedIndex[i]].bary = &chunk.bary[3 * i];
 
   // Binning: each triangle into every tile its candidate pixels touch, in submission order.
   for (std::size_t i = 0; i < tiles; ++i) chunk.binStart[i + 1] += chunk.binStart[i];
@@ -409,7 +430,8 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
     };
     const auto weighted = [&](const Vec3x& l) { return Vec3x{l.x * t.invW[0], l.y * t.invW[1], l.z * t.invW[2]}; };
     const auto baryOf = [&](const Vec3x& l) {
-      return splat(t.bary[0]) * l.x + splat(t.bary[1]) * l.y + splat(t.bary[2]) * l.z;
+      if (t.bary) return splat(t.bary[0]) * l.x + splat(t.bary[1]) * l.y + splat(t.bary[2]) * l.z;
+      return t.swapped ? Vec3x{l.x, l.z, l.y} : l;
     };
     // Perspective-correct weights (GL 4.6 eq. 14.9): lambda_i / w_i, normalized. A centre covered
     // by the snapped triangle may lie just outside the unsnapped one; its weights are clamped onto
@@ -438,7 +460,8 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
             interpolate(a.specular, b.specular, d.specular)};
       c = tt.ambient + tt.diffuse + tt.specular;
     } else if constexpr (S == Shading::Flat) {
-      tt = {splat(t.flat.ambient), splat(t.flat.diffuse), splat(t.flat.specular)};
+      const Terms& f = o.faceTerms[t.triangle];
+      tt = {splat(f.ambient), splat(f.diffuse), splat(f.specular)};
       c = tt.ambient + tt.diffuse + tt.specular;
     } else if constexpr (S == Shading::Unlit) {
       c = splat(o.kd);  // the thesis' figure 3
