@@ -54,8 +54,8 @@ struct SetupTriangle {
   // clipped triangle; null where the vertices are the original's, in their order or, `swapped`,
   // with the last two exchanged. Setup writes and shading reads every triangle, so what only a
   // few need is kept apart (on a 1M-triangle frame setup is most of the time).
-  const glm::vec3* bary = nullptr;
   bool swapped = false;
+  const glm::vec3* bary = nullptr;
 };
 
 struct ObjectDraw {
