@@ -37,6 +37,32 @@ constexpr std::size_t kChunk = 1 << 14; // triangles per setup task; bins keep c
 // space); at 16384 px images it keeps fixed-point coordinates below 2^36 and edge products below 2^63.
 constexpr double kGuardBand = 64;
 
+// A vertex after the viewport transform (GL 4.6 §13.8.1, with valo's row flip: row 0 at the top),
+// computed once per vertex rather than once per triangle around it, with its outcode.
+struct ScreenVertex {
+  double x, y;  // window coordinates, unsnapped
+  double z;     // window depth
+  double invW;  // 1 / w_clip
+  // Bits 0-5: outside x > w, x < -w, y > w, y < -w, z > w, z < -w; bit 6: needs clipping (in
+  // front of the near plane, or beyond the guard band), and then the coordinates are not used.
+  std::uint8_t outcode;
+};
+constexpr std::uint8_t kOutside = 0x3f, kNeedsClip = 0x40;
+
+ScreenVertex toScreen(const glm::dvec4& clip, double width, double height, const ReversedDepth& depth) {
+  ScreenVertex v;
+  v.invW = 1.0 / clip.w;
+  v.x = (clip.x * v.invW + 1) * 0.5 * width;
+  v.y = (1 - clip.y * v.invW) * 0.5 * height;
+  v.z = depth.window(v.invW);
+  v.outcode = 0;
+  for (int axis = 0; axis < 3; ++axis)
+    v.outcode |= std::uint8_t((clip[axis] > clip.w) << (2 * axis) | (clip[axis] < -clip.w) << (2 * axis + 1));
+  if (clip.z < -clip.w || std::abs(clip.x) > kGuardBand * clip.w || std::abs(clip.y) > kGuardBand * clip.w)
+    v.outcode |= kNeedsClip;
+  return v;
+}
+
 // A triangle after clipping, culling and snapping, oriented so its edge functions are positive
 // inside.
 // Attributes are interpolated from the unsnapped vertices through plane equations set up in
@@ -63,8 +89,8 @@ struct ObjectDraw {
   scene::MaterialT<float> material;
   LaneMaterial lane{material};
   glm::vec3 kd;
-  // Per frame: clip-space vertices, and the lighting terms the technique needs.
-  mutable std::vector<glm::dvec4> clip;
+  // Per frame: the vertices on screen, and the lighting terms the technique needs.
+  mutable std::vector<ScreenVertex> screen;
   mutable std::vector<Terms> vertexTerms;
   mutable std::vector<Terms> faceTerms;  // flat: per triangle, at its centroid with the face normal
 };
@@ -150,9 +176,11 @@ void Rasterizer::Impl::vertexStage() const {
   const glm::vec3 eye(scene.camera.position);
   for (const ObjectDraw& o : objects) {
     const scene::Mesh& mesh = o.mesh;
-    o.clip.resize(mesh.vertexCount());
+    o.screen.resize(mesh.vertexCount());
+    const ReversedDepth depth = ReversedDepth::of(scene.camera);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.vertexCount(), 4096), [&](const auto& r) {
-      for (std::size_t v = r.begin(); v < r.end(); ++v) o.clip[v] = clipFromWorld * glm::dvec4(glm::dvec3(mesh.positions[v]), 1.0);
+      for (std::size_t v = r.begin(); v < r.end(); ++v)
+        o.screen[v] = toScreen(clipFromWorld * glm::dvec4(glm::dvec3(mesh.positions[v]), 1.0), width, height, depth);
     });
     scene::dispatchLighting(features, [&](auto kernel) {
       using Kernel = decltype(kernel);
@@ -206,19 +234,16 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
   chunk.backCulled = chunk.frustumCulled = chunk.clipped = 0;
   const double W = width, H = height;
   const ReversedDepth depth = ReversedDepth::of(scene.camera);
+  const glm::dmat4 clipFromWorld = scene.camera.clipFromWorld();
   // `bary`: the clipped vertices' barycentrics in the original triangle; null for the original's.
-  const auto emit = [&](const glm::dvec4 (&clip)[3], const glm::dvec3* bary, std::uint32_t triangle) {
+  const auto emit = [&](const ScreenVertex* const (&screen)[3], const glm::dvec3* bary, std::uint32_t triangle) {
     SetupTriangle t;
     glm::vec3 clippedBary[3];
     double sx[3], sy[3], z[3];
     for (int k = 0; k < 3; ++k) {
-      // Viewport transform (GL 4.6 §13.8.1) with valo's row flip: row 0 at the top.
-      const double invW = 1.0 / clip[k].w;
-      sx[k] = (clip[k].x * invW + 1) * 0.5 * W;
-      sy[k] = (1 - clip[k].y * invW) * 0.5 * H;
-      z[k] = depth.window(invW);
+      sx[k] = screen[k]->x, sy[k] = screen[k]->y, z[k] = screen[k]->z;
       t.v[k] = {snap(sx[k]), snap(sy[k])};
-      t.invW[k] = float(invW);
+      t.invW[k] = float(screen[k]->invW);
       if (bary) clippedBary[k] = glm::vec3(bary[k]);
     }
     const std::int64_t area = doubleArea(t.v[0], t.v[1], t.v[2]);
@@ -277,29 +302,25 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
 
   for (std::size_t i = first; i < last; ++i) {
     const glm::uvec3 tri = o.mesh.triangles[i];
-    const glm::dvec4 c[3] = {o.clip[tri.x], o.clip[tri.y], o.clip[tri.z]};
+    const ScreenVertex* const v[3] = {&o.screen[tri.x], &o.screen[tri.y], &o.screen[tri.z]};
     // Outside one plane of the view volume with all three vertices: nothing to draw.
-    bool outside = false;
-    for (int axis = 0; axis < 3 && !outside; ++axis)
-      outside = (c[0][axis] > c[0].w && c[1][axis] > c[1].w && c[2][axis] > c[2].w) ||
-                (c[0][axis] < -c[0].w && c[1][axis] < -c[1].w && c[2][axis] < -c[2].w);
-    if (outside) {
+    if (v[0]->outcode & v[1]->outcode & v[2]->outcode & kOutside) {
       ++chunk.frustumCulled;
       continue;
     }
-    bool needsClip = false;
-    for (const glm::dvec4& v : c)
-      needsClip |= v.z < -v.w || std::abs(v.x) > kGuardBand * v.w || std::abs(v.y) > kGuardBand * v.w;
     const auto triangle = static_cast<std::uint32_t>(i);
-    if (!needsClip) {
-      emit(c, nullptr, triangle);
+    if (!((v[0]->outcode | v[1]->outcode | v[2]->outcode) & kNeedsClip)) {
+      emit(v, nullptr, triangle);
       continue;
     }
     ++chunk.clipped;
-    const ClipPolygon poly = clipTriangle(c[0], c[1], c[2], kGuardBand);
+    const auto clipOf = [&](std::uint32_t vertex) { return clipFromWorld * glm::dvec4(glm::dvec3(o.mesh.positions[vertex]), 1.0); };
+    const ClipPolygon poly = clipTriangle(clipOf(tri.x), clipOf(tri.y), clipOf(tri.z), kGuardBand);
+    ScreenVertex corners[ClipPolygon::kMax];
+    for (int k = 0; k < poly.count; ++k) corners[k] = toScreen(poly.v[k].clip, W, H, depth);
     for (int k = 1; k + 1 < poly.count; ++k) {
       const glm::dvec3 bary[3] = {poly.v[0].bary, poly.v[k].bary, poly.v[k + 1].bary};
-      emit({poly.v[0].clip, poly.v[k].clip, poly.v[k + 1].clip}, bary, triangle);
+      emit({&corners[0], &corners[k], &corners[k + 1]}, bary, triangle);
     }
   }
   // Now that chunk.bary no longer grows.
