@@ -137,7 +137,10 @@ struct Rasterizer::Impl {
   mutable std::vector<Chunk> chunks;
 
   void setupChunk(std::uint32_t object, std::size_t first, std::size_t last, Chunk& chunk) const;
-  Terms flatTerms(const ObjectDraw& o, std::uint32_t triangle) const;
+  // Flat: the lighting of the chunk's triangles (those that survived culling), once per
+  // triangle at its centroid with the face normal (DESIGN.md), kLanes at a time.
+  template <typename Kernel>
+  void lightFaces(const ObjectDraw& o, const Chunk& chunk) const;
   template <Shading S, bool Perspective, typename Kernel>
   void drawTile(int tile, scene::Image& image, std::uint32_t* writes, double& rasterMs, double& shadeMs) const;
   template <Shading S, bool Perspective, typename Kernel>
@@ -184,42 +187,64 @@ void Rasterizer::Impl::vertexStage() const {
     });
     scene::dispatchLighting(features, [&](auto kernel) {
       using Kernel = decltype(kernel);
-      if (options.shading == Shading::Flat) o.faceTerms.resize(mesh.triangleCount());  // written by setup
-      if (options.shading == Shading::Gouraud) {
-        o.vertexTerms.resize(mesh.vertexCount());
-        // kLanes vertices at a time, with the per-pixel stage's lane kernel (lighting_lanes.hpp).
-        const Vec3x eyeLanes = splat(eye);
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.vertexCount(), 4096), [&](const auto& r) {
-          for (std::size_t v0 = r.begin(); v0 < r.end(); v0 += kLanes) {
-            const int count = int(std::min<std::size_t>(kLanes, r.end() - v0));
+      const Vec3x eyeLanes = splat(eye);
+      // Lighting terms kLanes at a time into `out`, from positions and normals gathered by
+      // at(index, P, N): the per-pixel stage's lane kernel (scene/lighting_lanes.hpp).
+      const auto lightAll = [&](std::size_t count, std::vector<Terms>& out, auto at) {
+        out.resize(count);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 4096), [&](const auto& r) {
+          for (std::size_t i0 = r.begin(); i0 < r.end(); i0 += kLanes) {
+            const int n = int(std::min<std::size_t>(kLanes, r.end() - i0));
             Vec3x P, N;
-            for (int l = 0; l < kLanes; ++l) {
-              const std::size_t v = v0 + std::size_t(std::min(l, count - 1));
-              for (int c = 0; c < 3; ++c) component(P, c)[l] = mesh.positions[v][c], component(N, c)[l] = mesh.normals[v][c];
-            }
-            const TermsX t = shadeLanes<Kernel>(lights, o.lane, P, normalize(N), normalize(eyeLanes - P));
-            for (int l = 0; l < count; ++l)
-              o.vertexTerms[v0 + std::size_t(l)] = {{t.ambient.x[l], t.ambient.y[l], t.ambient.z[l]},
-                                                    {t.diffuse.x[l], t.diffuse.y[l], t.diffuse.z[l]},
-                                                    {t.specular.x[l], t.specular.y[l], t.specular.z[l]}};
+            for (int l = 0; l < kLanes; ++l) at(i0 + std::size_t(std::min(l, n - 1)), l, P, N);
+            const TermsX t = shadeLanes<Kernel>(lights, o.lane, P, N, normalize(eyeLanes - P));
+            for (int l = 0; l < n; ++l)
+              out[i0 + std::size_t(l)] = {{t.ambient.x[l], t.ambient.y[l], t.ambient.z[l]},
+                                          {t.diffuse.x[l], t.diffuse.y[l], t.diffuse.z[l]},
+                                          {t.specular.x[l], t.specular.y[l], t.specular.z[l]}};
           }
         });
-      }
+      };
+      if (options.shading == Shading::Flat) o.faceTerms.resize(mesh.triangleCount());  // lit by setup: lightFaces
+      if (options.shading == Shading::Gouraud)
+        lightAll(mesh.vertexCount(), o.vertexTerms, [&](std::size_t v, int l, Vec3x& P, Vec3x& N) {
+          const glm::vec3 n = glm::normalize(mesh.normals[v]);
+          for (int k = 0; k < 3; ++k) component(P, k)[l] = mesh.positions[v][k], component(N, k)[l] = n[k];
+        });
     });
   }
 }
 
-Terms Rasterizer::Impl::flatTerms(const ObjectDraw& o, std::uint32_t triangle) const {
-  // Once per triangle, at its centroid, with the face normal (DESIGN.md); computed in setup, so
-  // only for the triangles that survive culling.
-  const glm::uvec3 tri = o.mesh.triangles[triangle];
-  const glm::vec3 a = o.mesh.positions[tri.x], b = o.mesh.positions[tri.y], c = o.mesh.positions[tri.z];
-  const glm::vec3 centroid = (a + b + c) / 3.0f, n = glm::cross(b - a, c - a);
-  const glm::vec3 N = glm::length(n) > 0 ? glm::normalize(n) : glm::vec3(0);
-  const glm::vec3 eye(scene.camera.position);
-  return scene::dispatchLighting(features, [&](auto kernel) {
-    return decltype(kernel)::shade(lights, o.material, centroid, N, glm::normalize(eye - centroid));
-  });
+template <typename Kernel>
+void Rasterizer::Impl::lightFaces(const ObjectDraw& o, const Chunk& chunk) const {
+  const Vec3x eye = splat(glm::vec3(scene.camera.position));
+  const scene::Mesh& mesh = o.mesh;
+  for (std::size_t next = 0; next < chunk.triangles.size();) {
+    std::uint32_t triangles[kLanes];
+    int n = 0;
+    for (; n < kLanes && next < chunk.triangles.size(); ++next) {
+      const std::uint32_t t = chunk.triangles[next].triangle;
+      if (n == 0 || triangles[n - 1] != t) triangles[n++] = t;  // a clipped triangle's pieces are adjacent
+    }
+    Vec3x a, b, c;
+    for (int l = 0; l < kLanes; ++l) {
+      const glm::uvec3 tri = mesh.triangles[triangles[std::min(l, n - 1)]];
+      for (int k = 0; k < 3; ++k)
+        component(a, k)[l] = mesh.positions[tri.x][k], component(b, k)[l] = mesh.positions[tri.y][k],
+        component(c, k)[l] = mesh.positions[tri.z][k];
+    }
+    // glm's cross, length and normalize, lane by lane.
+    const Vec3x e1 = b - a, e2 = c - a;
+    const Vec3x cross{e1.y * e2.z - e2.y * e1.z, e1.z * e2.x - e2.z * e1.x, e1.x * e2.y - e2.x * e1.y};
+    const F32x length = scene::sqrtLanes(dot(cross, cross));
+    const Vec3x N = select(length > 0.0f, cross * (1.0f / length), Vec3x{});
+    const Vec3x centroid = (a + b + c) / (F32x{} + 3.0f);
+    const TermsX t = shadeLanes<Kernel>(lights, o.lane, centroid, N, normalize(eye - centroid));
+    for (int l = 0; l < n; ++l)
+      o.faceTerms[triangles[l]] = {{t.ambient.x[l], t.ambient.y[l], t.ambient.z[l]},
+                                   {t.diffuse.x[l], t.diffuse.y[l], t.diffuse.z[l]},
+                                   {t.specular.x[l], t.specular.y[l], t.specular.z[l]}};
+  }
 }
 
 void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::size_t last, Chunk& chunk) const {
@@ -287,7 +312,6 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
     t.z0 = float(z0), t.zDx = float(zDx), t.zDy = float(zDy);
     t.object = object;
     t.triangle = triangle;
-    if (options.shading == Shading::Flat) o.faceTerms[triangle] = flatTerms(o, triangle);  // this chunk's triangle
     if (bary) {
       chunk.clippedIndex.push_back(std::uint32_t(chunk.triangles.size()));
       chunk.bary.insert(chunk.bary.end(), clippedBary, clippedBary + 3);
@@ -323,6 +347,8 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
       emit({&corners[0], &corners[k], &corners[k + 1]}, bary, triangle);
     }
   }
+  if (options.shading == Shading::Flat)
+    scene::dispatchLighting(features, [&](auto kernel) { lightFaces<decltype(kernel)>(o, chunk); });
   // Now that chunk.bary no longer grows.
   for (std::size_t i = 0; i < chunk.clippedIndex.size(); ++i) chunk.triangles[chunk.clippedIndex[i]].bary = &chunk.bary[3 * i];
 
