@@ -17,7 +17,7 @@ constexpr int kRadius = 5;  // 11 taps
 constexpr double kSigma = 1.5;
 constexpr double kC1 = (0.01 * 1.0) * (0.01 * 1.0);
 constexpr double kC2 = (0.03 * 1.0) * (0.03 * 1.0);
-constexpr int kBand = 64;   // output rows per task (each task recomputes 10 rows of the horizontal pass)
+constexpr int kBand = 64;   // output rows per task
 
 using Window = std::array<double, 2 * kRadius + 1>;
 
@@ -29,23 +29,21 @@ Window window() {
   return g;
 }
 
-// Per thread, reused across bands: a ring of the horizontal pass's last 11 rows (means and second
-// moments of both images), small enough to stay in cache, one row of SSIM values, and one input
-// row's x, y, x², y² and xy in double (products of floats are exact in double, so forming them
-// once per pixel instead of once per tap changes nothing).
+// Per thread, reused across rows: one output row's vertical window sums of x, y, x², y² and xy
+// at every input column, then their horizontal sums at every output column. Vertical first: the
+// eleven input rows are read as floats (and their products formed in double, where they are
+// exact), so each output row reads 88 bytes per pixel from cache, and the horizontal pass runs on
+// rows that stay in L1 (a ring of eleven rows of five horizontal sums in double was 840 KB).
 constexpr int kTaps = 2 * kRadius + 1;
-struct BandBuffers {
-  std::array<std::vector<double>, 5> ring;  // [plane][slot * n + column]
-  std::array<std::vector<double>, 5> sums;  // one output row of each plane's vertical sums
-  std::array<std::vector<double>, 5> input;
+struct RowBuffers {
+  std::array<std::vector<double>, 5> vertical;  // [plane][input column]
+  std::array<std::vector<double>, 5> sums;      // [plane][output column]
   std::vector<double> ssim;
   void size(std::size_t n) {
-    for (auto& v : ring) v.resize(kTaps * n);
+    for (auto& v : vertical) v.resize(n + kTaps - 1);
     for (auto& v : sums) v.resize(n);
-    for (auto& v : input) v.resize(n + kTaps - 1);
     ssim.resize(n);
   }
-  double* slot(int plane, int row, std::size_t n) { return ring[std::size_t(plane)].data() + std::size_t(row % kTaps) * n; }
 };
 
 // The window is symmetric: tap k and tap 10 - k share a weight, so each pair is added before it
@@ -58,28 +56,48 @@ double weighted(const Window& g, At at) {
   return sum;
 }
 
-// The window's horizontal sums of x, y, x², y² and xy at each of n output columns.
-void horizontal(BandBuffers& buf, const float* __restrict x, const float* __restrict y, const Window& g, int n,
-                const std::array<double*, 5>& out) {
-  double* __restrict in[5];
-  for (int p = 0; p < 5; ++p) in[p] = buf.input[std::size_t(p)].data();
-  for (int c = 0; c < n + kTaps - 1; ++c) {
-    const double a = x[c], b = y[c];
-    in[0][c] = a, in[1][c] = b, in[2][c] = a * a, in[3][c] = b * b, in[4][c] = a * b;
+// The vertical sums of x, y, x², y² and xy over input rows top .. top + 10 of a w-wide image, at
+// input columns [c0, c1).
+void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, int c0, int c1, const Window& g) {
+  double* __restrict sx = buf.vertical[0].data();
+  double* __restrict sy = buf.vertical[1].data();
+  double* __restrict sxx = buf.vertical[2].data();
+  double* __restrict syy = buf.vertical[3].data();
+  double* __restrict sxy = buf.vertical[4].data();
+  // The centre row, then the pairs of rows that share a weight, in weighted()'s order.
+  const float* __restrict xc = x + std::size_t(top + kRadius) * w;
+  const float* __restrict yc = y + std::size_t(top + kRadius) * w;
+  const double gc = g[kRadius];
+  for (int c = c0; c < c1; ++c) {
+    const double a = xc[c], b = yc[c];
+    sx[c] = gc * a, sy[c] = gc * b, sxx[c] = gc * (a * a), syy[c] = gc * (b * b), sxy[c] = gc * (a * b);
   }
-  for (int p = 0; p < 5; ++p) {
-    const double* __restrict v = in[p];
-    double* __restrict o = out[std::size_t(p)];
-    for (int c = 0; c < n; ++c) o[c] = weighted(g, [&](int k) { return v[c + k]; });
+  for (int k = 0; k < kRadius; ++k) {
+    const float* __restrict x0 = x + std::size_t(top + k) * w;
+    const float* __restrict x1 = x + std::size_t(top + kTaps - 1 - k) * w;
+    const float* __restrict y0 = y + std::size_t(top + k) * w;
+    const float* __restrict y1 = y + std::size_t(top + kTaps - 1 - k) * w;
+    const double gk = g[std::size_t(k)];
+    for (int c = c0; c < c1; ++c) {
+      const double a0 = x0[c], a1 = x1[c], b0 = y0[c], b1 = y1[c];
+      sx[c] += gk * (a0 + a1);
+      sy[c] += gk * (b0 + b1);
+      sxx[c] += gk * (a0 * a0 + a1 * a1);
+      syy[c] += gk * (b0 * b0 + b1 * b1);
+      sxy[c] += gk * (a0 * b0 + a1 * b1);
+    }
   }
 }
 
-// One plane's vertical sums over the ring's rows top .. top + 10, for columns [c0, c1) of n (one
-// plane at a time keeps the eleven row pointers in registers).
-void vertical(BandBuffers& buf, int plane, int top, int n, int c0, int c1, const Window& g, double* __restrict out) {
-  std::array<const double*, kTaps> rows;
-  for (int k = 0; k < kTaps; ++k) rows[std::size_t(k)] = buf.slot(plane, top + k, std::size_t(n));
-  for (int c = c0; c < c1; ++c) out[c] = weighted(g, [&](int k) { return rows[std::size_t(k)][c]; });
+// The horizontal sums of the vertical ones at output columns [c0, c1) (output column c's window
+// covers input columns c .. c + 10).
+void horizontal(RowBuffers& buf, int c0, int c1, const Window& window) {
+  const Window g = window;
+  for (int p = 0; p < 5; ++p) {
+    const double* __restrict v = buf.vertical[std::size_t(p)].data();
+    double* __restrict o = buf.sums[std::size_t(p)].data();
+    for (int c = c0; c < c1; ++c) o[c] = weighted(g, [&](int k) { return v[c + k]; });
+  }
 }
 
 // The SSIM of each window from its means and second moments (eq. 13).
@@ -120,7 +138,7 @@ std::array<SsimMean, 4> meanSsim(const ImagePair& pair) {
   const Mask* masks = pair.masks();
   // Sums per band, added in band order: the mean does not depend on the threads' split.
   std::vector<Sums> bands(std::size_t((oh + kBand - 1) / kBand));
-  tbb::enumerable_thread_specific<BandBuffers> buffers;
+  tbb::enumerable_thread_specific<RowBuffers> buffers;
   // Where each row's luminance differs between the images (NaN always differs). A window whose
   // values are equal in both has SSIM exactly 1 (numerator and denominator of eq. 13 are then
   // computed from equal terms), so only windows within reach of a difference are evaluated.
@@ -140,23 +158,14 @@ std::array<SsimMean, 4> meanSsim(const ImagePair& pair) {
       lo = std::min(lo, differing[std::size_t(r)].first), hi = std::max(hi, differing[std::size_t(r)].second);
     // Output column c's window covers input columns c .. c + 10.
     const int c0 = std::max(0, lo - (kTaps - 1)), c1 = std::max(c0, std::min(ow, hi));
-    BandBuffers& buf = buffers.local();
-    const std::size_t n = std::size_t(ow);
-    buf.size(n);
+    RowBuffers& buf = buffers.local();
+    buf.size(std::size_t(ow));
     std::fill(buf.ssim.begin(), buf.ssim.end(), 1.0);
-    auto addRow = [&](int r) {  // the horizontal pass of input row r into its ring slot
-      if (c1 <= c0) return;
-      const std::size_t in = std::size_t(r) * w + c0;
-      horizontal(buf, x + in, y + in, g, c1 - c0,
-                 {buf.slot(0, r, n) + c0, buf.slot(1, r, n) + c0, buf.slot(2, r, n) + c0, buf.slot(3, r, n) + c0,
-                  buf.slot(4, r, n) + c0});
-    };
-    for (int r = first; r < first + kTaps - 1; ++r) addRow(r);
     Sums& sums = bands[index];
     for (int r = first; r < last; ++r) {
-      addRow(r + kTaps - 1);
       if (c1 > c0) {
-        for (int p = 0; p < 5; ++p) vertical(buf, p, r, ow, c0, c1, g, buf.sums[std::size_t(p)].data());
+        vertical(buf, x, y, w, r, c0, c1 + kTaps - 1, g);
+        horizontal(buf, c0, c1, g);
         ssimRow(buf.sums[0].data() + c0, buf.sums[1].data() + c0, buf.sums[2].data() + c0, buf.sums[3].data() + c0,
                 buf.sums[4].data() + c0, c1 - c0, buf.ssim.data() + c0);
       }
