@@ -187,30 +187,26 @@ void Rasterizer::Impl::vertexStage() const {
     });
     scene::dispatchLighting(features, [&](auto kernel) {
       using Kernel = decltype(kernel);
-      const Vec3x eyeLanes = splat(eye);
-      // Lighting terms kLanes at a time into `out`, from positions and normals gathered by
-      // at(index, P, N): the per-pixel stage's lane kernel (scene/lighting_lanes.hpp).
-      const auto lightAll = [&](std::size_t count, std::vector<Terms>& out, auto at) {
-        out.resize(count);
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 4096), [&](const auto& r) {
-          for (std::size_t i0 = r.begin(); i0 < r.end(); i0 += kLanes) {
-            const int n = int(std::min<std::size_t>(kLanes, r.end() - i0));
-            Vec3x P, N;
-            for (int l = 0; l < kLanes; ++l) at(i0 + std::size_t(std::min(l, n - 1)), l, P, N);
-            const TermsX t = shadeLanes<Kernel>(lights, o.lane, P, N, normalize(eyeLanes - P));
-            for (int l = 0; l < n; ++l)
-              out[i0 + std::size_t(l)] = {{t.ambient.x[l], t.ambient.y[l], t.ambient.z[l]},
-                                          {t.diffuse.x[l], t.diffuse.y[l], t.diffuse.z[l]},
-                                          {t.specular.x[l], t.specular.y[l], t.specular.z[l]}};
-          }
-        });
-      };
       if (options.shading == Shading::Flat) o.faceTerms.resize(mesh.triangleCount());  // lit by setup: lightFaces
-      if (options.shading == Shading::Gouraud)
-        lightAll(mesh.vertexCount(), o.vertexTerms, [&](std::size_t v, int l, Vec3x& P, Vec3x& N) {
-          const glm::vec3 n = glm::normalize(mesh.normals[v]);
-          for (int k = 0; k < 3; ++k) component(P, k)[l] = mesh.positions[v][k], component(N, k)[l] = n[k];
-        });
+      if (options.shading != Shading::Gouraud) return;
+      // kLanes vertices at a time, with the per-pixel stage's lane kernel (scene/lighting_lanes.hpp).
+      o.vertexTerms.resize(mesh.vertexCount());
+      const Vec3x eyeLanes = splat(eye);
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.vertexCount(), 4096), [&](const auto& r) {
+        for (std::size_t v0 = r.begin(); v0 < r.end(); v0 += kLanes) {
+          const int count = int(std::min<std::size_t>(kLanes, r.end() - v0));
+          Vec3x P, N;
+          for (int l = 0; l < kLanes; ++l) {
+            const std::size_t v = v0 + std::size_t(std::min(l, count - 1));
+            for (int c = 0; c < 3; ++c) component(P, c)[l] = mesh.positions[v][c], component(N, c)[l] = mesh.normals[v][c];
+          }
+          const TermsX t = shadeLanes<Kernel>(lights, o.lane, P, normalize(N), normalize(eyeLanes - P));
+          for (int l = 0; l < count; ++l)
+            o.vertexTerms[v0 + std::size_t(l)] = {{t.ambient.x[l], t.ambient.y[l], t.ambient.z[l]},
+                                                  {t.diffuse.x[l], t.diffuse.y[l], t.diffuse.z[l]},
+                                                  {t.specular.x[l], t.specular.y[l], t.specular.z[l]}};
+        }
+      });
     });
   }
 }

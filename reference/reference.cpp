@@ -11,7 +11,6 @@
 #include <tbb/blocked_range2d.h>
 #include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
-#include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
 #include "reference/embree_scene.hpp"
@@ -312,8 +311,11 @@ void Reference::Impl::analyticSurfaces(Sample* samples, const glm::dvec3* direct
   const glm::dvec3 eye = scene.camera.position;
   scene::Vec3L<double> D{};
   scene::Lanes<double> t{};
-  for (int k = 0; k < scene::kLanes; ++k)
-    if ((analyticMask >> k) & 1u) D.x[k] = directions[k].x, D.y[k] = directions[k].y, D.z[k] = directions[k].z, t[k] = samples[k].t;
+  for (int k = 0; k < scene::kLanes; ++k) {
+    if (!((analyticMask >> k) & 1u)) continue;
+    D.x[k] = directions[k].x, D.y[k] = directions[k].y, D.z[k] = directions[k].z;
+    t[k] = samples[k].t;
+  }
   const scene::Vec3L<double> P = scene::splat(eye) + D * t;
   for (std::uint32_t pending = analyticMask; pending != 0;) {
     const std::uint32_t object = samples[std::countr_zero(pending)].object;
@@ -391,109 +393,109 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
   const glm::vec3 background(scene.background);
   arena->execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1), [&](const tbb::blocked_range<int>& tiles) {
-     // Per task, not per tile: the arrays' constructors would otherwise write them for every tile.
-     PrimaryHit hits[kTile * kTile];
-     glm::dvec3 directions[kTile * kTile];
-     Sample samples[scene::kLanes];
-     for (int tile = tiles.begin(); tile < tiles.end(); ++tile) {
-      Counts& n = counts.local();
-      const int tx0 = tile % tilesX * kTile, ty0 = tile / tilesX * kTile;
-      const int tx1 = std::min(width, tx0 + kTile), ty1 = std::min(height, ty0 + kTile);
-      const int tileW = tx1 - tx0;
-      // Hit stage for this tile: Embree over 4x4-pixel packets, pixels outside the geometry's
-      // screen bounds left inactive (a tile wholly outside casts nothing).
-      const auto hitStart = Clock::now();
-      const bool cast = tx0 < rect.x1 && rect.x0 < tx1 && ty0 < rect.y1 && rect.y0 < ty1;
-      if (!cast) std::fill(std::begin(hits), std::end(hits), PrimaryHit{});
-      for (int by = ty0; cast && by < ty1; by += 4)
-        for (int bx = tx0; bx < tx1; bx += 4) {
-          RayPacket p;
-          fillPacket(p, rays, bx, by, tx1, ty1, rect);
-          const bool any = std::find(std::begin(p.active), std::end(p.active), true) != std::end(p.active);
-          PrimaryHit out[RayPacket::kSize];
-          if (!any) {
-            for (PrimaryHit& h : out) h = {};
-          } else if (options.packets) {
-            embree->trace(p, out);
-          } else {
-            for (int k = 0; k < RayPacket::kSize; ++k)
-              if (p.active[k]) embree->traceSingle(eye, p.direction[k], p.tMin, p.tMax, out[k]);
-          }
-          for (int k = 0; k < RayPacket::kSize; ++k) {
-            const int x = bx + (k & 3), y = by + (k >> 2);
-            if (x < tx1 && y < ty1) {
-              hits[(y - ty0) * tileW + (x - tx0)] = p.active[k] ? out[k] : PrimaryHit{};
-              directions[(y - ty0) * tileW + (x - tx0)] = p.direction[k];
+      // Per task, not per tile: the arrays' constructors would otherwise write them for every tile.
+      PrimaryHit hits[kTile * kTile];
+      glm::dvec3 directions[kTile * kTile];
+      Sample samples[scene::kLanes];
+      for (int tile = tiles.begin(); tile < tiles.end(); ++tile) {
+        Counts& n = counts.local();
+        const int tx0 = tile % tilesX * kTile, ty0 = tile / tilesX * kTile;
+        const int tx1 = std::min(width, tx0 + kTile), ty1 = std::min(height, ty0 + kTile);
+        const int tileW = tx1 - tx0;
+        // Hit stage for this tile: Embree over 4x4-pixel packets, pixels outside the geometry's
+        // screen bounds left inactive (a tile wholly outside casts nothing).
+        const auto hitStart = Clock::now();
+        const bool cast = tx0 < rect.x1 && rect.x0 < tx1 && ty0 < rect.y1 && rect.y0 < ty1;
+        if (!cast) std::fill(std::begin(hits), std::end(hits), PrimaryHit{});
+        for (int by = ty0; cast && by < ty1; by += 4)
+          for (int bx = tx0; bx < tx1; bx += 4) {
+            RayPacket p;
+            fillPacket(p, rays, bx, by, tx1, ty1, rect);
+            const bool any = std::find(std::begin(p.active), std::end(p.active), true) != std::end(p.active);
+            PrimaryHit out[RayPacket::kSize];
+            if (!any) {
+              for (PrimaryHit& h : out) h = {};
+            } else if (options.packets) {
+              embree->trace(p, out);
+            } else {
+              for (int k = 0; k < RayPacket::kSize; ++k)
+                if (p.active[k]) embree->traceSingle(eye, p.direction[k], p.tMin, p.tMax, out[k]);
+            }
+            for (int k = 0; k < RayPacket::kSize; ++k) {
+              const int x = bx + (k & 3), y = by + (k >> 2);
+              if (x < tx1 && y < ty1) {
+                hits[(y - ty0) * tileW + (x - tx0)] = p.active[k] ? out[k] : PrimaryHit{};
+                directions[(y - ty0) * tileW + (x - tx0)] = p.direction[k];
+              }
             }
           }
-        }
-      const auto shadeStart = Clock::now();
-      n.hitMs += std::chrono::duration<double, std::milli>(shadeStart - hitStart).count();
+        const auto shadeStart = Clock::now();
+        n.hitMs += std::chrono::duration<double, std::milli>(shadeStart - hitStart).count();
 
-      // Shade stage: every hit recomputed in double and lit in double, kLanes pixels of a row at
-      // a time.
-      for (int y = ty0; y < ty1; ++y)
-        for (int x0 = tx0; x0 < tx1; x0 += scene::kLanes) {
-          const int count = std::min(scene::kLanes, tx1 - x0);
-          const int at = (y - ty0) * tileW + (x0 - tx0);
-          std::uint32_t hitMask = 0, analyticMask = 0;
-          for (int k = 0; k < count; ++k) {
-            const PrimaryHit& h = hits[at + k];
-            if (h.triangleObject == kNoObject && h.analyticObject == kNoObject) continue;
-            if (!surfaceAt(h, directions[at + k], samples[k])) analyticMask |= 1u << k;
-            hitMask |= 1u << k;
-          }
-          if (analyticMask != 0) analyticSurfaces(samples, directions + at, analyticMask);
-          if (lightsPerPixel() && hitMask != 0) light<Kernel>(samples, directions + at, hitMask);
-          for (int k = 0; k < count; ++k) {
-            if (!((hitMask >> k) & 1u)) continue;
-            const Sample& sample = samples[k];
-            n.moved += sample.moved;
-            n.unresolved += sample.unresolved;
-            n.outside += sample.outside;
-            n.leaks += sample.leak;
-            ++n.hits;
-          }
-          float* px = image.row(y) + std::size_t(x0) * stride;
-          if (!options.aov && count == scene::kLanes) {
-            scene::Lanes<float> r, g, b, a;
-            for (int k = 0; k < scene::kLanes; ++k) {
-              const bool hit = (hitMask >> k) & 1u;
-              const glm::vec3 c = hit ? glm::vec3(samples[k].terms.total()) : background;
-              r[k] = c.x, g[k] = c.y, b[k] = c.z, a[k] = hit ? 1.0f : 0.0f;
+        // Shade stage: every hit recomputed in double and lit in double, kLanes pixels of a row at
+        // a time.
+        for (int y = ty0; y < ty1; ++y)
+          for (int x0 = tx0; x0 < tx1; x0 += scene::kLanes) {
+            const int count = std::min(scene::kLanes, tx1 - x0);
+            const int at = (y - ty0) * tileW + (x0 - tx0);
+            std::uint32_t hitMask = 0, analyticMask = 0;
+            for (int k = 0; k < count; ++k) {
+              const PrimaryHit& h = hits[at + k];
+              if (h.triangleObject == kNoObject && h.analyticObject == kNoObject) continue;
+              if (!surfaceAt(h, directions[at + k], samples[k])) analyticMask |= 1u << k;
+              hitMask |= 1u << k;
             }
-            if (scene::streamPixels(px, r, g, b, a)) continue;
-          }
-          for (int k = 0; k < count; ++k, px += stride) {
-            if (!((hitMask >> k) & 1u)) {
-              px[0] = background.x, px[1] = background.y, px[2] = background.z;
-              px[3] = 0;
+            if (analyticMask != 0) analyticSurfaces(samples, directions + at, analyticMask);
+            if (lightsPerPixel() && hitMask != 0) light<Kernel>(samples, directions + at, hitMask);
+            for (int k = 0; k < count; ++k) {
+              if (!((hitMask >> k) & 1u)) continue;
+              const Sample& sample = samples[k];
+              n.moved += sample.moved;
+              n.unresolved += sample.unresolved;
+              n.outside += sample.outside;
+              n.leaks += sample.leak;
+              ++n.hits;
+            }
+            float* px = image.row(y) + std::size_t(x0) * stride;
+            if (!options.aov && count == scene::kLanes) {
+              scene::Lanes<float> r, g, b, a;
+              for (int k = 0; k < scene::kLanes; ++k) {
+                const bool hit = (hitMask >> k) & 1u;
+                const glm::vec3 c = hit ? glm::vec3(samples[k].terms.total()) : background;
+                r[k] = c.x, g[k] = c.y, b[k] = c.z, a[k] = hit ? 1.0f : 0.0f;
+              }
+              if (scene::streamPixels(px, r, g, b, a)) continue;
+            }
+            for (int k = 0; k < count; ++k, px += stride) {
+              if (!((hitMask >> k) & 1u)) {
+                px[0] = background.x, px[1] = background.y, px[2] = background.z;
+                px[3] = 0;
+                if (options.aov) {
+                  std::fill(px + 4, px + stride, 0.0f);
+                  px[8] = -1;  // id: no object
+                }
+                continue;
+              }
+              const Sample& sample = samples[k];
+              const LightingTerms<double>& terms = sample.terms;
+              const glm::dvec3 colour = terms.total();
+              px[0] = float(colour.x), px[1] = float(colour.y), px[2] = float(colour.z), px[3] = 1;
               if (options.aov) {
-                std::fill(px + 4, px + stride, 0.0f);
-                px[8] = -1;  // id: no object
-              }
-              continue;
-            }
-            const Sample& sample = samples[k];
-            const LightingTerms<double>& terms = sample.terms;
-            const glm::dvec3 colour = terms.total();
-            px[0] = float(colour.x), px[1] = float(colour.y), px[2] = float(colour.z), px[3] = 1;
-            if (options.aov) {
-              const glm::dvec3& N = sample.normal;
-              px[4] = float(sample.t);  // the ray parameter is the view depth
-              px[5] = float(N.x), px[6] = float(N.y), px[7] = float(N.z);
-              px[8] = float(sample.object);
-              for (int c = 0; c < 3; ++c) {
-                px[9 + c] = float(terms.ambient[c]);
-                px[12 + c] = float(terms.diffuse[c]);
-                px[15 + c] = float(terms.specular[c]);
+                const glm::dvec3& N = sample.normal;
+                px[4] = float(sample.t);  // the ray parameter is the view depth
+                px[5] = float(N.x), px[6] = float(N.y), px[7] = float(N.z);
+                px[8] = float(sample.object);
+                for (int c = 0; c < 3; ++c) {
+                  px[9 + c] = float(terms.ambient[c]);
+                  px[12 + c] = float(terms.diffuse[c]);
+                  px[15 + c] = float(terms.specular[c]);
+                }
               }
             }
           }
-        }
-      scene::streamFence();  // the streamed pixels are visible once the tile is done
-      n.shadeMs += msSince(shadeStart);
-     }
+        scene::streamFence();  // the streamed pixels are visible once the tile is done
+        n.shadeMs += msSince(shadeStart);
+      }
     });
   });
 
@@ -568,7 +570,8 @@ std::optional<Sample> Reference::probe(double x, double y) const {
   if (hit.triangleObject == kNoObject && hit.analyticObject == kNoObject) return std::nullopt;
   Sample sample;
   if (!m.surfaceAt(hit, d, sample)) m.analyticSurfaces(&sample, &d, 1u);
-  if (m.lightsPerPixel()) scene::dispatchLighting(m.features, [&](auto kernel) { m.light<decltype(kernel)>(&sample, &d, 1u); });
+  if (m.lightsPerPixel())
+    scene::dispatchLighting(m.features, [&](auto kernel) { m.light<decltype(kernel)>(&sample, &d, 1u); });
   sample.position += m.worldEye;
   return sample;
 }
