@@ -92,7 +92,7 @@ void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, i
 // The horizontal sums of the vertical ones at output columns [c0, c1) (output column c's window
 // covers input columns c .. c + 10).
 void horizontal(RowBuffers& buf, int c0, int c1, const Window& window) {
-  const Window g = window;
+  const Window g = window;  // a local copy: the stores below cannot change it, so the loop vectorizes
   for (int p = 0; p < 5; ++p) {
     const double* __restrict v = buf.vertical[std::size_t(p)].data();
     double* __restrict o = buf.sums[std::size_t(p)].data();

@@ -102,9 +102,9 @@ LaneHits intersectLanes(const scene::Sphere& s, const glm::dvec3& origin, const 
   const Lanes a = dot(d, d), b = dot(f, d), c = dot(f, f) - s.radius * s.radius;
   const scene::Vec3L<double> closest = f - d * (b / a);
   const Lanes disc = a * (s.radius * s.radius - dot(closest, closest));
-  // Roots smallest first with the cancellation-free pairing q = -(b + sign(b) sqrt(disc)):
-  // t0 = c / q, t1 = q / a (Press et al., Numerical Recipes, 5.6). sign(b) is b's sign bit, as
-  // copysign takes it.
+  // The roots from the cancellation-free pairing q = -(b + sign(b) sqrt(disc)): q / a and c / q
+  // (Press et al., Numerical Recipes, 5.6), then ordered. sign(b) is b's sign bit, as copysign
+  // takes it.
   const Mask sign = Mask(b) & std::numeric_limits<std::int64_t>::min();
   const Lanes q = -(b + Lanes(Mask(scene::sqrtLanes(disc)) | sign));
   const Lanes r0 = q / a, r1 = q != 0 ? c / q : -b / a;
