@@ -1,5 +1,7 @@
 #include "compare/flip.hpp"
 
+#include "compare/flip_math.hpp"
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -12,6 +14,9 @@
 
 namespace valo::compare {
 namespace {
+
+using flipmath::cubeRoot;
+using flipmath::powPositive;
 
 // Constants of the HPG 2020 paper: colour-difference exponent q_c and remapping (p_c, p_t),
 // feature width w (degrees) and exponent q_f.
@@ -33,45 +38,6 @@ constexpr std::array<float, 9> kRgbFromXyz = {3.2409699f,  -1.5373832f, -0.49861
 // The reference white: XYZ of RGB (1, 1, 1).
 constexpr float kWhiteX = 0.4123908f + 0.3575843f + 0.1804808f;
 constexpr float kWhiteZ = 0.0193308f + 0.1191948f + 0.9505322f;
-
-// Vectorizable cube root, log2 and exp2 (the per-pixel colour pipeline runs them 10 times per
-// pixel; the C library's scalar calls would dominate). Relative error below 1e-6, tested
-// against <cmath> in compare_test.
-inline float cubeRoot(float x) {  // x > 0
-  // First guess: a third of the exponent (Kahan's bit trick; the division in float so that
-  // it vectorizes), then three Newton steps.
-  const auto third = std::int32_t(float(std::bit_cast<std::int32_t>(x)) * (1.0f / 3.0f));
-  float y = std::bit_cast<float>(third + 709921077);
-  for (int i = 0; i < 3; ++i) y = y - (y * y * y - x) / (3.0f * y * y);
-  return y;
-}
-
-inline float log2Positive(float x) {  // x normal, > 0
-  const std::uint32_t bits = std::bit_cast<std::uint32_t>(x);
-  int e = int((bits >> 23) & 0xffu) - 127;
-  float m = std::bit_cast<float>((bits & 0x7fffffu) | 0x3f800000u);  // [1, 2)
-  const bool high = m > 1.41421356f;
-  m = high ? 0.5f * m : m;
-  e += high ? 1 : 0;
-  // log2(m) = 2 atanh(s) / ln 2 with s = (m − 1)/(m + 1), |s| < 0.172: the series to s^9.
-  const float s = (m - 1.0f) / (m + 1.0f), s2 = s * s;
-  const float series = 1.0f + s2 * (1.0f / 3 + s2 * (1.0f / 5 + s2 * (1.0f / 7 + s2 * (1.0f / 9))));
-  return float(e) + 2.8853900817779268f * s * series;
-}
-
-inline float exp2Of(float z) {  // z in [-126, 127]
-  const float n = std::nearbyint(z);
-  const float u = (z - n) * 0.6931471805599453f;  // |u| ≤ ln2 / 2: Taylor series to u^7
-  const float p =
-      1.0f + u * (1.0f + u * (0.5f + u * (1.0f / 6 + u * (1.0f / 24 + u * (1.0f / 120 + u * (1.0f / 720 + u / 5040))))));
-  return p * std::bit_cast<float>(std::uint32_t(int(n) + 127) << 23);
-}
-
-// x^y for x ≥ 0 and y in [0, 1]: 0^y = 0 except 0^0 = 1, as std::pow.
-inline float powPositive(float x, float y) {
-  const float r = exp2Of(std::max(-126.0f, y * log2Positive(std::max(x, 1.17549435e-38f))));
-  return x <= 1.17549435e-38f ? (y == 0.0f ? 1.0f : 0.0f) : r;
-}
 
 // CIELAB's f(t) (CIE 15:2004).
 inline float labF(float t) {
@@ -98,56 +64,69 @@ inline float hyab(const LabHunt& p, const LabHunt& q) {
   return std::fabs(p.l - q.l) + std::sqrt((p.a - q.a) * (p.a - q.a) + (p.b - q.b) * (p.b - q.b));
 }
 
-struct Filters {
-  int spatialRadius = 0, featureRadius = 0, radius = 0;
-  std::vector<float> y, cx, cz1, cz2;  // spatial (CSF) filters, 1-D; Cz is a sum of two separable terms
-  std::vector<float> g, dg, ddg;       // feature filters: Gaussian and its first and second derivative
+// A 1-D filter of even or odd symmetry, kept as its half: the weight of tap i is half[|i|], or
+// for an odd filter sign(i) · half[|i|]. Every FLIP filter is one or the other, so the two taps
+// at ±i are added (or subtracted) before they are weighted: a quarter less arithmetic.
+struct Kernel {
+  std::vector<float> half;  // half[0]: the centre (0 for an odd filter)
+  bool odd = false;
 };
 
+struct Filters {
+  int radius = 0;          // the widest filter's
+  Kernel y, cx, cz1, cz2;  // spatial (CSF) filters; Cz is a sum of two separable terms
+  Kernel g, dg, ddg;       // feature filters: Gaussian and its first and second derivative
+};
+
+Kernel folded(const std::vector<float>& taps, bool odd) {
+  return {std::vector<float>(taps.begin() + std::ptrdiff_t(taps.size() / 2), taps.end()), odd};
+}
+
 Filters makeFilters(float ppd) {
-  Filters f;
   const float maxB = std::max({kB1[0], kB1[1], kB1[2], kB2[0], kB2[1], kB2[2]});
-  f.spatialRadius = int(std::ceil(3.0f * std::sqrt(maxB / (2.0f * kPi * kPi)) * ppd));
-  const int n = 2 * f.spatialRadius + 1;
+  const int spatialRadius = int(std::ceil(3.0f * std::sqrt(maxB / (2.0f * kPi * kPi)) * ppd));
+  const int n = 2 * spatialRadius + 1;
   auto gauss = [](float x2, float a, float b) { return a * std::sqrt(kPi / b) * std::exp(-kPi * kPi * x2 / b); };
   // sqrt of the amplitude: the 2-D term is the product of two such 1-D filters.
   auto gaussRoot = [](float x2, float a, float b) { return std::sqrt(a * std::sqrt(kPi / b)) * std::exp(-kPi * kPi * x2 / b); };
+  std::vector<float> y, cx, cz1, cz2;
   float sy = 0, scx = 0, s1 = 0, s2 = 0;
   for (int i = 0; i < n; ++i) {
-    const float x = float(i - f.spatialRadius) / ppd, x2 = x * x;
-    f.y.push_back(gauss(x2, kA1[0], kB1[0]));
-    f.cx.push_back(gauss(x2, kA1[1], kB1[1]));
-    f.cz1.push_back(gaussRoot(x2, kA1[2], kB1[2]));
-    f.cz2.push_back(gaussRoot(x2, kA2[2], kB2[2]));
-    sy += f.y.back(), scx += f.cx.back(), s1 += f.cz1.back(), s2 += f.cz2.back();
+    const float x = float(i - spatialRadius) / ppd, x2 = x * x;
+    y.push_back(gauss(x2, kA1[0], kB1[0]));
+    cx.push_back(gauss(x2, kA1[1], kB1[1]));
+    cz1.push_back(gaussRoot(x2, kA1[2], kB1[2]));
+    cz2.push_back(gaussRoot(x2, kA2[2], kB2[2]));
+    sy += y.back(), scx += cx.back(), s1 += cz1.back(), s2 += cz2.back();
   }
   const float cz = 1.0f / std::sqrt(s1 * s1 + s2 * s2);  // the 2-D sum of both terms is then 1
-  for (int i = 0; i < n; ++i) f.y[i] /= sy, f.cx[i] /= scx, f.cz1[i] *= cz, f.cz2[i] *= cz;
+  for (int i = 0; i < n; ++i) y[i] /= sy, cx[i] /= scx, cz1[i] *= cz, cz2[i] *= cz;
 
   const float sigma = 0.5f * kW * ppd;
-  f.featureRadius = int(std::ceil(3.0f * sigma));
-  float gs = 0, dPos = 0, dNeg = 0, ddPos = 0, ddNeg = 0;
-  for (int i = -f.featureRadius; i <= f.featureRadius; ++i) {
-    const float x = float(i), g = std::exp(-(x * x) / (2.0f * sigma * sigma));
-    const float dg = -x * g, ddg = (x * x / (sigma * sigma) - 1.0f) * g;
-    f.g.push_back(g), f.dg.push_back(dg), f.ddg.push_back(ddg);
-    gs += g;
-    (dg > 0 ? dPos : dNeg) += std::fabs(dg);
-    (ddg > 0 ? ddPos : ddNeg) += std::fabs(ddg);
+  const int featureRadius = int(std::ceil(3.0f * sigma));
+  std::vector<float> g, dg, ddg;
+  float gs = 0, lobe = 0, ddPos = 0, ddNeg = 0;
+  for (int i = -featureRadius; i <= featureRadius; ++i) {
+    const float x = float(i), gi = std::exp(-(x * x) / (2.0f * sigma * sigma));
+    g.push_back(gi), dg.push_back(-x * gi), ddg.push_back((x * x / (sigma * sigma) - 1.0f) * gi);
+    gs += gi;
+    if (i < 0) lobe += dg.back();
+    (ddg.back() > 0 ? ddPos : ddNeg) += std::fabs(ddg.back());
   }
-  // The Gaussian sums to 1; the positive and the negative lobes of each derivative to ±1.
-  for (std::size_t i = 0; i < f.g.size(); ++i) {
-    f.g[i] /= gs;
-    f.dg[i] /= f.dg[i] > 0 ? dPos : dNeg;
-    f.ddg[i] /= f.ddg[i] > 0 ? ddPos : ddNeg;
+  // The Gaussian sums to 1; the positive and the negative lobes of each derivative to ±1 (the
+  // first derivative's two lobes are mirror images: one sum serves both, and it stays odd).
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    g[i] /= gs;
+    dg[i] /= lobe;
+    ddg[i] /= ddg[i] > 0 ? ddPos : ddNeg;
   }
-  f.radius = std::max(f.spatialRadius, f.featureRadius);
+  Filters f;
+  f.radius = std::max(spatialRadius, featureRadius);
+  f.y = folded(y, false), f.cx = folded(cx, false), f.cz1 = folded(cz1, false), f.cz2 = folded(cz2, false);
+  f.g = folded(g, false), f.dg = folded(dg, true), f.ddg = folded(ddg, false);
   return f;
 }
 
-// out[x] = Σ_j k[j] in[x + j], in padded by the kernel's radius on both sides.
-// Sixteen columns at a time are summed over every tap in a register and stored once (summing
-// tap by tap over the whole row instead is bound by loading and storing the partial sums).
 using F16 = float __attribute__((vector_size(64)));
 inline F16 load16(const float* p) {
   F16 v;
@@ -155,121 +134,138 @@ inline F16 load16(const float* p) {
   return v;
 }
 
-inline void convolve(const float* __restrict in, const std::vector<float>& k, int w, float* __restrict out) {
-  const std::size_t taps = k.size();
+// out[x] = Σ_{i=−r..r} weight(i) · at(i)[x] for x in [0, n): at(i) is tap i's row (the input
+// shifted by i for the horizontal pass, image row y + i for the vertical one).
+// Sixteen columns at a time are summed over every tap in a register and stored once (summing
+// tap by tap over the whole row instead is bound by loading and storing the partial sums).
+template <bool Odd, class At>
+void filterRow(const std::vector<float>& half, At at, int n, float* __restrict out) {
+  const int r = int(half.size()) - 1;
+  auto pair = [](auto a, auto b) {
+    if constexpr (Odd)
+      return a - b;
+    else
+      return a + b;
+  };
+  auto centre = [&](auto v) { return Odd ? decltype(v){} : half[0] * v; };
   int x = 0;
-  for (; x + 64 <= w; x += 64) {  // four independent sums hide the adds' latency
-    F16 s0 = {}, s1 = {}, s2 = {}, s3 = {};
-    for (std::size_t j = 0; j < taps; ++j) {
-      const float* p = in + x + j;
-      s0 += k[j] * load16(p), s1 += k[j] * load16(p + 16), s2 += k[j] * load16(p + 32), s3 += k[j] * load16(p + 48);
+  for (; x + 64 <= n; x += 64) {  // four independent sums hide the adds' latency
+    const float* c = at(0) + x;
+    F16 s0 = centre(load16(c)), s1 = centre(load16(c + 16)), s2 = centre(load16(c + 32)), s3 = centre(load16(c + 48));
+    for (int i = 1; i <= r; ++i) {
+      const float* p = at(i) + x;
+      const float* q = at(-i) + x;
+      const float k = half[std::size_t(i)];
+      s0 += k * pair(load16(p), load16(q)), s1 += k * pair(load16(p + 16), load16(q + 16));
+      s2 += k * pair(load16(p + 32), load16(q + 32)), s3 += k * pair(load16(p + 48), load16(q + 48));
     }
     std::memcpy(out + x, &s0, sizeof s0), std::memcpy(out + x + 16, &s1, sizeof s1);
     std::memcpy(out + x + 32, &s2, sizeof s2), std::memcpy(out + x + 48, &s3, sizeof s3);
   }
-  for (; x + 16 <= w; x += 16) {
-    F16 sum = {};
-    for (std::size_t j = 0; j < taps; ++j) sum += k[j] * load16(in + x + j);
-    std::memcpy(out + x, &sum, sizeof sum);
+  for (; x + 16 <= n; x += 16) {
+    F16 s = centre(load16(at(0) + x));
+    for (int i = 1; i <= r; ++i) s += half[std::size_t(i)] * pair(load16(at(i) + x), load16(at(-i) + x));
+    std::memcpy(out + x, &s, sizeof s);
   }
-  for (; x < w; ++x) {
-    float sum = 0;
-    for (std::size_t j = 0; j < taps; ++j) sum += k[j] * in[x + j];
-    out[x] = sum;
+  for (; x < n; ++x) {
+    float s = centre(at(0)[x]);
+    for (int i = 1; i <= r; ++i) s += half[std::size_t(i)] * pair(at(i)[x], at(-i)[x]);
+    out[x] = s;
   }
 }
 
-// A band's working memory, kept per thread and reused across bands and exposures (allocating
-// and zeroing it per band cost more than the filtering).
-struct BandBuffers {
+template <class At>
+void filter(const Kernel& k, At at, int n, float* out) {
+  if (k.odd)
+    filterRow<true>(k.half, at, n, out);
+  else
+    filterRow<false>(k.half, at, n, out);
+}
+
+// FLIP is evaluated in tiles of rows × columns whose filtered rows stay in L2: 7 planes of
+// (64 + 2 × 10) rows of 128 columns for each image, 600 KB (whole-width bands of rows spilled
+// to L3 and spent half their time waiting on it).
+constexpr int kTileRows = 64, kTileColumns = 128;
+
+// A tile's working memory, kept per thread and reused across tiles and exposures (allocating
+// and zeroing it per tile cost more than the filtering).
+struct TileBuffers {
   struct Image {
-    std::vector<float> y, cx, cz1, cz2, d, dd, g;  // horizontal pass: [row][w]
+    std::vector<float> y, cx, cz1, cz2, d, dd, g;  // horizontal pass: [row][n]
     std::vector<float> fy, fcx, fcz1, fcz2, dx, ddx, dy, ddy;  // vertical pass of one row
     std::vector<float> l, a, b, edge, point;                   // per-pixel values of one row
   };
   std::array<Image, 2> image;
   std::vector<float> yPad, cxPad, czPad, grey;
   std::vector<const float*> rows;
-  void size(std::size_t bandRows, int w, int radius) {
+  void size(std::size_t tileRows, int n, int radius) {
     for (Image& i : image) {
-      for (auto* v : {&i.y, &i.cx, &i.cz1, &i.cz2, &i.d, &i.dd, &i.g}) v->resize(bandRows * w);
+      for (auto* v : {&i.y, &i.cx, &i.cz1, &i.cz2, &i.d, &i.dd, &i.g}) v->resize(tileRows * n);
       for (auto* v : {&i.fy, &i.fcx, &i.fcz1, &i.fcz2, &i.dx, &i.ddx, &i.dy, &i.ddy, &i.l, &i.a, &i.b, &i.edge, &i.point})
-        v->resize(std::size_t(w));
+        v->resize(std::size_t(n));
     }
-    for (auto* v : {&yPad, &cxPad, &czPad, &grey}) v->resize(std::size_t(w + 2 * radius));
+    for (auto* v : {&yPad, &cxPad, &czPad, &grey}) v->resize(std::size_t(n + 2 * radius));
+    rows.resize(std::size_t(2 * radius + 1));
   }
 };
-using Buffers = tbb::enumerable_thread_specific<BandBuffers>;
+using Buffers = tbb::enumerable_thread_specific<TileBuffers>;
+
+// Linear RGB, each value passed through `input`, to YyCxCz and normalized luminance, n pixels.
+template <class Input>
+void toOpponent(const float* __restrict red, const float* __restrict green, const float* __restrict blue,
+                const Input& input, int n, float* __restrict yy, float* __restrict cx, float* __restrict cz,
+                float* __restrict grey) {
+  for (int i = 0; i < n; ++i) {
+    const float r = input(red[i]), g = input(green[i]), b = input(blue[i]);
+    const float x = (kXyzFromRgb[0] * r + kXyzFromRgb[1] * g + kXyzFromRgb[2] * b) / kWhiteX;
+    const float y = kXyzFromRgb[3] * r + kXyzFromRgb[4] * g + kXyzFromRgb[5] * b;
+    const float z = (kXyzFromRgb[6] * r + kXyzFromRgb[7] * g + kXyzFromRgb[8] * b) / kWhiteZ;
+    yy[i] = 116.0f * y - 16.0f;
+    cx[i] = 500.0f * (x - y);
+    cz[i] = 200.0f * (y - z);
+    grey[i] = y;  // (Yy + 16) / 116: luminance normalized to [0, 1]
+  }
+}
 
 // The horizontal pass of one image row: YyCxCz (padded by clamping to the edge), then the four
 // CSF filters and the three feature filters on normalized luminance.
 // Only the columns [x0, x0 + n) are filtered; inputs beyond the image are clamped to its edge.
 template <class Input>
 void horizontal(const std::array<const float*, 3>& rgb, const Input& input, int w, int x0, int n, int row,
-                const Filters& f, BandBuffers& buffers, BandBuffers::Image& out, std::size_t offset) {
+                const Filters& f, TileBuffers& buffers, TileBuffers::Image& out, std::size_t offset) {
   const int R = f.radius;
   const std::size_t base = std::size_t(row) * w;
   float* yPad = buffers.yPad.data();
   float* cxPad = buffers.cxPad.data();
   float* czPad = buffers.czPad.data();
   float* grey = buffers.grey.data();
-  const float* __restrict red = rgb[0] + base;
-  const float* __restrict green = rgb[1] + base;
-  const float* __restrict blue = rgb[2] + base;
-  auto put = [&](int i, int p) {
-    const float r = input(red[p]), g = input(green[p]), b = input(blue[p]);
-    const float x = (kXyzFromRgb[0] * r + kXyzFromRgb[1] * g + kXyzFromRgb[2] * b) / kWhiteX;
-    const float y = kXyzFromRgb[3] * r + kXyzFromRgb[4] * g + kXyzFromRgb[5] * b;
-    const float z = (kXyzFromRgb[6] * r + kXyzFromRgb[7] * g + kXyzFromRgb[8] * b) / kWhiteZ;
-    yPad[i] = 116.0f * y - 16.0f;
-    cxPad[i] = 500.0f * (x - y);
-    czPad[i] = 200.0f * (y - z);
-    grey[i] = y;  // (Yy + 16) / 116: luminance normalized to [0, 1]
+  auto put = [&](int i, int p, int count) {
+    toOpponent(rgb[0] + base + p, rgb[1] + base + p, rgb[2] + base + p, input, count, yPad + i, cxPad + i, czPad + i,
+               grey + i);
   };
   // Padded positions i read column x0 − R + i: clamped on the left, direct, clamped on the right.
   const int total = n + 2 * R, left = std::clamp(R - x0, 0, total), right = std::clamp(w - x0 + R, left, total);
-  for (int i = 0; i < left; ++i) put(i, 0);
-  for (int i = left; i < right; ++i) put(i, x0 - R + i);
-  for (int i = right; i < total; ++i) put(i, w - 1);
-  const int s = R - f.spatialRadius, t = R - f.featureRadius;
-  convolve(yPad + s, f.y, n, out.y.data() + offset);
-  convolve(cxPad + s, f.cx, n, out.cx.data() + offset);
-  convolve(czPad + s, f.cz1, n, out.cz1.data() + offset);
-  convolve(czPad + s, f.cz2, n, out.cz2.data() + offset);
-  convolve(grey + t, f.dg, n, out.d.data() + offset);
-  convolve(grey + t, f.ddg, n, out.dd.data() + offset);
-  convolve(grey + t, f.g, n, out.g.data() + offset);
+  for (int i = 0; i < left; ++i) put(i, 0, 1);
+  put(left, x0 - R + left, right - left);
+  for (int i = right; i < total; ++i) put(i, w - 1, 1);
+  auto shifted = [R](const float* pad) { return [c = pad + R](int i) { return c + i; }; };
+  filter(f.y, shifted(yPad), n, out.y.data() + offset);
+  filter(f.cx, shifted(cxPad), n, out.cx.data() + offset);
+  filter(f.cz1, shifted(czPad), n, out.cz1.data() + offset);
+  filter(f.cz2, shifted(czPad), n, out.cz2.data() + offset);
+  filter(f.dg, shifted(grey), n, out.d.data() + offset);
+  filter(f.ddg, shifted(grey), n, out.dd.data() + offset);
+  filter(f.g, shifted(grey), n, out.g.data() + offset);
 }
 
-// out[x] = Σ_j k[j] rows[clamp(y + j − r)][x], rows held from image row `first`.
-inline void vertical(const std::vector<float>& rows, const std::vector<float>& k, int y, int h, int first, int w,
-                     std::vector<const float*>& src, std::vector<float>& out) {
-  const int r = int(k.size() / 2);
-  const std::size_t taps = k.size();
-  src.resize(taps);  // the kernel's rows
-  for (std::size_t j = 0; j < taps; ++j)
-    src[j] = rows.data() + std::size_t(std::clamp(y + int(j) - r, 0, h - 1) - first) * w;
-  float* __restrict o = out.data();
-  int x = 0;
-  for (; x + 64 <= w; x += 64) {  // four independent sums hide the adds' latency
-    F16 s0 = {}, s1 = {}, s2 = {}, s3 = {};
-    for (std::size_t j = 0; j < taps; ++j) {
-      const float* p = src[j] + x;
-      s0 += k[j] * load16(p), s1 += k[j] * load16(p + 16), s2 += k[j] * load16(p + 32), s3 += k[j] * load16(p + 48);
-    }
-    std::memcpy(o + x, &s0, sizeof s0), std::memcpy(o + x + 16, &s1, sizeof s1);
-    std::memcpy(o + x + 32, &s2, sizeof s2), std::memcpy(o + x + 48, &s3, sizeof s3);
-  }
-  for (; x + 16 <= w; x += 16) {
-    F16 sum = {};
-    for (std::size_t j = 0; j < taps; ++j) sum += k[j] * load16(src[j] + x);
-    std::memcpy(o + x, &sum, sizeof sum);
-  }
-  for (; x < w; ++x) {
-    float sum = 0;
-    for (std::size_t j = 0; j < taps; ++j) sum += k[j] * src[j][x];
-    o[x] = sum;
-  }
+// The vertical pass of output row y: rows (stride n) hold image rows from `first` on; rows
+// beyond the image are clamped to its edge.
+void vertical(const std::vector<float>& rows, const Kernel& k, int y, int h, int first, int n,
+              std::vector<const float*>& src, std::vector<float>& out) {
+  const int r = int(k.half.size()) - 1;
+  for (int i = -r; i <= r; ++i)
+    src[std::size_t(i + r)] = rows.data() + std::size_t(std::clamp(y + i, 0, h - 1) - first) * n;
+  filter(k, [tap = src.data() + r](int i) { return tap[i]; }, n, out.data());
 }
 
 // The per-pixel stages of a row, each a loop over restrict-qualified rows so that it vectorizes.
@@ -323,35 +319,51 @@ void combine(PixelRow p, PixelRow q, float cmax, bool keepMax, int w, float* __r
 //
 // A pixel whose filter windows (radius f.radius) hold the same inputs in both images has error 0
 // exactly: identical filtered colours and features. `differing[y]` is the column range where row
-// y differs; each band evaluates only the columns within f.radius of a difference in its rows
-// and their neighbours (for an object on a black background, most of the image is skipped).
+// y differs; each band of kTileRows rows evaluates only the columns within f.radius of a
+// difference in its rows and their neighbours (for an object on a black background, most of the
+// image is skipped), in tiles of at most kTileColumns columns.
 template <class Input>
 void ldrFlip(const std::array<std::array<const float*, 3>, 2>& rgb, const Input& input, int w, int h, const Filters& f,
              const std::vector<std::pair<int, int>>& differing, Buffers& buffers, bool keepMax, float* error) {
   // The colour difference's maximum: between pure green and pure blue (paper, section 4.1).
   const float cmax = std::pow(hyab(labHunt(0, 1, 0), labHunt(0, 0, 1)), kQc);
-  const int bands = (h + kBand - 1) / kBand;
+  const int bands = (h + kTileRows - 1) / kTileRows;
+  std::vector<std::pair<int, int>> columns(static_cast<std::size_t>(bands));
   tbb::parallel_for(0, bands, [&](int band) {
-    const int y0 = band * kBand, y1 = std::min(h, y0 + kBand);
-    const int first = std::max(0, y0 - f.radius), last = std::min(h, y1 + f.radius);
+    const int y0 = band * kTileRows, y1 = std::min(h, y0 + kTileRows);
     int lo = w, hi = 0;
-    for (int y = first; y < last; ++y) lo = std::min(lo, differing[std::size_t(y)].first), hi = std::max(hi, differing[std::size_t(y)].second);
-    const int x0 = std::max(0, lo - f.radius), x1 = std::min(w, hi + f.radius);
+    for (int y = std::max(0, y0 - f.radius); y < std::min(h, y1 + f.radius); ++y)
+      lo = std::min(lo, differing[std::size_t(y)].first), hi = std::max(hi, differing[std::size_t(y)].second);
+    const int x0 = std::max(0, lo - f.radius), x1 = std::max(x0, std::min(w, hi + f.radius));
+    columns[std::size_t(band)] = {x0, x1};
     if (!keepMax)
       for (int y = y0; y < y1; ++y) {
         float* row = error + std::size_t(y) * w;
         std::fill(row, row + x0, 0.0f);
-        std::fill(row + std::max(x0, x1), row + w, 0.0f);
+        std::fill(row + x1, row + w, 0.0f);
       }
-    if (x1 <= x0) return;  // the band's pixels agree in both images
-    const int n = x1 - x0;
-    BandBuffers& buf = buffers.local();
-    buf.size(std::size_t(last - first), w, f.radius);
+  });
+  struct Tile {
+    int band, x0, n;
+  };
+  std::vector<Tile> tiles;
+  for (int band = 0; band < bands; ++band) {
+    const auto [x0, x1] = columns[std::size_t(band)];
+    const int strips = (x1 - x0 + kTileColumns - 1) / kTileColumns;
+    const int width = strips > 0 ? ((x1 - x0 + strips - 1) / strips + 15) / 16 * 16 : 0;  // equal, whole vectors
+    for (int x = x0; x < x1; x += width) tiles.push_back({band, x, std::min(width, x1 - x)});
+  }
+  tbb::parallel_for(std::size_t(0), tiles.size(), [&](std::size_t t) {
+    const auto [band, x0, n] = tiles[t];
+    const int y0 = band * kTileRows, y1 = std::min(h, y0 + kTileRows);
+    const int first = std::max(0, y0 - f.radius), last = std::min(h, y1 + f.radius);
+    TileBuffers& buf = buffers.local();
+    buf.size(std::size_t(last - first), n, f.radius);
     for (int i = 0; i < 2; ++i)
       for (int row = first; row < last; ++row)
         horizontal(rgb[i], input, w, x0, n, row, f, buf, buf.image[i], std::size_t(row - first) * n);
     for (int y = y0; y < y1; ++y) {
-      for (BandBuffers::Image& im : buf.image) {
+      for (TileBuffers::Image& im : buf.image) {
         vertical(im.y, f.y, y, h, first, n, buf.rows, im.fy);
         vertical(im.cx, f.cx, y, h, first, n, buf.rows, im.fcx);
         vertical(im.cz1, f.cz1, y, h, first, n, buf.rows, im.fcz1);
@@ -364,8 +376,8 @@ void ldrFlip(const std::array<std::array<const float*, 3>, 2>& rgb, const Input&
         magnitudes(im.dx.data(), im.dy.data(), im.edge.data(), n);
         magnitudes(im.ddx.data(), im.ddy.data(), im.point.data(), n);
       }
-      const BandBuffers::Image& p = buf.image[0];
-      const BandBuffers::Image& q = buf.image[1];
+      const TileBuffers::Image& p = buf.image[0];
+      const TileBuffers::Image& q = buf.image[1];
       combine({p.l.data(), p.a.data(), p.b.data(), p.edge.data(), p.point.data()},
               {q.l.data(), q.a.data(), q.b.data(), q.edge.data(), q.point.data()}, cmax, keepMax, n,
               error + std::size_t(y) * w + x0);

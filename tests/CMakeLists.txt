@@ -55,6 +55,7 @@ endif()
 # reference values in ../shared/flip.
 add_executable(valo_compare_tests
   compare/error_stats_test.cpp
+  compare/flip_math_test.cpp
   compare/flip_test.cpp
   compare/gate_test.cpp
   compare/heatmap_test.cpp
