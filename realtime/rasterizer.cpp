@@ -447,6 +447,11 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
   I64x triangle;  // each lane's SetupTriangle*, 0 for the background
   std::memcpy(&triangle, visible, sizeof triangle);
   I64x pending = (triangle != 0) & (kLaneIndex64 < count);
+  // A span of background only (two thirds of the benchmarks' frames): its colour, nothing else.
+  if (stride == 4 && count == kLanes && !anyLane(__builtin_convertvector(pending, I32x))) {
+    const Vec3x background = splat(glm::vec3(scene.background));
+    if (streamPixels(out, background.x, background.y, background.z, F32x{})) return;
+  }
   const Vec3x eye = splat(glm::vec3(scene.camera.position));
   Vec3x colour = splat(glm::vec3(scene.background)), normal{};
   TermsX terms;
