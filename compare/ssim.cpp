@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <algorithm>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -30,18 +31,16 @@ Window window() {
 }
 
 // Per thread, reused across rows: one output row's vertical window sums of x, y, x², y² and xy
-// at every input column, then their horizontal sums at every output column. Vertical first: the
-// eleven input rows are read as floats (and their products formed in double, where they are
-// exact), so each output row reads 88 bytes per pixel from cache, and the horizontal pass runs on
-// rows that stay in L1 (a ring of eleven rows of five horizontal sums in double was 840 KB).
+// at every input column, then its SSIM at every output column. Vertical first: the eleven input
+// rows are read as floats (and their products formed in double, where they are exact), so each
+// output row reads 88 bytes per pixel from cache, and the horizontal pass runs on rows that stay
+// in L2 (a ring of eleven rows of five horizontal sums in double was 840 KB).
 constexpr int kTaps = 2 * kRadius + 1;
 struct RowBuffers {
   std::array<std::vector<double>, 5> vertical;  // [plane][input column]
-  std::array<std::vector<double>, 5> sums;      // [plane][output column]
-  std::vector<double> ssim;
+  std::vector<double> ssim;                     // [output column]
   void size(std::size_t n) {
     for (auto& v : vertical) v.resize(n + kTaps - 1);
-    for (auto& v : sums) v.resize(n);
     ssim.resize(n);
   }
 };
@@ -49,64 +48,81 @@ struct RowBuffers {
 // The window is symmetric: tap k and tap 10 - k share a weight, so each pair is added before it
 // is weighted (six products per output instead of eleven). `at(k)` is tap k's value.
 template <class At>
-double weighted(const Window& g, At at) {
-  double sum = g[kRadius] * at(kRadius);
+auto weighted(const Window& g, At at) {
+  auto sum = g[kRadius] * at(kRadius);
 #pragma GCC unroll 5
   for (int k = 0; k < kRadius; ++k) sum += g[k] * (at(k) + at(kTaps - 1 - k));
   return sum;
 }
 
+using F8 = float __attribute__((vector_size(32)));
+using D8 = double __attribute__((vector_size(64)));
+
 // The vertical sums of x, y, x², y² and xy over input rows top .. top + 10 of a w-wide image, at
-// input columns [c0, c1).
+// input columns [c0, c1). Eight columns at a time are summed over every row in registers and
+// stored once (row by row, the five partial sums were loaded and stored eleven times over).
 void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, int c0, int c1, const Window& g) {
-  double* __restrict sx = buf.vertical[0].data();
-  double* __restrict sy = buf.vertical[1].data();
-  double* __restrict sxx = buf.vertical[2].data();
-  double* __restrict syy = buf.vertical[3].data();
-  double* __restrict sxy = buf.vertical[4].data();
   // The centre row, then the pairs of rows that share a weight, in weighted()'s order.
-  const float* __restrict xc = x + std::size_t(top + kRadius) * w;
-  const float* __restrict yc = y + std::size_t(top + kRadius) * w;
-  const double gc = g[kRadius];
-  for (int c = c0; c < c1; ++c) {
-    const double a = xc[c], b = yc[c];
-    sx[c] = gc * a, sy[c] = gc * b, sxx[c] = gc * (a * a), syy[c] = gc * (b * b), sxy[c] = gc * (a * b);
-  }
-  for (int k = 0; k < kRadius; ++k) {
-    const float* __restrict x0 = x + std::size_t(top + k) * w;
-    const float* __restrict x1 = x + std::size_t(top + kTaps - 1 - k) * w;
-    const float* __restrict y0 = y + std::size_t(top + k) * w;
-    const float* __restrict y1 = y + std::size_t(top + kTaps - 1 - k) * w;
-    const double gk = g[std::size_t(k)];
-    for (int c = c0; c < c1; ++c) {
-      const double a0 = x0[c], a1 = x1[c], b0 = y0[c], b1 = y1[c];
-      sx[c] += gk * (a0 + a1);
-      sy[c] += gk * (b0 + b1);
-      sxx[c] += gk * (a0 * a0 + a1 * a1);
-      syy[c] += gk * (b0 * b0 + b1 * b1);
-      sxy[c] += gk * (a0 * b0 + a1 * b1);
+  std::array<const float*, kTaps> xr, yr;
+  for (int k = 0; k < kTaps; ++k) xr[k] = x + std::size_t(top + k) * w, yr[k] = y + std::size_t(top + k) * w;
+  // One column group's sums: V is double (one column) or D8 (eight), load(p) reads V's columns at p.
+  const auto sums = [&]<class V>(int c, auto load, std::array<V, 5>& s) {
+    const V a = load(xr[kRadius] + c), b = load(yr[kRadius] + c), gc = V{} + g[kRadius];
+    s = {gc * a, gc * b, gc * (a * a), gc * (b * b), gc * (a * b)};
+    for (int k = 0; k < kRadius; ++k) {
+      const V a0 = load(xr[k] + c), a1 = load(xr[kTaps - 1 - k] + c);
+      const V b0 = load(yr[k] + c), b1 = load(yr[kTaps - 1 - k] + c);
+      const V gk = V{} + g[std::size_t(k)];
+      s[0] += gk * (a0 + a1);
+      s[1] += gk * (b0 + b1);
+      s[2] += gk * (a0 * a0 + a1 * a1);
+      s[3] += gk * (b0 * b0 + b1 * b1);
+      s[4] += gk * (a0 * b0 + a1 * b1);
     }
+  };
+  int c = c0;
+  for (; c + 8 <= c1; c += 8) {
+    std::array<D8, 5> s;
+    sums(c, [](const float* p) {
+      F8 v;
+      std::memcpy(&v, p, sizeof v);
+      return __builtin_convertvector(v, D8);
+    }, s);
+    for (int p = 0; p < 5; ++p) std::memcpy(buf.vertical[std::size_t(p)].data() + c, &s[std::size_t(p)], sizeof(D8));
+  }
+  for (; c < c1; ++c) {
+    std::array<double, 5> s;
+    sums(c, [](const float* p) { return double(*p); }, s);
+    for (int p = 0; p < 5; ++p) buf.vertical[std::size_t(p)][std::size_t(c)] = s[std::size_t(p)];
   }
 }
 
-// The horizontal sums of the vertical ones at output columns [c0, c1) (output column c's window
-// covers input columns c .. c + 10).
-void horizontal(RowBuffers& buf, int c0, int c1, const Window& window) {
-  const Window g = window;  // a local copy: the stores below cannot change it, so the loop vectorizes
-  for (int p = 0; p < 5; ++p) {
-    const double* __restrict v = buf.vertical[std::size_t(p)].data();
-    double* __restrict o = buf.sums[std::size_t(p)].data();
-    for (int c = c0; c < c1; ++c) o[c] = weighted(g, [&](int k) { return v[c + k]; });
+// SSIM at output columns [c0, c1) (output column c's window covers input columns c .. c + 10):
+// the horizontal sums of the vertical ones, then eq. 13 from the window's means and second
+// moments, eight columns at a time in registers.
+void horizontalSsim(RowBuffers& buf, int c0, int c1, const Window& window) {
+  const Window g = window;  // a local copy: the stores below cannot change it
+  std::array<const double*, 5> v;
+  for (int p = 0; p < 5; ++p) v[std::size_t(p)] = buf.vertical[std::size_t(p)].data();
+  double* __restrict out = buf.ssim.data();
+  // V is double (one column) or D8 (eight); load(p) reads V's columns at p.
+  const auto ssim = [&]<class V>(int c, auto load) {
+    std::array<V, 5> m;
+    for (std::size_t p = 0; p < 5; ++p) m[p] = weighted(g, [&](int k) { return load(v[p] + c + k); });
+    const V mx = m[0], my = m[1];
+    const V vx = m[2] - mx * mx, vy = m[3] - my * my, cov = m[4] - mx * my;
+    return ((2 * mx * my + kC1) * (2 * cov + kC2)) / ((mx * mx + my * my + kC1) * (vx + vy + kC2));
+  };
+  int c = c0;
+  for (; c + 8 <= c1; c += 8) {
+    const D8 s = ssim.template operator()<D8>(c, [](const double* p) {
+      D8 d;
+      std::memcpy(&d, p, sizeof d);
+      return d;
+    });
+    std::memcpy(out + c, &s, sizeof s);
   }
-}
-
-// The SSIM of each window from its means and second moments (eq. 13).
-void ssimRow(const double* __restrict mx, const double* __restrict my, const double* __restrict sxx,
-             const double* __restrict syy, const double* __restrict sxy, int n, double* __restrict out) {
-  for (int c = 0; c < n; ++c) {
-    const double vx = sxx[c] - mx[c] * mx[c], vy = syy[c] - my[c] * my[c], cov = sxy[c] - mx[c] * my[c];
-    out[c] = ((2 * mx[c] * my[c] + kC1) * (2 * cov + kC2)) / ((mx[c] * mx[c] + my[c] * my[c] + kC1) * (vx + vy + kC2));
-  }
+  for (; c < c1; ++c) out[c] = ssim.template operator()<double>(c, [](const double* p) { return *p; });
 }
 
 // Σ v[c] over a run, in four interleaved partial sums (a fixed order, and no add latency chain).
@@ -165,9 +181,7 @@ std::array<SsimMean, 4> meanSsim(const ImagePair& pair) {
     for (int r = first; r < last; ++r) {
       if (c1 > c0) {
         vertical(buf, x, y, w, r, c0, c1 + kTaps - 1, g);
-        horizontal(buf, c0, c1, g);
-        ssimRow(buf.sums[0].data() + c0, buf.sums[1].data() + c0, buf.sums[2].data() + c0, buf.sums[3].data() + c0,
-                buf.sums[4].data() + c0, c1 - c0, buf.ssim.data() + c0);
+        horizontalSsim(buf, c0, c1, g);
       }
       const Mask* mask = masks + std::size_t(r + kRadius) * w + kRadius;
       forEachMaskRun(mask, ow, [&](int r0, int r1, Mask m) {
