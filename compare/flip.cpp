@@ -28,8 +28,6 @@ constexpr std::array<float, 3> kA1 = {1.0f, 1.0f, 34.1f}, kB1 = {0.0047f, 0.0053
 constexpr std::array<float, 3> kA2 = {0.0f, 0.0f, 13.5f}, kB2 = {1e-5f, 1e-5f, 0.025f};
 constexpr float kPi = 3.14159265358979f;
 
-constexpr int kBand = 64;  // output rows per task (each also filters 2 × 10 rows of its neighbours)
-
 // Linear sRGB (BT.709 primaries, D65) to CIE XYZ (IEC 61966-2-1), and its inverse.
 constexpr std::array<float, 9> kXyzFromRgb = {0.4123908f, 0.3575843f, 0.1804808f, 0.2126390f, 0.7151687f,
                                               0.0721923f, 0.0193308f, 0.1191948f, 0.9505322f};
@@ -38,12 +36,25 @@ constexpr std::array<float, 9> kRgbFromXyz = {3.2409699f,  -1.5373832f, -0.49861
 // The reference white: XYZ of RGB (1, 1, 1).
 constexpr float kWhiteX = 0.4123908f + 0.3575843f + 0.1804808f;
 constexpr float kWhiteZ = 0.0193308f + 0.1191948f + 0.9505322f;
+// The per-pixel stages multiply by the reciprocals of their constant divisors (a division costs
+// ten multiplications' time; the results differ in the last bit).
+
+struct Xyz {
+  float x, y, z;
+};
+// Linear RGB to XYZ relative to the white (Y's white is 1).
+inline Xyz xyzOverWhite(float r, float g, float b) {
+  constexpr float toX = 1.0f / kWhiteX, toZ = 1.0f / kWhiteZ;
+  return {(kXyzFromRgb[0] * r + kXyzFromRgb[1] * g + kXyzFromRgb[2] * b) * toX,
+          kXyzFromRgb[3] * r + kXyzFromRgb[4] * g + kXyzFromRgb[5] * b,
+          (kXyzFromRgb[6] * r + kXyzFromRgb[7] * g + kXyzFromRgb[8] * b) * toZ};
+}
 
 // CIELAB's f(t) (CIE 15:2004).
 inline float labF(float t) {
   constexpr float d = 6.0f / 29.0f;
   const float root = cubeRoot(std::max(t, d * d * d));  // both branches computed: no control flow, so it vectorizes
-  return t > d * d * d ? root : t / (3.0f * d * d) + 4.0f / 29.0f;
+  return t > d * d * d ? root : t * (1.0f / (3.0f * d * d)) + 4.0f / 29.0f;
 }
 
 struct LabHunt {
@@ -51,10 +62,8 @@ struct LabHunt {
 };
 // Linear RGB in [0, 1] to CIELAB with the Hunt adjustment of the chroma (a, b scaled by 0.01 L).
 inline LabHunt labHunt(float r, float g, float b) {
-  const float x = (kXyzFromRgb[0] * r + kXyzFromRgb[1] * g + kXyzFromRgb[2] * b) / kWhiteX;
-  const float y = kXyzFromRgb[3] * r + kXyzFromRgb[4] * g + kXyzFromRgb[5] * b;
-  const float z = (kXyzFromRgb[6] * r + kXyzFromRgb[7] * g + kXyzFromRgb[8] * b) / kWhiteZ;
-  const float fx = labF(x), fy = labF(y), fz = labF(z);
+  const Xyz c = xyzOverWhite(r, g, b);
+  const float fx = labF(c.x), fy = labF(c.y), fz = labF(c.z);
   const float l = 116.0f * fy - 16.0f;
   return {l, 0.01f * l * (500.0f * (fx - fy)), 0.01f * l * (200.0f * (fy - fz))};
 }
@@ -216,14 +225,11 @@ void toOpponent(const float* __restrict red, const float* __restrict green, cons
                 const Input& input, int n, float* __restrict yy, float* __restrict cx, float* __restrict cz,
                 float* __restrict grey) {
   for (int i = 0; i < n; ++i) {
-    const float r = input(red[i]), g = input(green[i]), b = input(blue[i]);
-    const float x = (kXyzFromRgb[0] * r + kXyzFromRgb[1] * g + kXyzFromRgb[2] * b) / kWhiteX;
-    const float y = kXyzFromRgb[3] * r + kXyzFromRgb[4] * g + kXyzFromRgb[5] * b;
-    const float z = (kXyzFromRgb[6] * r + kXyzFromRgb[7] * g + kXyzFromRgb[8] * b) / kWhiteZ;
-    yy[i] = 116.0f * y - 16.0f;
-    cx[i] = 500.0f * (x - y);
-    cz[i] = 200.0f * (y - z);
-    grey[i] = y;  // (Yy + 16) / 116: luminance normalized to [0, 1]
+    const Xyz c = xyzOverWhite(input(red[i]), input(green[i]), input(blue[i]));
+    yy[i] = 116.0f * c.y - 16.0f;
+    cx[i] = 500.0f * (c.x - c.y);
+    cz[i] = 200.0f * (c.y - c.z);
+    grey[i] = c.y;  // (Yy + 16) / 116: luminance normalized to [0, 1]
   }
 }
 
@@ -274,9 +280,9 @@ void vertical(const std::vector<float>& rows, const Kernel& k, int y, int h, int
 void toLab(const float* __restrict fy, const float* __restrict fcx, const float* __restrict fcz1,
            const float* __restrict fcz2, float* __restrict l, float* __restrict a, float* __restrict b, int w) {
   for (int x = 0; x < w; ++x) {
-    const float yy = (fy[x] + 16.0f) / 116.0f;
-    const float xx = (yy + fcx[x] / 500.0f) * kWhiteX;
-    const float zz = (yy - (fcz1[x] + fcz2[x]) / 200.0f) * kWhiteZ;
+    const float yy = (fy[x] + 16.0f) * (1.0f / 116.0f);
+    const float xx = (yy + fcx[x] * (1.0f / 500.0f)) * kWhiteX;
+    const float zz = (yy - (fcz1[x] + fcz2[x]) * (1.0f / 200.0f)) * kWhiteZ;
     const float r = std::clamp(kRgbFromXyz[0] * xx + kRgbFromXyz[1] * yy + kRgbFromXyz[2] * zz, 0.0f, 1.0f);
     const float g = std::clamp(kRgbFromXyz[3] * xx + kRgbFromXyz[4] * yy + kRgbFromXyz[5] * zz, 0.0f, 1.0f);
     const float bl = std::clamp(kRgbFromXyz[6] * xx + kRgbFromXyz[7] * yy + kRgbFromXyz[8] * zz, 0.0f, 1.0f);
