@@ -4,6 +4,9 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include "scene/image_draw.hpp"
 #include "scene/image_io.hpp"
@@ -39,6 +42,43 @@ void fill(scene::Image& image, const scene::Rgb& c) {
     for (int x = 0; x < image.width(); ++x) put(image, x, y, c);
 }
 
+// A map's image: w × h for the map (every pixel of which the caller writes), then the colour
+// bar's panel.
+scene::Image mapImage(int w, int h) {
+  scene::Image image(w + kColourBarWidth, h, {"R", "G", "B"});
+  for (int y = 0; y < h; ++y)
+    for (int x = w; x < image.width(); ++x) put(image, x, y, kPanel);
+  return image;
+}
+
+// Calls row(y) for every row, rows in parallel.
+template <class Row>
+void forEachRow(int h, Row row) {
+  tbb::parallel_for(tbb::blocked_range<int>(0, h, 16), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y < rows.end(); ++y) row(y);
+  });
+}
+
+// The largest finite value (at least 0) of f(p) over the pixels, rows in parallel (max is
+// exact in any order). The loop has no branch, so that it vectorizes.
+template <class Value>
+double largestFinite(int w, int h, Value f) {
+  return tbb::parallel_reduce(
+      tbb::blocked_range<int>(0, h, 16), 0.0,
+      [&](const tbb::blocked_range<int>& rows, double largest) {
+        for (int y = rows.begin(); y < rows.end(); ++y) {
+          decltype(f(0)) rowLargest = 0;
+          for (int x = 0; x < w; ++x) {
+            const auto v = f(std::size_t(y) * w + x);
+            rowLargest = std::max(rowLargest, std::fabs(v) < INFINITY ? v : 0);  // NaN and ±Inf: 0
+          }
+          largest = std::max(largest, double(rowLargest));
+        }
+        return largest;
+      },
+      [](double a, double b) { return std::max(a, b); });
+}
+
 // The colour bar in the columns right of a w-wide map: `colour(f)` for f from 1 (top) to 0
 // (bottom), labelled with the values at the top, middle and bottom.
 template <class Colour>
@@ -67,33 +107,33 @@ ColourBar colourBarOf(int w, int h) {
 
 scene::Image heatmap(const ImagePair& pair, const HeatmapOptions& options) {
   const int w = pair.width(), h = pair.height();
-  std::vector<float> delta(pair.pixels());
-  double largest = 0;
-  for (std::size_t p = 0; p < pair.pixels(); ++p) {
-    float d = 0;
-    for (int c = 0; c < 3; ++c) {
-      const float e = std::fabs(pair.plane(true, Channel(c))[p] - pair.plane(false, Channel(c))[p]);
-      d = std::isnan(e) || std::isnan(d) ? std::numeric_limits<float>::quiet_NaN() : std::max(d, e);
-    }
-    delta[p] = d;
-    if (std::isfinite(d)) largest = std::max(largest, double(d));
-  }
+  std::array<const float*, 3> ref, test;
+  for (int c = 0; c < 3; ++c) ref[c] = pair.plane(false, Channel(c)), test[c] = pair.plane(true, Channel(c));
+  scene::BigArray<float> delta(pair.pixels());
+  const double largest = largestFinite(w, h, [&](std::size_t p) {
+    const float r = std::fabs(test[0][p] - ref[0][p]), g = std::fabs(test[1][p] - ref[1][p]),
+                b = std::fabs(test[2][p] - ref[2][p]);
+    // NaN where any channel's is (a sum of values ≥ 0 is NaN exactly then).
+    return delta[p] = std::isnan(r + g + b) ? std::numeric_limits<float>::quiet_NaN() : std::max(std::max(r, g), b);
+  });
   const double top = options.max > 0 ? options.max : (largest > 0 ? largest : 1.0);
   const double bottom = options.scale == HeatScale::Log ? top * std::pow(10.0, -options.decades) : 0.0;
   const std::vector<scene::Rgb> table = scene::colormap(options.colormap, 256);
-  auto colour = [&](float f) { return table[std::size_t(std::lround(std::clamp(f, 0.0f, 1.0f) * 255.0f))]; };
+  auto colour = [&](float f) { return table[std::size_t(std::clamp(f, 0.0f, 1.0f) * 255.0f + 0.5f)]; };  // nearest entry
   auto fraction = [&](double d) {
     if (options.scale == HeatScale::Linear) return float(d / top);
     return d <= bottom ? 0.0f : float(std::log10(d / bottom) / std::log10(top / bottom));
   };
 
-  scene::Image image(w + kColourBarWidth, h, {"R", "G", "B"});
-  fill(image, kPanel);
-  for (int y = 0; y < h; ++y)
+  scene::Image image = mapImage(w, h);
+  forEachRow(h, [&](int y) {
+    float* out = image.row(y);
     for (int x = 0; x < w; ++x) {
       const float d = delta[std::size_t(y) * w + x];
-      put(image, x, y, std::isfinite(d) ? colour(fraction(d)) : kNonFinite);
+      const scene::Rgb c = std::isfinite(d) ? colour(fraction(d)) : kNonFinite;
+      out[3 * x] = c[0], out[3 * x + 1] = c[1], out[3 * x + 2] = c[2];
     }
+  });
   const double middle = options.scale == HeatScale::Linear ? top / 2 : std::sqrt(top * bottom);
   colourBar(image, w, colour, {number(top), number(middle), number(bottom)});
   return image;
@@ -103,20 +143,18 @@ scene::Image signedMap(const ImagePair& pair, const HeatmapOptions& options) {
   const int w = pair.width(), h = pair.height();
   const float* ref = pair.plane(false, Channel::Y);
   const float* test = pair.plane(true, Channel::Y);
-  double largest = 0;
-  for (std::size_t p = 0; p < pair.pixels(); ++p) {
-    const double d = std::fabs(double(test[p]) - ref[p]);
-    if (std::isfinite(d)) largest = std::max(largest, d);
-  }
+  const double largest = largestFinite(w, h, [&](std::size_t p) { return std::fabs(double(test[p]) - ref[p]); });
   const double top = options.max > 0 ? options.max : (largest > 0 ? largest : 1.0);
-  scene::Image image(w + kColourBarWidth, h, {"R", "G", "B"});
-  fill(image, kPanel);
-  for (int y = 0; y < h; ++y)
+  scene::Image image = mapImage(w, h);
+  forEachRow(h, [&](int y) {
+    float* out = image.row(y);
     for (int x = 0; x < w; ++x) {
       const std::size_t p = std::size_t(y) * w + x;
       const double d = double(test[p]) - ref[p];
-      put(image, x, y, std::isfinite(d) ? diverging(float(0.5 + 0.5 * d / top)) : kNonFinite);
+      const scene::Rgb c = std::isfinite(d) ? diverging(float(0.5 + 0.5 * d / top)) : kNonFinite;
+      out[3 * x] = c[0], out[3 * x + 1] = c[1], out[3 * x + 2] = c[2];
     }
+  });
   colourBar(image, w, diverging, {fmt::format("+{:.3g}", top), "0", fmt::format("-{:.3g}", top)});
   return image;
 }
