@@ -77,8 +77,7 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
                                                               : compare::FlipMode::Auto;
             if (!o->flipExposures.empty()) options.flipOptions.exposures = parseExposures(o->flipExposures);
 
-            compare::ComparedImage ref = compare::loadComparedImage(o->ref, globals.maxPixels),
-                                   test = compare::loadComparedImage(o->test, globals.maxPixels);
+            auto [ref, test] = compare::loadComparedImages(o->ref, o->test, globals.maxPixels);
             const compare::ImagePair pair(ref, test);
             // The pair holds what is compared; the files' pixels are not needed again (their
             // memory goes to the maps below).

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include "scene/error.hpp"
 #include "scene/image_io.hpp"
@@ -37,6 +39,23 @@ ComparedImage loadComparedImage(const std::filesystem::path& file, std::size_t m
   scene::LoadedImage loaded = scene::readImage(file, maxPixels);
   const bool display = loaded.encoding == "sRGB" || loaded.encoding == "srgb";  // OpenImageIO's oiio:ColorSpace
   return {std::move(loaded.image), display ? Encoding::Display : Encoding::Linear, file.string()};
+}
+
+std::pair<ComparedImage, ComparedImage> loadComparedImages(const std::filesystem::path& reference,
+                                                           const std::filesystem::path& test, std::size_t maxPixels) {
+  std::pair<ComparedImage, ComparedImage> images;
+  std::exception_ptr failed[2];
+  auto load = [&](int i, const std::filesystem::path& file, ComparedImage& out) {
+    try {
+      out = loadComparedImage(file, maxPixels);
+    } catch (...) {
+      failed[i] = std::current_exception();
+    }
+  };
+  tbb::parallel_invoke([&] { load(0, reference, images.first); }, [&] { load(1, test, images.second); });
+  for (const std::exception_ptr& e : failed)
+    if (e) std::rethrow_exception(e);
+  return images;
 }
 
 const char* maskName(Mask mask) {

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "scene/big_array.hpp"
@@ -68,6 +69,10 @@ struct ComparedImage {
 // are display images, float files linear. Throws scene::InputError for an unreadable file.
 // A file of more than `maxPixels` pixels (0: no limit) is an InputError, found before reading.
 ComparedImage loadComparedImage(const std::filesystem::path& file, std::size_t maxPixels = 0);
+// Both files of a comparison, read at the same time (decoding a compressed 1080p EXR takes about
+// as long as every metric but FLIP). Where both are unreadable, the reference's error is thrown.
+std::pair<ComparedImage, ComparedImage> loadComparedImages(const std::filesystem::path& reference,
+                                                           const std::filesystem::path& test, std::size_t maxPixels = 0);
 
 class ImagePair {
  public:
