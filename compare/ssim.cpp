@@ -66,9 +66,9 @@ void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, i
   std::array<const float*, kTaps> xr, yr;
   for (int k = 0; k < kTaps; ++k) xr[k] = x + std::size_t(top + k) * w, yr[k] = y + std::size_t(top + k) * w;
   // One column group's sums: V is double (one column) or D8 (eight), load(p) reads V's columns at p.
-  const auto sums = [&]<class V>(int c, auto load, std::array<V, 5>& s) {
+  const auto sums = [&]<class V>(int c, auto load) {
     const V a = load(xr[kRadius] + c), b = load(yr[kRadius] + c), gc = V{} + g[kRadius];
-    s = {gc * a, gc * b, gc * (a * a), gc * (b * b), gc * (a * b)};
+    std::array<V, 5> s = {gc * a, gc * b, gc * (a * a), gc * (b * b), gc * (a * b)};
     for (int k = 0; k < kRadius; ++k) {
       const V a0 = load(xr[k] + c), a1 = load(xr[kTaps - 1 - k] + c);
       const V b0 = load(yr[k] + c), b1 = load(yr[kTaps - 1 - k] + c);
@@ -79,20 +79,19 @@ void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, i
       s[3] += gk * (b0 * b0 + b1 * b1);
       s[4] += gk * (a0 * b0 + a1 * b1);
     }
+    return s;
   };
   int c = c0;
   for (; c + 8 <= c1; c += 8) {
-    std::array<D8, 5> s;
-    sums(c, [](const float* p) {
+    const std::array<D8, 5> s = sums.template operator()<D8>(c, [](const float* p) {
       F8 v;
       std::memcpy(&v, p, sizeof v);
       return __builtin_convertvector(v, D8);
-    }, s);
+    });
     for (int p = 0; p < 5; ++p) std::memcpy(buf.vertical[std::size_t(p)].data() + c, &s[std::size_t(p)], sizeof(D8));
   }
   for (; c < c1; ++c) {
-    std::array<double, 5> s;
-    sums(c, [](const float* p) { return double(*p); }, s);
+    const std::array<double, 5> s = sums.template operator()<double>(c, [](const float* p) { return double(*p); });
     for (int p = 0; p < 5; ++p) buf.vertical[std::size_t(p)][std::size_t(c)] = s[std::size_t(p)];
   }
 }
