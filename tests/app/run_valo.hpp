@@ -8,18 +8,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "tests/scratch.hpp"
+
 namespace valo::test {
 
 struct Result {
   int code;
   std::string out;  // what the command printed (stdout; stderr too where the command says 2>&1)
 };
-
-// A path of this process's own under the temporary folder, for a test's outputs: ctest runs
-// tests in parallel processes, and two builds' test runs may overlap.
-inline std::filesystem::path scratchPath(const std::string& name) {
-  return std::filesystem::temp_directory_path() / ("valo-test-" + std::to_string(::getpid()) + "-" + name);
-}
 
 inline Result run(const std::string& command) {
   FILE* pipe = popen(command.c_str(), "r");

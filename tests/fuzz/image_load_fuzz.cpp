@@ -13,9 +13,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                           : startsWith(data, size, "#?")      ? ".hdr"
                           : startsWith(data, size, "II*") || startsWith(data, size, "MM\0*") ? ".tif"
                                                                                              : ".ppm";
-  const auto file = valo::fuzz::writeInput(data, size, extension);
+  const valo::fuzz::InputFile file(data, size, extension);
   try {
-    const valo::compare::ComparedImage image = valo::compare::loadComparedImage(file, 1 << 16);
+    const valo::compare::ComparedImage image = valo::compare::loadComparedImage(file.path(), 1 << 16);
     const valo::compare::ImagePair pair(image, image);
     (void)pair.finite();
   } catch (const valo::scene::InputError&) {

@@ -7,10 +7,10 @@
 #include "tests/fuzz/fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const auto file = valo::fuzz::writeInput(data, size, valo::fuzz::startsWith(data, size, "ply") ? ".ply" : ".obj");
+  const valo::fuzz::InputFile file(data, size, valo::fuzz::startsWith(data, size, "ply") ? ".ply" : ".obj");
   for (auto normals : {valo::scene::NormalSource::Auto, valo::scene::NormalSource::Generate}) {
     try {
-      valo::scene::importMesh(file, {normals, 60});
+      valo::scene::importMesh(file.path(), {normals, 60});
     } catch (const valo::scene::InputError&) {
     }
   }

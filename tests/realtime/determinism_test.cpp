@@ -4,8 +4,6 @@
 #include <fstream>
 #include <iterator>
 
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 
 #include "realtime/rasterizer.hpp"
@@ -13,16 +11,16 @@
 #include "scene/image_io.hpp"
 #include "scene/scene_file.hpp"
 #include "tests/realtime/raycast_agreement.hpp"
+#include "tests/scratch.hpp"
 
 namespace valo::realtime {
 namespace {
 
 namespace fs = std::filesystem;
 
-// The EXR file of `image`, as bytes. The file is named per process: ctest runs the cases in
-// parallel processes.
+// The EXR file of `image`, as bytes.
 std::string bytes(const scene::Image& image, const std::string& name) {
-  const fs::path file = fs::temp_directory_path() / ("valo-determinism-" + name + "-" + std::to_string(getpid()) + ".exr");
+  const fs::path file = test::scratchPath("determinism-" + name + ".exr");
   scene::writeExr(image, file);
   std::ifstream in(file, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};

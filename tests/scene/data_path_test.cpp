@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "scene/data_path.hpp"
+#include "tests/scratch.hpp"
 
 namespace valo::scene {
 namespace {
@@ -10,7 +11,7 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(DataPath, SceneFolderFirstThenEachEntryInOrder) {
-  const fs::path root = fs::temp_directory_path() / ("valo-data-path-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  const fs::path root = test::scratchPath("data-path");
   fs::remove_all(root);
   for (const char* d : {"scene", "a", "b"}) fs::create_directories(root / d);
   std::ofstream(root / "a" / "m.obj") << "a";

@@ -10,6 +10,7 @@
 #include "scene/atomic_file.hpp"
 #include "scene/error.hpp"
 #include "scene/image_io.hpp"
+#include "tests/scratch.hpp"
 
 namespace valo::scene {
 namespace {
@@ -17,7 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("valo-image-test-" + name);
+  const fs::path d = test::scratchPath("image-" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -93,7 +94,7 @@ TEST(ImageIo, FailedWriteKeepsTheEarlierFileAndLeavesNoTemporary) {
 }
 
 TEST(ImageIo, WritingIntoAMissingFolderIsAnInputError) {
-  const fs::path target = fs::temp_directory_path() / "valo-no-such-folder" / "x.exr";
+  const fs::path target = test::scratchPath("no-such-folder") / "x.exr";
   try {
     writeExr(Image(2, 2), target);
     ADD_FAILURE() << "no error";

@@ -10,6 +10,7 @@
 
 #include "scene/error.hpp"
 #include "scene/mesh_import.hpp"
+#include "tests/scratch.hpp"
 
 namespace valo::scene {
 namespace {
@@ -46,7 +47,7 @@ ObjFile readObj(const fs::path& file) {
 }
 
 fs::path writeTemp(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / ("valo-test-" + name);
+  const fs::path p = test::scratchPath(name);
   std::ofstream(p, std::ios::binary) << text;
   return p;
 }
@@ -141,7 +142,7 @@ TEST(MeshImport, SpotIsClosedAndGzippedPlyReads) {
       "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
       "element face 4\nproperty list uchar int vertex_indices\nend_header\n"
       "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
-  const fs::path gz = fs::temp_directory_path() / "valo-test-tetra.ply.gz";
+  const fs::path gz = test::scratchPath("tetra.ply.gz");
   gzFile out = gzopen(gz.c_str(), "wb");
   gzwrite(out, ply.data(), static_cast<unsigned>(ply.size()));
   gzclose(out);
@@ -169,7 +170,7 @@ TEST(MeshImport, BrokenFilesNameTheFileAndTheProblem) {
   const fs::path empty = writeTemp("empty.obj", "# nothing here\n");
   EXPECT_NE(importError(empty).find(empty.string()), std::string::npos) << importError(empty);
 
-  const fs::path missing = fs::temp_directory_path() / "valo-test-does-not-exist.obj";
+  const fs::path missing = test::scratchPath("does-not-exist.obj");
   EXPECT_EQ(importError(missing), missing.string() + ": no such file");
 
   const fs::path notGzip = writeTemp("not-gzip.ply.gz", "this is not gzip data at all");

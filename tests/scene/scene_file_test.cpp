@@ -7,6 +7,7 @@
 
 #include "scene/error.hpp"
 #include "scene/scene_file.hpp"
+#include "tests/scratch.hpp"
 
 namespace valo::scene {
 namespace {
@@ -169,7 +170,7 @@ TEST(SceneFile, MissingMeshFileNamesThePathAndWhereItLooked) {
 }
 
 TEST(SceneFile, BrokenMeshFileIsNamed) {
-  const fs::path mesh = fs::temp_directory_path() / "valo-scene-test-broken.obj";
+  const fs::path mesh = test::scratchPath("broken.obj");
   std::ofstream(mesh) << "v 0 0 0\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n";
   json j = baseScene();
   j["objects"][0]["shape"] = {{"type", "mesh"}, {"path", mesh.string()}};
