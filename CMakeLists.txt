@@ -24,6 +24,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)
 find_package(OpenImageIO CONFIG REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)
 # Debian 12's OpenImageIO config lists /usr/include/opencv4 as an include directory although
 # valo needs no OpenCV headers; drop include directories that do not exist rather than install OpenCV.
 get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)

@@ -5,13 +5,14 @@
 #include <cassert>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <iterator>
 #include <limits>
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+
+#include "compare/vec8.hpp"
 
 namespace valo::compare {
 namespace {
@@ -61,30 +62,10 @@ struct Histogram {
   std::uint32_t* bins(int mask, int channel) { return counts.data() + (std::size_t(mask) * kChannels + channel) * kBins; }
 };
 
-// Eight values at a time through GCC's vector extensions: the sums are kept per lane (in double)
-// and added in a fixed order, so results do not depend on the compiler's vectorization.
-using F8 = float __attribute__((vector_size(32)));
-using I8 = std::int32_t __attribute__((vector_size(32)));
-using D8 = double __attribute__((vector_size(64)));
-using L8 = std::int64_t __attribute__((vector_size(64)));
-
-F8 load8(const float* p) {
-  F8 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-I8 finite8(F8 v) {  // −1 where v is finite
-  I8 bits;
-  std::memcpy(&bits, &v, sizeof bits);
-  return (bits & 0x7f800000) != 0x7f800000;
-}
-F8 abs8(F8 v) {
-  I8 bits;
-  std::memcpy(&bits, &v, sizeof bits);
-  bits &= 0x7fffffff;
-  std::memcpy(&v, &bits, sizeof v);
-  return v;
-}
+// Eight values at a time (compare/vec8.hpp): the sums are kept per lane (in double) and added in
+// a fixed order, so results do not depend on the compiler's vectorization.
+I8 finite8(F8 v) { return (std::bit_cast<I8>(v) & 0x7f800000) != 0x7f800000; }  // −1 where v is finite
+F8 abs8(F8 v) { return std::bit_cast<F8>(std::bit_cast<I8>(v) & 0x7fffffff); }
 template <class V>
 double sumLanes(V v) {
   double s = 0;
@@ -108,9 +89,7 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
     const F8 r0 = load8(ref + i), t0 = load8(test + i);
     const I8 fin = finite8(r0) & finite8(t0);
     // Eight equal finite values (most of a background): Δ = 0 adds nothing to the sums.
-    I8 rb, tb;
-    std::memcpy(&rb, &r0, sizeof rb), std::memcpy(&tb, &t0, sizeof tb);
-    const I8 same = (rb == tb) & fin;
+    const I8 same = (std::bit_cast<I8>(r0) == std::bit_cast<I8>(t0)) & fin;
     bool allSame = true;
     for (int l = 0; l < 8; ++l) allSame = allSame && same[l] != 0;
     if (allSame) {
@@ -123,25 +102,25 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
     }
     const F8 r = fin ? r0 : F8{}, t = fin ? t0 : F8{};
     const F8 d = abs8(t - r);
-    const D8 dd = __builtin_convertvector(d, D8);
+    const D8 dd = widen(d);
     abs += dd;
     sq += dd * dd;
     // The relative terms are divided in float (a third of the time in double), summed in double.
     const F8 ar = abs8(r), at = abs8(t), den = ar + at;
-    rel += __builtin_convertvector(d * d / (r * r + float(kRelEpsilon)), D8);
-    smape += __builtin_convertvector(den > 0.0f ? 2.0f * d / (den > 0.0f ? den : 1.0f) : F8{}, D8);
+    rel += widen(d * d / (r * r + float(kRelEpsilon)));
+    smape += widen(den > 0.0f ? 2.0f * d / (den > 0.0f ? den : 1.0f) : F8{});
     const F8 larger = ar > at ? ar : at;
     peak = larger > peak ? larger : peak;
     max = d > max ? d : max;
     nonfinite -= ~fin;
     zeros -= fin & (d == 0.0f);
     for (std::size_t k = 0; k < nt; ++k) over[k] -= ~fin | (d > float(thresholds[k]));
-    std::memcpy(delta + i, &d, sizeof d);
+    store8(delta + i, d);
     if (pixelMax) {
       const F8 pd = fin ? d : F8{} + inf;
       const F8 pm = load8(pixelMax + i);
       const F8 raised = pd > pm ? pd : pm;
-      std::memcpy(pixelMax + i, &raised, sizeof raised);
+      store8(pixelMax + i, raised);
     }
   }
   double tailAbs = 0, tailSq = 0, tailRel = 0, tailSmape = 0;
@@ -393,10 +372,7 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
           for (int x = x0; x < x1; x += 8) {
             const int end = std::min(x + 8, x1);
             if (end - x == 8) {  // skip eight values at once when none falls in a wanted bin
-              I8 bits;
-              const F8 d = abs8(load8(test + x) - load8(ref + x));
-              std::memcpy(&bits, &d, sizeof bits);
-              const I8 bin = bits >> 16;
+              const I8 bin = std::bit_cast<I8>(abs8(load8(test + x) - load8(ref + x))) >> 16;
               I8 hit = {};
               for (const std::int32_t wantedBin : want.bins) hit |= bin == wantedBin;
               bool any = false;

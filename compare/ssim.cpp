@@ -11,6 +11,8 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include "compare/vec8.hpp"
+
 namespace valo::compare {
 namespace {
 
@@ -55,9 +57,6 @@ auto weighted(const Window& g, At at) {
   return sum;
 }
 
-using F8 = float __attribute__((vector_size(32)));
-using D8 = double __attribute__((vector_size(64)));
-
 // The vertical sums of x, y, x², y² and xy over input rows top .. top + 10 of a w-wide image, at
 // input columns [c0, c1). Eight columns at a time are summed over every row in registers and
 // stored once (row by row, the five partial sums were loaded and stored eleven times over).
@@ -83,12 +82,8 @@ void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, i
   };
   int c = c0;
   for (; c + 8 <= c1; c += 8) {
-    const std::array<D8, 5> s = sums.template operator()<D8>(c, [](const float* p) {
-      F8 v;
-      std::memcpy(&v, p, sizeof v);
-      return __builtin_convertvector(v, D8);
-    });
-    for (int p = 0; p < 5; ++p) std::memcpy(buf.vertical[std::size_t(p)].data() + c, &s[std::size_t(p)], sizeof(D8));
+    const std::array<D8, 5> s = sums.template operator()<D8>(c, [](const float* p) { return widen(load8(p)); });
+    for (int p = 0; p < 5; ++p) store8(buf.vertical[std::size_t(p)].data() + c, s[std::size_t(p)]);
   }
   for (; c < c1; ++c) {
     const std::array<double, 5> s = sums.template operator()<double>(c, [](const float* p) { return double(*p); });
@@ -114,12 +109,7 @@ void horizontalSsim(RowBuffers& buf, int c0, int c1, const Window& window) {
   };
   int c = c0;
   for (; c + 8 <= c1; c += 8) {
-    const D8 s = ssim.template operator()<D8>(c, [](const double* p) {
-      D8 d;
-      std::memcpy(&d, p, sizeof d);
-      return d;
-    });
-    std::memcpy(out + c, &s, sizeof s);
+    store8(out + c, ssim.template operator()<D8>(c, [](const double* p) { return load8(p); }));
   }
   for (; c < c1; ++c) out[c] = ssim.template operator()<double>(c, [](const double* p) { return *p; });
 }

@@ -2,6 +2,7 @@ add_library(valo_scene
   atomic_file.cpp
   camera.cpp
   data_path.cpp
+  exr_reader.cpp
   image.cpp
   image_draw.cpp
   image_io.cpp
@@ -23,7 +24,7 @@ target_include_directories(valo_scene PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_
 target_compile_definitions(valo_scene PRIVATE VALO_DEFAULT_DATA_PATH="${VALO_DEFAULT_DATA_PATH}")
 target_link_libraries(valo_scene
   PUBLIC glm::glm nlohmann_json::nlohmann_json
-  PRIVATE valo::options fmt::fmt assimp::assimp OpenImageIO::OpenImageIO ZLIB::ZLIB TBB::tbb)
+  PRIVATE valo::options fmt::fmt assimp::assimp OpenImageIO::OpenImageIO OpenEXR::OpenEXRCore ZLIB::ZLIB TBB::tbb)
 # scene/lanes.hpp, for whoever includes it: OpenMP's simd directives only (no OpenMP runtime), and
 # glibc's vector math library, whose pow and powf the vectorized lighting calls.
 target_compile_options(valo_scene PUBLIC $<$<CXX_COMPILER_ID:GNU,Clang>:-fopenmp-simd>)

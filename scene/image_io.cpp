@@ -10,6 +10,7 @@
 
 #include "scene/atomic_file.hpp"
 #include "scene/error.hpp"
+#include "scene/exr_reader.hpp"
 
 namespace valo::scene {
 namespace {
@@ -77,6 +78,8 @@ void writePng(const Image& image, const std::filesystem::path& file, PngValues v
 LoadedImage readImage(const std::filesystem::path& file, std::size_t maxPixels) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) throw InputError(fmt::format("{}: no such file", file.string()));
+  if (isExrFile(file))
+    if (std::optional<LoadedImage> exr = readScanlineExr(file, maxPixels)) return std::move(*exr);
   auto in = OIIO::ImageInput::open(file.string());
   if (!in) throw InputError(fmt::format("{}: cannot read image: {}", file.string(), OIIO::geterror()));
   const OIIO::ImageSpec& spec = in->spec();

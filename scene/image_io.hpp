@@ -1,5 +1,7 @@
 #pragma once
-// Image files through OpenImageIO: the only code that includes it. Every write is atomic.
+// Image files through OpenImageIO, the only code that includes it, except that scanline EXR
+// files are read through OpenEXR's core library (scene/exr_reader.hpp), twice as fast. Every
+// write is atomic.
 
 #include <filesystem>
 
@@ -17,7 +19,8 @@ void writeExr(const Image& image, const std::filesystem::path& file);
 enum class PngValues { Linear, Display };
 void writePng(const Image& image, const std::filesystem::path& file, PngValues values = PngValues::Linear);
 
-// Any image OpenImageIO reads (EXR, PNG, HDR, TIFF, ...), as float. 8- and 16-bit files keep their
+// Any image OpenImageIO reads (EXR, PNG, HDR, TIFF, ...), as float, with the same values
+// whichever library reads it. 8- and 16-bit files keep their
 // encoded values in [0, 1]; `encoding` tells which transfer function the file declared.
 struct LoadedImage {
   Image image;

@@ -9,6 +9,7 @@ set(VALO_TEST_DEFINITIONS
 add_executable(valo_scene_tests
   scene/camera_test.cpp
   scene/data_path_test.cpp
+  scene/exr_reader_test.cpp
   scene/image_io_test.cpp
   scene/lanes_test.cpp
   scene/lighting_test.cpp
@@ -17,7 +18,9 @@ add_executable(valo_scene_tests
   scene/scene_file_test.cpp
   scene/tessellation_test.cpp)
 target_compile_definitions(valo_scene_tests PRIVATE ${VALO_TEST_DEFINITIONS})
-target_link_libraries(valo_scene_tests PRIVATE valo::scene valo::options GTest::gtest_main fmt::fmt ZLIB::ZLIB)
+# OpenImageIO directly: the EXR reader is tested against its reader.
+target_link_libraries(valo_scene_tests PRIVATE valo::scene valo::options GTest::gtest_main fmt::fmt ZLIB::ZLIB
+                                               OpenImageIO::OpenImageIO)
 gtest_discover_tests(valo_scene_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(valo_app_tests app/cli_test.cpp app/bad_input_test.cpp app/bench_test.cpp app/figures_test.cpp app/stress_test.cpp app/suite_test.cpp)

@@ -1,0 +1,46 @@
+#pragma once
+// Eight lanes of float and of double for compare/'s kernels, through GCC's vector extensions
+// (one source for every instruction set), with the few operations GCC lowers badly written out.
+
+#include <cstdint>
+#include <cstring>
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+namespace valo::compare {
+
+using F8 = float __attribute__((vector_size(32)));
+using I8 = std::int32_t __attribute__((vector_size(32)));
+using D8 = double __attribute__((vector_size(64)));
+
+inline F8 load8(const float* p) {
+  F8 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline D8 load8(const double* p) {
+  D8 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+template <class V, class T>
+void store8(T* p, V v) {
+  static_assert(sizeof(V) == 8 * sizeof(T));
+  std::memcpy(p, &v, sizeof v);
+}
+
+// Float lanes widened to double, exactly. GCC 12 lowers __builtin_convertvector here to two
+// 4-lane conversions and a lane insert; AVX-512 has one instruction for it (vcvtps2pd zmm). The
+// zero-masking form with every lane selected is that instruction, without the unmasked form's
+// undefined source operand (a -Wmaybe-uninitialized warning in GCC 12).
+inline D8 widen(F8 v) {
+#if defined(__AVX512F__)
+  return D8(_mm512_maskz_cvtps_pd(__mmask8(0xff), __m256(v)));
+#else
+  return __builtin_convertvector(v, D8);
+#endif
+}
+
+}  // namespace valo::compare
