@@ -42,6 +42,7 @@ pkg_check_modules(EPOXY IMPORTED_TARGET epoxy)
 option(VALO_GL "Build the OpenGL/EGL backend (realtime/gl/)" ${EPOXY_FOUND})
 
 include(cmake/CompileOptions.cmake)
+include(cmake/LoaderOrder.cmake)
 # GLM's functions always inlined (GLM_FORCE_INLINE): in the large specialized kernels GCC's inlining
 # limits otherwise leave glm's vector operators as calls (a fifth of the reference's frame time).
 # For every target, so that every translation unit sees the same GLM.

@@ -4,6 +4,7 @@
 #include <charconv>
 
 #include <fmt/format.h>
+#include <tbb/task_group.h>
 
 #include "app/cli.hpp"
 #include "compare/compare.hpp"
@@ -83,23 +84,29 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
             // memory goes to the maps below).
             scene::Image::Pixels().swap(ref.image.pixels());
             scene::Image::Pixels().swap(test.image.pixels());
-            const compare::Comparison comparison = compare::compareImages(pair, options);
-            nlohmann::json j = compare::toJson(comparison, ref, test, pair);
-            const std::vector<compare::GateResult> results = compare::addGate(gate, j);
-            const bool pass = j["pass"].get<bool>();
-
             compare::HeatmapOptions heat;
             heat.colormap = o->colormap;
             heat.scale = o->scale == "log" ? compare::HeatScale::Log : compare::HeatScale::Linear;
             heat.max = o->heatmapMax;
-            if (!o->heatmap.empty() || !o->strip.empty()) {
-              const scene::Image map = compare::heatmap(pair, heat);
-              if (!o->heatmap.empty()) scene::writePng(map, o->heatmap, scene::PngValues::Display);
-              if (!o->strip.empty())
-                scene::writePng(compare::strip(pair, map, fmt::format("|error| ({})", o->colormap)), o->strip,
-                                scene::PngValues::Display);
-            }
-            if (!o->signedMap.empty()) scene::writePng(compare::signedMap(pair, heat), o->signedMap, scene::PngValues::Display);
+            // The maps need only the pair: they are drawn and written while the metrics run
+            // (a PNG's zlib stream is encoded on one thread; the metrics take the other cores).
+            tbb::task_group maps;
+            maps.run([&] {
+              if (!o->heatmap.empty() || !o->strip.empty()) {
+                const scene::Image map = compare::heatmap(pair, heat);
+                if (!o->heatmap.empty()) scene::writePng(map, o->heatmap, scene::PngValues::Display);
+                if (!o->strip.empty())
+                  scene::writePng(compare::strip(pair, map, fmt::format("|error| ({})", o->colormap)), o->strip,
+                                  scene::PngValues::Display);
+              }
+              if (!o->signedMap.empty())
+                scene::writePng(compare::signedMap(pair, heat), o->signedMap, scene::PngValues::Display);
+            });
+            const compare::Comparison comparison = compare::compareImages(pair, options);
+            maps.wait();
+            nlohmann::json j = compare::toJson(comparison, ref, test, pair);
+            const std::vector<compare::GateResult> results = compare::addGate(gate, j);
+            const bool pass = j["pass"].get<bool>();
             if (!o->json.empty()) scene::writeTextAtomically(o->json, j.dump(2) + "\n");
 
             fmt::print("valo compare: {} vs {} ({}x{}; {})\n", o->ref, o->test, pair.width(), pair.height(),
