@@ -279,8 +279,10 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
   };
   std::vector<Target> targets;
   struct Wanted {
-    std::vector<std::uint16_t> slot;  // per bin: 1 + the slot its values are collected in; empty: none wanted
-    std::vector<std::int32_t> bins;   // the wanted bins (a few: one per percentile of each population)
+    std::vector<std::uint16_t> slot;   // per bin: 1 + the slot its values are collected in; empty: none wanted
+    // A filter of 256 bits, bit (bin % 256) set for each wanted bin: tested for eight values at
+    // a time in one register (a table lookup per value, or a gather, costs more than the test).
+    I8 filter{};
   };
   std::size_t slots = 0;
   std::array<std::array<Wanted, kChannels>, kSubMasks> wanted;
@@ -343,7 +345,7 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
               if (want.slot.empty()) want.slot.assign(kBins, 0);
               if (want.slot[bin] == 0) {
                 want.slot[bin] = std::uint16_t(++slots);
-                want.bins.push_back(std::int32_t(bin));
+                want.filter[bin / 32 % 8] |= std::int32_t(1u << (bin % 32));
               }
             }
           ++next;
@@ -369,24 +371,23 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
           if (want.slot.empty() || seen.zeros + seen.nonfinite == seen.values) continue;
           const float* ref = plane[0][c] + row;
           const float* test = plane[1][c] + row;
-          for (int x = x0; x < x1; x += 8) {
-            const int end = std::min(x + 8, x1);
-            if (end - x == 8) {  // skip eight values at once when none falls in a wanted bin
-              const I8 bin = std::bit_cast<I8>(abs8(load8(test + x) - load8(ref + x))) >> 16;
-              I8 hit = {};
-              for (const std::int32_t wantedBin : want.bins) hit |= bin == wantedBin;
-              bool any = false;
-              for (int l = 0; l < 8; ++l) any = any || hit[l] != 0;
-              if (!any) continue;
-            }
-            for (int i = x; i < end; ++i) {
-              const std::uint32_t bits = bitsOf(std::fabs(test[i] - ref[i]));
-              const std::uint32_t bin = bits >> 16;
-              // Non-finite values have the exponent bits set: above every finite bin, never wanted.
-              if (bits == 0 || want.slot[bin] == 0) continue;
-              if (std::isfinite(ref[i]) && std::isfinite(test[i])) col[want.slot[bin] - 1u].push_back(bits);
-            }
+          // One value: collected when its bin is wanted. Non-finite values have the exponent
+          // bits set: above every finite bin, never wanted.
+          const auto offer = [&](int i) {
+            const std::uint32_t bits = bitsOf(std::fabs(test[i] - ref[i]));
+            const std::uint32_t bin = bits >> 16;
+            if (bits == 0 || want.slot[bin] == 0) return;
+            if (std::isfinite(ref[i]) && std::isfinite(test[i])) col[want.slot[bin] - 1u].push_back(bits);
+          };
+          int x = x0;
+          // Eight values at a time through the filter; only the values it passes are offered.
+          for (; x + 8 <= x1; x += 8) {
+            const I8 bin = std::bit_cast<I8>(abs8(load8(test + x) - load8(ref + x))) >> 16;
+            const I8 word = __builtin_shuffle(want.filter, (bin >> 5) & 7);
+            for (unsigned pass = laneMask(((word >> (bin & 31)) & 1) != 0); pass != 0; pass &= pass - 1)
+              offer(x + std::countr_zero(pass));
           }
+          for (; x < x1; ++x) offer(x);
         }
       });
     }

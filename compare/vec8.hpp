@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <cstring>
 
-#if defined(__AVX512F__)
+#if defined(__AVX2__)
 #include <immintrin.h>
 #endif
 
@@ -40,6 +40,17 @@ inline D8 widen(F8 v) {
   return D8(_mm512_maskz_cvtps_pd(__mmask8(0xff), __m256(v)));
 #else
   return __builtin_convertvector(v, D8);
+#endif
+}
+
+// Bit l set where lane l of a comparison's result is true (-1).
+inline unsigned laneMask(I8 comparison) {
+#if defined(__AVX2__)
+  return unsigned(_mm256_movemask_ps(__m256(comparison)));
+#else
+  unsigned mask = 0;
+  for (int l = 0; l < 8; ++l) mask |= unsigned(comparison[l] != 0) << l;
+  return mask;
 #endif
 }
 
