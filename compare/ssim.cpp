@@ -3,7 +3,6 @@
 #include <array>
 #include <cmath>
 #include <algorithm>
-#include <cstring>
 #include <limits>
 #include <vector>
 
