@@ -13,4 +13,6 @@ endif()
 
 add_executable(valo_compare_bench compare_bench.cpp)
 target_include_directories(valo_compare_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(valo_compare_bench PRIVATE valo::compare valo::reference valo::realtime valo::scene valo::options benchmark::benchmark)
+# OpenImageIO directly: its EXR reader is the baseline for valo's.
+target_link_libraries(valo_compare_bench PRIVATE valo::compare valo::reference valo::realtime valo::scene valo::options
+                                                 benchmark::benchmark OpenImageIO::OpenImageIO)

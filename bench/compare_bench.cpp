@@ -1,12 +1,19 @@
 // compare/ on a 1920x1080 pair in memory: our normal case, one object on black. The reference
 // is the ray-cast Phong surface of the benchmarks' sphere, the test its Gouraud rasterization.
+#include <filesystem>
+#include <system_error>
+#include <vector>
+
+#include <OpenImageIO/imageio.h>
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include "bench/sphere_scene.hpp"
 #include "compare/compare.hpp"
 #include "compare/heatmap.hpp"
 #include "realtime/rasterizer.hpp"
 #include "reference/reference.hpp"
+#include "scene/image_io.hpp"
 
 namespace valo::bench {
 namespace {
@@ -59,6 +66,46 @@ void BM_HdrFlip(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_HdrFlip)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The reference as `valo reference` writes it (1080p float RGBA, ZIP), in a file of this process's
+// own that is removed at exit.
+const std::filesystem::path& referenceExr() {
+  struct File {
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("valo-bench-" + std::to_string(::getpid()) + ".exr");
+    File() {
+      const scene::Scene s = sphereScene(64, 2.8);
+      reference::ReferenceOptions ro;
+      ro.surface = reference::Surface::Phong;
+      scene::writeExr(reference::Reference(s, ro).render().image, path);
+    }
+    ~File() {
+      std::error_code ignored;
+      std::filesystem::remove(path, ignored);
+    }
+  };
+  static const File file;
+  return file.path;
+}
+
+// valo's EXR reading (OpenEXR's core library, chunks on every core: scene/exr_reader.hpp) against
+// OpenImageIO's reader on the same file, as idiff reads it.
+void BM_ReadExr(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(scene::readImage(referenceExr()));
+}
+BENCHMARK(BM_ReadExr)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_ReadExrOpenImageIO(benchmark::State& state) {
+  std::vector<float> pixels;
+  for (auto _ : state) {
+    auto in = OIIO::ImageInput::open(referenceExr().string());
+    const OIIO::ImageSpec& spec = in->spec();
+    pixels.resize(std::size_t(spec.width) * spec.height * spec.nchannels);
+    in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data());
+    benchmark::DoNotOptimize(pixels.data());
+  }
+}
+BENCHMARK(BM_ReadExrOpenImageIO)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Heatmap(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(compare::heatmap(pair(), {}));
