@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -119,7 +120,11 @@ std::optional<LoadedImage> readScanlineExr(const std::filesystem::path& file, st
 
   exr_attr_box2i_t window{};
   context.check(exr_get_data_window(ctx, 0, &window));
-  const int w = window.max.x - window.min.x + 1, h = window.max.y - window.min.y + 1;
+  const std::int64_t wide = std::int64_t(window.max.x) - window.min.x + 1, high = std::int64_t(window.max.y) - window.min.y + 1;
+  if (wide <= 0 || high <= 0 || wide > std::numeric_limits<int>::max() || high > std::numeric_limits<int>::max())
+    throw InputError(fmt::format("{}: cannot read image: data window {}x{} is not a valid image size", file.string(),
+                                 wide, high));
+  const int w = int(wide), h = int(high);
   if (maxPixels > 0 && std::size_t(w) * std::size_t(h) > maxPixels)
     throw InputError(fmt::format("{}: {}x{} is {} pixels, more than --max-pixels {}", file.string(), w, h,
                                  std::size_t(w) * std::size_t(h), maxPixels));
