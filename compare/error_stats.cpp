@@ -90,9 +90,7 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
     const I8 fin = finite8(r0) & finite8(t0);
     // Eight equal finite values (most of a background): Δ = 0 adds nothing to the sums.
     const I8 same = (std::bit_cast<I8>(r0) == std::bit_cast<I8>(t0)) & fin;
-    bool allSame = true;
-    for (int l = 0; l < 8; ++l) allSame = allSame && same[l] != 0;
-    if (allSame) {
+    if (laneMask(same) == 0xffu) {
       const F8 a = abs8(r0);
       peak = a > peak ? a : peak;
       max = max > 0.0f ? max : F8{};

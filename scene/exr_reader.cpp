@@ -1,6 +1,5 @@
 #include "scene/exr_reader.hpp"
 
-#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <fstream>
@@ -125,9 +124,7 @@ std::optional<LoadedImage> readScanlineExr(const std::filesystem::path& file, st
     throw InputError(fmt::format("{}: cannot read image: data window {}x{} is not a valid image size", file.string(),
                                  wide, high));
   const int w = int(wide), h = int(high);
-  if (maxPixels > 0 && std::size_t(w) * std::size_t(h) > maxPixels)
-    throw InputError(fmt::format("{}: {}x{} is {} pixels, more than --max-pixels {}", file.string(), w, h,
-                                 std::size_t(w) * std::size_t(h), maxPixels));
+  checkPixelCount(file, w, h, maxPixels);
   std::vector<std::string> names;
   const std::vector<int> target = channelOrder(*list, names);
   LoadedImage loaded{Image(w, h, names), "Linear"};

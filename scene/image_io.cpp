@@ -75,6 +75,13 @@ void writePng(const Image& image, const std::filesystem::path& file, PngValues v
   writeWith(file, "png", spec, OIIO::TypeDesc::UINT8, rgb.data());
 }
 
+void checkPixelCount(const std::filesystem::path& file, int width, int height, std::size_t maxPixels) {
+  const std::size_t pixels = std::size_t(width) * std::size_t(height);
+  if (maxPixels > 0 && pixels > maxPixels)
+    throw InputError(fmt::format("{}: {}x{} is {} pixels, more than --max-pixels {}", file.string(), width, height,
+                                 pixels, maxPixels));
+}
+
 LoadedImage readImage(const std::filesystem::path& file, std::size_t maxPixels) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) throw InputError(fmt::format("{}: no such file", file.string()));
@@ -84,10 +91,7 @@ LoadedImage readImage(const std::filesystem::path& file, std::size_t maxPixels) 
   if (!in) throw InputError(fmt::format("{}: cannot read image: {}", file.string(), OIIO::geterror()));
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.depth > 1) throw InputError(fmt::format("{}: volume images are not supported", file.string()));
-  const std::size_t pixels = std::size_t(spec.width) * std::size_t(spec.height);
-  if (maxPixels > 0 && pixels > maxPixels)
-    throw InputError(fmt::format("{}: {}x{} is {} pixels, more than --max-pixels {}", file.string(), spec.width,
-                                 spec.height, pixels, maxPixels));
+  checkPixelCount(file, spec.width, spec.height, maxPixels);
   std::vector<std::string> names = spec.channelnames;
   // A file without channel names (rare; OpenImageIO names most) gets positional ones.
   for (int c = 0; c < spec.nchannels; ++c)

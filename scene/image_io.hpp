@@ -1,6 +1,6 @@
 #pragma once
 // Image files through OpenImageIO, the only code that includes it, except that scanline EXR
-// files are read through OpenEXR's core library (scene/exr_reader.hpp), twice as fast. Every
+// files are read through OpenEXR's core library (scene/exr_reader.hpp), which is faster. Every
 // write is atomic.
 
 #include <filesystem>
@@ -28,6 +28,8 @@ struct LoadedImage {
 };
 // A file of more than `maxPixels` pixels (0: no limit) is an InputError, found before reading.
 LoadedImage readImage(const std::filesystem::path& file, std::size_t maxPixels = 0);
+// That check, for the readers: throws the InputError when width × height exceeds maxPixels.
+void checkPixelCount(const std::filesystem::path& file, int width, int height, std::size_t maxPixels);
 
 // The sRGB transfer function (IEC 61966-2-1) and its inverse, on [0, 1].
 float srgbFromLinear(float linear);

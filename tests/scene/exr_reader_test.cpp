@@ -76,7 +76,6 @@ void expectSameAsOiio(const Written& written) {
   ASSERT_EQ(image.width(), oiio.width);
   ASSERT_EQ(image.height(), oiio.height);
   ASSERT_EQ(image.channelCount(), int(oiio.channels.size()));
-  std::size_t compared = 0;
   for (int c = 0; c < int(oiio.channels.size()); ++c) {
     const int mine = image.channel(oiio.channels[std::size_t(c)]);
     ASSERT_GE(mine, 0) << "channel " << oiio.channels[std::size_t(c)] << " missing";
@@ -87,10 +86,8 @@ void expectSameAsOiio(const Written& written) {
         ASSERT_EQ(std::bit_cast<std::uint32_t>(ours), std::bit_cast<std::uint32_t>(theirs))
             << written.file << " " << oiio.channels[std::size_t(c)] << " at " << x << "," << y << ": " << ours
             << " vs OpenImageIO's " << theirs;
-        ++compared;
       }
   }
-  EXPECT_EQ(compared, std::size_t(oiio.width) * oiio.height * oiio.channels.size());
   EXPECT_EQ(core->encoding, "Linear");
   EXPECT_EQ(image.metadata.at("valo:note"), "written by the test");
 }
