@@ -45,7 +45,10 @@ BENCHMARK(BM_Ssim)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_MetricsWithoutFlip(benchmark::State& state) {
   compare::CompareOptions o;
   o.flip = false;
-  for (auto _ : state) benchmark::DoNotOptimize(compare::compareImages(pair(), o));
+  compare::Comparison c;
+  for (auto _ : state) benchmark::DoNotOptimize(c = compare::compareImages(pair(), o));
+  state.counters["interior_px"] = double(c.pixels[int(compare::Mask::Interior)]);
+  state.counters["silhouette_px"] = double(c.pixels[int(compare::Mask::Silhouette)]);
 }
 BENCHMARK(BM_MetricsWithoutFlip)->Unit(benchmark::kMillisecond)->UseRealTime();
 

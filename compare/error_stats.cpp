@@ -53,13 +53,17 @@ using BlockSums = std::array<std::array<Sums, kStatChannels>, kSubMasks>;
 constexpr int kBlockRows = 16;  // sums are kept per block of rows and added in block order: the
                                 // results do not depend on how the threads split the image
 
-constexpr std::size_t kHistogramSize = std::size_t(kSubMasks) * kChannels * kBins;  // 1.5 MiB of counts
+// Each population's bins start 1088 bytes further into a 4 KiB page than the last: the four
+// channels of a pixel count into nearby bins, and bins a multiple of 4 KiB apart would make each
+// count wait on the others' (a load is taken to depend on a store to the same page offset).
+constexpr std::size_t kBinStride = kBins + 272;
+constexpr std::size_t kHistogramSize = std::size_t(kSubMasks) * kChannels * kBinStride;  // 1.5 MiB of counts
 
 // In huge pages: 1.5 MiB of fresh small pages per thread cost more in page faults than the counting.
 struct Histogram {
   Histogram() { std::fill(counts.data(), counts.data() + kHistogramSize, 0u); }
   scene::BigArray<std::uint32_t> counts{kHistogramSize};
-  std::uint32_t* bins(int mask, int channel) { return counts.data() + (std::size_t(mask) * kChannels + channel) * kBins; }
+  std::uint32_t* bins(int mask, int channel) { return counts.data() + (std::size_t(mask) * kChannels + channel) * kBinStride; }
 };
 
 // Eight values at a time (compare/vec8.hpp): the sums are kept per lane (in double) and added in
@@ -73,16 +77,31 @@ double sumLanes(V v) {
   return s;
 }
 
+// The first j of a run whose |Δ| is `value` and whose values are finite (non-finite ones are
+// stored as |Δ| = 0), eight at a time; -1 when there is none (a run of non-finite values).
+int firstFiniteAt(float value, const float* delta, const float* ref, const float* test, int n) {
+  const auto holds = [&](int j) { return delta[j] == value && std::isfinite(ref[j]) && std::isfinite(test[j]); };
+  int j = 0;
+  for (; j + 8 <= n; j += 8)
+    for (unsigned equal = laneMask(load8(delta + j) == value); equal != 0; equal &= equal - 1)
+      if (holds(j + std::countr_zero(equal))) return j + std::countr_zero(equal);
+  for (; j < n; ++j)
+    if (holds(j)) return j;
+  return -1;
+}
+
 // Adds a run of n values of one channel and one mask to `s`; writes |Δ| (0 where non-finite) to
 // `delta` and raises `pixelMax` (pooled channels) to it, +Inf where non-finite.
 // Returns how many of the values are not zero (non-finite ones included).
+// `over` is scratch space of one count per threshold.
 std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_t index, int channel,
-                          const std::vector<double>& thresholds, Sums& s, float* delta, float* pixelMax) {
+                          const std::vector<double>& thresholds, Sums& s, float* delta, float* pixelMax,
+                          std::vector<I8>& over) {
   const std::size_t nt = thresholds.size();
   D8 abs = {}, sq = {}, rel = {}, smape = {};
   I8 nonfinite = {}, zeros = {};
   F8 peak = {}, max = F8{} - 1.0f;
-  std::vector<I8> over(nt, I8{});
+  over.assign(nt, I8{});
   const float inf = std::numeric_limits<float>::infinity();
   int i = 0;
   for (; i + 8 <= n; i += 8) {
@@ -152,20 +171,18 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
   for (int l = 0; l < 8; ++l) runPeak = std::max(runPeak, peak[l]), runMax = std::max(runMax, max[l]);
   s.peak = std::max(s.peak, runPeak);
   // The first value holding the run's maximum, when it can be the channel's.
-  if (runMax >= 0 && runMax >= s.max)
-    for (int j = 0; j < n; ++j)
-      if (delta[j] == runMax && std::isfinite(ref[j]) && std::isfinite(test[j])) {
-        s.offerMax(runMax, index + std::size_t(j), channel, ref[j], test[j]);
-        break;
-      }
+  if (runMax >= 0 && runMax >= s.max) {
+    if (const int j = firstFiniteAt(runMax, delta, ref, test, n); j >= 0)
+      s.offerMax(runMax, index + std::size_t(j), channel, ref[j], test[j]);
+  }
   return std::size_t(n) - (s.zeros - zerosBefore);
 }
 
 // Per pixel of a run, from the largest |Δ| of R, G, B (+Inf where non-finite): the pooled
 // over-threshold counts and the non-finite pixels.
-void countPixels(const float* pixelMax, int n, const std::vector<double>& thresholds, Sums& pooled) {
+void countPixels(const float* pixelMax, int n, const std::vector<double>& thresholds, Sums& pooled, std::vector<I8>& over) {
   I8 inf = {};
-  std::vector<I8> over(thresholds.size(), I8{});
+  over.assign(thresholds.size(), I8{});
   int i = 0;
   for (; i + 8 <= n; i += 8) {
     const F8 d = load8(pixelMax + i);
@@ -216,7 +233,10 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
   tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t b) {
     Histogram& acc = local.local();
     BlockSums& block = blocks[b];
-    std::vector<float> delta(static_cast<std::size_t>(w)), pixelMax(static_cast<std::size_t>(w));
+    std::array<std::vector<float>, kChannels> delta;
+    for (std::vector<float>& d : delta) d.resize(std::size_t(w));
+    std::vector<float> pixelMax(static_cast<std::size_t>(w));
+    std::vector<I8> over;
     const int y0 = int(b) * kBlockRows, y1 = std::min(h, y0 + kBlockRows);
     for (int y = y0; y < y1; ++y) {
       const std::size_t row = std::size_t(y) * w;
@@ -224,19 +244,21 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
         const int m = int(mask), n = x1 - x0;
         std::fill(pixelMax.begin(), pixelMax.begin() + n, 0.0f);
         std::size_t nonzero = 0;
-        for (int c = 0; c < kChannels; ++c) {
-          const std::size_t runNonzero = accumulateRun(plane[0][c] + row + x0, plane[1][c] + row + x0, n, row + x0, c,
-                                                       thresholds, block[m][c], delta.data(),
-                                                       c < 3 ? pixelMax.data() : nullptr);
-          nonzero += runNonzero;
-          if (runNonzero == 0) continue;  // a run of agreeing pixels (the background, mostly)
-          std::uint32_t* bins = acc.bins(m, c);
-          for (int i = 0; i < n; ++i) {
-            const std::uint32_t bits = bitsOf(delta[std::size_t(i)]);
-            if (bits != 0) ++bins[bits >> 16];  // zeros (and non-finite values, stored as 0) are counted apart
+        for (int c = 0; c < kChannels; ++c)
+          nonzero += accumulateRun(plane[0][c] + row + x0, plane[1][c] + row + x0, n, row + x0, c, thresholds,
+                                   block[m][c], delta[std::size_t(c)].data(), c < 3 ? pixelMax.data() : nullptr, over);
+        if (nonzero == 0) return;  // a run of agreeing pixels (the background, mostly)
+        // The four channels' histograms together: four independent increments per pixel. Neighbouring
+        // values often share a bin, and one channel alone would wait on its previous increment.
+        // Zeros (and non-finite values, stored as 0) are counted apart: they add 0 to bin 0.
+        std::array<std::uint32_t*, kChannels> bins;
+        for (int c = 0; c < kChannels; ++c) bins[std::size_t(c)] = acc.bins(m, c);
+        for (int i = 0; i < n; ++i)
+          for (std::size_t c = 0; c < kChannels; ++c) {
+            const std::uint32_t bits = bitsOf(delta[c][std::size_t(i)]);
+            bins[c][bits >> 16] += bits != 0;
           }
-        }
-        if (nonzero > 0) countPixels(pixelMax.data(), n, thresholds, block[m][kPooled]);
+        countPixels(pixelMax.data(), n, thresholds, block[m][kPooled], over);
       });
     }
   });
@@ -285,6 +307,7 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
   std::size_t slots = 0;
   std::array<std::array<Wanted, kChannels>, kSubMasks> wanted;
   MaskedStats stats;
+  std::vector<std::uint64_t> combined(kBins);
   for (Mask mask : kMasks)
     for (int c = 0; c < kStatChannels; ++c) {
       Sums total;
@@ -330,9 +353,15 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
       std::array<std::uint64_t, kPercentiles.size()> ranks;
       for (std::size_t i = 0; i < ranks.size(); ++i)
         ranks[i] = std::uint64_t(std::ceil(kPercentiles[i] / 100.0 * double(finite))) - 1;
+      // The population's histogram: its members' added (bin by bin, across members, a compiler
+      // gathers; member by member it streams).
+      std::fill(combined.begin(), combined.end(), 0);
+      for (const auto& [m, ch] : members) {
+        const std::uint32_t* counts = histogram.bins(m, ch);
+        for (int bin = 0; bin < kBins; ++bin) combined[std::size_t(bin)] += counts[bin];
+      }
       for (std::uint32_t bin = 0; bin < kBins && next < ranks.size(); ++bin) {
-        std::uint64_t count = 0;
-        for (const auto& [m, ch] : members) count += histogram.counts[(std::size_t(m) * kChannels + ch) * kBins + bin];
+        std::uint64_t count = combined[bin];
         if (bin == 0) count += total.zeros;  // zeros are counted apart from the histogram
         while (next < ranks.size() && ranks[next] < below + count) {
           targets.push_back({mask, c, int(next), bin, ranks[next] - below});
