@@ -53,13 +53,18 @@ using BlockSums = std::array<std::array<Sums, kStatChannels>, kSubMasks>;
 constexpr int kBlockRows = 16;  // sums are kept per block of rows and added in block order: the
                                 // results do not depend on how the threads split the image
 
-constexpr std::size_t kHistogramSize = std::size_t(kSubMasks) * kChannels * kBins;  // 1.5 MiB of counts
+// Each population's bins start 1088 bytes further into a 4 KiB page than the last: the channels
+// of a pixel count into nearby bins, and counts a multiple of 4 KiB apart make each increment's
+// load wait on the previous channel's store (the processor compares only the addresses' low 12
+// bits before it knows them in full: "4K aliasing").
+constexpr std::size_t kBinStride = kBins + 272;
+constexpr std::size_t kHistogramSize = std::size_t(kSubMasks) * kChannels * kBinStride;  // 1.5 MiB of counts
 
 // In huge pages: 1.5 MiB of fresh small pages per thread cost more in page faults than the counting.
 struct Histogram {
   Histogram() { std::fill(counts.data(), counts.data() + kHistogramSize, 0u); }
   scene::BigArray<std::uint32_t> counts{kHistogramSize};
-  std::uint32_t* bins(int mask, int channel) { return counts.data() + (std::size_t(mask) * kChannels + channel) * kBins; }
+  std::uint32_t* bins(int mask, int channel) { return counts.data() + (std::size_t(mask) * kChannels + channel) * kBinStride; }
 };
 
 // Eight values at a time (compare/vec8.hpp): the sums are kept per lane (in double) and added in

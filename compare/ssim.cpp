@@ -47,12 +47,14 @@ struct RowBuffers {
 };
 
 // The window is symmetric: tap k and tap 10 - k share a weight, so each pair is added before it
-// is weighted (six products per output instead of eleven). `at(k)` is tap k's value.
+// is weighted (six products per output instead of eleven), and each weighting is fused with its
+// sum (fma8). `at(k)` is tap k's value.
 template <class At>
 auto weighted(const Window& g, At at) {
-  auto sum = g[kRadius] * at(kRadius);
+  using V = decltype(at(0));
+  V sum = (V{} + g[kRadius]) * at(kRadius);
 #pragma GCC unroll 5
-  for (int k = 0; k < kRadius; ++k) sum += g[k] * (at(k) + at(kTaps - 1 - k));
+  for (int k = 0; k < kRadius; ++k) sum = fma8(V{} + g[k], at(k) + at(kTaps - 1 - k), sum);
   return sum;
 }
 
@@ -64,28 +66,33 @@ void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, i
   std::array<const float*, kTaps> xr, yr;
   for (int k = 0; k < kTaps; ++k) xr[k] = x + std::size_t(top + k) * w, yr[k] = y + std::size_t(top + k) * w;
   // One column group's sums: V is double (one column) or D8 (eight), load(p) reads V's columns at p.
-  const auto sums = [&]<class V>(int c, auto load) {
-    const V a = load(xr[kRadius] + c), b = load(yr[kRadius] + c), gc = V{} + g[kRadius];
+  // x and y take the same operations in the same order, so equal images give equal sums (and
+  // SSIM exactly 1, below).
+  const auto sums = [&]<class V>(int c, auto load, const std::array<V, kRadius + 1>& weight) {
+    const V a = load(xr[kRadius] + c), b = load(yr[kRadius] + c), gc = weight[kRadius];
     std::array<V, 5> s = {gc * a, gc * b, gc * (a * a), gc * (b * b), gc * (a * b)};
     for (int k = 0; k < kRadius; ++k) {
       const V a0 = load(xr[k] + c), a1 = load(xr[kTaps - 1 - k] + c);
       const V b0 = load(yr[k] + c), b1 = load(yr[kTaps - 1 - k] + c);
-      const V gk = V{} + g[std::size_t(k)];
-      s[0] += gk * (a0 + a1);
-      s[1] += gk * (b0 + b1);
-      s[2] += gk * (a0 * a0 + a1 * a1);
-      s[3] += gk * (b0 * b0 + b1 * b1);
-      s[4] += gk * (a0 * b0 + a1 * b1);
+      const V gk = weight[std::size_t(k)];
+      s[0] = fma8(gk, a0 + a1, s[0]);
+      s[1] = fma8(gk, b0 + b1, s[1]);
+      s[2] = fma8(gk, fma8(a1, a1, a0 * a0), s[2]);
+      s[3] = fma8(gk, fma8(b1, b1, b0 * b0), s[3]);
+      s[4] = fma8(gk, fma8(a1, b1, a0 * b0), s[4]);
     }
     return s;
   };
+  std::array<D8, kRadius + 1> weight8;
+  std::array<double, kRadius + 1> weight1;
+  for (int k = 0; k <= kRadius; ++k) weight8[std::size_t(k)] = D8{} + g[std::size_t(k)], weight1[std::size_t(k)] = g[std::size_t(k)];
   int c = c0;
   for (; c + 8 <= c1; c += 8) {
-    const std::array<D8, 5> s = sums.template operator()<D8>(c, [](const float* p) { return widen(load8(p)); });
+    const std::array<D8, 5> s = sums(c, [](const float* p) { return widen(load8(p)); }, weight8);
     for (int p = 0; p < 5; ++p) store8(buf.vertical[std::size_t(p)].data() + c, s[std::size_t(p)]);
   }
   for (; c < c1; ++c) {
-    const std::array<double, 5> s = sums.template operator()<double>(c, [](const float* p) { return double(*p); });
+    const std::array<double, 5> s = sums(c, [](const float* p) { return double(*p); }, weight1);
     for (int p = 0; p < 5; ++p) buf.vertical[std::size_t(p)][std::size_t(c)] = s[std::size_t(p)];
   }
 }
