@@ -15,6 +15,8 @@ using Vec3x = scene::Vec3L<float>;
 using TermsX = scene::TermsL<float>;
 using LaneMaterial = scene::LaneMaterial<float>;
 using scene::anyLane;
+using scene::broadcast;
+using scene::laneBits;
 using scene::normalize;
 using scene::select;
 using scene::shadeLanes;

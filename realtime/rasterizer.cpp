@@ -1,6 +1,7 @@
 #include "realtime/rasterizer.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -448,7 +449,7 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
   std::memcpy(&triangle, visible, sizeof triangle);
   I64x pending = (triangle != 0) & (kLaneIndex64 < count);
   // A span of background only (two thirds of the benchmarks' frames): its colour, nothing else.
-  if (stride == 4 && count == kLanes && !anyLane(__builtin_convertvector(pending, I32x))) {
+  if (stride == 4 && count == kLanes && laneBits(pending) == 0) {
     const Vec3x background = splat(glm::vec3(scene.background));
     if (streamPixels(out, background.x, background.y, background.z, F32x{})) return;
   }
@@ -460,9 +461,8 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
   I32x objectIndex{};
   // Once per triangle among the lanes: with broadcast triangle data, as many passes as the span
   // holds triangles (one inside a large triangle, up to kLanes on a dense mesh).
-  while (anyLane(__builtin_convertvector(pending, I32x))) {
-    int first = 0;
-    while (!pending[first]) ++first;
+  for (unsigned left = laneBits(pending); left != 0; left = laneBits(pending)) {
+    const int first = std::countr_zero(left);
     const I64x wide = pending & (triangle == triangle[first]);
     pending &= ~wide;
     const I32x mine = __builtin_convertvector(wide, I32x);
@@ -544,7 +544,7 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
       normal = select(mine, shadingNormal, normal);
       if constexpr (S != Shading::Phong) terms = select(mine, tt, terms);
       viewDepth = mine ? 1.0f / qs : viewDepth;
-      object = mine ? F32x{} + float(t.object) : object;
+      object = mine ? broadcast(float(t.object)) : object;
     }
   }
   const I32x covered = __builtin_convertvector(triangle != 0, I32x);
@@ -554,9 +554,8 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
     // object's silhouette).
     const Vec3x N = normalize(interpolated), V = normalize(eye - position);
     I32x unlit = covered;
-    while (anyLane(unlit)) {
-      int first = 0;
-      while (!unlit[first]) ++first;
+    for (unsigned left = laneBits(unlit); left != 0; left = laneBits(unlit)) {
+      const int first = std::countr_zero(left);
       const I32x mine = unlit & (objectIndex == objectIndex[first]);
       unlit &= ~mine;
       const TermsX tt = shadeLanes<Kernel>(lights, objects[std::size_t(objectIndex[first])].lane, position, N, V);

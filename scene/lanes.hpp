@@ -100,11 +100,28 @@ inline Lanes<double> powLanes(Lanes<double> x, double n) {
   return r;
 }
 
+// Bit i set where lane i of a mask (or of any integer lanes) is not 0: one instruction where the
+// target has it, so that finding a mask's lanes (std::countr_zero) is not a chain of lane
+// extractions.
+template <typename M>
+unsigned laneBits(M mask) {
+  static_assert(kLanes == 8);
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  if constexpr (sizeof(M) == 32 && sizeof(mask[0]) == 4) {
+    const __m256i v = __m256i(mask);
+    return _mm256_test_epi32_mask(v, v);
+  } else if constexpr (sizeof(M) == 64 && sizeof(mask[0]) == 8) {
+    const __m512i v = __m512i(mask);
+    return _mm512_test_epi64_mask(v, v);
+  }
+#endif
+  unsigned bits = 0;
+  for (int i = 0; i < kLanes; ++i) bits |= unsigned(mask[i] != 0) << i;
+  return bits;
+}
 template <typename M>
 bool anyLane(M mask) {
-  bool any = false;
-  for (int i = 0; i < kLanes; ++i) any = any || mask[i] != 0;
-  return any;
+  return laneBits(mask) != 0;
 }
 
 // Writes eight RGBA pixels, interleaved, to 32-byte-aligned `out`, with non-temporal stores where
@@ -142,9 +159,14 @@ template <typename T>
 struct Vec3L {
   Lanes<T> x, y, z;
 };
+// Every lane v: `v − 0` is v exactly, also for −0 (`0 + v` is not, so the compiler must add).
+template <typename T>
+Lanes<T> broadcast(T v) {
+  return v - Lanes<T>{};
+}
 template <typename T>
 Vec3L<T> splat(const glm::vec<3, T>& v) {
-  return {Lanes<T>{} + v.x, Lanes<T>{} + v.y, Lanes<T>{} + v.z};
+  return {broadcast(v.x), broadcast(v.y), broadcast(v.z)};
 }
 template <typename T>
 const Lanes<T>& component(const Vec3L<T>& v, int k) { return k == 0 ? v.x : k == 1 ? v.y : v.z; }
