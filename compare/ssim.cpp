@@ -48,13 +48,14 @@ struct RowBuffers {
 
 // The window is symmetric: tap k and tap 10 - k share a weight, so each pair is added before it
 // is weighted (six products per output instead of eleven), and each weighting is fused with its
-// sum (fma8). `at(k)` is tap k's value.
+// sum (fma8). `at(k)` is tap k's value; `w − V{}` is w in every lane (exactly, and without the
+// addition `V{} + w` would need).
 template <class At>
 auto weighted(const Window& g, At at) {
   using V = decltype(at(0));
-  V sum = (V{} + g[kRadius]) * at(kRadius);
+  V sum = (g[kRadius] - V{}) * at(kRadius);
 #pragma GCC unroll 5
-  for (int k = 0; k < kRadius; ++k) sum = fma8(V{} + g[k], at(k) + at(kTaps - 1 - k), sum);
+  for (int k = 0; k < kRadius; ++k) sum = fma8(g[k] - V{}, at(k) + at(kTaps - 1 - k), sum);
   return sum;
 }
 
@@ -85,7 +86,7 @@ void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, i
   };
   std::array<D8, kRadius + 1> weight8;
   std::array<double, kRadius + 1> weight1;
-  for (int k = 0; k <= kRadius; ++k) weight8[std::size_t(k)] = D8{} + g[std::size_t(k)], weight1[std::size_t(k)] = g[std::size_t(k)];
+  for (std::size_t k = 0; k <= kRadius; ++k) weight8[k] = g[k] - D8{}, weight1[k] = g[k];
   int c = c0;
   for (; c + 8 <= c1; c += 8) {
     const std::array<D8, 5> s = sums(c, [](const float* p) { return widen(load8(p)); }, weight8);

@@ -33,6 +33,7 @@ static_assert(kTile % kLanes == 0);
 struct I64s {
   std::int64_t x, y, z;
 };
+constexpr std::uint32_t kPrefetch = 8;  // triangles ahead in a tile's bin
 constexpr std::size_t kChunk = 1 << 14; // triangles per setup task; bins keep chunk order
 // Guard band: vertices up to this many viewports away need no clipping (x, y <= G w in clip
 // space); at 16384 px images it keeps fixed-point coordinates below 2^36 and edge products below 2^63.
@@ -258,7 +259,9 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
   const ReversedDepth depth = ReversedDepth::of(scene.camera);
   const glm::dmat4 clipFromWorld = scene.camera.clipFromWorld();
   // `bary`: the clipped vertices' barycentrics in the original triangle; null for the original's.
-  const auto emit = [&](const ScreenVertex* const (&screen)[3], const glm::dvec3* bary, std::uint32_t triangle) {
+  // Inlined into the loop over triangles (GCC otherwise calls it, with its state on the stack).
+  const auto emit = [&](const ScreenVertex* const (&screen)[3], const glm::dvec3* bary,
+                        std::uint32_t triangle) __attribute__((always_inline)) {
     SetupTriangle t;
     glm::vec3 clippedBary[3];
     double sx[3], sy[3], z[3];
@@ -374,7 +377,13 @@ void Rasterizer::Impl::drawTile(int tile, scene::Image& image, std::uint32_t* wr
   // Rasterization: coverage by exact edge functions, then the depth test GREATER on reversed depth.
   const auto rasterStart = Clock::now();
   for (const Chunk& chunk : chunks)
-    for (std::uint32_t b = chunk.binStart[tile]; b < chunk.binStart[tile + 1]; ++b) {
+    for (std::uint32_t b = chunk.binStart[tile], end = chunk.binStart[tile + 1]; b < end; ++b) {
+      // A dense mesh's triangles cover a pixel or two each: the loads of the next ones' setup,
+      // started now, would otherwise be most of a triangle's time.
+      if (b + kPrefetch < end) {
+        const char* ahead = reinterpret_cast<const char*>(&chunk.triangles[chunk.binTriangles[b + kPrefetch]]);
+        __builtin_prefetch(ahead), __builtin_prefetch(ahead + 64);
+      }
       const SetupTriangle& t = chunk.triangles[chunk.binTriangles[b]];
       const Edge e[3] = {Edge::between(t.v[1], t.v[2]), Edge::between(t.v[2], t.v[0]), Edge::between(t.v[0], t.v[1])};
       const int x0 = std::max(t.x0, tx0), x1 = std::min(t.x1, tx1), y0 = std::max(t.y0, ty0), y1 = std::min(t.y1, ty1);
