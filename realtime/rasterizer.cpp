@@ -93,7 +93,8 @@ struct ObjectDraw {
   glm::vec3 kd;
   // Per frame: the vertices on screen, and the lighting terms the technique needs.
   mutable std::vector<ScreenVertex> screen;
-  mutable std::vector<Terms> vertexTerms;
+  mutable std::vector<glm::vec3> vertexColour;  // Gouraud: each vertex's lit colour, as a vertex shader outputs it
+  mutable std::vector<Terms> vertexTerms;        // and its lighting terms, for the AOVs
   mutable std::vector<Terms> faceTerms;  // flat: per triangle, at its centroid with the face normal
 };
 
@@ -192,7 +193,8 @@ void Rasterizer::Impl::vertexStage() const {
       if (options.shading == Shading::Flat) o.faceTerms.resize(mesh.triangleCount());  // lit by setup: lightFaces
       if (options.shading != Shading::Gouraud) return;
       // kLanes vertices at a time, with the per-pixel stage's lane kernel (scene/lighting_lanes.hpp).
-      o.vertexTerms.resize(mesh.vertexCount());
+      if (options.aov) o.vertexTerms.resize(mesh.vertexCount());
+      o.vertexColour.resize(mesh.vertexCount());
       const Vec3x eyeLanes = splat(eye);
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.vertexCount(), 4096), [&](const auto& r) {
         for (std::size_t v0 = r.begin(); v0 < r.end(); v0 += kLanes) {
@@ -203,10 +205,14 @@ void Rasterizer::Impl::vertexStage() const {
             for (int c = 0; c < 3; ++c) component(P, c)[l] = mesh.positions[v][c], component(N, c)[l] = mesh.normals[v][c];
           }
           const TermsX t = shadeLanes<Kernel>(lights, o.lane, P, normalize(N), normalize(eyeLanes - P));
-          for (int l = 0; l < count; ++l)
-            o.vertexTerms[v0 + std::size_t(l)] = {{t.ambient.x[l], t.ambient.y[l], t.ambient.z[l]},
-                                                  {t.diffuse.x[l], t.diffuse.y[l], t.diffuse.z[l]},
-                                                  {t.specular.x[l], t.specular.y[l], t.specular.z[l]}};
+          const Vec3x colour = t.ambient + t.diffuse + t.specular;
+          for (int l = 0; l < count; ++l) {
+            o.vertexColour[v0 + std::size_t(l)] = {colour.x[l], colour.y[l], colour.z[l]};
+            if (options.aov)
+              o.vertexTerms[v0 + std::size_t(l)] = {{t.ambient.x[l], t.ambient.y[l], t.ambient.z[l]},
+                                                    {t.diffuse.x[l], t.diffuse.y[l], t.diffuse.z[l]},
+                                                    {t.specular.x[l], t.specular.y[l], t.specular.z[l]}};
+          }
         }
       });
     });
@@ -512,10 +518,14 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
       interpolated = select(mine, n, interpolated);
       objectIndex = mine ? std::int32_t(t.object) : objectIndex;
     } else if constexpr (S == Shading::Gouraud) {
-      const Terms &a = o.vertexTerms[tri.x], &b = o.vertexTerms[tri.y], &d = o.vertexTerms[tri.z];
-      tt = {interpolate(a.ambient, b.ambient, d.ambient), interpolate(a.diffuse, b.diffuse, d.diffuse),
-            interpolate(a.specular, b.specular, d.specular)};
-      c = tt.ambient + tt.diffuse + tt.specular;
+      // The vertices' colours interpolated, as GL interpolates a vertex shader's one output; the
+      // terms apart only for the AOVs.
+      c = interpolate(o.vertexColour[tri.x], o.vertexColour[tri.y], o.vertexColour[tri.z]);
+      if (options.aov) {
+        const Terms &a = o.vertexTerms[tri.x], &b = o.vertexTerms[tri.y], &d = o.vertexTerms[tri.z];
+        tt = {interpolate(a.ambient, b.ambient, d.ambient), interpolate(a.diffuse, b.diffuse, d.diffuse),
+              interpolate(a.specular, b.specular, d.specular)};
+      }
     } else if constexpr (S == Shading::Flat) {
       const Terms& f = o.faceTerms[t.triangle];
       tt = {splat(f.ambient), splat(f.diffuse), splat(f.specular)};
