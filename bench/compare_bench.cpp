@@ -18,6 +18,7 @@
 namespace valo::bench {
 namespace {
 
+// Built on first use: each benchmark takes it before its timing starts.
 const compare::ImagePair& pair() {
   static const compare::ImagePair p = [] {
     const scene::Scene s = sphereScene(64, 2.8);
@@ -32,12 +33,14 @@ const compare::ImagePair& pair() {
 }
 
 void BM_ErrorStats(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(compare::errorStats(pair(), {0.01}));
+  const compare::ImagePair& p = pair();
+  for (auto _ : state) benchmark::DoNotOptimize(compare::errorStats(p, {0.01}));
 }
 BENCHMARK(BM_ErrorStats)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Ssim(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(compare::meanSsim(pair()));
+  const compare::ImagePair& p = pair();
+  for (auto _ : state) benchmark::DoNotOptimize(compare::meanSsim(p));
 }
 BENCHMARK(BM_Ssim)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -45,8 +48,9 @@ BENCHMARK(BM_Ssim)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_MetricsWithoutFlip(benchmark::State& state) {
   compare::CompareOptions o;
   o.flip = false;
+  const compare::ImagePair& p = pair();
   compare::Comparison c;
-  for (auto _ : state) benchmark::DoNotOptimize(c = compare::compareImages(pair(), o));
+  for (auto _ : state) benchmark::DoNotOptimize(c = compare::compareImages(p, o));
   state.counters["interior_px"] = double(c.pixels[int(compare::Mask::Interior)]);
   state.counters["silhouette_px"] = double(c.pixels[int(compare::Mask::Silhouette)]);
 }
@@ -55,15 +59,17 @@ BENCHMARK(BM_MetricsWithoutFlip)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_LdrFlip(benchmark::State& state) {
   compare::FlipOptions o;
   o.mode = compare::FlipMode::Ldr;
-  for (auto _ : state) benchmark::DoNotOptimize(compare::flip(pair(), o));
+  const compare::ImagePair& p = pair();
+  for (auto _ : state) benchmark::DoNotOptimize(compare::flip(p, o));
 }
 BENCHMARK(BM_LdrFlip)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_HdrFlip(benchmark::State& state) {
   compare::FlipOptions o;
   o.mode = compare::FlipMode::Hdr;
+  const compare::ImagePair& p = pair();
   for (auto _ : state) {
-    const compare::FlipResult r = compare::flip(pair(), o);
+    const compare::FlipResult r = compare::flip(p, o);
     state.counters["exposures"] = r.exposureCount;
     benchmark::DoNotOptimize(r);
   }
@@ -94,14 +100,16 @@ const std::filesystem::path& referenceExr() {
 // valo's EXR reading (OpenEXR's core library, chunks on every core: scene/exr_reader.hpp) against
 // OpenImageIO's reader on the same file, as idiff reads it.
 void BM_ReadExr(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(scene::readImage(referenceExr()));
+  const std::filesystem::path& file = referenceExr();
+  for (auto _ : state) benchmark::DoNotOptimize(scene::readImage(file));
 }
 BENCHMARK(BM_ReadExr)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_ReadExrOpenImageIO(benchmark::State& state) {
+  const std::string file = referenceExr().string();
   std::vector<float> pixels;
   for (auto _ : state) {
-    auto in = OIIO::ImageInput::open(referenceExr().string());
+    auto in = OIIO::ImageInput::open(file);
     const OIIO::ImageSpec& spec = in->spec();
     pixels.resize(std::size_t(spec.width) * spec.height * spec.nchannels);
     in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data());
@@ -111,7 +119,8 @@ void BM_ReadExrOpenImageIO(benchmark::State& state) {
 BENCHMARK(BM_ReadExrOpenImageIO)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Heatmap(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(compare::heatmap(pair(), {}));
+  const compare::ImagePair& p = pair();
+  for (auto _ : state) benchmark::DoNotOptimize(compare::heatmap(p, {}));
 }
 BENCHMARK(BM_Heatmap)->Unit(benchmark::kMillisecond)->UseRealTime();
 
