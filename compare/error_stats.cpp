@@ -53,10 +53,9 @@ using BlockSums = std::array<std::array<Sums, kStatChannels>, kSubMasks>;
 constexpr int kBlockRows = 16;  // sums are kept per block of rows and added in block order: the
                                 // results do not depend on how the threads split the image
 
-// Each population's bins start 1088 bytes further into a 4 KiB page than the last: the channels
-// of a pixel count into nearby bins, and counts a multiple of 4 KiB apart make each increment's
-// load wait on the previous channel's store (the processor compares only the addresses' low 12
-// bits before it knows them in full: "4K aliasing").
+// Each population's bins start 1088 bytes further into a 4 KiB page than the last: a pixel's
+// channels count into nearby bins, and at the same page offset a load would wait on the other
+// channels' stores (the processor first compares only an address's low 12 bits: "4K aliasing").
 constexpr std::size_t kBinStride = kBins + 272;
 constexpr std::size_t kHistogramSize = std::size_t(kSubMasks) * kChannels * kBinStride;  // 1.5 MiB of counts
 
@@ -181,7 +180,8 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
 
 // Per pixel of a run, from the largest |Δ| of R, G, B (+Inf where non-finite): the pooled
 // over-threshold counts and the non-finite pixels.
-void countPixels(const float* pixelMax, int n, const std::vector<double>& thresholds, Sums& pooled, std::vector<I8>& over) {
+void countPixels(const float* pixelMax, int n, const std::vector<double>& thresholds, Sums& pooled,
+                 std::vector<I8>& over) {
   I8 inf = {};
   over.assign(thresholds.size(), I8{});
   int i = 0;
@@ -249,9 +249,8 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
           nonzero += accumulateRun(plane[0][c] + row + x0, plane[1][c] + row + x0, n, row + x0, c, thresholds,
                                    block[m][c], delta[std::size_t(c)].data(), c < 3 ? pixelMax.data() : nullptr, over);
         if (nonzero == 0) return;  // a run of agreeing pixels (the background, mostly)
-        // The four channels' histograms together: four independent increments per pixel. Neighbouring
-        // values often share a bin, and one channel alone would wait on its previous increment.
-        // Zeros (and non-finite values, stored as 0) are counted apart: they add 0 to bin 0.
+        // The four channels' histograms, counted together. Zeros (and non-finite values, stored
+        // as 0) are counted apart: they add 0 to bin 0.
         std::array<std::uint32_t*, kChannels> bins;
         for (int c = 0; c < kChannels; ++c) bins[std::size_t(c)] = acc.bins(m, c);
         for (int i = 0; i < n; ++i)
@@ -354,8 +353,8 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
       std::array<std::uint64_t, kPercentiles.size()> ranks;
       for (std::size_t i = 0; i < ranks.size(); ++i)
         ranks[i] = std::uint64_t(std::ceil(kPercentiles[i] / 100.0 * double(finite))) - 1;
-      // The population's histogram: its members' added (bin by bin, across members, a compiler
-      // gathers; member by member it streams).
+      // The population's histogram: its members' added one member at a time (contiguous loads;
+      // added bin by bin across the members, the compiler used gathers, slow on this machine).
       std::fill(combined.begin(), combined.end(), 0);
       for (const auto& [m, ch] : members) {
         const std::uint32_t* counts = histogram.bins(m, ch);

@@ -384,8 +384,8 @@ void Rasterizer::Impl::drawTile(int tile, scene::Image& image, std::uint32_t* wr
   const auto rasterStart = Clock::now();
   for (const Chunk& chunk : chunks)
     for (std::uint32_t b = chunk.binStart[tile], end = chunk.binStart[tile + 1]; b < end; ++b) {
-      // A dense mesh's triangles cover a pixel or two each: the loads of the next ones' setup,
-      // started now, would otherwise be most of a triangle's time.
+      // A dense mesh's triangles cover a pixel or two each, and each one's setup is a load from
+      // memory: it is fetched kPrefetch triangles ahead.
       if (b + kPrefetch < end) {
         const char* ahead = reinterpret_cast<const char*>(&chunk.triangles[chunk.binTriangles[b + kPrefetch]]);
         __builtin_prefetch(ahead), __builtin_prefetch(ahead + 64);
