@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 
 #include "compare/vec8.hpp"
+#include "scene/lanes.hpp"
 
 namespace valo::compare {
 namespace {
@@ -21,6 +22,7 @@ constexpr double kC1 = (0.01 * 1.0) * (0.01 * 1.0);
 constexpr double kC2 = (0.03 * 1.0) * (0.03 * 1.0);
 constexpr int kBand = 64;   // output rows per task
 
+using scene::fmaLanes;  // a fused multiply-add per lane, or for one value
 using Window = std::array<double, 2 * kRadius + 1>;
 
 Window window() {
@@ -48,14 +50,14 @@ struct RowBuffers {
 
 // The window is symmetric: tap k and tap 10 - k share a weight, so each pair is added before it
 // is weighted (six products per output instead of eleven), and each weighting is fused with its
-// sum (fma8). `at(k)` is tap k's value; `w − V{}` is w in every lane (exactly, and without the
+// sum (fmaLanes). `at(k)` is tap k's value; `w − V{}` is w in every lane (exactly, and without the
 // addition `V{} + w` would need).
 template <class At>
 auto weighted(const Window& g, At at) {
   using V = decltype(at(0));
   V sum = (g[kRadius] - V{}) * at(kRadius);
 #pragma GCC unroll 5
-  for (int k = 0; k < kRadius; ++k) sum = fma8(g[k] - V{}, at(k) + at(kTaps - 1 - k), sum);
+  for (int k = 0; k < kRadius; ++k) sum = fmaLanes(g[k] - V{}, at(k) + at(kTaps - 1 - k), sum);
   return sum;
 }
 
@@ -76,11 +78,11 @@ void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, i
       const V a0 = load(xr[k] + c), a1 = load(xr[kTaps - 1 - k] + c);
       const V b0 = load(yr[k] + c), b1 = load(yr[kTaps - 1 - k] + c);
       const V gk = weight[std::size_t(k)];
-      s[0] = fma8(gk, a0 + a1, s[0]);
-      s[1] = fma8(gk, b0 + b1, s[1]);
-      s[2] = fma8(gk, fma8(a1, a1, a0 * a0), s[2]);
-      s[3] = fma8(gk, fma8(b1, b1, b0 * b0), s[3]);
-      s[4] = fma8(gk, fma8(a1, b1, a0 * b0), s[4]);
+      s[0] = fmaLanes(gk, a0 + a1, s[0]);
+      s[1] = fmaLanes(gk, b0 + b1, s[1]);
+      s[2] = fmaLanes(gk, fmaLanes(a1, a1, a0 * a0), s[2]);
+      s[3] = fmaLanes(gk, fmaLanes(b1, b1, b0 * b0), s[3]);
+      s[4] = fmaLanes(gk, fmaLanes(a1, b1, a0 * b0), s[4]);
     }
     return s;
   };

@@ -44,20 +44,6 @@ inline D8 widen(F8 v) {
 #endif
 }
 
-// a · b + c per lane, rounded once (IEEE 754 fusedMultiplyAdd): the same value on every machine,
-// in one instruction where it has FMA (the build turns off the compiler's own contraction, which
-// would depend on how it schedules the code).
-inline D8 fma8(D8 a, D8 b, D8 c) {
-#if defined(__AVX512F__)
-  return D8(_mm512_fmadd_pd(__m512d(a), __m512d(b), __m512d(c)));
-#else
-  D8 r;
-  for (int l = 0; l < 8; ++l) r[l] = std::fma(a[l], b[l], c[l]);
-  return r;
-#endif
-}
-inline double fma8(double a, double b, double c) { return std::fma(a, b, c); }
-
 // Bit l set where lane l of a comparison's result is true (-1).
 inline unsigned laneMask(I8 comparison) {
 #if defined(__AVX2__)

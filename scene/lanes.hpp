@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #if defined(__AVX__)
 #include <immintrin.h>
@@ -42,12 +43,37 @@ using Lanes = typename LaneTypes<T>::Value;
 template <typename T>
 using LaneMask = typename LaneTypes<T>::Mask;
 
+// Every lane v: `v − 0` is v exactly, also for −0 (`0 + v` is not, so the compiler must add).
+template <typename T>
+Lanes<T> broadcast(T v) {
+  return v - Lanes<T>{};
+}
+
 template <typename V>
 V sqrtLanes(V v) {
   V r{};
 #pragma omp simd
   for (int i = 0; i < kLanes; ++i) r[i] = std::sqrt(v[i]);
   return r;
+}
+
+// a · b + c per lane (or for one value), rounded once (IEEE 754 fusedMultiplyAdd): the same value
+// on every machine, one instruction where it has FMA. The build turns off the compiler's own
+// contraction, which would depend on how it schedules the code; valo fuses where it says so.
+template <typename V>
+[[gnu::always_inline]] inline V fmaLanes(V a, V b, V c) {
+  if constexpr (std::is_floating_point_v<V>) {
+    return std::fma(a, b, c);
+  } else {
+#if defined(__FMA__) && defined(__AVX512F__)
+    if constexpr (sizeof(V) == 32 && sizeof(a[0]) == 4) return V(_mm256_fmadd_ps(__m256(a), __m256(b), __m256(c)));
+    if constexpr (sizeof(V) == 64 && sizeof(a[0]) == 8) return V(_mm512_fmadd_pd(__m512d(a), __m512d(b), __m512d(c)));
+#endif
+    V r{};
+#pragma omp simd
+    for (int i = 0; i < kLanes; ++i) r[i] = std::fma(a[i], b[i], c[i]);
+    return r;
+  }
 }
 
 // x^n per lane in float, for x > 0 and a normal result, as GLSL defines pow: exp2(n · log2(x))
@@ -57,39 +83,40 @@ V sqrtLanes(V v) {
 // n <= 10^4 the result is within 1e-7 of x^n, and within 2e-5 relatively: float's rounding of
 // n log2 x is what grows with the exponent (tests/scene/lanes_test.cpp). It needs no special
 // cases (a GPU makes none), which is what made libmvec's powf the frame's most costly call.
+// The polynomials are evaluated by Estrin's scheme with fused multiply-adds (Knuth, TAOCP vol. 2,
+// §4.6.4): depth 4 and 3 instead of Horner's 9 and 7 dependent multiply-add pairs, since a pixel's
+// lighting is one chain of dependent operations and its latency, not the arithmetic, is its cost.
 inline Lanes<float> powLanes(Lanes<float> x, float n) {
+  using F = Lanes<float>;
   using I = LaneMask<float>;
+  const auto c = [](float v) { return broadcast(v); };
   // x = 2^e m with m in [sqrt(1/2), sqrt(2)): log2 x = e + log2(1 + f), f = m - 1.
   const I bits = I(x);
   I e = ((bits >> 23) & 0xff) - 127;
-  Lanes<float> m = Lanes<float>((bits & 0x007fffff) | 0x3f800000);
+  F m = F((bits & 0x007fffff) | 0x3f800000);
   const I high = m > 1.41421356f;
   e -= high;  // high is -1 where m is halved
   m = high ? m * 0.5f : m;
-  const Lanes<float> f = m - 1.0f, z = f * f;
-  Lanes<float> p = Lanes<float>{} + 7.0376836292e-2f;
-  p = p * f - 1.1514610310e-1f;
-  p = p * f + 1.1676998740e-1f;
-  p = p * f - 1.2420140846e-1f;
-  p = p * f + 1.4249322787e-1f;
-  p = p * f - 1.6668057665e-1f;
-  p = p * f + 2.0000714765e-1f;
-  p = p * f - 2.4999993993e-1f;
-  p = p * f + 3.3333331174e-1f;
-  const Lanes<float> ln1p = f + (p * f * z - 0.5f * z);
-  const Lanes<float> y = n * (__builtin_convertvector(e, Lanes<float>) + ln1p * 1.44269504089f);
+  // ln(1 + f) = f - f^2/2 + f^3 p(f), p of degree 8.
+  const F f = m - 1.0f, f2 = f * f, f4 = f2 * f2, f8 = f4 * f4;
+  const F p01 = fmaLanes(f, c(-2.4999993993e-1f), c(3.3333331174e-1f));
+  const F p23 = fmaLanes(f, c(-1.6668057665e-1f), c(2.0000714765e-1f));
+  const F p45 = fmaLanes(f, c(-1.2420140846e-1f), c(1.4249322787e-1f));
+  const F p67 = fmaLanes(f, c(-1.1514610310e-1f), c(1.1676998740e-1f));
+  const F p03 = fmaLanes(f2, p23, p01), p47 = fmaLanes(f2, p67, p45);
+  const F p = fmaLanes(f8, c(7.0376836292e-2f), fmaLanes(f4, p47, p03));
+  const F ln1p = f + fmaLanes(p * f, f2, -0.5f * f2);
+  const F y = n * fmaLanes(ln1p, c(1.44269504089f), __builtin_convertvector(e, F));
   // 2^y = 2^i 2^g with i = round(y) and g in [-1/2, 1/2]; y is clamped to float's normal range.
-  const Lanes<float> clamped = y < -126.0f ? Lanes<float>{} - 126.0f : y > 127.0f ? Lanes<float>{} + 127.0f : y;
+  const F clamped = y < -126.0f ? c(-126.0f) : y > 127.0f ? c(127.0f) : y;
   const I i = __builtin_convertvector(clamped + 127.5f, I) - 127;  // positive before truncation: floor
-  const Lanes<float> g = clamped - __builtin_convertvector(i, Lanes<float>);
-  Lanes<float> q = Lanes<float>{} + 1.535336188319500e-4f;
-  q = q * g + 1.339887440266574e-3f;
-  q = q * g + 9.618437357674640e-3f;
-  q = q * g + 5.550332471162809e-2f;
-  q = q * g + 2.402264791363012e-1f;
-  q = q * g + 6.931472028550421e-1f;
-  q = q * g + 1.0f;
-  return q * Lanes<float>((i + 127) << 23);
+  const F g = clamped - __builtin_convertvector(i, F), g2 = g * g, g4 = g2 * g2;
+  // 2^g = 1 + g r(g), the 1 added last (as Horner's last step does), so it takes one rounding.
+  const F r01 = fmaLanes(g, c(2.402264791363012e-1f), c(6.931472028550421e-1f));
+  const F r23 = fmaLanes(g, c(9.618437357674640e-3f), c(5.550332471162809e-2f));
+  const F r45 = fmaLanes(g, c(1.535336188319500e-4f), c(1.339887440266574e-3f));
+  const F q = fmaLanes(g, fmaLanes(g4, r45, fmaLanes(g2, r23, r01)), c(1.0f));
+  return q * F((i + 127) << 23);
 }
 
 // x^n per lane in double: libmvec's pow where the compiler vectorizes the loop.
@@ -159,11 +186,6 @@ template <typename T>
 struct Vec3L {
   Lanes<T> x, y, z;
 };
-// Every lane v: `v − 0` is v exactly, also for −0 (`0 + v` is not, so the compiler must add).
-template <typename T>
-Lanes<T> broadcast(T v) {
-  return v - Lanes<T>{};
-}
 template <typename T>
 Vec3L<T> splat(const glm::vec<3, T>& v) {
   return {broadcast(v.x), broadcast(v.y), broadcast(v.z)};
