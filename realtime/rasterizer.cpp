@@ -474,6 +474,10 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
   F32x viewDepth{}, object = F32x{} - 1.0f;
   Vec3x position{}, interpolated{};  // Phong: each lane's P and (unnormalized) N
   I32x objectIndex{};
+  // Each lane's interpolation weights sum to weightSum, by which the interpolated values are
+  // divided once the passes are done (once per span rather than once per triangle in it; 1 where
+  // nothing is covered, so that the background's values stay as they are).
+  F32x weightSum = broadcast(1.0f);
   // Once per triangle among the lanes: with broadcast triangle data, as many passes as the span
   // holds triangles (one inside a large triangle, up to kLanes on a dense mesh).
   for (unsigned left = laneBits(pending); left != 0; left = laneBits(pending)) {
@@ -496,17 +500,17 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
       if (t.bary) return splat(t.bary[0]) * l.x + splat(t.bary[1]) * l.y + splat(t.bary[2]) * l.z;
       return t.swapped ? Vec3x{l.x, l.z, l.y} : l;
     };
-    // Perspective-correct weights (GL 4.6 eq. 14.9): lambda_i / w_i, normalized. A centre covered
-    // by the snapped triangle may lie just outside the unsnapped one; its weights are clamped onto
-    // the triangle (as GL's `centroid` moves a sample inside) rather than extrapolated, which near
-    // a horizon, where 1/256 px spans a vast depth range, would give values the surface never takes
-    // (valo stress, view-to-horizon).
+    // Perspective-correct weights (GL 4.6 eq. 14.9): lambda_i / w_i, normalized (by weightSum,
+    // after the passes). A centre covered by the snapped triangle may lie just outside the
+    // unsnapped one; its weights are clamped onto the triangle (as GL's `centroid` moves a sample
+    // inside) rather than extrapolated, which near a horizon, where 1/256 px spans a vast depth
+    // range, would give values the surface never takes (valo stress, view-to-horizon).
     Vec3x l = lambdaAt(dx, dy);
     l = {l.x < 0.0f ? F32x{} : l.x, l.y < 0.0f ? F32x{} : l.y, l.z < 0.0f ? F32x{} : l.z};
-    const Vec3x q = weighted(l);
+    const Vec3x q = Perspective ? weighted(l) : l;
     const F32x qs = q.x + q.y + q.z;
-    const Vec3x lambda = Perspective ? q / qs : l / (l.x + l.y + l.z);
-    const Vec3x beta = baryOf(lambda);
+    weightSum = mine ? qs : weightSum;
+    const Vec3x beta = baryOf(q);  // the original vertices' weights, also summing to qs
     const auto interpolate = [&](const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
       return splat(a) * beta.x + splat(b) * beta.y + splat(c) * beta.z;
     };
@@ -543,12 +547,12 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
         }
         return baryOf(lo);
       };
-      const Vec3x gx = betaAt(1, 0) - beta, gy = betaAt(0, 1) - beta;
+      const Vec3x b = beta / qs, gx = betaAt(1, 0) - b, gy = betaAt(0, 1) - b;
       F32x distance = F32x{} + INFINITY;
       for (int i = 0; i < kLanes; ++i)
         for (int k = 0; k < 3; ++k) {
           const float g = std::max(1e-20f, std::hypot(component(gx, k)[i], component(gy, k)[i]));
-          distance[i] = std::min(distance[i], component(beta, k)[i] / g);
+          distance[i] = std::min(distance[i], component(b, k)[i] / g);
         }
       c = select(distance < 0.5f, splat(o.kd), splat(glm::vec3(scene.background)));
     }
@@ -562,9 +566,15 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
       }
       normal = select(mine, shadingNormal, normal);
       if constexpr (S != Shading::Phong) terms = select(mine, tt, terms);
-      viewDepth = mine ? 1.0f / qs : viewDepth;
+      const Vec3x w = weighted(l);
+      viewDepth = mine ? 1.0f / (w.x + w.y + w.z) : viewDepth;
       object = mine ? broadcast(float(t.object)) : object;
     }
+  }
+  if constexpr (S == Shading::Phong) position = position / weightSum;  // N is normalized below
+  if constexpr (S == Shading::Gouraud) {
+    colour = colour / weightSum;
+    if (options.aov) terms = {terms.ambient / weightSum, terms.diffuse / weightSum, terms.specular / weightSum};
   }
   const I32x covered = __builtin_convertvector(triangle != 0, I32x);
   const F32x alpha = covered ? F32x{} + 1.0f : F32x{};
