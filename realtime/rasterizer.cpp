@@ -377,8 +377,15 @@ void Rasterizer::Impl::drawTile(int tile, scene::Image& image, std::uint32_t* wr
   constexpr int kRow = kTile + kLanes;
   alignas(64) float depth[kTile * kRow];
   alignas(64) const SetupTriangle* visible[kTile * kRow];
-  std::fill(depth, depth + kTile * kRow, 0.0f);  // reversed depth (realtime/reversed_depth.hpp): far is 0
-  std::fill(visible, visible + kTile * kRow, nullptr);
+  // A tile no triangle touches (half of the benchmarks' frames) is only written as background,
+  // every row from the same empty row.
+  alignas(64) static constexpr const SetupTriangle* kNoneVisible[kRow] = {};
+  bool empty = true;
+  for (const Chunk& chunk : chunks) empty &= chunk.binStart[tile] == chunk.binStart[tile + 1];
+  if (!empty) {
+    std::fill(depth, depth + kTile * kRow, 0.0f);  // reversed depth (realtime/reversed_depth.hpp): far is 0
+    std::fill(visible, visible + kTile * kRow, nullptr);
+  }
 
   // Rasterization: coverage by exact edge functions, then the depth test GREATER on reversed depth.
   const auto rasterStart = Clock::now();
@@ -449,7 +456,7 @@ void Rasterizer::Impl::drawTile(int tile, scene::Image& image, std::uint32_t* wr
   // Per-pixel stage: each visible pixel shaded once (visibility first), kLanes pixels at a time.
   const int stride = image.channelCount();
   for (int y = ty0; y <= ty1; ++y) {
-    const SetupTriangle* const* row = visible + (y - ty0) * kRow;
+    const SetupTriangle* const* row = empty ? kNoneVisible : visible + (y - ty0) * kRow;
     float* out = image.row(y);
     for (int x = tx0; x <= tx1; x += kLanes)
       shadeSpan<S, Perspective, Kernel>(row + (x - tx0), std::min(kLanes, tx1 - x + 1), x, y, out + std::size_t(x) * stride, stride);
