@@ -1,6 +1,7 @@
 #include "realtime/rasterizer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -114,6 +115,18 @@ struct Chunk {
   std::size_t backCulled = 0, frustumCulled = 0, clipped = 0;
 };
 
+
+// A span laid over the candidate pixels of a triangle w < kLanes pixels wide: lane l is column
+// l % w and row l / w of them.
+struct NarrowLayout {
+  std::int64_t column[kLanes], row[kLanes];
+};
+constexpr std::array<NarrowLayout, kLanes> kNarrowLayouts = [] {
+  std::array<NarrowLayout, kLanes> layouts{};
+  for (int w = 1; w < kLanes; ++w)
+    for (int l = 0; l < kLanes; ++l) layouts[std::size_t(w)].column[l] = l % w, layouts[std::size_t(w)].row[l] = l / w;
+  return layouts;
+}();
 
 std::int64_t ceilDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); }
 std::int64_t floorDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
@@ -400,20 +413,29 @@ void Rasterizer::Impl::drawTile(int tile, scene::Image& image, std::uint32_t* wr
       const SetupTriangle& t = chunk.triangles[chunk.binTriangles[b]];
       const Edge e[3] = {Edge::between(t.v[1], t.v[2]), Edge::between(t.v[2], t.v[0]), Edge::between(t.v[0], t.v[1])};
       const int x0 = std::max(t.x0, tx0), x1 = std::min(t.x1, tx1), y0 = std::max(t.y0, ty0), y1 = std::min(t.y1, ty1);
-      if (x1 - x0 + 1 < kLanes) {
-        // Narrow triangles (most of a dense mesh's): one pixel at a time.
-        for (int y = y0; y <= y1; ++y) {
-          const std::int64_t py = pixelCentre(y), px0 = pixelCentre(x0);
-          std::int64_t w0 = e[0].at(px0, py) + e[0].bias, w1 = e[1].at(px0, py) + e[1].bias, w2 = e[2].at(px0, py) + e[2].bias;
-          const float zRow = t.z0 + t.zDy * float(y - t.y0);
-          for (int x = x0; x <= x1; ++x) {
-            if ((w0 | w1 | w2) >= 0) {
-              if (writes) ++writes[std::size_t(y) * width + x];
-              const float z = zRow + t.zDx * float(x - t.x0);
-              const int p = (y - ty0) * kRow + (x - tx0);
-              if (z > depth[p] && z <= 1.0f) depth[p] = z, visible[p] = &t;
-            }
-            w0 += e[0].A * kSubpixel, w1 += e[1].A * kSubpixel, w2 += e[2].A * kSubpixel;
+      if (const int w = x1 - x0 + 1; w < kLanes) {
+        // Narrow triangles (most of a dense mesh's, 1.4 pixels each at 1M): their candidate pixels
+        // kLanes at a time, as many rows as fit, then the covered ones through the depth test one
+        // by one (a branch per candidate pixel was mostly mispredicted).
+        const NarrowLayout& layout = kNarrowLayouts[std::size_t(w)];
+        I64x column, row;
+        std::memcpy(&column, layout.column, sizeof column), std::memcpy(&row, layout.row, sizeof row);
+        const int rows = kLanes / w;
+        const std::int64_t px0 = pixelCentre(x0);
+        const I64x ramp[3] = {column * (e[0].A * kSubpixel) + row * (e[0].B * kSubpixel),
+                              column * (e[1].A * kSubpixel) + row * (e[1].B * kSubpixel),
+                              column * (e[2].A * kSubpixel) + row * (e[2].B * kSubpixel)};
+        for (int y = y0; y <= y1; y += rows) {
+          const std::int64_t py = pixelCentre(y);
+          const I64x inside = (kLaneIndex64 < std::int64_t(w * std::min(rows, y1 - y + 1))) &
+                              ((ramp[0] + (e[0].at(px0, py) + e[0].bias)) >= 0) & ((ramp[1] + (e[1].at(px0, py) + e[1].bias)) >= 0) &
+                              ((ramp[2] + (e[2].at(px0, py) + e[2].bias)) >= 0);
+          for (unsigned lanes = laneBits(inside); lanes != 0; lanes &= lanes - 1) {
+            const int l = std::countr_zero(lanes), x = x0 + int(layout.column[l]), yl = y + int(layout.row[l]);
+            if (writes) ++writes[std::size_t(yl) * width + x];
+            const float z = (t.z0 + t.zDy * float(yl - t.y0)) + t.zDx * float(x - t.x0);
+            const int p = (yl - ty0) * kRow + (x - tx0);
+            if (z > depth[p] && z <= 1.0f) depth[p] = z, visible[p] = &t;
           }
         }
         continue;
