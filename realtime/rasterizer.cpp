@@ -144,6 +144,7 @@ struct Rasterizer::Impl {
   int width, height, tilesX, tilesY;
   scene::LightingFeatures features;
   scene::PreparedLights<float> lights;
+  scene::Camera::PrimaryRays rays;  // Phong's view vector without point lights
   std::vector<ObjectDraw> objects;
   std::unique_ptr<tbb::task_arena> arena;
 
@@ -173,6 +174,7 @@ Rasterizer::Rasterizer(const scene::Scene& s, const RasterOptions& options) : im
   m.tilesY = (m.height + kTile - 1) / kTile;
   m.features = scene::LightingFeatures::select(m.scene, options.specialize);
   m.lights = scene::PreparedLights<float>::of(m.scene);
+  m.rays = m.scene.camera.primaryRays();
   m.arena = options.threads > 0 ? std::make_unique<tbb::task_arena>(options.threads) : std::make_unique<tbb::task_arena>();
   m.objects.resize(m.scene.objects.size());
   m.arena->execute([&] {
@@ -497,7 +499,10 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
     const Vec3x background = splat(glm::vec3(scene.background));
     if (streamPixels(out, background.x, background.y, background.z, F32x{})) return;
   }
-  const Vec3x eye = splat(glm::vec3(scene.camera.position));
+  // Phong needs each pixel's position for point lights, and for V where it is interpolated in
+  // screen space. Otherwise V is the pixel's view ray reversed: the perspective-correct position
+  // lies on that ray (the reference takes V from it too), and the passes need not interpolate it.
+  constexpr bool kPosition = !Perspective || Kernel::lightSet == scene::LightSet::Mixed;
   Vec3x colour = splat(glm::vec3(scene.background)), normal{};
   TermsX terms;
   F32x viewDepth{}, object = F32x{} - 1.0f;
@@ -547,7 +552,8 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
     TermsX tt;
     Vec3x c;
     if constexpr (S == Shading::Phong) {  // lit below, once per object
-      position = select(mine, interpolate(o.mesh.positions[tri.x], o.mesh.positions[tri.y], o.mesh.positions[tri.z]), position);
+      if constexpr (kPosition)
+        position = select(mine, interpolate(o.mesh.positions[tri.x], o.mesh.positions[tri.y], o.mesh.positions[tri.z]), position);
       interpolated = select(mine, n, interpolated);
       objectIndex = mine ? std::int32_t(t.object) : objectIndex;
     } else if constexpr (S == Shading::Gouraud) {
@@ -600,7 +606,7 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
       object = mine ? broadcast(float(t.object)) : object;
     }
   }
-  if constexpr (S == Shading::Phong) position = position / weightSum;  // N is normalized below
+  if constexpr (S == Shading::Phong && kPosition) position = position / weightSum;  // N is normalized below
   if constexpr (S == Shading::Gouraud) {
     colour = colour / weightSum;
     if (options.aov) terms = {terms.ambient / weightSum, terms.diffuse / weightSum, terms.specular / weightSum};
@@ -610,7 +616,15 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
   if constexpr (S == Shading::Phong) {
     // Per-pixel lighting (lighting_lanes.hpp), once per object among the lanes (one, but at an
     // object's silhouette).
-    const Vec3x N = normalize(interpolated), V = normalize(eye - position);
+    const Vec3x N = normalize(interpolated);
+    Vec3x V;
+    if constexpr (kPosition) {
+      V = normalize(splat(glm::vec3(scene.camera.position)) - position);
+    } else {  // -throughPixel(x + 0.5, y + 0.5) = (back - b up) - a right
+      const F32x a = ((float(x) + 0.5f - float(rays.halfWidth)) + kLaneIndexF) * float(rays.scaleX);
+      const double b = (rays.halfHeight - (y + 0.5)) * rays.scaleY;
+      V = normalize(splat(glm::vec3(rays.back - b * rays.up)) - splat(glm::vec3(rays.right)) * a);
+    }
     I32x unlit = covered;
     for (unsigned left = laneBits(unlit); left != 0; left = laneBits(unlit)) {
       const int first = std::countr_zero(left);
