@@ -65,8 +65,10 @@ template <typename V>
   if constexpr (std::is_floating_point_v<V>) {
     return std::fma(a, b, c);
   } else {
-#if defined(__FMA__) && defined(__AVX512F__)
+#if defined(__FMA__)
     if constexpr (sizeof(V) == 32 && sizeof(a[0]) == 4) return V(_mm256_fmadd_ps(__m256(a), __m256(b), __m256(c)));
+#endif
+#if defined(__AVX512F__)
     if constexpr (sizeof(V) == 64 && sizeof(a[0]) == 8) return V(_mm512_fmadd_pd(__m512d(a), __m512d(b), __m512d(c)));
 #endif
     V r{};
@@ -84,7 +86,7 @@ template <typename V>
 // n log2 x is what grows with the exponent (tests/scene/lanes_test.cpp). It needs no special
 // cases (a GPU makes none), which is what made libmvec's powf the frame's most costly call.
 // The polynomials are evaluated by Estrin's scheme with fused multiply-adds (Knuth, TAOCP vol. 2,
-// §4.6.4): depth 4 and 3 instead of Horner's 9 and 7 dependent multiply-add pairs, since a pixel's
+// §4.6.4): depth 4 each instead of Horner's 9 and 7 dependent multiply-add pairs, since a pixel's
 // lighting is one chain of dependent operations and its latency, not the arithmetic, is its cost.
 inline Lanes<float> powLanes(Lanes<float> x, float n) {
   using F = Lanes<float>;
