@@ -15,14 +15,14 @@ namespace {
 
 // The intersect context handed to user-geometry callbacks: Embree's own first (as its API
 // requires for extended contexts), then the double-precision rays of the call. Each ray's `id`
-// is its lane here.
+// is its index k in the packet (RayPacket).
 struct TraceContext {
   RTCIntersectContext rtc;
   glm::dvec3 origin;
-  const glm::dvec3* direction;
+  const scene::Vec3L<double>* direction;  // RayPacket::direction
   double tMin;
   PrimaryHit* hits;
-  double* analyticTMax;  // per lane: the nearest analytic hit so far (initially tMax)
+  double* analyticTMax;  // per ray: the nearest analytic hit so far (initially tMax)
 };
 
 void errorCallback(void* userPtr, RTCError, const char* message) {
@@ -50,20 +50,31 @@ void intersectCallback(const RTCIntersectFunctionNArguments* args) {
   RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, args->N);
   const glm::dvec3 localOrigin = g.shape.localPoint(ctx->origin);  // rays of a call share their origin
   // kLanes rays at a time; a lane of the call's last group without a ray repeats ray 0's.
-  for (unsigned first = 0; first < args->N; first += scene::kLanes) {
-    unsigned lanes[scene::kLanes];
-    scene::Vec3L<double> d;
-    scene::Lanes<double> tMax;
+  constexpr int kLanes = scene::kLanes;
+  for (unsigned first = 0; first < args->N; first += kLanes) {
+    unsigned lanes[kLanes];
     unsigned active = 0;
-    for (unsigned k = 0; k < unsigned(scene::kLanes); ++k) {
+    bool inOrder = first + kLanes <= args->N;
+    for (unsigned k = 0; k < unsigned(kLanes); ++k) {
       const unsigned i = first + k < args->N ? first + k : 0;
       lanes[k] = RTCRayN_id(rays, args->N, i);
       active |= unsigned(first + k < args->N && args->valid[i] != 0) << k;
-      const glm::dvec3& dk = ctx->direction[lanes[k]];
-      d.x[k] = dk.x, d.y[k] = dk.y, d.z[k] = dk.z;
-      tMax[k] = ctx->analyticTMax[lanes[k]];
+      inOrder &= lanes[k] == first + k;
     }
     if (active == 0) continue;
+    scene::Vec3L<double> d;
+    scene::Lanes<double> tMax;
+    if (inOrder) {  // Embree passed the packet's rays as they are: one of its vectors
+      d = ctx->direction[first / kLanes];
+      std::memcpy(&tMax, ctx->analyticTMax + first, sizeof tMax);
+    } else {
+      for (int k = 0; k < kLanes; ++k) {
+        const scene::Vec3L<double>& v = ctx->direction[lanes[k] / kLanes];
+        const unsigned l = lanes[k] % kLanes;
+        d.x[k] = v.x[l], d.y[k] = v.y[l], d.z[k] = v.z[l];
+        tMax[k] = ctx->analyticTMax[lanes[k]];
+      }
+    }
     const LaneHits found = g.shape.intersect(localOrigin, d, ctx->tMin, tMax);
     for (unsigned k = 0; k < unsigned(scene::kLanes); ++k) {
       if (!((active >> k) & 1u) || !found.hit[k]) continue;
@@ -152,17 +163,23 @@ EmbreeScene::~EmbreeScene() = default;
 void EmbreeScene::trace(const RayPacket& p, PrimaryHit* hits) const {
   alignas(64) RTCRayHit16 rh;
   alignas(64) int valid[RayPacket::kSize];
-  double analyticTMax[RayPacket::kSize];
+  alignas(64) double analyticTMax[RayPacket::kSize];
+  for (int v = 0; v < RayPacket::kVectors; ++v) {
+    const auto store = [&](float* to, const scene::Lanes<double>& from) {
+      const auto f = __builtin_convertvector(from, scene::Lanes<float>);
+      std::memcpy(to + v * scene::kLanes, &f, sizeof f);
+    };
+    store(rh.ray.dir_x, p.direction[v].x);
+    store(rh.ray.dir_y, p.direction[v].y);
+    store(rh.ray.dir_z, p.direction[v].z);
+  }
   for (int k = 0; k < RayPacket::kSize; ++k) {
-    valid[k] = p.active[k] ? -1 : 0;
+    valid[k] = (p.active >> k) & 1u ? -1 : 0;
     hits[k] = PrimaryHit{};
     analyticTMax[k] = p.tMax;
     rh.ray.org_x[k] = float(p.origin.x);
     rh.ray.org_y[k] = float(p.origin.y);
     rh.ray.org_z[k] = float(p.origin.z);
-    rh.ray.dir_x[k] = float(p.direction[k].x);
-    rh.ray.dir_y[k] = float(p.direction[k].y);
-    rh.ray.dir_z[k] = float(p.direction[k].z);
     rh.ray.tnear[k] = float(p.tMin);
     rh.ray.tfar[k] = float(p.tMax);
     rh.ray.time[k] = 0;
@@ -196,7 +213,8 @@ void EmbreeScene::traceSingle(const glm::dvec3& origin, const glm::dvec3& direct
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   hit = PrimaryHit{};
   double analyticTMax = tMax;
-  TraceContext ctx{{}, origin, &direction, tMin, &hit, &analyticTMax};
+  const scene::Vec3L<double> lanes = scene::splat(direction);  // ray 0 is lane 0
+  TraceContext ctx{{}, origin, &lanes, tMin, &hit, &analyticTMax};
   rtcInitIntersectContext(&ctx.rtc);
   rtcIntersect1(impl_->scene, &ctx.rtc, &rh);
   if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID && impl_->isTriangles[rh.hit.geomID]) {

@@ -36,13 +36,16 @@ struct PrimaryHit {
   double analyticT = 0;
 };
 
-// Rays of one packet: a shared origin and interval [tMin, tMax], a double direction per ray.
+// Rays of one packet: a shared origin and interval [tMin, tMax], a double direction per ray, held
+// kLanes to a vector so that they convert to Embree's float packet, and reach the analytic
+// shapes' intersection, a vector at a time. Ray k is direction[k / kLanes], lane k % kLanes.
 struct RayPacket {
   static constexpr int kSize = 16;
+  static constexpr int kVectors = kSize / scene::kLanes;
   glm::dvec3 origin;
   double tMin, tMax;
-  glm::dvec3 direction[kSize];
-  bool active[kSize];
+  scene::Vec3L<double> direction[kVectors];
+  std::uint32_t active = 0;  // bit k: ray k is cast
 };
 
 class EmbreeScene {
@@ -53,7 +56,7 @@ class EmbreeScene {
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
-  // A 16-wide coherent packet (rtcIntersect16).
+  // A 16-wide coherent packet (rtcIntersect16); hits[k] is ray k's (empty where it is inactive).
   void trace(const RayPacket& packet, PrimaryHit* hits) const;
   // One ray at a time (rtcIntersect1): the naive baseline.
   void traceSingle(const glm::dvec3& origin, const glm::dvec3& direction, double tMin, double tMax, PrimaryHit& hit) const;

@@ -23,6 +23,12 @@ namespace {
 
 using scene::LightingTerms;
 using Clock = std::chrono::steady_clock;
+using DLanes = scene::Lanes<double>;
+using DVec3L = scene::Vec3L<double>;
+constexpr int kLanes = scene::kLanes;
+// A packet's rays are a 4x4 block of pixels: a 8x2 block traces 13% slower (the median of 5
+// runs of BM_HitStagePackets, the 1M-triangle sphere).
+constexpr int kPacketWidth = 4, kPacketHeight = RayPacket::kSize / kPacketWidth;
 
 double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -74,6 +80,36 @@ struct MeshHit {
   bool moved = false;       // refinement took a neighbour of Embree's triangle
   bool unresolved = false;  // no candidate contains the double hit
 };
+
+// PrimaryRays::throughPixel for kLanes image points, operation for operation: the hit stage traces
+// these rays and the shade stage recomputes them, so both must be the same to the last bit.
+DVec3L throughPixels(const scene::Camera::PrimaryRays& rays, DLanes x, DLanes y) {
+  const DLanes sx = (x - rays.halfWidth) * rays.scaleX, sy = (rays.halfHeight - y) * rays.scaleY;
+  return (scene::splat(rays.right) * sx + scene::splat(rays.up) * sy) - scene::splat(rays.back);
+}
+
+glm::dvec3 lane(const DVec3L& v, int k) { return {v.x[k], v.y[k], v.z[k]}; }
+void setLane(DVec3L& v, int k, const glm::dvec3& value) { v.x[k] = value.x, v.y[k] = value.y, v.z[k] = value.z; }
+
+// kLanes pixels of a row in the shade stage, one per lane: what Sample (reference.hpp) holds for
+// one pixel, lane by lane, so that the surfaces and the lighting are computed kLanes at a time.
+struct SampleLanes {
+  std::uint32_t hit = 0, analytic = 0;  // bit k: lane k hit something; of those, an analytic shape
+  std::uint32_t moved = 0, unresolved = 0, outside = 0, leak = 0;  // bit k: see ReferenceStats
+  std::uint32_t object[kLanes], triangle[kLanes];
+  DLanes t{};
+  DVec3L D, P{}, N{}, barycentric{};  // D: the rays (PrimaryRays::throughPixel)
+  scene::TermsL<double> terms;
+};
+
+// The lanes of `among` (bits) whose object is the lowest one's: one pass of a per-object loop.
+std::uint32_t lanesOfObject(const std::uint32_t* object, std::uint32_t among) {
+  const std::uint32_t id = object[std::countr_zero(among)];
+  std::uint32_t lanes = 0;
+  for (std::uint32_t rest = among; rest != 0; rest &= rest - 1)
+    if (object[std::countr_zero(rest)] == id) lanes |= rest & -rest;
+  return lanes;
+}
 
 MeshHit refineHit(const ObjectData& o, std::uint32_t triangle, const Ray& ray, double tMin, bool refine) {
   const auto at = [&](std::uint32_t t) { return intersectTriangle(ray, corner(o.mesh, t, 0), corner(o.mesh, t, 1), corner(o.mesh, t, 2)); };
@@ -132,17 +168,22 @@ struct Reference::Impl {
   void precomputeTerms(Kernel);
   template <typename Kernel>
   ReferenceResult renderWith(Kernel, scene::Image&& reuse) const;
-  // The hit recomputed in double: position, normal and, for flat and gouraud, the lighting terms.
-  // Written into `out` in place: a sample is 200 bytes, and copying one out of a call stalls.
-  // Returns false where the hit is an analytic shape's: its position and normal are then left
-  // to analyticSurfaces(), kLanes at a time.
-  bool surfaceAt(const PrimaryHit& hit, const glm::dvec3& direction, Sample& out) const;
-  void analyticSurfaces(Sample* samples, const glm::dvec3* directions, std::uint32_t analyticMask) const;
-  // Whether surfaceAt leaves the lighting to light(): exact and phong light every hit.
+  // Lanes 0 .. count - 1 of `s`, whose rays are s.D and primary hits hitOf(0 .. count - 1):
+  // every hit recomputed in double, then lit in double.
+  template <typename Kernel, typename HitOf>
+  void shade(const HitOf& hitOf, int count, SampleLanes& s) const;
+  // Lane k's surface where Embree's hit is a mesh's: the hit refined in double, its position,
+  // normal and, for flat and gouraud, its lighting terms. Returns false, setting nothing, where
+  // the nearest hit is an analytic shape's, whose surface analyticSurfaces() computes for all
+  // such lanes at once.
+  bool meshSurface(const PrimaryHit& hit, int k, SampleLanes& s) const;
+  void analyticSurfaces(SampleLanes& s) const;
+  // Whether meshSurface leaves the lighting to light(): exact and phong light every hit.
   bool lightsPerPixel() const { return options.surface == Surface::Exact || options.surface == Surface::Phong; }
-  // The lighting terms of samples[k] for each bit k of hitMask (k < kLanes).
   template <typename Kernel>
-  void light(Sample* samples, const glm::dvec3* directions, std::uint32_t hitMask) const;
+  void light(SampleLanes& s) const;
+  // Embree's hits of a packet's rays, as options.packets asks: one packet, or one ray at a time.
+  void traceFrom(const RayPacket& p, PrimaryHit* hits) const;
   void fillPacket(RayPacket& p, const scene::Camera::PrimaryRays& rays, int bx, int by, int xEnd, int yEnd,
                   const PixelRect& rect) const;
 };
@@ -255,113 +296,98 @@ PixelRect Reference::Impl::screenRect() const {
           clampTo(std::ceil(y1) + 1, height)};
 }
 
-bool Reference::Impl::surfaceAt(const PrimaryHit& h, const glm::dvec3& d, Sample& out) const {
-  const glm::dvec3 eye = scene.camera.position;
+template <typename Kernel, typename HitOf>
+void Reference::Impl::shade(const HitOf& hitOf, int count, SampleLanes& s) const {
+  for (int k = 0; k < count; ++k) {
+    const PrimaryHit& h = hitOf(k);
+    if (h.triangleObject == kNoObject && h.analyticObject == kNoObject) continue;
+    s.hit |= 1u << k;
+    if (h.triangleObject != kNoObject && meshSurface(h, k, s)) continue;
+    s.analytic |= 1u << k;
+    s.object[k] = h.analyticObject;
+    s.t[k] = h.analyticT;
+    s.triangle[k] = 0;
+  }
+  if (s.analytic != 0) analyticSurfaces(s);
+  if (lightsPerPixel() && s.hit != 0) light<Kernel>(s);
+}
+
+bool Reference::Impl::meshSurface(const PrimaryHit& h, int k, SampleLanes& s) const {
+  const glm::dvec3 eye = scene.camera.position, d = lane(s.D, k);
   const Ray ray{eye, d};
   const double tMin = scene.camera.near;
 
-  std::optional<MeshHit> mesh;
-  if (h.triangleObject != kNoObject) mesh = refineHit(objects[h.triangleObject], h.triangle, ray, tMin, options.refine);
-  const bool useMesh = mesh && (h.analyticObject == kNoObject || mesh->hit.t < h.analyticT);
-  out = Sample{};
-  out.object = useMesh ? h.triangleObject : h.analyticObject;
-  if (!useMesh) {
-    out.t = h.analyticT;  // position and normal: analyticSurfaces()
-    return false;
-  }
-  const ObjectData& o = objects[out.object];
-  const MeshHit& mh = *mesh;
+  const ObjectData& o = objects[h.triangleObject];
+  const MeshHit mh = refineHit(o, h.triangle, ray, tMin, options.refine);
+  if (h.analyticObject != kNoObject && !(mh.hit.t < h.analyticT)) return false;
+  s.object[k] = h.triangleObject;
   const glm::uvec3 tri = o.mesh.triangles[mh.triangle];
   const glm::dvec3& b = mh.hit.barycentric;
-  out.t = mh.hit.t;
-  out.position = eye + mh.hit.t * d;
-  out.triangle = mh.triangle;
-  out.barycentric = b;
+  s.t[k] = mh.hit.t;
+  setLane(s.P, k, eye + mh.hit.t * d);
+  s.triangle[k] = mh.triangle;
+  setLane(s.barycentric, k, b);
   const glm::dvec3 a = corner(o.mesh, mh.triangle, 0);
   const glm::dvec3 faceNormal = glm::cross(corner(o.mesh, mh.triangle, 1) - a, corner(o.mesh, mh.triangle, 2) - a);
-  out.moved = mh.moved;
-  out.unresolved = mh.unresolved;
-  out.outside = !mh.hit.inside();
-  out.leak = o.mesh.closed && glm::dot(faceNormal, d) > 0;
+  s.moved |= unsigned(mh.moved) << k;
+  s.unresolved |= unsigned(mh.unresolved) << k;
+  s.outside |= unsigned(!mh.hit.inside()) << k;
+  s.leak |= unsigned(o.mesh.closed && glm::dot(faceNormal, d) > 0) << k;
   const glm::dvec3 interpolatedNormal =
       glm::normalize(b.x * glm::dvec3(o.mesh.normals[tri.x]) + b.y * glm::dvec3(o.mesh.normals[tri.y]) +
                      b.z * glm::dvec3(o.mesh.normals[tri.z]));
+  const auto setTerms = [&](const LightingTerms<double>& t) {
+    setLane(s.terms.ambient, k, t.ambient), setLane(s.terms.diffuse, k, t.diffuse), setLane(s.terms.specular, k, t.specular);
+  };
   switch (options.surface) {
     case Surface::Flat:
-      out.terms = o.faceTerms[mh.triangle];
-      out.normal = glm::length(faceNormal) > 0 ? glm::normalize(faceNormal) : glm::dvec3(0);
+      setTerms(o.faceTerms[mh.triangle]);
+      setLane(s.N, k, glm::length(faceNormal) > 0 ? glm::normalize(faceNormal) : glm::dvec3(0));
       break;
     case Surface::Gouraud: {
       // The barycentrics of a ray hit are perspective-correct by construction.
       const LightingTerms<double>&t0 = o.vertexTerms[tri.x], &t1 = o.vertexTerms[tri.y], &t2 = o.vertexTerms[tri.z];
-      out.terms.ambient = b.x * t0.ambient + b.y * t1.ambient + b.z * t2.ambient;
-      out.terms.diffuse = b.x * t0.diffuse + b.y * t1.diffuse + b.z * t2.diffuse;
-      out.terms.specular = b.x * t0.specular + b.y * t1.specular + b.z * t2.specular;
-      out.normal = interpolatedNormal;
+      setTerms({b.x * t0.ambient + b.y * t1.ambient + b.z * t2.ambient, b.x * t0.diffuse + b.y * t1.diffuse + b.z * t2.diffuse,
+                b.x * t0.specular + b.y * t1.specular + b.z * t2.specular});
+      setLane(s.N, k, interpolatedNormal);
       break;
     }
     default:  // phong, and meshes under exact: the interpolated normal, renormalized (lit by light())
-      out.normal = interpolatedNormal;
+      setLane(s.N, k, interpolatedNormal);
   }
   return true;
 }
 
-void Reference::Impl::analyticSurfaces(Sample* samples, const glm::dvec3* directions, std::uint32_t analyticMask) const {
+void Reference::Impl::analyticSurfaces(SampleLanes& s) const {
   // One pass per object among the lanes; lanes of other objects compute what is not kept.
-  const glm::dvec3 eye = scene.camera.position;
-  scene::Vec3L<double> D{};
-  scene::Lanes<double> t{};
-  for (int k = 0; k < scene::kLanes; ++k) {
-    if (!((analyticMask >> k) & 1u)) continue;
-    D.x[k] = directions[k].x, D.y[k] = directions[k].y, D.z[k] = directions[k].z;
-    t[k] = samples[k].t;
-  }
-  const scene::Vec3L<double> P = scene::splat(eye) + D * t;
-  for (std::uint32_t pending = analyticMask; pending != 0;) {
-    const std::uint32_t object = samples[std::countr_zero(pending)].object;
-    const ObjectData& o = objects[object];
-    const scene::Vec3L<double> local = scene::transformPoint(o.objectFromWorld, P);
-    const scene::Vec3L<double> localN = std::visit(
-        [&](const auto& shape) -> scene::Vec3L<double> {
+  const DVec3L P = scene::splat(scene.camera.position) + s.D * s.t;
+  for (std::uint32_t pending = s.analytic; pending != 0;) {
+    const std::uint32_t lanes = lanesOfObject(s.object, pending);
+    pending &= ~lanes;
+    const ObjectData& o = objects[s.object[std::countr_zero(lanes)]];
+    const DVec3L local = scene::transformPoint(o.objectFromWorld, P);
+    const DVec3L localN = std::visit(
+        [&](const auto& shape) -> DVec3L {
           if constexpr (requires { normalAt(shape, local); }) return normalAt(shape, local);
           else return scene::splat(glm::dvec3(0, 0, 1));
         },
         o.object->shape);
-    const scene::Vec3L<double> N = normalize(o.normalWorldFromObject * localN);
-    for (int k = 0; k < scene::kLanes; ++k) {
-      if (!((pending >> k) & 1u) || samples[k].object != object) continue;
-      pending &= ~(1u << k);
-      samples[k].position = {P.x[k], P.y[k], P.z[k]};
-      samples[k].normal = {N.x[k], N.y[k], N.z[k]};
-    }
+    const scene::LaneMask<double> mask = scene::maskOfBits<double>(lanes);
+    s.P = scene::select<double>(mask, P, s.P);
+    s.N = scene::select<double>(mask, normalize(o.normalWorldFromObject * localN), s.N);
   }
 }
 
 template <typename Kernel>
-void Reference::Impl::light(Sample* samples, const glm::dvec3* directions, std::uint32_t hitMask) const {
-  // kLanes samples at once (scene/lighting_lanes.hpp); lanes without a hit are lit with N = 0,
-  // which lights nothing, and their result is not kept.
-  scene::Vec3L<double> P{}, N{}, D{};
-  for (int k = 0; k < scene::kLanes; ++k) {
-    const bool hit = (hitMask >> k) & 1u;
-    const glm::dvec3 p = hit ? samples[k].position : glm::dvec3(0), n = hit ? samples[k].normal : glm::dvec3(0),
-                     d = hit ? directions[k] : glm::dvec3(0, 0, -1);
-    P.x[k] = p.x, P.y[k] = p.y, P.z[k] = p.z;
-    N.x[k] = n.x, N.y[k] = n.y, N.z[k] = n.z;
-    D.x[k] = d.x, D.y[k] = d.y, D.z[k] = d.z;
-  }
-  const scene::Vec3L<double> V = -scene::normalize(D);  // towards the eye
-  // One pass per object among the lanes: its material is broadcast.
-  for (std::uint32_t pending = hitMask; pending != 0;) {
-    const std::uint32_t object = samples[std::countr_zero(pending)].object;
-    const scene::TermsL<double> t = scene::shadeLanes<Kernel>(lights, laneMaterials[object], P, N, V);
-    for (int k = 0; k < scene::kLanes; ++k) {
-      if (!((pending >> k) & 1u) || samples[k].object != object) continue;
-      pending &= ~(1u << k);
-      samples[k].terms = {{t.ambient.x[k], t.ambient.y[k], t.ambient.z[k]},
-                          {t.diffuse.x[k], t.diffuse.y[k], t.diffuse.z[k]},
-                          {t.specular.x[k], t.specular.y[k], t.specular.z[k]}};
-    }
+void Reference::Impl::light(SampleLanes& s) const {
+  // scene/lighting_lanes.hpp, one pass per object among the lanes, its material broadcast. Lanes
+  // without a hit are lit with N = 0, which lights nothing, and their result is not kept.
+  const DVec3L V = -scene::normalize(s.D);  // towards the eye
+  for (std::uint32_t pending = s.hit; pending != 0;) {
+    const std::uint32_t lanes = lanesOfObject(s.object, pending);
+    pending &= ~lanes;
+    const scene::TermsL<double> t = scene::shadeLanes<Kernel>(lights, laneMaterials[s.object[std::countr_zero(lanes)]], s.P, s.N, V);
+    s.terms = lanes == s.hit ? t : scene::select<double>(scene::maskOfBits<double>(lanes), t, s.terms);
   }
 }
 
@@ -370,7 +396,6 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
   const auto frameStart = Clock::now();
   const scene::Camera& cam = scene.camera;
   const scene::Camera::PrimaryRays rays = cam.primaryRays();
-  const glm::dvec3 eye = cam.position;
   const PixelRect rect = screenRect();
 
   // Every pixel is written below, so an image of the right shape is reused as it is.
@@ -395,79 +420,60 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
     tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1), [&](const tbb::blocked_range<int>& tiles) {
       // Per task, not per tile: the arrays' constructors would otherwise write them for every tile.
       PrimaryHit hits[kTile * kTile];
-      glm::dvec3 directions[kTile * kTile];
-      Sample samples[scene::kLanes];
       for (int tile = tiles.begin(); tile < tiles.end(); ++tile) {
         Counts& n = counts.local();
         const int tx0 = tile % tilesX * kTile, ty0 = tile / tilesX * kTile;
         const int tx1 = std::min(width, tx0 + kTile), ty1 = std::min(height, ty0 + kTile);
-        const int tileW = tx1 - tx0;
+        // The tile's hits in packet order, as the hit stage writes them.
+        const auto hitIndex = [tilePackets = (tx1 - tx0 + kPacketWidth - 1) / kPacketWidth](int x, int y) {
+          return (y / kPacketHeight * tilePackets + x / kPacketWidth) * RayPacket::kSize + y % kPacketHeight * kPacketWidth +
+                 x % kPacketWidth;
+        };
         // Hit stage for this tile: Embree over 4x4-pixel packets, pixels outside the geometry's
         // screen bounds left inactive (a tile wholly outside casts nothing).
         const auto hitStart = Clock::now();
         const bool cast = tx0 < rect.x1 && rect.x0 < tx1 && ty0 < rect.y1 && rect.y0 < ty1;
         if (!cast) std::fill(std::begin(hits), std::end(hits), PrimaryHit{});
-        for (int by = ty0; cast && by < ty1; by += 4)
-          for (int bx = tx0; bx < tx1; bx += 4) {
+        PrimaryHit* out = hits;
+        for (int by = ty0; cast && by < ty1; by += kPacketHeight)
+          for (int bx = tx0; bx < tx1; bx += kPacketWidth, out += RayPacket::kSize) {
             RayPacket p;
             fillPacket(p, rays, bx, by, tx1, ty1, rect);
-            const bool any = std::find(std::begin(p.active), std::end(p.active), true) != std::end(p.active);
-            PrimaryHit out[RayPacket::kSize];
-            if (!any) {
-              for (PrimaryHit& h : out) h = {};
-            } else if (options.packets) {
-              embree->trace(p, out);
-            } else {
-              for (int k = 0; k < RayPacket::kSize; ++k)
-                if (p.active[k]) embree->traceSingle(eye, p.direction[k], p.tMin, p.tMax, out[k]);
-            }
-            for (int k = 0; k < RayPacket::kSize; ++k) {
-              const int x = bx + (k & 3), y = by + (k >> 2);
-              if (x < tx1 && y < ty1) {
-                hits[(y - ty0) * tileW + (x - tx0)] = p.active[k] ? out[k] : PrimaryHit{};
-                directions[(y - ty0) * tileW + (x - tx0)] = p.direction[k];
-              }
-            }
+            if (p.active != 0) traceFrom(p, out);
+            else std::fill(out, out + RayPacket::kSize, PrimaryHit{});
           }
         const auto shadeStart = Clock::now();
         n.hitMs += std::chrono::duration<double, std::milli>(shadeStart - hitStart).count();
 
         // Shade stage: every hit recomputed in double and lit in double, kLanes pixels of a row at
         // a time.
+        constexpr DLanes column = {0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5};
         for (int y = ty0; y < ty1; ++y)
-          for (int x0 = tx0; x0 < tx1; x0 += scene::kLanes) {
-            const int count = std::min(scene::kLanes, tx1 - x0);
-            const int at = (y - ty0) * tileW + (x0 - tx0);
-            std::uint32_t hitMask = 0, analyticMask = 0;
-            for (int k = 0; k < count; ++k) {
-              const PrimaryHit& h = hits[at + k];
-              if (h.triangleObject == kNoObject && h.analyticObject == kNoObject) continue;
-              if (!surfaceAt(h, directions[at + k], samples[k])) analyticMask |= 1u << k;
-              hitMask |= 1u << k;
-            }
-            if (analyticMask != 0) analyticSurfaces(samples, directions + at, analyticMask);
-            if (lightsPerPixel() && hitMask != 0) light<Kernel>(samples, directions + at, hitMask);
-            for (int k = 0; k < count; ++k) {
-              if (!((hitMask >> k) & 1u)) continue;
-              const Sample& sample = samples[k];
-              n.moved += sample.moved;
-              n.unresolved += sample.unresolved;
-              n.outside += sample.outside;
-              n.leaks += sample.leak;
-              ++n.hits;
-            }
+          for (int x0 = tx0; x0 < tx1; x0 += kLanes) {
+            const int count = std::min(kLanes, tx1 - x0);
+            SampleLanes s;
+            s.D = throughPixels(rays, double(x0) + column, scene::broadcast(double(y) + 0.5));
+            shade<Kernel>([&](int k) -> const PrimaryHit& { return hits[hitIndex(x0 - tx0 + k, y - ty0)]; }, count, s);
+            n.hits += std::popcount(s.hit);
+            n.moved += std::popcount(s.moved);
+            n.unresolved += std::popcount(s.unresolved);
+            n.outside += std::popcount(s.outside);
+            n.leaks += std::popcount(s.leak);
+            // LightingTerms::total(), then rounded to float as the image stores it.
+            const DVec3L colour = s.terms.ambient + s.terms.diffuse + s.terms.specular;
             float* px = image.row(y) + std::size_t(x0) * stride;
-            if (!options.aov && count == scene::kLanes) {
-              scene::Lanes<float> r, g, b, a;
-              for (int k = 0; k < scene::kLanes; ++k) {
-                const bool hit = (hitMask >> k) & 1u;
-                const glm::vec3 c = hit ? glm::vec3(samples[k].terms.total()) : background;
-                r[k] = c.x, g[k] = c.y, b[k] = c.z, a[k] = hit ? 1.0f : 0.0f;
-              }
-              if (scene::streamPixels(px, r, g, b, a)) continue;
+            if (!options.aov && count == kLanes) {
+              using FLanes = scene::Lanes<float>;
+              const scene::LaneMask<float> hit = scene::maskOfBits<float>(s.hit);
+              const auto channel = [&](const DLanes& c, float none) {
+                return hit ? __builtin_convertvector(c, FLanes) : scene::broadcast(none);
+              };
+              if (scene::streamPixels(px, channel(colour.x, background.x), channel(colour.y, background.y),
+                                      channel(colour.z, background.z), hit ? scene::broadcast(1.0f) : FLanes{}))
+                continue;
             }
             for (int k = 0; k < count; ++k, px += stride) {
-              if (!((hitMask >> k) & 1u)) {
+              if (!((s.hit >> k) & 1u)) {
                 px[0] = background.x, px[1] = background.y, px[2] = background.z;
                 px[3] = 0;
                 if (options.aov) {
@@ -476,19 +482,15 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
                 }
                 continue;
               }
-              const Sample& sample = samples[k];
-              const LightingTerms<double>& terms = sample.terms;
-              const glm::dvec3 colour = terms.total();
-              px[0] = float(colour.x), px[1] = float(colour.y), px[2] = float(colour.z), px[3] = 1;
+              px[0] = float(colour.x[k]), px[1] = float(colour.y[k]), px[2] = float(colour.z[k]), px[3] = 1;
               if (options.aov) {
-                const glm::dvec3& N = sample.normal;
-                px[4] = float(sample.t);  // the ray parameter is the view depth
-                px[5] = float(N.x), px[6] = float(N.y), px[7] = float(N.z);
-                px[8] = float(sample.object);
+                px[4] = float(s.t[k]);  // the ray parameter is the view depth
+                px[5] = float(s.N.x[k]), px[6] = float(s.N.y[k]), px[7] = float(s.N.z[k]);
+                px[8] = float(s.object[k]);
                 for (int c = 0; c < 3; ++c) {
-                  px[9 + c] = float(terms.ambient[c]);
-                  px[12 + c] = float(terms.diffuse[c]);
-                  px[15 + c] = float(terms.specular[c]);
+                  px[9 + c] = float(component(s.terms.ambient, c)[k]);
+                  px[12 + c] = float(component(s.terms.diffuse, c)[k]);
+                  px[15 + c] = float(component(s.terms.specular, c)[k]);
                 }
               }
             }
@@ -540,24 +542,31 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
 
 void Reference::Impl::fillPacket(RayPacket& p, const scene::Camera::PrimaryRays& rays, int bx, int by, int xEnd, int yEnd,
                                  const PixelRect& rect) const {
-  // A 4x4 block of pixel centres; directions scaled to unit view depth, so the interval between
-  // the near and far planes (what the rasterizer's clipping keeps) is [near, far] for every ray.
+  // A kPacketWidth x kPacketHeight block of pixel centres; directions scaled to unit view depth,
+  // so the interval between the near and far planes (what the rasterizer's clipping keeps) is
+  // [near, far] for every ray.
   p.origin = scene.camera.position;
   p.tMin = scene.camera.near;
   p.tMax = scene.camera.far;
-  // PrimaryRays::throughPixel, kLanes pixels (two rows of the block) at a time, in its order.
-  static_assert(RayPacket::kSize == 2 * scene::kLanes);
-  using Lanes = scene::Lanes<double>;
-  constexpr Lanes column = {0.5, 1.5, 2.5, 3.5, 0.5, 1.5, 2.5, 3.5}, row = {0.5, 0.5, 0.5, 0.5, 1.5, 1.5, 1.5, 1.5};
-  for (int half = 0; half < 2; ++half) {
-    const Lanes sx = ((double(bx) + column) - rays.halfWidth) * rays.scaleX;
-    const Lanes sy = (rays.halfHeight - (double(by + 2 * half) + row)) * rays.scaleY;
-    const scene::Vec3L<double> d = (scene::splat(rays.right) * sx + scene::splat(rays.up) * sy) - scene::splat(rays.back);
-    for (int k = 0; k < scene::kLanes; ++k) {
-      const int i = half * scene::kLanes + k, x = bx + (i & 3), y = by + (i >> 2);
-      p.active[i] = x < xEnd && y < yEnd && rect.contains(x, y);
-      p.direction[i] = {d.x[k], d.y[k], d.z[k]};
+  p.active = 0;
+  for (int v = 0; v < RayPacket::kVectors; ++v) {
+    DLanes column, row;
+    for (int k = 0; k < kLanes; ++k) column[k] = (v * kLanes + k) % kPacketWidth, row[k] = (v * kLanes + k) / kPacketWidth;
+    p.direction[v] = throughPixels(rays, (double(bx) + column) + 0.5, (double(by) + row) + 0.5);
+    for (int k = 0; k < kLanes; ++k) {
+      const int x = bx + int(column[k]), y = by + int(row[k]);
+      p.active |= unsigned(x < xEnd && y < yEnd && rect.contains(x, y)) << (v * kLanes + k);
     }
+  }
+}
+
+void Reference::Impl::traceFrom(const RayPacket& p, PrimaryHit* hits) const {
+  if (options.packets) return embree->trace(p, hits);
+  for (int k = 0; k < RayPacket::kSize; ++k) {
+    hits[k] = PrimaryHit{};
+    const DVec3L& d = p.direction[k / kLanes];
+    const int l = k % kLanes;
+    if ((p.active >> k) & 1u) embree->traceSingle(p.origin, {d.x[l], d.y[l], d.z[l]}, p.tMin, p.tMax, hits[k]);
   }
 }
 
@@ -568,11 +577,18 @@ std::optional<Sample> Reference::probe(double x, double y) const {
   PrimaryHit hit;
   m.embree->traceSingle(cam.position, d, cam.near, cam.far, hit);
   if (hit.triangleObject == kNoObject && hit.analyticObject == kNoObject) return std::nullopt;
+  SampleLanes s;
+  s.D = scene::splat(d);
+  scene::dispatchLighting(m.features, [&](auto kernel) { m.shade<decltype(kernel)>([&](int) -> const PrimaryHit& { return hit; }, 1, s); });
   Sample sample;
-  if (!m.surfaceAt(hit, d, sample)) m.analyticSurfaces(&sample, &d, 1u);
-  if (m.lightsPerPixel())
-    scene::dispatchLighting(m.features, [&](auto kernel) { m.light<decltype(kernel)>(&sample, &d, 1u); });
-  sample.position += m.worldEye;
+  sample.object = s.object[0];
+  sample.t = s.t[0];
+  sample.position = lane(s.P, 0) + m.worldEye;
+  sample.normal = lane(s.N, 0);
+  sample.terms = {lane(s.terms.ambient, 0), lane(s.terms.diffuse, 0), lane(s.terms.specular, 0)};
+  sample.triangle = s.triangle[0];
+  sample.barycentric = lane(s.barycentric, 0);
+  sample.moved = s.moved & 1u, sample.unresolved = s.unresolved & 1u, sample.outside = s.outside & 1u, sample.leak = s.leak & 1u;
   return sample;
 }
 
@@ -588,19 +604,14 @@ std::size_t Reference::trace() const {
   m.arena->execute([&] {
     tbb::parallel_for(tbb::blocked_range2d<int>(rect.y0, rect.y1, 32, rect.x0, rect.x1, 32), [&](const auto& r) {
       std::size_t& n = hits.local();
-      for (int by = r.rows().begin(); by < r.rows().end(); by += 4)
-        for (int bx = r.cols().begin(); bx < r.cols().end(); bx += 4) {
+      for (int by = r.rows().begin(); by < r.rows().end(); by += kPacketHeight)
+        for (int bx = r.cols().begin(); bx < r.cols().end(); bx += kPacketWidth) {
           RayPacket p;
           m.fillPacket(p, rays, bx, by, r.cols().end(), r.rows().end(), rect);
           PrimaryHit out[RayPacket::kSize];
-          if (m.options.packets) {
-            m.embree->trace(p, out);
-          } else {
-            for (int k = 0; k < RayPacket::kSize; ++k)
-              if (p.active[k]) m.embree->traceSingle(p.origin, p.direction[k], p.tMin, p.tMax, out[k]);
-          }
+          m.traceFrom(p, out);
           for (int k = 0; k < RayPacket::kSize; ++k)
-            n += p.active[k] && (out[k].triangleObject != kNoObject || out[k].analyticObject != kNoObject);
+            n += (p.active >> k) & 1u && (out[k].triangleObject != kNoObject || out[k].analyticObject != kNoObject);
         }
     });
   });

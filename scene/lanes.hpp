@@ -121,10 +121,12 @@ inline Lanes<float> powLanes(Lanes<float> x, float n) {
   return q * F((i + 127) << 23);
 }
 
-// x^n per lane in double: libmvec's pow where the compiler vectorizes the loop.
+// x^n per lane in double: libmvec's pow where the compiler vectorizes the loop. simdlen asks for
+// its kLanes-wide variant where the target has one (AVX-512), which GCC would otherwise call
+// twice at half width: the exact sphere's reference frame, median of 15, 79.1 -> 73.8 ms.
 inline Lanes<double> powLanes(Lanes<double> x, double n) {
   Lanes<double> r{};
-#pragma omp simd
+#pragma omp simd simdlen(kLanes)
   for (int i = 0; i < kLanes; ++i) r[i] = pow(x[i], n);
   return r;
 }
@@ -151,6 +153,13 @@ unsigned laneBits(M mask) {
 template <typename M>
 bool anyLane(M mask) {
   return laneBits(mask) != 0;
+}
+// laneBits' inverse: the mask whose lane i is set where bit i of `bits` is.
+template <typename T>
+LaneMask<T> maskOfBits(unsigned bits) {
+  static_assert(kLanes == 8);
+  constexpr LaneMask<T> bit = {1, 2, 4, 8, 16, 32, 64, 128};
+  return (bit & static_cast<std::remove_cvref_t<decltype(bit[0])>>(bits)) != 0;
 }
 
 // Writes eight RGBA pixels, interleaved, to 32-byte-aligned `out`, with non-temporal stores where
