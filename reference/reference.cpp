@@ -172,13 +172,14 @@ struct Reference::Impl {
   // every hit recomputed in double, then lit in double.
   template <typename Kernel, typename HitOf>
   void shade(const HitOf& hitOf, int count, SampleLanes& s) const;
-  // Lane k's surface where Embree's hit is a mesh's: the hit refined in double, its position,
-  // normal and, for flat and gouraud, its lighting terms. Returns false, setting nothing, where
-  // the nearest hit is an analytic shape's, whose surface analyticSurfaces() computes for all
-  // such lanes at once.
-  bool meshSurface(const PrimaryHit& hit, int k, SampleLanes& s) const;
+  // The surfaces of the lanes `mesh` (bits), whose Embree hit is a mesh's: each hit refined in
+  // double, its position, normal and, for flat and gouraud, its lighting terms. Returns the
+  // lanes it leaves alone because an analytic shape is nearer, whose surfaces
+  // analyticSurfaces() computes.
+  template <typename HitOf>
+  std::uint32_t meshSurfaces(const HitOf& hitOf, std::uint32_t mesh, SampleLanes& s) const;
   void analyticSurfaces(SampleLanes& s) const;
-  // Whether meshSurface leaves the lighting to light(): exact and phong light every hit.
+  // Whether meshSurfaces leaves the lighting to light(): exact and phong light every hit.
   bool lightsPerPixel() const { return options.surface == Surface::Exact || options.surface == Surface::Phong; }
   template <typename Kernel>
   void light(SampleLanes& s) const;
@@ -298,64 +299,98 @@ PixelRect Reference::Impl::screenRect() const {
 
 template <typename Kernel, typename HitOf>
 void Reference::Impl::shade(const HitOf& hitOf, int count, SampleLanes& s) const {
+  std::uint32_t mesh = 0;
   for (int k = 0; k < count; ++k) {
     const PrimaryHit& h = hitOf(k);
-    if (h.triangleObject == kNoObject && h.analyticObject == kNoObject) continue;
-    s.hit |= 1u << k;
-    if (h.triangleObject != kNoObject && meshSurface(h, k, s)) continue;
-    s.analytic |= 1u << k;
-    s.object[k] = h.analyticObject;
-    s.t[k] = h.analyticT;
+    s.hit |= unsigned(h.triangleObject != kNoObject || h.analyticObject != kNoObject) << k;
+    mesh |= unsigned(h.triangleObject != kNoObject) << k;
+  }
+  s.analytic = s.hit & ~mesh;
+  if (mesh != 0) s.analytic |= meshSurfaces(hitOf, mesh, s);
+  for (std::uint32_t rest = s.analytic; rest != 0; rest &= rest - 1) {
+    const int k = std::countr_zero(rest);
+    s.object[k] = hitOf(k).analyticObject;
+    s.t[k] = hitOf(k).analyticT;
     s.triangle[k] = 0;
   }
   if (s.analytic != 0) analyticSurfaces(s);
   if (lightsPerPixel() && s.hit != 0) light<Kernel>(s);
 }
 
-bool Reference::Impl::meshSurface(const PrimaryHit& h, int k, SampleLanes& s) const {
-  const glm::dvec3 eye = scene.camera.position, d = lane(s.D, k);
-  const Ray ray{eye, d};
-  const double tMin = scene.camera.near;
-
-  const ObjectData& o = objects[h.triangleObject];
-  const MeshHit mh = refineHit(o, h.triangle, ray, tMin, options.refine);
-  if (h.analyticObject != kNoObject && !(mh.hit.t < h.analyticT)) return false;
-  s.object[k] = h.triangleObject;
-  const glm::uvec3 tri = o.mesh.triangles[mh.triangle];
-  const glm::dvec3& b = mh.hit.barycentric;
-  s.t[k] = mh.hit.t;
-  setLane(s.P, k, eye + mh.hit.t * d);
-  s.triangle[k] = mh.triangle;
-  setLane(s.barycentric, k, b);
-  const glm::dvec3 a = corner(o.mesh, mh.triangle, 0);
-  const glm::dvec3 faceNormal = glm::cross(corner(o.mesh, mh.triangle, 1) - a, corner(o.mesh, mh.triangle, 2) - a);
-  s.moved |= unsigned(mh.moved) << k;
-  s.unresolved |= unsigned(mh.unresolved) << k;
-  s.outside |= unsigned(!mh.hit.inside()) << k;
-  s.leak |= unsigned(o.mesh.closed && glm::dot(faceNormal, d) > 0) << k;
-  const glm::dvec3 interpolatedNormal =
-      glm::normalize(b.x * glm::dvec3(o.mesh.normals[tri.x]) + b.y * glm::dvec3(o.mesh.normals[tri.y]) +
-                     b.z * glm::dvec3(o.mesh.normals[tri.z]));
-  const auto setTerms = [&](const LightingTerms<double>& t) {
-    setLane(s.terms.ambient, k, t.ambient), setLane(s.terms.diffuse, k, t.diffuse), setLane(s.terms.specular, k, t.specular);
+template <typename HitOf>
+std::uint32_t Reference::Impl::meshSurfaces(const HitOf& hitOf, std::uint32_t mesh, SampleLanes& s) const {
+  // Embree's triangles, intersected in double kLanes at a time; the rare hit on or across an edge
+  // of its triangle goes through refineHit's search of the neighbours, one lane at a time.
+  const glm::dvec3 eye = scene.camera.position;
+  DVec3L A{}, B{}, C{}, NA{}, NB{}, NC{};  // corners and their normals; lanes not in `mesh` stay 0
+  std::uint32_t closed = 0;
+  const auto gather = [&](int k, const scene::Mesh& m, std::uint32_t triangle) {
+    const glm::uvec3 tri = m.triangles[triangle];
+    s.triangle[k] = triangle;
+    setLane(A, k, m.positions[tri.x]), setLane(B, k, m.positions[tri.y]), setLane(C, k, m.positions[tri.z]);
+    setLane(NA, k, m.normals[tri.x]), setLane(NB, k, m.normals[tri.y]), setLane(NC, k, m.normals[tri.z]);
   };
-  switch (options.surface) {
-    case Surface::Flat:
-      setTerms(o.faceTerms[mh.triangle]);
-      setLane(s.N, k, glm::length(faceNormal) > 0 ? glm::normalize(faceNormal) : glm::dvec3(0));
-      break;
-    case Surface::Gouraud: {
-      // The barycentrics of a ray hit are perspective-correct by construction.
-      const LightingTerms<double>&t0 = o.vertexTerms[tri.x], &t1 = o.vertexTerms[tri.y], &t2 = o.vertexTerms[tri.z];
-      setTerms({b.x * t0.ambient + b.y * t1.ambient + b.z * t2.ambient, b.x * t0.diffuse + b.y * t1.diffuse + b.z * t2.diffuse,
-                b.x * t0.specular + b.y * t1.specular + b.z * t2.specular});
-      setLane(s.N, k, interpolatedNormal);
-      break;
-    }
-    default:  // phong, and meshes under exact: the interpolated normal, renormalized (lit by light())
-      setLane(s.N, k, interpolatedNormal);
+  for (std::uint32_t rest = mesh; rest != 0; rest &= rest - 1) {
+    const int k = std::countr_zero(rest);
+    const PrimaryHit& h = hitOf(k);
+    s.object[k] = h.triangleObject;
+    closed |= unsigned(objects[h.triangleObject].mesh.closed) << k;
+    gather(k, objects[h.triangleObject].mesh, h.triangle);
   }
-  return true;
+  TriangleHitLanes hit = intersectTriangleLanes(eye, s.D, A, B, C);
+  std::uint32_t inside = scene::laneBits(hit.inside());
+  if (options.refine)
+    for (std::uint32_t rest = mesh & ~scene::laneBits(hit.strictlyInside()); rest != 0; rest &= rest - 1) {
+      const int k = std::countr_zero(rest);
+      const ObjectData& o = objects[s.object[k]];
+      const MeshHit mh = refineHit(o, s.triangle[k], Ray{eye, lane(s.D, k)}, scene.camera.near, true);
+      hit.t[k] = mh.hit.t;
+      setLane(hit.barycentric, k, mh.hit.barycentric);
+      inside = (inside & ~(1u << k)) | unsigned(mh.hit.inside()) << k;
+      s.moved |= unsigned(mh.moved) << k;
+      s.unresolved |= unsigned(mh.unresolved) << k;
+      if (mh.moved) gather(k, o.mesh, mh.triangle);
+    }
+  // Lanes where an analytic shape is nearer are left to analyticSurfaces().
+  std::uint32_t nearer = 0;
+  for (std::uint32_t rest = mesh; rest != 0; rest &= rest - 1) {
+    const int k = std::countr_zero(rest);
+    const PrimaryHit& h = hitOf(k);
+    nearer |= unsigned(h.analyticObject != kNoObject && !(hit.t[k] < h.analyticT)) << k;
+  }
+  mesh &= ~nearer;
+
+  const DVec3L faceNormal = cross(B - A, C - A);
+  const DVec3L& b = hit.barycentric;
+  s.outside |= mesh & ~inside;
+  s.leak |= mesh & closed & scene::laneBits(dot(faceNormal, s.D) > 0);
+  const scene::LaneMask<double> lanes = scene::maskOfBits<double>(mesh);
+  s.t = lanes ? hit.t : s.t;
+  s.P = select<double>(lanes, scene::splat(eye) + s.D * hit.t, s.P);
+  s.barycentric = select<double>(lanes, b, s.barycentric);
+  if (options.surface == Surface::Flat) {
+    const DLanes length = scene::sqrtLanes(dot(faceNormal, faceNormal));  // glm::length
+    s.N = select<double>(lanes & (length > 0), normalize(faceNormal), s.N);
+  } else {
+    // Phong, and meshes under exact: the interpolated normal, renormalized (lit by light()).
+    s.N = select<double>(lanes, normalize((NA * b.x + NB * b.y) + NC * b.z), s.N);
+  }
+  for (std::uint32_t rest = options.surface == Surface::Flat || options.surface == Surface::Gouraud ? mesh : 0; rest != 0;
+       rest &= rest - 1) {
+    const int k = std::countr_zero(rest);
+    const ObjectData& o = objects[s.object[k]];
+    LightingTerms<double> t = o.faceTerms.empty() ? LightingTerms<double>{} : o.faceTerms[s.triangle[k]];
+    if (options.surface == Surface::Gouraud) {
+      // The barycentrics of a ray hit are perspective-correct by construction.
+      const glm::uvec3 tri = o.mesh.triangles[s.triangle[k]];
+      const LightingTerms<double>&t0 = o.vertexTerms[tri.x], &t1 = o.vertexTerms[tri.y], &t2 = o.vertexTerms[tri.z];
+      const glm::dvec3 w = lane(b, k);
+      t = {w.x * t0.ambient + w.y * t1.ambient + w.z * t2.ambient, w.x * t0.diffuse + w.y * t1.diffuse + w.z * t2.diffuse,
+           w.x * t0.specular + w.y * t1.specular + w.z * t2.specular};
+    }
+    setLane(s.terms.ambient, k, t.ambient), setLane(s.terms.diffuse, k, t.diffuse), setLane(s.terms.specular, k, t.specular);
+  }
+  return nearer;
 }
 
 void Reference::Impl::analyticSurfaces(SampleLanes& s) const {

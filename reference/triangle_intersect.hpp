@@ -34,4 +34,37 @@ inline TriangleHit intersectTriangle(const Ray& ray, const glm::dvec3& a, const 
   return h;
 }
 
+// intersectTriangle for kLanes rays from one origin, each against its own triangle, with the same
+// operations lane by lane: lane k is what intersectTriangle returns for ray k and triangle k.
+struct TriangleHitLanes {
+  scene::Lanes<double> t;
+  scene::Vec3L<double> barycentric;
+  scene::LaneMask<double> hit;
+
+  scene::LaneMask<double> strictlyInside() const {
+    return hit & (barycentric.x > 0) & (barycentric.y > 0) & (barycentric.z > 0);
+  }
+  scene::LaneMask<double> inside() const {
+    return hit & (barycentric.x >= 0) & (barycentric.y >= 0) & (barycentric.z >= 0);
+  }
+};
+
+inline TriangleHitLanes intersectTriangleLanes(const glm::dvec3& origin, const scene::Vec3L<double>& direction,
+                                               const scene::Vec3L<double>& a, const scene::Vec3L<double>& b,
+                                               const scene::Vec3L<double>& c) {
+  const scene::Vec3L<double> e1 = b - a, e2 = c - a;
+  const scene::Vec3L<double> p = cross(direction, e2);
+  const scene::Lanes<double> det = dot(e1, p);
+  const scene::Lanes<double> inv = 1.0 / det;
+  const scene::Vec3L<double> s = scene::splat(origin) - a;
+  const scene::Lanes<double> u = dot(s, p) * inv;
+  const scene::Vec3L<double> q = cross(s, e1);
+  const scene::Lanes<double> v = dot(direction, q) * inv;
+  // det != 0 and finite (det - det is 0 exactly for finite det, NaN otherwise); where it is not,
+  // t and the barycentrics are 0, as intersectTriangle leaves them.
+  const scene::LaneMask<double> hit = (det != 0) & (det - det == 0);
+  const scene::Lanes<double> none{};
+  return {hit ? dot(e2, q) * inv : none, scene::select<double>(hit, {(1.0 - u) - v, u, v}, {none, none, none}), hit};
+}
+
 }  // namespace valo::reference

@@ -219,6 +219,11 @@ template <typename T>
 Vec3L<T> operator/(const Vec3L<T>& a, Lanes<T> s) { return {a.x / s, a.y / s, a.z / s}; }
 template <typename T>
 Lanes<T> dot(const Vec3L<T>& a, const Vec3L<T>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+// glm::cross.
+template <typename T>
+Vec3L<T> cross(const Vec3L<T>& x, const Vec3L<T>& y) {
+  return {x.y * y.z - y.y * x.z, x.z * y.x - y.z * x.x, x.x * y.y - y.x * x.y};
+}
 // glm::normalize: x · inversesqrt(dot(x, x)), with inversesqrt = 1 / sqrt.
 template <typename T>
 Vec3L<T> normalize(const Vec3L<T>& v) { return v * (T(1) / sqrtLanes(dot(v, v))); }

@@ -33,6 +33,7 @@ gtest_discover_tests(valo_app_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(valo_reference_tests
   reference/analytic_intersect_test.cpp
+  reference/triangle_intersect_test.cpp
   reference/reference_test.cpp)
 target_compile_definitions(valo_reference_tests PRIVATE ${VALO_TEST_DEFINITIONS})
 target_link_libraries(valo_reference_tests PRIVATE valo::reference valo::scene valo::options GTest::gtest_main)
