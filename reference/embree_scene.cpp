@@ -76,16 +76,42 @@ void intersectCallback(const RTCIntersectFunctionNArguments* args) {
       }
     }
     const LaneHits found = g.shape.intersect(localOrigin, d, ctx->tMin, tMax);
-    for (unsigned k = 0; k < unsigned(scene::kLanes); ++k) {
-      if (!((active >> k) & 1u) || !found.hit[k]) continue;
-      const unsigned i = first + k, lane = lanes[k];
-      const double t = found.t[k];
-      ctx->analyticTMax[lane] = t;
-      ctx->hits[lane].analyticObject = args->geomID;
-      ctx->hits[lane].analyticT = t;
-      // Tell Embree, rounding up so that no candidate nearer in double is culled by float rounding:
-      // t > tMin > 0, and the next float above a positive one is its bit pattern plus one.
-      RTCRayN_tfar(rays, args->N, i) = std::bit_cast<float>(std::bit_cast<std::uint32_t>(float(t)) + 1u);
+    const std::uint32_t hitLanes = active & scene::laneBits(found.hit);
+    if (hitLanes == 0) continue;
+    for (std::uint32_t rest = hitLanes; rest != 0; rest &= rest - 1) {
+      const int k = std::countr_zero(rest);
+      ctx->hits[lanes[k]].analyticObject = args->geomID;
+      ctx->hits[lanes[k]].analyticT = found.t[k];
+    }
+    // Tell Embree, rounding up so that no candidate nearer in double is culled by float rounding:
+    // t > tMin > 0, and the next float above a positive one is its bit pattern plus one.
+    using Bits = scene::LaneMask<float>;
+    const Bits tfar = Bits(__builtin_convertvector(found.t, scene::Lanes<float>)) + 1;
+    if (inOrder) {  // the call's rays first .. first + kLanes - 1 lie side by side in every array
+      const auto update = [](auto* at, auto value, auto mask) {
+        decltype(value) v;
+        std::memcpy(&v, at, sizeof v);
+        v = mask ? value : v;
+        std::memcpy(at, &v, sizeof v);
+      };
+      const Bits mask = scene::maskOfBits<float>(hitLanes), none{};
+      update(ctx->analyticTMax + first, found.t, scene::maskOfBits<double>(hitLanes));
+      update(&RTCRayN_tfar(rays, args->N, first), tfar, mask);
+      update(&RTCHitN_geomID(hits, args->N, first), none + int(args->geomID), mask);
+      update(&RTCHitN_primID(hits, args->N, first), none, mask);
+      update(&RTCHitN_u(hits, args->N, first), none, mask);
+      update(&RTCHitN_v(hits, args->N, first), none, mask);
+      update(&RTCHitN_Ng_x(hits, args->N, first), none, mask);
+      update(&RTCHitN_Ng_y(hits, args->N, first), none, mask);
+      update(&RTCHitN_Ng_z(hits, args->N, first), Bits(scene::broadcast(1.0f)), mask);
+      update(&RTCHitN_instID(hits, args->N, first, 0), none + int(args->context->instID[0]), mask);
+      continue;
+    }
+    for (std::uint32_t rest = hitLanes; rest != 0; rest &= rest - 1) {
+      const int k = std::countr_zero(rest);
+      const unsigned i = first + k;
+      ctx->analyticTMax[lanes[k]] = found.t[k];
+      RTCRayN_tfar(rays, args->N, i) = std::bit_cast<float>(tfar[k]);
       RTCHitN_geomID(hits, args->N, i) = args->geomID;
       RTCHitN_primID(hits, args->N, i) = 0;
       RTCHitN_u(hits, args->N, i) = 0;

@@ -465,10 +465,9 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
                  x % kPacketWidth;
         };
         // Hit stage for this tile: Embree over 4x4-pixel packets, pixels outside the geometry's
-        // screen bounds left inactive (a tile wholly outside casts nothing).
+        // screen bounds left inactive (a tile wholly outside casts nothing, and is background).
         const auto hitStart = Clock::now();
         const bool cast = tx0 < rect.x1 && rect.x0 < tx1 && ty0 < rect.y1 && rect.y0 < ty1;
-        if (!cast) std::fill(std::begin(hits), std::end(hits), PrimaryHit{});
         PrimaryHit* out = hits;
         for (int by = ty0; cast && by < ty1; by += kPacketHeight)
           for (int bx = tx0; bx < tx1; bx += kPacketWidth, out += RayPacket::kSize) {
@@ -487,8 +486,10 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
           for (int x0 = tx0; x0 < tx1; x0 += kLanes) {
             const int count = std::min(kLanes, tx1 - x0);
             SampleLanes s;
-            s.D = throughPixels(rays, double(x0) + column, scene::broadcast(double(y) + 0.5));
-            shade<Kernel>([&](int k) -> const PrimaryHit& { return hits[hitIndex(x0 - tx0 + k, y - ty0)]; }, count, s);
+            if (cast) {
+              s.D = throughPixels(rays, double(x0) + column, scene::broadcast(double(y) + 0.5));
+              shade<Kernel>([&](int k) -> const PrimaryHit& { return hits[hitIndex(x0 - tx0 + k, y - ty0)]; }, count, s);
+            }
             n.hits += std::popcount(s.hit);
             n.moved += std::popcount(s.moved);
             n.unresolved += std::popcount(s.unresolved);
