@@ -585,14 +585,17 @@ void Reference::Impl::fillPacket(RayPacket& p, const scene::Camera::PrimaryRays&
   p.tMin = scene.camera.near;
   p.tMax = scene.camera.far;
   p.active = 0;
+  // The pixels of vector v: lane k is pixel v * kLanes + k of the block, row by row.
+  static_assert(kPacketWidth == 4 && kLanes == 8);
+  constexpr DLanes column = {0, 1, 2, 3, 0, 1, 2, 3}, row = {0, 0, 0, 0, 1, 1, 1, 1};
+  constexpr double rowsPerVector = kLanes / kPacketWidth;
+  // A pixel is cast where it is in the tile and inside the geometry's screen bounds.
+  const double x0 = std::max(rect.x0, bx), x1 = std::min(rect.x1, xEnd);
+  const double y0 = std::max(rect.y0, by), y1 = std::min(rect.y1, yEnd);
   for (int v = 0; v < RayPacket::kVectors; ++v) {
-    DLanes column, row;
-    for (int k = 0; k < kLanes; ++k) column[k] = (v * kLanes + k) % kPacketWidth, row[k] = (v * kLanes + k) / kPacketWidth;
-    p.direction[v] = throughPixels(rays, (double(bx) + column) + 0.5, (double(by) + row) + 0.5);
-    for (int k = 0; k < kLanes; ++k) {
-      const int x = bx + int(column[k]), y = by + int(row[k]);
-      p.active |= unsigned(x < xEnd && y < yEnd && rect.contains(x, y)) << (v * kLanes + k);
-    }
+    const DLanes x = double(bx) + column, y = (double(by) + v * rowsPerVector) + row;
+    p.direction[v] = throughPixels(rays, x + 0.5, y + 0.5);
+    p.active |= scene::laneBits(x >= x0 && x < x1 && y >= y0 && y < y1) << (v * kLanes);
   }
 }
 
