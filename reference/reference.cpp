@@ -359,6 +359,7 @@ std::uint32_t Reference::Impl::meshSurfaces(const HitOf& hitOf, std::uint32_t me
     nearer |= unsigned(h.analyticObject != kNoObject && !(hit.t[k] < h.analyticT)) << k;
   }
   mesh &= ~nearer;
+  s.moved &= mesh, s.unresolved &= mesh;  // counted for the hits shaded
 
   const DVec3L faceNormal = cross(B - A, C - A);
   const DVec3L& b = hit.barycentric;
