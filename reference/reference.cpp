@@ -111,10 +111,10 @@ std::uint32_t lanesOfObject(const std::uint32_t* object, std::uint32_t among) {
   return lanes;
 }
 
-MeshHit refineHit(const ObjectData& o, std::uint32_t triangle, const Ray& ray, double tMin, bool refine) {
+// `hit`: the double ray's hit on Embree's triangle, which is not strictly inside it.
+MeshHit refineHit(const ObjectData& o, std::uint32_t triangle, const TriangleHit& hit, const Ray& ray, double tMin) {
   const auto at = [&](std::uint32_t t) { return intersectTriangle(ray, corner(o.mesh, t, 0), corner(o.mesh, t, 1), corner(o.mesh, t, 2)); };
-  MeshHit result{triangle, at(triangle)};
-  if (!refine || result.hit.strictlyInside()) return result;
+  MeshHit result{triangle, hit};
   // Embree's float hit lies on or across an edge of its triangle: the double hit belongs to the
   // nearest triangle around its corners that contains it (the smallest index on an exact tie, so
   // the choice does not depend on Embree's traversal order).
@@ -343,7 +343,8 @@ std::uint32_t Reference::Impl::meshSurfaces(const HitOf& hitOf, std::uint32_t me
     for (std::uint32_t rest = mesh & ~scene::laneBits(hit.strictlyInside()); rest != 0; rest &= rest - 1) {
       const int k = std::countr_zero(rest);
       const ObjectData& o = objects[s.object[k]];
-      const MeshHit mh = refineHit(o, s.triangle[k], Ray{eye, lane(s.D, k)}, scene.camera.near, true);
+      const TriangleHit onEmbrees{hit.t[k], lane(hit.barycentric, k), hit.hit[k] != 0};
+      const MeshHit mh = refineHit(o, s.triangle[k], onEmbrees, Ray{eye, lane(s.D, k)}, scene.camera.near);
       hit.t[k] = mh.hit.t;
       setLane(hit.barycentric, k, mh.hit.barycentric);
       inside = (inside & ~(1u << k)) | unsigned(mh.hit.inside()) << k;
