@@ -90,18 +90,26 @@ int firstFiniteAt(float value, const float* delta, const float* ref, const float
   return -1;
 }
 
+// How many of n values are above `threshold`, eight at a time. A pass of its own over values
+// in L1, once per threshold: counted inside the loops below, the counts of an unknown number of
+// thresholds lived in memory and took a third of their time.
+std::size_t countAbove(const float* values, int n, float threshold) {
+  I8 above = {};
+  int i = 0;
+  for (; i + 8 <= n; i += 8) above -= load8(values + i) > threshold;
+  std::size_t count = std::size_t(sumLanes(above));
+  for (; i < n; ++i) count += values[i] > threshold;
+  return count;
+}
+
 // Adds a run of n values of one channel and one mask to `s`; writes |Δ| (0 where non-finite) to
 // `delta` and raises `pixelMax` (pooled channels) to it, +Inf where non-finite.
 // Returns how many of the values are not zero (non-finite ones included).
-// `over` is scratch space of one count per threshold.
 std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_t index, int channel,
-                          const std::vector<double>& thresholds, Sums& s, float* delta, float* pixelMax,
-                          std::vector<I8>& over) {
-  const std::size_t nt = thresholds.size();
+                          const std::vector<double>& thresholds, Sums& s, float* delta, float* pixelMax) {
   D8 abs = {}, sq = {}, rel = {}, smape = {};
   I8 nonfinite = {}, zeros = {};
   F8 peak = {}, max = F8{} - 1.0f;
-  over.assign(nt, I8{});
   const float inf = std::numeric_limits<float>::infinity();
   int i = 0;
   for (; i + 8 <= n; i += 8) {
@@ -131,7 +139,6 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
     max = d > max ? d : max;
     nonfinite -= ~fin;
     zeros -= fin & (d == 0.0f);
-    for (std::size_t k = 0; k < nt; ++k) over[k] -= ~fin | (d > float(thresholds[k]));
     store8(delta + i, d);
     if (pixelMax) {
       const F8 pd = fin ? d : F8{} + inf;
@@ -154,11 +161,10 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
     tailMax = std::max(tailMax, d);
     s.nonfinite += !fin;
     s.zeros += fin && d == 0.0f;
-    for (std::size_t k = 0; k < nt; ++k) s.over[k] += !fin || d > float(thresholds[k]);
     delta[i] = d;
     if (pixelMax) pixelMax[i] = std::max(pixelMax[i], fin ? d : inf);
   }
-  const std::size_t zerosBefore = s.zeros;
+  const std::size_t zerosBefore = s.zeros, nonfiniteBefore = s.nonfinite;
   s.values += std::size_t(n);
   s.abs += sumLanes(abs) + tailAbs;
   s.sq += sumLanes(sq) + tailSq;
@@ -166,7 +172,12 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
   s.smape += sumLanes(smape) + tailSmape;
   s.nonfinite += std::size_t(sumLanes(nonfinite));
   s.zeros += std::size_t(sumLanes(zeros));
-  for (std::size_t k = 0; k < nt; ++k) s.over[k] += std::size_t(sumLanes(over[k]));
+  // Non-finite values count as over every threshold; their |Δ| is stored as 0, which is above
+  // a negative threshold only.
+  for (std::size_t k = 0; k < thresholds.size(); ++k) {
+    const float threshold = float(thresholds[k]);
+    s.over[k] += countAbove(delta, n, threshold) + (threshold < 0.0f ? 0 : s.nonfinite - nonfiniteBefore);
+  }
   float runPeak = tailPeak, runMax = tailMax;
   for (int l = 0; l < 8; ++l) runPeak = std::max(runPeak, peak[l]), runMax = std::max(runMax, max[l]);
   s.peak = std::max(s.peak, runPeak);
@@ -180,22 +191,9 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
 
 // Per pixel of a run, from the largest |Δ| of R, G, B (+Inf where non-finite): the pooled
 // over-threshold counts and the non-finite pixels.
-void countPixels(const float* pixelMax, int n, const std::vector<double>& thresholds, Sums& pooled,
-                 std::vector<I8>& over) {
-  I8 inf = {};
-  over.assign(thresholds.size(), I8{});
-  int i = 0;
-  for (; i + 8 <= n; i += 8) {
-    const F8 d = load8(pixelMax + i);
-    inf -= d == std::numeric_limits<float>::infinity();
-    for (std::size_t k = 0; k < thresholds.size(); ++k) over[k] -= d > float(thresholds[k]);
-  }
-  for (; i < n; ++i) {
-    pooled.nonfinitePixels += std::isinf(pixelMax[i]);
-    for (std::size_t k = 0; k < thresholds.size(); ++k) pooled.over[k] += pixelMax[i] > float(thresholds[k]);
-  }
-  pooled.nonfinitePixels += std::size_t(sumLanes(inf));
-  for (std::size_t k = 0; k < thresholds.size(); ++k) pooled.over[k] += std::size_t(sumLanes(over[k]));
+void countPixels(const float* pixelMax, int n, const std::vector<double>& thresholds, Sums& pooled) {
+  pooled.nonfinitePixels += countAbove(pixelMax, n, std::numeric_limits<float>::max());
+  for (std::size_t k = 0; k < thresholds.size(); ++k) pooled.over[k] += countAbove(pixelMax, n, float(thresholds[k]));
 }
 
 std::uint32_t bitsOf(float magnitude) { return std::bit_cast<std::uint32_t>(magnitude); }
@@ -237,7 +235,6 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
     std::array<std::vector<float>, kChannels> delta;
     for (std::vector<float>& d : delta) d.resize(std::size_t(w));
     std::vector<float> pixelMax(static_cast<std::size_t>(w));
-    std::vector<I8> over;
     const int y0 = int(b) * kBlockRows, y1 = std::min(h, y0 + kBlockRows);
     for (int y = y0; y < y1; ++y) {
       const std::size_t row = std::size_t(y) * w;
@@ -247,7 +244,7 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
         std::size_t nonzero = 0;
         for (int c = 0; c < kChannels; ++c)
           nonzero += accumulateRun(plane[0][c] + row + x0, plane[1][c] + row + x0, n, row + x0, c, thresholds,
-                                   block[m][c], delta[std::size_t(c)].data(), c < 3 ? pixelMax.data() : nullptr, over);
+                                   block[m][c], delta[std::size_t(c)].data(), c < 3 ? pixelMax.data() : nullptr);
         if (nonzero == 0) return;  // a run of agreeing pixels (the background, mostly)
         // The four channels' histograms, counted together. Zeros (and non-finite values, stored
         // as 0) are counted apart: they add 0 to bin 0.
@@ -258,7 +255,7 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
             const std::uint32_t bits = bitsOf(delta[c][std::size_t(i)]);
             bins[c][bits >> 16] += bits != 0;
           }
-        countPixels(pixelMax.data(), n, thresholds, block[m][kPooled], over);
+        countPixels(pixelMax.data(), n, thresholds, block[m][kPooled]);
       });
     }
   });
