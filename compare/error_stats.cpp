@@ -27,6 +27,7 @@ struct Sums {
   std::size_t values = 0, nonfinite = 0, zeros = 0, nonfinitePixels = 0;
   double abs = 0, sq = 0, rel = 0, smape = 0;
   float peak = 0;
+  float low = std::numeric_limits<float>::infinity();  // the smallest finite |Δ| above 0
   float max = -1;
   std::size_t maxIndex = 0;
   int maxChannel = 0;
@@ -43,6 +44,7 @@ struct Sums {
     values += o.values, nonfinite += o.nonfinite, zeros += o.zeros, nonfinitePixels += o.nonfinitePixels;
     abs += o.abs, sq += o.sq, rel += o.rel, smape += o.smape;
     peak = std::max(peak, o.peak);
+    low = std::min(low, o.low);
     if (o.max >= 0) offerMax(o.max, o.maxIndex, o.maxChannel, o.maxRef, o.maxTest);
     over.resize(std::max(over.size(), o.over.size()));
     for (std::size_t t = 0; t < o.over.size(); ++t) over[t] += o.over[t];
@@ -109,8 +111,8 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
                           const std::vector<double>& thresholds, Sums& s, float* delta, float* pixelMax) {
   D8 abs = {}, sq = {}, rel = {}, smape = {};
   I8 nonfinite = {}, zeros = {};
-  F8 peak = {}, max = F8{} - 1.0f;
   const float inf = std::numeric_limits<float>::infinity();
+  F8 peak = {}, max = F8{} - 1.0f, low = F8{} + inf;
   int i = 0;
   for (; i + 8 <= n; i += 8) {
     const F8 r0 = load8(ref + i), t0 = load8(test + i);
@@ -137,6 +139,7 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
     const F8 larger = ar > at ? ar : at;
     peak = larger > peak ? larger : peak;
     max = d > max ? d : max;
+    low = d > 0.0f && d < low ? d : low;  // non-finite values' d is 0
     nonfinite -= ~fin;
     zeros -= fin & (d == 0.0f);
     store8(delta + i, d);
@@ -148,7 +151,7 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
     }
   }
   double tailAbs = 0, tailSq = 0, tailRel = 0, tailSmape = 0;
-  float tailPeak = 0, tailMax = -1;
+  float tailPeak = 0, tailMax = -1, tailLow = inf;
   for (; i < n; ++i) {
     const bool fin = std::isfinite(ref[i]) && std::isfinite(test[i]);
     const float r = fin ? ref[i] : 0.0f, t = fin ? test[i] : 0.0f;
@@ -159,6 +162,7 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
     if (den > 0.0f) tailSmape += 2.0f * d / den;
     tailPeak = std::max(tailPeak, std::max(std::fabs(r), std::fabs(t)));
     tailMax = std::max(tailMax, d);
+    if (d > 0.0f) tailLow = std::min(tailLow, d);
     s.nonfinite += !fin;
     s.zeros += fin && d == 0.0f;
     delta[i] = d;
@@ -179,8 +183,10 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
     s.over[k] += countAbove(delta, n, threshold) + (threshold < 0.0f ? 0 : s.nonfinite - nonfiniteBefore);
   }
   float runPeak = tailPeak, runMax = tailMax;
-  for (int l = 0; l < 8; ++l) runPeak = std::max(runPeak, peak[l]), runMax = std::max(runMax, max[l]);
+  for (int l = 0; l < 8; ++l)
+    runPeak = std::max(runPeak, peak[l]), runMax = std::max(runMax, max[l]), s.low = std::min(s.low, low[l]);
   s.peak = std::max(s.peak, runPeak);
+  s.low = std::min(s.low, tailLow);
   // The first value holding the run's maximum, when it can be the channel's.
   if (runMax >= 0 && runMax >= s.max) {
     if (const int j = firstFiniteAt(runMax, delta, ref, test, n); j >= 0)
@@ -197,6 +203,17 @@ void countPixels(const float* pixelMax, int n, const std::vector<double>& thresh
 }
 
 std::uint32_t bitsOf(float magnitude) { return std::bit_cast<std::uint32_t>(magnitude); }
+
+// The bins a population's values above 0 fall in (inclusive; lo > hi where there are none): only
+// these are added and scanned, a few thousand of the 32768.
+struct BinRange {
+  std::uint32_t lo = kBins, hi = 0;
+  static BinRange of(const Sums& s) {
+    if (!(s.low <= s.max)) return {};
+    return {bitsOf(s.low) >> 16, bitsOf(s.max) >> 16};
+  }
+  BinRange operator|(BinRange o) const { return {std::min(lo, o.lo), std::max(hi, o.hi)}; }
+};
 
 // Which (sub-mask, channel) populations a stat population is made of.
 std::vector<std::pair<int, int>> parts(Mask mask, int channel) {
@@ -278,7 +295,13 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
   if (local.empty()) local.local();
   Histogram& histogram = *local.begin();
   for (auto acc = std::next(local.begin()); acc != local.end(); ++acc)
-    for (std::size_t i = 0; i < kHistogramSize; ++i) histogram.counts[i] += acc->counts[i];
+    for (int m = 0; m < kSubMasks; ++m)
+      for (int c = 0; c < kChannels; ++c) {
+        const BinRange r = BinRange::of(sums[m][c]);
+        const std::uint32_t* from = acc->bins(m, c);
+        std::uint32_t* to = histogram.bins(m, c);
+        for (std::uint32_t bin = r.lo; bin <= r.hi; ++bin) to[bin] += from[bin];
+      }
   for (int m = 0; m < kSubMasks; ++m) {
     const Sums pixel = sums[m][kPooled];
     sums[m][kPooled] = Sums{};
@@ -352,13 +375,16 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
         ranks[i] = std::uint64_t(std::ceil(kPercentiles[i] / 100.0 * double(finite))) - 1;
       // The population's histogram: its members' added one member at a time (contiguous loads;
       // added bin by bin across the members, the compiler used gathers, slow on this machine).
-      std::fill(combined.begin(), combined.end(), 0);
+      BinRange range;
+      for (const auto& [m, ch] : members) range = range | BinRange::of(sums[m][ch]);
+      std::fill(combined.begin() + range.lo, combined.begin() + std::max(range.lo, range.hi + 1), 0);
       for (const auto& [m, ch] : members) {
         const std::uint32_t* counts = histogram.bins(m, ch);
-        for (int bin = 0; bin < kBins; ++bin) combined[std::size_t(bin)] += counts[bin];
+        for (std::uint32_t bin = range.lo; bin <= range.hi; ++bin) combined[bin] += counts[bin];
       }
-      for (std::uint32_t bin = 0; bin < kBins && next < ranks.size(); ++bin) {
-        std::uint64_t count = combined[bin];
+      // Bin 0, then the population's range.
+      for (std::uint32_t bin = 0; bin <= range.hi && next < ranks.size(); bin = bin == 0 ? std::max(range.lo, 1u) : bin + 1) {
+        std::uint64_t count = bin >= range.lo ? combined[bin] : 0;
         if (bin == 0) count += total.zeros;  // zeros are counted apart from the histogram
         while (next < ranks.size() && ranks[next] < below + count) {
           targets.push_back({mask, c, int(next), bin, ranks[next] - below});

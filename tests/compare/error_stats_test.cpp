@@ -27,7 +27,8 @@ struct Pair {
   ComparedImage ref, test;
 };
 
-// Generated pairs: random, gradients, HDR up to 100, NaN/Inf planted, and a coverage pattern.
+// Generated pairs: random, gradients, HDR up to 100, partly equal, and differences from 0 and
+// subnormal through 30 decades (kind 4); NaN/Inf are planted apart; a coverage pattern.
 Pair generate(int kind, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
@@ -41,7 +42,13 @@ Pair generate(int kind, unsigned seed) {
           case 0: r = u(rng), t = u(rng); break;
           case 1: r = float(x) / kW * float(c + 1) / 3, t = r + 0.01f * float(y) / kH; break;
           case 2: r = 100.0f * u(rng) * u(rng), t = r * (1.0f + 0.1f * (u(rng) - 0.5f)); break;
-          default: r = u(rng), t = u(rng) < 0.3f ? r : r + 0.05f * u(rng); break;
+          case 3: r = u(rng), t = u(rng) < 0.3f ? r : r + 0.05f * u(rng); break;
+          default: {
+            const float pick = u(rng);
+            if (pick < 0.2f) r = t = u(rng);
+            else if (pick < 0.4f) r = 0, t = float(1 + int(u(rng) * 1000)) * std::numeric_limits<float>::denorm_min();
+            else r = u(rng), t = r + std::pow(10.0f, -30.0f * u(rng));
+          }
         }
         a[p + c] = r, b[p + c] = t;
       }
@@ -123,9 +130,9 @@ float sortedPercentile(std::vector<float> v, double p) {
 }
 
 TEST(ErrorStats, PercentilesEqualSortBasedReferencePerMaskAndChannel) {
-  for (int kind = 0; kind < 4; ++kind) {
+  for (int kind = 0; kind < 5; ++kind) {
     Pair pair = generate(kind, 99u + unsigned(kind));
-    if (kind == 3) plantNonFinite(pair, false);
+    if (kind >= 3) plantNonFinite(pair, false);
     const ImagePair p(pair.ref, pair.test);
     const MaskedStats stats = errorStats(p, {0.01});
     for (Mask mask : kMasks)
@@ -180,6 +187,23 @@ TEST(ErrorStats, OverThresholdCountsPixelsAboveIt) {
   EXPECT_EQ(stats[int(Mask::All)][kPooled].over[0].pixels, over);
   EXPECT_EQ(stats[int(Mask::All)][1].over[0].pixels, overG);
   EXPECT_DOUBLE_EQ(stats[int(Mask::All)][kPooled].over[0].fraction, double(over) / double(p.pixels()));
+}
+
+TEST(ErrorStats, NonFiniteValuesAreOverEveryThreshold) {
+  Pair pair = generate(4, 21);
+  plantNonFinite(pair, false);
+  const ImagePair p(pair.ref, pair.test);
+  const std::vector<double> thresholds = {-1.0, 0.0, 1e-40, 0.02};
+  const MaskedStats stats = errorStats(p, thresholds);
+  for (int c = 0; c < 3; ++c)
+    for (std::size_t k = 0; k < thresholds.size(); ++k) {
+      std::size_t over = 0;
+      for (std::size_t i = 0; i < p.pixels(); ++i) {
+        const float r = p.plane(false, Channel(c))[i], t = p.plane(true, Channel(c))[i];
+        over += !std::isfinite(r) || !std::isfinite(t) || std::fabs(t - r) > float(thresholds[k]);
+      }
+      EXPECT_EQ(stats[int(Mask::All)][c].over[k].pixels, over) << "channel " << c << " threshold " << thresholds[k];
+    }
 }
 
 }  // namespace
