@@ -199,9 +199,7 @@ LaneHits PlacedShape::intersect(const glm::dvec3& localOrigin, const scene::Vec3
       *shape);
 }
 
-scene::Vec3L<double> normalAt(const scene::Sphere& s, const scene::Vec3L<double>& p) {
-  return normalize(p - scene::splat(s.center));
-}
+scene::Vec3L<double> normalAt(const scene::Sphere& s, const scene::Vec3L<double>& p) { return p - scene::splat(s.center); }
 
 scene::Vec3L<double> normalAt(const scene::Plane& plane, const scene::Vec3L<double>&) { return scene::splat(plane.normal); }
 
@@ -209,7 +207,7 @@ scene::Vec3L<double> normalAt(const scene::Torus& t, const scene::Vec3L<double>&
   // Away from the nearest point of the core circle.
   const scene::Vec3L<double> q = p - scene::splat(t.center), axis = scene::splat(t.axis);
   const scene::Vec3L<double> inPlane = q - axis * dot(q, axis);
-  return normalize(q - normalize(inPlane) * (Lanes{} + t.majorRadius));
+  return q - normalize(inPlane) * (Lanes{} + t.majorRadius);
 }
 
 scene::Bounds boundsOf(const scene::Sphere& s) { return {s.center - s.radius, s.center + s.radius}; }

@@ -34,7 +34,8 @@ LaneHits intersectLanes(const scene::Sphere& sphere, const glm::dvec3& origin, c
 LaneHits intersectLanes(const scene::Plane& plane, const glm::dvec3& origin, const scene::Vec3L<double>& direction,
                         double tMin, scene::Lanes<double> tMax);
 
-// The outward unit normal at kLanes points on the shape (the plane's is its `normal`).
+// The outward normal at kLanes points on the shape, of any length: the caller normalizes it once
+// it is in world space (which a normal's length does not change), so it is not normalized twice.
 scene::Vec3L<double> normalAt(const scene::Sphere& sphere, const scene::Vec3L<double>& p);
 scene::Vec3L<double> normalAt(const scene::Plane& plane, const scene::Vec3L<double>& p);
 scene::Vec3L<double> normalAt(const scene::Torus& torus, const scene::Vec3L<double>& p);
