@@ -1,5 +1,7 @@
 #include "reference/embree_scene.hpp"
 
+#include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -199,22 +201,21 @@ void EmbreeScene::trace(const RayPacket& p, PrimaryHit* hits) const {
     store(rh.ray.dir_y, p.direction[v].y);
     store(rh.ray.dir_z, p.direction[v].z);
   }
-  for (int k = 0; k < RayPacket::kSize; ++k) {
-    valid[k] = (p.active >> k) & 1u ? -1 : 0;
-    hits[k] = PrimaryHit{};
-    analyticTMax[k] = p.tMax;
-    rh.ray.org_x[k] = float(p.origin.x);
-    rh.ray.org_y[k] = float(p.origin.y);
-    rh.ray.org_z[k] = float(p.origin.z);
-    rh.ray.tnear[k] = float(p.tMin);
-    rh.ray.tfar[k] = float(p.tMax);
-    rh.ray.time[k] = 0;
-    rh.ray.mask[k] = ~0u;
-    rh.ray.id[k] = static_cast<unsigned>(k);
-    rh.ray.flags[k] = 0;
-    rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
-  }
+  // Whole arrays at a time, each a vector store or two (one field of every ray per iteration was
+  // 14 scalar stores per ray).
+  constexpr auto fill = [](auto* array, auto value) { std::fill_n(array, RayPacket::kSize, value); };
+  static constexpr std::array<PrimaryHit, RayPacket::kSize> kNoHits{};
+  std::copy(kNoHits.begin(), kNoHits.end(), hits);
+  for (int k = 0; k < RayPacket::kSize; ++k) valid[k] = -int((p.active >> k) & 1u);
+  fill(analyticTMax, p.tMax);
+  fill(rh.ray.org_x, float(p.origin.x)), fill(rh.ray.org_y, float(p.origin.y)), fill(rh.ray.org_z, float(p.origin.z));
+  fill(rh.ray.tnear, float(p.tMin)), fill(rh.ray.tfar, float(p.tMax));
+  fill(rh.ray.time, 0.0f);
+  fill(rh.ray.mask, ~0u);
+  for (int k = 0; k < RayPacket::kSize; ++k) rh.ray.id[k] = static_cast<unsigned>(k);
+  fill(rh.ray.flags, 0u);
+  fill(rh.hit.geomID, RTC_INVALID_GEOMETRY_ID);
+  fill(rh.hit.instID[0], RTC_INVALID_GEOMETRY_ID);
   TraceContext ctx{{}, p.origin, p.direction, p.tMin, hits, analyticTMax};
   rtcInitIntersectContext(&ctx.rtc);
   ctx.rtc.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // primary rays of a 4x4 pixel block
