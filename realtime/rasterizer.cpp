@@ -30,6 +30,10 @@ using Terms = LightingTerms<float>;
 double msSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
 
 constexpr int kTile = 64;               // screen tiles of 64 x 64 pixels
+// Setup tests triangles of up to this many candidate pixels for covering one of their centres;
+// at 1M triangles it covers none for 45% of them (a quarter of the triangles that reach setup).
+// Boxes of up to 6 (with 2 x 2 and 2 x 3, 22-24% empty) cost setup what they saved raster.
+constexpr int kSmallCandidates = 3;
 static_assert(kTile % kLanes == 0);
 struct I64s {
   std::int64_t x, y, z;
@@ -128,16 +132,19 @@ constexpr std::array<NarrowLayout, kLanes> kNarrowLayouts = [] {
   return layouts;
 }();
 
-// Whether a triangle covers one of n candidate pixel centres in a line from (x0, y0), a step of
-// (dx, dy) pixels apart: its edge functions there, with the raster stage's exact integers and
-// top-left rule, stepped by addition.
-bool coversACentre(const FixedPoint (&v)[3], int x0, int y0, int dx, int dy, int n) {
+// Whether a triangle covers one of the centres of its w x h candidate pixels from (x0, y0): its
+// edge functions there, with the raster stage's exact integers and top-left rule, stepped by
+// addition.
+bool coversACentre(const FixedPoint (&v)[3], int x0, int y0, int w, int h) {
   const Edge e[3] = {Edge::between(v[1], v[2]), Edge::between(v[2], v[0]), Edge::between(v[0], v[1])};
-  std::int64_t w[3], step[3];
-  for (int k = 0; k < 3; ++k)
-    w[k] = e[k].at(pixelCentre(x0), pixelCentre(y0)) + e[k].bias, step[k] = (e[k].A * dx + e[k].B * dy) * kSubpixel;
+  std::int64_t row[3];
+  for (int k = 0; k < 3; ++k) row[k] = e[k].at(pixelCentre(x0), pixelCentre(y0)) + e[k].bias;
   bool covered = false;
-  for (int i = 0; i < n; ++i, w[0] += step[0], w[1] += step[1], w[2] += step[2]) covered |= (w[0] | w[1] | w[2]) >= 0;
+  for (int y = 0; y < h; ++y, row[0] += e[0].B * kSubpixel, row[1] += e[1].B * kSubpixel, row[2] += e[2].B * kSubpixel) {
+    std::int64_t at[3] = {row[0], row[1], row[2]};
+    for (int x = 0; x < w; ++x, at[0] += e[0].A * kSubpixel, at[1] += e[1].A * kSubpixel, at[2] += e[2].A * kSubpixel)
+      covered |= (at[0] | at[1] | at[2]) >= 0;
+  }
   return covered;
 }
 
@@ -325,11 +332,9 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
     t.y0 = int(std::max<std::int64_t>(0, ceilDiv(minY - kSubpixel / 2, kSubpixel)));
     t.y1 = int(std::min<std::int64_t>(height - 1, floorDiv(maxY - kSubpixel / 2, kSubpixel)));
     if (t.x0 > t.x1 || t.y0 > t.y1) return ++chunk.frustumCulled, void();
-    // A triangle with one to three candidate centres in a line covers none of them 45% of the
-    // time at 1M triangles (a quarter of those set up): it is dropped before its plane equations
-    // and binning.
-    if (const int w = t.x1 - t.x0, h = t.y1 - t.y0; w + h < 3 && (w == 0 || h == 0) &&
-                                                     !coversACentre(t.v, t.x0, t.y0, w != 0, h != 0, w + h + 1))
+    // A small triangle that covers none of its candidate centres is dropped before its plane
+    // equations and binning.
+    if (const int w = t.x1 - t.x0 + 1, h = t.y1 - t.y0 + 1; w * h <= kSmallCandidates && !coversACentre(t.v, t.x0, t.y0, w, h))
       return ++chunk.frustumCulled, void();
     // Plane equations in double: lambda_i is the edge function opposite vertex i over twice the
     // area (of the unsnapped triangle), and window depth their combination.

@@ -64,12 +64,16 @@ TEST(Coverage, RandomTrianglesMatchTheExactRule) {
   std::mt19937 rng(1234);
   std::uniform_int_distribution<std::int64_t> coordinate(0, S * 256);
   std::uniform_int_distribution<int> lattice(0, 3);
+  std::uniform_int_distribution<std::int64_t> corner(0, (S - 3) * 256), within(0, 3 * 256);
   int mismatches = 0, covered = 0;
-  for (int n = 0; n < 3000 && mismatches < 5; ++n) {
+  // 3,000 triangles anywhere in the image, then 3,000 within 3 x 3 pixels: those cover a centre
+  // or two, or none, which setup decides itself for the smallest.
+  for (int n = 0; n < 6000 && mismatches < 5; ++n) {
     std::int64_t X[3], Y[3];
+    const std::int64_t x0 = corner(rng), y0 = corner(rng);
     for (int k = 0; k < 3; ++k) {
       // A quarter of the vertices on pixel-centre lattice lines, so edges pass exactly through centres.
-      X[k] = coordinate(rng), Y[k] = coordinate(rng);
+      X[k] = n < 3000 ? coordinate(rng) : x0 + within(rng), Y[k] = n < 3000 ? coordinate(rng) : y0 + within(rng);
       if (lattice(rng) == 0) X[k] = X[k] / 256 * 256 + 128;
       if (lattice(rng) == 0) Y[k] = Y[k] / 256 * 256 + 128;
     }
