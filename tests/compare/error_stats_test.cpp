@@ -189,6 +189,36 @@ TEST(ErrorStats, OverThresholdCountsPixelsAboveIt) {
   EXPECT_DOUBLE_EQ(stats[int(Mask::All)][kPooled].over[0].fraction, double(over) / double(p.pixels()));
 }
 
+// relMSE and SMAPE against a direct evaluation in double: valo divides each term in float (and
+// sums in double), so they agree to float's rounding of a term.
+TEST(ErrorStats, RelMseAndSmapeEqualADirectEvaluation) {
+  for (int kind = 0; kind < 5; ++kind) {
+    Pair pair = generate(kind, 40u + unsigned(kind));
+    if (kind >= 3) plantNonFinite(pair, false);
+    const ImagePair p(pair.ref, pair.test);
+    const MaskedStats stats = errorStats(p, {0.01});
+    for (Mask mask : kMasks)
+      for (int c = 0; c < 3; ++c) {
+        double rel = 0, smape = 0;
+        std::size_t values = 0;
+        for (std::size_t i = 0; i < p.pixels(); ++i) {
+          if (mask != Mask::All && p.masks()[i] != mask) continue;
+          ++values;  // non-finite pairs count as values and add nothing, as for MAE
+          const double r = p.plane(false, Channel(c))[i], t = p.plane(true, Channel(c))[i];
+          if (!std::isfinite(r) || !std::isfinite(t)) continue;
+          const double d = std::fabs(t - r);
+          rel += d * d / (r * r + 0.01);
+          if (std::fabs(r) + std::fabs(t) > 0) smape += 2 * d / (std::fabs(r) + std::fabs(t));
+        }
+        if (values == 0) continue;
+        const ErrorStats& e = stats[int(mask)][c];
+        const std::string what = "kind " + std::to_string(kind) + " mask " + maskName(mask) + " channel " + std::to_string(c);
+        expectRelative(e.relmse, rel / double(values), 1e-6, what + " relMSE");
+        expectRelative(e.smape, smape / double(values), 1e-6, what + " SMAPE");
+      }
+  }
+}
+
 TEST(ErrorStats, NonFiniteValuesAreOverEveryThreshold) {
   Pair pair = generate(4, 21);
   plantNonFinite(pair, false);
