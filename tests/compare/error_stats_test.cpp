@@ -68,6 +68,13 @@ void plantNonFinite(Pair& pair, bool both) {
   if (both) a[(std::size_t(10) * kW + 20) * 4 + 1] = nan;
 }
 
+// The generated pair of `kind` as compared, with NaN and Inf planted in kinds 3 and 4.
+ImagePair generatedPair(int kind, unsigned seed) {
+  Pair pair = generate(kind, seed);
+  if (kind >= 3) plantNonFinite(pair, false);
+  return ImagePair(pair.ref, pair.test);
+}
+
 OIIO::ImageBuf toBuf(const scene::Image& img) {
   OIIO::ImageBuf buf(OIIO::ImageSpec(img.width(), img.height(), img.channelCount(), OIIO::TypeDesc::FLOAT));
   buf.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, img.pixels().data());
@@ -131,9 +138,7 @@ float sortedPercentile(std::vector<float> v, double p) {
 
 TEST(ErrorStats, PercentilesEqualSortBasedReferencePerMaskAndChannel) {
   for (int kind = 0; kind < 5; ++kind) {
-    Pair pair = generate(kind, 99u + unsigned(kind));
-    if (kind >= 3) plantNonFinite(pair, false);
-    const ImagePair p(pair.ref, pair.test);
+    const ImagePair p = generatedPair(kind, 99u + unsigned(kind));
     const MaskedStats stats = errorStats(p, {0.01});
     for (Mask mask : kMasks)
       for (int c = 0; c < kStatChannels; ++c) {
@@ -193,9 +198,7 @@ TEST(ErrorStats, OverThresholdCountsPixelsAboveIt) {
 // sums in double), so they agree to float's rounding of a term.
 TEST(ErrorStats, RelMseAndSmapeEqualADirectEvaluation) {
   for (int kind = 0; kind < 5; ++kind) {
-    Pair pair = generate(kind, 40u + unsigned(kind));
-    if (kind >= 3) plantNonFinite(pair, false);
-    const ImagePair p(pair.ref, pair.test);
+    const ImagePair p = generatedPair(kind, 40u + unsigned(kind));
     const MaskedStats stats = errorStats(p, {0.01});
     for (Mask mask : kMasks)
       for (int c = 0; c < 3; ++c) {
