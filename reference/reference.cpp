@@ -8,7 +8,6 @@
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
-#include <tbb/blocked_range2d.h>
 #include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -29,6 +28,9 @@ constexpr int kLanes = scene::kLanes;
 // A packet's rays are a 4x4 block of pixels: a 8x2 block traces 13% slower (the median of 5
 // runs of BM_HitStagePackets, the 1M-triangle sphere).
 constexpr int kPacketWidth = 4, kPacketHeight = RayPacket::kSize / kPacketWidth;
+// 32x32-pixel tiles at multiples of 32, so a row's groups of kLanes pixels start 32-byte aligned
+// in an RGBA image (scene::streamPixels).
+constexpr int kTile = 32;
 
 double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -183,6 +185,12 @@ struct Reference::Impl {
   bool lightsPerPixel() const { return options.surface == Surface::Exact || options.surface == Surface::Phong; }
   template <typename Kernel>
   void light(SampleLanes& s) const;
+  // The frame in kTile x kTile tiles, row by row: tile i's pixels [x0, x1) x [y0, y1).
+  int tileCount() const { return (width + kTile - 1) / kTile * ((height + kTile - 1) / kTile); }
+  PixelRect tileRect(int tile) const;
+  // The hit stage of a tile: its hits in packet order (pixel k of a packet is hit k of its 16,
+  // packets row by row). Returns how many it wrote: none where the tile lies outside `rect`.
+  int traceTile(const scene::Camera::PrimaryRays& rays, const PixelRect& rect, int tile, PrimaryHit* hits) const;
   // Embree's hits of a packet's rays, as options.packets asks: one packet, or one ray at a time.
   void traceFrom(const RayPacket& p, PrimaryHit* hits) const;
   void fillPacket(RayPacket& p, const scene::Camera::PrimaryRays& rays, int bx, int by, int xEnd, int yEnd,
@@ -448,36 +456,21 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
     double hitMs = 0, shadeMs = 0;  // thread time
   };
   tbb::combinable<Counts> counts;
-  // 32x32-pixel tiles at multiples of 32, so a row's groups of kLanes pixels start 32-byte aligned
-  // in an RGBA image (scene::streamPixels).
-  constexpr int kTile = 32;
-  const int tilesX = (width + kTile - 1) / kTile, tilesY = (height + kTile - 1) / kTile;
   const glm::vec3 background(scene.background);
   arena->execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1), [&](const tbb::blocked_range<int>& tiles) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, tileCount(), 1), [&](const tbb::blocked_range<int>& tiles) {
       // Per task, not per tile: the arrays' constructors would otherwise write them for every tile.
       PrimaryHit hits[kTile * kTile];
       for (int tile = tiles.begin(); tile < tiles.end(); ++tile) {
         Counts& n = counts.local();
-        const int tx0 = tile % tilesX * kTile, ty0 = tile / tilesX * kTile;
-        const int tx1 = std::min(width, tx0 + kTile), ty1 = std::min(height, ty0 + kTile);
+        const auto [tx0, ty0, tx1, ty1] = tileRect(tile);
         // The tile's hits in packet order, as the hit stage writes them.
         const auto hitIndex = [tilePackets = (tx1 - tx0 + kPacketWidth - 1) / kPacketWidth](int x, int y) {
           return (y / kPacketHeight * tilePackets + x / kPacketWidth) * RayPacket::kSize + y % kPacketHeight * kPacketWidth +
                  x % kPacketWidth;
         };
-        // Hit stage for this tile: Embree over 4x4-pixel packets, pixels outside the geometry's
-        // screen bounds left inactive (a tile wholly outside casts nothing, and is background).
         const auto hitStart = Clock::now();
-        const bool cast = tx0 < rect.x1 && rect.x0 < tx1 && ty0 < rect.y1 && rect.y0 < ty1;
-        PrimaryHit* out = hits;
-        for (int by = ty0; cast && by < ty1; by += kPacketHeight)
-          for (int bx = tx0; bx < tx1; bx += kPacketWidth, out += RayPacket::kSize) {
-            RayPacket p;
-            fillPacket(p, rays, bx, by, tx1, ty1, rect);
-            if (p.active != 0) traceFrom(p, out);
-            else std::fill(out, out + RayPacket::kSize, PrimaryHit{});
-          }
+        const bool cast = traceTile(rays, rect, tile, hits) > 0;
         const auto shadeStart = Clock::now();
         n.hitMs += std::chrono::duration<double, std::milli>(shadeStart - hitStart).count();
 
@@ -601,6 +594,28 @@ void Reference::Impl::fillPacket(RayPacket& p, const scene::Camera::PrimaryRays&
   }
 }
 
+PixelRect Reference::Impl::tileRect(int tile) const {
+  const int tilesX = (width + kTile - 1) / kTile;
+  const int x0 = tile % tilesX * kTile, y0 = tile / tilesX * kTile;
+  return {x0, y0, std::min(width, x0 + kTile), std::min(height, y0 + kTile)};
+}
+
+int Reference::Impl::traceTile(const scene::Camera::PrimaryRays& rays, const PixelRect& rect, int tile, PrimaryHit* hits) const {
+  // Embree over 4x4-pixel packets, pixels outside the geometry's screen bounds left inactive (a
+  // tile wholly outside casts nothing, and is background).
+  const PixelRect t = tileRect(tile);
+  if (!(t.x0 < rect.x1 && rect.x0 < t.x1 && t.y0 < rect.y1 && rect.y0 < t.y1)) return 0;
+  PrimaryHit* out = hits;
+  for (int by = t.y0; by < t.y1; by += kPacketHeight)
+    for (int bx = t.x0; bx < t.x1; bx += kPacketWidth, out += RayPacket::kSize) {
+      RayPacket p;
+      fillPacket(p, rays, bx, by, t.x1, t.y1, rect);
+      if (p.active != 0) traceFrom(p, out);
+      else std::fill(out, out + RayPacket::kSize, PrimaryHit{});
+    }
+  return int(out - hits);
+}
+
 void Reference::Impl::traceFrom(const RayPacket& p, PrimaryHit* hits) const {
   if (options.packets) return embree->trace(p, hits);
   for (int k = 0; k < RayPacket::kSize; ++k) {
@@ -643,17 +658,12 @@ std::size_t Reference::trace() const {
   const PixelRect rect = m.screenRect();
   tbb::combinable<std::size_t> hits;
   m.arena->execute([&] {
-    tbb::parallel_for(tbb::blocked_range2d<int>(rect.y0, rect.y1, 32, rect.x0, rect.x1, 32), [&](const auto& r) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, m.tileCount(), 1), [&](const tbb::blocked_range<int>& tiles) {
+      PrimaryHit out[kTile * kTile];
       std::size_t& n = hits.local();
-      for (int by = r.rows().begin(); by < r.rows().end(); by += kPacketHeight)
-        for (int bx = r.cols().begin(); bx < r.cols().end(); bx += kPacketWidth) {
-          RayPacket p;
-          m.fillPacket(p, rays, bx, by, r.cols().end(), r.rows().end(), rect);
-          PrimaryHit out[RayPacket::kSize];
-          m.traceFrom(p, out);
-          for (int k = 0; k < RayPacket::kSize; ++k)
-            n += (p.active >> k) & 1u && (out[k].triangleObject != kNoObject || out[k].analyticObject != kNoObject);
-        }
+      for (int tile = tiles.begin(); tile < tiles.end(); ++tile)
+        for (int k = 0, written = m.traceTile(rays, rect, tile, out); k < written; ++k)
+          n += out[k].triangleObject != kNoObject || out[k].analyticObject != kNoObject;
     });
   });
   return hits.combine(std::plus<>());

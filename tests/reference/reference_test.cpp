@@ -319,5 +319,22 @@ TEST(ScreenBounds, PixelsOutsideTheGeometryAreNotCast) {
   EXPECT_EQ(covered, r.stats.hits);
 }
 
+// The hit stage alone, which bench/ times for its throughput, casts the frame's rays: it hits
+// every pixel render() covers, and no other, for analytic and mesh hits alike.
+TEST(HitStage, HitsWhatTheFrameCovers) {
+  const scene::Scene s = testScene(scene::Sphere{{0, 0, 0}, 0.3}, scene::LightingModel::Phong, 10);
+  for (const Surface surface : {Surface::Exact, Surface::Phong}) {
+    ReferenceOptions options;
+    options.surface = surface;
+    const Reference ref(s, options);
+    const ReferenceResult r = ref.render();
+    std::size_t covered = 0;
+    for (int y = 0; y < r.image.height(); ++y)
+      for (int x = 0; x < r.image.width(); ++x) covered += r.image.at(x, y, 3) > 0;
+    EXPECT_GT(covered, 0u);
+    EXPECT_EQ(ref.trace(), covered) << surfaceName(surface);
+  }
+}
+
 }  // namespace
 }  // namespace valo::reference
