@@ -115,6 +115,9 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
   F8 peak = {}, max = F8{} - 1.0f, low = F8{} + inf;
   int i = 0;
   for (; i + 8 <= n; i += 8) {
+    // The planes stream from memory a run at a time, too short for the hardware prefetcher to
+    // get ahead: 1 KiB ahead of the loads here, 15% of errorStats' time on the benchmark pair.
+    __builtin_prefetch(ref + i + 256), __builtin_prefetch(test + i + 256);
     const F8 r0 = load8(ref + i), t0 = load8(test + i);
     const I8 fin = finite8(r0) & finite8(t0);
     // Eight equal finite values (most of a background): Δ = 0 adds nothing to the sums.
@@ -320,9 +323,10 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
   std::vector<Target> targets;
   struct Wanted {
     std::vector<std::uint16_t> slot;   // per bin: 1 + the slot its values are collected in; empty: none wanted
-    // A filter of 256 bits, bit (bin % 256) set for each wanted bin: tested for eight values at
-    // a time in one register (a table lookup per value, or a gather, costs more than the test).
-    I8 filter{};
+    // Bit bin % 32 of word bin / 32 set for each wanted bin: pass 2 gathers eight values' words at
+    // once. (A 256-bit filter in one register, bit bin % 256, passed five values for every one
+    // wanted, each a mispredicted branch: 7% slower on the benchmark pair.)
+    std::vector<std::int32_t> filter;
   };
   std::size_t slots = 0;
   std::array<std::array<Wanted, kChannels>, kSubMasks> wanted;
@@ -392,10 +396,10 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
           if (bin != 0 || ranks[next] - below >= total.zeros)
             for (const auto& [m, ch] : members) {
               Wanted& want = wanted[m][ch];
-              if (want.slot.empty()) want.slot.assign(kBins, 0);
+              if (want.slot.empty()) want.slot.assign(kBins, 0), want.filter.assign(kBins / 32, 0);
               if (want.slot[bin] == 0) {
                 want.slot[bin] = std::uint16_t(++slots);
-                want.filter[bin / 32 % 8] |= std::int32_t(1u << (bin % 32));
+                want.filter[bin / 32] |= std::int32_t(1u << (bin % 32));
               }
             }
           ++next;
@@ -432,8 +436,9 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
           int x = x0;
           // Eight values at a time through the filter; only the values it passes are offered.
           for (; x + 8 <= x1; x += 8) {
+            __builtin_prefetch(test + x + 256), __builtin_prefetch(ref + x + 256);  // as in accumulateRun
             const I8 bin = std::bit_cast<I8>(abs8(load8(test + x) - load8(ref + x))) >> 16;
-            const I8 word = __builtin_shuffle(want.filter, (bin >> 5) & 7);
+            const I8 word = gather8(want.filter.data(), bin >> 5);
             for (unsigned pass = laneMask(((word >> (bin & 31)) & 1) != 0); pass != 0; pass &= pass - 1)
               offer(x + std::countr_zero(pass));
           }

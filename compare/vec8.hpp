@@ -55,4 +55,15 @@ inline unsigned laneMask(I8 comparison) {
 #endif
 }
 
+// table[index[l]] in lane l.
+inline I8 gather8(const std::int32_t* table, I8 index) {
+#if defined(__AVX2__)
+  return I8(_mm256_i32gather_epi32(table, __m256i(index), 4));
+#else
+  I8 v;
+  for (int l = 0; l < 8; ++l) v[l] = table[index[l]];
+  return v;
+#endif
+}
+
 }  // namespace valo::compare
