@@ -160,8 +160,11 @@ std::array<SsimMean, 4> meanSsim(const ImagePair& pair) {
   tbb::parallel_for(0, h, [&](int r) {
     const float* a = x + std::size_t(r) * w;
     const float* b = y + std::size_t(r) * w;
+    // From each end, eight columns at a time while all eight are equal.
     int lo = 0, hi = w;
+    while (lo + 8 <= w && laneMask(load8(a + lo) == load8(b + lo)) == 0xffu) lo += 8;
     while (lo < w && a[lo] == b[lo]) ++lo;
+    while (hi - 8 >= lo && laneMask(load8(a + hi - 8) == load8(b + hi - 8)) == 0xffu) hi -= 8;
     while (hi > lo && a[hi - 1] == b[hi - 1]) --hi;
     differing[std::size_t(r)] = {lo, hi};
   });
