@@ -165,6 +165,7 @@ struct Reference::Impl {
   std::unique_ptr<tbb::task_arena> arena;
   double buildMs = 0, setupMs = 0;
 
+  PixelRect rect;  // the pixels cast: screenRect(), once the objects are built
   PixelRect screenRect() const;
   template <typename Kernel>
   void precomputeTerms(Kernel);
@@ -190,11 +191,10 @@ struct Reference::Impl {
   PixelRect tileRect(int tile) const;
   // The hit stage of a tile: its hits in packet order (pixel k of a packet is hit k of its 16,
   // packets row by row). Returns how many it wrote: none where the tile lies outside `rect`.
-  int traceTile(const scene::Camera::PrimaryRays& rays, const PixelRect& rect, int tile, PrimaryHit* hits) const;
+  int traceTile(const scene::Camera::PrimaryRays& rays, int tile, PrimaryHit* hits) const;
   // Embree's hits of a packet's rays, as options.packets asks: one packet, or one ray at a time.
   void traceFrom(const RayPacket& p, PrimaryHit* hits) const;
-  void fillPacket(RayPacket& p, const scene::Camera::PrimaryRays& rays, int bx, int by, int xEnd, int yEnd,
-                  const PixelRect& rect) const;
+  void fillPacket(RayPacket& p, const scene::Camera::PrimaryRays& rays, int bx, int by, int xEnd, int yEnd) const;
 };
 
 Reference::Reference(const scene::Scene& s, const ReferenceOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -241,6 +241,7 @@ Reference::Reference(const scene::Scene& s, const ReferenceOptions& options) : i
     }
   }
   m.arena->execute([&] { m.embree = std::make_unique<EmbreeScene>(std::move(geometries)); });
+  m.rect = m.screenRect();
   m.buildMs = msSince(buildStart);
 
   const auto setupStart = Clock::now();
@@ -282,27 +283,53 @@ void Reference::Impl::precomputeTerms(Kernel) {
 }
 
 PixelRect Reference::Impl::screenRect() const {
-  // The projected corners of every object's box bound its pixels, as long as every corner is in
-  // front of the camera; otherwise the whole image is cast.
+  // A mesh's pixels lie within its projected vertices' bounds (each triangle is their convex
+  // hull), an analytic shape's within its box's projected corners, as long as every point
+  // projected is in front of the camera; otherwise the whole image is cast.
   const PixelRect full{0, 0, width, height};
   const glm::dmat4 clipFromWorld = scene.camera.clipFromWorld();
-  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
-  for (const ObjectData& o : objects) {
-    if (o.bounds.empty()) continue;
-    for (int c = 0; c < 8; ++c) {
-      const glm::dvec3 p((c & 1) ? o.bounds.max.x : o.bounds.min.x, (c & 2) ? o.bounds.max.y : o.bounds.min.y,
-                         (c & 4) ? o.bounds.max.z : o.bounds.min.z);
+  struct Extent {
+    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    bool behind = false;
+    void add(const glm::dmat4& clipFromWorld, const glm::dvec3& p, int width, int height) {
       const glm::dvec4 clip = clipFromWorld * glm::dvec4(p, 1.0);
-      if (!(clip.w > 1e-12)) return full;
+      if (!(clip.w > 1e-12)) behind = true;
       const double x = (clip.x / clip.w + 1) * 0.5 * width, y = (1 - clip.y / clip.w) * 0.5 * height;
       x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
     }
-  }
-  if (!(x0 <= x1)) return {};
+    void add(const Extent& e) {
+      x0 = std::min(x0, e.x0), x1 = std::max(x1, e.x1), y0 = std::min(y0, e.y0), y1 = std::max(y1, e.y1);
+      behind = behind || e.behind;
+    }
+  };
+  tbb::combinable<Extent> extents;
+  arena->execute([&] {
+    for (const ObjectData& o : objects) {
+      if (o.bounds.empty()) continue;
+      if (!o.analytic) {
+        const std::vector<glm::vec3>& positions = o.mesh.positions;
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, positions.size(), 16384), [&](const auto& r) {
+          Extent& e = extents.local();
+          for (std::size_t i = r.begin(); i < r.end(); ++i) e.add(clipFromWorld, glm::dvec3(positions[i]), width, height);
+        });
+        continue;
+      }
+      Extent& e = extents.local();
+      for (int c = 0; c < 8; ++c)
+        e.add(clipFromWorld,
+              {(c & 1) ? o.bounds.max.x : o.bounds.min.x, (c & 2) ? o.bounds.max.y : o.bounds.min.y,
+               (c & 4) ? o.bounds.max.z : o.bounds.min.z},
+              width, height);
+    }
+  });
+  Extent e;
+  extents.combine_each([&](const Extent& part) { e.add(part); });
+  if (e.behind) return full;
+  if (!(e.x0 <= e.x1)) return {};
   // One pixel of margin for rounding; pixel i is cast when its centre may be covered.
   const auto clampTo = [](double v, int hi) { return static_cast<int>(std::clamp(v, 0.0, double(hi))); };
-  return {clampTo(std::floor(x0) - 1, width), clampTo(std::floor(y0) - 1, height), clampTo(std::ceil(x1) + 1, width),
-          clampTo(std::ceil(y1) + 1, height)};
+  return {clampTo(std::floor(e.x0) - 1, width), clampTo(std::floor(e.y0) - 1, height), clampTo(std::ceil(e.x1) + 1, width),
+          clampTo(std::ceil(e.y1) + 1, height)};
 }
 
 template <typename Kernel, typename HitOf>
@@ -441,7 +468,6 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
   const auto frameStart = Clock::now();
   const scene::Camera& cam = scene.camera;
   const scene::Camera::PrimaryRays rays = cam.primaryRays();
-  const PixelRect rect = screenRect();
 
   // Every pixel is written below, so an image of the right shape is reused as it is.
   const std::vector<std::string> channels = scene::frameChannels(options.aov);
@@ -470,7 +496,7 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
                  x % kPacketWidth;
         };
         const auto hitStart = Clock::now();
-        const bool cast = traceTile(rays, rect, tile, hits) > 0;
+        const bool cast = traceTile(rays, tile, hits) > 0;
         const auto shadeStart = Clock::now();
         n.hitMs += std::chrono::duration<double, std::milli>(shadeStart - hitStart).count();
 
@@ -571,8 +597,7 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
   return {std::move(image), std::move(stats)};
 }
 
-void Reference::Impl::fillPacket(RayPacket& p, const scene::Camera::PrimaryRays& rays, int bx, int by, int xEnd, int yEnd,
-                                 const PixelRect& rect) const {
+void Reference::Impl::fillPacket(RayPacket& p, const scene::Camera::PrimaryRays& rays, int bx, int by, int xEnd, int yEnd) const {
   // A kPacketWidth x kPacketHeight block of pixel centres; directions scaled to unit view depth,
   // so the interval between the near and far planes (what the rasterizer's clipping keeps) is
   // [near, far] for every ray.
@@ -600,7 +625,7 @@ PixelRect Reference::Impl::tileRect(int tile) const {
   return {x0, y0, std::min(width, x0 + kTile), std::min(height, y0 + kTile)};
 }
 
-int Reference::Impl::traceTile(const scene::Camera::PrimaryRays& rays, const PixelRect& rect, int tile, PrimaryHit* hits) const {
+int Reference::Impl::traceTile(const scene::Camera::PrimaryRays& rays, int tile, PrimaryHit* hits) const {
   // Embree over 4x4-pixel packets, pixels outside the geometry's screen bounds left inactive (a
   // tile wholly outside casts nothing, and is background).
   const PixelRect t = tileRect(tile);
@@ -609,7 +634,7 @@ int Reference::Impl::traceTile(const scene::Camera::PrimaryRays& rays, const Pix
   for (int by = t.y0; by < t.y1; by += kPacketHeight)
     for (int bx = t.x0; bx < t.x1; bx += kPacketWidth, out += RayPacket::kSize) {
       RayPacket p;
-      fillPacket(p, rays, bx, by, t.x1, t.y1, rect);
+      fillPacket(p, rays, bx, by, t.x1, t.y1);
       if (p.active != 0) traceFrom(p, out);
       else std::fill(out, out + RayPacket::kSize, PrimaryHit{});
     }
@@ -655,21 +680,20 @@ ReferenceResult Reference::render(scene::Image reuse) const {
 std::size_t Reference::trace() const {
   const Impl& m = *impl_;
   const scene::Camera::PrimaryRays rays = m.scene.camera.primaryRays();
-  const PixelRect rect = m.screenRect();
   tbb::combinable<std::size_t> hits;
   m.arena->execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, m.tileCount(), 1), [&](const tbb::blocked_range<int>& tiles) {
       PrimaryHit out[kTile * kTile];
       std::size_t& n = hits.local();
       for (int tile = tiles.begin(); tile < tiles.end(); ++tile)
-        for (int k = 0, written = m.traceTile(rays, rect, tile, out); k < written; ++k)
+        for (int k = 0, written = m.traceTile(rays, tile, out); k < written; ++k)
           n += out[k].triangleObject != kNoObject || out[k].analyticObject != kNoObject;
     });
   });
   return hits.combine(std::plus<>());
 }
 
-std::size_t Reference::rayCount() const { return impl_->screenRect().area(); }
+std::size_t Reference::rayCount() const { return impl_->rect.area(); }
 
 ReferenceResult renderReference(const scene::Scene& scene, const ReferenceOptions& options) {
   return Reference(scene, options).render();

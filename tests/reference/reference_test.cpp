@@ -319,6 +319,31 @@ TEST(ScreenBounds, PixelsOutsideTheGeometryAreNotCast) {
   EXPECT_EQ(covered, r.stats.hits);
 }
 
+// The rays cast are bounded by the projected box of an analytic shape and by the projected
+// vertices of a mesh; every pixel outside is background. probe() casts its ray regardless of
+// those bounds: it must find nothing wherever render() left background, and something wherever
+// render() covered the pixel.
+TEST(ScreenBounds, CullingLosesNoPixel) {
+  scene::Scene s = testScene(scene::Sphere{{0.1, -0.05, 0}, 0.3}, scene::LightingModel::Phong, 10);
+  for (const Surface surface : {Surface::Exact, Surface::Phong}) {
+    ReferenceOptions options;
+    options.surface = surface;
+    options.width = 480, options.height = 270;
+    const Reference ref(s, options);
+    const ReferenceResult r = ref.render();
+    std::size_t covered = 0, mismatched = 0;
+    for (int y = 0; y < r.image.height(); ++y)
+      for (int x = 0; x < r.image.width(); ++x) {
+        const bool hit = r.image.at(x, y, 3) > 0;
+        covered += hit;
+        mismatched += ref.probe(x + 0.5, y + 0.5).has_value() != hit;
+      }
+    EXPECT_GT(covered, 1000u) << surfaceName(surface);
+    EXPECT_LT(r.stats.rays, std::size_t(480) * 270 / 4) << surfaceName(surface);
+    EXPECT_EQ(mismatched, 0u) << surfaceName(surface) << ": pixels where render() and probe() disagree on coverage";
+  }
+}
+
 // The hit stage alone, which bench/ times for its throughput, casts the frame's rays: it hits
 // every pixel render() covers, and no other, for analytic and mesh hits alike.
 TEST(HitStage, HitsWhatTheFrameCovers) {
