@@ -291,16 +291,16 @@ PixelRect Reference::Impl::screenRect() const {
   struct Extent {
     double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
     bool behind = false;
-    void add(const glm::dmat4& clipFromWorld, const glm::dvec3& p, int width, int height) {
-      const glm::dvec4 clip = clipFromWorld * glm::dvec4(p, 1.0);
-      if (!(clip.w > 1e-12)) behind = true;
-      const double x = (clip.x / clip.w + 1) * 0.5 * width, y = (1 - clip.y / clip.w) * 0.5 * height;
-      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
-    }
+    void add(double x, double y) { x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y); }
     void add(const Extent& e) {
       x0 = std::min(x0, e.x0), x1 = std::max(x1, e.x1), y0 = std::min(y0, e.y0), y1 = std::max(y1, e.y1);
       behind = behind || e.behind;
     }
+  };
+  const auto project = [&](Extent& e, const glm::dvec3& p) {
+    const glm::dvec4 clip = clipFromWorld * glm::dvec4(p, 1.0);
+    e.behind = e.behind || !(clip.w > 1e-12);
+    e.add((clip.x / clip.w + 1) * 0.5 * width, (1 - clip.y / clip.w) * 0.5 * height);
   };
   tbb::combinable<Extent> extents;
   arena->execute([&] {
@@ -310,16 +310,14 @@ PixelRect Reference::Impl::screenRect() const {
         const std::vector<glm::vec3>& positions = o.mesh.positions;
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, positions.size(), 16384), [&](const auto& r) {
           Extent& e = extents.local();
-          for (std::size_t i = r.begin(); i < r.end(); ++i) e.add(clipFromWorld, glm::dvec3(positions[i]), width, height);
+          for (std::size_t i = r.begin(); i < r.end(); ++i) project(e, glm::dvec3(positions[i]));
         });
         continue;
       }
       Extent& e = extents.local();
       for (int c = 0; c < 8; ++c)
-        e.add(clipFromWorld,
-              {(c & 1) ? o.bounds.max.x : o.bounds.min.x, (c & 2) ? o.bounds.max.y : o.bounds.min.y,
-               (c & 4) ? o.bounds.max.z : o.bounds.min.z},
-              width, height);
+        project(e, {(c & 1) ? o.bounds.max.x : o.bounds.min.x, (c & 2) ? o.bounds.max.y : o.bounds.min.y,
+                    (c & 4) ? o.bounds.max.z : o.bounds.min.z});
     }
   });
   Extent e;
@@ -489,7 +487,8 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
       PrimaryHit hits[kTile * kTile];
       for (int tile = tiles.begin(); tile < tiles.end(); ++tile) {
         Counts& n = counts.local();
-        const auto [tx0, ty0, tx1, ty1] = tileRect(tile);
+        const PixelRect t = tileRect(tile);
+        const int tx0 = t.x0, ty0 = t.y0, tx1 = t.x1, ty1 = t.y1;
         // The tile's hits in packet order, as the hit stage writes them.
         const auto hitIndex = [tilePackets = (tx1 - tx0 + kPacketWidth - 1) / kPacketWidth](int x, int y) {
           return (y / kPacketHeight * tilePackets + x / kPacketWidth) * RayPacket::kSize + y % kPacketHeight * kPacketWidth +
