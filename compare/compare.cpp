@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <tbb/parallel_invoke.h>
+
 namespace valo::compare {
 namespace {
 
@@ -51,12 +53,16 @@ Comparison compareImages(const ImagePair& pair, const CompareOptions& options) {
   std::vector<double> thresholds = options.thresholds;
   std::sort(thresholds.begin(), thresholds.end());
   thresholds.erase(std::unique(thresholds.begin(), thresholds.end()), thresholds.end());
-  c.stats = errorStats(pair, thresholds);
+  // Side by side, so that each one's tasks fill the cores where the other's wait on memory
+  // (BM_MetricsWithoutFlip 13.51 -> 13.28 ms, median of 25 alternated runs).
+  tbb::parallel_invoke([&] { c.stats = errorStats(pair, thresholds); },
+                       [&] {
+                         if (options.ssim) c.ssim = meanSsim(pair);
+                       });
   for (Mask mask : kMasks) {
     c.pixels[int(mask)] = c.stats[int(mask)][kPooled].pixels;
     c.nonfinitePixels[int(mask)] = c.stats[int(mask)][kPooled].nonfinitePixels;
   }
-  if (options.ssim) c.ssim = meanSsim(pair);
   if (options.flip) {
     c.hasFlip = true;
     c.flip = flip(pair, options.flipOptions);
