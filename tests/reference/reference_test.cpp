@@ -38,6 +38,15 @@ scene::Scene testScene(scene::Shape shape, scene::LightingModel model, double sh
   return s;
 }
 
+bool isCovered(const scene::Image& image, int x, int y) { return image.at(x, y, 3) > 0; }
+
+std::size_t coveredPixels(const scene::Image& image) {
+  std::size_t n = 0;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) n += isCovered(image, x, y);
+  return n;
+}
+
 // The primary ray, derived again from the camera's definition (DESIGN.md): through the pixel
 // centre on the image plane at distance 1 with half-height tan(fov_y / 2), row 0 at the top.
 V rayDirection(const scene::Camera& c, LD x, LD y) {
@@ -313,10 +322,7 @@ TEST(ScreenBounds, PixelsOutsideTheGeometryAreNotCast) {
   EXPECT_LT(r.stats.rays, std::size_t(1920) * 1080 / 10);
   EXPECT_GT(r.stats.hits, 0u);
   // Every covered pixel lies inside the cast region: the culling loses nothing.
-  std::size_t covered = 0;
-  for (int y = 0; y < 1080; ++y)
-    for (int x = 0; x < 1920; ++x) covered += r.image.at(x, y, 3) > 0;
-  EXPECT_EQ(covered, r.stats.hits);
+  EXPECT_EQ(coveredPixels(r.image), r.stats.hits);
 }
 
 // The rays cast are bounded by the projected box of an analytic shape and by the projected
@@ -331,14 +337,10 @@ TEST(ScreenBounds, CullingLosesNoPixel) {
     options.width = 480, options.height = 270;
     const Reference ref(s, options);
     const ReferenceResult r = ref.render();
-    std::size_t covered = 0, mismatched = 0;
+    std::size_t mismatched = 0;
     for (int y = 0; y < r.image.height(); ++y)
-      for (int x = 0; x < r.image.width(); ++x) {
-        const bool hit = r.image.at(x, y, 3) > 0;
-        covered += hit;
-        mismatched += ref.probe(x + 0.5, y + 0.5).has_value() != hit;
-      }
-    EXPECT_GT(covered, 1000u) << surfaceName(surface);
+      for (int x = 0; x < r.image.width(); ++x) mismatched += ref.probe(x + 0.5, y + 0.5).has_value() != isCovered(r.image, x, y);
+    EXPECT_GT(coveredPixels(r.image), 1000u) << surfaceName(surface);
     EXPECT_LT(r.stats.rays, std::size_t(480) * 270 / 4) << surfaceName(surface);
     EXPECT_EQ(mismatched, 0u) << surfaceName(surface) << ": pixels where render() and probe() disagree on coverage";
   }
@@ -353,11 +355,9 @@ TEST(HitStage, HitsWhatTheFrameCovers) {
     options.surface = surface;
     const Reference ref(s, options);
     const ReferenceResult r = ref.render();
-    std::size_t covered = 0;
-    for (int y = 0; y < r.image.height(); ++y)
-      for (int x = 0; x < r.image.width(); ++x) covered += r.image.at(x, y, 3) > 0;
-    EXPECT_GT(covered, 0u);
-    EXPECT_EQ(ref.trace(), covered) << surfaceName(surface);
+    const std::size_t n = coveredPixels(r.image);
+    EXPECT_GT(n, 0u);
+    EXPECT_EQ(ref.trace(), n) << surfaceName(surface);
   }
 }
 
