@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 
 #include "scene/atomic_file.hpp"
 #include "scene/error.hpp"
+#include "scene/scene.hpp"
 
 namespace valo::app {
 
@@ -30,6 +32,27 @@ inline ImageSize parseSize(const std::string& text) {
     throw scene::InputError(fmt::format("--size: expected WxH with each in 1..65536 (got \"{}\")", text));
   return s;
 }
+
+// `--cull` and `--two-sided` / `--one-sided`: the visibility contract (scene/visibility.hpp) for
+// every object, over the scene file's.
+struct VisibilityOverride {
+  std::string cull;
+  std::optional<bool> twoSided;
+
+  void addTo(CLI::App* sub) {
+    sub->add_option("--cull", cull, "back | front | none: the faces every object culls (overrides the scene)")
+        ->check(CLI::IsMember({"back", "front", "none"}));
+    sub->add_flag_function(
+        "--two-sided,!--one-sided", [this](std::int64_t n) { twoSided = n > 0; },
+        "Light visible back faces with the normal flipped (--one-sided: as it is); overrides the scene");
+  }
+  void apply(scene::Scene& s) const {
+    std::optional<scene::CullMode> mode;
+    if (!cull.empty())
+      mode = cull == "back" ? scene::CullMode::Back : cull == "front" ? scene::CullMode::Front : scene::CullMode::None;
+    scene::overrideVisibility(s, mode, twoSided);
+  }
+};
 
 // The frame's size (`size`, or the scene camera's) against --max-pixels, before anything is allocated.
 inline void checkPixels(const ImageSize& size, int cameraWidth, int cameraHeight, std::size_t maxPixels,

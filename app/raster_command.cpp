@@ -22,6 +22,7 @@ Command addRaster(CLI::App& app, const GlobalOptions& globals) {
     std::string scene, output, shading, backend = "soft", lighting, interpolation = "perspective", size, png, stats;
     bool aov = false, explain = false;
     int repeat = 1, tessellation = 0, threads = 0;
+    VisibilityOverride visibility;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("raster", "Rasterize a scene with a realtime shading technique");
@@ -44,12 +45,14 @@ Command addRaster(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--repeat", o->repeat, "Render the frame N times (tessellation is done once)")->check(CLI::Range(1, 100000));
   sub->add_option("--stats", o->stats, "Write the median time of each stage as JSON");
   sub->add_option("--threads", o->threads, "Worker threads (default: every core)")->check(CLI::Range(1, 1024));
+  o->visibility.addTo(sub);
   return {sub, [o, &globals] {
 #ifndef VALO_HAS_GL
             if (o->backend == "gl")
               throw scene::InputError("--backend gl: this valo was built without the OpenGL backend (install libepoxy-dev and rebuild)");
 #endif
-            const scene::Scene s = scene::loadScene(o->scene, scene::DataPath::fromEnvironment(globals.dataPath));
+            scene::Scene s = scene::loadScene(o->scene, scene::DataPath::fromEnvironment(globals.dataPath));
+            o->visibility.apply(s);
             const ImageSize size = parseSize(o->size);
             checkPixels(size, s.camera.width, s.camera.height, globals.maxPixels,
                         o->size.empty() ? o->scene : "--size " + o->size);

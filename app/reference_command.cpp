@@ -15,6 +15,7 @@ Command addReference(CLI::App& app, const GlobalOptions& globals) {
     std::string scene, output, surface = "exact", size, png, stats;
     bool aov = false, explain = false;
     int repeat = 1, tessellation = 0, threads = 0;
+    VisibilityOverride visibility;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("reference", "Ray-cast the reference image of a scene (double precision)");
@@ -32,8 +33,10 @@ Command addReference(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--tessellation", o->tessellation, "Segments around each analytic shape (flat/gouraud/phong)")
       ->check(CLI::Range(3, 1 << 16));
   sub->add_option("--threads", o->threads, "Worker threads (default: every core)")->check(CLI::Range(1, 1024));
+  o->visibility.addTo(sub);
   return {sub, [o, &globals] {
-            const scene::Scene s = scene::loadScene(o->scene, scene::DataPath::fromEnvironment(globals.dataPath));
+            scene::Scene s = scene::loadScene(o->scene, scene::DataPath::fromEnvironment(globals.dataPath));
+            o->visibility.apply(s);
             const ImageSize size = parseSize(o->size);
             checkPixels(size, s.camera.width, s.camera.height, globals.maxPixels,
                         o->size.empty() ? o->scene : "--size " + o->size);

@@ -38,7 +38,7 @@ struct RasterStats {
   double frameMs = 0;
   double gpuMs = 0;     // GL backend: GL_TIME_ELAPSED of the draws
   std::size_t triangles = 0;     // submitted
-  std::size_t backCulled = 0;    // back faces of closed meshes
+  std::size_t backCulled = 0;    // faces on the side the object culls (scene/visibility.hpp)
   std::size_t frustumCulled = 0; // entirely outside the view volume, or covering no pixel centre
   std::size_t clipped = 0;       // crossing the near plane or the guard band
   std::size_t drawn = 0;         // set up and binned

@@ -89,10 +89,14 @@ struct SetupTriangle {
   // few need is kept apart (on a 1M-triangle frame setup is most of the time).
   bool swapped = false;
   const glm::vec3* bary = nullptr;
+
+  // Setup orients front faces (negative area) by swapping their last two vertices.
+  bool front() const { return swapped; }
 };
 
 struct ObjectDraw {
   scene::Mesh mesh;  // world space
+  scene::Visibility visibility;
   scene::MaterialT<float> material;
   LaneMaterial lane{material};
   glm::vec3 kd;
@@ -100,6 +104,9 @@ struct ObjectDraw {
   mutable std::vector<ScreenVertex> screen;
   mutable std::vector<glm::vec3> vertexColour;  // Gouraud: each vertex's lit colour, as a vertex shader outputs it
   mutable std::vector<Terms> vertexTerms;        // and its lighting terms, for the AOVs
+  // Two-sided lighting of back faces: the same with the normal flipped (GL's back colour).
+  mutable std::vector<glm::vec3> vertexBackColour;
+  mutable std::vector<Terms> vertexBackTerms;
   mutable std::vector<Terms> faceTerms;  // flat: per triangle, at its centroid with the face normal
 };
 
@@ -201,6 +208,7 @@ Rasterizer::Rasterizer(const scene::Scene& s, const RasterOptions& options) : im
     tbb::parallel_for(std::size_t(0), m.scene.objects.size(), [&](std::size_t i) {
       const scene::Object& object = m.scene.objects[i];
       m.objects[i].mesh = scene::objectMesh(object, options.segments);
+      m.objects[i].visibility = object.visibility;
       m.objects[i].material = object.material.cast<float>();
       m.objects[i].lane = LaneMaterial(m.objects[i].material);
       m.objects[i].kd = glm::vec3(object.material.kd);
@@ -227,9 +235,13 @@ void Rasterizer::Impl::vertexStage() const {
       using Kernel = decltype(kernel);
       if (options.shading == Shading::Flat) o.faceTerms.resize(mesh.triangleCount());  // lit by setup: lightFaces
       if (options.shading != Shading::Gouraud) return;
-      // kLanes vertices at a time, with the per-pixel stage's lane kernel (scene/lighting_lanes.hpp).
-      if (options.aov) o.vertexTerms.resize(mesh.vertexCount());
+      // kLanes vertices at a time, with the per-pixel stage's lane kernel (scene/lighting_lanes.hpp);
+      // with two-sided lighting where back faces are drawn, also with the normal flipped.
+      const bool back = o.visibility.twoSided && o.visibility.cull != scene::CullMode::Back;
       o.vertexColour.resize(mesh.vertexCount());
+      o.vertexTerms.resize(options.aov ? mesh.vertexCount() : 0);
+      o.vertexBackColour.resize(back ? mesh.vertexCount() : 0);
+      o.vertexBackTerms.resize(back && options.aov ? mesh.vertexCount() : 0);
       const Vec3x eyeLanes = splat(eye);
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.vertexCount(), 4096), [&](const auto& r) {
         for (std::size_t v0 = r.begin(); v0 < r.end(); v0 += kLanes) {
@@ -239,15 +251,19 @@ void Rasterizer::Impl::vertexStage() const {
             const std::size_t v = v0 + std::size_t(std::min(l, count - 1));
             for (int c = 0; c < 3; ++c) component(P, c)[l] = mesh.positions[v][c], component(N, c)[l] = mesh.normals[v][c];
           }
-          const TermsX t = shadeLanes<Kernel>(lights, o.lane, P, normalize(N), normalize(eyeLanes - P));
-          const Vec3x colour = t.ambient + t.diffuse + t.specular;
-          for (int l = 0; l < count; ++l) {
-            o.vertexColour[v0 + std::size_t(l)] = {colour.x[l], colour.y[l], colour.z[l]};
-            if (options.aov)
-              o.vertexTerms[v0 + std::size_t(l)] = {{t.ambient.x[l], t.ambient.y[l], t.ambient.z[l]},
-                                                    {t.diffuse.x[l], t.diffuse.y[l], t.diffuse.z[l]},
-                                                    {t.specular.x[l], t.specular.y[l], t.specular.z[l]}};
-          }
+          const auto store = [&](const TermsX& t, std::vector<glm::vec3>& colours, std::vector<Terms>& terms) {
+            const Vec3x colour = t.ambient + t.diffuse + t.specular;
+            for (int l = 0; l < count; ++l) {
+              colours[v0 + std::size_t(l)] = {colour.x[l], colour.y[l], colour.z[l]};
+              if (options.aov)
+                terms[v0 + std::size_t(l)] = {{t.ambient.x[l], t.ambient.y[l], t.ambient.z[l]},
+                                              {t.diffuse.x[l], t.diffuse.y[l], t.diffuse.z[l]},
+                                              {t.specular.x[l], t.specular.y[l], t.specular.z[l]}};
+            }
+          };
+          const Vec3x unitN = normalize(N), toEye = normalize(eyeLanes - P);
+          store(shadeLanes<Kernel>(lights, o.lane, P, unitN, toEye), o.vertexColour, o.vertexTerms);
+          if (back) store(shadeLanes<Kernel>(lights, o.lane, P, -unitN, toEye), o.vertexBackColour, o.vertexBackTerms);
         }
       });
     });
@@ -260,10 +276,14 @@ void Rasterizer::Impl::lightFaces(const ObjectDraw& o, const Chunk& chunk) const
   const scene::Mesh& mesh = o.mesh;
   for (std::size_t next = 0; next < chunk.triangles.size();) {
     std::uint32_t triangles[kLanes];
+    I32x flip{};  // two-sided lighting of a back face: the face normal flipped
     int n = 0;
     for (; n < kLanes && next < chunk.triangles.size(); ++next) {
-      const std::uint32_t t = chunk.triangles[next].triangle;
-      if (n == 0 || triangles[n - 1] != t) triangles[n++] = t;  // a clipped triangle's pieces are adjacent
+      const SetupTriangle& st = chunk.triangles[next];
+      if (n == 0 || triangles[n - 1] != st.triangle) {  // a clipped triangle's pieces are adjacent
+        flip[n] = -int(o.visibility.twoSided && !st.front());
+        triangles[n++] = st.triangle;
+      }
     }
     Vec3x a, b, c;
     for (int l = 0; l < kLanes; ++l) {
@@ -276,7 +296,8 @@ void Rasterizer::Impl::lightFaces(const ObjectDraw& o, const Chunk& chunk) const
     const Vec3x e1 = b - a, e2 = c - a;
     const Vec3x cross{e1.y * e2.z - e2.y * e1.z, e1.z * e2.x - e2.z * e1.x, e1.x * e2.y - e2.x * e1.y};
     const F32x length = scene::sqrtLanes(dot(cross, cross));
-    const Vec3x N = select(length > 0.0f, cross * (1.0f / length), Vec3x{});
+    Vec3x N = select(length > 0.0f, cross * (1.0f / length), Vec3x{});
+    N = select(flip, -N, N);
     const Vec3x centroid = (a + b + c) / (F32x{} + 3.0f);
     const TermsX t = shadeLanes<Kernel>(lights, o.lane, centroid, N, normalize(eye - centroid));
     for (int l = 0; l < n; ++l)
@@ -314,9 +335,11 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
     }
     const std::int64_t area = doubleArea(t.v[0], t.v[1], t.v[2]);
     if (area == 0) return ++chunk.frustumCulled, void();  // covers no pixel centre
-    // Counter-clockwise front faces (seen with y up) have negative area in y-down coordinates.
+    // Counter-clockwise front faces (seen with y up) have negative area in y-down coordinates. The
+    // object's cull mode drops one side (scene/visibility.hpp), as glCullFace does.
     const bool front = area < 0;
-    if (!front && o.mesh.closed) return ++chunk.backCulled, void();
+    if (o.visibility.cull == scene::CullMode::Back ? !front : o.visibility.cull == scene::CullMode::Front && front)
+      return ++chunk.backCulled, void();
     if (area < 0) {  // orient positive-inside: swap the last two vertices with all their data
       std::swap(t.v[1], t.v[2]);
       std::swap(sx[1], sx[2]), std::swap(sy[1], sy[2]), std::swap(z[1], z[2]);
@@ -572,7 +595,10 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
     const auto interpolate = [&](const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
       return splat(a) * beta.x + splat(b) * beta.y + splat(c) * beta.z;
     };
-    const Vec3x n = interpolate(o.mesh.normals[tri.x], o.mesh.normals[tri.y], o.mesh.normals[tri.z]);
+    // Two-sided lighting lights a back face with its normal flipped (gl_FrontFacing false).
+    const bool flip = o.visibility.twoSided && !t.front();
+    Vec3x n = interpolate(o.mesh.normals[tri.x], o.mesh.normals[tri.y], o.mesh.normals[tri.z]);
+    if (flip) n = -n;
     TermsX tt;
     Vec3x c;
     if constexpr (S == Shading::Phong) {  // lit below, once per object
@@ -583,9 +609,11 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
     } else if constexpr (S == Shading::Gouraud) {
       // The vertices' colours interpolated, as GL interpolates a vertex shader's one output; the
       // terms apart only for the AOVs.
-      c = interpolate(o.vertexColour[tri.x], o.vertexColour[tri.y], o.vertexColour[tri.z]);
+      const std::vector<glm::vec3>& colours = flip ? o.vertexBackColour : o.vertexColour;
+      c = interpolate(colours[tri.x], colours[tri.y], colours[tri.z]);
       if (options.aov) {
-        const Terms &a = o.vertexTerms[tri.x], &b = o.vertexTerms[tri.y], &d = o.vertexTerms[tri.z];
+        const std::vector<Terms>& vt = flip ? o.vertexBackTerms : o.vertexTerms;
+        const Terms &a = vt[tri.x], &b = vt[tri.y], &d = vt[tri.z];
         tt = {interpolate(a.ambient, b.ambient, d.ambient), interpolate(a.diffuse, b.diffuse, d.diffuse),
               interpolate(a.specular, b.specular, d.specular)};
       }
@@ -621,7 +649,7 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
       if constexpr (S == Shading::Flat) {
         const glm::vec3 a = o.mesh.positions[tri.x];
         const glm::vec3 face = glm::cross(o.mesh.positions[tri.y] - a, o.mesh.positions[tri.z] - a);
-        shadingNormal = splat(glm::length(face) > 0 ? glm::normalize(face) : glm::vec3(0));
+        shadingNormal = splat(glm::length(face) > 0 ? glm::normalize(flip ? -face : face) : glm::vec3(0));
       }
       normal = select(mine, shadingNormal, normal);
       if constexpr (S != Shading::Phong) terms = select(mine, tt, terms);

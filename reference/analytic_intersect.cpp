@@ -94,7 +94,7 @@ int polynomialRoots(const std::array<double, N>& c, double lo, double hi, double
 }  // namespace
 
 LaneHits intersectLanes(const scene::Sphere& s, const glm::dvec3& origin, const scene::Vec3L<double>& d, double tMin,
-                        Lanes tMax) {
+                        Lanes tMax, CullMode cull) {
   // Haines et al., "Precision Improvements for Ray/Sphere Intersection" (Ray Tracing Gems, 2019):
   // b^2 - a c = a (r^2 - |f - (b / a) d|^2) with f = o - centre, b = f.d, which avoids the
   // cancellation of b^2 - a c for rays that pass far from the centre or graze the sphere.
@@ -110,11 +110,14 @@ LaneHits intersectLanes(const scene::Sphere& s, const glm::dvec3& origin, const 
   const Lanes r0 = q / a, r1 = q != 0 ? c / q : -b / a;
   const Lanes t0 = r0 > r1 ? r1 : r0, t1 = r0 > r1 ? r0 : r1;
   const Mask in0 = t0 > tMin && t0 < tMax, in1 = t1 > tMin && t1 < tMax, real = disc >= 0;
+  // The ray enters the sphere at t0 (its front) and leaves it at t1 (its back).
+  if (cull == CullMode::Back) return {t0, real & in0};
+  if (cull == CullMode::Front) return {t1, real & in1};
   return {in0 ? t0 : t1, real & (in0 | in1)};
 }
 
 LaneHits intersectLanes(const scene::Plane& p, const glm::dvec3& origin, const scene::Vec3L<double>& d, double tMin,
-                        Lanes tMax) {
+                        Lanes tMax, CullMode cull) {
   const Lanes denom = dot(d, scene::splat(p.normal));
   const glm::dvec3 toCenter = p.center - origin;
   const Lanes t = glm::dot(toCenter, p.normal) / denom;
@@ -122,20 +125,22 @@ LaneHits intersectLanes(const scene::Plane& p, const glm::dvec3& origin, const s
   const scene::Vec3L<double> offset = d * t - scene::splat(toCenter);  // hit - centre
   const Lanes u = dot(offset, scene::splat(f.u)), w = dot(offset, scene::splat(f.w));
   const Mask inside = (u < 0 ? -u : u) <= 0.5 * p.size.x && (w < 0 ? -w : w) <= 0.5 * p.size.y;
-  return {t, denom != 0 && t > tMin && t < tMax && inside};
+  // The front is the side the normal points to: the ray meets it where d . n < 0.
+  const Mask side = cull == CullMode::Back ? denom < 0 : cull == CullMode::Front ? denom > 0 : denom != 0;
+  return {t, side && t > tMin && t < tMax && inside};
 }
 
-std::optional<double> intersect(const scene::Sphere& s, const Ray& ray, double tMin, double tMax) {
-  const LaneHits h = intersectLanes(s, ray.origin, scene::splat(ray.direction), tMin, Lanes{} + tMax);
+std::optional<double> intersect(const scene::Sphere& s, const Ray& ray, double tMin, double tMax, CullMode cull) {
+  const LaneHits h = intersectLanes(s, ray.origin, scene::splat(ray.direction), tMin, Lanes{} + tMax, cull);
   return h.hit[0] ? std::optional(h.t[0]) : std::nullopt;
 }
 
-std::optional<double> intersect(const scene::Plane& p, const Ray& ray, double tMin, double tMax) {
-  const LaneHits h = intersectLanes(p, ray.origin, scene::splat(ray.direction), tMin, Lanes{} + tMax);
+std::optional<double> intersect(const scene::Plane& p, const Ray& ray, double tMin, double tMax, CullMode cull) {
+  const LaneHits h = intersectLanes(p, ray.origin, scene::splat(ray.direction), tMin, Lanes{} + tMax, cull);
   return h.hit[0] ? std::optional(h.t[0]) : std::nullopt;
 }
 
-std::optional<double> intersect(const scene::Torus& torus, const Ray& ray, double tMin, double tMax) {
+std::optional<double> intersect(const scene::Torus& torus, const Ray& ray, double tMin, double tMax, CullMode cull) {
   const double R = torus.majorRadius, r = torus.minorRadius;
   // Into the axis frame (ring around +y, centred at the origin).
   const scene::AxisFrame f = scene::axisFrame(torus.axis);
@@ -169,11 +174,18 @@ std::optional<double> intersect(const scene::Torus& torus, const Ray& ray, doubl
   double extrema[4];
   const int count = polynomialRoots(derivative, 0.0, s1 - s0, extrema);
   const auto g = [&](double s) { return torusImplicit(p + s * e, R, r); };
+  // g falls through 0 where the ray enters the tube (the front) and rises where it leaves.
+  const auto visible = [&](bool entering) {
+    return cull == CullMode::None || entering == (cull == CullMode::Back);
+  };
   double a = 0, ga = g(0);
   for (int i = 0; i <= count; ++i) {
     const double b = i < count ? extrema[i] : s1 - s0, gb = g(b);
-    if (ga == 0 && a > 0) return (s0 + a) / length;
-    if ((ga < 0) != (gb < 0)) return (s0 + bracketedRoot(g, a, b, ga, gb)) / length;
+    if (ga == 0 && a > 0) {
+      if (visible(gb < 0)) return (s0 + a) / length;
+    } else if ((ga < 0) != (gb < 0) && visible(ga > 0)) {
+      return (s0 + bracketedRoot(g, a, b, ga, gb)) / length;
+    }
     a = b, ga = gb;
   }
   return std::nullopt;
@@ -185,13 +197,13 @@ LaneHits PlacedShape::intersect(const glm::dvec3& localOrigin, const scene::Vec3
   return std::visit(
       [&](const auto& s) -> LaneHits {
         using S = std::decay_t<decltype(s)>;
-        if constexpr (requires { intersectLanes(s, localOrigin, d, tMin, tMax); }) {
-          return intersectLanes(s, localOrigin, d, tMin, tMax);
+        if constexpr (requires { intersectLanes(s, localOrigin, d, tMin, tMax, cull); }) {
+          return intersectLanes(s, localOrigin, d, tMin, tMax, cull);
         } else {
           LaneHits h{tMax, Mask{}};
           if constexpr (!std::is_same_v<S, scene::MeshShape>)  // meshes are triangles, never placed shapes
             for (int k = 0; k < scene::kLanes; ++k)
-              if (const auto t = reference::intersect(s, Ray{localOrigin, {d.x[k], d.y[k], d.z[k]}}, tMin, tMax[k]))
+              if (const auto t = reference::intersect(s, Ray{localOrigin, {d.x[k], d.y[k], d.z[k]}}, tMin, tMax[k], cull))
                 h.t[k] = *t, h.hit[k] = -1;
           return h;
         }

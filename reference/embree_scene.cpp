@@ -32,6 +32,26 @@ void errorCallback(void* userPtr, RTCError, const char* message) {
   if (last->empty()) *last = message ? message : "unknown Embree error";
 }
 
+// Rejects the hits on a culled side of a triangle (TriangleGeometry::cull). A triangle is front
+// where the ray meets it against its counter-clockwise normal, d . ((b - a) x (c - a)) < 0; an
+// edge-on one is neither side and is culled either way.
+void cullFilter(const RTCFilterFunctionNArguments* args) {
+  const auto& g = *static_cast<const TriangleGeometry*>(args->geometryUserPtr);
+  const auto* ctx = reinterpret_cast<const TraceContext*>(args->context);
+  const scene::Mesh& mesh = *g.mesh;
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    const unsigned id = RTCRayN_id(args->ray, args->N, i);
+    const scene::Vec3L<double>& v = ctx->direction[id / scene::kLanes];
+    const unsigned l = id % scene::kLanes;
+    const glm::dvec3 d(v.x[l], v.y[l], v.z[l]);
+    const glm::uvec3 t = mesh.triangles[RTCHitN_primID(args->hit, args->N, i)];
+    const glm::dvec3 a(mesh.positions[t.x]), b(mesh.positions[t.y]), c(mesh.positions[t.z]);
+    const double facing = glm::dot(d, glm::cross(b - a, c - a));
+    if (!(g.cull == CullMode::Back ? facing < 0 : facing > 0)) args->valid[i] = 0;
+  }
+}
+
 void boundsCallback(const RTCBoundsFunctionArguments* args) {
   const auto& g = *static_cast<const AnalyticGeometry*>(args->geometryUserPtr);
   // Round outwards so the float box contains the double one.
@@ -85,10 +105,14 @@ void intersectCallback(const RTCIntersectFunctionNArguments* args) {
       ctx->hits[lanes[k]].analyticObject = args->geomID;
       ctx->hits[lanes[k]].analyticT = found.t[k];
     }
-    // Tell Embree, rounding up so that no candidate nearer in double is culled by float rounding:
-    // t > tMin > 0, and the next float above a positive one is its bit pattern plus one.
-    using Bits = scene::LaneMask<float>;
-    const Bits tfar = Bits(__builtin_convertvector(found.t, scene::Lanes<float>)) + 1;
+    // Embree's hit record is left to the triangles: it keeps the nearest triangle found so far,
+    // which the caller compares with the analytic hit in double. Only the ray's tfar shrinks, to
+    // the analytic hit rounded up (t > tMin > 0, and the next float above a positive one is its
+    // bit pattern plus one), so that no triangle nearer in double is culled by float rounding.
+    // It never grows: a triangle found earlier and nearer keeps its tfar (writing the analytic
+    // hit over Embree's record here once showed spheres through nearer meshes).
+    const scene::Lanes<float> tfar =
+        std::bit_cast<scene::Lanes<float>>(scene::LaneMask<float>(__builtin_convertvector(found.t, scene::Lanes<float>)) + 1);
     if (inOrder) {  // the call's rays first .. first + kLanes - 1 lie side by side in every array
       const auto update = [](auto* at, auto value, auto mask) {
         decltype(value) v;
@@ -96,32 +120,17 @@ void intersectCallback(const RTCIntersectFunctionNArguments* args) {
         v = mask ? value : v;
         std::memcpy(at, &v, sizeof v);
       };
-      const Bits mask = scene::maskOfBits<float>(hitLanes), none{};
       update(ctx->analyticTMax + first, found.t, scene::maskOfBits<double>(hitLanes));
-      update(&RTCRayN_tfar(rays, args->N, first), tfar, mask);
-      update(&RTCHitN_geomID(hits, args->N, first), none + int(args->geomID), mask);
-      update(&RTCHitN_primID(hits, args->N, first), none, mask);
-      update(&RTCHitN_u(hits, args->N, first), none, mask);
-      update(&RTCHitN_v(hits, args->N, first), none, mask);
-      update(&RTCHitN_Ng_x(hits, args->N, first), none, mask);
-      update(&RTCHitN_Ng_y(hits, args->N, first), none, mask);
-      update(&RTCHitN_Ng_z(hits, args->N, first), Bits(scene::broadcast(1.0f)), mask);
-      update(&RTCHitN_instID(hits, args->N, first, 0), none + int(args->context->instID[0]), mask);
+      scene::Lanes<float> current;
+      std::memcpy(&current, &RTCRayN_tfar(rays, args->N, first), sizeof current);
+      update(&RTCRayN_tfar(rays, args->N, first), tfar, scene::maskOfBits<float>(hitLanes) & (tfar < current));
       continue;
     }
     for (std::uint32_t rest = hitLanes; rest != 0; rest &= rest - 1) {
       const int k = std::countr_zero(rest);
-      const unsigned i = first + k;
       ctx->analyticTMax[lanes[k]] = found.t[k];
-      RTCRayN_tfar(rays, args->N, i) = std::bit_cast<float>(tfar[k]);
-      RTCHitN_geomID(hits, args->N, i) = args->geomID;
-      RTCHitN_primID(hits, args->N, i) = 0;
-      RTCHitN_u(hits, args->N, i) = 0;
-      RTCHitN_v(hits, args->N, i) = 0;
-      RTCHitN_Ng_x(hits, args->N, i) = 0;
-      RTCHitN_Ng_y(hits, args->N, i) = 0;
-      RTCHitN_Ng_z(hits, args->N, i) = 1;
-      RTCHitN_instID(hits, args->N, i, 0) = args->context->instID[0];
+      float& rayTfar = RTCRayN_tfar(rays, args->N, first + k);
+      rayTfar = std::min(rayTfar, tfar[k]);
     }
   }
 }
@@ -133,7 +142,6 @@ struct EmbreeScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   std::vector<Geometry> geometries;
-  std::vector<bool> isTriangles;
 
   void check(const char* what) {
     if (!lastError.empty()) throw std::runtime_error(std::string("Embree: ") + what + ": " + lastError);
@@ -168,14 +176,16 @@ EmbreeScene::EmbreeScene(std::vector<Geometry> geometries) : impl_(std::make_uni
       if (!v || !i) m.check("geometry buffers");
       std::memcpy(v, mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3));
       std::memcpy(i, mesh.triangles.data(), mesh.triangles.size() * sizeof(glm::uvec3));
-      m.isTriangles.push_back(true);
+      if (t->cull != CullMode::None) {
+        rtcSetGeometryUserData(geom, const_cast<TriangleGeometry*>(t));
+        rtcSetGeometryIntersectFilterFunction(geom, cullFilter);
+      }
     } else {
       geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_USER);
       rtcSetGeometryUserPrimitiveCount(geom, 1);
       rtcSetGeometryUserData(geom, &std::get<AnalyticGeometry>(m.geometries[id]));
       rtcSetGeometryBoundsFunction(geom, boundsCallback, nullptr);
       rtcSetGeometryIntersectFunction(geom, intersectCallback);
-      m.isTriangles.push_back(false);
     }
     rtcCommitGeometry(geom);
     rtcAttachGeometryByID(m.scene, geom, static_cast<unsigned>(id));
@@ -220,9 +230,15 @@ void EmbreeScene::trace(const RayPacket& p, PrimaryHit* hits) const {
   rtcInitIntersectContext(&ctx.rtc);
   ctx.rtc.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // primary rays of a 4x4 pixel block
   rtcIntersect16(valid, impl_->scene, &ctx.rtc, &rh);
+  // Embree's coherent packet path may trace and report the lanes the valid mask leaves out (seen
+  // with partial packets at the image's border), so their hits are dropped here.
   for (int k = 0; k < RayPacket::kSize; ++k) {
+    if (valid[k] == 0) {
+      hits[k] = PrimaryHit{};
+      continue;
+    }
     const unsigned g = rh.hit.geomID[k];
-    if (g != RTC_INVALID_GEOMETRY_ID && impl_->isTriangles[g]) {
+    if (g != RTC_INVALID_GEOMETRY_ID) {  // only triangles write Embree's hit record
       hits[k].triangleObject = g;
       hits[k].triangle = rh.hit.primID[k];
     }
@@ -244,7 +260,7 @@ void EmbreeScene::traceSingle(const glm::dvec3& origin, const glm::dvec3& direct
   TraceContext ctx{{}, origin, &lanes, tMin, &hit, &analyticTMax};
   rtcInitIntersectContext(&ctx.rtc);
   rtcIntersect1(impl_->scene, &ctx.rtc, &rh);
-  if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID && impl_->isTriangles[rh.hit.geomID]) {
+  if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
     hit.triangleObject = rh.hit.geomID;
     hit.triangle = rh.hit.primID;
   }

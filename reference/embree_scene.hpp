@@ -16,6 +16,9 @@ namespace valo::reference {
 
 struct TriangleGeometry {
   const scene::Mesh* mesh;  // world space; must outlive the EmbreeScene
+  // Back or Front: a filter function rejects the hits on the culled side, decided in double from
+  // the triangle's corners and the double ray, and traversal goes on to the next surface.
+  CullMode cull = CullMode::None;
 };
 
 struct AnalyticGeometry {

@@ -55,9 +55,15 @@ struct ObjectData {
   scene::Mesh mesh;
   std::vector<std::uint32_t> positionOf;
   std::vector<std::uint32_t> aroundStart, around;
-  // Flat: terms per triangle (at the centroid); gouraud: terms per vertex.
-  std::vector<LightingTerms<double>> faceTerms, vertexTerms;
+  // Flat: terms per triangle (at the centroid, with the normal facing the eye where two-sided
+  // lighting flips it); gouraud: terms per vertex, and with two-sided lighting also with the
+  // normal flipped, for the back faces.
+  std::vector<LightingTerms<double>> faceTerms, vertexTerms, vertexBackTerms;
   scene::Bounds bounds;
+  // A closed mesh wholly beyond the near plane with the eye outside it: its nearest surface
+  // along any ray is a front face, so back-face culling needs no filter, and a visible back face
+  // is a ray that slipped through the surface (a leak).
+  bool seenFromOutside = false;
 };
 
 void buildAdjacency(ObjectData& o) {
@@ -116,6 +122,14 @@ std::uint32_t lanesOfObject(const std::uint32_t* object, std::uint32_t among) {
 // `hit`: the double ray's hit on Embree's triangle, which is not strictly inside it.
 MeshHit refineHit(const ObjectData& o, std::uint32_t triangle, const TriangleHit& hit, const Ray& ray, double tMin) {
   const auto at = [&](std::uint32_t t) { return intersectTriangle(ray, corner(o.mesh, t, 0), corner(o.mesh, t, 1), corner(o.mesh, t, 2)); };
+  // Only a visible side may take the hit (the culling contract, as Embree's filter applies it).
+  const auto visible = [&](std::uint32_t t) {
+    const scene::CullMode cull = o.object->visibility.cull;
+    if (cull == scene::CullMode::None) return true;
+    const glm::dvec3 a = corner(o.mesh, t, 0);
+    const double facing = glm::dot(ray.direction, glm::cross(corner(o.mesh, t, 1) - a, corner(o.mesh, t, 2) - a));
+    return cull == scene::CullMode::Back ? facing < 0 : facing > 0;
+  };
   MeshHit result{triangle, hit};
   // Embree's float hit lies on or across an edge of its triangle: the double hit belongs to the
   // nearest triangle around its corners that contains it (the smallest index on an exact tie, so
@@ -127,7 +141,7 @@ MeshHit refineHit(const ObjectData& o, std::uint32_t triangle, const TriangleHit
     for (std::uint32_t i = o.aroundStart[p]; i < o.aroundStart[p + 1]; ++i) {
       const std::uint32_t t = o.around[i];
       const TriangleHit h = at(t);
-      if (!h.inside() || !(h.t > tMin)) continue;
+      if (!h.inside() || !(h.t > tMin) || !visible(t)) continue;
       if (!found || h.t < best.hit.t || (h.t == best.hit.t && t < best.triangle)) best = {t, h}, found = true;
     }
   }
@@ -166,6 +180,8 @@ struct Reference::Impl {
   double buildMs = 0, setupMs = 0;
 
   PixelRect rect;  // the pixels cast: screenRect(), once the objects are built
+  // Whether every vertex lies beyond the near plane (a mesh's surface is their convex hull's).
+  bool beyondNear(const scene::Mesh& mesh) const;
   PixelRect screenRect() const;
   template <typename Kernel>
   void precomputeTerms(Kernel);
@@ -232,12 +248,17 @@ Reference::Reference(const scene::Scene& s, const ReferenceOptions& options) : i
                            (c & 4) ? local.max.z : local.min.z);
         o.bounds.extend(glm::dvec3(worldFromObject * glm::dvec4(p, 1.0)));
       }
-      geometries.push_back(AnalyticGeometry{PlacedShape(obj.shape, o.objectFromWorld), o.bounds});  // m.scene outlives it
+      // m.scene outlives it
+      geometries.push_back(AnalyticGeometry{PlacedShape(obj.shape, o.objectFromWorld, obj.visibility.cull), o.bounds});
     } else {
       o.mesh = scene::objectMesh(obj, options.surface == Surface::Exact ? 0 : options.segments);
       o.bounds = o.mesh.bounds();
       buildAdjacency(o);
-      geometries.push_back(TriangleGeometry{&o.mesh});  // m.objects is not resized again
+      o.seenFromOutside = o.mesh.closed && m.beyondNear(o.mesh) && !(std::abs(scene::windingNumber(o.mesh, m.scene.camera.position)) > 0.5);
+      const bool filter = obj.visibility.cull == scene::CullMode::Front ||
+                          (obj.visibility.cull == scene::CullMode::Back && !o.seenFromOutside);
+      // m.objects is not resized again
+      geometries.push_back(TriangleGeometry{&o.mesh, filter ? obj.visibility.cull : scene::CullMode::None});
     }
   }
   m.arena->execute([&] { m.embree = std::make_unique<EmbreeScene>(std::move(geometries)); });
@@ -266,20 +287,31 @@ void Reference::Impl::precomputeTerms(Kernel) {
           const glm::dvec3 a = corner(mesh, tri, 0), b = corner(mesh, tri, 1), c = corner(mesh, tri, 2);
           const glm::dvec3 centroid = (a + b + c) / 3.0;
           const glm::dvec3 n = glm::cross(b - a, c - a);
-          const glm::dvec3 N = glm::length(n) > 0 ? glm::normalize(n) : glm::dvec3(0);
+          glm::dvec3 N = glm::length(n) > 0 ? glm::normalize(n) : glm::dvec3(0);
+          // A triangle faces the eye from one side only: d . n has one sign over its plane.
+          if (o.object->visibility.twoSided && glm::dot(a - eye, n) > 0) N = -N;
           o.faceTerms[t] = Kernel::shade(lights, mat, centroid, N, glm::normalize(eye - centroid));
         });
       });
     } else {
+      const bool twoSided = o.object->visibility.twoSided;
       o.vertexTerms.resize(mesh.vertexCount());
+      o.vertexBackTerms.resize(twoSided ? mesh.vertexCount() : 0);
       arena->execute([&] {
         tbb::parallel_for(std::size_t(0), mesh.vertexCount(), [&](std::size_t v) {
           const glm::dvec3 P(mesh.positions[v]), N = glm::normalize(glm::dvec3(mesh.normals[v]));
           o.vertexTerms[v] = Kernel::shade(lights, mat, P, N, glm::normalize(eye - P));
+          if (twoSided) o.vertexBackTerms[v] = Kernel::shade(lights, mat, P, -N, glm::normalize(eye - P));
         });
       });
     }
   }
+}
+
+bool Reference::Impl::beyondNear(const scene::Mesh& mesh) const {
+  const glm::dvec3 eye = scene.camera.position, forward = -scene.camera.frame().back;
+  return std::all_of(mesh.positions.begin(), mesh.positions.end(),
+                     [&](const glm::vec3& p) { return glm::dot(glm::dvec3(p) - eye, forward) > scene.camera.near; });
 }
 
 PixelRect Reference::Impl::screenRect() const {
@@ -356,7 +388,7 @@ std::uint32_t Reference::Impl::meshSurfaces(const HitOf& hitOf, std::uint32_t me
   // of its triangle goes through refineHit's search of the neighbours, one lane at a time.
   const glm::dvec3 eye = scene.camera.position;
   DVec3L A{}, B{}, C{}, NA{}, NB{}, NC{};  // corners and their normals; lanes not in `mesh` stay 0
-  std::uint32_t closed = 0;
+  std::uint32_t leakable = 0, twoSided = 0;
   const auto gather = [&](int k, const scene::Mesh& m, std::uint32_t triangle) {
     const glm::uvec3 tri = m.triangles[triangle];
     s.triangle[k] = triangle;
@@ -367,7 +399,8 @@ std::uint32_t Reference::Impl::meshSurfaces(const HitOf& hitOf, std::uint32_t me
     const int k = std::countr_zero(rest);
     const PrimaryHit& h = hitOf(k);
     s.object[k] = h.triangleObject;
-    closed |= unsigned(objects[h.triangleObject].mesh.closed) << k;
+    leakable |= unsigned(objects[h.triangleObject].seenFromOutside) << k;
+    twoSided |= unsigned(objects[h.triangleObject].object->visibility.twoSided) << k;
     gather(k, objects[h.triangleObject].mesh, h.triangle);
   }
   TriangleHitLanes hit = intersectTriangleLanes(eye, s.D, A, B, C);
@@ -398,7 +431,9 @@ std::uint32_t Reference::Impl::meshSurfaces(const HitOf& hitOf, std::uint32_t me
   const DVec3L faceNormal = cross(B - A, C - A);
   const DVec3L& b = hit.barycentric;
   s.outside |= mesh & ~inside;
-  s.leak |= mesh & closed & scene::laneBits(dot(faceNormal, s.D) > 0);
+  const std::uint32_t back = mesh & scene::laneBits(dot(faceNormal, s.D) > 0);
+  s.leak |= back & leakable;
+  const std::uint32_t flip = back & twoSided;  // lit with the normal flipped
   const scene::LaneMask<double> lanes = scene::maskOfBits<double>(mesh);
   s.t = lanes ? hit.t : s.t;
   s.P = select<double>(lanes, scene::splat(eye) + s.D * hit.t, s.P);
@@ -410,6 +445,7 @@ std::uint32_t Reference::Impl::meshSurfaces(const HitOf& hitOf, std::uint32_t me
     // Phong, and meshes under exact: the interpolated normal, renormalized (lit by light()).
     s.N = select<double>(lanes, normalize((NA * b.x + NB * b.y) + NC * b.z), s.N);
   }
+  if (flip != 0) s.N = select<double>(scene::maskOfBits<double>(flip), -s.N, s.N);
   for (std::uint32_t rest = options.surface == Surface::Flat || options.surface == Surface::Gouraud ? mesh : 0; rest != 0;
        rest &= rest - 1) {
     const int k = std::countr_zero(rest);
@@ -418,7 +454,8 @@ std::uint32_t Reference::Impl::meshSurfaces(const HitOf& hitOf, std::uint32_t me
     if (options.surface == Surface::Gouraud) {
       // The barycentrics of a ray hit are perspective-correct by construction.
       const glm::uvec3 tri = o.mesh.triangles[s.triangle[k]];
-      const LightingTerms<double>&t0 = o.vertexTerms[tri.x], &t1 = o.vertexTerms[tri.y], &t2 = o.vertexTerms[tri.z];
+      const std::vector<LightingTerms<double>>& terms = (flip >> k) & 1u ? o.vertexBackTerms : o.vertexTerms;
+      const LightingTerms<double>&t0 = terms[tri.x], &t1 = terms[tri.y], &t2 = terms[tri.z];
       const glm::dvec3 w = lane(b, k);
       t = {w.x * t0.ambient + w.y * t1.ambient + w.z * t2.ambient, w.x * t0.diffuse + w.y * t1.diffuse + w.z * t2.diffuse,
            w.x * t0.specular + w.y * t1.specular + w.z * t2.specular};
@@ -443,8 +480,11 @@ void Reference::Impl::analyticSurfaces(SampleLanes& s) const {
         },
         o.object->shape);
     const scene::LaneMask<double> mask = scene::maskOfBits<double>(lanes);
+    DVec3L N = normalize(o.normalWorldFromObject * localN);
+    // Two-sided lighting: where the ray meets the back (the outward normal faces away), flipped.
+    if (o.object->visibility.twoSided) N = select<double>(dot(N, s.D) > 0, -N, N);
     s.P = scene::select<double>(mask, P, s.P);
-    s.N = scene::select<double>(mask, normalize(o.normalWorldFromObject * localN), s.N);
+    s.N = scene::select<double>(mask, N, s.N);
   }
 }
 

@@ -254,6 +254,11 @@ int JsonNode::integer(int min, int max) const {
   return static_cast<int>(x);
 }
 
+bool JsonNode::boolean() const {
+  if (!value_->is_boolean()) fail(fmt::format("must be true or false (got {})", typeName(*value_)));
+  return value_->get<bool>();
+}
+
 std::string JsonNode::string() const {
   if (!value_->is_string()) fail(fmt::format("must be a string (got {})", typeName(*value_)));
   return value_->get<std::string>();

@@ -69,6 +69,7 @@ class JsonNode {
   double numberAtLeast(double bound) const;
   int integer(int min, int max) const;
   std::string string() const;
+  bool boolean() const;
   glm::dvec3 vec3() const;             // [x, y, z], finite
   glm::dvec3 vec3AtLeast(double bound) const;
   glm::dvec3 nonZeroVec3() const;      // with non-zero length

@@ -40,4 +40,10 @@ struct Mesh {
   Bounds bounds() const;
 };
 
+// The generalized winding number of the mesh about `point` (Jacobson et al., "Robust
+// Inside-Outside Segmentation using Generalized Winding Numbers", SIGGRAPH 2013): the signed solid
+// angles of its triangles over 4 pi, each by Van Oosterom and Strackee's formula, in double. For a
+// closed mesh it is 1 inside and 0 outside, whatever the triangles' sizes.
+double windingNumber(const Mesh& mesh, const glm::dvec3& point);
+
 }  // namespace valo::scene

@@ -61,4 +61,15 @@ const char* lightingModelName(LightingModel model) {
   return model == LightingModel::Phong ? "phong" : "blinn-phong";
 }
 
+const char* cullModeName(CullMode mode) {
+  return mode == CullMode::Back ? "back" : mode == CullMode::Front ? "front" : "none";
+}
+
+void overrideVisibility(Scene& scene, std::optional<CullMode> cull, std::optional<bool> twoSided) {
+  for (Object& object : scene.objects) {
+    if (cull) object.visibility.cull = *cull;
+    if (twoSided) object.visibility.twoSided = *twoSided;
+  }
+}
+
 }  // namespace valo::scene

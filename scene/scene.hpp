@@ -13,6 +13,7 @@
 #include "scene/shape.hpp"
 #include "scene/tessellation.hpp"
 #include "scene/transform.hpp"
+#include "scene/visibility.hpp"
 
 namespace valo::scene {
 
@@ -22,6 +23,7 @@ struct Object {
   Transform transform;
   Material material;
   Tessellation tessellation;  // how the rasterizer draws an analytic shape
+  Visibility visibility;      // the scene file's `cull` and `two_sided`, the object's over the scene's
 };
 
 struct Scene {
@@ -44,6 +46,9 @@ Mesh objectMesh(const Object& object, int segments = 0);
 Tessellation effectiveTessellation(const Object& object, int segments = 0);
 
 const char* lightingModelName(LightingModel model);
+
+// Every object's visibility overridden where an option is given (`--cull`, `--two-sided`).
+void overrideVisibility(Scene& scene, std::optional<CullMode> cull, std::optional<bool> twoSided);
 
 // The scene in render space: translated, in double, so that the camera sits at the origin (the
 // world's axes are kept). Every renderer works there, so the float positions of the rasterizers

@@ -23,8 +23,10 @@ class SceneReader {
       : dataPath_(dataPath), sceneDir_(std::move(sceneDir)) {}
 
   Scene read(const JsonNode& root) {
-    root.expectObject({"description", "camera", "lighting_model", "ambient", "background", "lights", "objects"});
+    root.expectObject({"description", "camera", "lighting_model", "ambient", "background", "cull", "two_sided", "lights",
+                       "objects"});
     Scene s;
+    const Visibility sceneVisibility = visibility(root, Visibility{});
     if (auto d = root.find("description")) d->string();
     s.camera = camera(root.at("camera"));
     if (auto m = root.find("lighting_model"))
@@ -36,7 +38,7 @@ class SceneReader {
     const JsonNode objects = root.at("objects");
     std::set<std::string> names;
     for (std::size_t i = 0, n = objects.expectArray(); i < n; ++i) {
-      s.objects.push_back(object(objects[i]));
+      s.objects.push_back(object(objects[i], sceneVisibility));
       if (!names.insert(s.objects.back().name).second)
         objects[i].at("name").fail(fmt::format("duplicate object name \"{}\"", s.objects.back().name));
     }
@@ -84,8 +86,18 @@ class SceneReader {
     return p;
   }
 
-  Object object(const JsonNode& n) {
-    n.expectObject({"name", "shape", "transform", "material", "tessellation"});
+  // `cull` and `two_sided` of a scene or an object, over the defaults given.
+  static Visibility visibility(const JsonNode& n, Visibility v) {
+    if (auto c = n.find("cull")) {
+      const std::string mode = c->choice({"back", "front", "none"});
+      v.cull = mode == "back" ? CullMode::Back : mode == "front" ? CullMode::Front : CullMode::None;
+    }
+    if (auto t = n.find("two_sided")) v.twoSided = t->boolean();
+    return v;
+  }
+
+  Object object(const JsonNode& n, const Visibility& sceneVisibility) {
+    n.expectObject({"name", "shape", "transform", "material", "tessellation", "cull", "two_sided"});
     Object o;
     o.name = n.at("name").string();
     if (o.name.empty()) n.at("name").fail("must not be empty");
@@ -94,6 +106,7 @@ class SceneReader {
     o.material = material(n.at("material"));
     o.tessellation = defaultTessellation(o.shape);
     if (auto t = n.find("tessellation")) o.tessellation = tessellation(*t, o.shape);
+    o.visibility = visibility(n, sceneVisibility);
     return o;
   }
 

@@ -34,9 +34,11 @@ gtest_discover_tests(valo_app_tests DISCOVERY_TIMEOUT 60)
 add_executable(valo_reference_tests
   reference/analytic_intersect_test.cpp
   reference/triangle_intersect_test.cpp
-  reference/reference_test.cpp)
+  reference/reference_test.cpp
+  reference/visibility_oracle_test.cpp)
 target_compile_definitions(valo_reference_tests PRIVATE ${VALO_TEST_DEFINITIONS})
-target_link_libraries(valo_reference_tests PRIVATE valo::reference valo::scene valo::options GTest::gtest_main)
+target_include_directories(valo_reference_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(valo_reference_tests PRIVATE valo::reference valo::scene valo::options GTest::gtest_main fmt::fmt)
 gtest_discover_tests(valo_reference_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(valo_realtime_tests realtime/rasterizer_test.cpp realtime/determinism_test.cpp realtime/render_space_test.cpp)

@@ -229,6 +229,7 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
     s.lights = {scene::DirectionalLight{{tilt, 0, 1}, {1, 1, 1}}};
     scene::Object back = object("back", scene::Plane{{0, 0, 0}, {0, 0, -1}, {2, 2}}, material({0.7, 0.7, 0.7}, 0.5, 1));
     back.tessellation = scene::PlaneTessellation{8};
+    back.visibility.cull = scene::CullMode::None;  // seen from its back, which the default culls
     s.objects = {back};
     add(make("half-vector", tilt == 0 ? "l-equals-minus-v" : "l-nearly-minus-v",
              tilt == 0 ? "Blinn-Phong (n = 1) with L = -V exactly at the centre pixel: H undefined"

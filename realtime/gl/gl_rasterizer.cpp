@@ -42,7 +42,7 @@ struct Buffers {
   GLuint vao = 0, vbo = 0, ibo = 0;
   GLsizei count = 0;  // indices (indexed) or vertices (unindexed)
   bool indexed = true;
-  bool closed = false;
+  scene::Visibility visibility;
   scene::MaterialT<float> material;
 };
 
@@ -117,7 +117,7 @@ void GlRasterizer::Impl::upload() {
   for (const scene::Object& object : scene.objects) {
     const scene::Mesh mesh = scene::objectMesh(object, options.segments);
     Buffers b;
-    b.closed = mesh.closed;
+    b.visibility = object.visibility;
     b.material = object.material.cast<float>();
     glGenVertexArrays(1, &b.vao);
     glBindVertexArray(b.vao);
@@ -237,7 +237,6 @@ RasterResult GlRasterizer::render() const {
   glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
   glDepthFunc(GL_GREATER);
   glFrontFace(GL_CCW);
-  glCullFace(GL_BACK);
   glDisable(GL_BLEND);
   glDisable(GL_DITHER);
   const float clear[4] = {float(m.scene.background.x), float(m.scene.background.y), float(m.scene.background.z), 0.0f};
@@ -254,9 +253,15 @@ RasterResult GlRasterizer::render() const {
   glBeginQuery(GL_TIME_ELAPSED, m.query);
   for (std::size_t i = 0; i < m.objects.size(); ++i) {
     const Buffers& b = m.objects[i];
-    // Back faces of closed meshes are culled; open ones are drawn from both sides.
-    if (b.closed) glEnable(GL_CULL_FACE);
-    else glDisable(GL_CULL_FACE);
+    // The object's visibility (scene/visibility.hpp): the culled side, and two-sided lighting
+    // in the shaders by gl_FrontFacing.
+    if (b.visibility.cull == scene::CullMode::None) {
+      glDisable(GL_CULL_FACE);
+    } else {
+      glEnable(GL_CULL_FACE);
+      glCullFace(b.visibility.cull == scene::CullMode::Back ? GL_BACK : GL_FRONT);
+    }
+    glUniform1i(glGetUniformLocation(m.program, "uTwoSided"), b.visibility.twoSided ? 1 : 0);
     glUniform3fv(glGetUniformLocation(m.program, "uKa"), 1, glm::value_ptr(b.material.ka));
     glUniform3fv(glGetUniformLocation(m.program, "uKd"), 1, glm::value_ptr(b.material.kd));
     glUniform3fv(glGetUniformLocation(m.program, "uKs"), 1, glm::value_ptr(b.material.ks));

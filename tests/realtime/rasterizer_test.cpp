@@ -85,9 +85,9 @@ TEST(Coverage, RandomTrianglesMatchTheExactRule) {
       m.normals.emplace_back(0, 0, 1);
     }
     m.triangles = {{0, 1, 2}};
-    m.closed = false;  // drawn whichever way it faces
     scene::Scene s = flatCamera(S);
     s.objects = {meshObject(m)};
+    s.objects[0].visibility.cull = scene::CullMode::None;  // drawn whichever way it faces
     RasterOptions options;
     options.shading = Shading::Unlit;
     options.countWrites = true;

@@ -4,6 +4,7 @@
 uniform vec3 uEye;
 uniform vec3 uBackground;
 uniform float uObjectId;
+uniform bool uTwoSided;  // a back face (gl_FrontFacing false) is lit with its normal flipped
 
 smooth in float vViewDepth;
 INTERP in vec3 vNormal;
@@ -13,10 +14,16 @@ INTERP in vec3 vPosition;
 INTERP in vec3 vAmbient;
 INTERP in vec3 vDiffuse;
 INTERP in vec3 vSpecular;
+INTERP in vec3 vBackAmbient;
+INTERP in vec3 vBackDiffuse;
+INTERP in vec3 vBackSpecular;
 #elif defined(SHADING_FLAT)
 flat in vec3 vAmbient;
 flat in vec3 vDiffuse;
 flat in vec3 vSpecular;
+flat in vec3 vBackAmbient;
+flat in vec3 vBackDiffuse;
+flat in vec3 vBackSpecular;
 #elif defined(SHADING_WIREFRAME)
 INTERP in vec3 vCorner;
 #endif
@@ -31,14 +38,15 @@ layout(location = 4) out vec4 oSpecular;
 
 void main() {
   Terms t = Terms(vec3(0.0), vec3(0.0), vec3(0.0));
-  vec3 N = normalize(vNormal);
+  bool flip = uTwoSided && !gl_FrontFacing;
+  vec3 N = flip ? -normalize(vNormal) : normalize(vNormal);
   vec3 colour;
 #if defined(SHADING_PHONG)
   // The interpolated normal, renormalized; V towards the interpolated position.
   t = shade(vPosition, N, normalize(uEye - vPosition));
   colour = t.ambient + t.diffuse + t.specular;
 #elif defined(SHADING_GOURAUD) || defined(SHADING_FLAT)
-  t = Terms(vAmbient, vDiffuse, vSpecular);
+  t = flip ? Terms(vBackAmbient, vBackDiffuse, vBackSpecular) : Terms(vAmbient, vDiffuse, vSpecular);
   colour = t.ambient + t.diffuse + t.specular;
 #elif defined(SHADING_UNLIT)
   colour = uKd;

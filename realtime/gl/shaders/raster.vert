@@ -13,6 +13,7 @@ layout(location = 3) in vec3 aCorner;
 uniform mat4 uClipFromWorld;
 uniform vec2 uDepth;  // reversed depth: z_clip = A + B w (realtime/reversed_depth.hpp)
 uniform vec3 uEye;
+uniform bool uTwoSided;  // back faces lit with the normal flipped: Gouraud and flat light both sides
 
 smooth out float vViewDepth;  // w_clip, interpolated perspective-correctly: the view depth
 INTERP out vec3 vNormal;
@@ -22,10 +23,16 @@ INTERP out vec3 vPosition;
 INTERP out vec3 vAmbient;
 INTERP out vec3 vDiffuse;
 INTERP out vec3 vSpecular;
+INTERP out vec3 vBackAmbient;
+INTERP out vec3 vBackDiffuse;
+INTERP out vec3 vBackSpecular;
 #elif defined(SHADING_FLAT)
 flat out vec3 vAmbient;
 flat out vec3 vDiffuse;
 flat out vec3 vSpecular;
+flat out vec3 vBackAmbient;
+flat out vec3 vBackDiffuse;
+flat out vec3 vBackSpecular;
 #elif defined(SHADING_WIREFRAME)
 INTERP out vec3 vCorner;
 #endif
@@ -43,6 +50,11 @@ void main() {
   vAmbient = t.ambient;
   vDiffuse = t.diffuse;
   vSpecular = t.specular;
+  // GL's back colour: the same with the normal flipped, which the fragment takes on a back face.
+  if (uTwoSided) t = shade(aPosition, -normalize(aNormal), normalize(uEye - aPosition));
+  vBackAmbient = t.ambient;
+  vBackDiffuse = t.diffuse;
+  vBackSpecular = t.specular;
 #elif defined(SHADING_FLAT)
   // Once per triangle, at its centroid, with the face normal; every corner computes the same.
   vec3 N = length(aNormal) > 0.0 ? normalize(aNormal) : vec3(0.0);
@@ -50,6 +62,10 @@ void main() {
   vAmbient = t.ambient;
   vDiffuse = t.diffuse;
   vSpecular = t.specular;
+  if (uTwoSided) t = shade(aCentroid, -N, normalize(uEye - aCentroid));
+  vBackAmbient = t.ambient;
+  vBackDiffuse = t.diffuse;
+  vBackSpecular = t.specular;
 #elif defined(SHADING_WIREFRAME)
   vCorner = aCorner;
 #endif
