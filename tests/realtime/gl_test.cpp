@@ -1,10 +1,14 @@
 // The OpenGL backend (Mesa's llvmpipe in CI, a GPU elsewhere) against the ray-cast of the same
 // technique, with the software rasterizer's bounds, and against the software rasterizer.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "realtime/gl/gl_rasterizer.hpp"
 #include "scene/scene_file.hpp"
+#include "reference/reference.hpp"
 #include "tests/realtime/raycast_agreement.hpp"
+#include "tests/realtime/visibility_agreement.hpp"
+#include "tests/realtime/visibility_scenes.hpp"
 
 namespace valo::realtime {
 namespace {
@@ -31,6 +35,27 @@ TEST_P(GlMatchesRayCast, AndAgreesWithSoft) {
   // GL against soft, to the same bounds (max 2e-4, mean 2e-6 where both cover, away from edges
   // that snapping moves), the reference deciding where those edges are.
   expectMatchesRayCast(s, shading, gl, what + " (gl against soft)", 2.0 / 256, true, &soft);
+}
+
+// The visibility contract (scene/visibility.hpp) through glCullFace and gl_FrontFacing: the same
+// objects as the ray-cast of each technique under every cull mode, two-sided or not, and the
+// realtime bounds on values under the default culling.
+TEST(GlBackend, VisibilityContractMatchesTheRayCast) {
+  for (const scene::CullMode cull : {scene::CullMode::Back, scene::CullMode::Front, scene::CullMode::None})
+    for (const bool twoSided : {false, true})
+      for (const test::VisibilityScene& v : test::visibilityScenes(cull, twoSided))
+        for (const Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+          const std::string what = fmt::format("{} {} cull {}{}", v.name, shadingName(shading), scene::cullModeName(cull),
+                                               twoSided ? " two-sided" : "");
+          RasterOptions options;
+          options.shading = shading;
+          options.aov = true;
+          const scene::Image gl = gl::GlRasterizer(v.scene, options).render().image;
+          if (cull == scene::CullMode::Back) expectMatchesRayCast(v.scene, shading, gl, what, 2.0 / 256, true);
+          reference::ReferenceOptions ray;
+          ray.surface = surfaceOf(shading), ray.aov = true;
+          EXPECT_EQ(test::unexplainedIdDifferences(reference::renderReference(v.scene, ray).image, gl, what), 0u) << what;
+        }
 }
 
 INSTANTIATE_TEST_SUITE_P(DataScenes, GlMatchesRayCast,
