@@ -2,7 +2,7 @@
 // The software rasterizer: the scene drawn the way a GPU draws it (DESIGN.md, "Shading
 // techniques"), in the thesis' stages: application (tessellation), geometry (vertex transform,
 // per-vertex lighting, clipping, viewport), rasterization (GL's coverage rules in fixed point,
-// depth test LESS on 32-bit float depth, back-face culling of closed meshes) and per-pixel shading.
+// depth test LESS on 32-bit float depth, each object's cull mode) and per-pixel shading.
 
 #include <cstdint>
 #include <memory>
