@@ -44,7 +44,8 @@ inline double expectMatchesRayCast(const scene::Scene& s, Shading shading, const
 
 // Every data/ scene, and the test-name generator for (scene file, technique) parameters.
 inline const std::string kDataScenes[] = {"thesis-sphere.json",      "thesis-sphere-matte.json", "thesis-sphere-rot06.json",
-                                          "thesis-sphere-rot12.json", "multi-object.json",        "meshes.json"};
+                                          "thesis-sphere-rot12.json", "multi-object.json",        "meshes.json",
+                                          "mixed.json"};
 
 inline std::string sceneAndShadingName(const ::testing::TestParamInfo<std::tuple<std::string, Shading>>& param) {
   std::string name = std::get<0>(param.param);
