@@ -112,4 +112,19 @@ Agreement measureAgreement(const Reference& ray, const scene::Image& against, co
   return a;
 }
 
+VisibilityDifference visibilityDifference(const scene::Image& a, const scene::Image& b) {
+  const int ia = a.channel("id"), ib = b.channel("id");
+  const auto id = [&](int x, int y) { return a.at(x, y, ia); };
+  VisibilityDifference d;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) {
+      if (id(x, y) == b.at(x, y, ib)) continue;
+      const bool boundary = (x > 0 && id(x - 1, y) != id(x, y)) || (x + 1 < a.width() && id(x + 1, y) != id(x, y)) ||
+                            (y > 0 && id(x, y - 1) != id(x, y)) || (y + 1 < a.height() && id(x, y + 1) != id(x, y));
+      if (boundary) continue;
+      if (d.count++ == 0) d.x = x, d.y = y;
+    }
+  return d;
+}
+
 }  // namespace valo::reference

@@ -41,4 +41,13 @@ struct Agreement {
 Agreement measureAgreement(const Reference& ray, const scene::Image& against, const scene::Image& frame,
                            const AgreementOptions& options = {});
 
+// Pixels where two images with an `id` channel (--aov; -1 for background) see different objects
+// off any boundary of `a` (a 4-neighbour there sees another object or nothing): where snapping or
+// a tessellation's deviation from the exact surface cannot have moved the boundary.
+struct VisibilityDifference {
+  std::size_t count = 0;
+  int x = -1, y = -1;  // the first
+};
+VisibilityDifference visibilityDifference(const scene::Image& a, const scene::Image& b);
+
 }  // namespace valo::reference

@@ -2,11 +2,14 @@
 
 #include <array>
 #include <cmath>
+#include <memory>
+#include <tuple>
 
 #include <fmt/format.h>
 
 #include "scene/atomic_file.hpp"
 #include "scene/scene_file.hpp"
+#include "scene/tessellation.hpp"
 
 namespace valo::studies {
 namespace {
@@ -323,6 +326,79 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
     std::get<scene::Plane>(s.objects[0].shape).size = {20, 20};
     s.objects[0].tessellation = scene::PlaneTessellation{4};
     add(make("depth", "crossing-near-plane", "a 20 x 20 floor of 5 x 5 cells running under and behind the camera", s));
+  }
+
+  // Visibility (docs/conventions.md, "Visibility"): meshes and analytic shapes in front of and
+  // through each other, and views of the inside of closed objects, under each cull mode. Beyond
+  // the usual checks, the exact reference must see what its 512-segment ray-cast sees, and each
+  // frame what its technique's ray-cast sees, at every pixel off an object's boundary.
+  const auto visibility = [&](const std::string& name, const std::string& description, scene::Scene s, scene::CullMode cull,
+                              bool twoSided) {
+    for (scene::Object& o : s.objects) o.visibility = {cull, twoSided};
+    add(make("visibility", name, description, std::move(s))).visibilitySegments = 512;
+  };
+  const auto meshOf = [](std::string name, scene::Mesh mesh, const scene::Material& m, const glm::dvec3& at) {
+    scene::MeshShape shape;
+    shape.path = name;
+    shape.mesh = std::make_shared<const scene::Mesh>(std::move(mesh));
+    scene::Object o = object(std::move(name), shape, m);
+    o.transform.translate = at;
+    return o;
+  };
+  {
+    scene::Scene s = sphereScene();
+    s.objects.push_back(meshOf("ball-mesh", scene::tessellate(scene::Sphere{{0, 0, 0}, 0.45}, scene::IcosphereTessellation{3}),
+                               material({0.2, 0.5, 0.3}, 0.4, 40), {-0.5, 0.3, 1.1}));
+    scene::Mesh ring = scene::tessellate(scene::Torus{{0, 0, 0}, glm::normalize(glm::dvec3(0.3, 1, 0.2)), 1.0, 0.15}, {64, 24});
+    s.objects.push_back(meshOf("ring-mesh", std::move(ring), material({0.75, 0.6, 0.15}, 0.5, 30), {0, 0, 0}));
+    visibility("mesh-before-and-through-sphere", "a mesh ball before the analytic sphere, a mesh ring through it", s,
+               scene::CullMode::Back, false);
+  }
+  {
+    scene::Scene s = sphereScene();
+    s.camera = camera({0, 0, 1.05}, {0, 0, 0});
+    s.camera.fovYDeg = 60, s.camera.near = 0.3;
+    std::get<scene::Sphere>(s.objects[0].shape).radius = 0.9;
+    s.objects.push_back(object("wall", scene::Plane{{0, 0, -2}, {0, 0, 1}, {8, 8}}, material({0.3, 0.6, 0.3}, 0, 1)));
+    for (const auto& [cull, twoSided, suffix] : {std::tuple{scene::CullMode::Back, false, "back"},
+                                                 {scene::CullMode::Front, true, "front-two-sided"},
+                                                 {scene::CullMode::None, true, "none-two-sided"}})
+      visibility(fmt::format("sphere-opened-by-near-{}", suffix),
+                 fmt::format("a sphere 0.15 from the eye, opened by the near plane, a wall behind; cull {}", suffix), s, cull,
+                 twoSided);
+  }
+  {
+    scene::Scene s = sphereScene();
+    s.camera = camera({0.2, 0.1, 0.5}, {0.2, 0.05, -0.5});
+    s.camera.fovYDeg = 60;
+    s.objects = {meshOf("room", scene::tessellate(scene::Sphere{{0, 0, 0}, 2}, scene::IcosphereTessellation{3}),
+                        material({0.6, 0.6, 0.5}, 0.2, 10), {0, 0, 0}),
+                 object("ball", scene::Sphere{{0.3, -0.2, -0.9}, 0.35}, material({0.7, 0.3, 0.2}, 0.5, 30))};
+    s.lights.push_back(scene::DirectionalLight{{0.4, 0.2, 1}, {0.5, 0.5, 0.5}});
+    visibility("inside-closed-mesh-back", "the eye inside a closed mesh, a sphere in it; back faces culled", s, scene::CullMode::Back,
+               false);
+    visibility("inside-closed-mesh-none", "the eye inside a closed mesh, a sphere in it; nothing culled, two-sided", s,
+               scene::CullMode::None, true);
+  }
+  {
+    scene::Scene s = sphereScene();
+    s.camera = camera({0, 0.3, 3}, {0, 0.2, 0});
+    s.camera.far = 3.1;
+    s.objects.push_back(object("ring", scene::Torus{{1.2, 0, -0.3}, {0, 0, 1}, 0.5, 0.18}, material({0.2, 0.3, 0.8}, 0.4, 30)));
+    visibility("cut-by-far", "a sphere and a torus cut by the far plane", s, scene::CullMode::Back, false);
+  }
+  {
+    scene::Mesh grid = scene::tessellate(scene::Plane{{0, 0, 0}, {0, 0, 1}, {2.4, 2.4}}, scene::PlaneTessellation{6});
+    for (std::size_t t = 0; t < grid.triangles.size(); t += 2) std::swap(grid.triangles[t].y, grid.triangles[t].z);
+    scene::Scene s = sphereScene();
+    s.camera = camera({0.4, 0.6, 2.5}, {0, 0, 0});
+    s.objects = {meshOf("grid", std::move(grid), material({0.6, 0.5, 0.3}, 0.3, 20), {0, 0, 0}),
+                 object("wall", scene::Plane{{0, 0, -2}, {0, 0, 1}, {8, 8}}, material({0.3, 0.6, 0.3}, 0, 1))};
+    s.lights.push_back(scene::DirectionalLight{{0.4, 0.2, 1}, {0.5, 0.5, 0.5}});
+    visibility("inconsistent-winding-back", "an open grid wound both ways before a wall; back faces culled", s, scene::CullMode::Back,
+               false);
+    visibility("inconsistent-winding-none", "an open grid wound both ways before a wall; nothing culled, two-sided", s,
+               scene::CullMode::None, true);
   }
   return cases;
 }

@@ -145,6 +145,19 @@ class Runner {
     if (!c.invariantTo.empty()) out["invariant_to"] = c.invariantTo;
 
     std::size_t referenceNonFinite = nonFinite(frames.exact);
+    // Ids need the AOV channels; the visibility cases render with them.
+    const bool ids = c.visibilitySegments > 0;
+    if (ids) {
+      reference::ReferenceOptions aov;
+      aov.aov = true;
+      const scene::Image exactIds = reference::renderReference(c.scene, aov).image;
+      aov.surface = reference::Surface::Phong, aov.segments = c.visibilitySegments;
+      const reference::VisibilityDifference d = reference::visibilityDifference(exactIds, reference::renderReference(c.scene, aov).image);
+      out["visibility"] = {{"tessellation", c.visibilitySegments}, {"exact_vs_tessellated", d.count}};
+      check(d.count == 0, fmt::format("visibility: the exact reference and its {}-segment ray-cast see different objects at {} "
+                                      "pixels off any boundary (first {},{})",
+                                      c.visibilitySegments, d.count, d.x, d.y));
+    }
 
     // Within the bound, or at most b.outliers values over it and within b.outlierMax.
     const auto within = [&](double max, std::size_t over, double bound) {
@@ -165,6 +178,7 @@ class Runner {
       reference::ReferenceOptions ro;
       ro.surface = app::techniqueSurface(technique);
       ro.segments = c.segments;
+      ro.aov = ids;
       const reference::Reference ray(c.scene, ro);
       const scene::Image rayImage = ray.render().image;
       referenceNonFinite += nonFinite(rayImage);
@@ -175,6 +189,7 @@ class Runner {
           realtime::RasterOptions o;
           o.shading = technique;
           o.segments = c.segments;
+          o.aov = ids;
           const realtime::RasterResult frame = app::makeRenderer(c.scene, o, backend)({});
           triangles = std::max(triangles, frame.stats.triangles);
           reference::AgreementOptions ao;
@@ -190,6 +205,12 @@ class Runner {
           check(a.unexplainedCoverage <= b.unexplainedCoverage,
                 fmt::format("{}: {} pixels covered differently away from silhouettes (first {},{})", id, a.unexplainedCoverage,
                             a.unexplainedX, a.unexplainedY));
+          if (ids) {
+            const reference::VisibilityDifference d = reference::visibilityDifference(rayImage, frame.image);
+            r["visibility_differs"] = d.count;
+            check(d.count == 0, fmt::format("{}: sees other objects than the ray-cast at {} pixels off any boundary (first {},{})", id,
+                                            d.count, d.x, d.y));
+          }
           if (backend == "soft") frames.soft[realtime::shadingName(technique)] = frame.image;
         } catch (const std::exception& e) {
           r["error"] = e.what();

@@ -42,6 +42,10 @@ void expectCaseHolds(const nlohmann::json& c, const std::set<std::string>& backe
     }
   }
   EXPECT_EQ(seen, backends) << name;
+  if (c["category"] == "visibility") {  // object ids, exact against its fine tessellation and each frame against its ray-cast
+    EXPECT_EQ(c["visibility"]["exact_vs_tessellated"], 0) << name;
+    for (const auto& r : c["realtime"]) EXPECT_EQ(r["visibility_differs"], 0) << name << " " << r["technique"] << " " << r["backend"];
+  }
   if (c.contains("invariant_to")) {
     for (const auto& [k, v] : c["invariance"].items())
       EXPECT_LE(v.get<double>(), c["bounds"]["invariance"].get<double>()) << name << " " << k;
@@ -78,7 +82,10 @@ TEST(Stress, EveryCaseOfTheIssueIsReportedAndKeepsItsBounds) {
            "translated-10000", "translated-1e+06", "translated-1e+07", "scaled-0.0001", "scaled-10000",
            "point-light-on-surface", "point-light-1e-9-above", "intensity-1e4",
            "mesh-degenerate-and-sliver", "mesh-zero-normals", "mesh-non-unit-normals", "mesh-duplicate-vertices",
-           "near-far-1e6", "crossing-near-plane"})
+           "near-far-1e6", "crossing-near-plane",
+           "mesh-before-and-through-sphere", "sphere-opened-by-near-back", "sphere-opened-by-near-front-two-sided",
+           "sphere-opened-by-near-none-two-sided", "inside-closed-mesh-back", "inside-closed-mesh-none", "cut-by-far",
+           "inconsistent-winding-back", "inconsistent-winding-none"})
     EXPECT_TRUE(names.count(expected)) << "missing case " << expected;
 
   // The grazing cases reach what they claim, measured on the reference's own samples.
@@ -93,7 +100,7 @@ TEST(Stress, EveryCaseOfTheIssueIsReportedAndKeepsItsBounds) {
       EXPECT_GT(c["float_evaluation"]["world_space_max_error"].get<double>(), 1e-2);
     }
   }
-  const std::set<std::string> categories = {"grazing", "shininess", "half-vector", "far-from-origin", "point-light", "hdr", "mesh", "depth"};
+  const std::set<std::string> categories = {"grazing", "shininess", "half-vector", "far-from-origin", "point-light", "hdr", "mesh", "depth", "visibility"};
   for (const std::string& category : categories) EXPECT_TRUE(report["worst"].contains(category)) << category;
 
   std::ifstream md(out / "stress.md");
