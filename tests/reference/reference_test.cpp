@@ -10,12 +10,13 @@
 #include <gtest/gtest.h>
 
 #include "reference/reference.hpp"
+#include "tests/reference/brute_force_caster.hpp"
 
 namespace valo::reference {
 namespace {
 
-using LD = long double;
-using V = glm::vec<3, LD, glm::defaultp>;
+using oracle::LD;
+using oracle::V;
 
 scene::Scene testScene(scene::Shape shape, scene::LightingModel model, double shininess) {
   scene::Scene s;
@@ -47,44 +48,9 @@ std::size_t coveredPixels(const scene::Image& image) {
   return n;
 }
 
-// The primary ray, derived again from the camera's definition (DESIGN.md): through the pixel
-// centre on the image plane at distance 1 with half-height tan(fov_y / 2), row 0 at the top.
-V rayDirection(const scene::Camera& c, LD x, LD y) {
-  const V eye(c.position), target(c.target), up(c.up);
-  const V forward = glm::normalize(target - eye);
-  const V right = glm::normalize(glm::cross(forward, up));
-  const V trueUp = glm::cross(right, forward);
-  const LD t = std::tan(LD(c.fovYDeg) * 3.14159265358979323846264338327950288L / 360);
-  const LD u = (2 * x / c.width - 1) * t * c.width / c.height, v = (1 - 2 * y / c.height) * t;
-  return glm::normalize(forward + u * right + v * trueUp);
-}
-
-// The lighting equations of DESIGN.md in long double.
-V lightingLD(const scene::Scene& s, const scene::Material& m, const V& P, const V& N, const V& eye) {
-  const V Vw = glm::normalize(eye - P);
-  V I = V(m.ka) * V(s.ambient);
-  for (const scene::Light& light : s.lights) {
-    V L, intensity;
-    if (const auto* d = std::get_if<scene::DirectionalLight>(&light)) {
-      L = -glm::normalize(V(d->direction));
-      intensity = V(d->intensity);
-    } else {
-      const auto& p = std::get<scene::PointLight>(light);
-      const V toLight = V(p.position) - P;
-      const LD dist = glm::length(toLight);
-      L = toLight / dist;
-      intensity = V(p.intensity) / (LD(p.attenuation.x) + LD(p.attenuation.y) * dist + LD(p.attenuation.z) * dist * dist);
-    }
-    const LD NL = glm::dot(N, L);
-    if (NL <= 0) continue;
-    LD base;
-    if (s.lightingModel == scene::LightingModel::Phong) base = glm::dot(Vw, 2 * NL * N - L);
-    else base = glm::dot(N, glm::normalize(L + Vw));
-    const LD spec = base > 0 ? std::pow(base, LD(m.shininess)) : 0;
-    I += intensity * (V(m.kd) * NL + V(m.ks) * spec);
-  }
-  return I;
-}
+// The primary ray and the lighting equations re-derived in long double (brute_force_caster.hpp).
+using oracle::lighting;
+using oracle::rayDirection;
 
 struct Exact {
   V position, normal, colour;
@@ -104,7 +70,7 @@ std::optional<Exact> exactSphere(const scene::Scene& s, const V& d, const V& cen
   LD t = std::min(q, c / q);
   if (t <= 0) t = std::max(q, c / q);
   const V P = eye + t * d, N = (P - centre) / radius;
-  return Exact{P, N, lightingLD(s, s.objects[0].material, P, N, eye)};
+  return Exact{P, N, lighting(s, s.objects[0].material, P, N, eye)};
 }
 
 std::optional<Exact> exactPlane(const scene::Scene& s, const V& d, const scene::Plane& p) {
@@ -115,7 +81,7 @@ std::optional<Exact> exactPlane(const scene::Scene& s, const V& d, const scene::
   const scene::AxisFrame f = scene::axisFrame(p.normal);
   if (std::abs(glm::dot(P - c, V(f.u))) > LD(p.size.x) / 2 || std::abs(glm::dot(P - c, V(f.w))) > LD(p.size.y) / 2)
     return std::nullopt;
-  return Exact{P, n, lightingLD(s, s.objects[0].material, P, n, eye)};
+  return Exact{P, n, lighting(s, s.objects[0].material, P, n, eye)};
 }
 
 // The torus (axis +y through the origin) by dense sampling of its implicit function along the
@@ -142,7 +108,7 @@ std::optional<Exact> exactTorus(const scene::Scene& s, const V& d, LD R, LD r) {
       const V P = eye + a * d;
       const V ring = R * glm::normalize(V(P.x, 0, P.z));
       const V N = glm::normalize(P - ring);
-      return Exact{P, N, lightingLD(s, s.objects[0].material, P, N, eye)};
+      return Exact{P, N, lighting(s, s.objects[0].material, P, N, eye)};
     }
     a = b, ga = gb;
   }
