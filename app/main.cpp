@@ -1,4 +1,4 @@
-// valo: a thin command line over valo's libraries (DESIGN.md, "Command line").
+// valo: a thin command line over valo's libraries (docs/design.md, "Command line").
 #include "app/cli.hpp"
 
 #ifdef __GLIBC__

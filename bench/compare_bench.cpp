@@ -44,7 +44,7 @@ void BM_Ssim(benchmark::State& state) {
 }
 BENCHMARK(BM_Ssim)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// Every metric but FLIP: the 15 ms target.
+// Every metric but FLIP at 1920x1080: the headline figure of docs/compare.md, "Performance".
 void BM_MetricsWithoutFlip(benchmark::State& state) {
   compare::CompareOptions o;
   o.flip = false;

@@ -1,4 +1,4 @@
-// The software rasterizer's performance targets (issue: realtime/): 1920x1080, RGBA32F colour and
+// The software rasterizer's performance targets (docs/realtime.md): 1920x1080, RGBA32F colour and
 // 32-bit depth, one directional light, Blinn-Phong, a UV sphere filling about a third of the frame
 // at 10k, 100k and 1M triangles, for each technique.
 // Run: build/release/bench/valo_raster_bench --benchmark_repetitions=3 --benchmark_min_time=20x

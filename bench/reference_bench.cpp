@@ -1,4 +1,4 @@
-// The reference's performance targets (issue: reference/), at 1920x1080, one directional light,
+// The reference's performance targets (docs/reference.md), at 1920x1080, one directional light,
 // Blinn-Phong: a 1M-triangle UV sphere under --surface phong, the analytic sphere under exact, the
 // hit stage alone, and the naive baseline (one rtcIntersect1 per pixel on one thread).
 // Run: build/release/bench/valo_reference_bench --benchmark_repetitions=5

@@ -1,5 +1,5 @@
 #pragma once
-// Gates: pass/fail expressions over the metrics (DESIGN.md, "Compare"; docs/compare.md, "Gates").
+// Gates: pass/fail expressions over the metrics (docs/compare.md, "Gates").
 //
 //   interior.max<2e-4,interior.rmse<1e-5,flip.mean<0.05,over(0.01).fraction<0.001
 //

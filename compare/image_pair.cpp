@@ -127,7 +127,7 @@ ImagePair::ImagePair(const ComparedImage& reference, const ComparedImage& test)
       }
     }
     for (int x = 0; x < width_; ++x) {
-      // Coverage is A > 0 (DESIGN.md: A is 1 where a surface was hit, fractional where partly).
+      // Coverage is A > 0 (docs/conventions.md, "Images": A is 1 where a surface was hit, fractional where partly).
       const bool a = alpha[0] < 0 || ref.at(x, y, alpha[0]) > 0.0f;
       const bool b = alpha[1] < 0 || tst.at(x, y, alpha[1]) > 0.0f;
       referenceCovers_[std::size_t(y) * width_ + x] = a;

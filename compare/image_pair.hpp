@@ -17,7 +17,7 @@
 
 namespace valo::compare {
 
-// Which pixels a metric covers (DESIGN.md, "Compare"). Interior: covered in both images;
+// Which pixels a metric covers (docs/compare.md, "Masks"). Interior: covered in both images;
 // silhouette: covered in exactly one; background: in neither. `All` is their union.
 enum class Mask : std::uint8_t { Interior, Silhouette, Background, All };
 inline constexpr std::array<Mask, 4> kMasks = {Mask::All, Mask::Interior, Mask::Silhouette, Mask::Background};

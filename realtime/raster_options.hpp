@@ -1,5 +1,5 @@
 #pragma once
-// What `valo raster` renders and how: the shading technique (DESIGN.md, "Shading techniques"),
+// What `valo raster` renders and how: the shading technique (docs/design.md, "Shading techniques"),
 // the interpolation, the size, and the statistics of a frame.
 
 #include <optional>

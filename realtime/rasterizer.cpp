@@ -182,7 +182,7 @@ struct Rasterizer::Impl {
 
   void setupChunk(std::uint32_t object, std::size_t first, std::size_t last, Chunk& chunk) const;
   // Flat: the lighting of the chunk's triangles (those that survived culling), once per
-  // triangle at its centroid with the face normal (DESIGN.md), kLanes at a time.
+  // triangle at its centroid with the face normal (docs/design.md, "Shading techniques"), kLanes at a time.
   template <typename Kernel>
   void lightFaces(const ObjectDraw& o, const Chunk& chunk) const;
   template <Shading S, bool Perspective, typename Kernel>

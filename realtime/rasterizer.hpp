@@ -1,5 +1,5 @@
 #pragma once
-// The software rasterizer: the scene drawn the way a GPU draws it (DESIGN.md, "Shading
+// The software rasterizer: the scene drawn the way a GPU draws it (docs/design.md, "Shading
 // techniques"), in the thesis' stages: application (tessellation), geometry (vertex transform,
 // per-vertex lighting, clipping, viewport), rasterization (GL's coverage rules in fixed point,
 // depth test LESS on 32-bit float depth, each object's cull mode) and per-pixel shading.

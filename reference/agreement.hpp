@@ -1,6 +1,6 @@
 #pragma once
 // How a rasterized frame agrees with the ray-cast of the same technique on the same mesh: the
-// implementation error (DESIGN.md, question 1), with the differences that sub-pixel snapping
+// implementation error (docs/design.md, question 1), with the differences that sub-pixel snapping
 // explains set apart, since no shading code can remove them. Used by the realtime tests and by
 // `valo stress` (docs/realtime.md, "Agreement with the ray-cast").
 

@@ -1,6 +1,6 @@
 #pragma once
 // The reference: one ray per pixel centre, the hit decided by Embree and recomputed in double
-// from the double-precision ray, the lighting equation evaluated in double (DESIGN.md, "What the
+// from the double-precision ray, the lighting equation evaluated in double (docs/design.md, "What the
 // reference evaluates").
 
 #include <memory>

@@ -1,5 +1,5 @@
 #pragma once
-// Outputs are written atomically (DESIGN.md, exit codes): to a temporary name in the destination's
+// Outputs are written atomically (docs/design.md, "Command line"): to a temporary name in the destination's
 // folder, then renamed over it, so a failed or interrupted run never leaves a half-written file
 // and an earlier output survives a failed rewrite.
 

@@ -1,5 +1,5 @@
 #pragma once
-// The pinhole camera of DESIGN.md: looks down its own -Z (OpenGL convention); pixel (i, j) has
+// The pinhole camera of docs/conventions.md: looks down its own -Z (OpenGL convention); pixel (i, j) has
 // j = 0 at the top row and is sampled at its centre (i + 0.5, j + 0.5).
 
 #include <glm/glm.hpp>

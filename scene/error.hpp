@@ -1,5 +1,5 @@
 #pragma once
-// Errors that leave valo with a documented exit code (DESIGN.md, "Command line").
+// Errors that leave valo with a documented exit code (docs/design.md, "Command line").
 
 #include <stdexcept>
 #include <string>

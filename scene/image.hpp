@@ -1,5 +1,5 @@
 #pragma once
-// valo's image: linear float channels, interleaved, row 0 at the top (DESIGN.md, "Images").
+// valo's image: linear float channels, interleaved, row 0 at the top (docs/conventions.md, "Images").
 // Colour is R, G, B; A is coverage (1 where a surface was hit or covered, 0 for background); any
 // further channels are AOVs (Z, N.X, N.Y, N.Z, id, ambient.R, ...). Channels are found by name:
 // EXR files store them by name, and a read may list them in another order than they were written.

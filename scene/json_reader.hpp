@@ -1,5 +1,5 @@
 #pragma once
-// Reading a JSON input file with validation at the boundary (STYLE.md 6): every error names the
+// Reading a JSON input file with validation at the boundary (CONTRIBUTING.md, "Code style" 5): every error names the
 // file, the line (found by re-scanning the text only when an error is reported) and the key path,
 // e.g. `x.json:14: objects[2].material.shininess: must be > 0 (got -3)`.
 

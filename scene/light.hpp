@@ -1,6 +1,6 @@
 #pragma once
 // Light sources, templated over the number type: the scene holds them in double, the software
-// rasterizer evaluates them in float (STYLE.md 5).
+// rasterizer evaluates them in float (CONTRIBUTING.md, "Code style" 4).
 
 #include <variant>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The lighting equations of DESIGN.md, in one header templated over the number type: instantiated
+// The lighting equations of docs/design.md, in one header templated over the number type: instantiated
 // with double by the reference and with float by the software rasterizer. The GLSL in
 // realtime/gl/ mirrors these functions line by line.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// The lighting equation specialized at compile time on what a scene needs (STYLE.md 10): no
+// The lighting equation specialized at compile time on what a scene needs (CONTRIBUTING.md, "Code style" 9): no
 // specular work when every k_s is 0, no ambient term when I_a is 0, constant L when all lights are
 // directional, and a single-light path. The features are analysed once per frame and select one
 // instantiation; nothing is decided per pixel.

@@ -1,5 +1,5 @@
 #pragma once
-// A valo scene: what a scene file (DESIGN.md, "Scene files") describes, validated.
+// A valo scene: what a scene file (docs/scene-format.md) describes, validated.
 
 #include <filesystem>
 #include <optional>

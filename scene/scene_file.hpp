@@ -1,5 +1,5 @@
 #pragma once
-// Scene files (DESIGN.md, "Scene files"; every key in docs/scene-format.md): parsed with
+// Scene files (docs/design.md, "Scene files"; every key in docs/scene-format.md): parsed with
 // nlohmann-json and validated fully at load, meshes imported and resolved through the data path.
 
 #include <filesystem>

@@ -1,6 +1,6 @@
 include(GoogleTest)
 
-# One GoogleTest binary per module (STYLE.md 15). Tests find data/ and the public meshes beside
+# One GoogleTest binary per module (CONTRIBUTING.md, "Code style" 12). Tests find data/ and the public meshes beside
 # the checkout through these definitions.
 set(VALO_TEST_DEFINITIONS
   VALO_DATA_DIR="${PROJECT_SOURCE_DIR}/data"

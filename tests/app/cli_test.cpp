@@ -1,4 +1,4 @@
-// The valo executable as users run it: exit codes (DESIGN.md) and the one-line messages.
+// The valo executable as users run it: exit codes (docs/design.md) and the one-line messages.
 #include <array>
 #include <cstdio>
 #include <filesystem>

@@ -1,6 +1,6 @@
-// valo stress: every adversarial configuration issue 8 names is in the report with its numbers,
+// valo stress: every adversarial configuration of docs/stress.md is in the report with its numbers,
 // through the reference, the software rasterizer and (where built) GL, and every case keeps the
-// bounds it states. The expected list is written here from the issue, not read from valo.
+// bounds it states. The expected list is written here from docs/stress.md, not read from valo.
 #include <filesystem>
 #include <fstream>
 #include <set>

@@ -1,4 +1,4 @@
-// The lighting header against values computed by hand from the equations in DESIGN.md.
+// The lighting header against values computed by hand from the equations in docs/design.md.
 #include <cmath>
 #include <numbers>
 
@@ -61,7 +61,7 @@ TEST(Lighting, LightBelowTheHorizonContributesNothing) {
 }
 
 TEST(Lighting, LightOppositeTheViewerGivesNoSpecular) {
-  // L = -V: Blinn's half vector is undefined; the light adds diffuse only (DESIGN.md).
+  // L = -V: Blinn's half vector is undefined; the light adds diffuse only (docs/design.md).
   const glm::dvec3 N(0, 0, 1), L(0, 0, 1), V(0, 0, -1);
   LightingTerms<double> blinn, phong;
   addLight<M::BlinnPhong>(blinn, testMaterial(), N, V, {L, {1, 1, 1}});

@@ -45,7 +45,7 @@ void main() {
 #if defined(SHADING_PHONG)
   vPosition = aPosition;
 #elif defined(SHADING_GOURAUD)
-  // Once per vertex (DESIGN.md): the vertex normal, V towards the vertex.
+  // Once per vertex (docs/design.md, "Shading techniques"): the vertex normal, V towards the vertex.
   Terms t = shade(aPosition, normalize(aNormal), normalize(uEye - aPosition));
   vAmbient = t.ambient;
   vDiffuse = t.diffuse;
