@@ -32,9 +32,8 @@ void errorCallback(void* userPtr, RTCError, const char* message) {
   if (last->empty()) *last = message ? message : "unknown Embree error";
 }
 
-// Rejects the hits on a culled side of a triangle (TriangleGeometry::cull). A triangle is front
-// where the ray meets it against its counter-clockwise normal, d . ((b - a) x (c - a)) < 0; an
-// edge-on one is neither side and is culled either way.
+// Rejects the hits on a culled side of a triangle (TriangleGeometry::cull): its side is the sign
+// of d . ((b - a) x (c - a)), the ray against its counter-clockwise normal.
 void cullFilter(const RTCFilterFunctionNArguments* args) {
   const auto& g = *static_cast<const TriangleGeometry*>(args->geometryUserPtr);
   const auto* ctx = reinterpret_cast<const TraceContext*>(args->context);
@@ -47,8 +46,7 @@ void cullFilter(const RTCFilterFunctionNArguments* args) {
     const glm::dvec3 d(v.x[l], v.y[l], v.z[l]);
     const glm::uvec3 t = mesh.triangles[RTCHitN_primID(args->hit, args->N, i)];
     const glm::dvec3 a(mesh.positions[t.x]), b(mesh.positions[t.y]), c(mesh.positions[t.z]);
-    const double facing = glm::dot(d, glm::cross(b - a, c - a));
-    if (!(g.cull == CullMode::Back ? facing < 0 : facing > 0)) args->valid[i] = 0;
+    if (!scene::visibleSide(g.cull, glm::dot(d, glm::cross(b - a, c - a)))) args->valid[i] = 0;
   }
 }
 

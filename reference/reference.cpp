@@ -64,6 +64,7 @@ struct ObjectData {
   // along any ray is a front face, so back-face culling needs no filter, and a visible back face
   // is a ray that slipped through the surface (a leak).
   bool seenFromOutside = false;
+  bool cullFilter = false;  // its culled side is rejected by Embree's filter (embree_scene.cpp)
 };
 
 void buildAdjacency(ObjectData& o) {
@@ -124,11 +125,9 @@ MeshHit refineHit(const ObjectData& o, std::uint32_t triangle, const TriangleHit
   const auto at = [&](std::uint32_t t) { return intersectTriangle(ray, corner(o.mesh, t, 0), corner(o.mesh, t, 1), corner(o.mesh, t, 2)); };
   // Only a visible side may take the hit (the culling contract, as Embree's filter applies it).
   const auto visible = [&](std::uint32_t t) {
-    const scene::CullMode cull = o.object->visibility.cull;
-    if (cull == scene::CullMode::None) return true;
     const glm::dvec3 a = corner(o.mesh, t, 0);
-    const double facing = glm::dot(ray.direction, glm::cross(corner(o.mesh, t, 1) - a, corner(o.mesh, t, 2) - a));
-    return cull == scene::CullMode::Back ? facing < 0 : facing > 0;
+    return scene::visibleSide(o.object->visibility.cull,
+                              glm::dot(ray.direction, glm::cross(corner(o.mesh, t, 1) - a, corner(o.mesh, t, 2) - a)));
   };
   MeshHit result{triangle, hit};
   // Embree's float hit lies on or across an edge of its triangle: the double hit belongs to the
@@ -255,10 +254,10 @@ Reference::Reference(const scene::Scene& s, const ReferenceOptions& options) : i
       o.bounds = o.mesh.bounds();
       buildAdjacency(o);
       o.seenFromOutside = o.mesh.closed && m.beyondNear(o.mesh) && !(std::abs(scene::windingNumber(o.mesh, m.scene.camera.position)) > 0.5);
-      const bool filter = obj.visibility.cull == scene::CullMode::Front ||
-                          (obj.visibility.cull == scene::CullMode::Back && !o.seenFromOutside);
+      o.cullFilter = obj.visibility.cull == scene::CullMode::Front ||
+                     (obj.visibility.cull == scene::CullMode::Back && !o.seenFromOutside);
       // m.objects is not resized again
-      geometries.push_back(TriangleGeometry{&o.mesh, filter ? obj.visibility.cull : scene::CullMode::None});
+      geometries.push_back(TriangleGeometry{&o.mesh, o.cullFilter ? obj.visibility.cull : scene::CullMode::None});
     }
   }
   m.arena->execute([&] { m.embree = std::make_unique<EmbreeScene>(std::move(geometries)); });
@@ -626,7 +625,16 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
   stats.explain.push_back(options.refine ? fmt::format("refinement: on ({} hits moved to a neighbouring triangle, {} unresolved)",
                                                        total.moved, total.unresolved)
                                          : "refinement: off (Embree's triangle kept as it is)");
-  stats.explain.push_back(fmt::format("leaks: {} back-face hits on closed meshes", total.leaks));
+  stats.explain.push_back(fmt::format("leaks: {} back-face hits on closed meshes seen from outside", total.leaks));
+  std::size_t filtered = 0, twoSided = 0, culling[3] = {};
+  for (const ObjectData& o : objects) {
+    ++culling[int(o.object->visibility.cull)];
+    twoSided += o.object->visibility.twoSided;
+    filtered += o.cullFilter;
+  }
+  stats.explain.push_back(fmt::format("visibility: cull back {}, front {}, none {} objects ({} meshes through Embree's "
+                                      "cull filter); two-sided lighting on {}",
+                                      culling[0], culling[1], culling[2], filtered, twoSided));
 
   image.metadata["valo:surface"] = surfaceName(options.surface);
   image.metadata["valo:lighting_model"] = scene::lightingModelName(scene.lightingModel);

@@ -23,4 +23,10 @@ struct Visibility {
 
 const char* cullModeName(CullMode mode);
 
+// Whether a surface met with d . n = `facing` (the ray against the geometric normal: negative on
+// the front) is visible under `cull`. Edge-on (0) is neither side, culled by either mode.
+constexpr bool visibleSide(CullMode cull, double facing) {
+  return cull == CullMode::None || (cull == CullMode::Back ? facing < 0 : facing > 0);
+}
+
 }  // namespace valo::scene
