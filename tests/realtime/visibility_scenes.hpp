@@ -51,7 +51,10 @@ inline std::vector<VisibilityScene> visibilityScenes(scene::CullMode cull, bool 
   // The held-out scene: a sphere opened by the near plane, its front surface 0.15 away.
   scene::Scene opened = base;
   opened.camera.position = {0, 0, 1.05}, opened.camera.near = 0.3;
-  opened.objects = {visibilityObject("sphere", scene::Sphere{{0, 0, 0}, 0.9}, {0.7, 0.3, 0.2}), wall};
+  // A mesh ball crosses the near plane too, and the sphere's surface.
+  opened.objects = {visibilityObject("sphere", scene::Sphere{{0, 0, 0}, 0.9}, {0.7, 0.3, 0.2}), wall,
+                    visibilityMesh("mesh-ball", scene::tessellate(scene::Sphere{{0.35, 0.2, 0.75}, 0.15}, scene::IcosphereTessellation{3}),
+                                   {0.2, 0.5, 0.3})};
   scenes.push_back({"sphere-opened-by-near", opened});
 
   // Inside an analytic sphere, with a smaller one inside it.
@@ -72,8 +75,10 @@ inline std::vector<VisibilityScene> visibilityScenes(scene::CullMode cull, bool 
   scene::Scene cut = base;
   cut.camera.position = {0, 0.3, 3}, cut.camera.far = 3.1;
   cut.objects = {visibilityObject("sphere", scene::Sphere{{-0.5, 0, 0}, 0.8}, {0.7, 0.3, 0.2}),
-                 visibilityObject("torus", scene::Torus{{0.8, 0, -0.1}, {0, 0, 1}, 0.6, 0.2}, {0.2, 0.3, 0.8})};
-  scenes.push_back({"cut-by-far", cut});
+                 visibilityObject("torus", scene::Torus{{0.8, 0, -0.1}, {0, 0, 1}, 0.6, 0.2}, {0.2, 0.3, 0.8}),
+                 visibilityMesh("mesh-ball", scene::tessellate(scene::Sphere{{0.1, -0.7, 0}, 0.4}, scene::IcosphereTessellation{3}),
+                                {0.2, 0.5, 0.3})};
+  scenes.push_back({"cut-by-far", cut});  // meshes and analytic shapes alike
 
   // An open mesh wound both ways: a grid whose alternate cells face away.
   scene::Mesh grid = scene::tessellate(scene::Plane{{0, 0, 0}, {0, 0, 1}, {2.4, 2.4}}, scene::PlaneTessellation{6});
