@@ -11,21 +11,6 @@
 
 namespace valo::suite {
 namespace fs = std::filesystem;
-namespace {
-
-// Every file a case names, relative to its output folder.
-std::vector<std::string> caseFiles(const nlohmann::json& c) {
-  std::vector<std::string> files;
-  for (const char* part : {"reference", "realtime"})
-    if (c.contains(part))
-      for (const char* f : {"exr", "png"}) files.push_back(c[part][f].get<std::string>());
-  if (c.contains("files"))
-    for (const auto& [k, f] : c["files"].items()) files.push_back(f.get<std::string>());
-  return files;
-}
-
-}  // namespace
-
 nlohmann::json mergeShards(const std::vector<fs::path>& inputs, const fs::path& output) {
   if (inputs.empty()) throw scene::InputError("valo merge: no shard folders given");
   nlohmann::json merged, cases = nlohmann::json::array(), shards = nlohmann::json::array();
@@ -44,6 +29,18 @@ nlohmann::json mergeShards(const std::vector<fs::path>& inputs, const fs::path& 
                                             merged["suite"]["file"].get<std::string>()));
       if (r["valo"]["code"] != merged["valo"]["code"])
         throw scene::InputError(fmt::format("{}: made by a different valo build than {}", dir.string(), inputs.front().string()));
+      // The same suite file can name scenes whose content changed between two shards' runs.
+      const nlohmann::json scenes = merged["suite"].value("scenes", nlohmann::json::object()),
+                           theirs = r["suite"].value("scenes", nlohmann::json::object());
+      for (const auto& [name, hash] : theirs.items())
+        if (scenes.contains(name) && scenes[name] != hash)
+          throw scene::InputError(fmt::format("{}: scene {} was rendered from different content than in {} (hash {} vs {})",
+                                              dir.string(), name, inputs.front().string(), hash.get<std::string>(),
+                                              scenes[name].get<std::string>()));
+      if (r["suite"].value("case_keys", "") != merged["suite"].value("case_keys", "") ||
+          r["suite"].value("case_keys", "").empty())
+        throw scene::InputError(fmt::format("{}: its cases' keys differ from {}'s (a scene, mesh or valo build changed "
+                                            "between the shards' runs)", dir.string(), inputs.front().string()));
     }
     for (const auto& s : r["shards"]) {
       const int index = s["index"], n = s["count"];

@@ -22,18 +22,32 @@ nlohmann::json readResults(const std::filesystem::path& file) {
   return j;
 }
 
+std::vector<std::string> caseFiles(const nlohmann::json& entry) {
+  std::vector<std::string> files;
+  for (const char* part : {"reference", "realtime"})
+    if (entry.contains(part))
+      for (const char* f : {"exr", "png"}) files.push_back(entry[part].value(f, ""));
+  if (entry.contains("files"))
+    for (const auto& [k, f] : entry["files"].items()) files.push_back(f.is_string() ? f.get<std::string>() : "");
+  return files;
+}
+
 nlohmann::json summarize(const nlohmann::json& cases) {
-  std::size_t passed = 0, failed = 0, errors = 0, unchanged = 0;
+  std::size_t passed = 0, failed = 0, errors = 0, unchanged = 0, discarded = 0;
   std::map<std::string, std::size_t> sources;
   for (const auto& c : cases) {
     const std::string status = c.value("status", "error");
     (status == "pass" ? passed : status == "fail" ? failed : errors)++;
     if (c.value("incremental", false)) ++unchanged;
-    else if (c.contains("reference")) ++sources[c["reference"].value("source", "")];
+    else if (c.contains("reference")) {
+      ++sources[c["reference"].value("source", "")];
+      discarded += c["reference"].contains("cache_discarded");
+    }
   }
   return {{"cases", cases.size()}, {"passed", passed}, {"failed", failed}, {"errors", errors},
           {"unchanged", unchanged},
-          {"references", {{"rendered", sources["rendered"]}, {"cache", sources["cache"]}, {"run", sources["run"]}}}};
+          {"references", {{"rendered", sources["rendered"]}, {"cache", sources["cache"]}, {"run", sources["run"]},
+                          {"cache_discarded", discarded}}}};
 }
 
 void writeSuiteOutputs(const nlohmann::json& results, const std::filesystem::path& output) {

@@ -2,6 +2,8 @@
 // results.json (schema valo.results/1, docs/suite.md) and the files made from it: junit.xml,
 // summary.md and report/index.html, written together so that they always agree.
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -12,6 +14,9 @@ inline constexpr const char* kResultsSchema = "valo.results/1";
 // Throws scene::InputError naming the file when it cannot be read, is not JSON or is not a
 // valo.results/1 document.
 nlohmann::json readResults(const std::filesystem::path& file);
+
+// Every file a case's record names, relative to its output folder.
+std::vector<std::string> caseFiles(const nlohmann::json& entry);
 
 // Counts of the cases by status and of the references by where they came from.
 nlohmann::json summarize(const nlohmann::json& cases);

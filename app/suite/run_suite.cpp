@@ -4,6 +4,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -57,15 +58,26 @@ class References {
     auto it = run_.find(key);
     if (it != run_.end()) {
       it->second.info["source"] = "run";
+      it->second.info.erase("cache_discarded");
       return it->second;
     }
     Reference ref;
     const std::string name = referenceName(c);
     const fs::path cached = cache_ / (key + ".exr");
-    std::string source = "cache";
+    std::string source = "cache", discarded;
     if (fs::exists(cached)) {
-      ref.image = scene::readImage(cached).image;
-    } else {
+      // An entry that cannot be read, or was written for another key (a copied or truncated
+      // file), is not trusted: it is rendered again and the record says why.
+      try {
+        ref.image = scene::readImage(cached).image;
+        const auto stored = ref.image.metadata.find("valo:key");
+        if (stored == ref.image.metadata.end() || stored->second != key)
+          discarded = fmt::format("stored key {} differs", stored == ref.image.metadata.end() ? "(none)" : stored->second);
+      } catch (const std::exception& e) {
+        discarded = e.what();
+      }
+    }
+    if (!fs::exists(cached) || !discarded.empty()) {
       source = "rendered";
       reference::ReferenceOptions options;
       options.surface = c.against;
@@ -89,6 +101,7 @@ class References {
     ref.info = {{"key", key}, {"name", name}, {"source", source}, {"surface", reference::surfaceName(c.against)},
                 {"ms", std::strtod(meta("valo:frame_ms").c_str(), nullptr)},
                 {"leaks", std::strtoull(meta("valo:leaks").c_str(), nullptr, 10)}, {"exr", exr}, {"png", png}};
+    if (!discarded.empty()) ref.info["cache_discarded"] = discarded;
     return run_.emplace(key, std::move(ref)).first->second;
   }
 
@@ -211,15 +224,39 @@ std::map<std::string, nlohmann::json> casesById(const nlohmann::json& results) {
   return byId;
 }
 
-bool filesExist(const fs::path& output, const nlohmann::json& entry) {
-  for (const char* part : {"reference", "realtime"})
-    for (const char* f : {"exr", "png"})
-      if (!entry.contains(part) || !fs::exists(output / entry[part].value(f, ""))) return false;
-  if (!entry.contains("files")) return false;
-  for (const auto& [k, f] : entry["files"].items())
-    if (!fs::exists(output / f.get<std::string>())) return false;
-  return true;
-}
+// The digest of each file of a case's record, read back from disk. A case is kept by
+// --incremental only when every file it consists of still has the digest its record holds: an
+// interrupted run may have overwritten some of them with another configuration's before it could
+// write results.json.
+class FileDigests {
+ public:
+  explicit FileDigests(fs::path output) : output_(std::move(output)) {}
+
+  // "" when the file does not exist or cannot be read.
+  const std::string& of(const std::string& file) {
+    auto [it, added] = digests_.try_emplace(file);
+    if (added && fs::is_regular_file(output_ / file)) {
+      try {
+        it->second = ContentHash().addFile(output_ / file).hex();
+      } catch (const scene::InputError&) {
+      }
+    }
+    return it->second;
+  }
+
+  bool match(const nlohmann::json& entry) {
+    const nlohmann::json& recorded = entry.value("digests", nlohmann::json::object());
+    const std::vector<std::string> files = caseFiles(entry);
+    if (files.empty() || !recorded.is_object()) return false;
+    for (const std::string& f : files)
+      if (f.empty() || !recorded.contains(f) || !recorded[f].is_string() || recorded[f].get<std::string>() != of(f)) return false;
+    return true;
+  }
+
+ private:
+  fs::path output_;
+  std::map<std::string, std::string> digests_;
+};
 
 }  // namespace
 
@@ -261,12 +298,13 @@ nlohmann::json runSuite(const Suite& suite, const RunOptions& options) {
   References references(cache, out);
   std::vector<std::string> keys, refKeys;
   std::vector<const nlohmann::json*> reuse;
+  FileDigests before(out);
   for (const SuiteCase* c : cases) {
     keys.push_back(caseKey(suite, *c));
     refKeys.push_back(referenceKey(*c));
     const auto p = previous.find(c->id);
     const bool reusable = p != previous.end() && p->second.value("key", "") == keys.back() &&
-                          p->second.value("status", "") != "error" && filesExist(out, p->second);
+                          p->second.value("status", "") != "error" && before.match(p->second);
     reuse.push_back(reusable ? &p->second : nullptr);
     if (!reusable) references.expect(refKeys.back());
   }
@@ -311,14 +349,39 @@ nlohmann::json runSuite(const Suite& suite, const RunOptions& options) {
     if (entry.value("status", "") != "error") settle(entry);
     if (options.progress)
       options.progress(fmt::format("[{:>{}}/{}] {:<5} {}{}", i + 1, std::to_string(cases.size()).size(), cases.size(),
-                                   entry["status"].get<std::string>(), c.id, entry["incremental"].get<bool>() ? " (unchanged)" : ""));
+                                   entry["status"].get<std::string>(), c.id,
+                                   entry["incremental"].get<bool>() ? " (unchanged)"
+                                   : entry.contains("reference") && entry["reference"].contains("cache_discarded")
+                                       ? " (cache entry discarded: " + entry["reference"]["cache_discarded"].get<std::string>() + ")"
+                                       : ""));
     entries.push_back(std::move(entry));
   }
+  // The digests of what this run wrote, read after the last write (cases share realtime frames
+  // and references); a kept case's other files are as its record says.
+  FileDigests after(out);
+  std::set<std::string> written;
+  for (std::size_t i = 0; i < cases.size(); ++i)
+    if (!reuse[i])
+      for (const std::string& f : caseFiles(entries[i])) written.insert(f);
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    nlohmann::json& entry = entries[i];
+    if (entry.value("status", "") == "error") continue;
+    nlohmann::json digests = reuse[i] ? entry["digests"] : nlohmann::json::object();
+    for (const std::string& f : caseFiles(entry))
+      if (!reuse[i] || written.count(f)) digests[f] = after.of(f);
+    entry["digests"] = digests;
+  }
 
+  // What every shard of this suite must agree on to be merged: the content of each scene and the
+  // key of every case, this shard's or not (a shard run after a scene file changed differs).
+  nlohmann::json scenes = nlohmann::json::object();
+  for (const auto& s : suite.scenes) scenes[s->name] = s->contentHash;
+  ContentHash allKeys;
+  for (const SuiteCase& c : suite.cases) allKeys.add(caseKey(suite, c));
   nlohmann::json results = {
       {"schema", kResultsSchema},
       {"suite", {{"name", suite.name}, {"file", suite.file.string()}, {"hash", suite.contentHash}, {"cases", suite.cases.size()},
-                 {"frames", suite.frames}}},
+                 {"frames", suite.frames}, {"scenes", scenes}, {"case_keys", allKeys.hex()}}},
       {"valo", {{"version", VALO_VERSION}, {"code", kCode}, {"reference_code", kReferenceCode}}},
       {"shards", nlohmann::json::array({{{"index", options.shard}, {"count", options.shards}}})},
       {"cache", cache.string()},

@@ -30,10 +30,13 @@ std::string summaryMarkdown(const nlohmann::json& results) {
   std::string md = fmt::format("# valo suite `{}`: {}\n\n", results["suite"]["name"].get<std::string>(),
                                s["failed"].get<std::size_t>() + s["errors"].get<std::size_t>() == 0 ? "passed" : "FAILED");
   md += fmt::format("{} cases: **{} passed**, **{} failed**, {} could not run; {} unchanged since the last run "
-                    "(--incremental). References: {} rendered, {} from the cache, {} reused within the run.\n\n",
+                    "(--incremental). References: {} rendered, {} from the cache, {} reused within the run{}.\n\n",
                     s["cases"].get<std::size_t>(), s["passed"].get<std::size_t>(), s["failed"].get<std::size_t>(),
                     s["errors"].get<std::size_t>(), s["unchanged"].get<std::size_t>(), refs["rendered"].get<std::size_t>(),
-                    refs["cache"].get<std::size_t>(), refs["run"].get<std::size_t>());
+                    refs["cache"].get<std::size_t>(), refs["run"].get<std::size_t>(),
+                    refs.value("cache_discarded", 0) ? fmt::format("; {} unreadable or mismatched cache entries were discarded and "
+                                                                   "rendered again", refs["cache_discarded"].get<std::size_t>())
+                                                     : "");
   if (!results["baseline"].is_null())
     md += fmt::format("Baseline: `{}`.\n\n", results["baseline"]["file"].get<std::string>());
   bool header = false;

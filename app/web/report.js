@@ -23,7 +23,9 @@ function stat(c, mask, channel, name) {
   counts.append(el('span', {class: ok ? 'pass' : 'fail'}, ok ? 'passed' : 'FAILED'));
   counts.append(` — ${s.cases} cases: ${s.passed} passed, ${s.failed} failed, ${s.errors} could not run; ` +
                 `${s.unchanged} unchanged since the last run. References: ${s.references.rendered} rendered, ` +
-                `${s.references.cache} from the cache, ${s.references.run} reused within the run.`);
+                `${s.references.cache} from the cache, ${s.references.run} reused within the run` +
+                (s.references.cache_discarded ? `; ${s.references.cache_discarded} unreadable or mismatched cache ` +
+                                                `entries were discarded and rendered again.` : '.'));
   if (results.baseline) counts.append(` Baseline: ${results.baseline.file}.`);
   const shards = results.shards.map((x) => `${x.index}/${x.count}`).join(', ');
   document.getElementById('footer').textContent =
@@ -168,7 +170,10 @@ async function showCase(i) {
   document.getElementById('detail').hidden = false;
   document.getElementById('detail-title').textContent = c.id;
   const info = [`status ${c.status}`, `gate ${c.gate || '(none)'}`];
-  if (c.reference) info.push(`reference ${c.reference.name} (${c.reference.source})`);
+  if (c.reference) {
+    info.push(`reference ${c.reference.name} (${c.reference.source})`);
+    if (c.reference.cache_discarded) info.push(`cache entry discarded: ${c.reference.cache_discarded}`);
+  }
   if (c.realtime) info.push(`realtime ${c.realtime.ms.toFixed(2)} ms per frame, ${c.realtime.drawn} triangles drawn`);
   if (c.error) info.push(`error: ${c.error}`);
   document.getElementById('detail-info').textContent = info.join(' · ');

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <vector>
+#include <algorithm>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -63,8 +65,9 @@ nlohmann::json validateOutputs(const fs::path& out) {
 nlohmann::json comparable(const nlohmann::json& results) {
   nlohmann::json cases = nlohmann::json::array();
   for (nlohmann::json c : results["cases"]) {
-    for (const char* k : {"seconds", "incremental"}) c.erase(k);
+    for (const char* k : {"seconds", "incremental", "digests"}) c.erase(k);  // EXRs hold their timings
     c["reference"].erase("source");
+    c["reference"].erase("cache_discarded");
     c["reference"].erase("ms");
     c["realtime"].erase("ms");
     c["realtime"].erase("stages_ms");
@@ -145,6 +148,104 @@ TEST(Suite, ReRunWithTheCacheRendersNoReferenceAndIncrementalSkipsUnchangedCases
   std::ofstream(suite) << text;
   ASSERT_EQ(valo("suite " + suite.string() + " -o " + (dir / "b").string() + " --incremental -q").code, 0);
   EXPECT_EQ(readJson(dir / "b" / "results.json")["summary"]["unchanged"], 4) << "the 4 cases judged against exact ran again";
+}
+
+std::string readText(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The thesis' sphere copied beside the suite, so a test can change it; `ambient` as given.
+fs::path writeSphereScene(const fs::path& dir, const std::string& ambient) {
+  std::string text = readText(kData + "/scenes/thesis-sphere.json");
+  text.replace(text.find("\"ambient\": [0.1, 0.1, 0.1]"), 26, "\"ambient\": " + ambient);
+  const fs::path file = dir / "sphere.json";
+  std::ofstream(file) << text;
+  return file;
+}
+
+fs::path writeSphereSuite(const fs::path& dir) {
+  const fs::path file = dir / "sphere-suite.json";
+  std::ofstream(file) << R"({"name": "sphere", "frames": 1,
+    "defaults": {"techniques": ["flat", "phong"], "tessellations": [8], "sizes": ["96x72"],
+                 "gates": {"same": "interior.p999<1e-4", "exact": "interior.rmse<0.2"}},
+    "scenes": [{"scene": "sphere.json"}]})";
+  return file;
+}
+
+TEST(Suite, IncrementalKeepsNoCaseWhoseFilesAnInterruptedRunOverwrote) {
+  // A run of another configuration that wrote every file of every case and was killed before
+  // results.json: the worst an interrupted run can leave. Its results.json still describes the
+  // first configuration, which is then restored.
+  const fs::path dir = scratch("interrupted");
+  const fs::path suite = writeSphereSuite(dir);
+  writeSphereScene(dir, "[0.1, 0.1, 0.1]");
+  ASSERT_EQ(valo("suite " + suite.string() + " -o " + (dir / "clean").string() + " -q").code, 0);
+  ASSERT_EQ(valo("suite " + suite.string() + " -o " + (dir / "out").string() + " -q").code, 0);
+  const std::string before = readText(dir / "out" / "results.json");
+  writeSphereScene(dir, "[0.3, 0.3, 0.3]");
+  valo("suite " + suite.string() + " -o " + (dir / "out").string() + " -q");
+  std::ofstream(dir / "out" / "results.json") << before;
+  writeSphereScene(dir, "[0.1, 0.1, 0.1]");
+
+  const Result again = valo("suite " + suite.string() + " -o " + (dir / "out").string() + " --incremental");
+  ASSERT_EQ(again.code, 0) << again.out;
+  const nlohmann::json results = readJson(dir / "out" / "results.json");
+  EXPECT_EQ(results["summary"]["unchanged"], 0) << "every file was overwritten: no case may be kept\n" << again.out;
+  EXPECT_EQ(comparable(results), comparable(readJson(dir / "clean" / "results.json")));
+  for (const auto& c : results["cases"]) {
+    const std::string metrics = c["files"]["metrics"];
+    EXPECT_EQ(readText(dir / "out" / metrics), readText(dir / "clean" / metrics)) << metrics;
+    const std::string png = c["realtime"]["png"];
+    EXPECT_EQ(readText(dir / "out" / png), readText(dir / "clean" / png)) << png;
+  }
+
+  // One file of one case damaged: only the cases that consist of it run again.
+  std::ofstream(dir / "out" / results["cases"][0]["files"]["heatmap"].get<std::string>(), std::ios::trunc) << "x";
+  ASSERT_EQ(valo("suite " + suite.string() + " -o " + (dir / "out").string() + " --incremental -q").code, 0);
+  EXPECT_EQ(readJson(dir / "out" / "results.json")["summary"]["unchanged"], 3);
+  ASSERT_EQ(valo("suite " + suite.string() + " -o " + (dir / "out").string() + " --incremental -q").code, 0);
+  EXPECT_EQ(readJson(dir / "out" / "results.json")["summary"]["unchanged"], 4) << "the digests written are those on disk";
+}
+
+TEST(Suite, ACorruptOrMisnamedCacheEntryIsDiscardedAndRenderedAgain) {
+  const fs::path dir = scratch("corrupt-cache");
+  const fs::path suite = writeSphereSuite(dir);
+  writeSphereScene(dir, "[0.1, 0.1, 0.1]");
+  ASSERT_EQ(valo("suite " + suite.string() + " -o " + (dir / "a").string() + " -q").code, 0);
+  std::vector<fs::path> entries;
+  for (const auto& e : fs::directory_iterator(dir / "a" / "cache")) entries.push_back(e.path());
+  ASSERT_EQ(entries.size(), 3u) << "exact, flat and phong references";
+  std::sort(entries.begin(), entries.end());
+  fs::resize_file(entries[0], fs::file_size(entries[0]) / 2);                           // truncated
+  fs::copy_file(entries[2], entries[1], fs::copy_options::overwrite_existing);  // another key's
+
+  const Result b = valo("suite " + suite.string() + " -o " + (dir / "b").string() + " --cache " + (dir / "a" / "cache").string());
+  ASSERT_EQ(b.code, 0) << b.out;
+  const nlohmann::json results = readJson(dir / "b" / "results.json");
+  EXPECT_EQ(results["summary"]["references"]["cache_discarded"], 2) << b.out;
+  EXPECT_EQ(results["summary"]["references"]["rendered"], 2);
+  EXPECT_EQ(comparable(results), comparable(readJson(dir / "a" / "results.json")));
+  EXPECT_NE(b.out.find("(cache entry discarded: stored key"), std::string::npos) << b.out;
+  EXPECT_NE(readText(dir / "b" / "summary.md").find("2 unreadable or mismatched cache entries were discarded"), std::string::npos);
+  validateOutputs(dir / "b");
+  // The entries were rewritten: the next run trusts them.
+  ASSERT_EQ(valo("suite " + suite.string() + " -o " + (dir / "c").string() + " -q --cache " + (dir / "a" / "cache").string()).code, 0);
+  EXPECT_EQ(readJson(dir / "c" / "results.json")["summary"]["references"]["cache_discarded"], 0);
+  EXPECT_EQ(readJson(dir / "c" / "results.json")["summary"]["references"]["rendered"], 0);
+}
+
+TEST(Suite, MergeRefusesShardsRenderedFromDifferentSceneContent) {
+  const fs::path dir = scratch("merge-content");
+  const fs::path suite = writeSphereSuite(dir);
+  writeSphereScene(dir, "[0.1, 0.1, 0.1]");
+  ASSERT_EQ(valo("suite " + suite.string() + " -o " + (dir / "s1").string() + " -q --shard 1/2").code, 0);
+  writeSphereScene(dir, "[0.3, 0.3, 0.3]");
+  ASSERT_EQ(valo("suite " + suite.string() + " -o " + (dir / "s2").string() + " -q --shard 2/2").code, 0);
+  const Result r = valo("merge " + (dir / "s1").string() + " " + (dir / "s2").string() + " -o " + (dir / "m").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("scene sphere was rendered from different content"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "m" / "results.json"));
 }
 
 TEST(Suite, ShardsMergedEqualTheUnshardedRun) {
