@@ -60,6 +60,8 @@ Command addBench(CLI::App& app, const GlobalOptions& globals) {
             const scene::Scene s = scene::loadScene(o->scene, scene::DataPath::fromEnvironment(globals.dataPath));
             const ImageSize size = parseSize(o->size);
             checkPixels(size, s.camera.width, s.camera.height, globals.maxPixels, o->size.empty() ? o->scene : "--size " + o->size);
+            for (int t : o->tessellations)
+              checkTriangles(s, t, true, globals.maxTriangles, fmt::format("--tessellations {}", t));
             studies::SweepOptions options;
             options.tessellations = o->tessellations;
             options.techniques.clear();

@@ -21,6 +21,8 @@ struct GlobalOptions {
   // --max-pixels: the largest image (rendered or read) valo accepts, so that a typo in a size
   // is an error rather than gigabytes of allocation (64 Mi pixels: 1 GiB of RGBA float).
   std::size_t maxPixels = std::size_t(64) << 20;
+  // --max-triangles: the most triangles one frame may draw, checked before any is made.
+  std::size_t maxTriangles = 100'000'000;
 };
 
 // A registered subcommand: its CLI11 parser and what runs when it was chosen.

@@ -7,6 +7,7 @@
 #include <tbb/task_group.h>
 
 #include "app/cli.hpp"
+#include "app/output_paths.hpp"
 #include "compare/compare.hpp"
 #include "compare/heatmap.hpp"
 #include "scene/atomic_file.hpp"
@@ -78,6 +79,9 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
                                                               : compare::FlipMode::Auto;
             if (!o->flipExposures.empty()) options.flipOptions.exposures = parseExposures(o->flipExposures);
 
+            checkOutputs({{"ref", o->ref}, {"test", o->test}},
+                         {{"--heatmap", o->heatmap, ".png"}, {"--signed", o->signedMap, ".png"}, {"--strip", o->strip, ".png"},
+                          {"--json", o->json, ".json"}});
             auto [ref, test] = compare::loadComparedImages(o->ref, o->test, globals.maxPixels);
             const compare::ImagePair pair(ref, test);
             // The pair holds what is compared; the files' pixels are not needed again (their

@@ -29,6 +29,7 @@ Command addDemo(CLI::App& app, const GlobalOptions& globals) {
             suite::RunOptions options;
             options.output = o->output;
             options.maxPixels = globals.maxPixels;
+            options.maxTriangles = globals.maxTriangles;
             options.progress = [](const std::string& line) { fmt::print("  {}\n", line); };
             return runSuiteFile(file.string(), options, globals, "demo");
           }};

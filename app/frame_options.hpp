@@ -3,6 +3,8 @@
 // repeat count and the stage-time statistics.
 
 #include <algorithm>
+#include <charconv>
+#include <string_view>
 #include <map>
 #include <optional>
 #include <string>
@@ -22,15 +24,30 @@ struct ImageSize {
   int width = 0, height = 0;  // 0: the scene camera's
 };
 
+// A decimal integer in min..max, digits only, with overflow checks (sscanf's %d wraps
+// 4294967328 to 32); nothing when it is not one.
+inline std::optional<int> parseInteger(std::string_view digits, int min, int max) {
+  int value = 0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  if (digits.empty() || digits.front() == '-' || ec != std::errc() || end != digits.data() + digits.size() || value < min ||
+      value > max)
+    return std::nullopt;
+  return value;
+}
+
 // "WxH" with each in 1..65536.
+inline std::optional<ImageSize> parseWxH(std::string_view text) {
+  const auto x = text.find_first_of("xX");
+  if (x == std::string_view::npos) return std::nullopt;
+  const auto w = parseInteger(text.substr(0, x), 1, 65536), h = parseInteger(text.substr(x + 1), 1, 65536);
+  if (!w || !h) return std::nullopt;
+  return ImageSize{*w, *h};
+}
+
 inline ImageSize parseSize(const std::string& text) {
-  ImageSize s;
-  char x = 0, extra = 0;
-  if (text.empty()) return s;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &s.width, &x, &s.height, &extra) != 3 || (x != 'x' && x != 'X') ||
-      s.width < 1 || s.height < 1 || s.width > 65536 || s.height > 65536)
-    throw scene::InputError(fmt::format("--size: expected WxH with each in 1..65536 (got \"{}\")", text));
-  return s;
+  if (text.empty()) return {};
+  if (const auto s = parseWxH(text)) return *s;
+  throw scene::InputError(fmt::format("--size: expected WxH with each in 1..65536 (got \"{}\")", text));
 }
 
 // `--cull` and `--two-sided` / `--one-sided`: the visibility contract (scene/visibility.hpp) for
@@ -62,6 +79,24 @@ inline void checkPixels(const ImageSize& size, int cameraWidth, int cameraHeight
   if (w * h > maxPixels)
     throw scene::InputError(
         fmt::format("{}: {}x{} is {} pixels, more than --max-pixels {}", what, w, h, w * h, maxPixels));
+}
+
+// The triangles the frame draws (every object at `segments`, or its own tessellation; analytic
+// shapes only when they are tessellated, not for the exact reference) against --max-triangles,
+// before any is made: a typo in a tessellation would otherwise exhaust memory.
+inline void checkTriangles(const scene::Scene& s, int segments, bool tessellated, std::size_t maxTriangles,
+                           const std::string& what) {
+  long long total = 0, largest = 0;
+  const scene::Object* biggest = nullptr;
+  for (const scene::Object& object : s.objects) {
+    if (!tessellated && !std::holds_alternative<scene::MeshShape>(object.shape)) continue;
+    const long long n = scene::objectTriangles(object, segments);
+    total += n;
+    if (n > largest) largest = n, biggest = &object;
+  }
+  if (total > 0 && static_cast<unsigned long long>(total) > maxTriangles)
+    throw scene::InputError(fmt::format("{}: would draw {} triangles ({} of them object \"{}\"), more than --max-triangles {}",
+                                        what, total, largest, biggest->name, maxTriangles));
 }
 
 // The median of each stage over repeated frames.

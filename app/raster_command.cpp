@@ -8,6 +8,7 @@
 
 #include "app/cli.hpp"
 #include "app/frame_options.hpp"
+#include "app/output_paths.hpp"
 #include "realtime/rasterizer.hpp"
 #ifdef VALO_HAS_GL
 #include "realtime/gl/gl_rasterizer.hpp"
@@ -52,10 +53,14 @@ Command addRaster(CLI::App& app, const GlobalOptions& globals) {
               throw scene::InputError("--backend gl: this valo was built without the OpenGL backend (install libepoxy-dev and rebuild)");
 #endif
             scene::Scene s = scene::loadScene(o->scene, scene::DataPath::fromEnvironment(globals.dataPath));
+            checkOutputs(sceneInputs(o->scene, s),
+                         {{"-o", o->output, ".exr"}, {"--png", o->png, ".png"}, {"--stats", o->stats, ".json"}});
             o->visibility.apply(s);
             const ImageSize size = parseSize(o->size);
             checkPixels(size, s.camera.width, s.camera.height, globals.maxPixels,
                         o->size.empty() ? o->scene : "--size " + o->size);
+            checkTriangles(s, o->tessellation, true, globals.maxTriangles,
+                           o->tessellation ? fmt::format("--tessellation {}", o->tessellation) : o->scene);
             realtime::RasterOptions options;
             const std::string& sh = o->shading;
             options.shading = sh == "flat" ? realtime::Shading::Flat : sh == "gouraud" ? realtime::Shading::Gouraud

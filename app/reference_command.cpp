@@ -4,6 +4,7 @@
 
 #include "app/cli.hpp"
 #include "app/frame_options.hpp"
+#include "app/output_paths.hpp"
 #include "reference/reference.hpp"
 #include "scene/image_io.hpp"
 #include "scene/scene_file.hpp"
@@ -36,10 +37,14 @@ Command addReference(CLI::App& app, const GlobalOptions& globals) {
   o->visibility.addTo(sub);
   return {sub, [o, &globals] {
             scene::Scene s = scene::loadScene(o->scene, scene::DataPath::fromEnvironment(globals.dataPath));
+            checkOutputs(sceneInputs(o->scene, s),
+                         {{"-o", o->output, ".exr"}, {"--png", o->png, ".png"}, {"--stats", o->stats, ".json"}});
             o->visibility.apply(s);
             const ImageSize size = parseSize(o->size);
             checkPixels(size, s.camera.width, s.camera.height, globals.maxPixels,
                         o->size.empty() ? o->scene : "--size " + o->size);
+            checkTriangles(s, o->tessellation, o->surface != "exact", globals.maxTriangles,
+                           o->tessellation ? fmt::format("--tessellation {}", o->tessellation) : o->scene);
             reference::ReferenceOptions options;
             const std::string& surf = o->surface;
             options.surface = surf == "exact" ? reference::Surface::Exact : surf == "flat" ? reference::Surface::Flat

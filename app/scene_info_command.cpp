@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "app/cli.hpp"
+#include "app/frame_options.hpp"
 #include "scene/scene_file.hpp"
 #include "scene/scene_info.hpp"
 
@@ -21,6 +22,8 @@ Command addSceneInfo(CLI::App& app, const GlobalOptions& globals) {
       ->check(CLI::Range(3, 1 << 16));
   return {sub, [o, &globals] {
             const scene::Scene s = scene::loadScene(o->scene, scene::DataPath::fromEnvironment(globals.dataPath));
+            checkTriangles(s, o->tessellation, true, globals.maxTriangles,
+                           o->tessellation ? fmt::format("--tessellation {}", o->tessellation) : o->scene);
             const nlohmann::json info = scene::sceneInfo(s, o->tessellation);
             fmt::print("{}", o->json ? info.dump(2) + "\n" : scene::sceneInfoText(info));
             return int(kOk);

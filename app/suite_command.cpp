@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "app/cli.hpp"
+#include "app/frame_options.hpp"
 #include "app/suite/merge.hpp"
 #include "app/suite/results.hpp"
 #include "app/suite/run_suite.hpp"
@@ -14,9 +15,14 @@ namespace {
 
 // "K/N" with 1 ≤ K ≤ N.
 void parseShard(const std::string& text, int& k, int& n) {
-  char slash = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &k, &slash, &n, &extra) != 3 || slash != '/' || n < 1 || k < 1 || k > n)
-    throw scene::InputError(fmt::format("--shard: expected K/N with 1 <= K <= N (got \"{}\")", text));
+  const auto slash = text.find('/');
+  const auto kk = parseInteger(std::string_view(text).substr(0, slash), 1, 1 << 20);
+  const auto nn = slash == std::string::npos ? std::nullopt : parseInteger(std::string_view(text).substr(slash + 1), 1, 1 << 20);
+  if (kk && nn && *kk <= *nn) {
+    k = *kk, n = *nn;
+    return;
+  }
+  throw scene::InputError(fmt::format("--shard: expected K/N with 1 <= K <= N (got \"{}\")", text));
 }
 
 void printOutcome(const char* command, const nlohmann::json& results, const std::filesystem::path& out) {
@@ -71,6 +77,7 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
             if (!o->baseline.empty() && options.regress.empty())
               options.regress.push_back(suite::parseRegress("interior.rmse:5%"));
             options.maxPixels = globals.maxPixels;
+            options.maxTriangles = globals.maxTriangles;
             if (!o->quiet) options.progress = [](const std::string& line) { fmt::print("  {}\n", line); };
             return runSuiteFile(o->file, options, globals);
           }};

@@ -8,6 +8,11 @@ Tessellation effectiveTessellation(const Object& object, int segments) {
   return segments > 0 ? tessellationForSegments(object.shape, segments) : object.tessellation;
 }
 
+long long objectTriangles(const Object& object, int segments) {
+  if (const auto* mesh = std::get_if<MeshShape>(&object.shape)) return static_cast<long long>(mesh->mesh->triangles.size());
+  return triangleCount(effectiveTessellation(object, segments));
+}
+
 Mesh objectMesh(const Object& object, int segments) {
   const Tessellation t = effectiveTessellation(object, segments);
   // An analytic shape is tessellated about its own centre, which is added back in double below:

@@ -42,6 +42,9 @@ struct Scene {
 // object's tessellation as `--tessellation N` does (tessellationForSegments).
 Mesh objectMesh(const Object& object, int segments = 0);
 
+// The number of triangles objectMesh(object, segments) makes, without making them.
+long long objectTriangles(const Object& object, int segments = 0);
+
 // The object's tessellation after the override.
 Tessellation effectiveTessellation(const Object& object, int segments = 0);
 

@@ -13,10 +13,6 @@
 namespace valo::scene {
 namespace {
 
-// Largest tessellation of one object, in triangles: beyond it a typo (an extra zero or two) would
-// exhaust memory before anything is drawn.
-constexpr long long kMaxTessellatedTriangles = 100'000'000;
-
 class SceneReader {
  public:
   SceneReader(const DataPath& dataPath, std::filesystem::path sceneDir)
@@ -197,10 +193,6 @@ class SceneReader {
   }
 
   static Tessellation tessellation(const JsonNode& n, const Shape& shape) {
-    const auto count = [&](long long triangles) {
-      if (triangles > kMaxTessellatedTriangles)
-        n.fail(fmt::format("would make {} triangles (limit {})", triangles, kMaxTessellatedTriangles));
-    };
     switch (shape.index()) {
       case 0: {  // sphere
         n.expectObject({"segments", "rings", "subdivisions"});
@@ -212,14 +204,12 @@ class SceneReader {
         UvSphereTessellation t;
         if (auto s = n.find("segments")) t.segments = s->integer(3, 1 << 16), t.rings = std::max(2, t.segments / 2);
         if (auto r = n.find("rings")) t.rings = r->integer(2, 1 << 16);
-        count(2ll * t.segments * t.rings);
         return t;
       }
       case 1: {  // plane
         n.expectObject({"segments"});
         PlaneTessellation t;
         if (auto s = n.find("segments")) t.segments = s->integer(1, 1 << 16);
-        count(2ll * t.segments * t.segments);
         return t;
       }
       case 2: {  // torus
@@ -227,7 +217,6 @@ class SceneReader {
         TorusTessellation t;
         if (auto s = n.find("major")) t.major = s->integer(3, 1 << 16);
         if (auto s = n.find("minor")) t.minor = s->integer(3, 1 << 16);
-        count(2ll * t.major * t.minor);
         return t;
       }
       default:

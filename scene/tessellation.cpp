@@ -154,6 +154,17 @@ Tessellation tessellationForSegments(const Shape& shape, int n) {
   }
 }
 
+long long triangleCount(const Tessellation& t) {
+  struct {
+    long long operator()(std::monostate) const { return 0; }
+    long long operator()(const UvSphereTessellation& u) const { return 2ll * u.segments * (u.rings - 1); }
+    long long operator()(const IcosphereTessellation& i) const { return 20ll << (2 * i.subdivisions); }
+    long long operator()(const TorusTessellation& r) const { return 2ll * r.major * r.minor; }
+    long long operator()(const PlaneTessellation& p) const { return 2ll * p.segments * p.segments; }
+  } visitor;
+  return std::visit(visitor, t);
+}
+
 std::string describe(const Tessellation& t) {
   struct {
     std::string operator()(std::monostate) const { return "as imported"; }

@@ -51,4 +51,8 @@ Tessellation tessellationForSegments(const Shape& shape, int n);
 
 std::string describe(const Tessellation& t);
 
+// How many triangles tessellate() makes, computed without making them (0 for a mesh: it has
+// its own count), so that a size typo is refused before anything is allocated.
+long long triangleCount(const Tessellation& t);
+
 }  // namespace valo::scene

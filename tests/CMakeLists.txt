@@ -7,6 +7,7 @@ set(VALO_TEST_DEFINITIONS
   VALO_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
 
 add_executable(valo_scene_tests
+  scene/atomic_file_test.cpp
   scene/camera_test.cpp
   scene/data_path_test.cpp
   scene/exr_reader_test.cpp
@@ -19,6 +20,7 @@ add_executable(valo_scene_tests
   scene/tessellation_test.cpp)
 target_compile_definitions(valo_scene_tests PRIVATE ${VALO_TEST_DEFINITIONS})
 # OpenImageIO directly: the EXR reader is tested against its reader.
+target_include_directories(valo_scene_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(valo_scene_tests PRIVATE valo::scene valo::options GTest::gtest_main fmt::fmt ZLIB::ZLIB
                                                OpenImageIO::OpenImageIO)
 gtest_discover_tests(valo_scene_tests DISCOVERY_TIMEOUT 60)

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "app/output_paths.hpp"
 #include "app/suite/results.hpp"
 #include "scene/atomic_file.hpp"
 #include "scene/error.hpp"
@@ -13,6 +14,9 @@ namespace valo::suite {
 namespace fs = std::filesystem;
 nlohmann::json mergeShards(const std::vector<fs::path>& inputs, const fs::path& output) {
   if (inputs.empty()) throw scene::InputError("valo merge: no shard folders given");
+  for (const fs::path& dir : inputs)
+    if (app::sameFile(dir, output))
+      throw scene::InputError(fmt::format("-o {}: is the shard folder {}; merge into a folder of its own", output.string(), dir.string()));
   nlohmann::json merged, cases = nlohmann::json::array(), shards = nlohmann::json::array();
   std::set<int> seen;
   std::set<std::string> ids;

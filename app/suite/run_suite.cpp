@@ -274,12 +274,17 @@ nlohmann::json runSuite(const Suite& suite, const RunOptions& options) {
   const fs::path cache = options.cache.empty() ? out / "cache" : options.cache;
   for (const char* dir : {"references", "realtime", "cases"}) fs::create_directories(out / dir);
   fs::create_directories(cache);
+  // What a killed run left, in folders this run may not write into (every case unchanged).
+  for (const fs::path& dir : {out, out / "references", out / "realtime", out / "cases", out / "report", cache})
+    scene::removeStaleTemporaries(dir);
 
   std::vector<const SuiteCase*> cases;
   for (const SuiteCase& c : suite.cases)
     if (int(c.index % std::size_t(options.shards)) == options.shard - 1) {
       app::checkPixels({c.realtime.width, c.realtime.height}, 0, 0, options.maxPixels,
                        fmt::format("{}: case {}", suite.file.string(), c.id));
+      app::checkTriangles(c.scene->scene, c.realtime.tessellation, true, options.maxTriangles,
+                          fmt::format("{}: case {}", suite.file.string(), c.id));
       cases.push_back(&c);
     }
 

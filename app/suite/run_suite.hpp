@@ -24,6 +24,7 @@ struct RunOptions {
   std::filesystem::path baselineFile;  // "": no baseline
   std::vector<RegressTerm> regress;
   std::size_t maxPixels = std::size_t(64) << 20;
+  std::size_t maxTriangles = 100'000'000;
   std::function<void(const std::string&)> progress;  // one line per case; may be empty
 };
 

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstdio>
 #include <set>
 
 #include <fmt/format.h>
 
+#include "app/frame_options.hpp"
 #include "app/realtime_backend.hpp"
 #include "app/suite/content_hash.hpp"
 #include "compare/gate.hpp"
@@ -62,10 +62,7 @@ void readMatrix(const JsonNode& node, Matrix& m) {
     m.sizes.clear();
     for (std::size_t i = 0; i < n; ++i) {
       const std::string s = (*v)[i].string();
-      int w = 0, h = 0;
-      char x = 0, extra = 0;
-      if (s != "scene" && (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x' || w < 1 || h < 1 ||
-                           w > 65536 || h > 65536))
+      if (s != "scene" && !app::parseWxH(s))
         (*v)[i].fail(fmt::format("expected \"scene\" or WxH with each in 1..65536 (got \"{}\")", s));
       m.sizes.push_back(s);
     }
@@ -176,7 +173,7 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
                 r.interpolation = interpolation == "screen" ? realtime::Interpolation::Screen : realtime::Interpolation::Perspective;
                 r.tessellation = tessellation;
                 r.width = s->scene.camera.width, r.height = s->scene.camera.height;
-                if (size != "scene") std::sscanf(size.c_str(), "%dx%d", &r.width, &r.height);
+                if (const auto wxh = app::parseWxH(size)) r.width = wxh->width, r.height = wxh->height;
                 c.realtimeId = fmt::format("{}.{}.{}.{}{}{}.{}x{}", s->name, technique, scene::lightingModelName(r.lighting),
                                            backend, interpolation == "screen" ? ".screen" : "",
                                            tessellation ? fmt::format(".t{}", tessellation) : "", r.width, r.height);

@@ -186,6 +186,61 @@ const Case kCases[] = {
     {"regression term with a typo",
      [] { return "suite " + write("r.json", "{}") + " -o x --baseline b.json --regress interior.rmse:5p"; },
      {"--regress 'interior.rmse:5p': tolerance '5p' is not a number"}},
+    {"size that wraps at 2^32", [] { return "raster " + kSphere + " -o " + (kDir / "w.exr").string() + " --shading flat --size 4294967328x24"; },
+     {"--size: expected WxH with each in 1..65536 (got \"4294967328x24\")"}},
+    {"suite size that wraps at 2^32",
+     [] {
+       return "suite " + write("wrap.json", "{\"defaults\": {\"sizes\": [\"4294967328x24\"]}, \"scenes\": [{\"scene\": \"" + kSphere + "\"}]}") +
+              " -o " + (kDir / "out").string();
+     },
+     {"wrap.json:1:", "defaults.sizes[0]: expected \"scene\" or WxH"}},
+    {"shard that wraps at 2^32",
+     [] { return "suite " + write("s.json", "{}") + " -o " + (kDir / "out").string() + " --shard 4294967297/4294967298"; },
+     {"--shard: expected K/N"}},
+    {"reference written over its scene",
+     [] {
+       const std::string scene = sphereWith("v.json", [](auto&) {});
+       return "reference " + scene + " -o " + (kDir / "." / "v.json").string();
+     },
+     {"-o ", "v.json: is the input scene"}},
+    {"compare metrics written over the reference",
+     [] { return "compare " + exr("a.exr", "8x8") + " " + exr("b.exr", "8x8") + " --json " + (kDir / "a.exr").string(); },
+     {"--json ", "a.exr: is the input ref"}},
+    {"output whose extension does not say what is written",
+     [] { return "reference " + kSphere + " -o " + (kDir / "x.png").string() + " --size 8x8"; },
+     {"x.png: writes exr, so the name must end in .exr (got \".png\")"}},
+    {"two outputs that are one file",
+     [] {
+       return "compare " + exr("a.exr", "8x8") + " " + exr("b.exr", "8x8") + " --heatmap " + (kDir / "m.png").string() +
+              " --strip " + (kDir / "m.png").string();
+     },
+     {"--strip ", "m.png: is also the output of --heatmap"}},
+    {"merge into one of its shards", [] { return "merge " + kDir.string() + " -o " + kDir.string(); },
+     {"is the shard folder"}},
+    {"tessellation over --max-triangles",
+     [] { return "raster " + kSphere + " -o " + (kDir / "t.exr").string() + " --shading flat --tessellation 65536"; },
+     {"--tessellation 65536: would draw 4294836224 triangles", "more than --max-triangles 100000000"}},
+    {"icosphere over --max-triangles",
+     [] {
+       return "reference " + sphereWith("ico.json", [](auto& j) { j["objects"][0]["tessellation"] = {{"subdivisions", 12}}; }) +
+              " --surface phong -o " + (kDir / "i.exr").string();
+     },
+     {"ico.json: would draw 335544320 triangles (335544320 of them object \"sphere\"), more than --max-triangles"}},
+    {"suite tessellation over --max-triangles",
+     [] {
+       return "suite " + write("tess.json", "{\"defaults\": {\"tessellations\": [65536]}, \"scenes\": [{\"scene\": \"" + kSphere + "\"}]}") +
+              " -o " + (kDir / "out").string();
+     },
+     {"tess.json: case thesis-sphere.flat.phong.soft.t65536.640x480.vs-exact: would draw 4294836224 triangles"}},
+    {"output folder that is a file",
+     [] { return "suite " + write("suite-ok.json", "{\"scenes\": [{\"scene\": \"" + kSphere + "\"}]}") + " -o " + write("file", "x"); },
+     {"file/references: cannot create directories: Not a directory"}},
+    {"output under a file", [] { return "reference " + kSphere + " -o " + write("plain", "x") + "/x.exr --size 8x8"; },
+     {"plain/x.exr: cannot write:", "plain is not a folder"}},
+    {"output under /proc", [] { return "reference " + kSphere + " -o /proc/valo-x.exr --size 8x8"; },
+     {"/proc/valo-x.exr: cannot write"}},
+    {"--max-pixels 0", [] { return "--max-pixels 0 scene-info " + kSphere; },
+     {"--max-pixels: must be a whole number of at least 1 (got \"0\")"}},
 };
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, BadInput, ::testing::ValuesIn(kCases),
