@@ -1,6 +1,7 @@
 #include "compare/flip.hpp"
 
 #include "compare/flip_math.hpp"
+#include "scene/error.hpp"
 
 #include <algorithm>
 #include <array>
@@ -9,6 +10,7 @@
 #include <cstring>
 #include <limits>
 
+#include <fmt/format.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
@@ -395,7 +397,14 @@ void ldrFlip(const std::array<std::array<const float*, 3>, 2>& rgb, const Input&
 // (a x² + b x) / (c x² + d x + e).
 constexpr float kAcesA = 0.6f * 0.6f * 2.51f, kAcesB = 0.6f * 0.03f;
 constexpr float kAcesC = 0.6f * 0.6f * 2.43f, kAcesD = 0.6f * 0.59f, kAcesE = 0.14f;
-inline float aces(float x) { return (x * x * kAcesA + x * kAcesB) / (x * x * kAcesC + x * kAcesD + kAcesE); }
+// The curve reaches 1 at x ≈ 12.07 (the larger root of (a − c) x² + (b − d) x − e) and the result
+// is clamped to [0, 1], so x is first limited to 64: the same value, and x² can no longer
+// overflow float (from about 1.8e19 on, inf/inf made every bright pixel NaN and FLIP ~0).
+constexpr float kAcesSaturated = 64.0f;
+inline float aces(float x) {
+  x = std::min(x, kAcesSaturated);
+  return (x * x * kAcesA + x * kAcesB) / (x * x * kAcesC + x * kAcesD + kAcesE);
+}
 
 // The automatic exposure range of HDR-FLIP (Eurographics 2021, section 5): from the exposure
 // that maps the reference's brightest luminance to the tone curve's 0.85 up to the one that maps
@@ -480,6 +489,13 @@ FlipResult flip(const ImagePair& pair, const FlipOptions& options) {
     } else {
       automaticExposures(pair, result);
     }
+    // Each exposure scales the images by 2^e in float: beyond float's normal range the scale
+    // would be 0 or inf and the images black or white whatever their difference.
+    for (double e : {result.startExposure, result.stopExposure})
+      if (!(std::abs(e) <= 126))
+        throw scene::InputError(fmt::format("HDR-FLIP: exposure {:g} stops (range {:g}:{:g}, from the {}) is beyond float's "
+                                            "range of scales (2^-126..2^126); give --flip-exposures",
+                                            e, result.startExposure, result.stopExposure, result.exposureSource));
     result.exposureCount = options.exposureCount > 0
                                ? options.exposureCount
                                : std::max(2, int(std::ceil(result.stopExposure - result.startExposure)));

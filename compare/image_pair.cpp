@@ -1,6 +1,7 @@
 #include "compare/image_pair.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <exception>
 
@@ -127,11 +128,22 @@ ImagePair::ImagePair(const ComparedImage& reference, const ComparedImage& test)
       }
     }
     for (int x = 0; x < width_; ++x) {
+      const std::size_t p = std::size_t(y) * width_ + x;
       // Coverage is A > 0 (docs/conventions.md, "Images": A is 1 where a surface was hit, fractional where partly).
-      const bool a = alpha[0] < 0 || ref.at(x, y, alpha[0]) > 0.0f;
-      const bool b = alpha[1] < 0 || tst.at(x, y, alpha[1]) > 0.0f;
-      referenceCovers_[std::size_t(y) * width_ + x] = a;
-      masks_[std::size_t(y) * width_ + x] = a && b ? Mask::Interior : a || b ? Mask::Silhouette : Mask::Background;
+      // A non-finite A is a non-finite pixel: covered, and NaN in every plane, so that it
+      // counts in nonfinite_pixels and fails the gates instead of leaving the interior.
+      const auto covers = [&](int i) {
+        if (alpha[i] < 0) return true;
+        const float value = (i ? tst : ref).at(x, y, alpha[i]);
+        if (std::isfinite(value)) return value > 0.0f;
+        for (int c = 0; c < kChannels; ++c)
+          planes_[(std::size_t(i) * kChannels + c) * stride_ + p] = std::numeric_limits<float>::quiet_NaN();
+        rowFinite[std::size_t(y)] = 0;
+        return true;
+      };
+      const bool a = covers(0), b = covers(1);
+      referenceCovers_[p] = a;
+      masks_[p] = a && b ? Mask::Interior : a || b ? Mask::Silhouette : Mask::Background;
     }
   });
   finite_ = std::all_of(rowFinite.begin(), rowFinite.end(), [](char f) { return f != 0; });

@@ -241,3 +241,31 @@ TEST(ErrorStats, NonFiniteValuesAreOverEveryThreshold) {
 
 }  // namespace
 }  // namespace valo::compare
+
+namespace valo::compare {
+namespace {
+
+TEST(ErrorStats, NonFiniteCoverageIsANonFinitePixelThatNoGatePasses) {
+  // Equal images but for the coverage of one pixel: NaN or Inf there once moved the pixel out of
+  // the interior (NaN > 0 is false), and interior gates passed.
+  for (const float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                          -std::numeric_limits<float>::infinity()})
+    for (const bool inTest : {true, false}) {
+      Pair pair = generate(1, 4);
+      pair.test = pair.ref;
+      for (std::size_t i = 3; i < pair.ref.image.pixels().size(); i += 4)
+        pair.ref.image.pixels()[i] = pair.test.image.pixels()[i] = 1.0f;
+      (inTest ? pair.test : pair.ref).image.at(7, 5, 3) = bad;
+      const ImagePair p(pair.ref, pair.test);
+      EXPECT_FALSE(p.finite());
+      const Comparison c = compareImages(p, {});
+      EXPECT_EQ(c.pixels[int(Mask::Interior)], p.pixels()) << bad << (inTest ? " in test" : " in reference");
+      EXPECT_EQ(c.nonfinitePixels[int(Mask::Interior)], 1u) << bad;
+      const nlohmann::json j = toJson(c, pair.ref, pair.test, p);
+      const auto gate = evaluateGate(parseGate("interior.max<1e-6"), j["metrics"]);
+      EXPECT_FALSE(gate[0].pass) << bad << ": " << gate[0].reason;
+    }
+}
+
+}  // namespace
+}  // namespace valo::compare

@@ -6,6 +6,7 @@
 
 #include "compare/compare.hpp"
 #include "compare/flip.hpp"
+#include "scene/error.hpp"
 
 namespace valo::compare {
 namespace {
@@ -122,6 +123,56 @@ TEST(Flip, NonFiniteInputIsNaNInTheErrorMap) {
   const FlipResult r = flip(pair, {});
   EXPECT_TRUE(std::isnan(r.error[std::size_t(6) * a.image.width() + 5]));
   EXPECT_FALSE(std::isnan(r.error[0]));
+}
+
+// The test image scaled by `factor`.
+ComparedImage scaled(const ComparedImage& image, float factor) {
+  ComparedImage s = image;
+  for (int y = 0; y < s.image.height(); ++y)
+    for (int x = 0; x < s.image.width(); ++x)
+      for (int c = 0; c < 3; ++c) s.image.at(x, y, c) *= factor;
+  return s;
+}
+
+TEST(Flip, AVeryBrightTestImageIsAsWrongAsAMerelyBrightOne) {
+  // Tone-mapped, a test image 1e10 times the reference is white wherever the reference is lit:
+  // ACES saturates (reaches 1) at about 12, and 1e10 squared is still a float. At 1e20 the
+  // square overflows float and, unguarded, FLIP collapsed to ~1e-38 and passed flip.mean<0.05.
+  // Both must give the same, large, error map.
+  const ComparedImage ref{objectOnBlack(256, 256, 0.5f, 0.3f), Encoding::Linear, "ref"};
+  const FlipResult bright = flip(ImagePair(ref, scaled(ref, 1e10f)), {});
+  for (float factor : {1e20f, 1e30f, 3e38f}) {
+    const FlipResult r = flip(ImagePair(ref, scaled(ref, factor)), {});
+    ASSERT_EQ(r.error.size(), bright.error.size());
+    std::size_t differ = 0;
+    for (std::size_t p = 0; p < r.error.size(); ++p) differ += r.error[p] != bright.error[p];
+    EXPECT_EQ(differ, 0u) << "x" << factor;
+    const ComparedImage test = scaled(ref, factor);
+    const ImagePair pair(ref, test);
+    const Comparison c = compareImages(pair, {});
+    EXPECT_GT(c.flipStats[int(Mask::Interior)].mean, 0.3) << "x" << factor;
+    const nlohmann::json j = toJson(c, ref, test, pair);
+    const auto gate = evaluateGate(parseGate("interior.flip.mean<0.05"), j["metrics"]);
+    EXPECT_FALSE(gate[0].pass) << "x" << factor << ": " << gate[0].reason;
+  }
+  // And the other way round: a reference that bright against a normal test.
+  const FlipResult dark = flip(ImagePair(scaled(ref, 1e20f), ref), {});
+  double mean = 0;
+  for (float e : dark.error) mean += e;
+  EXPECT_GT(mean / double(dark.error.size()), 0.01);
+}
+
+TEST(Flip, AnExposureRangeBeyondFloatsScalesIsAnErrorNotABlackImage) {
+  // A reference lit at 2e-38 needs a scale of about 2^127 to reach the tone curve's
+  // 0.85: as float it is inf, and both images would be tone-mapped white alike.
+  const ComparedImage ref{objectOnBlack(256, 256, 2e-38f, 0.0f), Encoding::Linear, "ref"};
+  const ComparedImage test{objectOnBlack(256, 256, 4e-38f, 0.0f), Encoding::Linear, "test"};
+  try {
+    flip(ImagePair(ref, test), {});
+    FAIL() << "no error";
+  } catch (const scene::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("beyond float's range of scales"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
