@@ -2,6 +2,7 @@
 //              [--mask M] [--flip-exposures START:STOP] [--flip auto|ldr|hdr] [--ppd N]
 //              [--threshold T]... [--colormap NAME] [--scale linear|log] [--heatmap-max V]
 #include <charconv>
+#include <cmath>
 
 #include <fmt/format.h>
 #include <tbb/task_group.h>
@@ -60,16 +61,26 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
       ->capture_default_str();
   sub->add_option("--flip-exposures", o->flipExposures, "HDR-FLIP exposure range START:STOP in stops (default automatic)");
   sub->add_option("--ppd", o->ppd, "FLIP's pixels per degree")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
-  sub->add_option("--threshold", o->thresholds, "Count pixels with |error| above T (repeatable)")->capture_default_str();
+  sub->add_option("--threshold", o->thresholds, "Count pixels with |error| above T (repeatable)")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            double t = 0;
+            const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), t);
+            if (ec == std::errc() && end == text.data() + text.size() && std::isfinite(t) && t >= 0) return "";
+            return "must be a finite number >= 0 (got \"" + text + "\")";
+          },
+          "T"))
+      ->capture_default_str();
   sub->add_option("--colormap", o->colormap, "Heatmap colormap")
       ->check(CLI::IsMember({"magma", "viridis", "inferno"}))
       ->capture_default_str();
   sub->add_option("--scale", o->scale, "Heatmap scale")->check(CLI::IsMember({"linear", "log"}))->capture_default_str();
   sub->add_option("--heatmap-max", o->heatmapMax, "Top of the heatmap scale (default: the largest error)")
       ->check(CLI::PositiveNumber);
-  return {sub, [o, &globals] {
-            const std::vector<compare::GateTerm> gate = o->gate.empty() ? std::vector<compare::GateTerm>{}
-                                                                        : compare::parseGate(o->gate);
+  return {sub, [o, sub, &globals] {
+            // --gate '' is a gate with no terms, an error, not a gate that passes.
+            const std::vector<compare::GateTerm> gate = sub->count("--gate") == 0 ? std::vector<compare::GateTerm>{}
+                                                                                  : compare::parseGate(o->gate);
             compare::CompareOptions options;
             options.thresholds = o->thresholds;
             for (double t : compare::overThresholds(gate)) options.thresholds.push_back(t);
@@ -84,6 +95,14 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
                           {"--json", o->json, ".json"}});
             auto [ref, test] = compare::loadComparedImages(o->ref, o->test, globals.maxPixels);
             const compare::ImagePair pair(ref, test);
+            const auto derived = [&](const std::string& option, const std::string& file, std::size_t pixels) {
+              if (!file.empty() && pixels > globals.maxPixels)
+                throw scene::InputError(fmt::format("{} {}: the map of a {}x{} pair is {} pixels, more than --max-pixels {}", option,
+                                                    file, pair.width(), pair.height(), pixels, globals.maxPixels));
+            };
+            derived("--heatmap", o->heatmap, compare::mapPixels(pair.width(), pair.height()));
+            derived("--signed", o->signedMap, compare::mapPixels(pair.width(), pair.height()));
+            derived("--strip", o->strip, compare::stripPixels(pair.width(), pair.height()));
             // The pair holds what is compared; the files' pixels are not needed again (their
             // memory goes to the maps below).
             scene::Image::Pixels().swap(ref.image.pixels());
@@ -115,6 +134,7 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
 
             fmt::print("valo compare: {} vs {} ({}x{}; {})\n", o->ref, o->test, pair.width(), pair.height(),
                        j["coverage"].get<std::string>());
+            for (const auto& w : j.value("warnings", nlohmann::json::array())) fmt::print("  warning: {}\n", w.get<std::string>());
             if (comparison.hasFlip) {
               const auto& f = j["flip"];
               fmt::print("  FLIP: {}", f["mode"].get<std::string>() == "hdr" ? "HDR" : "LDR");

@@ -53,7 +53,7 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
   struct Options {
     std::string file, output, shard = "1/1", baseline, cache;
     std::vector<std::string> regress;
-    bool incremental = false, quiet = false;
+    bool incremental = false, quiet = false, allowNew = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("suite", "Run a suite of cases: render, compare, gate, report");
@@ -62,6 +62,7 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--shard", o->shard, "Run shard K of N (K/N): the cases whose index is K-1 modulo N")->capture_default_str();
   sub->add_option("--baseline", o->baseline, "An earlier results.json to gate regressions against");
   sub->add_option("--regress", o->regress, "METRIC:TOLERANCE that may not get worse than the baseline, e.g. interior.rmse:5%");
+  sub->add_flag("--allow-new", o->allowNew, "Accept a baseline of another suite (its cases are judged as new)");
   sub->add_option("--cache", o->cache, "Reference cache folder (default: OUTDIR/cache)");
   sub->add_flag("--incremental", o->incremental, "Keep the results of cases whose inputs and code are unchanged");
   sub->add_flag("-q,--quiet", o->quiet, "No line per case");
@@ -72,6 +73,7 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
             parseShard(o->shard, options.shard, options.shards);
             options.incremental = o->incremental;
             options.baselineFile = o->baseline;
+            options.allowNew = o->allowNew;
             if (!o->regress.empty() && o->baseline.empty()) throw scene::InputError("--regress needs --baseline");
             for (const std::string& r : o->regress) options.regress.push_back(suite::parseRegress(r));
             if (!o->baseline.empty() && options.regress.empty())

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include <fmt/format.h>
 #include <tbb/parallel_invoke.h>
 
 namespace valo::compare {
@@ -94,6 +95,13 @@ nlohmann::json toJson(const Comparison& c, const ComparedImage& reference, const
   j["coverage"] = pair.coverage(false) || pair.coverage(true)
                       ? "masks from the coverage channels (A > 0)"
                       : "no coverage channel in either image: every pixel is interior";
+  if (reference.encoding != test.encoding) {
+    const ComparedImage& display = reference.encoding == Encoding::Display ? reference : test;
+    j["warnings"] = {fmt::format("{} is a display image (sRGB) and {} linear: the display one is decoded to linear light, "
+                                 "but it was clamped to [0, 1] and quantized when it was encoded, which the metrics then "
+                                 "count as error; compare like with like (EXR with EXR, PNG with PNG)",
+                                 display.label, (&display == &reference ? test : reference).label)};
+  }
   nlohmann::json metrics = nlohmann::json::object();
   for (Mask mask : kMasks) {
     const int m = int(mask);

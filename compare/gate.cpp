@@ -36,6 +36,15 @@ std::optional<double> parseNumber(std::string_view text) {
   return v;
 }
 
+// Why parseNumber refused `text`: 1e-400 and 1e400 are numbers, only not doubles.
+std::string notANumber(std::string_view text) {
+  double v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec == std::errc::result_out_of_range && end == text.data() + text.size())
+    return fmt::format("'{}' is outside double's range (magnitudes from about 2.2e-308 to 1.8e308, or 0)", text);
+  return fmt::format("'{}' is not a finite number", text);
+}
+
 [[noreturn]] void fail(const std::string& term, const std::string& message) {
   throw scene::InputError(fmt::format("gate term '{}': {}", term, message));
 }
@@ -51,7 +60,7 @@ GateTerm parseTerm(const std::string& text) {
   const std::string lhs = trim(std::string_view(text).substr(0, at));
   const std::string rhs = trim(std::string_view(text).substr(at + (equal ? 2 : 1)));
   const auto bound = parseNumber(rhs);
-  if (!bound) fail(text, fmt::format("'{}' is not a finite number", rhs));
+  if (!bound) fail(text, notANumber(rhs));
   term.bound = *bound;
 
   // The path: dot-separated names; a '(' … ')' argument may hold dots (over(0.01)).
@@ -77,7 +86,7 @@ GateTerm parseTerm(const std::string& text) {
   std::string metric = parts[i++];
   if (metric.rfind("over(", 0) == 0 && metric.back() == ')') {
     const auto t = parseNumber(std::string_view(metric).substr(5, metric.size() - 6));
-    if (!t || *t < 0) fail(text, fmt::format("over(T) needs a threshold T ≥ 0 (got '{}')", metric));
+    if (!t || *t < 0) fail(text, fmt::format("over(T) needs a finite threshold T ≥ 0 (got '{}')", metric));
     term.overThreshold = *t;
     metric = "over";
   } else if (metric == "over") {

@@ -159,6 +159,10 @@ scene::Image signedMap(const ImagePair& pair, const HeatmapOptions& options) {
   return image;
 }
 
+std::size_t mapPixels(int w, int h) { return std::size_t(w + kColourBarWidth) * std::size_t(h); }
+
+std::size_t stripPixels(int w, int h) { return std::size_t(3 * w + kColourBarWidth) * std::size_t(h + kLabelBand); }
+
 scene::Image strip(const ImagePair& pair, const scene::Image& map, std::string_view mapLabel) {
   const int w = pair.width(), h = pair.height();
   scene::Image image(2 * w + map.width(), h + kLabelBand, {"R", "G", "B"});

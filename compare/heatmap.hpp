@@ -38,4 +38,9 @@ scene::Image signedMap(const ImagePair& pair, const HeatmapOptions& options);
 // reference | test | map side by side under a row of labels.
 scene::Image strip(const ImagePair& pair, const scene::Image& map, std::string_view mapLabel);
 
+// The pixels of the maps (heatmap and signed map) and of the strip drawn for a w x h pair, so
+// that --max-pixels bounds them before they are allocated (a strip is over three times the pair).
+std::size_t mapPixels(int w, int h);
+std::size_t stripPixels(int w, int h);
+
 }  // namespace valo::compare

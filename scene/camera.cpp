@@ -4,15 +4,25 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "scene/unit_vector.hpp"
+
 namespace valo::scene {
 
 Camera::Frame Camera::frame() const {
-  const glm::dvec3 back = glm::normalize(position - target);
-  const glm::dvec3 right = glm::normalize(glm::cross(up, back));
+  const glm::dvec3 back = unitVector(position - target);
+  const glm::dvec3 right = unitVector(glm::cross(unitVector(up), back));
   return {right, glm::cross(back, right), back};
 }
 
-glm::dmat4 Camera::viewFromWorld() const { return glm::lookAtRH(position, target, up); }
+// gluLookAt's matrix (glm::lookAtRH), from the frame above: glm normalizes target − position by
+// squaring it, which overflows for a target 1e154 away.
+glm::dmat4 Camera::viewFromWorld() const {
+  const Frame f = frame();
+  glm::dmat4 m(1.0);
+  for (int i = 0; i < 3; ++i) m[i][0] = f.right[i], m[i][1] = f.up[i], m[i][2] = f.back[i];
+  m[3][0] = -glm::dot(f.right, position), m[3][1] = -glm::dot(f.up, position), m[3][2] = -glm::dot(f.back, position);
+  return m;
+}
 
 glm::dmat4 Camera::clipFromView() const {
   return glm::perspectiveRH_NO(glm::radians(fovYDeg), aspect(), near, far);

@@ -3,9 +3,15 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <string>
+#include <vector>
 
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <unistd.h>
 #include <tbb/parallel_for.h>
 
 #include "scene/atomic_file.hpp"
@@ -23,6 +29,65 @@ void writeWith(const std::filesystem::path& file, const char* format, const OIIO
     if (!out->open(temporary.string(), spec) || !out->write_image(type, data) || !out->close())
       throw InputError(fmt::format("{}: cannot write: {}", file.string(), out->geterror()));
   });
+}
+
+// What the image libraries print on stderr while an image is read (libpng's default error and
+// warning handlers print there, besides the error OpenImageIO returns), kept for valo's one line
+// instead. stderr is the process's: captures are serialized (EXRs, read by valo's own reader,
+// do not take this path).
+class StderrCapture {
+ public:
+  StderrCapture() : lock_(mutex()) {
+    std::fflush(stderr);
+    file_ = std::tmpfile();
+    saved_ = file_ ? ::dup(STDERR_FILENO) : -1;
+    if (saved_ >= 0) ::dup2(::fileno(file_), STDERR_FILENO);
+  }
+  ~StderrCapture() { restore(); }
+  StderrCapture(const StderrCapture&) = delete;
+  StderrCapture& operator=(const StderrCapture&) = delete;
+
+  // The distinct lines printed, joined by "; " (and stderr given back).
+  std::string text() {
+    restore();
+    std::string all;
+    if (file_) {
+      std::rewind(file_);
+      std::array<char, 4096> buffer;
+      for (std::size_t n; (n = std::fread(buffer.data(), 1, buffer.size(), file_)) > 0;) all.append(buffer.data(), n);
+    }
+    std::vector<std::string> lines;
+    for (std::size_t begin = 0; begin < all.size();) {
+      const std::size_t end = std::min(all.find('\n', begin), all.size());
+      std::string line = all.substr(begin, end - begin);
+      if (!line.empty() && std::find(lines.begin(), lines.end(), line) == lines.end()) lines.push_back(std::move(line));
+      begin = end + 1;
+    }
+    return fmt::format("{}", fmt::join(lines, "; "));
+  }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  void restore() {
+    if (saved_ < 0) return;
+    std::fflush(stderr);
+    ::dup2(saved_, STDERR_FILENO);
+    ::close(saved_);
+    saved_ = -1;
+  }
+
+  std::lock_guard<std::mutex> lock_;
+  std::FILE* file_ = nullptr;
+  int saved_ = -1;
+};
+
+// OpenImageIO's error for `file`, with what its libraries printed.
+std::string readError(const std::string& error, StderrCapture& capture) {
+  const std::string printed = capture.text();
+  return printed.empty() || error.find(printed) != std::string::npos ? error : fmt::format("{} ({})", error, printed);
 }
 
 }  // namespace
@@ -83,12 +148,12 @@ void checkPixelCount(const std::filesystem::path& file, int width, int height, s
 }
 
 LoadedImage readImage(const std::filesystem::path& file, std::size_t maxPixels) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) throw InputError(fmt::format("{}: no such file", file.string()));
+  if (const std::string why = notAFile(file); !why.empty()) throw InputError(fmt::format("{}: {}", file.string(), why));
   if (isExrFile(file))
     if (std::optional<LoadedImage> exr = readScanlineExr(file, maxPixels)) return std::move(*exr);
+  StderrCapture capture;
   auto in = OIIO::ImageInput::open(file.string());
-  if (!in) throw InputError(fmt::format("{}: cannot read image: {}", file.string(), OIIO::geterror()));
+  if (!in) throw InputError(fmt::format("{}: cannot read image: {}", file.string(), readError(OIIO::geterror(), capture)));
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.depth > 1) throw InputError(fmt::format("{}: volume images are not supported", file.string()));
   checkPixelCount(file, spec.width, spec.height, maxPixels);
@@ -98,7 +163,7 @@ LoadedImage readImage(const std::filesystem::path& file, std::size_t maxPixels) 
     if (names[c].empty()) names[c] = fmt::format("channel{}", c);
   LoadedImage loaded{Image(spec.width, spec.height, names), spec.get_string_attribute("oiio:ColorSpace")};
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, loaded.image.pixels().data()))
-    throw InputError(fmt::format("{}: cannot read image: {}", file.string(), in->geterror()));
+    throw InputError(fmt::format("{}: cannot read image: {}", file.string(), readError(in->geterror(), capture)));
   for (const OIIO::ParamValue& p : spec.extra_attribs)
     if (p.type() == OIIO::TypeDesc::STRING) loaded.image.metadata[p.name().string()] = p.get_string();
   in->close();

@@ -4,11 +4,13 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <sstream>
 
 #include <fmt/format.h>
 
 #include "scene/error.hpp"
+#include "scene/unit_vector.hpp"
 
 namespace valo::scene {
 namespace {
@@ -109,6 +111,58 @@ class Locator {
   std::vector<Frame> frames_;
 };
 
+// A SAX handler that finds the first key repeated within one object (nlohmann::json keeps the
+// last silently: a scene with two "ambient" keys would render with the second).
+class DuplicateKeys {
+ public:
+  using json = nlohmann::json;
+  explicit DuplicateKeys(const std::size_t* consumed) : consumed_(consumed) {}
+
+  bool null() { return true; }
+  bool boolean(bool) { return true; }
+  bool number_integer(json::number_integer_t) { return true; }
+  bool number_unsigned(json::number_unsigned_t) { return true; }
+  bool number_float(json::number_float_t, const std::string&) { return true; }
+  bool string(std::string&) { return true; }
+  bool binary(json::binary_t&) { return true; }
+  bool start_object(std::size_t) {
+    objects_.emplace_back(std::in_place);
+    return true;
+  }
+  bool start_array(std::size_t) {
+    objects_.emplace_back(std::nullopt);
+    return true;
+  }
+  bool end_object() {
+    objects_.pop_back();
+    return true;
+  }
+  bool end_array() { return end_object(); }
+  bool key(std::string& k) {
+    auto& keys = *objects_.back();
+    const auto [it, added] = keys.try_emplace(k, *consumed_);
+    if (added) return true;
+    found = {k, it->second, *consumed_};
+    return false;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) { return false; }
+
+  struct Duplicate {
+    std::string key;
+    std::size_t first, second;  // characters consumed when each was read
+  };
+  std::optional<Duplicate> found;
+
+ private:
+  const std::size_t* consumed_;
+  std::vector<std::optional<std::map<std::string, std::size_t>>> objects_;  // nullopt: an array
+};
+
+int lineAt(const std::string& text, std::size_t consumed) {
+  const std::size_t end = consumed > 0 ? consumed - 1 : 0;
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(std::min(end, text.size())), '\n'));
+}
+
 const char* typeName(const nlohmann::json& j) { return j.type_name(); }
 
 }  // namespace
@@ -116,9 +170,9 @@ const char* typeName(const nlohmann::json& j) { return j.type_name(); }
 std::string formatNumber(double x) { return fmt::format("{:g}", x); }
 
 std::shared_ptr<const JsonDocument> JsonDocument::load(const std::filesystem::path& file) {
+  // Checked before opening: opening a FIFO would wait for a writer.
+  if (const std::string why = notAFile(file); !why.empty()) throw InputError(fmt::format("{}: {}", file.string(), why));
   std::ifstream in(file, std::ios::binary);
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) throw InputError(fmt::format("{}: no such file", file.string()));
   if (!in) throw InputError(fmt::format("{}: cannot open", file.string()));
   std::ostringstream text;
   text << in.rdbuf();
@@ -148,6 +202,14 @@ std::shared_ptr<const JsonDocument> JsonDocument::parse(std::string text, std::f
                                               1 + std::count(doc->text_.begin(), doc->text_.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
     throw InputError(fmt::format("{}: number out of range: {}", where, literal));
   }
+  std::size_t consumed = 0;
+  DuplicateKeys duplicates(&consumed);
+  const char* begin = doc->text_.data();
+  nlohmann::json::sax_parse(CountingIterator(begin, begin, &consumed),
+                            CountingIterator(begin, begin + doc->text_.size(), &consumed), &duplicates);
+  if (const auto& d = duplicates.found)
+    throw InputError(fmt::format("{}:{}: duplicate key \"{}\" (also on line {}; JSON keeps only one of them)", doc->file_.string(),
+                                 lineAt(doc->text_, d->second), d->key, lineAt(doc->text_, d->first)));
   return doc;
 }
 
@@ -243,10 +305,14 @@ double JsonNode::numberAtLeast(double bound) const {
 }
 
 int JsonNode::integer(int min, int max) const {
-  if (!value_->is_number_integer()) {
-    if (value_->is_number()) fail(fmt::format("must be an integer (got {})", formatNumber(value_->get<double>())));
-    fail(fmt::format("must be an integer (got {})", typeName(*value_)));
+  if (value_->is_number_float()) {
+    // JSON has one number type: 64.0 is the integer 64 (nlohmann keeps it as a double).
+    const double x = value_->get<double>();
+    if (!(std::isfinite(x) && x == std::floor(x))) fail(fmt::format("must be an integer (got {})", formatNumber(x)));
+    if (x < min || x > max) fail(fmt::format("must be in {}..{} (got {})", min, max, formatNumber(x)));
+    return static_cast<int>(x);
   }
+  if (!value_->is_number_integer()) fail(fmt::format("must be an integer (got {})", typeName(*value_)));
   const long long x = value_->is_number_unsigned() && value_->get<unsigned long long>() > 1ull << 62
                           ? (1ll << 62)
                           : value_->get<long long>();
@@ -277,10 +343,10 @@ glm::dvec3 JsonNode::vec3AtLeast(double bound) const {
   return v;
 }
 
-glm::dvec3 JsonNode::nonZeroVec3() const {
+glm::dvec3 JsonNode::direction() const {
   const glm::dvec3 v = vec3();
-  if (!(glm::length(v) > 0)) fail("must have non-zero length");
-  return v;
+  if (v == glm::dvec3(0)) fail("must not be [0, 0, 0]: a direction needs a non-zero component");
+  return unitVector(v);
 }
 
 std::string JsonNode::choice(std::initializer_list<std::string_view> options) const {

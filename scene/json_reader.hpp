@@ -72,7 +72,7 @@ class JsonNode {
   bool boolean() const;
   glm::dvec3 vec3() const;             // [x, y, z], finite
   glm::dvec3 vec3AtLeast(double bound) const;
-  glm::dvec3 nonZeroVec3() const;      // with non-zero length
+  glm::dvec3 direction() const;        // a vec3 other than [0, 0, 0], as a unit vector (unit_vector.hpp)
   std::string choice(std::initializer_list<std::string_view> options) const;
 
   [[noreturn]] void fail(std::string_view message) const;

@@ -86,8 +86,7 @@ struct Corners {
 };
 
 Corners readCorners(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) fail(file, "no such file");
+  if (const std::string why = notAFile(file); !why.empty()) fail(file, why);
   Assimp::Importer importer;
   // Read and have Assimp check its own output (it rejects, for example, face indices past the
   // vertex count); then valo's own checks; then triangulate polygons and flatten the node

@@ -9,6 +9,7 @@
 #include "scene/error.hpp"
 #include "scene/json_reader.hpp"
 #include "scene/mesh_import.hpp"
+#include "scene/unit_vector.hpp"
 
 namespace valo::scene {
 namespace {
@@ -47,7 +48,7 @@ class SceneReader {
     Camera c;
     c.position = n.at("position").vec3();
     c.target = n.at("target").vec3();
-    if (auto up = n.find("up")) c.up = up->nonZeroVec3();
+    if (auto up = n.find("up")) c.up = up->direction();
     c.fovYDeg = n.at("fov_y_deg").number();
     if (!(c.fovYDeg > 0 && c.fovYDeg < 180))
       n.at("fov_y_deg").fail(fmt::format("must be in (0, 180) (got {})", formatNumber(c.fovYDeg)));
@@ -61,8 +62,10 @@ class SceneReader {
     }
     if (!(c.far > c.near)) n.fail(fmt::format("far ({}) must be > near ({})", formatNumber(c.far), formatNumber(c.near)));
     const glm::dvec3 view = c.target - c.position;
-    if (!(glm::length(view) > 0)) n.at("target").fail("must differ from camera.position");
-    if (!(glm::length(glm::cross(glm::normalize(view), glm::normalize(c.up))) > 1e-9))
+    if (!std::isfinite(view.x) || !std::isfinite(view.y) || !std::isfinite(view.z))
+      n.at("target").fail("target - position overflows double: bring them nearer each other");
+    if (view == glm::dvec3(0)) n.at("target").fail("must differ from camera.position");
+    if (!(glm::length(glm::cross(unitVector(view), c.up)) > 1e-9))
       n.fail("up must not be parallel to the viewing direction (target - position)");
     return c;
   }
@@ -71,7 +74,7 @@ class SceneReader {
     const std::string type = n.at("type").choice({"directional", "point"});
     if (type == "directional") {
       n.expectObject({"type", "direction", "intensity"});
-      return DirectionalLight{glm::normalize(n.at("direction").nonZeroVec3()), n.at("intensity").vec3AtLeast(0)};
+      return DirectionalLight{n.at("direction").direction(), n.at("intensity").vec3AtLeast(0)};
     }
     n.expectObject({"type", "position", "intensity", "attenuation"});
     PointLight p{n.at("position").vec3(), n.at("intensity").vec3AtLeast(0)};
@@ -146,7 +149,7 @@ class SceneReader {
       n.expectObject({"type", "center", "normal", "size"});
       Plane p;
       if (auto c = n.find("center")) p.center = c->vec3();
-      if (auto nn = n.find("normal")) p.normal = glm::normalize(nn->nonZeroVec3());
+      if (auto nn = n.find("normal")) p.normal = nn->direction();
       const JsonNode size = n.at("size");
       if (size.json().is_number()) {
         p.size = glm::dvec2(size.numberAbove(0));
@@ -160,7 +163,7 @@ class SceneReader {
       n.expectObject({"type", "center", "axis", "major_radius", "minor_radius"});
       Torus t;
       if (auto c = n.find("center")) t.center = c->vec3();
-      if (auto a = n.find("axis")) t.axis = glm::normalize(a->nonZeroVec3());
+      if (auto a = n.find("axis")) t.axis = a->direction();
       t.majorRadius = n.at("major_radius").numberAbove(0);
       t.minorRadius = n.at("minor_radius").numberAbove(0);
       if (!(t.minorRadius < t.majorRadius))

@@ -50,12 +50,20 @@ nlohmann::json checkRegressions(const std::vector<RegressTerm>& terms, const nlo
     }
     const std::optional<double> old = compare::gateValue(t.metric, *baselineMetrics);
     r["baseline"] = old ? compare::jsonNumber(*old) : nlohmann::json();
-    if (!value || !std::isfinite(*value)) {
+    if (!value || std::isnan(*value)) {
       r["pass"] = false;
-      r["reason"] = value ? "the value is not finite" : "the metric is missing";
-    } else if (!old || !std::isfinite(*old)) {
-      r["pass"] = true;  // nothing finite to regress from; the absolute gates still apply
-      r["reason"] = "the baseline value is missing or not finite";
+      r["reason"] = value ? "the value is NaN" : "the metric is missing";
+    } else if (!old || std::isnan(*old)) {
+      // Nothing to measure a regression from: a term that cannot be checked does not pass.
+      r["pass"] = false;
+      r["reason"] = old ? "the baseline value is NaN" : "the baseline has no value for it";
+    } else if (!std::isfinite(*value) || !std::isfinite(*old)) {
+      // An infinity (PSNR of identical images, max of a non-finite pixel) compares as a limit:
+      // the same one is no change, and no tolerance is finite next to it.
+      const bool worse = t.higherIsBetter ? *value < *old : *value > *old;
+      r["change"] = *value == *old ? nlohmann::json(0.0) : nlohmann::json();
+      r["pass"] = !worse;
+      if (worse) r["reason"] = fmt::format("{} → {}: worse", *old, *value);
     } else {
       // Signed worsening: > 0 is worse.
       const double worse = t.higherIsBetter ? *old - *value : *value - *old;

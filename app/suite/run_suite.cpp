@@ -1,5 +1,6 @@
 #include "app/suite/run_suite.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <map>
@@ -283,6 +284,9 @@ nlohmann::json runSuite(const Suite& suite, const RunOptions& options) {
     if (int(c.index % std::size_t(options.shards)) == options.shard - 1) {
       app::checkPixels({c.realtime.width, c.realtime.height}, 0, 0, options.maxPixels,
                        fmt::format("{}: case {}", suite.file.string(), c.id));
+      if (const std::size_t strip = compare::stripPixels(c.realtime.width, c.realtime.height); strip > options.maxPixels)
+        throw scene::InputError(fmt::format("{}: case {}: its strip image would be {} pixels, more than --max-pixels {}",
+                                            suite.file.string(), c.id, strip, options.maxPixels));
       app::checkTriangles(c.scene->scene, c.realtime.tessellation, true, options.maxTriangles,
                           fmt::format("{}: case {}", suite.file.string(), c.id));
       cases.push_back(&c);
@@ -294,6 +298,14 @@ nlohmann::json runSuite(const Suite& suite, const RunOptions& options) {
   if (!options.baselineFile.empty()) {
     const nlohmann::json b = readResults(options.baselineFile);
     baseline = casesById(b);
+    // A baseline of another suite would judge every case "new" and so pass it: only on request.
+    const std::string theirs = b.value("suite", nlohmann::json::object()).value("name", "");
+    const bool shared = std::any_of(cases.begin(), cases.end(), [&](const SuiteCase* c) { return baseline.count(c->id) > 0; });
+    if (!options.allowNew && (theirs != suite.name || (!cases.empty() && !shared)))
+      throw scene::InputError(fmt::format("--baseline {}: {} (pass --allow-new to judge every case as new)",
+                                          options.baselineFile.string(),
+                                          theirs != suite.name ? fmt::format("results of suite '{}', not '{}'", theirs, suite.name)
+                                                               : "has none of this run's cases"));
     baselineInfo = {{"file", options.baselineFile.string()}, {"suite", b["suite"]["name"]},
                     {"regress", nlohmann::json::array()}};
     for (const RegressTerm& t : options.regress) baselineInfo["regress"].push_back(t.text);

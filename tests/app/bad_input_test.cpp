@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <sys/stat.h>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -241,10 +243,104 @@ const Case kCases[] = {
      {"/proc/valo-x.exr: cannot write"}},
     {"--max-pixels 0", [] { return "--max-pixels 0 scene-info " + kSphere; },
      {"--max-pixels: must be a whole number of at least 1 (got \"0\")"}},
+    {"mesh beyond the renderers' float range",
+     [] {
+       write("huge.obj", "v -1e30 -1e30 0\nv 1e30 -1e30 0\nv 0 1e30 0\nf 1 2 3\n");
+       return "raster " + sphereWith("huge.json", [](auto& j) {
+                j["camera"]["position"] = {0, 0, 3e30};
+                j["camera"]["far"] = 1e31;
+                j["objects"][0]["shape"] = {{"type", "mesh"}, {"path", "huge.obj"}};
+                j["objects"][0].erase("tessellation");
+              }) + " --shading flat -o " + (kDir / "h.exr").string();
+     },
+     {"huge.json: object \"sphere\" lies 3e+30 from the camera", "within 1e+18"}},
+    {"point light beyond the renderers' float range",
+     [] {
+       return "reference " + sphereWith("far-light.json", [](auto& j) {
+                j["lights"].push_back({{"type", "point"}, {"position", {0, 1e300, 0}}, {"intensity", {1, 1, 1}}});
+              }) + " -o " + (kDir / "l.exr").string();
+     },
+     {"far-light.json: a point light lies 1e+300 from the camera"}},
+    {"duplicate JSON key", [] { return "scene-info " + write("dup.json", "{\n  \"ambient\": [0, 0, 0],\n  \"ambient\": [1, 1, 1]\n}\n"); },
+     {"dup.json:3: duplicate key \"ambient\" (also on line 2"}},
+    {"empty --gate", [] { return "compare " + exr("a.exr", "8x8") + " " + exr("b.exr", "8x8") + " --gate ''"; },
+     {"gate '': empty term"}},
+    {"--threshold nan", [] { return "compare " + exr("a.exr", "8x8") + " " + exr("b.exr", "8x8") + " --threshold nan"; },
+     {"--threshold", "must be a finite number >= 0 (got \"nan\")"}},
+    {"--threshold -1", [] { return "compare " + exr("a.exr", "8x8") + " " + exr("b.exr", "8x8") + " --threshold -1"; },
+     {"--threshold", "must be a finite number >= 0 (got \"-1\")"}},
+    {"gate bound outside double's range",
+     [] { return "compare " + exr("a.exr", "8x8") + " " + exr("b.exr", "8x8") + " --gate 'max<1e-400'"; },
+     {"gate term 'max<1e-400': '1e-400' is outside double's range"}},
+    {"baseline of another suite",
+     [] {
+       const std::string baseline = write("other.json", R"({"schema": "valo.results/1", "suite": {"name": "other"}, "cases": []})");
+       return "suite " + write("mine.json", "{\"name\": \"mine\", \"scenes\": [{\"scene\": \"" + kSphere + "\"}]}") + " -o " +
+              (kDir / "out").string() + " --baseline " + baseline;
+     },
+     {"--baseline ", "other.json: results of suite 'other', not 'mine' (pass --allow-new"}},
+    {"directory given as a scene", [] { return "scene-info " + kDir.string(); }, {": is a directory, not a file"}},
+    {"directory given as a mesh",
+     [] {
+       fs::create_directories(kDir / "folder.obj");
+       return "scene-info " + sphereWith("dir-mesh.json", [](auto& j) {
+                j["objects"][0]["shape"] = {{"type", "mesh"}, {"path", "folder.obj"}};
+                j["objects"][0].erase("tessellation");
+              });
+     },
+     {"folder.obj: is a directory, not a file"}},
+    {"FIFO given as an image",
+     [] {
+       mkfifo((kDir / "pipe.exr").c_str(), 0600);
+       return "compare " + (kDir / "pipe.exr").string() + " " + exr("b.exr", "8x8");
+     },
+     {"pipe.exr: is a FIFO (named pipe), not a file"}},
+    {"device given as an image", [] { return "compare /dev/null " + exr("b.exr", "8x8"); }, {"/dev/null: is a device, not a file"}},
+    {"strip above --max-pixels",
+     [] { return "--max-pixels 4000 compare " + exr("a.exr", "64x48") + " " + exr("b.exr", "64x48") + " --strip " + (kDir / "s.png").string(); },
+     {"--strip ", "s.png: the map of a 64x48 pair is", "more than --max-pixels 4000"}},
+    {"PNG of 0x0 pixels",  // libpng printed its own error lines before valo's
+     [] {
+       const std::string zero(
+           "\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x00\x00\x00\x00\x00\x00\x08\x02\x00\x00"
+           "\x00\xb4\xe9\xeb\x45\x00\x00\x00\x08\x49\x44\x41\x54\x78\x9c\x03\x00\x00\x00\x00\x01\x48\x06\x89\xd2\x00\x00\x00"
+           "\x00\x49\x45\x4e\x44\xae\x42\x60\x82",
+           65);
+       return "compare " + write("zero.png", zero) + " " + exr("b.exr", "8x8");
+     },
+     {"zero.png: cannot read image:", "Invalid IHDR data"}},
 };
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, BadInput, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<Case>& p) { return caseName(p.param.what); });
+
+TEST(BadInput, VectorsWhoseSquareOverflowsRenderAsTheirSmallTwins) {
+  // A light direction, plane normal and torus axis of magnitude 1e154..1e300 once normalized to
+  // zero: ambient-only frames, a vanished plane, a torus on another axis in one renderer. Each
+  // frame must equal that of the same scene written with small vectors.
+  useFolder("huge-vectors");
+  const auto scene = [](const std::string& name, double k) {
+    return sphereWith(name, [k](auto& j) {
+      j["lights"][0]["direction"] = {-1 * k, -1 * k, -1.5 * k};
+      j["objects"].push_back({{"name", "floor"}, {"shape", {{"type", "plane"}, {"center", {0, -1.2, 0}}, {"normal", {0, k, 0.2 * k}}, {"size", 4}}},
+                              {"material", {{"kd", {0.5, 0.5, 0.5}}}}});
+      j["objects"].push_back({{"name", "ring"},
+                              {"shape", {{"type", "torus"}, {"axis", {0, k, k}}, {"major_radius", 1.3}, {"minor_radius", 0.1}}},
+                              {"material", {{"kd", {0.2, 0.8, 0.2}}}}});
+    });
+  };
+  const std::string small = scene("small.json", 1), huge = scene("huge.json", 1e300), big = scene("big.json", 1e154);
+  for (const std::string& command : {std::string("reference"), std::string("raster --shading phong")}) {
+    const std::string stem = command.substr(0, 6);
+    for (const auto& [file, name] : {std::pair{small, "small"}, std::pair{huge, "huge"}, std::pair{big, "big"}})
+      ASSERT_EQ(valo(command + " " + file + " --size 96x72 -o " + (kDir / (stem + name + ".exr")).string()).code, 0);
+    for (const char* name : {"huge", "big"}) {
+      const Result r = valo("compare " + (kDir / (stem + "small.exr")).string() + " " + (kDir / (stem + name + ".exr")).string() +
+                            " --gate 'all.max<1e-6'");
+      EXPECT_EQ(r.code, 0) << command << " " << name << ": " << r.out;
+    }
+  }
+}
 
 TEST(BadInput, AFailedRunLeavesEarlierOutputsIntactAndNoPartialFile) {
   useFolder("atomic");

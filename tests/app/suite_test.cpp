@@ -303,6 +303,28 @@ TEST(Suite, BaselineRegressionFailsNamingTheMetric) {
   const std::string id = better["cases"][0]["id"];
   EXPECT_NE(worse.out.find("fail " + id + ": regression interior.rmse:5%"), std::string::npos) << worse.out;
   EXPECT_EQ(readJson(dir / "worse" / "results.json")["summary"]["failed"], 1);
+
+  // A NaN in the baseline is nothing to measure from: the term fails rather than passes.
+  nlohmann::json poisoned = readJson(old);
+  poisoned["cases"][1]["metrics"]["interior"]["rgb"]["rmse"] = "nan";
+  std::ofstream(dir / "nan.json") << poisoned.dump();
+  const Result nan = valo("suite " + suite.string() + " -o " + (dir / "nan").string() + " -q --baseline " +
+                          (dir / "nan.json").string() + " --regress interior.rmse:5%");
+  EXPECT_EQ(nan.code, 1) << nan.out;
+  const std::string poisonedId = poisoned["cases"][1]["id"];
+  EXPECT_NE(nan.out.find("fail " + poisonedId + ": regression interior.rmse:5%: the baseline value is NaN"), std::string::npos)
+      << nan.out;
+
+  // A baseline of another suite judges nothing: exit 2, unless every case may be new.
+  nlohmann::json other = readJson(old);
+  other["suite"]["name"] = "another";
+  std::ofstream(dir / "other.json") << other.dump();
+  const std::string withOther = "suite " + suite.string() + " -o " + (dir / "other").string() + " -q --baseline " +
+                                (dir / "other.json").string();
+  const Result refused = valo(withOther);
+  EXPECT_EQ(refused.code, 2) << refused.out;
+  EXPECT_NE(refused.out.find("results of suite 'another', not 'small'"), std::string::npos) << refused.out;
+  EXPECT_EQ(valo(withOther + " --allow-new").code, 0);
 }
 
 #ifdef VALO_HAS_GL

@@ -134,7 +134,43 @@ TEST(SceneFile, ShininessMustBePositive) {
 
 TEST(SceneFile, ZeroLengthDirection) {
   expectError([](json& j) { j["lights"][0]["direction"] = {0, 0, 0}; },
-              "lights[0].direction: must have non-zero length", "\"direction\"");
+              "lights[0].direction: must not be [0, 0, 0]: a direction needs a non-zero component", "\"direction\"");
+}
+
+TEST(SceneFile, DirectionsOfAnyFiniteMagnitudeKeepTheirDirection) {
+  // |v|² overflows double above ~1.3e154 and underflows below ~1e-162: glm::normalize made these
+  // zero (a light that lit nothing, a plane without a normal) or called them parallel/zero.
+  // Each must give the unit vector of its small-magnitude twin.
+  json j = baseScene();
+  j["camera"]["up"] = {0, 1e300, 0};
+  j["lights"] = {{{"type", "directional"}, {"direction", {-1e154, -1e154, -1.5e154}}, {"intensity", {1, 1, 1}}},
+                 {{"type", "directional"}, {"direction", {1e-320, 0, 0}}, {"intensity", {1, 1, 1}}}};
+  j["objects"].push_back({{"name", "floor"}, {"shape", {{"type", "plane"}, {"normal", {0, 0, 1e300}}, {"size", 2}}},
+                          {"material", {{"kd", {1, 1, 1}}}}});
+  j["objects"].push_back({{"name", "ring"},
+                          {"shape", {{"type", "torus"}, {"axis", {0, 1e300, 1e300}}, {"major_radius", 1}, {"minor_radius", 0.2}}},
+                          {"material", {{"kd", {1, 1, 1}}}}});
+  const Scene s = parseScene(j.dump(), "scenes/x.json", kDataPath);
+  const auto expectUnit = [](const glm::dvec3& got, const glm::dvec3& twin, const char* what) {
+    const glm::dvec3 want = twin / std::sqrt(glm::dot(twin, twin));
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(got[i], want[i], 1e-15) << what << " component " << i;
+  };
+  expectUnit(s.camera.up, {0, 1, 0}, "camera.up");
+  expectUnit(std::get<DirectionalLight>(s.lights[0]).direction, {-1, -1, -1.5}, "lights[0].direction");
+  expectUnit(std::get<DirectionalLight>(s.lights[1]).direction, {1, 0, 0}, "lights[1].direction");
+  expectUnit(std::get<Plane>(s.objects[1].shape).normal, {0, 0, 1}, "plane normal");
+  expectUnit(std::get<Torus>(s.objects[2].shape).axis, {0, 1, 1}, "torus axis");
+  const Camera::Frame f = s.camera.frame();
+  expectUnit(f.up, {0, 1, 0}, "camera frame up");
+}
+
+TEST(SceneFile, AWholeNumberWrittenWithADecimalPointIsAnInteger) {
+  json j = baseScene();
+  j["camera"]["width"] = 64.0;
+  const std::string text = j.dump();
+  ASSERT_NE(text.find("\"width\":64.0"), std::string::npos) << text;
+  EXPECT_EQ(parseScene(text, "scenes/x.json", kDataPath).camera.width, 64) << text;
+  expectError([](json& j) { j["camera"]["width"] = 64.5; }, "camera.width: must be an integer (got 64.5)", "\"width\"");
 }
 
 TEST(SceneFile, ImageSizeOutOfRange) {
