@@ -55,7 +55,7 @@ Command addBench(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--backends", o->backends, "soft,gl")->check(CLI::IsMember({"soft", "gl"}))->delimiter(',')->capture_default_str();
   sub->add_option("--size", o->size, "Image size WxH (default: the camera's)");
   sub->add_option("--targets", o->targets, "Interior RMSE targets for the cheapest-configuration answers")
-      ->check(CLI::PositiveNumber)->delimiter(',')->capture_default_str();
+      ->check(positiveValidator())->delimiter(',')->capture_default_str();
   return {sub, [o, &globals] {
             const scene::Scene s = scene::loadScene(o->scene, scene::DataPath::fromEnvironment(globals.dataPath));
             const ImageSize size = parseSize(o->size);

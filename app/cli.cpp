@@ -1,5 +1,7 @@
 #include "app/cli.hpp"
 
+#include <charconv>
+#include <cmath>
 #include <exception>
 #include <filesystem>
 #include <string>
@@ -23,16 +25,41 @@ std::string describe(const std::filesystem::filesystem_error& e) {
   return path + what + other;
 }
 
-// A count of at least 1; CLI::PositiveNumber would print double's whole range when it fails.
-const CLI::Validator kCount(
-    [](std::string& text) -> std::string {
-      if (!text.empty() && text.find_first_not_of("0123456789") == std::string::npos && text.find_first_not_of('0') != std::string::npos)
-        return "";
-      return "must be a whole number of at least 1 (got \"" + text + "\")";
-    },
-    "COUNT");
+}  // namespace
+
+CLI::Validator countValidator() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (!text.empty() && text.find_first_not_of("0123456789") == std::string::npos && text.find_first_not_of('0') != std::string::npos)
+          return "";
+        return "must be a whole number of at least 1 (got \"" + text + "\")";
+      },
+      "COUNT");
+}
+
+namespace {
+
+// A finite number that `accept` accepts; else "must be NAME (got "TEXT")".
+CLI::Validator numberValidator(bool (*accept)(double), const char* name) {
+  return CLI::Validator(
+      [accept, name](std::string& text) -> std::string {
+        double x = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
+        if (ec == std::errc() && end == text.data() + text.size() && std::isfinite(x) && accept(x)) return "";
+        return std::string("must be ") + name + " (got \"" + text + "\")";
+      },
+      "X");
+}
 
 }  // namespace
+
+CLI::Validator positiveValidator() {
+  return numberValidator([](double x) { return x > 0; }, "a finite number > 0");
+}
+
+CLI::Validator nonNegativeValidator() {
+  return numberValidator([](double x) { return x >= 0; }, "a finite number >= 0");
+}
 
 int run(int argc, char** argv) {
   scene::removeTemporariesOnSignal();  // ^C or a cancelled CI job leaves no .tmp files
@@ -44,8 +71,9 @@ int run(int argc, char** argv) {
   app.add_option("--data-path", globals.dataPath,
                  "Extra folders (colon-separated) where mesh paths are looked for, before VALO_DATA_PATH");
   app.add_option("--max-pixels", globals.maxPixels, "Largest image, in pixels, valo renders or reads (default 64Mi)")
-      ->check(kCount);
-  app.add_option("--max-triangles", globals.maxTriangles, "Most triangles one frame may draw (default 100M)")->check(kCount);
+      ->check(countValidator());
+  app.add_option("--max-triangles", globals.maxTriangles, "Most triangles one frame may draw (default 100M)")
+      ->check(countValidator());
 
   std::vector<Command> commands = {addSceneInfo(app, globals), addReference(app, globals), addRaster(app, globals), addCompare(app, globals),
                                    addSuite(app, globals),     addMerge(app, globals),     addFigures(app, globals),   addBench(app, globals),

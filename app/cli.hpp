@@ -45,6 +45,12 @@ Command addStress(CLI::App& app, const GlobalOptions& globals);
 
 int run(int argc, char** argv);
 
+// Option checks whose messages name the value (CLI::PositiveNumber prints double's whole range):
+// a whole number >= 1, a finite number > 0, a finite number >= 0.
+CLI::Validator countValidator();
+CLI::Validator positiveValidator();
+CLI::Validator nonNegativeValidator();
+
 // --data DIR, else ./data when it has scenes, else the source tree's data/.
 std::filesystem::path defaultDataDir(const std::string& option);
 

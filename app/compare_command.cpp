@@ -62,21 +62,14 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--flip-exposures", o->flipExposures, "HDR-FLIP exposure range START:STOP in stops (default automatic)");
   sub->add_option("--ppd", o->ppd, "FLIP's pixels per degree")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
   sub->add_option("--threshold", o->thresholds, "Count pixels with |error| above T (repeatable)")
-      ->check(CLI::Validator(
-          [](std::string& text) -> std::string {
-            double t = 0;
-            const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), t);
-            if (ec == std::errc() && end == text.data() + text.size() && std::isfinite(t) && t >= 0) return "";
-            return "must be a finite number >= 0 (got \"" + text + "\")";
-          },
-          "T"))
+      ->check(nonNegativeValidator())
       ->capture_default_str();
   sub->add_option("--colormap", o->colormap, "Heatmap colormap")
       ->check(CLI::IsMember({"magma", "viridis", "inferno"}))
       ->capture_default_str();
   sub->add_option("--scale", o->scale, "Heatmap scale")->check(CLI::IsMember({"linear", "log"}))->capture_default_str();
   sub->add_option("--heatmap-max", o->heatmapMax, "Top of the heatmap scale (default: the largest error)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveValidator());
   return {sub, [o, sub, &globals] {
             // --gate '' is a gate with no terms, an error, not a gate that passes.
             const std::vector<compare::GateTerm> gate = sub->count("--gate") == 0 ? std::vector<compare::GateTerm>{}

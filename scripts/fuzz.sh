@@ -10,11 +10,12 @@ seconds=${1:-60}
 bin=build/fuzz/tests/fuzz
 work=build/fuzz/corpus
 rm -rf "$work" build/fuzz/crashes
-mkdir -p "$work"/{scene_file,mesh_import,gate,image_load}
+mkdir -p "$work"/{scene_file,mesh_import,gate,image_load,compare}
 
 cp data/scenes/*.json data/suites/*.json "$work/scene_file/"
 cp tests/fuzz/seeds/mesh/* "$work/mesh_import/"
 cp tests/fuzz/seeds/gate/* "$work/gate/"
+cp tests/fuzz/seeds/compare/* "$work/compare/"
 for f in exr png hdr tif ppm; do
   oiiotool --pattern fill:top=0.1,0.2,0.3:bottom=0.9,0.5,0.1 8x6 3 -o "$work/image_load/seed.$f" >/dev/null
 done
@@ -23,7 +24,8 @@ oiiotool --pattern checker:color1=1,0,0,1:color2=0,0,1,0 8x8 4 -d half -o "$work
 run() {
   local target=$1 leaks=1
   # Assimp and OpenImageIO (libpng's longjmp past OIIO's destructors) leak on some error paths;
-  # their leaks are not valo's. The scene-file and gate targets run only valo's code: leaks count.
+  # their leaks are not valo's. The scene-file, gate and compare targets run only valo's code:
+  # leaks count.
   case $target in mesh_import|image_load) leaks=0 ;; esac
   mkdir -p "build/fuzz/crashes/$target"
   # -seed fixes the mutation sequence; a run is bounded by time and by count.
@@ -39,4 +41,5 @@ run scene_file & a=$!; run mesh_import & b=$!
 wait $a || status=1; wait $b || status=1
 run gate & a=$!; run image_load & b=$!
 wait $a || status=1; wait $b || status=1
+run compare || status=1
 exit $status

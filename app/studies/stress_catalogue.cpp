@@ -79,6 +79,30 @@ scene::Scene moved(scene::Scene s, const glm::dvec3& offset, double scale = 1) {
   return s;
 }
 
+// A panel and a torus side by side (neither covers the other: where two objects meet in the
+// image, the rasterizer's snapped edges and the ray-cast may give a pixel to different objects)
+// under a directional light, written as scene-file text with every direction (the light's, the
+// panel's normal, the torus' axis, the camera's up) multiplied by `k`, and read by the scene
+// loader: directions are scale-free, so every k must give the same image. The torus is diffuse:
+// at its terminator float cannot decide the sign of N·L, and a specular term there would switch
+// on or off (StressBounds::specularGate), which is not what these cases measure.
+scene::Scene directionsScene(double k) {
+  const auto v = [k](double x, double y, double z) { return fmt::format("[{:.17g}, {:.17g}, {:.17g}]", x * k, y * k, z * k); };
+  const std::string text = fmt::format(R"({{
+  "camera": {{"position": [0, 0, 5], "target": [0, 0, 0], "up": {}, "fov_y_deg": 40, "width": 160, "height": 120}},
+  "ambient": [0.05, 0.05, 0.05],
+  "lights": [{{"type": "directional", "direction": {}, "intensity": [1, 1, 1]}}],
+  "objects": [
+    {{"name": "panel", "shape": {{"type": "plane", "center": [1.1, 0, 0], "normal": {}, "size": 1.2}},
+     "tessellation": {{"segments": 8}}, "material": {{"kd": [0.5, 0.5, 0.5], "ks": [0.3, 0.3, 0.3], "shininess": 10}}}},
+    {{"name": "ring", "shape": {{"type": "torus", "center": [-1.1, 0, 0], "axis": {}, "major_radius": 0.6, "minor_radius": 0.15}},
+     "material": {{"kd": [0.2, 0.7, 0.3]}}}}
+  ]
+}})",
+                                       v(0, 1, 0), v(-1, -1, -1.5), v(0.2, 0.3, 1), v(0.3, 1, 0.5));
+  return scene::parseScene(text, fmt::format("directions-x{:g}.json", k), scene::DataPath());
+}
+
 StressCase make(std::string category, std::string name, std::string description, scene::Scene scene) {
   StressCase c;
   c.category = std::move(category);
@@ -257,6 +281,17 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
     // Scaled float vertices round differently from the unscaled ones: the two frames are float
     // renderings of slightly different inputs, held to the realtime budget.
     c.bounds.invariance = 2e-4;
+  }
+
+  // Directions whose squared length overflows or underflows double (|v|^2 of 1e154 is inf, of
+  // 1e-300 is 0): the scene loader normalizes them by their largest component, so each renders
+  // as the unit-length scene, to the last bit of the direction (docs/stress.md).
+  add(make("directions", "unit-directions", "light direction, panel normal, torus axis and camera up of unit magnitude", directionsScene(1)));
+  for (const double k : {1e154, 1e300, 1e-300}) {
+    StressCase& c = add(make("directions", fmt::format("directions-x{:g}", k),
+                             fmt::format("every direction of the scene file multiplied by {:g}", k), directionsScene(k)));
+    c.invariantTo = "unit-directions";
+    c.bounds.invariance = 1e-6;  // the directions agree to an ulp or two
   }
 
   // A point light on the floor, and 1e-9 above it, at the point the centre pixel of the odd-sized

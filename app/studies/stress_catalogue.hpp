@@ -38,7 +38,7 @@ struct StressBounds {
 };
 
 struct StressCase {
-  std::string category;  // grazing, shininess, half-vector, far-from-origin, point-light, hdr, mesh, depth, visibility
+  std::string category;  // grazing, shininess, half-vector, far-from-origin, directions, point-light, hdr, mesh, depth, visibility
   std::string name;      // unique, file-safe
   std::string description;
   scene::Scene scene;

@@ -24,6 +24,15 @@ nlohmann::json mergeShards(const std::vector<fs::path>& inputs, const fs::path& 
   double seconds = 0;
   for (const fs::path& dir : inputs) {
     const nlohmann::json r = readResults(dir / "results.json");
+    const auto member = [&](const nlohmann::json& o, const char* key) -> const nlohmann::json& {
+      if (!o.is_object() || !o.contains(key))
+        throw scene::InputError(fmt::format("{}: results.json has no {} (made by valo suite?)", dir.string(), key));
+      return o[key];
+    };
+    member(member(r, "suite"), "hash"), member(member(r, "valo"), "code");
+    for (const auto& s : member(r, "shards"))
+      if (!s.is_object() || !s.contains("index") || !s["index"].is_number_integer() || !s.contains("count") || !s["count"].is_number_integer())
+        throw scene::InputError(fmt::format("{}: results.json: each shard needs an integer index and count", dir.string()));
     if (merged.is_null()) {
       merged = r;
     } else {
@@ -56,9 +65,16 @@ nlohmann::json mergeShards(const std::vector<fs::path>& inputs, const fs::path& 
       shards.push_back(s);
     }
     seconds += r.value("seconds", 0.0);
+    FileDigests digests(dir);
     for (const auto& c : r["cases"]) {
       if (!ids.insert(c["id"].get<std::string>()).second)
         throw scene::InputError(fmt::format("{}: case {} is in two shards", dir.string(), c["id"].get<std::string>()));
+      // A shard folder written into after its results.json (a later, interrupted run) holds
+      // files its results do not describe.
+      if (c.value("status", "") != "error")
+        if (const auto bad = digests.mismatch(c))
+          throw scene::InputError(fmt::format("{}: case {}: {} is not the file its results.json describes (changed since the run)",
+                                              dir.string(), c["id"].get<std::string>(), *bad));
       for (const std::string& f : caseFiles(c)) {
         const fs::path from = dir / f, to = output / f;
         if (!fs::exists(from)) throw scene::InputError(fmt::format("{}: {} is missing", dir.string(), f));

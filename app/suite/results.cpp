@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "app/suite/content_hash.hpp"
 #include "app/suite/html_report.hpp"
 #include "app/suite/junit.hpp"
 #include "app/suite/summary_markdown.hpp"
@@ -19,6 +20,18 @@ nlohmann::json readResults(const std::filesystem::path& file) {
   if (j.is_discarded()) throw scene::InputError(fmt::format("{}: not JSON", file.string()));
   if (!j.is_object() || j.value("schema", "") != kResultsSchema || !j.contains("cases") || !j["cases"].is_array())
     throw scene::InputError(fmt::format("{}: not a valo results file (expected schema \"{}\")", file.string(), kResultsSchema));
+  // What valo reads back (merge, baselines, --incremental), checked here so that a hand-edited
+  // file is an error naming the member rather than a crash.
+  const auto require = [&](bool ok, const char* what) {
+    if (!ok) throw scene::InputError(fmt::format("{}: {} (docs/results.schema.json)", file.string(), what));
+  };
+  const auto isString = [](const nlohmann::json& o, const char* key) { return o.is_object() && o.contains(key) && o[key].is_string(); };
+  require(j.contains("suite") && isString(j["suite"], "name"), "suite.name must be a string");
+  for (const auto& c : j["cases"]) {
+    require(isString(c, "id"), "every case needs a string id");
+    for (const char* part : {"metrics", "reference", "realtime", "files", "digests"})
+      require(!c.contains(part) || c[part].is_object(), "a case's metrics, reference, realtime, files and digests must be objects");
+  }
   return j;
 }
 
@@ -30,6 +43,26 @@ std::vector<std::string> caseFiles(const nlohmann::json& entry) {
   if (entry.contains("files"))
     for (const auto& [k, f] : entry["files"].items()) files.push_back(f.is_string() ? f.get<std::string>() : "");
   return files;
+}
+
+const std::string& FileDigests::of(const std::string& file) {
+  auto [it, added] = digests_.try_emplace(file);
+  if (added && std::filesystem::is_regular_file(output_ / file)) {
+    try {
+      it->second = ContentHash().addFile(output_ / file).hex();
+    } catch (const scene::InputError&) {
+    }
+  }
+  return it->second;
+}
+
+std::optional<std::string> FileDigests::mismatch(const nlohmann::json& entry) {
+  const nlohmann::json recorded = entry.value("digests", nlohmann::json::object());
+  const std::vector<std::string> files = caseFiles(entry);
+  if (files.empty() || !recorded.is_object() || recorded.empty()) return "(no digests)";
+  for (const std::string& f : files)
+    if (f.empty() || !recorded.contains(f) || !recorded[f].is_string() || recorded[f].get<std::string>() != of(f)) return f;
+  return std::nullopt;
 }
 
 nlohmann::json summarize(const nlohmann::json& cases) {

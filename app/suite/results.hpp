@@ -2,6 +2,8 @@
 // results.json (schema valo.results/1, docs/suite.md) and the files made from it: junit.xml,
 // summary.md and report/index.html, written together so that they always agree.
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,25 @@ nlohmann::json readResults(const std::filesystem::path& file);
 
 // Every file a case's record names, relative to its output folder.
 std::vector<std::string> caseFiles(const nlohmann::json& entry);
+
+// The digest of each file of a case's record, read back from disk (each file once). A case is
+// kept by --incremental, and merged by valo merge, only when every file it consists of still has
+// the digest its record holds: an interrupted run may have overwritten some of them with another
+// configuration's before it could write results.json.
+class FileDigests {
+ public:
+  explicit FileDigests(std::filesystem::path output) : output_(std::move(output)) {}
+
+  // "" when the file does not exist or cannot be read.
+  const std::string& of(const std::string& file);
+  // The first file of `entry` that is missing or differs from its recorded digest ("(no
+  // digests)" when the record has none); nothing when all match.
+  std::optional<std::string> mismatch(const nlohmann::json& entry);
+
+ private:
+  std::filesystem::path output_;
+  std::map<std::string, std::string> digests_;
+};
 
 // Counts of the cases by status and of the references by where they came from.
 nlohmann::json summarize(const nlohmann::json& cases);

@@ -225,40 +225,6 @@ std::map<std::string, nlohmann::json> casesById(const nlohmann::json& results) {
   return byId;
 }
 
-// The digest of each file of a case's record, read back from disk. A case is kept by
-// --incremental only when every file it consists of still has the digest its record holds: an
-// interrupted run may have overwritten some of them with another configuration's before it could
-// write results.json.
-class FileDigests {
- public:
-  explicit FileDigests(fs::path output) : output_(std::move(output)) {}
-
-  // "" when the file does not exist or cannot be read.
-  const std::string& of(const std::string& file) {
-    auto [it, added] = digests_.try_emplace(file);
-    if (added && fs::is_regular_file(output_ / file)) {
-      try {
-        it->second = ContentHash().addFile(output_ / file).hex();
-      } catch (const scene::InputError&) {
-      }
-    }
-    return it->second;
-  }
-
-  bool match(const nlohmann::json& entry) {
-    const nlohmann::json& recorded = entry.value("digests", nlohmann::json::object());
-    const std::vector<std::string> files = caseFiles(entry);
-    if (files.empty() || !recorded.is_object()) return false;
-    for (const std::string& f : files)
-      if (f.empty() || !recorded.contains(f) || !recorded[f].is_string() || recorded[f].get<std::string>() != of(f)) return false;
-    return true;
-  }
-
- private:
-  fs::path output_;
-  std::map<std::string, std::string> digests_;
-};
-
 }  // namespace
 
 std::string referenceKey(const SuiteCase& c) {
@@ -306,7 +272,7 @@ nlohmann::json runSuite(const Suite& suite, const RunOptions& options) {
                                           options.baselineFile.string(),
                                           theirs != suite.name ? fmt::format("results of suite '{}', not '{}'", theirs, suite.name)
                                                                : "has none of this run's cases"));
-    baselineInfo = {{"file", options.baselineFile.string()}, {"suite", b["suite"]["name"]},
+    baselineInfo = {{"file", options.baselineFile.string()}, {"suite", theirs},
                     {"regress", nlohmann::json::array()}};
     for (const RegressTerm& t : options.regress) baselineInfo["regress"].push_back(t.text);
   }
@@ -321,7 +287,7 @@ nlohmann::json runSuite(const Suite& suite, const RunOptions& options) {
     refKeys.push_back(referenceKey(*c));
     const auto p = previous.find(c->id);
     const bool reusable = p != previous.end() && p->second.value("key", "") == keys.back() &&
-                          p->second.value("status", "") != "error" && before.match(p->second);
+                          p->second.value("status", "") != "error" && !before.mismatch(p->second);
     reuse.push_back(reusable ? &p->second : nullptr);
     if (!reusable) references.expect(refKeys.back());
   }

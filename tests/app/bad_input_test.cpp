@@ -342,6 +342,24 @@ TEST(BadInput, VectorsWhoseSquareOverflowsRenderAsTheirSmallTwins) {
   }
 }
 
+TEST(BadInput, ALinearImageAgainstADisplayImageIsComparedWithAWarning) {
+  useFolder("mixed-encodings");
+  const std::string linear = exr("frame.exr", "32x24");
+  ASSERT_EQ(valo("raster " + kSphere + " -o " + (kDir / "frame2.exr").string() + " --shading flat --size 32x24 --png " +
+                 (kDir / "frame.png").string()).code, 0);
+  const Result r = valo("compare " + linear + " " + (kDir / "frame.png").string() + " --json " + (kDir / "m.json").string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("warning: " + (kDir / "frame.png").string() + " is a display image (sRGB) and " + linear + " linear"),
+            std::string::npos) << r.out;
+  std::ifstream in(kDir / "m.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_TRUE(j.contains("warnings")) << j.dump();
+  EXPECT_NE(j["warnings"][0].get<std::string>().find("compare like with like"), std::string::npos);
+  // Like with like: no warning.
+  const Result same = valo("compare " + linear + " " + (kDir / "frame2.exr").string());
+  EXPECT_EQ(same.out.find("warning"), std::string::npos) << same.out;
+}
+
 TEST(BadInput, AFailedRunLeavesEarlierOutputsIntactAndNoPartialFile) {
   useFolder("atomic");
   const fs::path out = kDir / "kept.exr";

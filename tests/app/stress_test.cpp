@@ -100,7 +100,7 @@ TEST(Stress, EveryCaseOfTheIssueIsReportedAndKeepsItsBounds) {
       EXPECT_GT(c["float_evaluation"]["world_space_max_error"].get<double>(), 1e-2);
     }
   }
-  const std::set<std::string> categories = {"grazing", "shininess", "half-vector", "far-from-origin", "point-light", "hdr", "mesh", "depth", "visibility"};
+  const std::set<std::string> categories = {"grazing", "shininess", "half-vector", "far-from-origin", "directions", "point-light", "hdr", "mesh", "depth", "visibility"};
   for (const std::string& category : categories) EXPECT_TRUE(report["worst"].contains(category)) << category;
 
   std::ifstream md(out / "stress.md");

@@ -275,6 +275,14 @@ TEST(Suite, ShardsMergedEqualTheUnshardedRun) {
   const Result twice = valo("merge" + shards + " " + (dir / "shard2").string() + " -o " + (dir / "m3").string());
   EXPECT_EQ(twice.code, 2);
   EXPECT_NE(twice.out.find("shard 2/3 is given twice"), std::string::npos) << twice.out;
+
+  // A shard whose files changed after its results.json was written is not merged.
+  const nlohmann::json second = readJson(dir / "shard2" / "results.json");
+  const std::string png = second["cases"][0]["realtime"]["png"];
+  std::ofstream(dir / "shard2" / png, std::ios::app) << "changed";
+  const Result changed = valo("merge" + shards + " -o " + (dir / "m4").string());
+  EXPECT_EQ(changed.code, 2) << changed.out;
+  EXPECT_NE(changed.out.find(png + " is not the file its results.json describes"), std::string::npos) << changed.out;
 }
 
 TEST(Suite, BaselineRegressionFailsNamingTheMetric) {

@@ -1,0 +1,56 @@
+// libFuzzer target: an image pair made of the input's bytes taken as raw floats (so NaN, ±Inf,
+// subnormals and values near float's limits in colour and in coverage all occur), compared with
+// every metric, HDR-FLIP included, and gated. Besides not crashing, what must hold is checked:
+// a mask holding a non-finite pixel fails every gate on it, and FLIP is in [0, 1] wherever both
+// images are finite (overflow in the tone curve once made it NaN and the mean ~0).
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+
+#include "compare/compare.hpp"
+#include "compare/gate.hpp"
+#include "scene/error.hpp"
+
+namespace {
+
+valo::compare::ComparedImage imageFrom(const std::uint8_t*& data, std::size_t& size, int w, int h, const char* label) {
+  valo::scene::Image image(w, h);  // RGBA
+  for (float& v : image.pixels()) {
+    std::uint32_t bits = 0;
+    const std::size_t n = std::min<std::size_t>(4, size);
+    std::memcpy(&bits, data, n);
+    data += n, size -= n;
+    std::memcpy(&v, &bits, sizeof v);
+  }
+  return {std::move(image), valo::compare::Encoding::Linear, label};
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size < 2) return 0;
+  const int w = 1 + data[0] % 24, h = 1 + data[1] % 24;
+  data += 2, size -= 2;
+  const auto ref = imageFrom(data, size, w, h, "ref");
+  const auto test = imageFrom(data, size, w, h, "test");
+  try {
+    const valo::compare::ImagePair pair(ref, test);
+    const valo::compare::Comparison c = valo::compare::compareImages(pair, {});
+    for (std::size_t p = 0; p < pair.pixels(); ++p) {
+      bool finite = true;
+      for (int i = 0; i < 2; ++i)
+        for (int ch = 0; ch < 3; ++ch) finite = finite && std::isfinite(pair.plane(i == 1, valo::compare::Channel(ch))[p]);
+      const float e = c.flip.error[p];
+      if (finite && !(e >= 0.0f && e <= 1.0f)) std::abort();  // FLIP outside [0, 1] on finite input
+    }
+    const nlohmann::json j = valo::compare::toJson(c, ref, test, pair);
+    for (const char* mask : {"all", "interior", "silhouette", "background"}) {
+      if (j["metrics"][mask]["nonfinite_pixels"].get<std::size_t>() == 0) continue;
+      const auto results = valo::compare::evaluateGate(valo::compare::parseGate(std::string(mask) + ".max<1e38"), j["metrics"]);
+      if (results[0].pass) std::abort();  // a non-finite pixel passed a gate
+    }
+  } catch (const valo::scene::InputError&) {
+  }
+  return 0;
+}
