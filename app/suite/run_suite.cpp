@@ -219,6 +219,14 @@ void settle(nlohmann::json& entry) {
   entry["status"] = failures.empty() ? "pass" : "fail";
 }
 
+// What the progress line adds after a case's id.
+std::string progressNote(const nlohmann::json& entry) {
+  if (entry["incremental"].get<bool>()) return " (unchanged)";
+  if (entry.contains("reference") && entry["reference"].contains("cache_discarded"))
+    return " (cache entry discarded: " + entry["reference"]["cache_discarded"].get<std::string>() + ")";
+  return "";
+}
+
 std::map<std::string, nlohmann::json> casesById(const nlohmann::json& results) {
   std::map<std::string, nlohmann::json> byId;
   for (const auto& c : results.value("cases", nlohmann::json::array())) byId[c["id"].get<std::string>()] = c;
@@ -332,11 +340,7 @@ nlohmann::json runSuite(const Suite& suite, const RunOptions& options) {
     if (entry.value("status", "") != "error") settle(entry);
     if (options.progress)
       options.progress(fmt::format("[{:>{}}/{}] {:<5} {}{}", i + 1, std::to_string(cases.size()).size(), cases.size(),
-                                   entry["status"].get<std::string>(), c.id,
-                                   entry["incremental"].get<bool>() ? " (unchanged)"
-                                   : entry.contains("reference") && entry["reference"].contains("cache_discarded")
-                                       ? " (cache entry discarded: " + entry["reference"]["cache_discarded"].get<std::string>() + ")"
-                                       : ""));
+                                   entry["status"].get<std::string>(), c.id, progressNote(entry)));
     entries.push_back(std::move(entry));
   }
   // The digests of what this run wrote, read after the last write (cases share realtime frames
