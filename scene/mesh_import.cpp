@@ -15,6 +15,7 @@
 #include <zlib.h>
 
 #include "scene/error.hpp"
+#include "scene/unit_vector.hpp"
 #include "scene/vertex_normals.hpp"
 #include "scene/weld.hpp"
 
@@ -134,9 +135,10 @@ Corners readCorners(const std::filesystem::path& file) {
   return c;
 }
 
+// A file normal of any finite, non-zero length: 1e30 and 1e-30 are directions too, although
+// their squares overflow or underflow float (they were taken for zero and the normals replaced).
 bool usable(const glm::vec3& n) {
-  const float length = glm::length(n);
-  return std::isfinite(length) && length > 0;
+  return std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z) && n != glm::vec3(0);
 }
 
 }  // namespace
@@ -188,7 +190,7 @@ ImportedMesh importMesh(const std::filesystem::path& file, const MeshImportOptio
       glm::uvec3 out;
       for (int k = 0; k < 3; ++k) {
         const std::uint32_t corner = c.triangles[kept[t]][k];
-        const glm::vec3 n = glm::normalize(c.normals[corner]);
+        const glm::vec3 n(unitVector(glm::dvec3(c.normals[corner])));
         const auto [it, inserted] =
             vertexOf.try_emplace(Key{triangles[t][k], n.x, n.y, n.z}, static_cast<std::uint32_t>(m.positions.size()));
         if (inserted) {

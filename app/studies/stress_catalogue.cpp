@@ -148,7 +148,8 @@ std::string heightFieldObj(MeshVariant variant) {
     for (int i = 0; i <= kGrid; ++i) {
       glm::dvec3 n = heightNormal(at(i), at(j));
       if (variant == MeshVariant::ZeroNormals && counter % 7 == 3) n = glm::dvec3(0);
-      if (variant == MeshVariant::NonUnitNormals) n *= std::array{1e3, 1e-3, 1e-18}[counter % 3];
+      // 1e30 and 1e-30 square beyond float's range (and 1e-30 is below its smallest normal).
+      if (variant == MeshVariant::NonUnitNormals) n *= std::array{1e3, 1e-3, 1e-18, 1e30, 1e-30}[counter % 5];
       ++counter;
       id[j * (kGrid + 1) + i] = w.vertex(point(i, j), n);
       copy[j * (kGrid + 1) + i] = variant == MeshVariant::DuplicateVertices ? w.vertex(point(i, j), n) : id[j * (kGrid + 1) + i];
@@ -332,7 +333,7 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
   duplicates.invariantTo = "mesh-clean";
   add(make("mesh", "mesh-zero-normals", "every 7th vertex normal (0, 0, 0): valo generates the mesh's normals instead",
            heightFieldScene(meshDir, "mesh-zero-normals", MeshVariant::ZeroNormals)));
-  StressCase& nonUnit = add(make("mesh", "mesh-non-unit-normals", "vertex normals of length 1e3, 1e-3 and 1e-18",
+  StressCase& nonUnit = add(make("mesh", "mesh-non-unit-normals", "vertex normals of length 1e3, 1e-3, 1e-18, 1e30 and 1e-30",
                                  heightFieldScene(meshDir, "mesh-non-unit-normals", MeshVariant::NonUnitNormals)));
   nonUnit.invariantTo = "mesh-clean";
   if (large) {
