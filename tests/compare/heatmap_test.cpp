@@ -1,4 +1,8 @@
 // Heatmaps: their size, the colour bar's ends, and the signed map's sides.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "compare/heatmap.hpp"
@@ -54,11 +58,33 @@ TEST(Heatmap, SignedMapIsBlueWhereTheTestIsDarkerAndRedWhereBrighter) {
 }
 
 TEST(Heatmap, LogScaleAndNonFinitePixels) {
-  ImagePair pair = ramp(100, 40, 0.2f);
+  const int w = 100, h = 40;
+  ImagePair pair = ramp(w, h, 0.2f);
   HeatmapOptions o;
   o.scale = HeatScale::Log;
   const scene::Image heat = heatmap(pair, o);
-  EXPECT_EQ(heat.width(), 100 + kColourBarWidth);
+  EXPECT_EQ(heat.width(), w + kColourBarWidth);
+  // Every pixel's colour from the log law, evaluated here from the ramp's own values: the
+  // fraction log10(|Δ| / bottom) / decades over [bottom, top] = [top · 10^−4, largest |Δ|], as
+  // the colormap's nearest entry (one entry either way where rounding is a tie).
+  const std::vector<scene::Rgb> table = scene::colormap(o.colormap, 256);
+  std::vector<double> delta(w);
+  for (int x = 0; x < w; ++x) delta[x] = std::fabs(double(pair.plane(true, Channel::R)[x]) - pair.plane(false, Channel::R)[x]);
+  const double top = *std::max_element(delta.begin(), delta.end()), bottom = top * std::pow(10.0, -o.decades);
+  int checked = 0;
+  for (int x = 0; x < w; ++x) {
+    const double f = delta[x] <= bottom ? 0.0 : std::min(1.0, std::log10(delta[x] / bottom) / o.decades);
+    const int expected = int(std::lround(f * 255));
+    bool matches = false;
+    for (int k = std::max(0, expected - 1); k <= std::min(255, expected + 1); ++k) {
+      bool same = true;
+      for (int c = 0; c < 3; ++c) same = same && std::fabs(heat.at(x, h / 2, c) - table[std::size_t(k)][std::size_t(c)]) < 1e-6;
+      matches = matches || same;
+    }
+    EXPECT_TRUE(matches) << "x " << x << ": |delta| " << delta[x] << ", expected entry " << expected;
+    checked += f > 0.05 && f < 0.95;  // the law is exercised inside the range, not only at its ends
+  }
+  EXPECT_GT(checked, 10);
   scene::Image a(10, 10, {"R", "G", "B"}), b(10, 10, {"R", "G", "B"});
   b.at(3, 4, 0) = std::numeric_limits<float>::quiet_NaN();
   const scene::Image nan = heatmap(ImagePair({a, Encoding::Linear, "a"}, {b, Encoding::Linear, "b"}), {});

@@ -286,9 +286,23 @@ TEST(ScreenBounds, PixelsOutsideTheGeometryAreNotCast) {
   scene::Scene s = testScene(scene::Sphere{{0, 0, 0}, 0.3}, scene::LightingModel::Phong, 10);
   const ReferenceResult r = renderReference(s, {});
   EXPECT_LT(r.stats.rays, std::size_t(1920) * 1080 / 10);
-  EXPECT_GT(r.stats.hits, 0u);
-  // Every covered pixel lies inside the cast region: the culling loses nothing.
-  EXPECT_EQ(coveredPixels(r.image), r.stats.hits);
+  // Every pixel whose centre ray meets the sphere is covered: the culling loses nothing. The
+  // oracle is the ray-sphere discriminant in long double at every pixel centre (not the frame's
+  // own hit count, which counts the same lanes as its coverage); rays within 1e-9 of tangency
+  // may go either way.
+  const oracle::V eye(s.camera.position);
+  std::size_t inside = 0, tangent = 0;
+  for (int y = 0; y < s.camera.height; ++y)
+    for (int x = 0; x < s.camera.width; ++x) {
+      const oracle::V d = rayDirection(s.camera, x + 0.5L, y + 0.5L);
+      const oracle::LD b = glm::dot(eye, d), disc = b * b - (glm::dot(eye, eye) - 0.3L * 0.3L);
+      if (std::fabs(disc) <= 1e-9L * b * b) ++tangent;
+      else inside += disc > 0;
+    }
+  const std::size_t covered = coveredPixels(r.image);
+  EXPECT_GT(inside, 10000u);
+  EXPECT_GE(covered, inside) << tangent << " pixel centres are within 1e-9 of tangency";
+  EXPECT_LE(covered, inside + tangent);
 }
 
 // The rays cast are bounded by the projected box of an analytic shape and by the projected
