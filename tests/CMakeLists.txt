@@ -12,6 +12,7 @@ add_executable(valo_scene_tests
   scene/data_path_test.cpp
   scene/exr_reader_test.cpp
   scene/image_io_test.cpp
+  scene/json_reader_test.cpp
   scene/lanes_test.cpp
   scene/lighting_test.cpp
   scene/mesh_import_test.cpp
