@@ -290,8 +290,11 @@ nlohmann::json runSuite(const Suite& suite, const RunOptions& options) {
   std::vector<std::string> keys, refKeys;
   std::vector<const nlohmann::json*> reuse;
   FileDigests before(out);
+  // Every case's key, this shard's or not: results.json records their digest for valo merge.
+  std::vector<std::string> allKeys;
+  for (const SuiteCase& c : suite.cases) allKeys.push_back(caseKey(suite, c));
   for (const SuiteCase* c : cases) {
-    keys.push_back(caseKey(suite, *c));
+    keys.push_back(allKeys[c->index]);
     refKeys.push_back(referenceKey(*c));
     const auto p = previous.find(c->id);
     const bool reusable = p != previous.end() && p->second.value("key", "") == keys.back() &&
@@ -363,12 +366,12 @@ nlohmann::json runSuite(const Suite& suite, const RunOptions& options) {
   // key of every case, this shard's or not (a shard run after a scene file changed differs).
   nlohmann::json scenes = nlohmann::json::object();
   for (const auto& s : suite.scenes) scenes[s->name] = s->contentHash;
-  ContentHash allKeys;
-  for (const SuiteCase& c : suite.cases) allKeys.add(caseKey(suite, c));
+  ContentHash caseKeys;
+  for (const std::string& key : allKeys) caseKeys.add(key);
   nlohmann::json results = {
       {"schema", kResultsSchema},
       {"suite", {{"name", suite.name}, {"file", suite.file.string()}, {"hash", suite.contentHash}, {"cases", suite.cases.size()},
-                 {"frames", suite.frames}, {"scenes", scenes}, {"case_keys", allKeys.hex()}}},
+                 {"frames", suite.frames}, {"scenes", scenes}, {"case_keys", caseKeys.hex()}}},
       {"valo", {{"version", VALO_VERSION}, {"code", kCode}, {"reference_code", kReferenceCode}}},
       {"shards", nlohmann::json::array({{{"index", options.shard}, {"count", options.shards}}})},
       {"cache", cache.string()},
