@@ -1,6 +1,7 @@
 // valo compare REF TEST [--heatmap F] [--signed F] [--strip F] [--json F] [--gate EXPR]
 //              [--mask M] [--flip-exposures START:STOP] [--flip auto|ldr|hdr] [--ppd N]
 //              [--threshold T]... [--colormap NAME] [--scale linear|log] [--heatmap-max V]
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -30,10 +31,7 @@ std::pair<double, double> parseExposures(const std::string& text) {
   return {a, b};
 }
 
-std::string value(const nlohmann::json& v) {
-  const auto d = compare::numberFromJson(v);
-  return d ? fmt::format("{:.4g}", *d) : "-";
-}
+std::string value(double v) { return fmt::format("{:.4g}", v); }
 
 }  // namespace
 
@@ -54,7 +52,7 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--json", o->json, "Write every metric of every mask as JSON (schema valo.compare/1)");
   sub->add_option("--gate", o->gate, "Pass/fail terms, e.g. interior.max<2e-4,flip.mean<0.05 (exit 1 on failure)");
   sub->add_option("--mask", o->mask, "The mask the summary and maps show")
-      ->check(CLI::IsMember({"all", "interior", "silhouette", "background"}))
+      ->check(CLI::IsMember(scene::allNames(compare::kMaskNames)))
       ->capture_default_str();
   sub->add_option("--flip", o->flipMode, "FLIP variant: auto (LDR for display images, else HDR), ldr or hdr")
       ->check(CLI::IsMember({"auto", "ldr", "hdr"}))
@@ -120,31 +118,30 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
             });
             const compare::Comparison comparison = compare::compareImages(pair, options);
             maps.wait();
-            nlohmann::json j = compare::toJson(comparison, ref, test, pair);
-            const std::vector<compare::GateResult> results = compare::addGate(gate, j);
-            const bool pass = j["pass"].get<bool>();
-            if (!o->json.empty()) scene::writeTextAtomically(o->json, j.dump(2) + "\n");
+            const std::vector<compare::GateResult> results = compare::evaluateGate(gate, comparison.metrics);
+            const bool pass = std::all_of(results.begin(), results.end(), [](const auto& r) { return r.pass; });
+            if (!o->json.empty())
+              scene::writeTextAtomically(o->json, compare::toJson(comparison, ref, test, pair, results).dump(2) + "\n");
 
             fmt::print("valo compare: {} vs {} ({}x{}; {})\n", o->ref, o->test, pair.width(), pair.height(),
-                       j["coverage"].get<std::string>());
-            for (const auto& w : j.value("warnings", nlohmann::json::array())) fmt::print("  warning: {}\n", w.get<std::string>());
-            if (comparison.hasFlip) {
-              const auto& f = j["flip"];
-              fmt::print("  FLIP: {}", f["mode"].get<std::string>() == "hdr" ? "HDR" : "LDR");
-              if (f.contains("exposures"))
-                fmt::print(", exposures {:.4g}:{:.4g} ({}) from {}", f["exposures"]["start"].get<double>(),
-                           f["exposures"]["stop"].get<double>(), f["exposures"]["count"].get<int>(),
-                           f["exposures"]["source"].get<std::string>());
-              fmt::print(", {:.2f} pixels per degree\n", f["pixels_per_degree"].get<double>());
+                       compare::coverageNote(pair));
+            for (const std::string& w : compare::warnings(ref, test)) fmt::print("  warning: {}\n", w);
+            if (const auto& f = comparison.flip) {
+              fmt::print("  FLIP: {}", f->hdr ? "HDR" : "LDR");
+              if (f->hdr)
+                fmt::print(", exposures {:.4g}:{:.4g} ({}) from {}", f->startExposure, f->stopExposure, f->exposureCount,
+                           f->exposureSource);
+              fmt::print(", {:.2f} pixels per degree\n", f->pixelsPerDegree);
             }
             fmt::print("  {:<11}{:>9} {:>10} {:>10} {:>10} {:>8} {:>8} {:>8}\n", "mask", "pixels", "mae", "rmse", "max",
                        "psnr", "ssim", "flip");
-            for (const char* mask : {"all", "interior", "silhouette", "background"}) {
-              if (o->mask != "all" && o->mask != mask) continue;
-              const auto& m = j["metrics"][mask];
-              fmt::print("  {:<11}{:>9} {:>10} {:>10} {:>10} {:>8} {:>8} {:>8}\n", mask, m["pixels"].get<std::size_t>(),
-                         value(m["rgb"]["mae"]), value(m["rgb"]["rmse"]), value(m["rgb"]["max"]),
-                         value(m["rgb"]["psnr"]), value(m["ssim"]), m.contains("flip") ? value(m["flip"]["mean"]) : "-");
+            for (compare::Mask mask : compare::kMasks) {
+              if (o->mask != "all" && o->mask != compare::maskName(mask)) continue;
+              const compare::MaskMetrics& m = comparison.metrics[int(mask)];
+              const compare::ErrorStats& e = m.channels[compare::kPooled];
+              fmt::print("  {:<11}{:>9} {:>10} {:>10} {:>10} {:>8} {:>8} {:>8}\n", compare::maskName(mask), m.pixels,
+                         value(e.mae), value(e.rmse), value(e.max), value(e.psnr), value(m.ssim.mean),
+                         m.flip ? value(m.flip->mean) : "-");
             }
             for (const compare::GateResult& r : results)
               fmt::print("  gate {}: {}{}\n", r.term, r.pass ? "pass" : "FAIL", r.pass ? "" : " (" + r.reason + ")");

@@ -25,16 +25,15 @@ void parseShard(const std::string& text, int& k, int& n) {
   throw scene::InputError(fmt::format("--shard: expected K/N with 1 <= K <= N (got \"{}\")", text));
 }
 
-void printOutcome(const char* command, const nlohmann::json& results, const std::filesystem::path& out) {
-  const nlohmann::json& s = results["summary"];
+void printOutcome(const char* command, const suite::SuiteResults& results, const std::filesystem::path& out) {
+  const suite::Summary& s = results.summary;
   fmt::print("valo {}: {} cases, {} passed, {} failed, {} could not run; references {} rendered, {} cached, {} reused\n",
-             command, s["cases"].get<std::size_t>(), s["passed"].get<std::size_t>(), s["failed"].get<std::size_t>(),
-             s["errors"].get<std::size_t>(), s["references"]["rendered"].get<std::size_t>(),
-             s["references"]["cache"].get<std::size_t>(), s["references"]["run"].get<std::size_t>());
-  for (const auto& c : results["cases"])
-    if (c["status"] != "pass")
-      for (const auto& f : c.value("failures", nlohmann::json::array({c.value("error", "")})))
-        fmt::print("  {} {}: {}\n", c["status"].get<std::string>(), c["id"].get<std::string>(), f.get<std::string>());
+             command, s.cases, s.passed, s.failed, s.errors, s.references.rendered, s.references.cache, s.references.run);
+  for (const suite::CaseResult& c : results.cases) {
+    const char* status = nameOf(suite::kCaseStatusNames, c.status);
+    if (c.status == suite::CaseStatus::Error) fmt::print("  {} {}: {}\n", status, c.id, c.error);
+    for (const std::string& f : c.failures) fmt::print("  {} {}: {}\n", status, c.id, f);
+  }
   fmt::print("valo {}: report {}\n", command, (out / "report" / "index.html").string());
 }
 
@@ -43,7 +42,7 @@ void printOutcome(const char* command, const nlohmann::json& results, const std:
 int runSuiteFile(const std::string& file, const suite::RunOptions& options, const GlobalOptions& globals,
                  const char* command) {
   const suite::Suite s = suite::loadSuite(file, scene::DataPath::fromEnvironment(globals.dataPath));
-  const nlohmann::json results = suite::runSuite(s, options);
+  const suite::SuiteResults results = suite::runSuite(s, options);
   suite::writeSuiteOutputs(results, options.output);
   printOutcome(command, results, options.output);
   return suite::exitCodeOf(results);
@@ -96,7 +95,7 @@ Command addMerge(CLI::App& app, const GlobalOptions&) {
   sub->add_option("-o,--output", o->output, "Output folder")->required();
   return {sub, [o] {
             std::vector<std::filesystem::path> inputs(o->inputs.begin(), o->inputs.end());
-            const nlohmann::json results = suite::mergeShards(inputs, o->output);
+            const suite::SuiteResults results = suite::mergeShards(inputs, o->output);
             suite::writeSuiteOutputs(results, o->output);
             printOutcome("merge", results, o->output);
             return suite::exitCodeOf(results);

@@ -51,8 +51,8 @@ void BM_MetricsWithoutFlip(benchmark::State& state) {
   const compare::ImagePair& p = pair();
   compare::Comparison c;
   for (auto _ : state) benchmark::DoNotOptimize(c = compare::compareImages(p, o));
-  state.counters["interior_px"] = double(c.pixels[int(compare::Mask::Interior)]);
-  state.counters["silhouette_px"] = double(c.pixels[int(compare::Mask::Silhouette)]);
+  state.counters["interior_px"] = double(c.metrics[int(compare::Mask::Interior)].pixels);
+  state.counters["silhouette_px"] = double(c.metrics[int(compare::Mask::Silhouette)].pixels);
 }
 BENCHMARK(BM_MetricsWithoutFlip)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -1,18 +1,17 @@
 #pragma once
-// Comparing a test image against a reference: every metric over every mask, as a value and as
+// Comparing a test image against a reference: every metric over every mask (metrics.hpp), and
 // the versioned JSON (schema "valo.compare/1", docs/compare.md) that gates and reports read.
 
-#include <array>
-#include <cstddef>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
-#include "compare/error_stats.hpp"
 #include "compare/flip.hpp"
 #include "compare/gate.hpp"
 #include "compare/image_pair.hpp"
-#include "compare/ssim.hpp"
+#include "compare/metrics.hpp"
 
 namespace valo::compare {
 
@@ -25,26 +24,23 @@ struct CompareOptions {
   FlipOptions flipOptions;
 };
 
-struct FlipStats {
-  double mean = 0, max = 0;  // NaN when a pixel of the mask holds NaN or Inf
-  int maxX = -1, maxY = -1;
-};
-
 struct Comparison {
   int width = 0, height = 0;
-  std::array<std::size_t, 4> pixels{};           // per Mask
-  std::array<std::size_t, 4> nonfinitePixels{};  // per Mask: a NaN or Inf in either image
-  MaskedStats stats;
-  std::array<SsimMean, 4> ssim{};
-  bool hasFlip = false;
-  FlipResult flip;
-  std::array<FlipStats, 4> flipStats{};
+  Metrics metrics;
+  std::optional<FlipResult> flip;  // when FLIP was computed (options.flip)
+
+  const ErrorStats& stats(Mask mask, int channel = kPooled) const { return metrics[int(mask)].channels[channel]; }
 };
 
 Comparison compareImages(const ImagePair& pair, const CompareOptions& options);
 
-// {"schema", "inputs", "coverage", "masks", "flip", "metrics"}; `metrics` is what gates read.
+// What a comparison's JSON says of its inputs: how the masks were found, and warnings (a
+// display image compared with a linear one).
+std::string coverageNote(const ImagePair& pair);
+std::vector<std::string> warnings(const ComparedImage& reference, const ComparedImage& test);
+
+// {"schema", "inputs", "coverage", "warnings", "flip", "metrics", "gates", "pass"}.
 nlohmann::json toJson(const Comparison& comparison, const ComparedImage& reference, const ComparedImage& test,
-                      const ImagePair& pair);
+                      const ImagePair& pair, const std::vector<GateResult>& gates);
 
 }  // namespace valo::compare

@@ -32,13 +32,17 @@ struct FlipOptions {
   int exposureCount = 0;  // 0: max(2, ceil(stop − start)), as the HDR-FLIP paper
 };
 
-struct FlipResult {
+// How FLIP was computed: the "flip" object of a comparison's JSON (compare.hpp).
+struct FlipSettings {
   bool hdr = false;
   double pixelsPerDegree = 0;
   double startExposure = 0, stopExposure = 0;  // HDR only
   int exposureCount = 0;                        // HDR only
   std::string exposureSource;                   // HDR only: "explicit", "covered pixels", ...
-  std::vector<float> error;                     // per pixel, in [0, 1], row-major
+};
+
+struct FlipResult : FlipSettings {
+  std::vector<float> error;  // per pixel, in [0, 1], row-major
 };
 
 FlipResult flip(const ImagePair& pair, const FlipOptions& options);

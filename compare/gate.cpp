@@ -13,14 +13,17 @@
 namespace valo::compare {
 namespace {
 
-const std::vector<std::string> kMaskNames = {"all", "interior", "silhouette", "background"};
-const std::vector<std::string> kChannelNames = {"rgb", "r", "g", "b", "y"};
-const std::vector<std::string> kChannelMetrics = {"mae",   "mse", "rmse", "max", "psnr",      "relmse", "smape",
-                                                  "p50",   "p95", "p99",  "p999", "nonfinite", "over"};
-const std::vector<std::string> kImageMetrics = {"ssim", "flip"};
+// The stat channels in the order messages list them: pooled first.
+std::vector<std::string> channelNames() {
+  std::vector<std::string> names = {statChannelName(kPooled)};
+  for (int c = 0; c < kPooled; ++c) names.emplace_back(statChannelName(c));
+  return names;
+}
 
-bool contains(const std::vector<std::string>& names, std::string_view name) {
-  return std::find(names.begin(), names.end(), name) != names.end();
+std::optional<int> channelOf(std::string_view name) {
+  for (int c = 0; c < kStatChannels; ++c)
+    if (name == statChannelName(c)) return c;
+  return std::nullopt;
 }
 
 std::string trim(std::string_view s) {
@@ -80,53 +83,48 @@ GateTerm parseTerm(const std::string& text) {
   parts.push_back(part);
   if (depth != 0) fail(text, "unbalanced parentheses");
   std::size_t i = 0;
-  if (i < parts.size() && contains(kMaskNames, parts[i])) term.mask = parts[i++];
-  if (i < parts.size() && contains(kChannelNames, parts[i])) term.channel = parts[i++];
+  if (i < parts.size())
+    if (const auto mask = scene::valueOf(kMaskNames, parts[i])) term.mask = *mask, ++i;
+  std::optional<int> channel;
+  if (i < parts.size() && (channel = channelOf(parts[i]))) ++i;
   if (i >= parts.size() || parts[i].empty()) fail(text, "no metric named");
-  std::string metric = parts[i++];
-  if (metric.rfind("over(", 0) == 0 && metric.back() == ')') {
-    const auto t = parseNumber(std::string_view(metric).substr(5, metric.size() - 6));
-    if (!t || *t < 0) fail(text, fmt::format("over(T) needs a finite threshold T ≥ 0 (got '{}')", metric));
+  std::string name = parts[i++];
+  if (name.rfind("over(", 0) == 0 && name.back() == ')') {
+    const auto t = parseNumber(std::string_view(name).substr(5, name.size() - 6));
+    if (!t || *t < 0) fail(text, fmt::format("over(T) needs a finite threshold T ≥ 0 (got '{}')", name));
     term.overThreshold = *t;
-    metric = "over";
-  } else if (metric == "over") {
+    name = "over";
+  } else if (name == "over") {
     fail(text, "over needs a threshold: over(T)");
   }
-  term.metric = metric;
-  if (contains(kImageMetrics, metric)) {
-    if (!term.channel.empty()) fail(text, fmt::format("{} is computed on the image, not per channel", metric));
-  } else if (contains(kChannelMetrics, metric)) {
-    if (term.channel.empty()) term.channel = "rgb";
-  } else {
-    fail(text, fmt::format("unknown metric '{}' (known: {}, {}; masks: {}; channels: {})", metric,
-                           fmt::join(kChannelMetrics, ", "), fmt::join(kImageMetrics, ", "), fmt::join(kMaskNames, ", "),
-                           fmt::join(kChannelNames, ", ")));
-  }
-  const std::vector<std::string> statistics = metric == "over"   ? std::vector<std::string>{"fraction", "count"}
-                                              : metric == "flip" ? std::vector<std::string>{"mean", "max"}
-                                              : metric == "ssim" ? std::vector<std::string>{"mean"}
-                                                                 : std::vector<std::string>{};
+  const auto metric = scene::valueOf(kGateMetricNames, name);
+  if (!metric)
+    fail(text, fmt::format("unknown metric '{}' (known: {}; masks: {}; channels: {})", name,
+                           fmt::join(scene::allNames(kGateMetricNames), ", "), fmt::join(scene::allNames(kMaskNames), ", "),
+                           fmt::join(channelNames(), ", ")));
+  term.metric = *metric;
+  if (!perChannel(term.metric) && channel) fail(text, fmt::format("{} is computed on the image, not per channel", name));
+  term.channel = channel.value_or(kPooled);
+  using S = GateStatistic;
+  const std::vector<S> statistics = term.metric == GateMetric::Over   ? std::vector<S>{S::Fraction, S::Count}
+                                    : term.metric == GateMetric::Flip ? std::vector<S>{S::Mean, S::Max}
+                                    : term.metric == GateMetric::Ssim ? std::vector<S>{S::Mean}
+                                                                      : std::vector<S>{};
   if (i < parts.size()) {
-    if (!contains(statistics, parts[i]))
-      fail(text, statistics.empty() ? fmt::format("{} has no statistic '{}'", metric, parts[i])
-                                    : fmt::format("unknown statistic '{}' of {} (known: {})", parts[i], metric,
-                                                  fmt::join(statistics, ", ")));
-    term.statistic = parts[i++];
+    const auto statistic = scene::valueOf(kGateStatisticNames, parts[i]);
+    if (!statistic || std::find(statistics.begin(), statistics.end(), *statistic) == statistics.end()) {
+      std::vector<std::string> known;
+      for (S st : statistics) known.emplace_back(scene::nameOf(kGateStatisticNames, st));
+      fail(text, statistics.empty() ? fmt::format("{} has no statistic '{}'", name, parts[i])
+                                    : fmt::format("unknown statistic '{}' of {} (known: {})", parts[i], name, fmt::join(known, ", ")));
+    }
+    term.statistic = *statistic;
+    ++i;
   } else if (!statistics.empty()) {
     term.statistic = statistics.front();
   }
   if (i < parts.size()) fail(text, fmt::format("unexpected '{}' after the metric", parts[i]));
   return term;
-}
-
-const char* opText(GateOp op) {
-  switch (op) {
-    case GateOp::Less: return "<";
-    case GateOp::LessEqual: return "<=";
-    case GateOp::Greater: return ">";
-    case GateOp::GreaterEqual: return ">=";
-  }
-  return "?";
 }
 
 }  // namespace
@@ -147,88 +145,82 @@ std::vector<GateTerm> parseGate(std::string_view expression) {
 std::vector<double> overThresholds(const std::vector<GateTerm>& terms) {
   std::vector<double> t;
   for (const GateTerm& term : terms)
-    if (term.metric == "over") t.push_back(term.overThreshold);
+    if (term.metric == GateMetric::Over) t.push_back(term.overThreshold);
   return t;
 }
 
-std::string thresholdKey(double threshold) { return fmt::format("{}", threshold); }
-
-nlohmann::json jsonNumber(double value) {
-  if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  return value;
-}
-
-std::optional<double> numberFromJson(const nlohmann::json& value) {
-  if (value.is_number()) return value.get<double>();
-  if (value == "nan") return std::numeric_limits<double>::quiet_NaN();
-  if (value == "inf") return std::numeric_limits<double>::infinity();
-  if (value == "-inf") return -std::numeric_limits<double>::infinity();
+std::optional<double> gateValue(const GateTerm& term, const Metrics& metrics) {
+  const MaskMetrics& m = metrics[int(term.mask)];
+  const ErrorStats& e = m.channels[term.channel];
+  switch (term.metric) {
+    case GateMetric::Mae: return e.mae;
+    case GateMetric::Mse: return e.mse;
+    case GateMetric::Rmse: return e.rmse;
+    case GateMetric::Max: return e.max;
+    case GateMetric::Psnr: return e.psnr;
+    case GateMetric::Relmse: return e.relmse;
+    case GateMetric::Smape: return e.smape;
+    case GateMetric::P50: return e.percentiles[0];
+    case GateMetric::P95: return e.percentiles[1];
+    case GateMetric::P99: return e.percentiles[2];
+    case GateMetric::P999: return e.percentiles[3];
+    case GateMetric::Nonfinite: return double(e.nonfinite);
+    case GateMetric::Over:
+      for (const OverCount& o : e.over)
+        if (o.threshold == term.overThreshold)
+          return term.statistic == GateStatistic::Count ? double(o.pixels) : o.fraction;
+      return std::nullopt;
+    case GateMetric::Ssim: return m.ssim.mean;
+    case GateMetric::Flip:
+      if (!m.flip) return std::nullopt;
+      return term.statistic == GateStatistic::Max ? m.flip->max : m.flip->mean;
+  }
   return std::nullopt;
 }
 
-std::optional<double> gateValue(const GateTerm& term, const nlohmann::json& metrics) {
-  const auto mask = metrics.find(term.mask);
-  if (mask == metrics.end()) return std::nullopt;
-  const nlohmann::json* node = &*mask;
-  if (!term.channel.empty()) {
-    const auto channel = node->find(term.channel);
-    if (channel == node->end()) return std::nullopt;
-    node = &*channel;
-  }
-  const auto metric = node->find(term.metric);
-  if (metric == node->end()) return std::nullopt;
-  node = &*metric;
-  if (term.metric == "over") {
-    const auto t = node->find(thresholdKey(term.overThreshold));
-    if (t == node->end()) return std::nullopt;
-    node = &*t;
-  }
-  if (term.metric == "over" || term.metric == "flip") {
-    const auto s = node->find(term.statistic);
-    if (s == node->end()) return std::nullopt;
-    node = &*s;
-  }
-  return numberFromJson(*node);
-}
-
-std::vector<GateResult> evaluateGate(const std::vector<GateTerm>& terms, const nlohmann::json& metrics) {
+std::vector<GateResult> evaluateGate(const std::vector<GateTerm>& terms, const Metrics& metrics) {
   std::vector<GateResult> results;
   for (const GateTerm& term : terms) {
     GateResult r{term.text, gateValue(term, metrics), false, ""};
     // Non-finite pixel values in the term's mask fail every term on it.
-    std::size_t nonfinite = 0;
-    if (const auto mask = metrics.find(term.mask); mask != metrics.end() && mask->contains("nonfinite_pixels"))
-      nonfinite = (*mask)["nonfinite_pixels"].get<std::size_t>();
+    const std::size_t nonfinite = metrics[int(term.mask)].nonfinitePixels;
     if (!r.value) {
       r.reason = "no such value in the comparison";
     } else if (std::isnan(*r.value)) {
       r.reason = "value is NaN";
-    } else if (nonfinite > 0 && term.metric != "nonfinite") {
-      r.reason = fmt::format("{} pixels of mask {} hold NaN or Inf", nonfinite, term.mask);
+    } else if (nonfinite > 0 && term.metric != GateMetric::Nonfinite) {
+      r.reason = fmt::format("{} pixels of mask {} hold NaN or Inf", nonfinite, maskName(term.mask));
     } else {
       const double v = *r.value, b = term.bound;
       r.pass = term.op == GateOp::Less        ? v < b
                : term.op == GateOp::LessEqual ? v <= b
                : term.op == GateOp::Greater   ? v > b
                                               : v >= b;
-      if (!r.pass) r.reason = fmt::format("{:.6g} is not {} {:.6g}", v, opText(term.op), b);
+      if (!r.pass) r.reason = fmt::format("{:.6g} is not {} {:.6g}", v, scene::nameOf(kGateOpNames, term.op), b);
     }
     results.push_back(std::move(r));
   }
   return results;
 }
 
-std::vector<GateResult> addGate(const std::vector<GateTerm>& terms, nlohmann::json& comparison) {
-  std::vector<GateResult> results = evaluateGate(terms, comparison["metrics"]);
-  bool pass = true;
-  comparison["gates"] = nlohmann::json::array();
-  for (const GateResult& r : results) {
-    pass = pass && r.pass;
-    comparison["gates"].push_back(
-        {{"term", r.term}, {"value", r.value ? jsonNumber(*r.value) : nlohmann::json()}, {"pass", r.pass}, {"reason", r.reason}});
+nlohmann::json toJson(const std::vector<GateResult>& results) {
+  nlohmann::json gates = nlohmann::json::array();
+  for (const GateResult& r : results)
+    gates.push_back({{"term", r.term}, {"value", jsonNumber(r.value)}, {"pass", r.pass}, {"reason", r.reason}});
+  return gates;
+}
+
+std::vector<GateResult> readGateResults(const scene::JsonNode& node) {
+  std::vector<GateResult> results;
+  for (std::size_t i = 0, n = node.expectArray(); i < n; ++i) {
+    const scene::JsonNode g = node[i];
+    GateResult r;
+    r.term = g.at("term").string();
+    r.value = readOptionalNumber(g.at("value"));
+    r.pass = g.at("pass").boolean();
+    if (const auto reason = g.find("reason")) r.reason = reason->string();
+    results.push_back(std::move(r));
   }
-  comparison["pass"] = pass;
   return results;
 }
 

@@ -59,26 +59,6 @@ std::pair<ComparedImage, ComparedImage> loadComparedImages(const std::filesystem
   return images;
 }
 
-const char* maskName(Mask mask) {
-  switch (mask) {
-    case Mask::Interior: return "interior";
-    case Mask::Silhouette: return "silhouette";
-    case Mask::Background: return "background";
-    case Mask::All: return "all";
-  }
-  return "?";
-}
-
-const char* channelName(Channel channel) {
-  switch (channel) {
-    case Channel::R: return "r";
-    case Channel::G: return "g";
-    case Channel::B: return "b";
-    case Channel::Y: return "y";
-  }
-  return "?";
-}
-
 ImagePair::ImagePair(const ComparedImage& reference, const ComparedImage& test)
     : width_(reference.image.width()), height_(reference.image.height()),
       display_(reference.encoding == Encoding::Display && test.encoding == Encoding::Display) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "scene/big_array.hpp"
+#include "scene/enum_names.hpp"
 #include "scene/image.hpp"
 
 namespace valo::compare {
@@ -21,12 +22,16 @@ namespace valo::compare {
 // silhouette: covered in exactly one; background: in neither. `All` is their union.
 enum class Mask : std::uint8_t { Interior, Silhouette, Background, All };
 inline constexpr std::array<Mask, 4> kMasks = {Mask::All, Mask::Interior, Mask::Silhouette, Mask::Background};
-const char* maskName(Mask mask);
+inline constexpr scene::EnumNames<Mask, 4> kMaskNames{
+    {{Mask::All, "all"}, {Mask::Interior, "interior"}, {Mask::Silhouette, "silhouette"}, {Mask::Background, "background"}}};
+inline const char* maskName(Mask mask) { return scene::nameOf(kMaskNames, mask); }
 
 // Colour channels and luminance Y = 0.2126 R + 0.7152 G + 0.0722 B (ITU-R BT.709, linear light).
 enum class Channel : std::uint8_t { R, G, B, Y };
 inline constexpr int kChannels = 4;
-const char* channelName(Channel channel);
+inline constexpr scene::EnumNames<Channel, 4> kChannelNames{
+    {{Channel::R, "r"}, {Channel::G, "g"}, {Channel::B, "b"}, {Channel::Y, "y"}}};
+inline const char* channelName(Channel channel) { return scene::nameOf(kChannelNames, channel); }
 
 // Calls run(x0, x1, mask) for each maximal run [x0, x1) of one mask in a row of n pixels: a row
 // of an object on a background has a handful, and each is processed with no per-pixel branch.

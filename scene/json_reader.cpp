@@ -260,6 +260,13 @@ void JsonNode::expectObject(std::initializer_list<std::string_view> allowed) con
   }
 }
 
+std::vector<std::string> JsonNode::keys() const {
+  if (!value_->is_object()) fail(fmt::format("must be an object (got {})", typeName(*value_)));
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : value_->items()) keys.push_back(key);
+  return keys;
+}
+
 JsonNode JsonNode::at(std::string_view key) const {
   if (auto node = find(key)) return *node;
   fail(fmt::format("missing required key \"{}\"", key));
@@ -318,6 +325,15 @@ int JsonNode::integer(int min, int max) const {
                           : value_->get<long long>();
   if (x < min || x > max) fail(fmt::format("must be in {}..{} (got {})", min, max, x));
   return static_cast<int>(x);
+}
+
+std::uint64_t JsonNode::count() const {
+  if (value_->is_number_unsigned()) return value_->get<std::uint64_t>();
+  if (value_->is_number_float()) {
+    const double x = value_->get<double>();
+    if (std::isfinite(x) && x == std::floor(x) && x >= 0 && x < 0x1p64) return static_cast<std::uint64_t>(x);
+  }
+  fail(fmt::format("must be an integer ≥ 0 (got {})", value_->is_number() ? value_->dump() : typeName(*value_)));
 }
 
 bool JsonNode::boolean() const {

@@ -3,6 +3,7 @@
 // file, the line (found by re-scanning the text only when an error is reported) and the key path,
 // e.g. `x.json:14: objects[2].material.shininess: must be > 0 (got -3)`.
 
+#include <cstdint>
 #include <filesystem>
 #include <initializer_list>
 #include <memory>
@@ -56,6 +57,7 @@ class JsonNode {
   // expectObject fails on any member not in `allowed`, naming it.
   void expectObject(std::initializer_list<std::string_view> allowed) const;
   JsonNode at(std::string_view key) const;
+  std::vector<std::string> keys() const;  // the member names of an object
   std::optional<JsonNode> find(std::string_view key) const;
   bool has(std::string_view key) const { return value_->is_object() && value_->contains(key); }
 
@@ -68,6 +70,7 @@ class JsonNode {
   double numberAbove(double bound) const;
   double numberAtLeast(double bound) const;
   int integer(int min, int max) const;
+  std::uint64_t count() const;  // an integer ≥ 0 (a count or size in a file valo wrote)
   std::string string() const;
   bool boolean() const;
   glm::dvec3 vec3() const;             // [x, y, z], finite

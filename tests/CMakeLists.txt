@@ -69,6 +69,7 @@ add_executable(valo_compare_tests
   compare/flip_test.cpp
   compare/gate_test.cpp
   compare/heatmap_test.cpp
+  compare/metrics_test.cpp
   compare/ssim_test.cpp)
 target_compile_definitions(valo_compare_tests PRIVATE ${VALO_TEST_DEFINITIONS} VALO_SHARED_FLIP="${PROJECT_SOURCE_DIR}/../shared/flip")
 target_link_libraries(valo_compare_tests PRIVATE valo::compare valo::scene valo::options OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json GTest::gtest_main)

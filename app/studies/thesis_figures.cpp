@@ -57,7 +57,7 @@ double interiorRmse(const scene::Image& reference, const scene::Image& test) {
   const compare::ImagePair pair(a, b);
   compare::CompareOptions o;
   o.ssim = o.flip = false;
-  return compare::compareImages(pair, o).stats[int(compare::Mask::Interior)][compare::kPooled].rmse;
+  return compare::compareImages(pair, o).stats(compare::Mask::Interior).rmse;
 }
 
 // The triangle of the rasterized mesh seen at each pixel centre (−1: background), from the
@@ -188,11 +188,11 @@ nlohmann::json thesisFigures(const fs::path& dataDir, const scene::DataPath& dat
     const compare::Comparison c = compare::compareImages(pair, {});
     const scene::Image map = compare::heatmap(pair, {});
     scene::writePng(compare::strip(pair, map, "|error| against exact"), out / (stem + ".strip.png"), scene::PngValues::Display);
-    const auto& interior = c.stats[int(compare::Mask::Interior)][compare::kPooled];
+    const auto& interior = c.stats(compare::Mask::Interior);
     figures.push_back({{"figure", number}, {"title", title}, {"image", stem + ".png"}, {"strip", stem + ".strip.png"},
                        {"interior_rmse", interior.rmse}, {"interior_max", interior.max},
-                       {"silhouette_pixels", c.pixels[int(compare::Mask::Silhouette)]},
-                       {"flip_mean", c.flipStats[int(compare::Mask::All)].mean}});
+                       {"silhouette_pixels", c.metrics[int(compare::Mask::Silhouette)].pixels},
+                       {"flip_mean", c.metrics[int(compare::Mask::All)].flip->mean}});
     return interior.rmse;
   };
 

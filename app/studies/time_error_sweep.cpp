@@ -115,15 +115,15 @@ nlohmann::json timeErrorSweep(const scene::Scene& scene, const SweepOptions& o, 
             compare::CompareOptions co;
             co.ssim = false;
             const compare::Comparison c = compare::compareImages(pair, co);
-            const auto& interior = c.stats[int(compare::Mask::Interior)][compare::kPooled];
+            const auto& interior = c.stats(compare::Mask::Interior);
             points.push_back({{"id", id}, {"technique", realtime::shadingName(technique)},
                               {"lighting", scene::lightingModelName(model)}, {"backend", backend},
                               {"tessellation", tessellation}, {"triangles", r.stats.triangles}, {"drawn", r.stats.drawn},
                               {"frames", o.frames}, {"frame_ms", stageMs["frame"]}, {"stages_ms", stageMs},
                               {"interior_rmse", compare::jsonNumber(interior.rmse)},
                               {"interior_max", compare::jsonNumber(interior.max)},
-                              {"flip_mean", compare::jsonNumber(c.flipStats[int(compare::Mask::All)].mean)},
-                              {"silhouette_pixels", c.pixels[int(compare::Mask::Silhouette)]}, {"pareto", false}});
+                              {"flip_mean", compare::jsonNumber(c.metrics[int(compare::Mask::All)].flip->mean)},
+                              {"silhouette_pixels", c.metrics[int(compare::Mask::Silhouette)].pixels}, {"pareto", false}});
             if (o.progress)
               o.progress(++done, total, fmt::format("{:<28} {:>9} tris {:9.3f} ms  RMSE {:.3g}", id, r.stats.triangles,
                                                     stageMs["frame"].get<double>(), interior.rmse));

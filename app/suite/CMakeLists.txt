@@ -18,6 +18,7 @@ add_library(valo_suite
   results.cpp
   run_suite.cpp
   suite_file.cpp
+  suite_results.cpp
   summary_markdown.cpp)
 add_library(valo::suite ALIAS valo_suite)
 add_dependencies(valo_suite valo_code_version)

@@ -31,50 +31,47 @@ RegressTerm parseRegress(const std::string& text) {
     const auto at = reason.find("': ");
     throw scene::InputError(fmt::format("--regress '{}': {}", text, at == std::string::npos ? reason : reason.substr(at + 3)));
   }
-  t.higherIsBetter = t.metric.metric == "psnr" || t.metric.metric == "ssim";
+  t.higherIsBetter = t.metric.metric == compare::GateMetric::Psnr || t.metric.metric == compare::GateMetric::Ssim;
   return t;
 }
 
-nlohmann::json checkRegressions(const std::vector<RegressTerm>& terms, const nlohmann::json& metrics,
-                                const nlohmann::json* baselineMetrics) {
-  nlohmann::json out = nlohmann::json::array();
+std::vector<RegressionResult> checkRegressions(const std::vector<RegressTerm>& terms, const compare::Metrics& metrics,
+                                               const CaseResult* baselineCase) {
+  std::vector<RegressionResult> out;
   for (const RegressTerm& t : terms) {
-    nlohmann::json r = {{"term", t.text}};
-    const std::optional<double> value = compare::gateValue(t.metric, metrics);
-    r["value"] = value ? compare::jsonNumber(*value) : nlohmann::json();
-    if (!baselineMetrics) {
-      r["pass"] = true;
-      r["reason"] = "not in the baseline";
-      out.push_back(r);
+    RegressionResult& r = out.emplace_back();
+    r.term = t.text;
+    r.value = compare::gateValue(t.metric, metrics);
+    if (!baselineCase) {
+      r.pass = true;
+      r.reason = "not in the baseline";
       continue;
     }
-    const std::optional<double> old = compare::gateValue(t.metric, *baselineMetrics);
-    r["baseline"] = old ? compare::jsonNumber(*old) : nlohmann::json();
+    if (baselineCase->metrics) r.baseline = compare::gateValue(t.metric, *baselineCase->metrics);
+    const std::optional<double>&value = r.value, &old = r.baseline;
     if (!value || std::isnan(*value)) {
-      r["pass"] = false;
-      r["reason"] = value ? "the value is NaN" : "the metric is missing";
+      r.reason = value ? "the value is NaN" : "the metric is missing";
     } else if (!old || std::isnan(*old)) {
       // Nothing to measure a regression from: a term that cannot be checked does not pass.
-      r["pass"] = false;
-      r["reason"] = old ? "the baseline value is NaN" : "the baseline has no value for it";
+      r.reason = old ? "the baseline value is NaN" : "the baseline has no value for it";
+      if (!baselineCase->metrics) r.reason = fmt::format("the baseline case has no metrics (its status: {})", nameOf(kCaseStatusNames, baselineCase->status));
     } else if (!std::isfinite(*value) || !std::isfinite(*old)) {
       // An infinity (PSNR of identical images, max of a non-finite pixel) compares as a limit:
       // the same one is no change, and no tolerance is finite next to it.
       const bool worse = t.higherIsBetter ? *value < *old : *value > *old;
-      r["change"] = *value == *old ? nlohmann::json(0.0) : nlohmann::json();
-      r["pass"] = !worse;
-      if (worse) r["reason"] = fmt::format("{} → {}: worse", *old, *value);
+      if (*value == *old) r.change = 0.0;
+      r.pass = !worse;
+      if (worse) r.reason = fmt::format("{} → {}: worse", *old, *value);
     } else {
       // Signed worsening: > 0 is worse.
       const double worse = t.higherIsBetter ? *old - *value : *value - *old;
       const double allowed = t.relative ? t.tolerance * std::fabs(*old) : t.tolerance;
-      r["change"] = *old != 0 ? compare::jsonNumber((*value - *old) / std::fabs(*old)) : nlohmann::json();
-      r["pass"] = worse <= allowed;
+      if (*old != 0) r.change = (*value - *old) / std::fabs(*old);
+      r.pass = worse <= allowed;
       if (worse > allowed)
-        r["reason"] = fmt::format("{} → {}: worse by {:.4g}, more than the {} allowed", *old, *value, worse,
-                                  t.relative ? fmt::format("{}%", t.tolerance * 100) : fmt::format("{}", t.tolerance));
+        r.reason = fmt::format("{} → {}: worse by {:.4g}, more than the {} allowed", *old, *value, worse,
+                               t.relative ? fmt::format("{}%", t.tolerance * 100) : fmt::format("{}", t.tolerance));
     }
-    out.push_back(r);
   }
   return out;
 }

@@ -7,8 +7,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "app/suite/suite_results.hpp"
 #include "compare/gate.hpp"
 
 namespace valo::suite {
@@ -24,9 +23,9 @@ struct RegressTerm {
 // Throws scene::InputError naming the term.
 RegressTerm parseRegress(const std::string& text);
 
-// Each term checked for one case: `metrics` against the baseline case's (nullptr: the case is new
-// and nothing is checked). Returns the JSON array stored as the case's "regressions".
-nlohmann::json checkRegressions(const std::vector<RegressTerm>& terms, const nlohmann::json& metrics,
-                                const nlohmann::json* baselineMetrics);
+// Each term checked for one case: `metrics` against the same case in the baseline (nullptr: the
+// case is new and nothing is checked; a baseline case without metrics fails every term).
+std::vector<RegressionResult> checkRegressions(const std::vector<RegressTerm>& terms, const compare::Metrics& metrics,
+                                               const CaseResult* baselineCase);
 
 }  // namespace valo::suite

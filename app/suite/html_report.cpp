@@ -4,18 +4,18 @@
 
 namespace valo::suite {
 
-std::string htmlReport(const nlohmann::json& results, const std::filesystem::path& output) {
+std::string htmlReport(const SuiteResults& results, const nlohmann::json& json, const std::filesystem::path& output) {
   nlohmann::json images = nlohmann::json::object();
-  const auto add = [&](const nlohmann::json& path) {
-    if (!path.is_string() || images.contains(path.get<std::string>())) return;
-    if (auto url = web::pngDataUrl(output / path.get<std::string>())) images[path.get<std::string>()] = *url;
+  const auto add = [&](const std::string& path) {
+    if (images.contains(path)) return;
+    if (auto url = web::pngDataUrl(output / path)) images[path] = *url;
   };
-  for (const auto& c : results["cases"]) {
-    if (c.contains("reference")) add(c["reference"]["png"]);
-    if (c.contains("realtime")) add(c["realtime"]["png"]);
-    if (c.contains("files")) add(c["files"]["heatmap"]), add(c["files"]["signed"]);
+  for (const CaseResult& c : results.cases) {
+    if (c.reference) add(c.reference->png);
+    if (c.realtime) add(c.realtime->png);
+    if (c.files) add(c.files->heatmap), add(c.files->signedMap);
   }
-  return web::page(web::Page::SuiteReport, {{"results", results}, {"images", images}});
+  return web::page(web::Page::SuiteReport, {{"results", json}, {"images", images}});
 }
 
 }  // namespace valo::suite

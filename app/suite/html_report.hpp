@@ -7,10 +7,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/suite/suite_results.hpp"
+
 namespace valo::suite {
 
 // `output` is the folder the results' file paths are relative to; a missing image is left out
 // (the page says so when that case is opened).
-std::string htmlReport(const nlohmann::json& results, const std::filesystem::path& output);
+// `json` is toJson(results), which the page reads.
+std::string htmlReport(const SuiteResults& results, const nlohmann::json& json, const std::filesystem::path& output);
 
 }  // namespace valo::suite

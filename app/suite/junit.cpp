@@ -3,15 +3,16 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <pugixml.hpp>
 
 namespace valo::suite {
 
-std::string junitXml(const nlohmann::json& results) {
-  const nlohmann::json& summary = results["summary"];
-  const std::string suite = results["suite"]["name"].get<std::string>();
+std::string junitXml(const SuiteResults& results) {
+  const Summary& summary = results.summary;
+  const std::string& suite = results.suite.name;
   double seconds = 0;
-  for (const auto& c : results["cases"]) seconds += c.value("seconds", 0.0);
+  for (const CaseResult& c : results.cases) seconds += c.seconds;
 
   pugi::xml_document doc;
   auto decl = doc.append_child(pugi::node_declaration);
@@ -21,32 +22,27 @@ std::string junitXml(const nlohmann::json& results) {
   suites.append_attribute("name") = "valo";
   pugi::xml_node ts = suites.append_child("testsuite");
   for (pugi::xml_node n : {suites, ts}) {
-    n.append_attribute("tests") = summary["cases"].get<std::size_t>();
-    n.append_attribute("failures") = summary["failed"].get<std::size_t>();
-    n.append_attribute("errors") = summary["errors"].get<std::size_t>();
+    n.append_attribute("tests") = summary.cases;
+    n.append_attribute("failures") = summary.failed;
+    n.append_attribute("errors") = summary.errors;
     n.append_attribute("time") = fmt::format("{:.3f}", seconds).c_str();
   }
   ts.prepend_attribute("name") = suite.c_str();
-  for (const auto& c : results["cases"]) {
+  for (const CaseResult& c : results.cases) {
     pugi::xml_node tc = ts.append_child("testcase");
-    tc.append_attribute("classname") = fmt::format("valo.{}.{}", suite, c["scene"].get<std::string>()).c_str();
-    tc.append_attribute("name") = c["id"].get<std::string>().c_str();
-    tc.append_attribute("time") = fmt::format("{:.3f}", c.value("seconds", 0.0)).c_str();
-    const std::string status = c.value("status", "error");
-    if (status == "error") {
+    tc.append_attribute("classname") = fmt::format("valo.{}.{}", suite, c.scene).c_str();
+    tc.append_attribute("name") = c.id.c_str();
+    tc.append_attribute("time") = fmt::format("{:.3f}", c.seconds).c_str();
+    if (c.status == CaseStatus::Error) {
       pugi::xml_node e = tc.append_child("error");
-      e.append_attribute("message") = c.value("error", "").c_str();
-    } else if (status == "fail") {
-      std::string message, text;
-      for (const auto& f : c["failures"]) {
-        message += (message.empty() ? "" : "; ") + f.get<std::string>();
-        text += f.get<std::string>() + "\n";
-      }
+      e.append_attribute("message") = c.error.c_str();
+    } else if (c.status == CaseStatus::Fail) {
       pugi::xml_node f = tc.append_child("failure");
-      f.append_attribute("message") = message.c_str();
+      f.append_attribute("message") = fmt::format("{}", fmt::join(c.failures, "; ")).c_str();
       f.append_attribute("type") = "gate";
-      f.append_child(pugi::node_pcdata).set_value(
-          (text + fmt::format("gate: {}\nfiles: {}\n", c.value("gate", ""), c["files"].value("strip", ""))).c_str());
+      f.append_child(pugi::node_pcdata).set_value(fmt::format("{}\ngate: {}\nfiles: {}\n", fmt::join(c.failures, "\n"), c.gate,
+                                                              c.files ? c.files->strip : "")
+                                                      .c_str());
     }
   }
   std::ostringstream out;

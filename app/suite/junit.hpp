@@ -4,10 +4,10 @@
 // value in <failure>, a case that could not run its error in <error>. Written with pugixml.
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include "app/suite/suite_results.hpp"
 
 namespace valo::suite {
 
-std::string junitXml(const nlohmann::json& results);
+std::string junitXml(const SuiteResults& results);
 
 }  // namespace valo::suite

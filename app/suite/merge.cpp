@@ -1,6 +1,7 @@
 #include "app/suite/merge.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <set>
 
 #include <fmt/format.h>
@@ -12,69 +13,55 @@
 
 namespace valo::suite {
 namespace fs = std::filesystem;
-nlohmann::json mergeShards(const std::vector<fs::path>& inputs, const fs::path& output) {
+SuiteResults mergeShards(const std::vector<fs::path>& inputs, const fs::path& output) {
   if (inputs.empty()) throw scene::InputError("valo merge: no shard folders given");
   for (const fs::path& dir : inputs)
     if (app::sameFile(dir, output))
       throw scene::InputError(fmt::format("-o {}: is the shard folder {}; merge into a folder of its own", output.string(), dir.string()));
-  nlohmann::json merged, cases = nlohmann::json::array(), shards = nlohmann::json::array();
+  std::optional<SuiteResults> merged;
+  std::vector<CaseResult> cases;
+  std::vector<Shard> shards;
   std::set<int> seen;
   std::set<std::string> ids;
   int count = 0;
   double seconds = 0;
   for (const fs::path& dir : inputs) {
-    const nlohmann::json r = readResults(dir / "results.json");
-    const auto member = [&](const nlohmann::json& o, const char* key) -> const nlohmann::json& {
-      if (!o.is_object() || !o.contains(key))
-        throw scene::InputError(fmt::format("{}: results.json has no {} (made by valo suite?)", dir.string(), key));
-      return o[key];
-    };
-    member(member(r, "suite"), "hash"), member(member(r, "valo"), "code");
-    for (const auto& s : member(r, "shards"))
-      if (!s.is_object() || !s.contains("index") || !s["index"].is_number_integer() || !s.contains("count") || !s["count"].is_number_integer())
-        throw scene::InputError(fmt::format("{}: results.json: each shard needs an integer index and count", dir.string()));
-    if (merged.is_null()) {
+    SuiteResults r = readResults(dir / "results.json");
+    if (!merged) {
       merged = r;
     } else {
-      if (r["suite"]["hash"] != merged["suite"]["hash"])
+      if (r.suite.hash != merged->suite.hash)
         throw scene::InputError(fmt::format("{}: ran a different suite file than {} ({} vs {})", dir.string(),
-                                            inputs.front().string(), r["suite"]["file"].get<std::string>(),
-                                            merged["suite"]["file"].get<std::string>()));
-      if (r["valo"]["code"] != merged["valo"]["code"])
+                                            inputs.front().string(), r.suite.file, merged->suite.file));
+      if (r.valo.code != merged->valo.code)
         throw scene::InputError(fmt::format("{}: made by a different valo build than {}", dir.string(), inputs.front().string()));
       // The same suite file can name scenes whose content changed between two shards' runs.
-      const nlohmann::json scenes = merged["suite"].value("scenes", nlohmann::json::object()),
-                           theirs = r["suite"].value("scenes", nlohmann::json::object());
-      for (const auto& [name, hash] : theirs.items())
-        if (scenes.contains(name) && scenes[name] != hash)
+      for (const auto& [name, hash] : r.suite.scenes)
+        if (const auto ours = merged->suite.scenes.find(name); ours != merged->suite.scenes.end() && ours->second != hash)
           throw scene::InputError(fmt::format("{}: scene {} was rendered from different content than in {} (hash {} vs {})",
-                                              dir.string(), name, inputs.front().string(), hash.get<std::string>(),
-                                              scenes[name].get<std::string>()));
-      if (r["suite"].value("case_keys", "") != merged["suite"].value("case_keys", "") ||
-          r["suite"].value("case_keys", "").empty())
+                                              dir.string(), name, inputs.front().string(), hash, ours->second));
+      if (r.suite.caseKeys != merged->suite.caseKeys || r.suite.caseKeys.empty())
         throw scene::InputError(fmt::format("{}: its cases' keys differ from {}'s (a scene, mesh or valo build changed "
                                             "between the shards' runs)", dir.string(), inputs.front().string()));
     }
-    for (const auto& s : r["shards"]) {
-      const int index = s["index"], n = s["count"];
-      if (count && n != count)
-        throw scene::InputError(fmt::format("{}: shard {}/{} does not match the others' count {}", dir.string(), index, n, count));
-      count = n;
-      if (!seen.insert(index).second)
-        throw scene::InputError(fmt::format("{}: shard {}/{} is given twice", dir.string(), index, n));
+    for (const Shard& s : r.shards) {
+      if (count && s.count != count)
+        throw scene::InputError(fmt::format("{}: shard {}/{} does not match the others' count {}", dir.string(), s.index, s.count, count));
+      count = s.count;
+      if (!seen.insert(s.index).second)
+        throw scene::InputError(fmt::format("{}: shard {}/{} is given twice", dir.string(), s.index, s.count));
       shards.push_back(s);
     }
-    seconds += r.value("seconds", 0.0);
+    seconds += r.seconds;
     FileDigests digests(dir);
-    for (const auto& c : r["cases"]) {
-      if (!ids.insert(c["id"].get<std::string>()).second)
-        throw scene::InputError(fmt::format("{}: case {} is in two shards", dir.string(), c["id"].get<std::string>()));
+    for (CaseResult& c : r.cases) {
+      if (!ids.insert(c.id).second) throw scene::InputError(fmt::format("{}: case {} is in two shards", dir.string(), c.id));
       // A shard folder written into after its results.json (a later, interrupted run) holds
       // files its results do not describe.
-      if (c.value("status", "") != "error")
+      if (c.status != CaseStatus::Error)
         if (const auto bad = digests.mismatch(c))
           throw scene::InputError(fmt::format("{}: case {}: {} is not the file its results.json describes (changed since the run)",
-                                              dir.string(), c["id"].get<std::string>(), *bad));
+                                              dir.string(), c.id, *bad));
       for (const std::string& f : caseFiles(c)) {
         const fs::path from = dir / f, to = output / f;
         if (!fs::exists(from)) throw scene::InputError(fmt::format("{}: {} is missing", dir.string(), f));
@@ -82,7 +69,7 @@ nlohmann::json mergeShards(const std::vector<fs::path>& inputs, const fs::path& 
         fs::create_directories(to.parent_path());
         scene::writeAtomically(to, [&](const fs::path& tmp) { fs::copy_file(from, tmp, fs::copy_options::overwrite_existing); });
       }
-      cases.push_back(c);
+      cases.push_back(std::move(c));
     }
   }
   std::string missing;
@@ -90,13 +77,13 @@ nlohmann::json mergeShards(const std::vector<fs::path>& inputs, const fs::path& 
     if (!seen.count(k)) missing += fmt::format("{}{}/{}", missing.empty() ? "" : ", ", k, count);
   if (!missing.empty()) throw scene::InputError(fmt::format("valo merge: shard {} not given", missing));
 
-  std::sort(cases.begin(), cases.end(), [](const auto& a, const auto& b) { return a["index"] < b["index"]; });
-  std::sort(shards.begin(), shards.end(), [](const auto& a, const auto& b) { return a["index"] < b["index"]; });
-  merged["cases"] = cases;
-  merged["shards"] = shards;
-  merged["seconds"] = seconds;
-  merged["summary"] = summarize(merged["cases"]);
-  return merged;
+  std::sort(cases.begin(), cases.end(), [](const CaseResult& a, const CaseResult& b) { return a.index < b.index; });
+  std::sort(shards.begin(), shards.end(), [](const Shard& a, const Shard& b) { return a.index < b.index; });
+  merged->cases = std::move(cases);
+  merged->shards = std::move(shards);
+  merged->seconds = seconds;
+  merged->summary = summarize(merged->cases);
+  return *merged;
 }
 
 }  // namespace valo::suite

@@ -5,11 +5,11 @@
 #include <filesystem>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "app/suite/suite_results.hpp"
 
 namespace valo::suite {
 
 // Throws scene::InputError naming the folder and the problem.
-nlohmann::json mergeShards(const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& output);
+SuiteResults mergeShards(const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& output);
 
 }  // namespace valo::suite

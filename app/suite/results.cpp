@@ -1,9 +1,5 @@
 #include "app/suite/results.hpp"
 
-#include <fstream>
-
-#include <fmt/format.h>
-
 #include "app/suite/content_hash.hpp"
 #include "app/suite/html_report.hpp"
 #include "app/suite/junit.hpp"
@@ -13,35 +9,11 @@
 
 namespace valo::suite {
 
-nlohmann::json readResults(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw scene::InputError(fmt::format("{}: cannot be read", file.string()));
-  nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded()) throw scene::InputError(fmt::format("{}: not JSON", file.string()));
-  if (!j.is_object() || j.value("schema", "") != kResultsSchema || !j.contains("cases") || !j["cases"].is_array())
-    throw scene::InputError(fmt::format("{}: not a valo results file (expected schema \"{}\")", file.string(), kResultsSchema));
-  // What valo reads back (merge, baselines, --incremental), checked here so that a hand-edited
-  // file is an error naming the member rather than a crash.
-  const auto require = [&](bool ok, const char* what) {
-    if (!ok) throw scene::InputError(fmt::format("{}: {} (docs/results.schema.json)", file.string(), what));
-  };
-  const auto isString = [](const nlohmann::json& o, const char* key) { return o.is_object() && o.contains(key) && o[key].is_string(); };
-  require(j.contains("suite") && isString(j["suite"], "name"), "suite.name must be a string");
-  for (const auto& c : j["cases"]) {
-    require(isString(c, "id"), "every case needs a string id");
-    for (const char* part : {"metrics", "reference", "realtime", "files", "digests"})
-      require(!c.contains(part) || c[part].is_object(), "a case's metrics, reference, realtime, files and digests must be objects");
-  }
-  return j;
-}
-
-std::vector<std::string> caseFiles(const nlohmann::json& entry) {
+std::vector<std::string> caseFiles(const CaseResult& c) {
   std::vector<std::string> files;
-  for (const char* part : {"reference", "realtime"})
-    if (entry.contains(part))
-      for (const char* f : {"exr", "png"}) files.push_back(entry[part].value(f, ""));
-  if (entry.contains("files"))
-    for (const auto& [k, f] : entry["files"].items()) files.push_back(f.is_string() ? f.get<std::string>() : "");
+  if (c.reference) files.insert(files.end(), {c.reference->exr, c.reference->png});
+  if (c.realtime) files.insert(files.end(), {c.realtime->exr, c.realtime->png});
+  if (c.files) files.insert(files.end(), {c.files->heatmap, c.files->signedMap, c.files->strip, c.files->metrics});
   return files;
 }
 
@@ -56,45 +28,43 @@ const std::string& FileDigests::of(const std::string& file) {
   return it->second;
 }
 
-std::optional<std::string> FileDigests::mismatch(const nlohmann::json& entry) {
-  const nlohmann::json recorded = entry.value("digests", nlohmann::json::object());
-  const std::vector<std::string> files = caseFiles(entry);
-  if (files.empty() || !recorded.is_object() || recorded.empty()) return "(no digests)";
-  for (const std::string& f : files)
-    if (f.empty() || !recorded.contains(f) || !recorded[f].is_string() || recorded[f].get<std::string>() != of(f)) return f;
+std::optional<std::string> FileDigests::mismatch(const CaseResult& c) {
+  const std::vector<std::string> files = caseFiles(c);
+  if (files.empty() || c.digests.empty()) return "(no digests)";
+  for (const std::string& f : files) {
+    const auto recorded = c.digests.find(f);
+    if (f.empty() || recorded == c.digests.end() || recorded->second != of(f)) return f;
+  }
   return std::nullopt;
 }
 
-nlohmann::json summarize(const nlohmann::json& cases) {
-  std::size_t passed = 0, failed = 0, errors = 0, unchanged = 0, discarded = 0;
-  std::map<std::string, std::size_t> sources;
-  for (const auto& c : cases) {
-    const std::string status = c.value("status", "error");
-    (status == "pass" ? passed : status == "fail" ? failed : errors)++;
-    if (c.value("incremental", false)) ++unchanged;
-    else if (c.contains("reference")) {
-      ++sources[c["reference"].value("source", "")];
-      discarded += c["reference"].contains("cache_discarded");
+Summary summarize(const std::vector<CaseResult>& cases) {
+  Summary s;
+  s.cases = cases.size();
+  for (const CaseResult& c : cases) {
+    (c.status == CaseStatus::Pass ? s.passed : c.status == CaseStatus::Fail ? s.failed : s.errors)++;
+    if (c.incremental) {
+      ++s.unchanged;
+    } else if (c.reference) {
+      ++(c.reference->source == ReferenceSource::Rendered ? s.references.rendered
+         : c.reference->source == ReferenceSource::Cache  ? s.references.cache
+                                                          : s.references.run);
+      s.references.cacheDiscarded += c.reference->cacheDiscarded.has_value();
     }
   }
-  return {{"cases", cases.size()}, {"passed", passed}, {"failed", failed}, {"errors", errors},
-          {"unchanged", unchanged},
-          {"references", {{"rendered", sources["rendered"]}, {"cache", sources["cache"]}, {"run", sources["run"]},
-                          {"cache_discarded", discarded}}}};
+  return s;
 }
 
-void writeSuiteOutputs(const nlohmann::json& results, const std::filesystem::path& output) {
+void writeSuiteOutputs(const SuiteResults& results, const std::filesystem::path& output) {
+  const nlohmann::json json = toJson(results);
   std::filesystem::create_directories(output / "report");
   scene::writeTextAtomically(output / "junit.xml", junitXml(results));
   scene::writeTextAtomically(output / "summary.md", summaryMarkdown(results));
-  scene::writeTextAtomically(output / "report" / "index.html", htmlReport(results, output));
+  scene::writeTextAtomically(output / "report" / "index.html", htmlReport(results, json, output));
   // Last: an interrupted run leaves the previous results.json, which --incremental trusts.
-  scene::writeTextAtomically(output / "results.json", results.dump(1) + "\n");
+  scene::writeTextAtomically(output / "results.json", json.dump(1) + "\n");
 }
 
-int exitCodeOf(const nlohmann::json& results) {
-  const nlohmann::json& s = results["summary"];
-  return s["failed"].get<std::size_t>() + s["errors"].get<std::size_t>() == 0 ? 0 : 1;
-}
+int exitCodeOf(const SuiteResults& results) { return results.summary.failed + results.summary.errors == 0 ? 0 : 1; }
 
 }  // namespace valo::suite

@@ -1,24 +1,19 @@
 #pragma once
-// results.json (schema valo.results/1, docs/suite.md) and the files made from it: junit.xml,
-// summary.md and report/index.html, written together so that they always agree.
+// The files a suite's results are written as: results.json (suite_results.hpp), junit.xml,
+// summary.md and report/index.html, written together so that they always agree; and the
+// digests that tie each case's record to the files it names.
 #include <filesystem>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "app/suite/suite_results.hpp"
 
 namespace valo::suite {
 
-inline constexpr const char* kResultsSchema = "valo.results/1";
-
-// Throws scene::InputError naming the file when it cannot be read, is not JSON or is not a
-// valo.results/1 document.
-nlohmann::json readResults(const std::filesystem::path& file);
-
 // Every file a case's record names, relative to its output folder.
-std::vector<std::string> caseFiles(const nlohmann::json& entry);
+std::vector<std::string> caseFiles(const CaseResult& c);
 
 // The digest of each file of a case's record, read back from disk (each file once). A case is
 // kept by --incremental, and merged by valo merge, only when every file it consists of still has
@@ -30,9 +25,9 @@ class FileDigests {
 
   // "" when the file does not exist or cannot be read.
   const std::string& of(const std::string& file);
-  // The first file of `entry` that is missing or differs from its recorded digest ("(no
-  // digests)" when the record has none); nothing when all match.
-  std::optional<std::string> mismatch(const nlohmann::json& entry);
+  // The first file of `c` that is missing or differs from its recorded digest ("(no digests)"
+  // when the record has none); nothing when all match.
+  std::optional<std::string> mismatch(const CaseResult& c);
 
  private:
   std::filesystem::path output_;
@@ -40,12 +35,12 @@ class FileDigests {
 };
 
 // Counts of the cases by status and of the references by where they came from.
-nlohmann::json summarize(const nlohmann::json& cases);
+Summary summarize(const std::vector<CaseResult>& cases);
 
 // results.json, junit.xml, summary.md and report/index.html into `output` (each atomically).
-void writeSuiteOutputs(const nlohmann::json& results, const std::filesystem::path& output);
+void writeSuiteOutputs(const SuiteResults& results, const std::filesystem::path& output);
 
 // 0 when every case passed, 1 when any failed or could not be run.
-int exitCodeOf(const nlohmann::json& results);
+int exitCodeOf(const SuiteResults& results);
 
 }  // namespace valo::suite

@@ -44,7 +44,7 @@ std::string caseKey(const Suite& suite, const SuiteCase& c) {
 
 struct Reference {
   scene::Image image;
-  nlohmann::json info;  // key, name, source, ms, leaks, files
+  ReferenceRecord info;
 };
 
 // The references of one run: each rendered or read from the cache once, kept while a case of
@@ -58,14 +58,15 @@ class References {
   const Reference& get(const SuiteCase& c, const std::string& key) {
     auto it = run_.find(key);
     if (it != run_.end()) {
-      it->second.info["source"] = "run";
-      it->second.info.erase("cache_discarded");
+      it->second.info.source = ReferenceSource::Run;
+      it->second.info.cacheDiscarded.reset();
       return it->second;
     }
     Reference ref;
     const std::string name = referenceName(c);
     const fs::path cached = cache_ / (key + ".exr");
-    std::string source = "cache", discarded;
+    ReferenceSource source = ReferenceSource::Cache;
+    std::string discarded;
     if (fs::exists(cached)) {
       // An entry that cannot be read, or was written for another key (a copied or truncated
       // file), is not trusted: it is rendered again and the record says why.
@@ -79,7 +80,7 @@ class References {
       }
     }
     if (!fs::exists(cached) || !discarded.empty()) {
-      source = "rendered";
+      source = ReferenceSource::Rendered;
       reference::ReferenceOptions options;
       options.surface = c.against;
       options.width = c.realtime.width, options.height = c.realtime.height;
@@ -99,10 +100,9 @@ class References {
     // The cache's file is the output's: copied, not encoded again.
     scene::writeAtomically(output_ / exr, [&](const fs::path& tmp) { fs::copy_file(cached, tmp, fs::copy_options::overwrite_existing); });
     scene::writePng(ref.image, output_ / png);
-    ref.info = {{"key", key}, {"name", name}, {"source", source}, {"surface", reference::surfaceName(c.against)},
-                {"ms", std::strtod(meta("valo:frame_ms").c_str(), nullptr)},
-                {"leaks", std::strtoull(meta("valo:leaks").c_str(), nullptr, 10)}, {"exr", exr}, {"png", png}};
-    if (!discarded.empty()) ref.info["cache_discarded"] = discarded;
+    ref.info = {key, name, source, reference::surfaceName(c.against), std::strtod(meta("valo:frame_ms").c_str(), nullptr),
+                std::strtoull(meta("valo:leaks").c_str(), nullptr, 10), exr, png, std::nullopt};
+    if (!discarded.empty()) ref.info.cacheDiscarded = discarded;
     return run_.emplace(key, std::move(ref)).first->second;
   }
 
@@ -120,7 +120,7 @@ class References {
 struct RealtimeFrame {
   std::string id;
   scene::Image image;
-  nlohmann::json info;
+  RealtimeRecord info;
 };
 
 RealtimeFrame renderRealtime(const SuiteCase& c, int frames, const fs::path& output) {
@@ -144,92 +144,81 @@ RealtimeFrame renderRealtime(const SuiteCase& c, int frames, const fs::path& out
   const std::string exr = "realtime/" + f.id + ".exr", png = "realtime/" + f.id + ".png";
   scene::writeExr(f.image, output / exr);
   scene::writePng(f.image, output / png);
-  f.info = {{"id", f.id}, {"ms", times.median("frame")}, {"stages_ms", times.medians()}, {"frames", frames},
-            {"triangles", result.stats.triangles}, {"drawn", result.stats.drawn}, {"exr", exr}, {"png", png}};
+  f.info = {f.id, times.median("frame"), times.medians(), frames, result.stats.triangles, result.stats.drawn, exr, png};
   return f;
 }
 
-nlohmann::json histogramJson(const compare::ErrorHistogram& h) {
-  return {{"mask", "interior"}, {"log10_min", h.log10Min}, {"log10_max", h.log10Max},
-          {"bins_per_decade", h.binsPerDecade}, {"counts", h.counts}, {"zero", h.zero},
-          {"below", h.below}, {"above", h.above}, {"nonfinite", h.nonfinite}};
-}
-
-// Renders, compares and gates one case; fills `entry`.
-void runCase(const SuiteCase& c, const Reference& ref, const RealtimeFrame& rt, const fs::path& output, nlohmann::json& entry) {
+// Compares and gates one case, writes its maps and metrics, and fills in the comparison.
+void runCase(const SuiteCase& c, const Reference& ref, const RealtimeFrame& rt, const fs::path& output, CaseResult& entry) {
   const std::vector<compare::GateTerm> terms = c.gate.empty() ? std::vector<compare::GateTerm>{} : compare::parseGate(c.gate);
   compare::CompareOptions options;
   for (double t : compare::overThresholds(terms)) options.thresholds.push_back(t);
-  const compare::ComparedImage a{ref.image, compare::Encoding::Linear, ref.info["name"].get<std::string>()};
+  const compare::ComparedImage a{ref.image, compare::Encoding::Linear, ref.info.name};
   const compare::ComparedImage b{rt.image, compare::Encoding::Linear, rt.id};
   const compare::ImagePair pair(a, b);
   const compare::Comparison comparison = compare::compareImages(pair, options);
-  nlohmann::json doc = compare::toJson(comparison, a, b, pair);
-  compare::addGate(terms, doc);
+  const std::vector<compare::GateResult> gates = compare::evaluateGate(terms, comparison.metrics);
 
   const std::string stem = "cases/" + c.id;
+  const CaseOutputs files{stem + ".heatmap.png", stem + ".signed.png", stem + ".strip.png", stem + ".json"};
   const compare::HeatmapOptions heat;
   const scene::Image map = compare::heatmap(pair, heat);
-  scene::writePng(map, output / (stem + ".heatmap.png"), scene::PngValues::Display);
-  scene::writePng(compare::signedMap(pair, heat), output / (stem + ".signed.png"), scene::PngValues::Display);
-  scene::writePng(compare::strip(pair, map, "|error| (magma)"), output / (stem + ".strip.png"), scene::PngValues::Display);
-  scene::writeTextAtomically(output / (stem + ".json"), doc.dump(2) + "\n");
+  scene::writePng(map, output / files.heatmap, scene::PngValues::Display);
+  scene::writePng(compare::signedMap(pair, heat), output / files.signedMap, scene::PngValues::Display);
+  scene::writePng(compare::strip(pair, map, "|error| (magma)"), output / files.strip, scene::PngValues::Display);
+  scene::writeTextAtomically(output / files.metrics, compare::toJson(comparison, a, b, pair, gates).dump(2) + "\n");
 
-  entry["files"] = {{"heatmap", stem + ".heatmap.png"}, {"signed", stem + ".signed.png"},
-                    {"strip", stem + ".strip.png"}, {"metrics", stem + ".json"}};
-  entry["coverage"] = doc["coverage"];
-  entry["metrics"] = doc["metrics"];
-  entry["flip"] = doc["flip"];
-  entry["histogram"] = histogramJson(compare::errorHistogram(pair, compare::Mask::Interior));
-  entry["gates"] = doc["gates"];
+  entry.files = files;
+  entry.coverage = compare::coverageNote(pair);
+  entry.metrics = comparison.metrics;
+  if (comparison.flip) entry.flip = *comparison.flip;
+  entry.histogram = compare::errorHistogram(pair, compare::Mask::Interior);
+  entry.gates = gates;
 }
 
-nlohmann::json caseHeader(const SuiteCase& c, const std::string& key) {
+CaseResult caseHeader(const SuiteCase& c, const std::string& key) {
   const RealtimeConfig& r = c.realtime;
-  return {{"index", c.index},
-          {"id", c.id},
-          {"key", key},
-          {"scene", c.scene->name},
-          {"scene_file", c.scene->file.string()},
-          {"technique", realtime::shadingName(r.technique)},
-          {"lighting", scene::lightingModelName(r.lighting)},
-          {"backend", r.backend},
-          {"interpolation", interpolationName(r.interpolation)},
-          {"tessellation", r.tessellation},
-          {"width", r.width},
-          {"height", r.height},
-          {"against", c.againstSame ? "same" : "exact"},
-          {"surface", reference::surfaceName(c.against)},
-          {"gate", c.gate}};
+  CaseResult e;
+  e.index = c.index;
+  e.id = c.id;
+  e.key = key;
+  e.scene = c.scene->name;
+  e.sceneFile = c.scene->file.string();
+  e.technique = realtime::shadingName(r.technique);
+  e.lighting = scene::lightingModelName(r.lighting);
+  e.backend = r.backend;
+  e.interpolation = interpolationName(r.interpolation);
+  e.tessellation = r.tessellation;
+  e.width = r.width, e.height = r.height;
+  e.against = c.againstSame ? "same" : "exact";
+  e.surface = reference::surfaceName(c.against);
+  e.gate = c.gate;
+  return e;
 }
 
 // A case's status from its gates and regressions ("error" is set where it is thrown).
-void settle(nlohmann::json& entry) {
-  nlohmann::json failures = nlohmann::json::array();
-  for (const auto& g : entry.value("gates", nlohmann::json::array())) {
-    if (g["pass"].get<bool>()) continue;
-    const nlohmann::json& v = g["value"];
-    failures.push_back(fmt::format("{} (value {})", g["term"].get<std::string>(),
-                                   v.is_null() ? "missing" : v.is_number() ? fmt::format("{:.6g}", v.get<double>()) : v.get<std::string>()));
-  }
-  for (const auto& r : entry.value("regressions", nlohmann::json::array()))
-    if (!r["pass"].get<bool>())
-      failures.push_back(fmt::format("regression {}: {}", r["term"].get<std::string>(), r.value("reason", "")));
-  entry["failures"] = failures;
-  entry["status"] = failures.empty() ? "pass" : "fail";
+void settle(CaseResult& entry) {
+  entry.failures.clear();
+  for (const compare::GateResult& g : entry.gates)
+    if (!g.pass)
+      entry.failures.push_back(fmt::format("{} (value {})", g.term, g.value ? fmt::format("{:.6g}", *g.value) : "missing"));
+  if (entry.regressions)
+    for (const RegressionResult& r : *entry.regressions)
+      if (!r.pass) entry.failures.push_back(fmt::format("regression {}: {}", r.term, r.reason));
+  entry.status = entry.failures.empty() ? CaseStatus::Pass : CaseStatus::Fail;
 }
 
 // What the progress line adds after a case's id.
-std::string progressNote(const nlohmann::json& entry) {
-  if (entry["incremental"].get<bool>()) return " (unchanged)";
-  if (entry.contains("reference") && entry["reference"].contains("cache_discarded"))
-    return " (cache entry discarded: " + entry["reference"]["cache_discarded"].get<std::string>() + ")";
+std::string progressNote(const CaseResult& entry) {
+  if (entry.incremental) return " (unchanged)";
+  if (entry.reference && entry.reference->cacheDiscarded)
+    return " (cache entry discarded: " + *entry.reference->cacheDiscarded + ")";
   return "";
 }
 
-std::map<std::string, nlohmann::json> casesById(const nlohmann::json& results) {
-  std::map<std::string, nlohmann::json> byId;
-  for (const auto& c : results.value("cases", nlohmann::json::array())) byId[c["id"].get<std::string>()] = c;
+std::map<std::string, CaseResult> casesById(const SuiteResults& results) {
+  std::map<std::string, CaseResult> byId;
+  for (const CaseResult& c : results.cases) byId[c.id] = c;
   return byId;
 }
 
@@ -243,7 +232,7 @@ std::string referenceKey(const SuiteCase& c) {
   return h.hex();
 }
 
-nlohmann::json runSuite(const Suite& suite, const RunOptions& options) {
+SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const fs::path& out = options.output;
   const fs::path cache = options.cache.empty() ? out / "cache" : options.cache;
@@ -266,29 +255,28 @@ nlohmann::json runSuite(const Suite& suite, const RunOptions& options) {
       cases.push_back(&c);
     }
 
-  std::map<std::string, nlohmann::json> previous, baseline;
+  std::map<std::string, CaseResult> previous, baseline;
   if (options.incremental && fs::exists(out / "results.json")) previous = casesById(readResults(out / "results.json"));
-  nlohmann::json baselineInfo;
+  std::optional<BaselineInfo> baselineInfo;
   if (!options.baselineFile.empty()) {
-    const nlohmann::json b = readResults(options.baselineFile);
+    const SuiteResults b = readResults(options.baselineFile);
     baseline = casesById(b);
     // A baseline of another suite would judge every case "new" and so pass it: only on request.
-    const std::string theirs = b.value("suite", nlohmann::json::object()).value("name", "");
+    const std::string& theirs = b.suite.name;
     const bool shared = std::any_of(cases.begin(), cases.end(), [&](const SuiteCase* c) { return baseline.count(c->id) > 0; });
     if (!options.allowNew && (theirs != suite.name || (!cases.empty() && !shared)))
       throw scene::InputError(fmt::format("--baseline {}: {} (pass --allow-new to judge every case as new)",
                                           options.baselineFile.string(),
                                           theirs != suite.name ? fmt::format("results of suite '{}', not '{}'", theirs, suite.name)
                                                                : "has none of this run's cases"));
-    baselineInfo = {{"file", options.baselineFile.string()}, {"suite", theirs},
-                    {"regress", nlohmann::json::array()}};
-    for (const RegressTerm& t : options.regress) baselineInfo["regress"].push_back(t.text);
+    baselineInfo = BaselineInfo{options.baselineFile.string(), theirs, {}};
+    for (const RegressTerm& t : options.regress) baselineInfo->regress.push_back(t.text);
   }
 
   // What each case needs: its key, and whether an earlier result can stand for it.
   References references(cache, out);
   std::vector<std::string> keys, refKeys;
-  std::vector<const nlohmann::json*> reuse;
+  std::vector<const CaseResult*> reuse;
   FileDigests before(out);
   // Every case's key, this shard's or not: results.json records their digest for valo merge.
   std::vector<std::string> allKeys;
@@ -297,53 +285,51 @@ nlohmann::json runSuite(const Suite& suite, const RunOptions& options) {
     keys.push_back(allKeys[c->index]);
     refKeys.push_back(referenceKey(*c));
     const auto p = previous.find(c->id);
-    const bool reusable = p != previous.end() && p->second.value("key", "") == keys.back() &&
-                          p->second.value("status", "") != "error" && !before.mismatch(p->second);
+    const bool reusable = p != previous.end() && p->second.key == keys.back() && p->second.status != CaseStatus::Error &&
+                          !before.mismatch(p->second);
     reuse.push_back(reusable ? &p->second : nullptr);
     if (!reusable) references.expect(refKeys.back());
   }
 
-  nlohmann::json entries = nlohmann::json::array();
+  std::vector<CaseResult> entries;
   std::optional<RealtimeFrame> frame;
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const SuiteCase& c = *cases[i];
     const auto caseStart = std::chrono::steady_clock::now();
-    nlohmann::json entry;
+    CaseResult entry;
     if (reuse[i]) {
       entry = *reuse[i];
-      entry["incremental"] = true;
+      entry.incremental = true;
     } else {
       entry = caseHeader(c, keys[i]);
-      entry["incremental"] = false;
       try {
         if (!frame || frame->id != c.realtimeId) {
           frame.reset();
           frame = renderRealtime(c, suite.frames, out);
         }
         const Reference& ref = references.get(c, refKeys[i]);
-        entry["reference"] = ref.info;
-        entry["realtime"] = frame->info;
+        entry.reference = ref.info;
+        entry.realtime = frame->info;
         runCase(c, ref, *frame, out, entry);
         references.release(refKeys[i]);
+        entry.status = CaseStatus::Pass;  // settled below
       } catch (const std::exception& e) {
-        entry["status"] = "error";
-        entry["error"] = e.what();
+        entry.status = CaseStatus::Error;
+        entry.error = e.what();
       }
-      entry["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - caseStart).count();
+      entry.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - caseStart).count();
     }
-    if (!baselineInfo.is_null() && entry.contains("metrics")) {
+    entry.regressions.reset();
+    entry.baselineStatus.clear();
+    if (baselineInfo && entry.metrics) {
       const auto b = baseline.find(c.id);
-      entry["regressions"] = checkRegressions(options.regress, entry["metrics"],
-                                              b == baseline.end() ? nullptr : &b->second["metrics"]);
-      entry["baseline_status"] = b == baseline.end() ? "new" : b->second.value("status", "");
-    } else {
-      entry.erase("regressions");
-      entry.erase("baseline_status");
+      entry.regressions = checkRegressions(options.regress, *entry.metrics, b == baseline.end() ? nullptr : &b->second);
+      entry.baselineStatus = b == baseline.end() ? "new" : nameOf(kCaseStatusNames, b->second.status);
     }
-    if (entry.value("status", "") != "error") settle(entry);
+    if (entry.status != CaseStatus::Error) settle(entry);
     if (options.progress)
       options.progress(fmt::format("[{:>{}}/{}] {:<5} {}{}", i + 1, std::to_string(cases.size()).size(), cases.size(),
-                                   entry["status"].get<std::string>(), c.id, progressNote(entry)));
+                                   nameOf(kCaseStatusNames, entry.status), c.id, progressNote(entry)));
     entries.push_back(std::move(entry));
   }
   // The digests of what this run wrote, read after the last write (cases share realtime frames
@@ -354,31 +340,28 @@ nlohmann::json runSuite(const Suite& suite, const RunOptions& options) {
     if (!reuse[i])
       for (const std::string& f : caseFiles(entries[i])) written.insert(f);
   for (std::size_t i = 0; i < cases.size(); ++i) {
-    nlohmann::json& entry = entries[i];
-    if (entry.value("status", "") == "error") continue;
-    nlohmann::json digests = reuse[i] ? entry["digests"] : nlohmann::json::object();
+    CaseResult& entry = entries[i];
+    if (entry.status == CaseStatus::Error) continue;
+    if (!reuse[i]) entry.digests.clear();
     for (const std::string& f : caseFiles(entry))
-      if (!reuse[i] || written.count(f)) digests[f] = after.of(f);
-    entry["digests"] = digests;
+      if (!reuse[i] || written.count(f)) entry.digests[f] = after.of(f);
   }
 
   // What every shard of this suite must agree on to be merged: the content of each scene and the
   // key of every case, this shard's or not (a shard run after a scene file changed differs).
-  nlohmann::json scenes = nlohmann::json::object();
-  for (const auto& s : suite.scenes) scenes[s->name] = s->contentHash;
+  SuiteResults results;
+  results.suite = {suite.name, suite.file.string(), suite.contentHash, suite.cases.size(), suite.frames, {}, ""};
+  for (const auto& s : suite.scenes) results.suite.scenes[s->name] = s->contentHash;
   ContentHash caseKeys;
   for (const std::string& key : allKeys) caseKeys.add(key);
-  nlohmann::json results = {
-      {"schema", kResultsSchema},
-      {"suite", {{"name", suite.name}, {"file", suite.file.string()}, {"hash", suite.contentHash}, {"cases", suite.cases.size()},
-                 {"frames", suite.frames}, {"scenes", scenes}, {"case_keys", caseKeys.hex()}}},
-      {"valo", {{"version", VALO_VERSION}, {"code", kCode}, {"reference_code", kReferenceCode}}},
-      {"shards", nlohmann::json::array({{{"index", options.shard}, {"count", options.shards}}})},
-      {"cache", cache.string()},
-      {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()},
-      {"baseline", baselineInfo},
-      {"cases", entries}};
-  results["summary"] = summarize(results["cases"]);
+  results.suite.caseKeys = caseKeys.hex();
+  results.valo = {VALO_VERSION, kCode, kReferenceCode};
+  results.shards = {{options.shard, options.shards}};
+  results.cache = cache.string();
+  results.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  results.baseline = baselineInfo;
+  results.cases = std::move(entries);
+  results.summary = summarize(results.cases);
   return results;
 }
 

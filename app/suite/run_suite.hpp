@@ -2,17 +2,16 @@
 // Running a suite (docs/suite.md): for each case of this shard, the realtime frame is rendered
 // (once per realtime configuration), the reference taken from this run, the on-disk cache or a
 // fresh ray-cast, the two compared, gated and checked against a baseline; images, maps and the
-// metrics of each case are written under the output folder. Returns results.json's content
-// (schema valo.results/1); results.hpp writes it and the reports.
+// metrics of each case are written under the output folder. Returns the results
+// (suite_results.hpp); results.hpp writes them and the reports.
 #include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "app/suite/baseline.hpp"
 #include "app/suite/suite_file.hpp"
+#include "app/suite/suite_results.hpp"
 
 namespace valo::suite {
 
@@ -29,7 +28,7 @@ struct RunOptions {
   std::function<void(const std::string&)> progress;  // one line per case; may be empty
 };
 
-nlohmann::json runSuite(const Suite& suite, const RunOptions& options);
+SuiteResults runSuite(const Suite& suite, const RunOptions& options);
 
 // The content address of a case's reference: scene content, camera size, lighting model,
 // surface (and the tessellation for the technique surfaces) and the reference code.

@@ -4,10 +4,10 @@
 // case with its headline numbers.
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include "app/suite/suite_results.hpp"
 
 namespace valo::suite {
 
-std::string summaryMarkdown(const nlohmann::json& results);
+std::string summaryMarkdown(const SuiteResults& results);
 
 }  // namespace valo::suite

@@ -39,6 +39,17 @@ std::string write(const std::string& name, const std::string& text) {
   return (kDir / name).string();
 }
 
+// A valo.results/1 document of suite `name` with no shard's work in it but `cases`.
+std::string results(const std::string& name, const std::string& cases) {
+  return R"({"schema": "valo.results/1",
+  "suite": {"name": ")" + name + R"(", "file": "s.json", "hash": "0", "cases": 0, "frames": 1, "scenes": {}, "case_keys": "0"},
+  "valo": {"version": "0", "code": "0", "reference_code": "0"}, "shards": [{"index": 1, "count": 1}],
+  "cache": "cache", "seconds": 0, "baseline": null,
+  "cases": )" + cases + R"(,
+  "summary": {"cases": 0, "passed": 0, "failed": 0, "errors": 0, "unchanged": 0,
+              "references": {"rendered": 0, "cache": 0, "run": 0, "cache_discarded": 0}}})";
+}
+
 // The thesis sphere with one change, as a scene file in kDir.
 std::string sphereWith(const std::string& name, const std::function<void(nlohmann::json&)>& change) {
   std::ifstream in(kSphere);
@@ -274,11 +285,18 @@ const Case kCases[] = {
      {"gate term 'max<1e-400': '1e-400' is outside double's range"}},
     {"baseline of another suite",
      [] {
-       const std::string baseline = write("other.json", R"({"schema": "valo.results/1", "suite": {"name": "other"}, "cases": []})");
+       const std::string baseline = write("other.json", results("other", "[]"));
        return "suite " + write("mine.json", "{\"name\": \"mine\", \"scenes\": [{\"scene\": \"" + kSphere + "\"}]}") + " -o " +
               (kDir / "out").string() + " --baseline " + baseline;
      },
      {"--baseline ", "other.json: results of suite 'other', not 'mine' (pass --allow-new"}},
+    {"merge of a results.json whose case has a damaged member",
+     [] {
+       fs::create_directories(kDir / "damaged");
+       write("damaged/results.json", results("s", "[\n{\"index\": 0, \"id\": 7}]"));
+       return "merge " + (kDir / "damaged").string() + " -o " + (kDir / "out").string();
+     },
+     {"results.json:6: cases[0].id: must be a string (got number)"}},
     {"directory given as a scene", [] { return "scene-info " + kDir.string(); }, {": is a directory, not a file"}},
     {"directory given as a mesh",
      [] {

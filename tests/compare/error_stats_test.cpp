@@ -11,6 +11,7 @@
 
 #include "compare/compare.hpp"
 #include "compare/error_stats.hpp"
+#include "tests/compare/metrics_json.hpp"
 
 namespace valo::compare {
 namespace {
@@ -259,10 +260,9 @@ TEST(ErrorStats, NonFiniteCoverageIsANonFinitePixelThatNoGatePasses) {
       const ImagePair p(pair.ref, pair.test);
       EXPECT_FALSE(p.finite());
       const Comparison c = compareImages(p, {});
-      EXPECT_EQ(c.pixels[int(Mask::Interior)], p.pixels()) << bad << (inTest ? " in test" : " in reference");
-      EXPECT_EQ(c.nonfinitePixels[int(Mask::Interior)], 1u) << bad;
-      const nlohmann::json j = toJson(c, pair.ref, pair.test, p);
-      const auto gate = evaluateGate(parseGate("interior.max<1e-6"), j["metrics"]);
+      EXPECT_EQ(c.metrics[int(Mask::Interior)].pixels, p.pixels()) << bad << (inTest ? " in test" : " in reference");
+      EXPECT_EQ(c.metrics[int(Mask::Interior)].nonfinitePixels, 1u) << bad;
+      const auto gate = evaluateGate(parseGate("interior.max<1e-6"), throughJson(c.metrics));
       EXPECT_FALSE(gate[0].pass) << bad << ": " << gate[0].reason;
     }
 }

@@ -7,6 +7,7 @@
 #include "compare/compare.hpp"
 #include "compare/flip.hpp"
 #include "scene/error.hpp"
+#include "tests/compare/metrics_json.hpp"
 
 namespace valo::compare {
 namespace {
@@ -34,9 +35,9 @@ TEST_P(FlipReferenceValues, MeanAndMaxMatchTheReferenceImplementation) {
   CompareOptions options;
   options.flipOptions.exposures = e.exposures;
   const Comparison c = compareImages(pair, options);
-  EXPECT_EQ(c.flip.hdr, hdr);
-  EXPECT_NEAR(c.flipStats[int(Mask::All)].mean, e.mean, 1e-3) << e.pair;
-  EXPECT_NEAR(c.flipStats[int(Mask::All)].max, e.max, 1e-2) << e.pair;
+  EXPECT_EQ(c.flip->hdr, hdr);
+  EXPECT_NEAR(c.metrics[int(Mask::All)].flip->mean, e.mean, 1e-3) << e.pair;
+  EXPECT_NEAR(c.metrics[int(Mask::All)].flip->max, e.max, 1e-2) << e.pair;
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedFlipPairs, FlipReferenceValues,
@@ -77,12 +78,11 @@ TEST(Flip, MostlyBlackHdrPairIsStillEvaluated) {
   const ComparedImage test{objectOnBlack(256, 256, 2.0f, 0.3f), Encoding::Linear, "test"};
   const ImagePair pair(ref, test);
   const Comparison c = compareImages(pair, {});
-  EXPECT_TRUE(c.flip.hdr);
-  EXPECT_NE(c.flip.exposureSource.find("covered"), std::string::npos) << c.flip.exposureSource;
-  EXPECT_GT(c.flipStats[int(Mask::All)].mean, 1e-3);
-  EXPECT_GT(c.flipStats[int(Mask::Interior)].mean, 0.01);
-  const nlohmann::json j = toJson(c, ref, test, pair);
-  const auto gate = evaluateGate(parseGate("flip.mean<1e-6"), j["metrics"]);
+  EXPECT_TRUE(c.flip->hdr);
+  EXPECT_NE(c.flip->exposureSource.find("covered"), std::string::npos) << c.flip->exposureSource;
+  EXPECT_GT(c.metrics[int(Mask::All)].flip->mean, 1e-3);
+  EXPECT_GT(c.metrics[int(Mask::Interior)].flip->mean, 0.01);
+  const auto gate = evaluateGate(parseGate("flip.mean<1e-6"), throughJson(c.metrics));
   ASSERT_EQ(gate.size(), 1u);
   EXPECT_FALSE(gate[0].pass) << gate[0].reason;
 
@@ -150,9 +150,8 @@ TEST(Flip, AVeryBrightTestImageIsAsWrongAsAMerelyBrightOne) {
     const ComparedImage test = scaled(ref, factor);
     const ImagePair pair(ref, test);
     const Comparison c = compareImages(pair, {});
-    EXPECT_GT(c.flipStats[int(Mask::Interior)].mean, 0.3) << "x" << factor;
-    const nlohmann::json j = toJson(c, ref, test, pair);
-    const auto gate = evaluateGate(parseGate("interior.flip.mean<0.05"), j["metrics"]);
+    EXPECT_GT(c.metrics[int(Mask::Interior)].flip->mean, 0.3) << "x" << factor;
+    const auto gate = evaluateGate(parseGate("interior.flip.mean<0.05"), throughJson(c.metrics));
     EXPECT_FALSE(gate[0].pass) << "x" << factor << ": " << gate[0].reason;
   }
   // And the other way round: a reference that bright against a normal test.

@@ -7,27 +7,33 @@
 namespace valo::compare {
 namespace {
 
-nlohmann::json metrics(double rmse, double max, std::size_t nonfinite = 0) {
-  return {{"all",
-           {{"nonfinite_pixels", nonfinite},
-            {"rgb", {{"rmse", rmse}, {"max", jsonNumber(max)}, {"over", {{"0.01", {{"count", 3}, {"fraction", 0.25}}}}}}},
-            {"y", {{"rmse", rmse / 2}}},
-            {"flip", {{"mean", 0.04}, {"max", 0.5}}},
-            {"ssim", 0.97}}},
-          {"interior", {{"nonfinite_pixels", 0}, {"rgb", {{"max", 1e-4}, {"rmse", 1e-6}}}}}};
+Metrics metrics(double rmse, double max, std::size_t nonfinite = 0) {
+  Metrics m;
+  MaskMetrics& all = m[int(Mask::All)];
+  all.nonfinitePixels = nonfinite;
+  all.channels[kPooled].rmse = rmse;
+  all.channels[kPooled].max = max;
+  all.channels[kPooled].over = {{0.01, 3, 0.25}};
+  all.channels[int(Channel::Y)].rmse = rmse / 2;
+  all.flip = FlipStats{0.04, 0.5};
+  all.ssim.mean = 0.97;
+  m[int(Mask::Interior)].channels[kPooled].max = 1e-4;
+  m[int(Mask::Interior)].channels[kPooled].rmse = 1e-6;
+  return m;
 }
 
 TEST(Gate, ParsesTheIssuesExample) {
   const auto terms = parseGate("interior.max<2e-4,interior.rmse<1e-5,flip.mean<0.05,over(0.01).fraction<0.001");
   ASSERT_EQ(terms.size(), 4u);
-  EXPECT_EQ(terms[0].mask, "interior");
-  EXPECT_EQ(terms[0].channel, "rgb");
-  EXPECT_EQ(terms[0].metric, "max");
+  EXPECT_EQ(terms[0].mask, Mask::Interior);
+  EXPECT_EQ(terms[0].channel, kPooled);
+  EXPECT_EQ(terms[0].metric, GateMetric::Max);
   EXPECT_EQ(terms[0].bound, 2e-4);
-  EXPECT_EQ(terms[2].mask, "all");
-  EXPECT_EQ(terms[2].metric, "flip");
-  EXPECT_EQ(terms[2].statistic, "mean");
-  EXPECT_EQ(terms[3].metric, "over");
+  EXPECT_EQ(terms[2].mask, Mask::All);
+  EXPECT_EQ(terms[2].metric, GateMetric::Flip);
+  EXPECT_EQ(terms[2].statistic, GateStatistic::Mean);
+  EXPECT_EQ(terms[3].metric, GateMetric::Over);
+  EXPECT_EQ(terms[3].statistic, GateStatistic::Fraction);
   EXPECT_EQ(terms[3].overThreshold, 0.01);
   EXPECT_EQ(overThresholds(terms), std::vector<double>{0.01});
 }
@@ -45,6 +51,17 @@ TEST(Gate, EvaluatesEveryTermAndNamesTheFailingOnes) {
   EXPECT_EQ(*results[3].value, 0.25);
   EXPECT_FALSE(results[4].pass);
   EXPECT_TRUE(results[5].pass);
+}
+
+TEST(Gate, AValueTheMetricsLackFailsAndSaysSo) {
+  // over(0.02) was not computed, and the interior has no FLIP statistics.
+  for (const char* term : {"over(0.02).count<10", "interior.flip.mean<1"}) {
+    const auto r = evaluateGate(parseGate(term), metrics(0.1, 0.2));
+    EXPECT_FALSE(r[0].pass) << term;
+    EXPECT_FALSE(r[0].value.has_value()) << term;
+    EXPECT_EQ(r[0].reason, "no such value in the comparison") << term;
+  }
+  EXPECT_EQ(*evaluateGate(parseGate("over(0.01).count<10"), metrics(0.1, 0.2))[0].value, 3.0);
 }
 
 TEST(Gate, NaNNeverPasses) {

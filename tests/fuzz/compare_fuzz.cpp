@@ -11,6 +11,7 @@
 #include "compare/compare.hpp"
 #include "compare/gate.hpp"
 #include "scene/error.hpp"
+#include "tests/compare/metrics_json.hpp"
 
 namespace {
 
@@ -41,13 +42,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       bool finite = true;
       for (int i = 0; i < 2; ++i)
         for (int ch = 0; ch < 3; ++ch) finite = finite && std::isfinite(pair.plane(i == 1, valo::compare::Channel(ch))[p]);
-      const float e = c.flip.error[p];
+      const float e = c.flip->error[p];
       if (finite && !(e >= 0.0f && e <= 1.0f)) std::abort();  // FLIP outside [0, 1] on finite input
     }
-    const nlohmann::json j = valo::compare::toJson(c, ref, test, pair);
-    for (const char* mask : {"all", "interior", "silhouette", "background"}) {
-      if (j["metrics"][mask]["nonfinite_pixels"].get<std::size_t>() == 0) continue;
-      const auto results = valo::compare::evaluateGate(valo::compare::parseGate(std::string(mask) + ".max<1e38"), j["metrics"]);
+    // The gate reads the metrics as a results file holds them.
+    const valo::compare::Metrics metrics = valo::compare::throughJson(c.metrics);
+    for (valo::compare::Mask mask : valo::compare::kMasks) {
+      if (metrics[int(mask)].nonfinitePixels == 0) continue;
+      const auto results =
+          valo::compare::evaluateGate(valo::compare::parseGate(std::string(maskName(mask)) + ".max<1e38"), metrics);
       if (results[0].pass) std::abort();  // a non-finite pixel passed a gate
     }
   } catch (const valo::scene::InputError&) {

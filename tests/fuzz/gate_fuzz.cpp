@@ -1,5 +1,6 @@
 // libFuzzer target: gate expressions (compare/gate.hpp), parsed and evaluated against a metrics
-// document that holds numbers, NaN and a missing mask.
+// set that holds numbers, NaN, Inf and values that were not computed.
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -7,14 +8,22 @@
 #include "scene/error.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const nlohmann::json metrics = nlohmann::json::parse(R"({
-    "all": {"pixels": 10, "nonfinite_pixels": 0, "ssim": 0.99, "flip": {"mean": 0.01, "max": 0.2},
-            "rgb": {"mae": 0.1, "rmse": 0.2, "max": 1, "p99": 0.5, "over": {"0.01": {"count": 3, "fraction": 0.3}}}},
-    "interior": {"pixels": 5, "nonfinite_pixels": 1, "ssim": "nan", "rgb": {"rmse": "nan", "max": "inf"}}})");
+  using namespace valo::compare;
+  static const Metrics metrics = [] {
+    Metrics m;
+    MaskMetrics& all = m[int(Mask::All)];
+    all.pixels = 10, all.ssim.mean = 0.99, all.flip = FlipStats{0.01, 0.2};
+    all.channels[kPooled].mae = 0.1, all.channels[kPooled].rmse = 0.2, all.channels[kPooled].max = 1;
+    all.channels[kPooled].over = {{0.01, 3, 0.3}};
+    MaskMetrics& interior = m[int(Mask::Interior)];
+    interior.pixels = 5, interior.nonfinitePixels = 1, interior.ssim.mean = std::nan("");
+    interior.channels[kPooled].rmse = std::nan(""), interior.channels[kPooled].max = INFINITY;
+    return m;
+  }();
   try {
-    const auto terms = valo::compare::parseGate(std::string(reinterpret_cast<const char*>(data), size));
-    valo::compare::evaluateGate(terms, metrics);
-    valo::compare::overThresholds(terms);
+    const auto terms = parseGate(std::string(reinterpret_cast<const char*>(data), size));
+    evaluateGate(terms, metrics);
+    overThresholds(terms);
   } catch (const valo::scene::InputError&) {
   }
   return 0;

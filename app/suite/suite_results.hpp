@@ -1,0 +1,137 @@
+#pragma once
+// A suite's results (schema valo.results/1, docs/suite.md and docs/results.schema.json) as typed
+// values, with the one serializer and the one reader of their JSON. Everything that makes,
+// merges, gates or reports results works on these types: a misspelt member is a compile error,
+// and a damaged file is an error naming its line and member.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "compare/gate.hpp"
+#include "compare/metrics.hpp"
+#include "scene/enum_names.hpp"
+
+namespace valo::suite {
+
+inline constexpr const char* kResultsSchema = "valo.results/1";
+
+enum class CaseStatus : std::uint8_t { Pass, Fail, Error };
+inline constexpr scene::EnumNames<CaseStatus, 3> kCaseStatusNames{
+    {{CaseStatus::Pass, "pass"}, {CaseStatus::Fail, "fail"}, {CaseStatus::Error, "error"}}};
+
+// Where a case's reference came from.
+enum class ReferenceSource : std::uint8_t { Rendered, Cache, Run };
+inline constexpr scene::EnumNames<ReferenceSource, 3> kReferenceSourceNames{
+    {{ReferenceSource::Rendered, "rendered"}, {ReferenceSource::Cache, "cache"}, {ReferenceSource::Run, "run"}}};
+
+struct ReferenceRecord {
+  std::string key, name;
+  ReferenceSource source = ReferenceSource::Rendered;
+  std::string surface;
+  double ms = 0;
+  std::uint64_t leaks = 0;
+  std::string exr, png;  // relative to the output folder
+  std::optional<std::string> cacheDiscarded;  // why a cache entry was not trusted
+};
+
+struct RealtimeRecord {
+  std::string id;
+  double ms = 0;  // median frame time
+  std::map<std::string, double> stagesMs;
+  int frames = 0;
+  std::uint64_t triangles = 0, drawn = 0;
+  std::string exr, png;
+};
+
+// The maps and metrics a compared case wrote, relative to the output folder.
+struct CaseOutputs {
+  std::string heatmap, signedMap, strip, metrics;
+};
+
+// One --regress term checked against the baseline's value of the same case.
+struct RegressionResult {
+  std::string term;
+  std::optional<double> value, baseline;  // nullopt: missing (baseline: also for a new case)
+  std::optional<double> change;           // relative change, when defined
+  bool pass = false;
+  std::string reason;
+};
+
+struct CaseResult {
+  // What was run (suite_file.hpp's SuiteCase).
+  std::size_t index = 0;
+  std::string id, key, scene, sceneFile, technique, lighting, backend, interpolation;
+  int tessellation = 0, width = 0, height = 0;
+  std::string against, surface, gate;
+  // How it went.
+  bool incremental = false;  // kept from the previous run's results (--incremental)
+  CaseStatus status = CaseStatus::Error;
+  std::string error;  // status Error: what was thrown
+  double seconds = 0;
+  std::optional<ReferenceRecord> reference;
+  std::optional<RealtimeRecord> realtime;
+  // The comparison: present when the case was compared.
+  std::optional<CaseOutputs> files;
+  std::string coverage;
+  std::optional<compare::Metrics> metrics;
+  std::optional<compare::FlipSettings> flip;
+  std::optional<compare::ErrorHistogram> histogram;  // of the interior
+  std::vector<compare::GateResult> gates;
+  // Against a baseline: the regressions checked and the case's status there ("new" when absent).
+  std::optional<std::vector<RegressionResult>> regressions;
+  std::string baselineStatus;
+  std::vector<std::string> failures;           // status Fail: each failed gate and regression
+  std::map<std::string, std::string> digests;  // file → XXH3-128 (results.hpp, FileDigests)
+};
+
+struct SuiteInfo {
+  std::string name, file, hash;
+  std::size_t cases = 0;  // in the whole suite, every shard's
+  int frames = 1;
+  std::map<std::string, std::string> scenes;  // name → content hash
+  std::string caseKeys;                       // digest of every case's key
+};
+
+struct BuildInfo {
+  std::string version, code, referenceCode;
+};
+
+struct Shard {
+  int index = 1, count = 1;
+};
+
+struct BaselineInfo {
+  std::string file, suite;
+  std::vector<std::string> regress;
+};
+
+struct Summary {
+  std::size_t cases = 0, passed = 0, failed = 0, errors = 0, unchanged = 0;
+  struct {
+    std::size_t rendered = 0, cache = 0, run = 0, cacheDiscarded = 0;
+  } references;
+};
+
+struct SuiteResults {
+  SuiteInfo suite;
+  BuildInfo valo;
+  std::vector<Shard> shards;
+  std::string cache;
+  double seconds = 0;
+  std::optional<BaselineInfo> baseline;
+  std::vector<CaseResult> cases;
+  Summary summary;
+};
+
+nlohmann::json toJson(const SuiteResults& results);
+
+// Throws scene::InputError naming the file, line and member when `file` cannot be read, is not
+// JSON, is not a valo.results/1 document or lacks what valo reads back.
+SuiteResults readResults(const std::filesystem::path& file);
+
+}  // namespace valo::suite
