@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "app/cli.hpp"
+#include "app/realtime_backend.hpp"
 #include "app/frame_options.hpp"
 #include "app/studies/time_error_sweep.hpp"
 #include "scene/error.hpp"
@@ -33,15 +34,12 @@ Command addBench(CLI::App& app, const GlobalOptions& globals) {
     std::string scene, output, size;
     int frames = 5;
     std::vector<int> tessellations = {8, 16, 32, 64, 128, 256, 512, 1024};
-    std::vector<std::string> techniques = {"flat", "gouraud", "phong"}, lighting = {"phong", "blinn-phong"}, backends;
+    std::vector<std::string> techniques = scene::allNames(realtime::kTechniqueNames);
+    std::vector<std::string> lighting = scene::allNames(scene::kLightingModelNames), backends;
     std::vector<double> targets = {3e-2, 1e-2, 3e-3, 1e-3};
   };
   auto o = std::make_shared<Options>();
-#ifdef VALO_HAS_GL
-  o->backends = {"soft", "gl"};
-#else
-  o->backends = {"soft"};
-#endif
+  o->backends = builtBackends();
   CLI::App* sub = app.add_subcommand("bench", "Time against error over tessellation, technique, lighting model and backend");
   sub->add_option("scene", o->scene, "Scene file")->required();
   sub->add_option("-o,--output", o->output, "Output folder")->required();
@@ -49,10 +47,10 @@ Command addBench(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--tessellations", o->tessellations, "Segments for analytic shapes")
       ->check(CLI::Range(3, 1 << 16))->delimiter(',')->capture_default_str();
   sub->add_option("--techniques", o->techniques, "flat,gouraud,phong")
-      ->check(CLI::IsMember({"flat", "gouraud", "phong"}))->delimiter(',')->capture_default_str();
+      ->check(oneOf(realtime::kTechniqueNames))->delimiter(',')->capture_default_str();
   sub->add_option("--lighting", o->lighting, "phong,blinn-phong")
-      ->check(CLI::IsMember({"phong", "blinn-phong"}))->delimiter(',')->capture_default_str();
-  sub->add_option("--backends", o->backends, "soft,gl")->check(CLI::IsMember({"soft", "gl"}))->delimiter(',')->capture_default_str();
+      ->check(oneOf(scene::kLightingModelNames))->delimiter(',')->capture_default_str();
+  sub->add_option("--backends", o->backends, "soft,gl")->check(oneOf(kBackendNames))->delimiter(',')->capture_default_str();
   sub->add_option("--size", o->size, "Image size WxH (default: the camera's)");
   sub->add_option("--targets", o->targets, "Interior RMSE targets for the cheapest-configuration answers")
       ->check(positiveValidator())->delimiter(',')->capture_default_str();
@@ -65,12 +63,9 @@ Command addBench(CLI::App& app, const GlobalOptions& globals) {
             studies::SweepOptions options;
             options.tessellations = o->tessellations;
             options.techniques.clear();
-            for (const std::string& t : o->techniques)
-              options.techniques.push_back(t == "flat" ? realtime::Shading::Flat : t == "gouraud" ? realtime::Shading::Gouraud
-                                                                                                   : realtime::Shading::Phong);
+            for (const std::string& t : o->techniques) options.techniques.push_back(named(realtime::kTechniqueNames, t));
             options.lighting.clear();
-            for (const std::string& l : o->lighting)
-              options.lighting.push_back(l == "phong" ? scene::LightingModel::Phong : scene::LightingModel::BlinnPhong);
+            for (const std::string& l : o->lighting) options.lighting.push_back(named(scene::kLightingModelNames, l));
             options.backends = o->backends;
             options.frames = o->frames;
             options.width = size.width, options.height = size.height;

@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/suite/run_suite.hpp"
+#include "scene/enum_names.hpp"
 
 namespace valo::app {
 
@@ -50,6 +51,17 @@ int run(int argc, char** argv);
 CLI::Validator countValidator();
 CLI::Validator positiveValidator();
 CLI::Validator nonNegativeValidator();
+
+// An option that takes one of an enum's names (scene/enum_names.hpp): the check that lists them,
+// and the value of a name the check let through.
+template <class E, std::size_t N>
+CLI::IsMember oneOf(const scene::EnumNames<E, N>& names) {
+  return CLI::IsMember(scene::allNames(names));
+}
+template <class E, std::size_t N>
+E named(const scene::EnumNames<E, N>& names, const std::string& name) {
+  return scene::valueOf(names, name).value();
+}
 
 // --data DIR, else ./data when it has scenes, else the source tree's data/.
 std::filesystem::path defaultDataDir(const std::string& option);

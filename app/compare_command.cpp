@@ -14,6 +14,7 @@
 #include "compare/heatmap.hpp"
 #include "scene/atomic_file.hpp"
 #include "scene/error.hpp"
+#include "scene/image_draw.hpp"
 #include "scene/image_io.hpp"
 
 namespace valo::app {
@@ -52,10 +53,10 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--json", o->json, "Write every metric of every mask as JSON (schema valo.compare/1)");
   sub->add_option("--gate", o->gate, "Pass/fail terms, e.g. interior.max<2e-4,flip.mean<0.05 (exit 1 on failure)");
   sub->add_option("--mask", o->mask, "The mask the summary and maps show")
-      ->check(CLI::IsMember(scene::allNames(compare::kMaskNames)))
+      ->check(oneOf(compare::kMaskNames))
       ->capture_default_str();
   sub->add_option("--flip", o->flipMode, "FLIP variant: auto (LDR for display images, else HDR), ldr or hdr")
-      ->check(CLI::IsMember({"auto", "ldr", "hdr"}))
+      ->check(oneOf(compare::kFlipModeNames))
       ->capture_default_str();
   sub->add_option("--flip-exposures", o->flipExposures, "HDR-FLIP exposure range START:STOP in stops (default automatic)");
   sub->add_option("--ppd", o->ppd, "FLIP's pixels per degree")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
@@ -63,9 +64,9 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
       ->check(nonNegativeValidator())
       ->capture_default_str();
   sub->add_option("--colormap", o->colormap, "Heatmap colormap")
-      ->check(CLI::IsMember({"magma", "viridis", "inferno"}))
+      ->check(CLI::IsMember(scene::kColormapNames))
       ->capture_default_str();
-  sub->add_option("--scale", o->scale, "Heatmap scale")->check(CLI::IsMember({"linear", "log"}))->capture_default_str();
+  sub->add_option("--scale", o->scale, "Heatmap scale")->check(oneOf(compare::kHeatScaleNames))->capture_default_str();
   sub->add_option("--heatmap-max", o->heatmapMax, "Top of the heatmap scale (default: the largest error)")
       ->check(positiveValidator());
   return {sub, [o, sub, &globals] {
@@ -76,9 +77,7 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
             options.thresholds = o->thresholds;
             for (double t : compare::overThresholds(gate)) options.thresholds.push_back(t);
             options.flipOptions.pixelsPerDegree = o->ppd;
-            options.flipOptions.mode = o->flipMode == "ldr"   ? compare::FlipMode::Ldr
-                                       : o->flipMode == "hdr" ? compare::FlipMode::Hdr
-                                                              : compare::FlipMode::Auto;
+            options.flipOptions.mode = named(compare::kFlipModeNames, o->flipMode);
             if (!o->flipExposures.empty()) options.flipOptions.exposures = parseExposures(o->flipExposures);
 
             checkOutputs({{"ref", o->ref}, {"test", o->test}},
@@ -100,7 +99,7 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
             scene::Image::Pixels().swap(test.image.pixels());
             compare::HeatmapOptions heat;
             heat.colormap = o->colormap;
-            heat.scale = o->scale == "log" ? compare::HeatScale::Log : compare::HeatScale::Linear;
+            heat.scale = named(compare::kHeatScaleNames, o->scale);
             heat.max = o->heatmapMax;
             // The maps need only the pair: they are drawn and written while the metrics run
             // (a PNG's zlib stream is encoded on one thread; the metrics take the other cores).

@@ -58,16 +58,13 @@ struct VisibilityOverride {
 
   void addTo(CLI::App* sub) {
     sub->add_option("--cull", cull, "back | front | none: the faces every object culls (overrides the scene)")
-        ->check(CLI::IsMember({"back", "front", "none"}));
+        ->check(CLI::IsMember(scene::allNames(scene::kCullModeNames)));
     sub->add_flag_function(
         "--two-sided,!--one-sided", [this](std::int64_t n) { twoSided = n > 0; },
         "Light visible back faces with the normal flipped (--one-sided: as it is); overrides the scene");
   }
   void apply(scene::Scene& s) const {
-    std::optional<scene::CullMode> mode;
-    if (!cull.empty())
-      mode = cull == "back" ? scene::CullMode::Back : cull == "front" ? scene::CullMode::Front : scene::CullMode::None;
-    scene::overrideVisibility(s, mode, twoSided);
+    scene::overrideVisibility(s, cull.empty() ? std::nullopt : scene::valueOf(scene::kCullModeNames, cull), twoSided);
   }
 };
 

@@ -1,18 +1,14 @@
 // valo raster SCENE -o out.exr --shading flat|gouraud|phong|unlit|wireframe [--backend soft|gl]
 //             [--lighting phong|blinn-phong] [--tessellation N] [--interpolation perspective|screen]
 //             [--size WxH] [--aov] [--png F] [--explain] [--repeat N --stats F] [--threads N]
-#include <functional>
-#include <memory>
 
 #include <fmt/format.h>
 
 #include "app/cli.hpp"
 #include "app/frame_options.hpp"
 #include "app/output_paths.hpp"
+#include "app/realtime_backend.hpp"
 #include "realtime/rasterizer.hpp"
-#ifdef VALO_HAS_GL
-#include "realtime/gl/gl_rasterizer.hpp"
-#endif
 #include "scene/image_io.hpp"
 #include "scene/scene_file.hpp"
 
@@ -30,14 +26,14 @@ Command addRaster(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("scene", o->scene, "Scene file")->required();
   sub->add_option("-o,--output", o->output, "Output EXR")->required();
   sub->add_option("--shading", o->shading, "flat | gouraud | phong | unlit | wireframe")
-      ->check(CLI::IsMember({"flat", "gouraud", "phong", "unlit", "wireframe"}))
+      ->check(oneOf(realtime::kShadingNames))
       ->required();
-  sub->add_option("--backend", o->backend, "soft | gl")->check(CLI::IsMember({"soft", "gl"}))->capture_default_str();
+  sub->add_option("--backend", o->backend, "soft | gl")->check(oneOf(kBackendNames))->capture_default_str();
   sub->add_option("--lighting", o->lighting, "phong | blinn-phong (overrides the scene)")
-      ->check(CLI::IsMember({"phong", "blinn-phong"}));
+      ->check(oneOf(scene::kLightingModelNames));
   sub->add_option("--tessellation", o->tessellation, "Segments around each analytic shape")->check(CLI::Range(3, 1 << 16));
   sub->add_option("--interpolation", o->interpolation, "perspective | screen")
-      ->check(CLI::IsMember({"perspective", "screen"}))
+      ->check(oneOf(realtime::kInterpolationNames))
       ->capture_default_str();
   sub->add_option("--size", o->size, "Image size WxH (the field of view is kept)");
   sub->add_flag("--aov", o->aov, "Also write Z, N.X N.Y N.Z, id and the ambient/diffuse/specular terms");
@@ -48,10 +44,6 @@ Command addRaster(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--threads", o->threads, "Worker threads (default: every core)")->check(CLI::Range(1, 1024));
   o->visibility.addTo(sub);
   return {sub, [o, &globals] {
-#ifndef VALO_HAS_GL
-            if (o->backend == "gl")
-              throw scene::InputError("--backend gl: this valo was built without the OpenGL backend (install libepoxy-dev and rebuild)");
-#endif
             scene::Scene s = scene::loadScene(o->scene, scene::DataPath::fromEnvironment(globals.dataPath));
             checkOutputs(sceneInputs(o->scene, s),
                          {{"-o", o->output, ".exr"}, {"--png", o->png, ".png"}, {"--stats", o->stats, ".json"}});
@@ -62,33 +54,16 @@ Command addRaster(CLI::App& app, const GlobalOptions& globals) {
             checkTriangles(s, o->tessellation, true, globals.maxTriangles,
                            o->tessellation ? fmt::format("--tessellation {}", o->tessellation) : o->scene);
             realtime::RasterOptions options;
-            const std::string& sh = o->shading;
-            options.shading = sh == "flat" ? realtime::Shading::Flat : sh == "gouraud" ? realtime::Shading::Gouraud
-                              : sh == "phong"                       ? realtime::Shading::Phong
-                              : sh == "unlit"                       ? realtime::Shading::Unlit
-                                                                    : realtime::Shading::Wireframe;
-            if (!o->lighting.empty())
-              options.lighting = o->lighting == "phong" ? scene::LightingModel::Phong : scene::LightingModel::BlinnPhong;
-            options.interpolation = o->interpolation == "screen" ? realtime::Interpolation::Screen : realtime::Interpolation::Perspective;
+            options.shading = named(realtime::kShadingNames, o->shading);
+            if (!o->lighting.empty()) options.lighting = named(scene::kLightingModelNames, o->lighting);
+            options.interpolation = named(realtime::kInterpolationNames, o->interpolation);
             options.segments = o->tessellation;
             options.width = size.width, options.height = size.height;
             options.aov = o->aov;
             options.threads = o->threads;
 
             // One frame of the chosen backend; the software one reuses the previous image's memory.
-            std::function<realtime::RasterResult(scene::Image)> renderFrame;
-            std::unique_ptr<realtime::Rasterizer> soft;
-#ifdef VALO_HAS_GL
-            std::unique_ptr<realtime::gl::GlRasterizer> gl;
-            if (o->backend == "gl") {
-              gl = std::make_unique<realtime::gl::GlRasterizer>(s, options);
-              renderFrame = [&](scene::Image) { return gl->render(); };
-            }
-#endif
-            if (!renderFrame) {
-              soft = std::make_unique<realtime::Rasterizer>(s, options);
-              renderFrame = [&](scene::Image reuse) { return soft->render(std::move(reuse)); };
-            }
+            const FrameRenderer renderFrame = makeRenderer(s, options, o->backend);
             StageTimes times;
             realtime::RasterResult result;
             for (int i = 0; i < o->repeat; ++i) {

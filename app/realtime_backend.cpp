@@ -1,7 +1,12 @@
 #include "app/realtime_backend.hpp"
 
 #include <memory>
-#include <stdexcept>
+#include <optional>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "scene/error.hpp"
 
 #ifdef VALO_HAS_GL
 #include "realtime/gl/gl_rasterizer.hpp"
@@ -9,14 +14,28 @@
 
 namespace valo::app {
 
-FrameRenderer makeRenderer(const scene::Scene& scene, const realtime::RasterOptions& options, const std::string& backend) {
+std::vector<std::string> builtBackends() {
 #ifdef VALO_HAS_GL
-  if (backend == "gl") {
-    auto gl = std::make_shared<realtime::gl::GlRasterizer>(scene, options);
-    return [gl](scene::Image) { return gl->render(); };
-  }
+  return scene::allNames(kBackendNames);
+#else
+  return {scene::nameOf(kBackendNames, Backend::Soft)};
 #endif
-  if (backend != "soft") throw std::runtime_error("this valo was built without the OpenGL backend");
+}
+
+FrameRenderer makeRenderer(const scene::Scene& scene, const realtime::RasterOptions& options, const std::string& backend) {
+  const std::optional<Backend> chosen = scene::valueOf(kBackendNames, backend);
+  if (!chosen) throw scene::InputError(fmt::format("backend '{}': not one of {}", backend, fmt::join(scene::allNames(kBackendNames), ", ")));
+  switch (*chosen) {
+    case Backend::Gl: {
+#ifdef VALO_HAS_GL
+      auto gl = std::make_shared<realtime::gl::GlRasterizer>(scene, options);
+      return [gl](scene::Image) { return gl->render(); };
+#else
+      throw scene::InputError("backend gl: this valo was built without the OpenGL backend (install libepoxy-dev and rebuild)");
+#endif
+    }
+    case Backend::Soft: break;
+  }
   auto soft = std::make_shared<realtime::Rasterizer>(scene, options);
   return [soft](scene::Image reuse) { return soft->render(std::move(reuse)); };
 }

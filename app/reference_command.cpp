@@ -23,7 +23,7 @@ Command addReference(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("scene", o->scene, "Scene file")->required();
   sub->add_option("-o,--output", o->output, "Output EXR")->required();
   sub->add_option("--surface", o->surface, "exact | flat | gouraud | phong")
-      ->check(CLI::IsMember({"exact", "flat", "gouraud", "phong"}))
+      ->check(oneOf(reference::kSurfaceNames))
       ->capture_default_str();
   sub->add_option("--size", o->size, "Image size WxH (overrides the scene's camera; the field of view is kept)");
   sub->add_flag("--aov", o->aov, "Also write Z, N.X N.Y N.Z, id and the ambient/diffuse/specular terms");
@@ -46,10 +46,7 @@ Command addReference(CLI::App& app, const GlobalOptions& globals) {
             checkTriangles(s, o->tessellation, o->surface != "exact", globals.maxTriangles,
                            o->tessellation ? fmt::format("--tessellation {}", o->tessellation) : o->scene);
             reference::ReferenceOptions options;
-            const std::string& surf = o->surface;
-            options.surface = surf == "exact" ? reference::Surface::Exact : surf == "flat" ? reference::Surface::Flat
-                              : surf == "gouraud"                         ? reference::Surface::Gouraud
-                                                                          : reference::Surface::Phong;
+            options.surface = named(reference::kSurfaceNames, o->surface);
             options.width = size.width, options.height = size.height;
             options.aov = o->aov;
             options.segments = o->tessellation;

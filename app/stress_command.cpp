@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "app/cli.hpp"
+#include "app/realtime_backend.hpp"
 #include "app/studies/stress_run.hpp"
 
 namespace valo::app {
@@ -15,13 +16,11 @@ Command addStress(CLI::App& app, const GlobalOptions& /*globals*/) {
     bool noLarge = false;
   };
   auto o = std::make_shared<Options>();
-#ifndef VALO_HAS_GL
-  o->stress.backends = {"soft"};
-#endif
+  o->stress.backends = builtBackends();
   CLI::App* sub = app.add_subcommand("stress", "Run the numerical-stability catalogue");
   sub->add_option("-o,--output", o->output, "Output folder")->required();
   sub->add_option("--backends", o->stress.backends, "soft,gl")
-      ->check(CLI::IsMember({"soft", "gl"}))->delimiter(',')->capture_default_str();
+      ->check(oneOf(kBackendNames))->delimiter(',')->capture_default_str();
   sub->add_option("--only", o->stress.only, "Run only this case or category (and the case it is measured against)");
   sub->add_flag("--no-large", o->noLarge, "Leave out the 10M-triangle case");
   return {sub, [o] {

@@ -17,10 +17,12 @@
 #include <vector>
 
 #include "compare/image_pair.hpp"
+#include "scene/enum_names.hpp"
 
 namespace valo::compare {
 
 enum class FlipMode { Auto, Ldr, Hdr };  // Auto: LDR-FLIP when both inputs are display images
+inline constexpr scene::EnumNames<FlipMode, 3> kFlipModeNames{{{FlipMode::Auto, "auto"}, {FlipMode::Ldr, "ldr"}, {FlipMode::Hdr, "hdr"}}};
 
 struct FlipOptions {
   // Pixels per degree of visual angle: a 0.7 m wide, 3840-pixel display seen from 0.7 m, FLIP's

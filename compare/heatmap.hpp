@@ -11,6 +11,7 @@
 namespace valo::compare {
 
 enum class HeatScale { Linear, Log };
+inline constexpr scene::EnumNames<HeatScale, 2> kHeatScaleNames{{{HeatScale::Linear, "linear"}, {HeatScale::Log, "log"}}};
 
 struct HeatmapOptions {
   std::string colormap = "magma";  // perceptually uniform: magma, viridis or inferno

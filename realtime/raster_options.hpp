@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "scene/enum_names.hpp"
 #include "scene/lighting.hpp"
 
 namespace valo::realtime {
@@ -16,7 +17,18 @@ enum class Interpolation {
   Screen,       // GL's `noperspective`: the thesis' scanline interpolation, linear in the image
 };
 
-const char* shadingName(Shading s);
+inline constexpr scene::EnumNames<Shading, 5> kShadingNames{{{Shading::Flat, "flat"},
+                                                             {Shading::Gouraud, "gouraud"},
+                                                             {Shading::Phong, "phong"},
+                                                             {Shading::Unlit, "unlit"},
+                                                             {Shading::Wireframe, "wireframe"}}};
+// The lit techniques the thesis compares, which suites and studies sweep.
+inline constexpr scene::EnumNames<Shading, 3> kTechniqueNames{
+    {{Shading::Flat, "flat"}, {Shading::Gouraud, "gouraud"}, {Shading::Phong, "phong"}}};
+inline constexpr scene::EnumNames<Interpolation, 2> kInterpolationNames{
+    {{Interpolation::Perspective, "perspective"}, {Interpolation::Screen, "screen"}}};
+inline const char* shadingName(Shading s) { return scene::nameOf(kShadingNames, s); }
+inline const char* interpolationName(Interpolation i) { return scene::nameOf(kInterpolationNames, i); }
 
 struct RasterOptions {
   Shading shading = Shading::Phong;

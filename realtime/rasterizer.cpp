@@ -160,11 +160,6 @@ std::int64_t floorDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : 
 
 }  // namespace
 
-const char* shadingName(Shading s) {
-  static constexpr const char* names[] = {"flat", "gouraud", "phong", "unlit", "wireframe"};
-  return names[static_cast<int>(s)];
-}
-
 struct Rasterizer::Impl {
   scene::Scene scene;
   RasterOptions options;

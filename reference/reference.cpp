@@ -160,11 +160,6 @@ MeshHit refineHit(const ObjectData& o, std::uint32_t triangle, const TriangleHit
 
 }  // namespace
 
-const char* surfaceName(Surface s) {
-  static constexpr const char* names[] = {"exact", "flat", "gouraud", "phong"};
-  return names[static_cast<int>(s)];
-}
-
 struct Reference::Impl {
   scene::Scene scene;  // in render space (scene::eyeCentered)
   glm::dvec3 worldEye;  // the camera's world position: render space + worldEye = world space

@@ -9,6 +9,7 @@
 
 #include <optional>
 
+#include "scene/enum_names.hpp"
 #include "scene/image.hpp"
 #include "scene/lighting.hpp"
 #include "scene/scene.hpp"
@@ -22,7 +23,9 @@ enum class Surface {
   Phong,    // the tessellated mesh, lit per pixel with the interpolated, renormalized normal
 };
 
-const char* surfaceName(Surface s);
+inline constexpr scene::EnumNames<Surface, 4> kSurfaceNames{
+    {{Surface::Exact, "exact"}, {Surface::Flat, "flat"}, {Surface::Gouraud, "gouraud"}, {Surface::Phong, "phong"}}};
+inline const char* surfaceName(Surface s) { return scene::nameOf(kSurfaceNames, s); }
 
 struct ReferenceOptions {
   Surface surface = Surface::Exact;

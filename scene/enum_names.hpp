@@ -38,7 +38,7 @@ constexpr std::optional<E> valueOf(const EnumNames<E, N>& names, std::string_vie
   return std::nullopt;
 }
 
-// The names in table order, e.g. for CLI::IsMember and "expected one of" messages.
+// The names in table order, e.g. for CLI::IsMember and "must be one of" messages.
 template <class E, std::size_t N>
 std::vector<std::string> allNames(const EnumNames<E, N>& names) {
   std::vector<std::string> all;

@@ -7,6 +7,7 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "scene/error.hpp"
 
@@ -18,9 +19,8 @@ constexpr const char* kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 }  // namespace
 
 std::vector<Rgb> colormap(std::string_view name, int samples) {
-  static const std::vector<std::string_view> known = {"magma", "viridis", "inferno", "plasma", "turbo"};
-  if (std::find(known.begin(), known.end(), name) == known.end())
-    throw InputError(fmt::format("colormap '{}': unknown (known: magma, viridis, inferno, plasma, turbo)", name));
+  if (std::find(kColormapNames.begin(), kColormapNames.end(), name) == kColormapNames.end())
+    throw InputError(fmt::format("colormap '{}': unknown (known: {})", name, fmt::join(kColormapNames, ", ")));
   OIIO::ImageBuf ramp(OIIO::ImageSpec(samples, 1, 1, OIIO::TypeDesc::FLOAT));
   for (int i = 0; i < samples; ++i) {
     const float v = samples > 1 ? float(i) / float(samples - 1) : 0.0f;

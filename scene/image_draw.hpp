@@ -4,6 +4,7 @@
 // ImageBufAlgo::render_text through FreeType); this is the only drawing code that includes it.
 
 #include <array>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -13,9 +14,11 @@ namespace valo::scene {
 
 using Rgb = std::array<float, 3>;
 
-// `samples` evenly spaced entries of a named OpenImageIO colormap ("magma", "viridis",
-// "inferno", "plasma", "turbo"), from its value at 0 to its value at 1. Throws InputError for an
-// unknown name.
+// The OpenImageIO colormaps valo offers: the perceptually uniform ones and turbo.
+inline const std::vector<std::string> kColormapNames = {"magma", "viridis", "inferno", "plasma", "turbo"};
+
+// `samples` evenly spaced entries of a named colormap, from its value at 0 to its value at 1.
+// Throws InputError for an unknown name.
 std::vector<Rgb> colormap(std::string_view name, int samples);
 
 enum class TextAlign { Left, Center, Right };

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "scene/error.hpp"
 #include "scene/unit_vector.hpp"
@@ -366,11 +367,13 @@ glm::dvec3 JsonNode::direction() const {
 }
 
 std::string JsonNode::choice(std::initializer_list<std::string_view> options) const {
+  return choice(std::vector<std::string>(options.begin(), options.end()));
+}
+
+std::string JsonNode::choice(const std::vector<std::string>& options) const {
   const std::string s = string();
   if (std::find(options.begin(), options.end(), s) != options.end()) return s;
-  std::string list;
-  for (std::string_view o : options) list += (list.empty() ? "" : ", ") + std::string(o);
-  fail(fmt::format("must be one of {} (got \"{}\")", list, s));
+  fail(fmt::format("must be one of {} (got \"{}\")", fmt::join(options, ", "), s));
 }
 
 }  // namespace valo::scene

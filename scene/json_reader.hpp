@@ -16,6 +16,8 @@
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
 
+#include "scene/enum_names.hpp"
+
 namespace valo::scene {
 
 // One step of a key path: an object member or an array element.
@@ -77,6 +79,11 @@ class JsonNode {
   glm::dvec3 vec3AtLeast(double bound) const;
   glm::dvec3 direction() const;        // a vec3 other than [0, 0, 0], as a unit vector (unit_vector.hpp)
   std::string choice(std::initializer_list<std::string_view> options) const;
+  std::string choice(const std::vector<std::string>& options) const;
+  template <class E, std::size_t N>
+  E choice(const EnumNames<E, N>& names) const {  // one of an enum's names (enum_names.hpp)
+    return *valueOf(names, choice(allNames(names)));
+  }
 
   [[noreturn]] void fail(std::string_view message) const;
 

@@ -15,12 +15,16 @@
 
 #include <glm/glm.hpp>
 
+#include "scene/enum_names.hpp"
 #include "scene/light.hpp"
 #include "scene/material.hpp"
 
 namespace valo::scene {
 
 enum class LightingModel { Phong, BlinnPhong };
+inline constexpr EnumNames<LightingModel, 2> kLightingModelNames{
+    {{LightingModel::Phong, "phong"}, {LightingModel::BlinnPhong, "blinn-phong"}}};
+inline const char* lightingModelName(LightingModel model) { return nameOf(kLightingModelNames, model); }
 
 // The three terms of the equation, kept apart for the AOVs and for tests of each term.
 template <typename T>

@@ -129,14 +129,6 @@ Scene sceneForFrame(Scene scene, int width, int height, std::optional<LightingMo
   return scene;
 }
 
-const char* lightingModelName(LightingModel model) {
-  return model == LightingModel::Phong ? "phong" : "blinn-phong";
-}
-
-const char* cullModeName(CullMode mode) {
-  return mode == CullMode::Back ? "back" : mode == CullMode::Front ? "front" : "none";
-}
-
 void overrideVisibility(Scene& scene, std::optional<CullMode> cull, std::optional<bool> twoSided) {
   for (Object& object : scene.objects) {
     if (cull) object.visibility.cull = *cull;

@@ -48,7 +48,6 @@ long long objectTriangles(const Object& object, int segments = 0);
 // The object's tessellation after the override.
 Tessellation effectiveTessellation(const Object& object, int segments = 0);
 
-const char* lightingModelName(LightingModel model);
 
 // Every object's visibility overridden where an option is given (`--cull`, `--two-sided`).
 void overrideVisibility(Scene& scene, std::optional<CullMode> cull, std::optional<bool> twoSided);

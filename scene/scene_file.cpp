@@ -27,7 +27,7 @@ class SceneReader {
     if (auto d = root.find("description")) d->string();
     s.camera = camera(root.at("camera"));
     if (auto m = root.find("lighting_model"))
-      s.lightingModel = m->choice({"phong", "blinn-phong"}) == "phong" ? LightingModel::Phong : LightingModel::BlinnPhong;
+      s.lightingModel = m->choice(kLightingModelNames);
     if (auto a = root.find("ambient")) s.ambient = a->vec3AtLeast(0);
     if (auto b = root.find("background")) s.background = b->vec3AtLeast(0);
     if (auto lights = root.find("lights"))
@@ -87,10 +87,7 @@ class SceneReader {
 
   // `cull` and `two_sided` of a scene or an object, over the defaults given.
   static Visibility visibility(const JsonNode& n, Visibility v) {
-    if (auto c = n.find("cull")) {
-      const std::string mode = c->choice({"back", "front", "none"});
-      v.cull = mode == "back" ? CullMode::Back : mode == "front" ? CullMode::Front : CullMode::None;
-    }
+    if (auto c = n.find("cull")) v.cull = c->choice(kCullModeNames);
     if (auto t = n.find("two_sided")) v.twoSided = t->boolean();
     return v;
   }

@@ -4,6 +4,8 @@
 // where its geometric normal points towards the eye: for a triangle the counter-clockwise winding
 // seen by the viewer, for an analytic shape its outward normal (a plane's `normal` side).
 
+#include "scene/enum_names.hpp"
+
 namespace valo::scene {
 
 enum class CullMode {
@@ -21,7 +23,9 @@ struct Visibility {
   bool operator==(const Visibility&) const = default;
 };
 
-const char* cullModeName(CullMode mode);
+inline constexpr EnumNames<CullMode, 3> kCullModeNames{
+    {{CullMode::Back, "back"}, {CullMode::Front, "front"}, {CullMode::None, "none"}}};
+inline const char* cullModeName(CullMode mode) { return nameOf(kCullModeNames, mode); }
 
 // Whether a surface met with d . n = `facing` (the ray against the geometric normal: negative on
 // the front) is visible under `cull`. Edge-on (0) is neither side, culled by either mode.

@@ -194,7 +194,7 @@ class Runner {
           triangles = std::max(triangles, frame.stats.triangles);
           reference::AgreementOptions ao;
           ao.budget = b.realtime;
-          if (backend == "gl") ao.edgeDistance = 2.0 / 256, ao.snappedInterpolation = true;  // tests/realtime/gl_test.cpp
+          if (backend == scene::nameOf(app::kBackendNames, app::Backend::Gl)) ao.edgeDistance = 2.0 / 256, ao.snappedInterpolation = true;  // tests/realtime/gl_test.cpp
           const reference::Agreement a = reference::measureAgreement(ray, rayImage, frame.image, ao);
           r.update({{"non_finite", a.nonFinite}, {"max_error", number(a.maxError)}, {"at", {a.maxX, a.maxY}},
                     {"mean_error", number(a.meanError)}, {"interior", a.interior}, {"over_bound", a.overBudget}, {"at_edges", a.atEdges},
@@ -211,7 +211,7 @@ class Runner {
             check(d.count == 0, fmt::format("{}: sees other objects than the ray-cast at {} pixels off any boundary (first {},{})", id,
                                             d.count, d.x, d.y));
           }
-          if (backend == "soft") frames.soft[realtime::shadingName(technique)] = frame.image;
+          if (backend == scene::nameOf(app::kBackendNames, app::Backend::Soft)) frames.soft[realtime::shadingName(technique)] = frame.image;
         } catch (const std::exception& e) {
           r["error"] = e.what();
           failures.push_back(fmt::format("{}: cannot render: {}", id, e.what()));

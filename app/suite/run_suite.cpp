@@ -38,7 +38,7 @@ std::string caseKey(const Suite& suite, const SuiteCase& c) {
   const RealtimeConfig& r = c.realtime;
   ContentHash h;
   h.add("valo.case/1").add(kCode).add(c.id).add(c.gate).add(suite.frames).add(referenceKey(c));
-  h.add(realtime::shadingName(r.technique)).add(r.backend).add(interpolationName(r.interpolation));
+  h.add(realtime::shadingName(r.technique)).add(r.backend).add(realtime::interpolationName(r.interpolation));
   return h.hex();
 }
 
@@ -187,7 +187,7 @@ CaseResult caseHeader(const SuiteCase& c, const std::string& key) {
   e.technique = realtime::shadingName(r.technique);
   e.lighting = scene::lightingModelName(r.lighting);
   e.backend = r.backend;
-  e.interpolation = interpolationName(r.interpolation);
+  e.interpolation = realtime::interpolationName(r.interpolation);
   e.tessellation = r.tessellation;
   e.width = r.width, e.height = r.height;
   e.against = c.againstSame ? "same" : "exact";

@@ -21,10 +21,10 @@ using scene::JsonNode;
 
 // The matrix of one scene entry: the suite's defaults with the entry's keys over them.
 struct Matrix {
-  std::vector<std::string> techniques = {"flat", "gouraud", "phong"};
-  std::vector<std::string> lighting = {"scene"};
+  std::vector<realtime::Shading> techniques = {realtime::Shading::Flat, realtime::Shading::Gouraud, realtime::Shading::Phong};
+  std::vector<std::string> lighting = {"scene"};  // "scene": the scene's own model, else a model's name
   std::vector<std::string> backends = {"soft"};
-  std::vector<std::string> interpolations = {"perspective"};
+  std::vector<realtime::Interpolation> interpolations = {realtime::Interpolation::Perspective};
   std::vector<int> tessellations = {0};
   std::vector<std::string> sizes = {"scene"};
   std::vector<std::string> against = {"exact", "same"};
@@ -32,7 +32,7 @@ struct Matrix {
 };
 
 
-std::vector<std::string> choices(const JsonNode& node, std::initializer_list<std::string_view> options) {
+std::vector<std::string> choices(const JsonNode& node, const std::vector<std::string>& options) {
   const std::size_t n = node.expectArray();
   if (n == 0) node.fail("must list at least one value");
   std::vector<std::string> values;
@@ -40,12 +40,23 @@ std::vector<std::string> choices(const JsonNode& node, std::initializer_list<std
   return values;
 }
 
+template <class E, std::size_t N>
+std::vector<E> choices(const JsonNode& node, const scene::EnumNames<E, N>& names) {
+  std::vector<E> values;
+  for (const std::string& name : choices(node, scene::allNames(names))) values.push_back(*scene::valueOf(names, name));
+  return values;
+}
+
+const std::vector<std::string> kAgainst = {"exact", "same"};
+
 void readMatrix(const JsonNode& node, Matrix& m) {
-  if (auto v = node.find("techniques")) m.techniques = choices(*v, {"flat", "gouraud", "phong"});
-  if (auto v = node.find("lighting")) m.lighting = choices(*v, {"scene", "phong", "blinn-phong"});
-  if (auto v = node.find("backends")) m.backends = choices(*v, {"soft", "gl"});
-  if (auto v = node.find("interpolations")) m.interpolations = choices(*v, {"perspective", "screen"});
-  if (auto v = node.find("against")) m.against = choices(*v, {"exact", "same"});
+  std::vector<std::string> lighting = {"scene"};
+  for (const std::string& model : scene::allNames(scene::kLightingModelNames)) lighting.push_back(model);
+  if (auto v = node.find("techniques")) m.techniques = choices(*v, realtime::kTechniqueNames);
+  if (auto v = node.find("lighting")) m.lighting = choices(*v, lighting);
+  if (auto v = node.find("backends")) m.backends = choices(*v, scene::allNames(app::kBackendNames));
+  if (auto v = node.find("interpolations")) m.interpolations = choices(*v, realtime::kInterpolationNames);
+  if (auto v = node.find("against")) m.against = choices(*v, kAgainst);
   if (auto v = node.find("tessellations")) {
     const std::size_t n = v->expectArray();
     if (n == 0) v->fail("must list at least one value");
@@ -74,9 +85,8 @@ void readMatrix(const JsonNode& node, Matrix& m) {
       const auto dot = key.find('.');
       const std::string against = dot == std::string::npos ? key : key.substr(dot + 1);
       const std::string technique = dot == std::string::npos ? "" : key.substr(0, dot);
-      const bool known = key == "*" || ((against == "exact" || against == "same") &&
-                                        (technique.empty() || technique == "flat" || technique == "gouraud" ||
-                                         technique == "phong"));
+      const bool known = key == "*" || (std::count(kAgainst.begin(), kAgainst.end(), against) &&
+                                        (technique.empty() || scene::valueOf(realtime::kTechniqueNames, technique)));
       if (!known)
         gate.fail("unknown gate key (expected \"*\", \"exact\", \"same\" or TECHNIQUE.exact|same, e.g. \"flat.exact\")");
       const std::string expression = gate.string();
@@ -97,15 +107,7 @@ std::string gateFor(const Matrix& m, const std::string& technique, const std::st
   return "";
 }
 
-realtime::Shading shadingOf(const std::string& name) {
-  return name == "flat" ? realtime::Shading::Flat : name == "gouraud" ? realtime::Shading::Gouraud : realtime::Shading::Phong;
-}
-
 }  // namespace
-
-const char* interpolationName(realtime::Interpolation interpolation) {
-  return interpolation == realtime::Interpolation::Screen ? "screen" : "perspective";
-}
 
 Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPath) {
   const auto doc = scene::JsonDocument::load(file);
@@ -156,31 +158,30 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
     s->contentHash = sceneContentHash(*resolved, s->scene);
     suite.scenes.push_back(s);
 
-    for (const std::string& technique : m.techniques)
+    for (const realtime::Shading technique : m.techniques)
       for (const std::string& lighting : m.lighting)
         for (const std::string& backend : m.backends)
-          for (const std::string& interpolation : m.interpolations)
+          for (const realtime::Interpolation interpolation : m.interpolations)
             for (int tessellation : m.tessellations)
               for (const std::string& size : m.sizes) {
                 SuiteCase c;
                 c.scene = s;
                 RealtimeConfig& r = c.realtime;
-                r.technique = shadingOf(technique);
-                r.lighting = lighting == "scene"   ? s->scene.lightingModel
-                             : lighting == "phong" ? scene::LightingModel::Phong
-                                                   : scene::LightingModel::BlinnPhong;
+                r.technique = technique;
+                r.lighting = scene::valueOf(scene::kLightingModelNames, lighting).value_or(s->scene.lightingModel);
                 r.backend = backend;
-                r.interpolation = interpolation == "screen" ? realtime::Interpolation::Screen : realtime::Interpolation::Perspective;
+                r.interpolation = interpolation;
                 r.tessellation = tessellation;
                 r.width = s->scene.camera.width, r.height = s->scene.camera.height;
                 if (const auto wxh = app::parseWxH(size)) r.width = wxh->width, r.height = wxh->height;
-                c.realtimeId = fmt::format("{}.{}.{}.{}{}{}.{}x{}", s->name, technique, scene::lightingModelName(r.lighting),
-                                           backend, interpolation == "screen" ? ".screen" : "",
+                c.realtimeId = fmt::format("{}.{}.{}.{}{}{}.{}x{}", s->name, realtime::shadingName(technique),
+                                           scene::lightingModelName(r.lighting), backend,
+                                           interpolation == realtime::Interpolation::Screen ? ".screen" : "",
                                            tessellation ? fmt::format(".t{}", tessellation) : "", r.width, r.height);
                 for (const std::string& against : m.against) {
                   c.againstSame = against == "same";
                   c.against = c.againstSame ? app::techniqueSurface(r.technique) : reference::Surface::Exact;
-                  c.gate = gateFor(m, technique, against);
+                  c.gate = gateFor(m, realtime::shadingName(technique), against);
                   c.id = fmt::format("{}.vs-{}", c.realtimeId, against);
                   if (!ids.insert(c.id).second)
                     entry.fail(fmt::format("case '{}' appears twice (a value repeated in the matrix?)", c.id));

@@ -61,6 +61,5 @@ struct Suite {
 // problem) for anything wrong, including a scene file that does not exist.
 Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPath);
 
-const char* interpolationName(realtime::Interpolation interpolation);
 
 }  // namespace valo::suite
