@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <iterator>
@@ -13,6 +12,7 @@
 #include <tbb/parallel_for.h>
 
 #include "compare/vec8.hpp"
+#include "scene/check.hpp"
 
 namespace valo::compare {
 namespace {
@@ -116,7 +116,7 @@ std::size_t accumulateRun(const float* ref, const float* test, int n, std::size_
   int i = 0;
   for (; i + 8 <= n; i += 8) {
     // The planes stream from memory a run at a time, too short for the hardware prefetcher to
-    // get ahead: 1 KiB ahead of the loads here, 15% of errorStats' time on the benchmark pair.
+    // get ahead: 1 KiB ahead of the loads here (docs/performance.md, "compare/").
     __builtin_prefetch(ref + i + 256), __builtin_prefetch(test + i + 256);
     const F8 r0 = load8(ref + i), t0 = load8(test + i);
     const I8 fin = finite8(r0) & finite8(t0);
@@ -325,7 +325,7 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
     std::vector<std::uint16_t> slot;   // per bin: 1 + the slot its values are collected in; empty: none wanted
     // Bit bin % 32 of word bin / 32 set for each wanted bin: pass 2 gathers eight values' words at
     // once. (A 256-bit filter in one register, bit bin % 256, passed five values for every one
-    // wanted, each a mispredicted branch: 7% slower on the benchmark pair.)
+    // wanted, each a mispredicted branch: slower, docs/performance.md.)
     std::vector<std::int32_t> filter;
   };
   std::size_t slots = 0;
@@ -462,7 +462,7 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
     float value = 0.0f;
     if (target.rank >= zeros) {
       const auto k = std::ptrdiff_t(target.rank - zeros);
-      assert(std::size_t(k) < values.size());
+      VALO_DCHECK(std::size_t(k) < values.size(), "pass 2 gathered fewer values than the percentile's rank in its bin");
       std::nth_element(values.begin(), values.begin() + k, values.end());
       value = std::bit_cast<float>(values[std::size_t(k)]);
     }

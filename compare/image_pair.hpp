@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "scene/big_array.hpp"
+#include "scene/check.hpp"
 #include "scene/enum_names.hpp"
 #include "scene/image.hpp"
 
@@ -39,6 +40,7 @@ inline const char* channelName(Channel channel) { return scene::nameOf(kChannelN
 static_assert(std::endian::native == std::endian::little, "forEachMaskRun reads masks as little-endian words");
 template <class Run>
 void forEachMaskRun(const Mask* row, int n, Run run) {
+  VALO_DCHECK(n >= 0, "a row has no negative length");
   for (int x0 = 0; x0 < n;) {
     const Mask mask = row[x0];
     const std::uint64_t repeated = 0x0101010101010101ull * std::uint8_t(mask);
@@ -89,7 +91,10 @@ class ImagePair {
   int height() const { return height_; }
   std::size_t pixels() const { return std::size_t(width_) * height_; }
   // Plane of channel c (linear light) of the reference (`test` false) or the test image.
-  const float* plane(bool test, Channel c) const { return planes_.data() + (std::size_t(test) * kChannels + int(c)) * stride_; }
+  const float* plane(bool test, Channel c) const {
+    VALO_DCHECK(int(c) < kChannels, "a compared channel is R, G, B or Y");
+    return planes_.data() + (std::size_t(test) * kChannels + int(c)) * stride_;
+  }
   // Mask of each pixel: Interior, Silhouette or Background.
   const Mask* masks() const { return masks_.data(); }
   // Whether the reference covers pixel p (A > 0; everywhere without a coverage channel).

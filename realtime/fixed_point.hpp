@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "scene/check.hpp"
+
 namespace valo::realtime {
 
 constexpr int kSubpixelBits = 8;
@@ -25,6 +27,13 @@ constexpr std::int64_t pixelCentre(int i) { return std::int64_t(i) * kSubpixel +
 struct FixedPoint {
   std::int64_t x, y;
 };
+
+// The guard band keeps snapped coordinates within ±2^36 (rasterizer.cpp, kGuardBand), so that
+// the edge functions' products stay below 2^63.
+constexpr std::int64_t kMaxFixed = std::int64_t(1) << 36;
+constexpr bool inFixedRange(FixedPoint p) {
+  return p.x > -kMaxFixed && p.x < kMaxFixed && p.y > -kMaxFixed && p.y < kMaxFixed;
+}
 
 // Twice the signed area; > 0 when the edge functions of (a, b, c) are positive inside.
 constexpr std::int64_t doubleArea(FixedPoint a, FixedPoint b, FixedPoint c) {
@@ -44,6 +53,7 @@ struct Edge {
   std::int64_t bias;  // 0 on a top-left edge, -1 otherwise: inside iff E + bias >= 0
 
   static Edge between(FixedPoint a, FixedPoint b) {
+    VALO_DCHECK(inFixedRange(a) && inFixedRange(b), "a vertex beyond the guard band reached set-up unclipped");
     const std::int64_t A = -(b.y - a.y), B = b.x - a.x;
     return {A, B, -(A * a.x + B * a.y), isTopLeft(a, b) ? 0 : -1};
   }

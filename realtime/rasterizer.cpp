@@ -533,6 +533,8 @@ void Rasterizer::Impl::drawTile(int tile, scene::Image& image, std::uint32_t* wr
 
 template <Shading S, bool Perspective, typename Kernel>
 void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count, int x, int y, float* out, int stride) const {
+  VALO_DCHECK(count >= 1 && count <= kLanes && x % kLanes == 0 && x + count <= width && y >= 0 && y < height,
+              "a span is up to kLanes pixels of one row, starting on a lane group");
   I64x triangle;  // each lane's SetupTriangle*, 0 for the background
   std::memcpy(&triangle, visible, sizeof triangle);
   I64x pending = (triangle != 0) & (kLaneIndex64 < count);
@@ -697,6 +699,7 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
 }
 
 RasterResult Rasterizer::render(scene::Image reuse) const {
+  const std::lock_guard frame(frame_);
   const Impl& m = *impl_;
   const auto frameStart = Clock::now();
   RasterResult result;

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "realtime/raster_options.hpp"
@@ -29,11 +30,15 @@ class Rasterizer {
   Rasterizer& operator=(const Rasterizer&) = delete;
 
   // One frame. Passing the previous frame's image reuses its memory when the size matches.
+  // Safe to call from several threads: a frame keeps its per-frame storage (screen vertices,
+  // set-up chunks) in the rasterizer to reuse it, so concurrent calls draw one after the other
+  // (each frame already uses every core of its arena).
   RasterResult render(scene::Image reuse = {}) const;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  mutable std::mutex frame_;  // held by render(): the per-frame storage is shared
 };
 
 RasterResult rasterize(const scene::Scene& scene, const RasterOptions& options);

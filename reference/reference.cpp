@@ -25,8 +25,8 @@ using Clock = std::chrono::steady_clock;
 using DLanes = scene::Lanes<double>;
 using DVec3L = scene::Vec3L<double>;
 constexpr int kLanes = scene::kLanes;
-// A packet's rays are a 4x4 block of pixels: a 8x2 block traces 13% slower (the median of 5
-// runs of BM_HitStagePackets, the 1M-triangle sphere).
+// A packet's rays are a 4x4 block of pixels, which trace faster than 8x2 blocks
+// (docs/performance.md, "reference/").
 constexpr int kPacketWidth = 4, kPacketHeight = RayPacket::kSize / kPacketWidth;
 // 32x32-pixel tiles at multiples of 32, so a row's groups of kLanes pixels start 32-byte aligned
 // in an RGBA image (scene::streamPixels).

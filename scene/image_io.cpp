@@ -133,8 +133,8 @@ void writePng(const Image& image, const std::filesystem::path& file, PngValues v
   });
   OIIO::ImageSpec spec(image.width(), image.height(), 3, OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:ColorSpace", "sRGB");
-  // zlib's fastest level with libpng's "sub" filter only: about 5x faster to write than the
-  // defaults (every filter tried per row, level 6), for files about 1.5x larger.
+  // zlib's fastest level with libpng's "sub" filter only: much faster to write than the defaults
+  // (every filter tried per row, level 6), for somewhat larger files (docs/performance.md).
   spec.attribute("png:compressionLevel", 1);
   spec.attribute("png:filter", 0x10);  // PNG_FILTER_SUB
   writeWith(file, "png", spec, OIIO::TypeDesc::UINT8, rgb.data());

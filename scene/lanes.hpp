@@ -123,7 +123,7 @@ inline Lanes<float> powLanes(Lanes<float> x, float n) {
 
 // x^n per lane in double: libmvec's pow where the compiler vectorizes the loop. simdlen asks for
 // its kLanes-wide variant where the target has one (AVX-512), which GCC would otherwise call
-// twice at half width: the exact sphere's reference frame, median of 15, 79.1 -> 73.8 ms.
+// twice at half width (docs/performance.md, "reference/").
 inline Lanes<double> powLanes(Lanes<double> x, double n) {
   Lanes<double> r{};
 #pragma omp simd simdlen(kLanes)

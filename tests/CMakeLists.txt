@@ -44,7 +44,7 @@ target_include_directories(valo_reference_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(valo_reference_tests PRIVATE valo::reference valo::scene valo::options GTest::gtest_main fmt::fmt)
 gtest_discover_tests(valo_reference_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(valo_realtime_tests realtime/clipper_test.cpp realtime/rasterizer_test.cpp realtime/determinism_test.cpp realtime/render_space_test.cpp
+add_executable(valo_realtime_tests realtime/clipper_test.cpp realtime/dcheck_test.cpp realtime/rasterizer_test.cpp realtime/determinism_test.cpp realtime/render_space_test.cpp
                                   realtime/visibility_test.cpp)
 target_include_directories(valo_realtime_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(valo_realtime_tests PRIVATE ${VALO_TEST_DEFINITIONS})

@@ -1,8 +1,12 @@
 // Determinism: every data/ scene rendered twice, and with one and with two threads, gives
-// bit-identical EXR files, from the reference and from the software rasterizer.
+// bit-identical EXR files, from the reference and from the software rasterizer; and frames drawn
+// from two threads at once are the frame drawn alone.
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -63,6 +67,36 @@ TEST_P(DeterministicFrames, RasterizerIsBitIdenticalAcrossRunsAndThreadCounts) {
     }
     EXPECT_EQ(runs[0], runs[1]) << GetParam() << " " << shadingName(shading) << ": 1 and 2 threads differ";
     EXPECT_EQ(runs[1], runs[2]) << GetParam() << " " << shadingName(shading) << ": two runs differ";
+  }
+}
+
+// render() is const and documented safe to call from several threads (rasterizer.hpp): frames
+// drawn by two threads at once from one Rasterizer, or one Reference, are each the frame drawn
+// alone. The rasterizer keeps per-frame storage between frames; unguarded, two frames at once
+// overwrite each other's screen vertices and set-up chunks.
+TEST(ConcurrentRender, TwoThreadsEachGetTheFrameDrawnAlone) {
+  const scene::Scene s = dataScene("multi-object.json");
+  RasterOptions ro;
+  ro.shading = Shading::Phong, ro.width = 240, ro.height = 135, ro.aov = true;
+  const Rasterizer rasterizer(s, ro);
+  reference::ReferenceOptions fo;
+  fo.surface = reference::Surface::Phong, fo.width = 160, fo.height = 90;
+  const reference::Reference ref(s, fo);
+  const scene::Image rasterAlone = rasterizer.render().image, referenceAlone = ref.render().image;
+  constexpr int kFrames = 12;
+  std::array<int, 2> rasterDiffer{}, referenceDiffer{};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 2; ++t)
+    threads.emplace_back([&, t] {
+      for (int i = 0; i < kFrames; ++i) {
+        rasterDiffer[t] += rasterizer.render().image.pixels() != rasterAlone.pixels();
+        if (i % 4 == 0) referenceDiffer[t] += ref.render().image.pixels() != referenceAlone.pixels();
+      }
+    });
+  for (std::thread& t : threads) t.join();
+  for (int t = 0; t < 2; ++t) {
+    EXPECT_EQ(rasterDiffer[t], 0) << "thread " << t << ": raster frames unlike the frame drawn alone, of " << kFrames;
+    EXPECT_EQ(referenceDiffer[t], 0) << "thread " << t << ": reference frames unlike the frame drawn alone";
   }
 }
 
