@@ -14,6 +14,7 @@ add_executable(valo_scene_tests
   scene/image_io_test.cpp
   scene/json_reader_test.cpp
   scene/lanes_test.cpp
+  scene/lighting_lanes_test.cpp
   scene/lighting_test.cpp
   scene/mesh_import_test.cpp
   scene/mesh_topology_test.cpp
