@@ -2,14 +2,14 @@
 //            [--lighting LIST] [--backends LIST] [--size WxH] [--targets LIST]
 // Time against error (app/studies/time_error_sweep.hpp); a progress bar on a terminal, one line
 // per point otherwise.
-#include <cstdio>
 #include <unistd.h>
+#include <cstdio>
 
 #include <fmt/format.h>
 
 #include "app/cli.hpp"
-#include "app/realtime_backend.hpp"
 #include "app/frame_options.hpp"
+#include "app/realtime_backend.hpp"
 #include "app/studies/time_error_sweep.hpp"
 #include "scene/error.hpp"
 #include "scene/scene_file.hpp"
@@ -21,8 +21,8 @@ namespace {
 void progressBar(std::size_t done, std::size_t total, const std::string& label) {
   constexpr int kWidth = 30;
   const int filled = int(kWidth * done / std::max<std::size_t>(total, 1));
-  fmt::print("\r\033[K  [{:=<{}}{}{:<{}}] {}/{} {}", "", filled, done < total ? ">" : "=", "", kWidth - filled - 1, done, total,
-             label.substr(0, 60));
+  fmt::print("\r\033[K  [{:=<{}}{}{:<{}}] {}/{} {}", "", filled, done < total ? ">" : "=", "", kWidth - filled - 1,
+             done, total, label.substr(0, 60));
   if (done == total) fmt::print("\n");
   std::fflush(stdout);
 }
@@ -40,47 +40,68 @@ Command addBench(CLI::App& app, const GlobalOptions& globals) {
   };
   auto o = std::make_shared<Options>();
   o->backends = builtBackends();
-  CLI::App* sub = app.add_subcommand("bench", "Time against error over tessellation, technique, lighting model and backend");
+  CLI::App* sub =
+      app.add_subcommand("bench", "Time against error over tessellation, technique, lighting model and backend");
   sub->add_option("scene", o->scene, "Scene file")->required();
   sub->add_option("-o,--output", o->output, "Output folder")->required();
-  sub->add_option("--frames", o->frames, "Timed frames per point (the median is kept)")->check(CLI::Range(1, 10000))->capture_default_str();
+  sub->add_option("--frames", o->frames, "Timed frames per point (the median is kept)")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
   sub->add_option("--tessellations", o->tessellations, "Segments for analytic shapes")
-      ->check(CLI::Range(3, 1 << 16))->delimiter(',')->capture_default_str();
+      ->check(CLI::Range(3, 1 << 16))
+      ->delimiter(',')
+      ->capture_default_str();
   sub->add_option("--techniques", o->techniques, "flat,gouraud,phong")
-      ->check(oneOf(realtime::kTechniqueNames))->delimiter(',')->capture_default_str();
+      ->check(oneOf(realtime::kTechniqueNames))
+      ->delimiter(',')
+      ->capture_default_str();
   sub->add_option("--lighting", o->lighting, "phong,blinn-phong")
-      ->check(oneOf(scene::kLightingModelNames))->delimiter(',')->capture_default_str();
-  sub->add_option("--backends", o->backends, "soft,gl")->check(oneOf(kBackendNames))->delimiter(',')->capture_default_str();
+      ->check(oneOf(scene::kLightingModelNames))
+      ->delimiter(',')
+      ->capture_default_str();
+  sub->add_option("--backends", o->backends, "soft,gl")
+      ->check(oneOf(kBackendNames))
+      ->delimiter(',')
+      ->capture_default_str();
   sub->add_option("--size", o->size, "Image size WxH (default: the camera's)");
   sub->add_option("--targets", o->targets, "Interior RMSE targets for the cheapest-configuration answers")
-      ->check(positiveValidator())->delimiter(',')->capture_default_str();
+      ->check(positiveValidator())
+      ->delimiter(',')
+      ->capture_default_str();
   return {sub, [o, &globals] {
             const scene::Scene s = scene::loadScene(o->scene, scene::DataPath::fromEnvironment(globals.dataPath));
             const ImageSize size = parseSize(o->size);
-            checkPixels(size, s.camera.width, s.camera.height, globals.maxPixels, o->size.empty() ? o->scene : "--size " + o->size);
+            checkPixels(size, s.camera.width, s.camera.height, globals.maxPixels,
+                        o->size.empty() ? o->scene : "--size " + o->size);
             for (int t : o->tessellations)
               checkTriangles(s, t, true, globals.maxTriangles, fmt::format("--tessellations {}", t));
             studies::SweepOptions options;
             options.tessellations = o->tessellations;
             options.techniques.clear();
-            for (const std::string& t : o->techniques) options.techniques.push_back(named(realtime::kTechniqueNames, t));
+            for (const std::string& t : o->techniques)
+              options.techniques.push_back(named(realtime::kTechniqueNames, t));
             options.lighting.clear();
             for (const std::string& l : o->lighting) options.lighting.push_back(named(scene::kLightingModelNames, l));
             options.backends = o->backends;
             options.frames = o->frames;
             options.width = size.width, options.height = size.height;
             options.errorTargets = o->targets;
-            if (isatty(fileno(stdout))) options.progress = progressBar;
-            else options.progress = [](std::size_t done, std::size_t total, const std::string& line) {
-              fmt::print("  [{}/{}] {}\n", done, total, line);
-            };
+            if (isatty(fileno(stdout)))
+              options.progress = progressBar;
+            else
+              options.progress = [](std::size_t done, std::size_t total, const std::string& line) {
+                fmt::print("  [{}/{}] {}\n", done, total, line);
+              };
             const nlohmann::json r = studies::timeErrorSweep(s, options, o->output);
             for (const auto& [lighting, a] : r["analysis"].items())
               for (const auto& c : a["cheapest_below"])
                 fmt::print("  {}: cheapest with interior RMSE <= {}: {}\n", lighting, c["target"].get<double>(),
-                           c["point"].is_null() ? "none" : fmt::format("{} ({:.3f} ms)", c["point"].get<std::string>(), c["frame_ms"].get<double>()));
-            fmt::print("valo bench: {} points ({} could not run) in {}, {}, {}\n", r["points"].size(), r["errors"].size(),
-                       (std::filesystem::path(o->output) / "bench.json").string(), (std::filesystem::path(o->output) / "bench.csv").string(),
+                           c["point"].is_null() ? "none"
+                                                : fmt::format("{} ({:.3f} ms)", c["point"].get<std::string>(),
+                                                              c["frame_ms"].get<double>()));
+            fmt::print("valo bench: {} points ({} could not run) in {}, {}, {}\n", r["points"].size(),
+                       r["errors"].size(), (std::filesystem::path(o->output) / "bench.json").string(),
+                       (std::filesystem::path(o->output) / "bench.csv").string(),
                        (std::filesystem::path(o->output) / "index.html").string());
             return int(kOk);
           }};

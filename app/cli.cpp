@@ -30,7 +30,8 @@ std::string describe(const std::filesystem::filesystem_error& e) {
 CLI::Validator countValidator() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        if (!text.empty() && text.find_first_not_of("0123456789") == std::string::npos && text.find_first_not_of('0') != std::string::npos)
+        if (!text.empty() && text.find_first_not_of("0123456789") == std::string::npos &&
+            text.find_first_not_of('0') != std::string::npos)
           return "";
         return "must be a whole number of at least 1 (got \"" + text + "\")";
       },
@@ -75,14 +76,15 @@ int run(int argc, char** argv) {
   app.add_option("--max-triangles", globals.maxTriangles, "Most triangles one frame may draw (default 100M)")
       ->check(countValidator());
 
-  std::vector<Command> commands = {addSceneInfo(app, globals), addReference(app, globals), addRaster(app, globals), addCompare(app, globals),
-                                   addSuite(app, globals),     addMerge(app, globals),     addFigures(app, globals),   addBench(app, globals),
-                                   addStress(app, globals),    addDemo(app, globals)};
+  std::vector<Command> commands = {addSceneInfo(app, globals), addReference(app, globals), addRaster(app, globals),
+                                   addCompare(app, globals),   addSuite(app, globals),     addMerge(app, globals),
+                                   addFigures(app, globals),   addBench(app, globals),     addStress(app, globals),
+                                   addDemo(app, globals)};
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    if (e.get_exit_code() == 0) return app.exit(e);           // --help, --version
     fmt::print(stderr, "valo: {} (see --help)\n", e.what());  // one line, as every bad input
     return kBadInput;
   }

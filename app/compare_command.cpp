@@ -24,11 +24,11 @@ std::pair<double, double> parseExposures(const std::string& text) {
   const auto colon = text.find(':');
   double a = 0, b = 0;
   const char* s = text.data();
-  const bool ok = colon != std::string::npos &&
-                  std::from_chars(s, s + colon, a).ptr == s + colon &&
+  const bool ok = colon != std::string::npos && std::from_chars(s, s + colon, a).ptr == s + colon &&
                   std::from_chars(s + colon + 1, s + text.size(), b).ptr == s + text.size() && std::isfinite(a) &&
                   std::isfinite(b) && a <= b;
-  if (!ok) throw scene::InputError(fmt::format("--flip-exposures: expected START:STOP with START <= STOP (got '{}')", text));
+  if (!ok)
+    throw scene::InputError(fmt::format("--flip-exposures: expected START:STOP with START <= STOP (got '{}')", text));
   return {a, b};
 }
 
@@ -58,7 +58,8 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--flip", o->flipMode, "FLIP variant: auto (LDR for display images, else HDR), ldr or hdr")
       ->check(oneOf(compare::kFlipModeNames))
       ->capture_default_str();
-  sub->add_option("--flip-exposures", o->flipExposures, "HDR-FLIP exposure range START:STOP in stops (default automatic)");
+  sub->add_option("--flip-exposures", o->flipExposures,
+                  "HDR-FLIP exposure range START:STOP in stops (default automatic)");
   sub->add_option("--ppd", o->ppd, "FLIP's pixels per degree")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
   sub->add_option("--threshold", o->thresholds, "Count pixels with |error| above T (repeatable)")
       ->check(nonNegativeValidator())
@@ -71,8 +72,8 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
       ->check(positiveValidator());
   return {sub, [o, sub, &globals] {
             // --gate '' is a gate with no terms, an error, not a gate that passes.
-            const std::vector<compare::GateTerm> gate = sub->count("--gate") == 0 ? std::vector<compare::GateTerm>{}
-                                                                                  : compare::parseGate(o->gate);
+            const std::vector<compare::GateTerm> gate =
+                sub->count("--gate") == 0 ? std::vector<compare::GateTerm>{} : compare::parseGate(o->gate);
             compare::CompareOptions options;
             options.thresholds = o->thresholds;
             for (double t : compare::overThresholds(gate)) options.thresholds.push_back(t);
@@ -80,15 +81,17 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
             options.flipOptions.mode = named(compare::kFlipModeNames, o->flipMode);
             if (!o->flipExposures.empty()) options.flipOptions.exposures = parseExposures(o->flipExposures);
 
-            checkOutputs({{"ref", o->ref}, {"test", o->test}},
-                         {{"--heatmap", o->heatmap, ".png"}, {"--signed", o->signedMap, ".png"}, {"--strip", o->strip, ".png"},
-                          {"--json", o->json, ".json"}});
+            checkOutputs({{"ref", o->ref}, {"test", o->test}}, {{"--heatmap", o->heatmap, ".png"},
+                                                                {"--signed", o->signedMap, ".png"},
+                                                                {"--strip", o->strip, ".png"},
+                                                                {"--json", o->json, ".json"}});
             auto [ref, test] = compare::loadComparedImages(o->ref, o->test, globals.maxPixels);
             const compare::ImagePair pair(ref, test);
             const auto derived = [&](const std::string& option, const std::string& file, std::size_t pixels) {
               if (!file.empty() && pixels > globals.maxPixels)
-                throw scene::InputError(fmt::format("{} {}: the map of a {}x{} pair is {} pixels, more than --max-pixels {}", option,
-                                                    file, pair.width(), pair.height(), pixels, globals.maxPixels));
+                throw scene::InputError(
+                    fmt::format("{} {}: the map of a {}x{} pair is {} pixels, more than --max-pixels {}", option, file,
+                                pair.width(), pair.height(), pixels, globals.maxPixels));
             };
             derived("--heatmap", o->heatmap, compare::mapPixels(pair.width(), pair.height()));
             derived("--signed", o->signedMap, compare::mapPixels(pair.width(), pair.height()));
@@ -128,8 +131,8 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
             if (const auto& f = comparison.flip) {
               fmt::print("  FLIP: {}", f->hdr ? "HDR" : "LDR");
               if (f->hdr)
-                fmt::print(", exposures {:.4g}:{:.4g} ({}) from {}", f->startExposure, f->stopExposure, f->exposureCount,
-                           f->exposureSource);
+                fmt::print(", exposures {:.4g}:{:.4g} ({}) from {}", f->startExposure, f->stopExposure,
+                           f->exposureCount, f->exposureSource);
               fmt::print(", {:.2f} pixels per degree\n", f->pixelsPerDegree);
             }
             fmt::print("  {:<11}{:>9} {:>10} {:>10} {:>10} {:>8} {:>8} {:>8}\n", "mask", "pixels", "mae", "rmse", "max",

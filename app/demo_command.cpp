@@ -22,9 +22,12 @@ Command addDemo(CLI::App& app, const GlobalOptions& globals) {
   return {sub, [o, &globals] {
             namespace fs = std::filesystem;
             fs::path data = o->data;
-            if (data.empty()) data = fs::is_regular_file("data/suites/default.json") ? fs::path("data") : fs::path(VALO_SOURCE_DIR) / "data";
+            if (data.empty())
+              data = fs::is_regular_file("data/suites/default.json") ? fs::path("data")
+                                                                     : fs::path(VALO_SOURCE_DIR) / "data";
             const fs::path file = data / "suites" / "default.json";
-            if (!fs::is_regular_file(file)) throw scene::InputError(fmt::format("{}: no such suite file", file.string()));
+            if (!fs::is_regular_file(file))
+              throw scene::InputError(fmt::format("{}: no such suite file", file.string()));
             fmt::print("valo demo: running {} into {}\n", file.string(), o->output);
             suite::RunOptions options;
             options.output = o->output;

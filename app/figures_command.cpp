@@ -21,7 +21,8 @@ Command addFigures(CLI::App& app, const GlobalOptions& globals) {
     std::string output, data;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* sub = app.add_subcommand("figures", "Regenerate the thesis' figures with error maps, and measure its claims");
+  CLI::App* sub =
+      app.add_subcommand("figures", "Regenerate the thesis' figures with error maps, and measure its claims");
   sub->add_option("-o,--output", o->output, "Output folder")->required();
   sub->add_option("--data", o->data, "The data folder (default: ./data, else the source tree's)");
   return {sub, [o, &globals] {

@@ -4,14 +4,14 @@
 
 #include <algorithm>
 #include <charconv>
-#include <string_view>
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "scene/atomic_file.hpp"
@@ -29,8 +29,8 @@ struct ImageSize {
 inline std::optional<int> parseInteger(std::string_view digits, int min, int max) {
   int value = 0;
   const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-  if (digits.empty() || digits.front() == '-' || ec != std::errc() || end != digits.data() + digits.size() || value < min ||
-      value > max)
+  if (digits.empty() || digits.front() == '-' || ec != std::errc() || end != digits.data() + digits.size() ||
+      value < min || value > max)
     return std::nullopt;
   return value;
 }
@@ -92,8 +92,9 @@ inline void checkTriangles(const scene::Scene& s, int segments, bool tessellated
     if (n > largest) largest = n, biggest = &object;
   }
   if (total > 0 && static_cast<unsigned long long>(total) > maxTriangles)
-    throw scene::InputError(fmt::format("{}: would draw {} triangles ({} of them object \"{}\"), more than --max-triangles {}",
-                                        what, total, largest, biggest->name, maxTriangles));
+    throw scene::InputError(
+        fmt::format("{}: would draw {} triangles ({} of them object \"{}\"), more than --max-triangles {}", what, total,
+                    largest, biggest->name, maxTriangles));
 }
 
 // The median of each stage over repeated frames.

@@ -57,17 +57,17 @@ inline void checkOutputs(const std::vector<NamedPath>& inputs, const std::vector
     if (o.path.empty()) continue;
     for (const NamedPath& in : inputs)
       if (!in.path.empty() && sameFile(in.path, o.path))
-        throw scene::InputError(fmt::format("{} {}: is the input {} ({}); refusing to overwrite it", o.option, o.path.string(),
-                                            in.option, in.path.string()));
+        throw scene::InputError(fmt::format("{} {}: is the input {} ({}); refusing to overwrite it", o.option,
+                                            o.path.string(), in.option, in.path.string()));
     std::string ext = o.path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
     if (ext != o.extension)
-      throw scene::InputError(fmt::format("{} {}: writes {}, so the name must end in {} (got \"{}\")", o.option, o.path.string(),
-                                          o.extension + 1, o.extension, o.path.extension().string()));
+      throw scene::InputError(fmt::format("{} {}: writes {}, so the name must end in {} (got \"{}\")", o.option,
+                                          o.path.string(), o.extension + 1, o.extension, o.path.extension().string()));
     for (std::size_t j = 0; j < i; ++j)
       if (!outputs[j].path.empty() && sameFile(outputs[j].path, o.path))
-        throw scene::InputError(
-            fmt::format("{} {}: is also the output of {}; give each output its own file", o.option, o.path.string(), outputs[j].option));
+        throw scene::InputError(fmt::format("{} {}: is also the output of {}; give each output its own file", o.option,
+                                            o.path.string(), outputs[j].option));
   }
 }
 

@@ -31,7 +31,8 @@ Command addRaster(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--backend", o->backend, "soft | gl")->check(oneOf(kBackendNames))->capture_default_str();
   sub->add_option("--lighting", o->lighting, "phong | blinn-phong (overrides the scene)")
       ->check(oneOf(scene::kLightingModelNames));
-  sub->add_option("--tessellation", o->tessellation, "Segments around each analytic shape")->check(CLI::Range(3, 1 << 16));
+  sub->add_option("--tessellation", o->tessellation, "Segments around each analytic shape")
+      ->check(CLI::Range(3, 1 << 16));
   sub->add_option("--interpolation", o->interpolation, "perspective | screen")
       ->check(oneOf(realtime::kInterpolationNames))
       ->capture_default_str();
@@ -39,7 +40,8 @@ Command addRaster(CLI::App& app, const GlobalOptions& globals) {
   sub->add_flag("--aov", o->aov, "Also write Z, N.X N.Y N.Z, id and the ambient/diffuse/specular terms");
   sub->add_option("--png", o->png, "Also write a display PNG");
   sub->add_flag("--explain", o->explain, "Print which specializations and culling applied");
-  sub->add_option("--repeat", o->repeat, "Render the frame N times (tessellation is done once)")->check(CLI::Range(1, 100000));
+  sub->add_option("--repeat", o->repeat, "Render the frame N times (tessellation is done once)")
+      ->check(CLI::Range(1, 100000));
   sub->add_option("--stats", o->stats, "Write the median time of each stage as JSON");
   sub->add_option("--threads", o->threads, "Worker threads (default: every core)")->check(CLI::Range(1, 1024));
   o->visibility.addTo(sub);
@@ -69,24 +71,34 @@ Command addRaster(CLI::App& app, const GlobalOptions& globals) {
             for (int i = 0; i < o->repeat; ++i) {
               result = renderFrame(std::move(result.image));
               const realtime::RasterStats& st = result.stats;
-              times.add({{"vertex", st.vertexMs}, {"setup", st.setupMs}, {"raster", st.rasterMs}, {"shade", st.shadeMs},
-                         {"frame", st.frameMs}, {"gpu", st.gpuMs}});
+              times.add({{"vertex", st.vertexMs},
+                         {"setup", st.setupMs},
+                         {"raster", st.rasterMs},
+                         {"shade", st.shadeMs},
+                         {"frame", st.frameMs},
+                         {"gpu", st.gpuMs}});
             }
             const realtime::RasterStats& st = result.stats;
             scene::writeExr(result.image, o->output);
             if (!o->png.empty()) scene::writePng(result.image, o->png);
             if (!o->stats.empty()) {
-              const nlohmann::json j = {{"frames", o->repeat},         {"width", result.image.width()},
-                                        {"height", result.image.height()}, {"shading", o->shading},
-                                        {"backend", o->backend},       {"median_ms", times.medians()},
-                                        {"triangles", st.triangles},   {"drawn", st.drawn},
-                                        {"back_culled", st.backCulled}, {"clipped", st.clipped}};
+              const nlohmann::json j = {{"frames", o->repeat},
+                                        {"width", result.image.width()},
+                                        {"height", result.image.height()},
+                                        {"shading", o->shading},
+                                        {"backend", o->backend},
+                                        {"median_ms", times.medians()},
+                                        {"triangles", st.triangles},
+                                        {"drawn", st.drawn},
+                                        {"back_culled", st.backCulled},
+                                        {"clipped", st.clipped}};
               scene::writeTextAtomically(o->stats, j.dump(2) + "\n");
             }
             if (o->explain)
               for (const std::string& line : st.explain) fmt::print("  {}\n", line);
-            fmt::print("valo raster: wrote {} ({}x{}, {} shading, {:.2f} ms per frame, {} triangles drawn)\n", o->output,
-                       result.image.width(), result.image.height(), o->shading, times.median("frame"), st.drawn);
+            fmt::print("valo raster: wrote {} ({}x{}, {} shading, {:.2f} ms per frame, {} triangles drawn)\n",
+                       o->output, result.image.width(), result.image.height(), o->shading, times.median("frame"),
+                       st.drawn);
             return int(kOk);
           }};
 }

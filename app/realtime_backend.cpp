@@ -22,19 +22,24 @@ std::vector<std::string> builtBackends() {
 #endif
 }
 
-FrameRenderer makeRenderer(const scene::Scene& scene, const realtime::RasterOptions& options, const std::string& backend) {
+FrameRenderer makeRenderer(const scene::Scene& scene, const realtime::RasterOptions& options,
+                           const std::string& backend) {
   const std::optional<Backend> chosen = scene::valueOf(kBackendNames, backend);
-  if (!chosen) throw scene::InputError(fmt::format("backend '{}': not one of {}", backend, fmt::join(scene::allNames(kBackendNames), ", ")));
+  if (!chosen)
+    throw scene::InputError(
+        fmt::format("backend '{}': not one of {}", backend, fmt::join(scene::allNames(kBackendNames), ", ")));
   switch (*chosen) {
     case Backend::Gl: {
 #ifdef VALO_HAS_GL
       auto gl = std::make_shared<realtime::gl::GlRasterizer>(scene, options);
       return [gl](scene::Image) { return gl->render(); };
 #else
-      throw scene::InputError("backend gl: this valo was built without the OpenGL backend (install libepoxy-dev and rebuild)");
+      throw scene::InputError(
+          "backend gl: this valo was built without the OpenGL backend (install libepoxy-dev and rebuild)");
 #endif
     }
-    case Backend::Soft: break;
+    case Backend::Soft:
+      break;
   }
   auto soft = std::make_shared<realtime::Rasterizer>(scene, options);
   return [soft](scene::Image reuse) { return soft->render(std::move(reuse)); };

@@ -23,7 +23,8 @@ using FrameRenderer = std::function<realtime::RasterResult(scene::Image reuse)>;
 
 // The one place a backend is chosen. Throws scene::InputError naming `backend` when it is not a
 // backend's name or this valo was built without it, and GlUnavailable when GL cannot run here.
-FrameRenderer makeRenderer(const scene::Scene& scene, const realtime::RasterOptions& options, const std::string& backend);
+FrameRenderer makeRenderer(const scene::Scene& scene, const realtime::RasterOptions& options,
+                           const std::string& backend);
 
 // The reference's ray-cast of a shading technique (flat, gouraud; phong for the others).
 reference::Surface techniqueSurface(realtime::Shading shading);

@@ -29,7 +29,8 @@ Command addReference(CLI::App& app, const GlobalOptions& globals) {
   sub->add_flag("--aov", o->aov, "Also write Z, N.X N.Y N.Z, id and the ambient/diffuse/specular terms");
   sub->add_option("--png", o->png, "Also write a display PNG");
   sub->add_flag("--explain", o->explain, "Print which specializations and culling applied");
-  sub->add_option("--repeat", o->repeat, "Render the frame N times (the BVH is built once)")->check(CLI::Range(1, 100000));
+  sub->add_option("--repeat", o->repeat, "Render the frame N times (the BVH is built once)")
+      ->check(CLI::Range(1, 100000));
   sub->add_option("--stats", o->stats, "Write the median time of each stage as JSON");
   sub->add_option("--tessellation", o->tessellation, "Segments around each analytic shape (flat/gouraud/phong)")
       ->check(CLI::Range(3, 1 << 16));

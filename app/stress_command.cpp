@@ -20,14 +20,16 @@ Command addStress(CLI::App& app, const GlobalOptions& /*globals*/) {
   CLI::App* sub = app.add_subcommand("stress", "Run the numerical-stability catalogue");
   sub->add_option("-o,--output", o->output, "Output folder")->required();
   sub->add_option("--backends", o->stress.backends, "soft,gl")
-      ->check(oneOf(kBackendNames))->delimiter(',')->capture_default_str();
+      ->check(oneOf(kBackendNames))
+      ->delimiter(',')
+      ->capture_default_str();
   sub->add_option("--only", o->stress.only, "Run only this case or category (and the case it is measured against)");
   sub->add_flag("--no-large", o->noLarge, "Leave out the 10M-triangle case");
   return {sub, [o] {
             o->stress.large = !o->noLarge;
             o->stress.onCase = [](const nlohmann::json& c) {
-              fmt::print("  {:<4} {:<28} {:.1f} s\n", c["passed"].get<bool>() ? "ok" : "FAIL", c["name"].get<std::string>(),
-                         c["seconds"].get<double>());
+              fmt::print("  {:<4} {:<28} {:.1f} s\n", c["passed"].get<bool>() ? "ok" : "FAIL",
+                         c["name"].get<std::string>(), c["seconds"].get<double>());
               for (const auto& f : c["failures"]) fmt::print("         {}\n", f.get<std::string>());
             };
             const nlohmann::json r = studies::runStress(o->output, o->stress);

@@ -17,7 +17,8 @@ namespace {
 void parseShard(const std::string& text, int& k, int& n) {
   const auto slash = text.find('/');
   const auto kk = parseInteger(std::string_view(text).substr(0, slash), 1, 1 << 20);
-  const auto nn = slash == std::string::npos ? std::nullopt : parseInteger(std::string_view(text).substr(slash + 1), 1, 1 << 20);
+  const auto nn =
+      slash == std::string::npos ? std::nullopt : parseInteger(std::string_view(text).substr(slash + 1), 1, 1 << 20);
   if (kk && nn && *kk <= *nn) {
     k = *kk, n = *nn;
     return;
@@ -27,8 +28,9 @@ void parseShard(const std::string& text, int& k, int& n) {
 
 void printOutcome(const char* command, const suite::SuiteResults& results, const std::filesystem::path& out) {
   const suite::Summary& s = results.summary;
-  fmt::print("valo {}: {} cases, {} passed, {} failed, {} could not run; references {} rendered, {} cached, {} reused\n",
-             command, s.cases, s.passed, s.failed, s.errors, s.references.rendered, s.references.cache, s.references.run);
+  fmt::print(
+      "valo {}: {} cases, {} passed, {} failed, {} could not run; references {} rendered, {} cached, {} reused\n",
+      command, s.cases, s.passed, s.failed, s.errors, s.references.rendered, s.references.cache, s.references.run);
   for (const suite::CaseResult& c : results.cases) {
     const char* status = nameOf(suite::kCaseStatusNames, c.status);
     if (c.status == suite::CaseStatus::Error) fmt::print("  {} {}: {}\n", status, c.id, c.error);
@@ -58,9 +60,11 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
   CLI::App* sub = app.add_subcommand("suite", "Run a suite of cases: render, compare, gate, report");
   sub->add_option("suite", o->file, "Suite file")->required();
   sub->add_option("-o,--output", o->output, "Output folder")->required();
-  sub->add_option("--shard", o->shard, "Run shard K of N (K/N): the cases whose index is K-1 modulo N")->capture_default_str();
+  sub->add_option("--shard", o->shard, "Run shard K of N (K/N): the cases whose index is K-1 modulo N")
+      ->capture_default_str();
   sub->add_option("--baseline", o->baseline, "An earlier results.json to gate regressions against");
-  sub->add_option("--regress", o->regress, "METRIC:TOLERANCE that may not get worse than the baseline, e.g. interior.rmse:5%");
+  sub->add_option("--regress", o->regress,
+                  "METRIC:TOLERANCE that may not get worse than the baseline, e.g. interior.rmse:5%");
   sub->add_flag("--allow-new", o->allowNew, "Accept a baseline of another suite (its cases are judged as new)");
   sub->add_option("--cache", o->cache, "Reference cache folder (default: OUTDIR/cache)");
   sub->add_flag("--incremental", o->incremental, "Keep the results of cases whose inputs and code are unchanged");

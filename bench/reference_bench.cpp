@@ -42,7 +42,8 @@ void hitStage(benchmark::State& state, bool naive) {
   options.threads = naive ? 1 : 0;
   const reference::Reference ref(sphereScene(kMillion), options);
   for (auto _ : state) benchmark::DoNotOptimize(ref.trace());
-  state.counters["Mrays/s"] = benchmark::Counter(double(ref.rayCount()) * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["Mrays/s"] =
+      benchmark::Counter(double(ref.rayCount()) * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_HitStagePackets(benchmark::State& state) { hitStage(state, false); }

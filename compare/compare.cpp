@@ -73,17 +73,19 @@ std::string coverageNote(const ImagePair& pair) {
 std::vector<std::string> warnings(const ComparedImage& reference, const ComparedImage& test) {
   if (reference.encoding == test.encoding) return {};
   const ComparedImage& display = reference.encoding == Encoding::Display ? reference : test;
-  return {fmt::format("{} is a display image (sRGB) and {} linear: the display one is decoded to linear light, "
-                      "but it was clamped to [0, 1] and quantized when it was encoded, which the metrics then "
-                      "count as error; compare like with like (EXR with EXR, PNG with PNG)",
-                      display.label, (&display == &reference ? test : reference).label)};
+  return {
+      fmt::format("{} is a display image (sRGB) and {} linear: the display one is decoded to linear light, "
+                  "but it was clamped to [0, 1] and quantized when it was encoded, which the metrics then "
+                  "count as error; compare like with like (EXR with EXR, PNG with PNG)",
+                  display.label, (&display == &reference ? test : reference).label)};
 }
 
 nlohmann::json toJson(const Comparison& c, const ComparedImage& reference, const ComparedImage& test,
                       const ImagePair& pair, const std::vector<GateResult>& gates) {
   nlohmann::json j;
   j["schema"] = kCompareSchema;
-  j["inputs"] = {{"reference", inputJson(reference, pair.coverage(false))}, {"test", inputJson(test, pair.coverage(true))}};
+  j["inputs"] = {{"reference", inputJson(reference, pair.coverage(false))},
+                 {"test", inputJson(test, pair.coverage(true))}};
   j["coverage"] = coverageNote(pair);
   if (auto w = warnings(reference, test); !w.empty()) j["warnings"] = w;
   if (c.flip) j["flip"] = toJson(static_cast<const FlipSettings&>(*c.flip));

@@ -28,9 +28,12 @@ ErrorHistogram errorHistogram(const ImagePair& pair, Mask mask) {
       continue;
     }
     const double bin = std::floor((std::log10(double(d)) - h.log10Min) * h.binsPerDecade);
-    if (bin < 0) ++h.below;
-    else if (bin >= bins) ++h.above;
-    else ++h.counts[std::size_t(bin)];
+    if (bin < 0)
+      ++h.below;
+    else if (bin >= bins)
+      ++h.above;
+    else
+      ++h.counts[std::size_t(bin)];
   }
   return h;
 }

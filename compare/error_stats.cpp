@@ -18,9 +18,9 @@ namespace valo::compare {
 namespace {
 
 constexpr int kBins = 1 << 15;  // percentiles: a histogram of the top 16 bits of |Δ| (the sign bit is
-                                 // clear: 15 bits), then an exact selection among the values of the
-                                 // bin that holds the rank
-constexpr int kSubMasks = 3;     // Interior, Silhouette, Background; All is their union
+                                // clear: 15 bits), then an exact selection among the values of the
+                                // bin that holds the rank
+constexpr int kSubMasks = 3;    // Interior, Silhouette, Background; All is their union
 constexpr double kRelEpsilon = 0.01;
 
 struct Sums {
@@ -65,7 +65,9 @@ constexpr std::size_t kHistogramSize = std::size_t(kSubMasks) * kChannels * kBin
 struct Histogram {
   Histogram() { std::fill(counts.data(), counts.data() + kHistogramSize, 0u); }
   scene::BigArray<std::uint32_t> counts{kHistogramSize};
-  std::uint32_t* bins(int mask, int channel) { return counts.data() + (std::size_t(mask) * kChannels + channel) * kBinStride; }
+  std::uint32_t* bins(int mask, int channel) {
+    return counts.data() + (std::size_t(mask) * kChannels + channel) * kBinStride;
+  }
 };
 
 // Eight values at a time (compare/vec8.hpp): the sums are kept per lane (in double) and added in
@@ -322,7 +324,7 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
   };
   std::vector<Target> targets;
   struct Wanted {
-    std::vector<std::uint16_t> slot;   // per bin: 1 + the slot its values are collected in; empty: none wanted
+    std::vector<std::uint16_t> slot;  // per bin: 1 + the slot its values are collected in; empty: none wanted
     // Bit bin % 32 of word bin / 32 set for each wanted bin: pass 2 gathers eight values' words at
     // once. (A 256-bit filter in one register, bit bin % 256, passed five values for every one
     // wanted, each a mispredicted branch: slower, docs/performance.md.)
@@ -387,7 +389,8 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
         for (std::uint32_t bin = range.lo; bin <= range.hi; ++bin) combined[bin] += counts[bin];
       }
       // Bin 0, then the population's range.
-      for (std::uint32_t bin = 0; bin <= range.hi && next < ranks.size(); bin = bin == 0 ? std::max(range.lo, 1u) : bin + 1) {
+      for (std::uint32_t bin = 0; bin <= range.hi && next < ranks.size();
+           bin = bin == 0 ? std::max(range.lo, 1u) : bin + 1) {
         std::uint64_t count = bin >= range.lo ? combined[bin] : 0;
         if (bin == 0) count += total.zeros;  // zeros are counted apart from the histogram
         while (next < ranks.size() && ranks[next] < below + count) {

@@ -31,17 +31,17 @@ struct OverCount {
 struct ErrorStats {
   std::size_t pixels = 0;           // pixels of the mask
   std::size_t nonfinitePixels = 0;  // pixels with NaN or ±Inf in a compared channel of either image
-  std::size_t values = 0;     // pixel values compared (pixels, or 3 × pixels pooled)
-  std::size_t nonfinite = 0;  // values where either image holds NaN or ±Inf: left out of every sum
+  std::size_t values = 0;           // pixel values compared (pixels, or 3 × pixels pooled)
+  std::size_t nonfinite = 0;        // values where either image holds NaN or ±Inf: left out of every sum
   double mae = 0, mse = 0, rmse = 0;
-  double max = 0;             // +inf when any value is non-finite
-  int maxX = -1, maxY = -1;   // first pixel (row-major) holding the max
-  int maxChannel = -1;        // 0..2 for R, G, B (pooled) or the channel itself
+  double max = 0;            // +inf when any value is non-finite
+  int maxX = -1, maxY = -1;  // first pixel (row-major) holding the max
+  int maxChannel = -1;       // 0..2 for R, G, B (pooled) or the channel itself
   float maxRef = 0, maxTest = 0;
-  double peak = 1;            // PSNR peak: 1, or the largest |value| of either image when above 1 (HDR)
+  double peak = 1;  // PSNR peak: 1, or the largest |value| of either image when above 1 (HDR)
   double psnr = std::numeric_limits<double>::infinity();
-  double relmse = 0;          // mean Δ² / (ref² + 0.01) (Rousselle et al. 2011)
-  double smape = 0;           // mean 2|Δ| / (|ref| + |test|), 0 where both are 0
+  double relmse = 0;  // mean Δ² / (ref² + 0.01) (Rousselle et al. 2011)
+  double smape = 0;   // mean 2|Δ| / (|ref| + |test|), 0 where both are 0
   std::array<float, kPercentiles.size()> percentiles{};
   std::vector<OverCount> over;
 };

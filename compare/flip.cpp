@@ -33,8 +33,8 @@ constexpr float kPi = 3.14159265358979f;
 // Linear sRGB (BT.709 primaries, D65) to CIE XYZ (IEC 61966-2-1), and its inverse.
 constexpr std::array<float, 9> kXyzFromRgb = {0.4123908f, 0.3575843f, 0.1804808f, 0.2126390f, 0.7151687f,
                                               0.0721923f, 0.0193308f, 0.1191948f, 0.9505322f};
-constexpr std::array<float, 9> kRgbFromXyz = {3.2409699f,  -1.5373832f, -0.4986108f, -0.9692436f, 1.8759675f,
-                                              0.0415551f,  0.0556301f,  -0.2039770f, 1.0569715f};
+constexpr std::array<float, 9> kRgbFromXyz = {3.2409699f, -1.5373832f, -0.4986108f, -0.9692436f, 1.8759675f,
+                                              0.0415551f, 0.0556301f,  -0.2039770f, 1.0569715f};
 // The reference white: XYZ of RGB (1, 1, 1).
 constexpr float kWhiteX = 0.4123908f + 0.3575843f + 0.1804808f;
 constexpr float kWhiteZ = 0.0193308f + 0.1191948f + 0.9505322f;
@@ -99,7 +99,9 @@ Filters makeFilters(float ppd) {
   const int n = 2 * spatialRadius + 1;
   auto gauss = [](float x2, float a, float b) { return a * std::sqrt(kPi / b) * std::exp(-kPi * kPi * x2 / b); };
   // sqrt of the amplitude: the 2-D term is the product of two such 1-D filters.
-  auto gaussRoot = [](float x2, float a, float b) { return std::sqrt(a * std::sqrt(kPi / b)) * std::exp(-kPi * kPi * x2 / b); };
+  auto gaussRoot = [](float x2, float a, float b) {
+    return std::sqrt(a * std::sqrt(kPi / b)) * std::exp(-kPi * kPi * x2 / b);
+  };
   std::vector<float> y, cx, cz1, cz2;
   float sy = 0, scx = 0, s1 = 0, s2 = 0;
   for (int i = 0; i < n; ++i) {
@@ -202,7 +204,7 @@ constexpr int kTileRows = 64, kTileColumns = 128;
 // and zeroing it per tile cost more than the filtering).
 struct TileBuffers {
   struct Image {
-    std::vector<float> y, cx, cz1, cz2, d, dd, g;  // horizontal pass: [row][n]
+    std::vector<float> y, cx, cz1, cz2, d, dd, g;              // horizontal pass: [row][n]
     std::vector<float> fy, fcx, fcz1, fcz2, dx, ddx, dy, ddy;  // vertical pass of one row
     std::vector<float> l, a, b, edge, point;                   // per-pixel values of one row
   };
@@ -212,7 +214,8 @@ struct TileBuffers {
   void size(std::size_t tileRows, int n, int radius) {
     for (Image& i : image) {
       for (auto* v : {&i.y, &i.cx, &i.cz1, &i.cz2, &i.d, &i.dd, &i.g}) v->resize(tileRows * n);
-      for (auto* v : {&i.fy, &i.fcx, &i.fcz1, &i.fcz2, &i.dx, &i.ddx, &i.dy, &i.ddy, &i.l, &i.a, &i.b, &i.edge, &i.point})
+      for (auto* v :
+           {&i.fy, &i.fcx, &i.fcz1, &i.fcz2, &i.dx, &i.ddx, &i.dy, &i.ddy, &i.l, &i.a, &i.b, &i.edge, &i.point})
         v->resize(std::size_t(n));
     }
     for (auto* v : {&yPad, &cxPad, &czPad, &grey}) v->resize(std::size_t(n + 2 * radius));
@@ -273,7 +276,8 @@ void vertical(const std::vector<float>& rows, const Kernel& k, int y, int h, int
   const int r = int(k.half.size()) - 1;
   for (int i = -r; i <= r; ++i)
     src[std::size_t(i + r)] = rows.data() + std::size_t(std::clamp(y + i, 0, h - 1) - first) * n;
-  filter(k, [tap = src.data() + r](int i) { return tap[i]; }, n, out.data());
+  filter(
+      k, [tap = src.data() + r](int i) { return tap[i]; }, n, out.data());
 }
 
 // The per-pixel stages of a row, each a loop over restrict-qualified rows so that it vectorizes.
@@ -480,8 +484,9 @@ FlipResult flip(const ImagePair& pair, const FlipOptions& options) {
   // NaN and Inf enter the filters as 0; those pixels are NaN in the error map (below).
   auto finite = [](float v) { return std::isfinite(v) ? v : 0.0f; };
   if (!result.hdr) {
-    ldrFlip(rgb, [&](float v) { return std::clamp(finite(v), 0.0f, 1.0f); }, w, h, filters, differing, buffers, false,
-            result.error.data());
+    ldrFlip(
+        rgb, [&](float v) { return std::clamp(finite(v), 0.0f, 1.0f); }, w, h, filters, differing, buffers, false,
+        result.error.data());
   } else {
     if (options.exposures) {
       result.startExposure = options.exposures->first, result.stopExposure = options.exposures->second;
@@ -493,9 +498,10 @@ FlipResult flip(const ImagePair& pair, const FlipOptions& options) {
     // would be 0 or inf and the images black or white whatever their difference.
     for (double e : {result.startExposure, result.stopExposure})
       if (!(std::abs(e) <= 126))
-        throw scene::InputError(fmt::format("HDR-FLIP: exposure {:g} stops (range {:g}:{:g}, from the {}) is beyond float's "
-                                            "range of scales (2^-126..2^126); give --flip-exposures",
-                                            e, result.startExposure, result.stopExposure, result.exposureSource));
+        throw scene::InputError(
+            fmt::format("HDR-FLIP: exposure {:g} stops (range {:g}:{:g}, from the {}) is beyond float's "
+                        "range of scales (2^-126..2^126); give --flip-exposures",
+                        e, result.startExposure, result.stopExposure, result.exposureSource));
     result.exposureCount = options.exposureCount > 0
                                ? options.exposureCount
                                : std::max(2, int(std::ceil(result.stopExposure - result.startExposure)));
@@ -503,8 +509,9 @@ FlipResult flip(const ImagePair& pair, const FlipOptions& options) {
       const double e = result.startExposure +
                        k * (result.stopExposure - result.startExposure) / std::max(1, result.exposureCount - 1);
       const float scale = float(std::exp2(e));
-      ldrFlip(rgb, [&](float v) { return std::clamp(aces(std::max(0.0f, finite(v) * scale)), 0.0f, 1.0f); }, w, h,
-              filters, differing, buffers, k > 0, result.error.data());
+      ldrFlip(
+          rgb, [&](float v) { return std::clamp(aces(std::max(0.0f, finite(v) * scale)), 0.0f, 1.0f); }, w, h, filters,
+          differing, buffers, k > 0, result.error.data());
     }
   }
   for (int i = 0; i < 2 && !pair.finite(); ++i)

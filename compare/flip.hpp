@@ -22,7 +22,8 @@
 namespace valo::compare {
 
 enum class FlipMode { Auto, Ldr, Hdr };  // Auto: LDR-FLIP when both inputs are display images
-inline constexpr scene::EnumNames<FlipMode, 3> kFlipModeNames{{{FlipMode::Auto, "auto"}, {FlipMode::Ldr, "ldr"}, {FlipMode::Hdr, "hdr"}}};
+inline constexpr scene::EnumNames<FlipMode, 3> kFlipModeNames{
+    {{FlipMode::Auto, "auto"}, {FlipMode::Ldr, "ldr"}, {FlipMode::Hdr, "hdr"}}};
 
 struct FlipOptions {
   // Pixels per degree of visual angle: a 0.7 m wide, 3840-pixel display seen from 0.7 m, FLIP's
@@ -39,8 +40,8 @@ struct FlipSettings {
   bool hdr = false;
   double pixelsPerDegree = 0;
   double startExposure = 0, stopExposure = 0;  // HDR only
-  int exposureCount = 0;                        // HDR only
-  std::string exposureSource;                   // HDR only: "explicit", "covered pixels", ...
+  int exposureCount = 0;                       // HDR only
+  std::string exposureSource;                  // HDR only: "explicit", "covered pixels", ...
 };
 
 struct FlipResult : FlipSettings {

@@ -40,7 +40,8 @@ inline float exp2Of(float z) {  // z in [-126, 127]
   const float n = std::nearbyint(z);
   const float u = (z - n) * 0.6931471805599453f;  // |u| ≤ ln2 / 2: Taylor series to u^7
   const float p =
-      1.0f + u * (1.0f + u * (0.5f + u * (1.0f / 6 + u * (1.0f / 24 + u * (1.0f / 120 + u * (1.0f / 720 + u / 5040))))));
+      1.0f +
+      u * (1.0f + u * (0.5f + u * (1.0f / 6 + u * (1.0f / 24 + u * (1.0f / 120 + u * (1.0f / 720 + u / 5040))))));
   return p * std::bit_cast<float>(std::uint32_t(int(n) + 127) << 23);
 }
 

@@ -59,7 +59,8 @@ GateTerm parseTerm(const std::string& text) {
   const auto at = text.find_first_of("<>");
   if (at == std::string::npos) fail(text, "no comparison (expected one of <, <=, >, >=)");
   const bool equal = at + 1 < text.size() && text[at + 1] == '=';
-  term.op = text[at] == '<' ? (equal ? GateOp::LessEqual : GateOp::Less) : (equal ? GateOp::GreaterEqual : GateOp::Greater);
+  term.op =
+      text[at] == '<' ? (equal ? GateOp::LessEqual : GateOp::Less) : (equal ? GateOp::GreaterEqual : GateOp::Greater);
   const std::string lhs = trim(std::string_view(text).substr(0, at));
   const std::string rhs = trim(std::string_view(text).substr(at + (equal ? 2 : 1)));
   const auto bound = parseNumber(rhs);
@@ -100,10 +101,11 @@ GateTerm parseTerm(const std::string& text) {
   const auto metric = scene::valueOf(kGateMetricNames, name);
   if (!metric)
     fail(text, fmt::format("unknown metric '{}' (known: {}; masks: {}; channels: {})", name,
-                           fmt::join(scene::allNames(kGateMetricNames), ", "), fmt::join(scene::allNames(kMaskNames), ", "),
-                           fmt::join(channelNames(), ", ")));
+                           fmt::join(scene::allNames(kGateMetricNames), ", "),
+                           fmt::join(scene::allNames(kMaskNames), ", "), fmt::join(channelNames(), ", ")));
   term.metric = *metric;
-  if (!perChannel(term.metric) && channel) fail(text, fmt::format("{} is computed on the image, not per channel", name));
+  if (!perChannel(term.metric) && channel)
+    fail(text, fmt::format("{} is computed on the image, not per channel", name));
   term.channel = channel.value_or(kPooled);
   using S = GateStatistic;
   const std::vector<S> statistics = term.metric == GateMetric::Over   ? std::vector<S>{S::Fraction, S::Count}
@@ -115,8 +117,9 @@ GateTerm parseTerm(const std::string& text) {
     if (!statistic || std::find(statistics.begin(), statistics.end(), *statistic) == statistics.end()) {
       std::vector<std::string> known;
       for (S st : statistics) known.emplace_back(scene::nameOf(kGateStatisticNames, st));
-      fail(text, statistics.empty() ? fmt::format("{} has no statistic '{}'", name, parts[i])
-                                    : fmt::format("unknown statistic '{}' of {} (known: {})", parts[i], name, fmt::join(known, ", ")));
+      fail(text, statistics.empty()
+                     ? fmt::format("{} has no statistic '{}'", name, parts[i])
+                     : fmt::format("unknown statistic '{}' of {} (known: {})", parts[i], name, fmt::join(known, ", ")));
     }
     term.statistic = *statistic;
     ++i;
@@ -153,24 +156,37 @@ std::optional<double> gateValue(const GateTerm& term, const Metrics& metrics) {
   const MaskMetrics& m = metrics[int(term.mask)];
   const ErrorStats& e = m.channels[term.channel];
   switch (term.metric) {
-    case GateMetric::Mae: return e.mae;
-    case GateMetric::Mse: return e.mse;
-    case GateMetric::Rmse: return e.rmse;
-    case GateMetric::Max: return e.max;
-    case GateMetric::Psnr: return e.psnr;
-    case GateMetric::Relmse: return e.relmse;
-    case GateMetric::Smape: return e.smape;
-    case GateMetric::P50: return e.percentiles[0];
-    case GateMetric::P95: return e.percentiles[1];
-    case GateMetric::P99: return e.percentiles[2];
-    case GateMetric::P999: return e.percentiles[3];
-    case GateMetric::Nonfinite: return double(e.nonfinite);
+    case GateMetric::Mae:
+      return e.mae;
+    case GateMetric::Mse:
+      return e.mse;
+    case GateMetric::Rmse:
+      return e.rmse;
+    case GateMetric::Max:
+      return e.max;
+    case GateMetric::Psnr:
+      return e.psnr;
+    case GateMetric::Relmse:
+      return e.relmse;
+    case GateMetric::Smape:
+      return e.smape;
+    case GateMetric::P50:
+      return e.percentiles[0];
+    case GateMetric::P95:
+      return e.percentiles[1];
+    case GateMetric::P99:
+      return e.percentiles[2];
+    case GateMetric::P999:
+      return e.percentiles[3];
+    case GateMetric::Nonfinite:
+      return double(e.nonfinite);
     case GateMetric::Over:
       for (const OverCount& o : e.over)
         if (o.threshold == term.overThreshold)
           return term.statistic == GateStatistic::Count ? double(o.pixels) : o.fraction;
       return std::nullopt;
-    case GateMetric::Ssim: return m.ssim.mean;
+    case GateMetric::Ssim:
+      return m.ssim.mean;
     case GateMetric::Flip:
       if (!m.flip) return std::nullopt;
       return term.statistic == GateStatistic::Max ? m.flip->max : m.flip->mean;

@@ -26,16 +26,19 @@ inline constexpr scene::EnumNames<GateOp, 4> kGateOpNames{
     {{GateOp::Less, "<"}, {GateOp::LessEqual, "<="}, {GateOp::Greater, ">"}, {GateOp::GreaterEqual, ">="}}};
 
 // The metrics a term can read: those of a channel (ErrorStats), then those of the image.
-enum class GateMetric : std::uint8_t { Mae, Mse, Rmse, Max, Psnr, Relmse, Smape, P50, P95, P99, P999, Nonfinite, Over, Ssim, Flip };
-inline constexpr scene::EnumNames<GateMetric, 15> kGateMetricNames{
-    {{GateMetric::Mae, "mae"},       {GateMetric::Mse, "mse"},
-     {GateMetric::Rmse, "rmse"},     {GateMetric::Max, "max"},
-     {GateMetric::Psnr, "psnr"},     {GateMetric::Relmse, "relmse"},
-     {GateMetric::Smape, "smape"},   {GateMetric::P50, "p50"},
-     {GateMetric::P95, "p95"},       {GateMetric::P99, "p99"},
-     {GateMetric::P999, "p999"},     {GateMetric::Nonfinite, "nonfinite"},
-     {GateMetric::Over, "over"},     {GateMetric::Ssim, "ssim"},
-     {GateMetric::Flip, "flip"}}};
+// (Laid out by hand: a table reads best as one.)
+// clang-format off
+enum class GateMetric : std::uint8_t {
+  Mae, Mse, Rmse, Max, Psnr, Relmse, Smape, P50, P95, P99, P999, Nonfinite, Over,  // per channel
+  Ssim, Flip,                                                                      // of the image
+};
+inline constexpr scene::EnumNames<GateMetric, 15> kGateMetricNames{{
+    {GateMetric::Mae, "mae"},            {GateMetric::Mse, "mse"},            {GateMetric::Rmse, "rmse"},
+    {GateMetric::Max, "max"},            {GateMetric::Psnr, "psnr"},          {GateMetric::Relmse, "relmse"},
+    {GateMetric::Smape, "smape"},        {GateMetric::P50, "p50"},            {GateMetric::P95, "p95"},
+    {GateMetric::P99, "p99"},            {GateMetric::P999, "p999"},          {GateMetric::Nonfinite, "nonfinite"},
+    {GateMetric::Over, "over"},          {GateMetric::Ssim, "ssim"},          {GateMetric::Flip, "flip"}}};
+// clang-format on
 constexpr bool perChannel(GateMetric m) { return m != GateMetric::Ssim && m != GateMetric::Flip; }
 
 // over: count | fraction; flip: mean | max; ssim: mean; the others have none.

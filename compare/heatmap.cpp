@@ -22,7 +22,8 @@ constexpr int kLabelBand = 22;
 
 // Moreland's cool-warm diverging map ("Diverging Color Maps for Scientific Visualization", 2009):
 // its blue end, neutral midpoint and red end, interpolated linearly in display space.
-constexpr std::array<scene::Rgb, 3> kDiverging = {{{0.230f, 0.299f, 0.754f}, {0.865f, 0.865f, 0.865f}, {0.706f, 0.016f, 0.150f}}};
+constexpr std::array<scene::Rgb, 3> kDiverging = {
+    {{0.230f, 0.299f, 0.754f}, {0.865f, 0.865f, 0.865f}, {0.706f, 0.016f, 0.150f}}};
 
 scene::Rgb diverging(float f) {  // f in [0, 1]
   const float s = std::clamp(f, 0.0f, 1.0f) * 2.0f;
@@ -119,7 +120,9 @@ scene::Image heatmap(const ImagePair& pair, const HeatmapOptions& options) {
   const double top = options.max > 0 ? options.max : (largest > 0 ? largest : 1.0);
   const double bottom = options.scale == HeatScale::Log ? top * std::pow(10.0, -options.decades) : 0.0;
   const std::vector<scene::Rgb> table = scene::colormap(options.colormap, 256);
-  auto colour = [&](float f) { return table[std::size_t(std::clamp(f, 0.0f, 1.0f) * 255.0f + 0.5f)]; };  // nearest entry
+  auto colour = [&](float f) {
+    return table[std::size_t(std::clamp(f, 0.0f, 1.0f) * 255.0f + 0.5f)];
+  };  // nearest entry
   auto fraction = [&](double d) {
     if (options.scale == HeatScale::Linear) return float(d / top);
     return d <= bottom ? 0.0f : float(std::log10(d / bottom) / std::log10(top / bottom));
@@ -173,7 +176,8 @@ scene::Image strip(const ImagePair& pair, const scene::Image& map, std::string_v
         scene::Rgb c;
         for (int ch = 0; ch < 3; ++ch) {
           const float v = pair.plane(i == 1, Channel(ch))[std::size_t(y) * w + x];
-          c[std::size_t(ch)] = std::isfinite(v) ? scene::srgbFromLinear(std::clamp(v, 0.0f, 1.0f)) : kNonFinite[std::size_t(ch)];
+          c[std::size_t(ch)] =
+              std::isfinite(v) ? scene::srgbFromLinear(std::clamp(v, 0.0f, 1.0f)) : kNonFinite[std::size_t(ch)];
         }
         put(image, i * w + x, y + kLabelBand, c);
       }

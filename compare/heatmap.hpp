@@ -11,13 +11,14 @@
 namespace valo::compare {
 
 enum class HeatScale { Linear, Log };
-inline constexpr scene::EnumNames<HeatScale, 2> kHeatScaleNames{{{HeatScale::Linear, "linear"}, {HeatScale::Log, "log"}}};
+inline constexpr scene::EnumNames<HeatScale, 2> kHeatScaleNames{
+    {{HeatScale::Linear, "linear"}, {HeatScale::Log, "log"}}};
 
 struct HeatmapOptions {
   std::string colormap = "magma";  // perceptually uniform: magma, viridis or inferno
   HeatScale scale = HeatScale::Linear;
-  double max = 0;                  // top of the scale; 0: the largest finite |Δ| of the pair
-  double decades = 4;              // log scale: the bar spans [max · 10^−decades, max]
+  double max = 0;      // top of the scale; 0: the largest finite |Δ| of the pair
+  double decades = 4;  // log scale: the bar spans [max · 10^−decades, max]
 };
 
 inline constexpr int kColourBarWidth = 110;  // pixels the colour bar adds to the right of a map

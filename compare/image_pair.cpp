@@ -1,9 +1,9 @@
 #include "compare/image_pair.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
 #include <exception>
+#include <limits>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -60,18 +60,19 @@ std::pair<ComparedImage, ComparedImage> loadComparedImages(const std::filesystem
 }
 
 ImagePair::ImagePair(const ComparedImage& reference, const ComparedImage& test)
-    : width_(reference.image.width()), height_(reference.image.height()),
+    : width_(reference.image.width()),
+      height_(reference.image.height()),
       display_(reference.encoding == Encoding::Display && test.encoding == Encoding::Display) {
   const scene::Image& ref = reference.image;
   const scene::Image& tst = test.image;
   if (ref.width() != tst.width() || ref.height() != tst.height())
-    throw scene::InputError(fmt::format("{}: size {}x{} differs from the reference {} ({}x{})", test.label,
-                                        tst.width(), tst.height(), reference.label, ref.width(), ref.height()));
+    throw scene::InputError(fmt::format("{}: size {}x{} differs from the reference {} ({}x{})", test.label, tst.width(),
+                                        tst.height(), reference.label, ref.width(), ref.height()));
   const std::array<std::array<int, 3>, 2> colour = {colourChannels(ref), colourChannels(tst)};
   for (int i = 0; i < 2; ++i)
     if (colour[i][0] < 0)
-      throw scene::InputError(fmt::format("{}: no colour channels (needs R, G, B or a single grey channel)",
-                                          (i ? test : reference).label));
+      throw scene::InputError(
+          fmt::format("{}: no colour channels (needs R, G, B or a single grey channel)", (i ? test : reference).label));
   if ((colour[0][0] == colour[0][1]) != (colour[1][0] == colour[1][1]))
     throw scene::InputError(fmt::format("{}: channel set ({}) differs from the reference {} ({})", test.label,
                                         fmt::join(tst.channels(), ","), reference.label,

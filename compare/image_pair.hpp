@@ -5,8 +5,8 @@
 
 #include <array>
 #include <bit>
-#include <cstring>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -23,8 +23,10 @@ namespace valo::compare {
 // silhouette: covered in exactly one; background: in neither. `All` is their union.
 enum class Mask : std::uint8_t { Interior, Silhouette, Background, All };
 inline constexpr std::array<Mask, 4> kMasks = {Mask::All, Mask::Interior, Mask::Silhouette, Mask::Background};
-inline constexpr scene::EnumNames<Mask, 4> kMaskNames{
-    {{Mask::All, "all"}, {Mask::Interior, "interior"}, {Mask::Silhouette, "silhouette"}, {Mask::Background, "background"}}};
+inline constexpr scene::EnumNames<Mask, 4> kMaskNames{{{Mask::All, "all"},
+                                                       {Mask::Interior, "interior"},
+                                                       {Mask::Silhouette, "silhouette"},
+                                                       {Mask::Background, "background"}}};
 inline const char* maskName(Mask mask) { return scene::nameOf(kMaskNames, mask); }
 
 // Colour channels and luminance Y = 0.2126 R + 0.7152 G + 0.0722 B (ITU-R BT.709, linear light).
@@ -67,9 +69,9 @@ void forEachMaskRun(const Mask* row, int n, Run run) {
 enum class Encoding : std::uint8_t { Linear, Display };
 
 struct ComparedImage {
-  scene::Image image;           // as read (display images keep their encoded values)
+  scene::Image image;  // as read (display images keep their encoded values)
   Encoding encoding = Encoding::Linear;
-  std::string label;            // file name or caller's name, for messages and the JSON
+  std::string label;  // file name or caller's name, for messages and the JSON
 };
 
 // Reads an image file (scene::readImage): files that declare sRGB (8- and 16-bit PNG, TIFF, ...)
@@ -79,7 +81,8 @@ ComparedImage loadComparedImage(const std::filesystem::path& file, std::size_t m
 // Both files of a comparison, read at the same time (decoding a compressed 1080p EXR takes about
 // as long as every metric but FLIP). Where both are unreadable, the reference's error is thrown.
 std::pair<ComparedImage, ComparedImage> loadComparedImages(const std::filesystem::path& reference,
-                                                           const std::filesystem::path& test, std::size_t maxPixels = 0);
+                                                           const std::filesystem::path& test,
+                                                           std::size_t maxPixels = 0);
 
 class ImagePair {
  public:

@@ -145,9 +145,11 @@ FlipSettings readFlipSettings(const scene::JsonNode& node) {
 }
 
 nlohmann::json toJson(const ErrorHistogram& h, Mask mask) {
-  return {{"mask", maskName(mask)}, {"log10_min", h.log10Min}, {"log10_max", h.log10Max},
-          {"bins_per_decade", h.binsPerDecade}, {"counts", h.counts}, {"zero", h.zero},
-          {"below", h.below}, {"above", h.above}, {"nonfinite", h.nonfinite}};
+  return {{"mask", maskName(mask)},  {"log10_min", h.log10Min},
+          {"log10_max", h.log10Max}, {"bins_per_decade", h.binsPerDecade},
+          {"counts", h.counts},      {"zero", h.zero},
+          {"below", h.below},        {"above", h.above},
+          {"nonfinite", h.nonfinite}};
 }
 
 ErrorHistogram readErrorHistogram(const scene::JsonNode& node) {

@@ -1,8 +1,8 @@
 #include "compare/ssim.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
-#include <algorithm>
 #include <limits>
 #include <vector>
 
@@ -20,7 +20,7 @@ constexpr int kRadius = 5;  // 11 taps
 constexpr double kSigma = 1.5;
 constexpr double kC1 = (0.01 * 1.0) * (0.01 * 1.0);
 constexpr double kC2 = (0.03 * 1.0) * (0.03 * 1.0);
-constexpr int kBand = 64;   // output rows per task
+constexpr int kBand = 64;  // output rows per task
 
 using scene::fmaLanes;  // a fused multiply-add per lane, or for one value
 using Window = std::array<double, 2 * kRadius + 1>;
@@ -91,11 +91,13 @@ void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, i
   for (std::size_t k = 0; k <= kRadius; ++k) weight8[k] = g[k] - D8{}, weight1[k] = g[k];
   int c = c0;
   for (; c + 8 <= c1; c += 8) {
-    const std::array<D8, 5> s = sums(c, [](const float* p) { return widen(load8(p)); }, weight8);
+    const std::array<D8, 5> s = sums(
+        c, [](const float* p) { return widen(load8(p)); }, weight8);
     for (int p = 0; p < 5; ++p) store8(buf.vertical[std::size_t(p)].data() + c, s[std::size_t(p)]);
   }
   for (; c < c1; ++c) {
-    const std::array<double, 5> s = sums(c, [](const float* p) { return double(*p); }, weight1);
+    const std::array<double, 5> s = sums(
+        c, [](const float* p) { return double(*p); }, weight1);
     for (int p = 0; p < 5; ++p) buf.vertical[std::size_t(p)][std::size_t(c)] = s[std::size_t(p)];
   }
 }

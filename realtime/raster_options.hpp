@@ -48,12 +48,12 @@ struct RasterStats {
   double rasterMs = 0;  // coverage and depth (workers' time / workers)
   double shadeMs = 0;   // per-pixel interpolation and lighting (workers' time / workers)
   double frameMs = 0;
-  double gpuMs = 0;     // GL backend: GL_TIME_ELAPSED of the draws
-  std::size_t triangles = 0;     // submitted
-  std::size_t backCulled = 0;    // faces on the side the object culls (scene/visibility.hpp)
-  std::size_t frustumCulled = 0; // entirely outside the view volume, or covering no pixel centre
-  std::size_t clipped = 0;       // crossing the near plane or the guard band
-  std::size_t drawn = 0;         // set up and binned
+  double gpuMs = 0;               // GL backend: GL_TIME_ELAPSED of the draws
+  std::size_t triangles = 0;      // submitted
+  std::size_t backCulled = 0;     // faces on the side the object culls (scene/visibility.hpp)
+  std::size_t frustumCulled = 0;  // entirely outside the view volume, or covering no pixel centre
+  std::size_t clipped = 0;        // crossing the near plane or the guard band
+  std::size_t drawn = 0;          // set up and binned
   std::size_t tilesTouched = 0, tiles = 0;
   std::vector<std::string> explain;
 };

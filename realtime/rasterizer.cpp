@@ -27,9 +27,11 @@ using Clock = std::chrono::steady_clock;
 using scene::LightingTerms;
 using Terms = LightingTerms<float>;
 
-double msSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
 
-constexpr int kTile = 64;               // screen tiles of 64 x 64 pixels
+constexpr int kTile = 64;  // screen tiles of 64 x 64 pixels
 // Setup tests triangles of up to this many candidate pixels for covering one of their centres;
 // at 1M triangles it covers none for 45% of them (a quarter of the triangles that reach setup).
 // Boxes of up to 6 (with 2 x 2 and 2 x 3, 22-24% empty) cost setup what they saved raster.
@@ -38,8 +40,8 @@ static_assert(kTile % kLanes == 0);
 struct I64s {
   std::int64_t x, y, z;
 };
-constexpr std::uint32_t kPrefetch = 8;  // triangles ahead in a tile's bin
-constexpr std::size_t kChunk = 1 << 14; // triangles per setup task; bins keep chunk order
+constexpr std::uint32_t kPrefetch = 8;   // triangles ahead in a tile's bin
+constexpr std::size_t kChunk = 1 << 14;  // triangles per setup task; bins keep chunk order
 // Guard band: vertices up to this many viewports away need no clipping (x, y <= G w in clip
 // space); at 16384 px images it keeps fixed-point coordinates below 2^36 and edge products below 2^63.
 constexpr double kGuardBand = 64;
@@ -77,11 +79,11 @@ ScreenVertex toScreen(const glm::dvec4& clip, double width, double height, const
 // float at a pixel costs no precision to the size of the image coordinates.
 struct SetupTriangle {
   FixedPoint v[3];
-  int x0, y0, x1, y1;   // candidate pixels (inclusive)
-  glm::vec3 lambda0;    // screen-space barycentrics at the centre of pixel (x0, y0)
+  int x0, y0, x1, y1;            // candidate pixels (inclusive)
+  glm::vec3 lambda0;             // screen-space barycentrics at the centre of pixel (x0, y0)
   glm::vec3 lambdaDx, lambdaDy;  // their change per pixel
-  float z0, zDx, zDy;   // window depth, likewise (linear in the image, GL 4.6 §14.6.1)
-  float invW[3];        // 1 / w_clip per vertex
+  float z0, zDx, zDy;            // window depth, likewise (linear in the image, GL 4.6 §14.6.1)
+  float invW[3];                 // 1 / w_clip per vertex
   std::uint32_t object, triangle;
   // Each setup vertex in barycentrics of the original triangle: three values in the chunk for a
   // clipped triangle; null where the vertices are the original's, in their order or, `swapped`,
@@ -103,7 +105,7 @@ struct ObjectDraw {
   // Per frame: the vertices on screen, and the lighting terms the technique needs.
   mutable std::vector<ScreenVertex> screen;
   mutable std::vector<glm::vec3> vertexColour;  // Gouraud: each vertex's lit colour, as a vertex shader outputs it
-  mutable std::vector<Terms> vertexTerms;        // and its lighting terms, for the AOVs
+  mutable std::vector<Terms> vertexTerms;       // and its lighting terms, for the AOVs
   // Two-sided lighting of back faces: the same with the normal flipped (GL's back colour).
   mutable std::vector<glm::vec3> vertexBackColour;
   mutable std::vector<Terms> vertexBackTerms;
@@ -118,14 +120,13 @@ struct TileRange {
 
 struct Chunk {
   std::vector<SetupTriangle> triangles;
-  std::vector<glm::vec3> bary;             // clipped triangles' SetupTriangle::bary, three each
+  std::vector<glm::vec3> bary;              // clipped triangles' SetupTriangle::bary, three each
   std::vector<std::uint32_t> clippedIndex;  // the triangles they belong to
-  std::vector<TileRange> tiles;         // per triangle: binning reads these, not the triangles
-  std::vector<std::uint32_t> binStart;  // CSR over tiles: binTriangles[binStart[t] .. binStart[t + 1]]
+  std::vector<TileRange> tiles;             // per triangle: binning reads these, not the triangles
+  std::vector<std::uint32_t> binStart;      // CSR over tiles: binTriangles[binStart[t] .. binStart[t + 1]]
   std::vector<std::uint32_t> binTriangles;
   std::size_t backCulled = 0, frustumCulled = 0, clipped = 0;
 };
-
 
 // A span laid over the candidate pixels of a triangle w < kLanes pixels wide: lane l is column
 // l % w and row l / w of them.
@@ -147,7 +148,8 @@ bool coversACentre(const FixedPoint (&v)[3], int x0, int y0, int w, int h) {
   std::int64_t row[3];
   for (int k = 0; k < 3; ++k) row[k] = e[k].at(pixelCentre(x0), pixelCentre(y0)) + e[k].bias;
   bool covered = false;
-  for (int y = 0; y < h; ++y, row[0] += e[0].B * kSubpixel, row[1] += e[1].B * kSubpixel, row[2] += e[2].B * kSubpixel) {
+  for (int y = 0; y < h;
+       ++y, row[0] += e[0].B * kSubpixel, row[1] += e[1].B * kSubpixel, row[2] += e[2].B * kSubpixel) {
     std::int64_t at[3] = {row[0], row[1], row[2]};
     for (int x = 0; x < w; ++x, at[0] += e[0].A * kSubpixel, at[1] += e[1].A * kSubpixel, at[2] += e[2].A * kSubpixel)
       covered |= (at[0] | at[1] | at[2]) >= 0;
@@ -197,7 +199,8 @@ Rasterizer::Rasterizer(const scene::Scene& s, const RasterOptions& options) : im
   m.features = scene::LightingFeatures::select(m.scene, options.specialize);
   m.lights = scene::PreparedLights<float>::of(m.scene);
   m.rays = m.scene.camera.primaryRays();
-  m.arena = options.threads > 0 ? std::make_unique<tbb::task_arena>(options.threads) : std::make_unique<tbb::task_arena>();
+  m.arena =
+      options.threads > 0 ? std::make_unique<tbb::task_arena>(options.threads) : std::make_unique<tbb::task_arena>();
   m.objects.resize(m.scene.objects.size());
   m.arena->execute([&] {
     tbb::parallel_for(std::size_t(0), m.scene.objects.size(), [&](std::size_t i) {
@@ -244,7 +247,8 @@ void Rasterizer::Impl::vertexStage() const {
           Vec3x P, N;
           for (int l = 0; l < kLanes; ++l) {
             const std::size_t v = v0 + std::size_t(std::min(l, count - 1));
-            for (int c = 0; c < 3; ++c) component(P, c)[l] = mesh.positions[v][c], component(N, c)[l] = mesh.normals[v][c];
+            for (int c = 0; c < 3; ++c)
+              component(P, c)[l] = mesh.positions[v][c], component(N, c)[l] = mesh.normals[v][c];
           }
           const auto store = [&](const TermsX& t, std::vector<glm::vec3>& colours, std::vector<Terms>& terms) {
             const Vec3x colour = t.ambient + t.diffuse + t.specular;
@@ -285,7 +289,7 @@ void Rasterizer::Impl::lightFaces(const ObjectDraw& o, const Chunk& chunk) const
       const glm::uvec3 tri = mesh.triangles[triangles[std::min(l, n - 1)]];
       for (int k = 0; k < 3; ++k)
         component(a, k)[l] = mesh.positions[tri.x][k], component(b, k)[l] = mesh.positions[tri.y][k],
-        component(c, k)[l] = mesh.positions[tri.z][k];
+                     component(c, k)[l] = mesh.positions[tri.z][k];
     }
     // glm's cross, length and normalize, lane by lane.
     const Vec3x e1 = b - a, e2 = c - a;
@@ -317,8 +321,8 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
   const glm::dmat4 clipFromWorld = scene.camera.clipFromWorld();
   // `bary`: the clipped vertices' barycentrics in the original triangle; null for the original's.
   // Inlined into the loop over triangles (GCC otherwise calls it, with its state on the stack).
-  const auto emit = [&](const ScreenVertex* const (&screen)[3], const glm::dvec3* bary,
-                        std::uint32_t triangle) __attribute__((always_inline)) {
+  const auto emit = [&](const ScreenVertex* const(&screen)[3], const glm::dvec3* bary, std::uint32_t triangle)
+      __attribute__((always_inline)) {
     SetupTriangle t;
     glm::vec3 clippedBary[3];
     double sx[3], sy[3], z[3];
@@ -352,7 +356,8 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
     if (t.x0 > t.x1 || t.y0 > t.y1) return ++chunk.frustumCulled, void();
     // A small triangle that covers none of its candidate centres is dropped before its plane
     // equations and binning.
-    if (const int w = t.x1 - t.x0 + 1, h = t.y1 - t.y0 + 1; w * h <= kSmallCandidates && !coversACentre(t.v, t.x0, t.y0, w, h))
+    if (const int w = t.x1 - t.x0 + 1, h = t.y1 - t.y0 + 1;
+        w * h <= kSmallCandidates && !coversACentre(t.v, t.x0, t.y0, w, h))
       return ++chunk.frustumCulled, void();
     // Plane equations in double: lambda_i is the edge function opposite vertex i over twice the
     // area (of the unsnapped triangle), and window depth their combination.
@@ -401,7 +406,9 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
       continue;
     }
     ++chunk.clipped;
-    const auto clipOf = [&](std::uint32_t vertex) { return clipFromWorld * glm::dvec4(glm::dvec3(o.mesh.positions[vertex]), 1.0); };
+    const auto clipOf = [&](std::uint32_t vertex) {
+      return clipFromWorld * glm::dvec4(glm::dvec3(o.mesh.positions[vertex]), 1.0);
+    };
     const ClipPolygon poly = clipTriangle(clipOf(tri.x), clipOf(tri.y), clipOf(tri.z), kGuardBand);
     ScreenVertex corners[ClipPolygon::kMax];
     for (int k = 0; k < poly.count; ++k) corners[k] = toScreen(poly.v[k].clip, W, H, depth);
@@ -413,7 +420,8 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
   if (options.shading == Shading::Flat)
     scene::dispatchLighting(features, [&](auto kernel) { lightFaces<decltype(kernel)>(o, chunk); });
   // Now that chunk.bary no longer grows.
-  for (std::size_t i = 0; i < chunk.clippedIndex.size(); ++i) chunk.triangles[chunk.clippedIndex[i]].bary = &chunk.bary[3 * i];
+  for (std::size_t i = 0; i < chunk.clippedIndex.size(); ++i)
+    chunk.triangles[chunk.clippedIndex[i]].bary = &chunk.bary[3 * i];
 
   // Binning: each triangle into every tile its candidate pixels touch, in submission order.
   for (std::size_t i = 0; i < tiles; ++i) chunk.binStart[i + 1] += chunk.binStart[i];
@@ -427,7 +435,8 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
 }
 
 template <Shading S, bool Perspective, typename Kernel>
-void Rasterizer::Impl::drawTile(int tile, scene::Image& image, std::uint32_t* writes, double& rasterMs, double& shadeMs) const {
+void Rasterizer::Impl::drawTile(int tile, scene::Image& image, std::uint32_t* writes, double& rasterMs,
+                                double& shadeMs) const {
   const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
   const int tx1 = std::min(width, tx0 + kTile) - 1, ty1 = std::min(height, ty0 + kTile) - 1;
   // Rows padded by one SIMD span, so a span starting at the tile's last pixel stays in its row.
@@ -472,7 +481,8 @@ void Rasterizer::Impl::drawTile(int tile, scene::Image& image, std::uint32_t* wr
         for (int y = y0; y <= y1; y += rows) {
           const std::int64_t py = pixelCentre(y);
           const I64x inside = (kLaneIndex64 < std::int64_t(w * std::min(rows, y1 - y + 1))) &
-                              ((ramp[0] + (e[0].at(px0, py) + e[0].bias)) >= 0) & ((ramp[1] + (e[1].at(px0, py) + e[1].bias)) >= 0) &
+                              ((ramp[0] + (e[0].at(px0, py) + e[0].bias)) >= 0) &
+                              ((ramp[1] + (e[1].at(px0, py) + e[1].bias)) >= 0) &
                               ((ramp[2] + (e[2].at(px0, py) + e[2].bias)) >= 0);
           for (unsigned lanes = laneBits(inside); lanes != 0; lanes &= lanes - 1) {
             const int l = std::countr_zero(lanes), x = x0 + int(layout.column[l]), yl = y + int(layout.row[l]);
@@ -525,14 +535,16 @@ void Rasterizer::Impl::drawTile(int tile, scene::Image& image, std::uint32_t* wr
     const SetupTriangle* const* row = empty ? kNoneVisible : visible + (y - ty0) * kRow;
     float* out = image.row(y);
     for (int x = tx0; x <= tx1; x += kLanes)
-      shadeSpan<S, Perspective, Kernel>(row + (x - tx0), std::min(kLanes, tx1 - x + 1), x, y, out + std::size_t(x) * stride, stride);
+      shadeSpan<S, Perspective, Kernel>(row + (x - tx0), std::min(kLanes, tx1 - x + 1), x, y,
+                                        out + std::size_t(x) * stride, stride);
   }
   streamFence();
   shadeMs += msSince(shadeStart);
 }
 
 template <Shading S, bool Perspective, typename Kernel>
-void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count, int x, int y, float* out, int stride) const {
+void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count, int x, int y, float* out,
+                                 int stride) const {
   VALO_DCHECK(count >= 1 && count <= kLanes && x % kLanes == 0 && x + count <= width && y >= 0 && y < height,
               "a span is up to kLanes pixels of one row, starting on a lane group");
   I64x triangle;  // each lane's SetupTriangle*, 0 for the background
@@ -570,7 +582,8 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
     const F32x dx = float(x - t.x0) + kLaneIndexF;
     const float dy = float(y - t.y0);
     const auto lambdaAt = [&](F32x ox, float oy) {
-      return Vec3x{(t.lambda0.x + ox * t.lambdaDx.x) + oy * t.lambdaDy.x, (t.lambda0.y + ox * t.lambdaDx.y) + oy * t.lambdaDy.y,
+      return Vec3x{(t.lambda0.x + ox * t.lambdaDx.x) + oy * t.lambdaDy.x,
+                   (t.lambda0.y + ox * t.lambdaDx.y) + oy * t.lambdaDy.y,
                    (t.lambda0.z + ox * t.lambdaDx.z) + oy * t.lambdaDy.z};
     };
     const auto weighted = [&](const Vec3x& l) { return Vec3x{l.x * t.invW[0], l.y * t.invW[1], l.z * t.invW[2]}; };
@@ -600,7 +613,8 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
     Vec3x c;
     if constexpr (S == Shading::Phong) {  // lit below, once per object
       if constexpr (kPosition)
-        position = select(mine, interpolate(o.mesh.positions[tri.x], o.mesh.positions[tri.y], o.mesh.positions[tri.z]), position);
+        position = select(mine, interpolate(o.mesh.positions[tri.x], o.mesh.positions[tri.y], o.mesh.positions[tri.z]),
+                          position);
       interpolated = select(mine, n, interpolated);
       objectIndex = mine ? std::int32_t(t.object) : objectIndex;
     } else if constexpr (S == Shading::Gouraud) {
@@ -721,7 +735,8 @@ RasterResult Rasterizer::render(scene::Image reuse) const {
     std::vector<std::pair<std::uint32_t, std::size_t>> ranges;  // (object, first triangle)
     for (std::uint32_t i = 0; i < m.objects.size(); ++i) {
       stats.triangles += m.objects[i].mesh.triangleCount();
-      for (std::size_t first = 0; first < m.objects[i].mesh.triangleCount(); first += kChunk) ranges.emplace_back(i, first);
+      for (std::size_t first = 0; first < m.objects[i].mesh.triangleCount(); first += kChunk)
+        ranges.emplace_back(i, first);
     }
     std::vector<Chunk>& chunks = m.chunks;
     chunks.resize(ranges.size());
@@ -762,14 +777,24 @@ RasterResult Rasterizer::render(scene::Image reuse) const {
     using Unused = scene::LightingKernel<scene::LightingModel::Phong, true, true, scene::LightSet::Mixed>;
     switch (m.options.shading) {
       case Shading::Phong:
-        scene::dispatchLighting(m.features, [&](auto kernel) { withShading(std::integral_constant<Shading, Shading::Phong>{}, kernel); });
+        scene::dispatchLighting(
+            m.features, [&](auto kernel) { withShading(std::integral_constant<Shading, Shading::Phong>{}, kernel); });
         break;
-      case Shading::Gouraud: withShading(std::integral_constant<Shading, Shading::Gouraud>{}, Unused{}); break;
-      case Shading::Flat: withShading(std::integral_constant<Shading, Shading::Flat>{}, Unused{}); break;
-      case Shading::Unlit: withShading(std::integral_constant<Shading, Shading::Unlit>{}, Unused{}); break;
-      case Shading::Wireframe: withShading(std::integral_constant<Shading, Shading::Wireframe>{}, Unused{}); break;
+      case Shading::Gouraud:
+        withShading(std::integral_constant<Shading, Shading::Gouraud>{}, Unused{});
+        break;
+      case Shading::Flat:
+        withShading(std::integral_constant<Shading, Shading::Flat>{}, Unused{});
+        break;
+      case Shading::Unlit:
+        withShading(std::integral_constant<Shading, Shading::Unlit>{}, Unused{});
+        break;
+      case Shading::Wireframe:
+        withShading(std::integral_constant<Shading, Shading::Wireframe>{}, Unused{});
+        break;
     }
-    const auto total = times.combine([](auto a, const auto& b) { return std::pair(a.first + b.first, a.second + b.second); });
+    const auto total =
+        times.combine([](auto a, const auto& b) { return std::pair(a.first + b.first, a.second + b.second); });
     const double workers = m.arena->max_concurrency();
     stats.rasterMs = total.first / workers;
     stats.shadeMs = total.second / workers;
@@ -777,25 +802,31 @@ RasterResult Rasterizer::render(scene::Image reuse) const {
   });
   stats.frameMs = msSince(frameStart);
 
-  stats.explain = m.options.shading == Shading::Phong || m.options.shading == Shading::Gouraud || m.options.shading == Shading::Flat
-                      ? m.features.explain()
-                      : std::vector<std::string>{"no lighting: " + std::string(shadingName(m.options.shading))};
-  stats.explain.push_back(fmt::format("shading: {}, {} interpolation", shadingName(m.options.shading),
-                                      m.options.interpolation == Interpolation::Perspective ? "perspective-correct" : "screen-linear"));
+  stats.explain =
+      m.options.shading == Shading::Phong || m.options.shading == Shading::Gouraud || m.options.shading == Shading::Flat
+          ? m.features.explain()
+          : std::vector<std::string>{"no lighting: " + std::string(shadingName(m.options.shading))};
+  stats.explain.push_back(
+      fmt::format("shading: {}, {} interpolation", shadingName(m.options.shading),
+                  m.options.interpolation == Interpolation::Perspective ? "perspective-correct" : "screen-linear"));
   if (m.options.shading == Shading::Flat || m.options.shading == Shading::Gouraud)
     stats.explain.push_back(fmt::format("{}: lighting done in the geometry stage; pixels only interpolate",
                                         shadingName(m.options.shading)));
-  stats.explain.push_back(fmt::format("triangles: {} submitted, {} back-face culled, {} outside the view or empty, {} clipped, {} drawn",
-                                      stats.triangles, stats.backCulled, stats.frustumCulled, stats.clipped, stats.drawn));
-  stats.explain.push_back(fmt::format("tiles: {} of {} ({}x{} px) touched; empty tiles only cleared", stats.tilesTouched, stats.tiles,
-                                      kTile, kTile));
+  stats.explain.push_back(
+      fmt::format("triangles: {} submitted, {} back-face culled, {} outside the view or empty, {} clipped, {} drawn",
+                  stats.triangles, stats.backCulled, stats.frustumCulled, stats.clipped, stats.drawn));
+  stats.explain.push_back(fmt::format("tiles: {} of {} ({}x{} px) touched; empty tiles only cleared",
+                                      stats.tilesTouched, stats.tiles, kTile, kTile));
   result.image.metadata["valo:shading"] = shadingName(m.options.shading);
   result.image.metadata["valo:lighting_model"] = scene::lightingModelName(m.scene.lightingModel);
-  result.image.metadata["valo:interpolation"] = m.options.interpolation == Interpolation::Perspective ? "perspective" : "screen";
+  result.image.metadata["valo:interpolation"] =
+      m.options.interpolation == Interpolation::Perspective ? "perspective" : "screen";
   if (!m.scene.file.empty()) result.image.metadata["valo:scene"] = m.scene.file.string();
   return result;
 }
 
-RasterResult rasterize(const scene::Scene& scene, const RasterOptions& options) { return Rasterizer(scene, options).render(); }
+RasterResult rasterize(const scene::Scene& scene, const RasterOptions& options) {
+  return Rasterizer(scene, options).render();
+}
 
 }  // namespace valo::realtime

@@ -33,7 +33,9 @@ bool explainedBySnapping(const Reference& ray, int x, int y, const float* rgb, d
   glm::dvec3 lo(INFINITY), hi(-INFINITY);
   bool edgeNearby = false;
   for (int k = 0; k < 9; ++k) {
-    const auto s = k == 8 ? centre : ray.probe(x + 0.5 + radius * std::cos(k * M_PI / 4), y + 0.5 + radius * std::sin(k * M_PI / 4));
+    const auto s =
+        k == 8 ? centre
+               : ray.probe(x + 0.5 + radius * std::cos(k * M_PI / 4), y + 0.5 + radius * std::sin(k * M_PI / 4));
     if (!s) {
       edgeNearby = true;
       continue;
@@ -42,14 +44,16 @@ bool explainedBySnapping(const Reference& ray, int x, int y, const float* rgb, d
     lo = glm::min(lo, s->terms.total()), hi = glm::max(hi, s->terms.total());
   }
   for (int c = 0; c < 3; ++c)
-    if (!(rgb[c] >= lo[c] - budget * std::max(1.0, std::abs(lo[c])) && rgb[c] <= hi[c] + budget * std::max(1.0, std::abs(hi[c]))))
+    if (!(rgb[c] >= lo[c] - budget * std::max(1.0, std::abs(lo[c])) &&
+          rgb[c] <= hi[c] + budget * std::max(1.0, std::abs(hi[c]))))
       return false;
   return edgeNearby;
 }
 
 // The value shifted by at most twice its screen gradient times `distance`, the gradient measured
 // on the reference by central differences (one-sided where the surface ends within h).
-bool explainedBySnappedInterpolation(const Reference& ray, int x, int y, const float* rgb, double distance, double budget) {
+bool explainedBySnappedInterpolation(const Reference& ray, int x, int y, const float* rgb, double distance,
+                                     double budget) {
   const double h = 0.25;
   const auto at = [&](double dx, double dy) -> std::optional<glm::dvec3> {
     const auto s = ray.probe(x + 0.5 + dx, y + 0.5 + dy);
@@ -65,7 +69,8 @@ bool explainedBySnappedInterpolation(const Reference& ray, int x, int y, const f
   };
   for (int k = 0; k < 3; ++k) {
     const double gradient = std::hypot(derivative(px, nx, k), derivative(py, ny, k));
-    if (!(std::abs(rgb[k] - (*c)[k]) <= budget * std::max(1.0, std::abs((*c)[k])) + 2 * gradient * distance)) return false;
+    if (!(std::abs(rgb[k] - (*c)[k]) <= budget * std::max(1.0, std::abs((*c)[k])) + 2 * gradient * distance))
+      return false;
   }
   return true;
 }
@@ -95,7 +100,8 @@ Agreement measureAgreement(const Reference& ray, const scene::Image& against, co
         }
         if (d > options.budget &&
             (explainedBySnapping(ray, x, y, px, radius, options.budget) ||
-             (options.snappedInterpolation && explainedBySnappedInterpolation(ray, x, y, px, options.edgeDistance, options.budget)))) {
+             (options.snappedInterpolation &&
+              explainedBySnappedInterpolation(ray, x, y, px, options.edgeDistance, options.budget)))) {
           ++a.atEdges;
           continue;
         }

@@ -27,13 +27,13 @@ struct Agreement {
   double maxError = 0;  // over interior pixels not explained by snapping, relative above 1
   int maxX = -1, maxY = -1;
   double meanError = 0;
-  std::size_t interior = 0;            // covered in both and counted
-  std::size_t overBudget = 0;          // ... of which over the budget
-  std::size_t atEdges = 0;             // covered in both, over the budget, explained by snapping
-  std::size_t coverageDiffers = 0;     // covered in one only
-  std::size_t unexplainedCoverage = 0; // ... with no silhouette within the snapping distance
+  std::size_t interior = 0;                  // covered in both and counted
+  std::size_t overBudget = 0;                // ... of which over the budget
+  std::size_t atEdges = 0;                   // covered in both, over the budget, explained by snapping
+  std::size_t coverageDiffers = 0;           // covered in one only
+  std::size_t unexplainedCoverage = 0;       // ... with no silhouette within the snapping distance
   int unexplainedX = -1, unexplainedY = -1;  // the first of them
-  std::size_t nonFinite = 0;           // NaN or Inf in any channel of the frame
+  std::size_t nonFinite = 0;                 // NaN or Inf in any channel of the frame
 };
 
 // `frame` against `against` (the ray-cast's own image, or another backend's frame), `ray` (the

@@ -37,7 +37,8 @@ double torusImplicit(const glm::dvec3& p, double R, double r) {
 template <typename F>
 double bracketedRoot(const F& f, double a, double b, double fa, double fb) {
   int side = 0;
-  for (int i = 0; i < 200 && b - a > 4 * std::numeric_limits<double>::epsilon() * std::max(std::abs(a), std::abs(b)); ++i) {
+  for (int i = 0; i < 200 && b - a > 4 * std::numeric_limits<double>::epsilon() * std::max(std::abs(a), std::abs(b));
+       ++i) {
     double c = (a * fb - b * fa) / (fb - fa);
     if (!(c > a && c < b)) c = 0.5 * (a + b);
     const double fc = f(c);
@@ -85,8 +86,10 @@ int polynomialRoots(const std::array<double, N>& c, double lo, double hi, double
   int count = 0;
   for (int i = 0; i + 1 < n; ++i) {
     const double a = splits[i], b = splits[i + 1], fa = eval(a), fb = eval(b);
-    if (fa == 0) roots[count++] = a;
-    else if ((fa < 0) != (fb < 0) && fb != 0) roots[count++] = bracketedRoot(eval, a, b, fa, fb);
+    if (fa == 0)
+      roots[count++] = a;
+    else if ((fa < 0) != (fb < 0) && fb != 0)
+      roots[count++] = bracketedRoot(eval, a, b, fa, fb);
   }
   return count;
 }
@@ -109,7 +112,7 @@ LaneHits intersectLanes(const scene::Sphere& s, const glm::dvec3& origin, const 
   const Lanes q = -(b + Lanes(Mask(scene::sqrtLanes(disc)) | sign));
   const Lanes r0 = q / a, r1 = q != 0 ? c / q : -b / a;
   const Lanes t0 = r0 > r1 ? r1 : r0, t1 = r0 > r1 ? r0 : r1;
-  const Mask in0 = t0 > tMin && t0 < tMax, in1 = t1 > tMin && t1 < tMax, real = disc >= 0;
+  const Mask in0 = t0 > tMin && t0<tMax, in1 = t1> tMin && t1 < tMax, real = disc >= 0;
   // The ray enters the sphere at t0 (its front) and leaves it at t1 (its back).
   if (cull == CullMode::Back) return {t0, real & in0};
   if (cull == CullMode::Front) return {t1, real & in1};
@@ -175,9 +178,7 @@ std::optional<double> intersect(const scene::Torus& torus, const Ray& ray, doubl
   const int count = polynomialRoots(derivative, 0.0, s1 - s0, extrema);
   const auto g = [&](double s) { return torusImplicit(p + s * e, R, r); };
   // g falls through 0 where the ray enters the tube (the front) and rises where it leaves.
-  const auto visible = [&](bool entering) {
-    return cull == CullMode::None || entering == (cull == CullMode::Back);
-  };
+  const auto visible = [&](bool entering) { return cull == CullMode::None || entering == (cull == CullMode::Back); };
   double a = 0, ga = g(0);
   for (int i = 0; i <= count; ++i) {
     const double b = i < count ? extrema[i] : s1 - s0, gb = g(b);
@@ -192,7 +193,7 @@ std::optional<double> intersect(const scene::Torus& torus, const Ray& ray, doubl
 }
 
 LaneHits PlacedShape::intersect(const glm::dvec3& localOrigin, const scene::Vec3L<double>& worldDirection, double tMin,
-                               Lanes tMax) const {
+                                Lanes tMax) const {
   const scene::Vec3L<double> d = objectFromWorldLinear * worldDirection;
   return std::visit(
       [&](const auto& s) -> LaneHits {
@@ -203,7 +204,8 @@ LaneHits PlacedShape::intersect(const glm::dvec3& localOrigin, const scene::Vec3
           LaneHits h{tMax, Mask{}};
           if constexpr (!std::is_same_v<S, scene::MeshShape>)  // meshes are triangles, never placed shapes
             for (int k = 0; k < scene::kLanes; ++k)
-              if (const auto t = reference::intersect(s, Ray{localOrigin, {d.x[k], d.y[k], d.z[k]}}, tMin, tMax[k], cull))
+              if (const auto t =
+                      reference::intersect(s, Ray{localOrigin, {d.x[k], d.y[k], d.z[k]}}, tMin, tMax[k], cull))
                 h.t[k] = *t, h.hit[k] = -1;
           return h;
         }
@@ -211,9 +213,13 @@ LaneHits PlacedShape::intersect(const glm::dvec3& localOrigin, const scene::Vec3
       *shape);
 }
 
-scene::Vec3L<double> normalAt(const scene::Sphere& s, const scene::Vec3L<double>& p) { return p - scene::splat(s.center); }
+scene::Vec3L<double> normalAt(const scene::Sphere& s, const scene::Vec3L<double>& p) {
+  return p - scene::splat(s.center);
+}
 
-scene::Vec3L<double> normalAt(const scene::Plane& plane, const scene::Vec3L<double>&) { return scene::splat(plane.normal); }
+scene::Vec3L<double> normalAt(const scene::Plane& plane, const scene::Vec3L<double>&) {
+  return scene::splat(plane.normal);
+}
 
 scene::Vec3L<double> normalAt(const scene::Torus& t, const scene::Vec3L<double>& p) {
   // Away from the nearest point of the core circle.

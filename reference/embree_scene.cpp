@@ -109,8 +109,8 @@ void intersectCallback(const RTCIntersectFunctionNArguments* args) {
     // bit pattern plus one), so that no triangle nearer in double is culled by float rounding.
     // It never grows: a triangle found earlier and nearer keeps its tfar (writing the analytic
     // hit over Embree's record here once showed spheres through nearer meshes).
-    const scene::Lanes<float> tfar =
-        std::bit_cast<scene::Lanes<float>>(scene::LaneMask<float>(__builtin_convertvector(found.t, scene::Lanes<float>)) + 1);
+    const scene::Lanes<float> tfar = std::bit_cast<scene::Lanes<float>>(
+        scene::LaneMask<float>(__builtin_convertvector(found.t, scene::Lanes<float>)) + 1);
     if (inOrder) {  // the call's rays first .. first + kLanes - 1 lie side by side in every array
       const auto update = [](auto* at, auto value, auto mask) {
         decltype(value) v;

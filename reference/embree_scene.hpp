@@ -62,7 +62,8 @@ class EmbreeScene {
   // A 16-wide coherent packet (rtcIntersect16); hits[k] is ray k's (empty where it is inactive).
   void trace(const RayPacket& packet, PrimaryHit* hits) const;
   // One ray at a time (rtcIntersect1): the naive baseline.
-  void traceSingle(const glm::dvec3& origin, const glm::dvec3& direction, double tMin, double tMax, PrimaryHit& hit) const;
+  void traceSingle(const glm::dvec3& origin, const glm::dvec3& direction, double tMin, double tMax,
+                   PrimaryHit& hit) const;
 
  private:
   struct Impl;

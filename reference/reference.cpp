@@ -122,7 +122,9 @@ std::uint32_t lanesOfObject(const std::uint32_t* object, std::uint32_t among) {
 
 // `hit`: the double ray's hit on Embree's triangle, which is not strictly inside it.
 MeshHit refineHit(const ObjectData& o, std::uint32_t triangle, const TriangleHit& hit, const Ray& ray, double tMin) {
-  const auto at = [&](std::uint32_t t) { return intersectTriangle(ray, corner(o.mesh, t, 0), corner(o.mesh, t, 1), corner(o.mesh, t, 2)); };
+  const auto at = [&](std::uint32_t t) {
+    return intersectTriangle(ray, corner(o.mesh, t, 0), corner(o.mesh, t, 1), corner(o.mesh, t, 2));
+  };
   // Only a visible side may take the hit (the culling contract, as Embree's filter applies it).
   const auto visible = [&](std::uint32_t t) {
     const glm::dvec3 a = corner(o.mesh, t, 0);
@@ -157,11 +159,10 @@ MeshHit refineHit(const ObjectData& o, std::uint32_t triangle, const TriangleHit
   return best;
 }
 
-
 }  // namespace
 
 struct Reference::Impl {
-  scene::Scene scene;  // in render space (scene::eyeCentered)
+  scene::Scene scene;   // in render space (scene::eyeCentered)
   glm::dvec3 worldEye;  // the camera's world position: render space + worldEye = world space
   ReferenceOptions options;
   int width, height;
@@ -214,7 +215,8 @@ Reference::Reference(const scene::Scene& s, const ReferenceOptions& options) : i
   m.options = options;
   m.width = m.scene.camera.width;
   m.height = m.scene.camera.height;
-  m.arena = options.threads > 0 ? std::make_unique<tbb::task_arena>(options.threads) : std::make_unique<tbb::task_arena>();
+  m.arena =
+      options.threads > 0 ? std::make_unique<tbb::task_arena>(options.threads) : std::make_unique<tbb::task_arena>();
   m.features = scene::LightingFeatures::select(m.scene, options.specialize);
   m.lights = scene::PreparedLights<double>::of(m.scene);
   for (const scene::Object& obj : m.scene.objects) m.laneMaterials.emplace_back(obj.material);
@@ -233,8 +235,10 @@ Reference::Reference(const scene::Scene& s, const ReferenceOptions& options) : i
       o.normalWorldFromObject = obj.transform.normalWorldFromObject();
       const scene::Bounds local = std::visit(
           [](const auto& shape) -> scene::Bounds {
-            if constexpr (requires { boundsOf(shape); }) return boundsOf(shape);
-            else return {};
+            if constexpr (requires { boundsOf(shape); })
+              return boundsOf(shape);
+            else
+              return {};
           },
           obj.shape);
       for (int c = 0; c < 8; ++c) {
@@ -248,7 +252,8 @@ Reference::Reference(const scene::Scene& s, const ReferenceOptions& options) : i
       o.mesh = scene::objectMesh(obj, options.surface == Surface::Exact ? 0 : options.segments);
       o.bounds = o.mesh.bounds();
       buildAdjacency(o);
-      o.seenFromOutside = o.mesh.closed && m.beyondNear(o.mesh) && !(std::abs(scene::windingNumber(o.mesh, m.scene.camera.position)) > 0.5);
+      o.seenFromOutside = o.mesh.closed && m.beyondNear(o.mesh) &&
+                          !(std::abs(scene::windingNumber(o.mesh, m.scene.camera.position)) > 0.5);
       o.cullFilter = obj.visibility.cull == scene::CullMode::Front ||
                      (obj.visibility.cull == scene::CullMode::Back && !o.seenFromOutside);
       // m.objects is not resized again
@@ -317,7 +322,9 @@ PixelRect Reference::Impl::screenRect() const {
   struct Extent {
     double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
     bool behind = false;
-    void add(double x, double y) { x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y); }
+    void add(double x, double y) {
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
     void add(const Extent& e) {
       x0 = std::min(x0, e.x0), x1 = std::max(x1, e.x1), y0 = std::min(y0, e.y0), y1 = std::max(y1, e.y1);
       behind = behind || e.behind;
@@ -352,8 +359,8 @@ PixelRect Reference::Impl::screenRect() const {
   if (!(e.x0 <= e.x1)) return {};
   // One pixel of margin for rounding; pixel i is cast when its centre may be covered.
   const auto clampTo = [](double v, int hi) { return static_cast<int>(std::clamp(v, 0.0, double(hi))); };
-  return {clampTo(std::floor(e.x0) - 1, width), clampTo(std::floor(e.y0) - 1, height), clampTo(std::ceil(e.x1) + 1, width),
-          clampTo(std::ceil(e.y1) + 1, height)};
+  return {clampTo(std::floor(e.x0) - 1, width), clampTo(std::floor(e.y0) - 1, height),
+          clampTo(std::ceil(e.x1) + 1, width), clampTo(std::ceil(e.y1) + 1, height)};
 }
 
 template <typename Kernel, typename HitOf>
@@ -440,8 +447,8 @@ std::uint32_t Reference::Impl::meshSurfaces(const HitOf& hitOf, std::uint32_t me
     s.N = select<double>(lanes, normalize((NA * b.x + NB * b.y) + NC * b.z), s.N);
   }
   if (flip != 0) s.N = select<double>(scene::maskOfBits<double>(flip), -s.N, s.N);
-  for (std::uint32_t rest = options.surface == Surface::Flat || options.surface == Surface::Gouraud ? mesh : 0; rest != 0;
-       rest &= rest - 1) {
+  for (std::uint32_t rest = options.surface == Surface::Flat || options.surface == Surface::Gouraud ? mesh : 0;
+       rest != 0; rest &= rest - 1) {
     const int k = std::countr_zero(rest);
     const ObjectData& o = objects[s.object[k]];
     LightingTerms<double> t = o.faceTerms.empty() ? LightingTerms<double>{} : o.faceTerms[s.triangle[k]];
@@ -451,10 +458,12 @@ std::uint32_t Reference::Impl::meshSurfaces(const HitOf& hitOf, std::uint32_t me
       const std::vector<LightingTerms<double>>& terms = (flip >> k) & 1u ? o.vertexBackTerms : o.vertexTerms;
       const LightingTerms<double>&t0 = terms[tri.x], &t1 = terms[tri.y], &t2 = terms[tri.z];
       const glm::dvec3 w = lane(b, k);
-      t = {w.x * t0.ambient + w.y * t1.ambient + w.z * t2.ambient, w.x * t0.diffuse + w.y * t1.diffuse + w.z * t2.diffuse,
+      t = {w.x * t0.ambient + w.y * t1.ambient + w.z * t2.ambient,
+           w.x * t0.diffuse + w.y * t1.diffuse + w.z * t2.diffuse,
            w.x * t0.specular + w.y * t1.specular + w.z * t2.specular};
     }
-    setLane(s.terms.ambient, k, t.ambient), setLane(s.terms.diffuse, k, t.diffuse), setLane(s.terms.specular, k, t.specular);
+    setLane(s.terms.ambient, k, t.ambient), setLane(s.terms.diffuse, k, t.diffuse),
+        setLane(s.terms.specular, k, t.specular);
   }
   return nearer;
 }
@@ -469,8 +478,10 @@ void Reference::Impl::analyticSurfaces(SampleLanes& s) const {
     const DVec3L local = scene::transformPoint(o.objectFromWorld, P);
     const DVec3L localN = std::visit(
         [&](const auto& shape) -> DVec3L {
-          if constexpr (requires { normalAt(shape, local); }) return normalAt(shape, local);
-          else return scene::splat(glm::dvec3(0, 0, 1));
+          if constexpr (requires { normalAt(shape, local); })
+            return normalAt(shape, local);
+          else
+            return scene::splat(glm::dvec3(0, 0, 1));
         },
         o.object->shape);
     const scene::LaneMask<double> mask = scene::maskOfBits<double>(lanes);
@@ -490,7 +501,8 @@ void Reference::Impl::light(SampleLanes& s) const {
   for (std::uint32_t pending = s.hit; pending != 0;) {
     const std::uint32_t lanes = lanesOfObject(s.object, pending);
     pending &= ~lanes;
-    const scene::TermsL<double> t = scene::shadeLanes<Kernel>(lights, laneMaterials[s.object[std::countr_zero(lanes)]], s.P, s.N, V);
+    const scene::TermsL<double> t =
+        scene::shadeLanes<Kernel>(lights, laneMaterials[s.object[std::countr_zero(lanes)]], s.P, s.N, V);
     s.terms = lanes == s.hit ? t : scene::select<double>(scene::maskOfBits<double>(lanes), t, s.terms);
   }
 }
@@ -525,8 +537,8 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
         const int tx0 = t.x0, ty0 = t.y0, tx1 = t.x1, ty1 = t.y1;
         // The tile's hits in packet order, as the hit stage writes them.
         const auto hitIndex = [tilePackets = (tx1 - tx0 + kPacketWidth - 1) / kPacketWidth](int x, int y) {
-          return (y / kPacketHeight * tilePackets + x / kPacketWidth) * RayPacket::kSize + y % kPacketHeight * kPacketWidth +
-                 x % kPacketWidth;
+          return (y / kPacketHeight * tilePackets + x / kPacketWidth) * RayPacket::kSize +
+                 y % kPacketHeight * kPacketWidth + x % kPacketWidth;
         };
         const auto hitStart = Clock::now();
         const bool cast = traceTile(rays, tile, hits) > 0;
@@ -542,7 +554,8 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
             SampleLanes s;
             if (cast) {
               s.D = throughPixels(rays, double(x0) + column, scene::broadcast(double(y) + 0.5));
-              shade<Kernel>([&](int k) -> const PrimaryHit& { return hits[hitIndex(x0 - tx0 + k, y - ty0)]; }, count, s);
+              shade<Kernel>([&](int k) -> const PrimaryHit& { return hits[hitIndex(x0 - tx0 + k, y - ty0)]; }, count,
+                            s);
             }
             n.hits += std::popcount(s.hit);
             n.moved += std::popcount(s.moved);
@@ -612,14 +625,15 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
 
   stats.explain = features.explain();
   stats.explain.push_back(fmt::format("surface: {}", surfaceName(options.surface)));
-  stats.explain.push_back(fmt::format("screen bounds: x {}..{}, y {}..{}: {} of {} pixels cast ({:.1f}%)", rect.x0, rect.x1,
-                                      rect.y0, rect.y1, rect.area(), std::size_t(width) * height,
+  stats.explain.push_back(fmt::format("screen bounds: x {}..{}, y {}..{}: {} of {} pixels cast ({:.1f}%)", rect.x0,
+                                      rect.x1, rect.y0, rect.y1, rect.area(), std::size_t(width) * height,
                                       100.0 * double(rect.area()) / (double(width) * height)));
   stats.explain.push_back(options.packets ? "rays: 16-wide coherent packets over 32x32-pixel tiles"
                                           : "rays: one rtcIntersect1 per pixel (naive baseline)");
-  stats.explain.push_back(options.refine ? fmt::format("refinement: on ({} hits moved to a neighbouring triangle, {} unresolved)",
-                                                       total.moved, total.unresolved)
-                                         : "refinement: off (Embree's triangle kept as it is)");
+  stats.explain.push_back(options.refine
+                              ? fmt::format("refinement: on ({} hits moved to a neighbouring triangle, {} unresolved)",
+                                            total.moved, total.unresolved)
+                              : "refinement: off (Embree's triangle kept as it is)");
   stats.explain.push_back(fmt::format("leaks: {} back-face hits on closed meshes seen from outside", total.leaks));
   std::size_t filtered = 0, twoSided = 0, culling[3] = {};
   for (const ObjectData& o : objects) {
@@ -627,9 +641,10 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
     twoSided += o.object->visibility.twoSided;
     filtered += o.cullFilter;
   }
-  stats.explain.push_back(fmt::format("visibility: cull back {}, front {}, none {} objects ({} meshes through Embree's "
-                                      "cull filter); two-sided lighting on {}",
-                                      culling[0], culling[1], culling[2], filtered, twoSided));
+  stats.explain.push_back(
+      fmt::format("visibility: cull back {}, front {}, none {} objects ({} meshes through Embree's "
+                  "cull filter); two-sided lighting on {}",
+                  culling[0], culling[1], culling[2], filtered, twoSided));
 
   image.metadata["valo:surface"] = surfaceName(options.surface);
   image.metadata["valo:lighting_model"] = scene::lightingModelName(scene.lightingModel);
@@ -639,7 +654,8 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
   return {std::move(image), std::move(stats)};
 }
 
-void Reference::Impl::fillPacket(RayPacket& p, const scene::Camera::PrimaryRays& rays, int bx, int by, int xEnd, int yEnd) const {
+void Reference::Impl::fillPacket(RayPacket& p, const scene::Camera::PrimaryRays& rays, int bx, int by, int xEnd,
+                                 int yEnd) const {
   // A kPacketWidth x kPacketHeight block of pixel centres; directions scaled to unit view depth,
   // so the interval between the near and far planes (what the rasterizer's clipping keeps) is
   // [near, far] for every ray.
@@ -677,8 +693,10 @@ int Reference::Impl::traceTile(const scene::Camera::PrimaryRays& rays, int tile,
     for (int bx = t.x0; bx < t.x1; bx += kPacketWidth, out += RayPacket::kSize) {
       RayPacket p;
       fillPacket(p, rays, bx, by, t.x1, t.y1);
-      if (p.active != 0) traceFrom(p, out);
-      else std::fill(out, out + RayPacket::kSize, PrimaryHit{});
+      if (p.active != 0)
+        traceFrom(p, out);
+      else
+        std::fill(out, out + RayPacket::kSize, PrimaryHit{});
     }
   return int(out - hits);
 }
@@ -702,7 +720,8 @@ std::optional<Sample> Reference::probe(double x, double y) const {
   if (hit.triangleObject == kNoObject && hit.analyticObject == kNoObject) return std::nullopt;
   SampleLanes s;
   s.D = scene::splat(d);
-  scene::dispatchLighting(m.features, [&](auto kernel) { m.shade<decltype(kernel)>([&](int) -> const PrimaryHit& { return hit; }, 1, s); });
+  scene::dispatchLighting(
+      m.features, [&](auto kernel) { m.shade<decltype(kernel)>([&](int) -> const PrimaryHit& { return hit; }, 1, s); });
   Sample sample;
   sample.object = s.object[0];
   sample.t = s.t[0];
@@ -711,12 +730,14 @@ std::optional<Sample> Reference::probe(double x, double y) const {
   sample.terms = {lane(s.terms.ambient, 0), lane(s.terms.diffuse, 0), lane(s.terms.specular, 0)};
   sample.triangle = s.triangle[0];
   sample.barycentric = lane(s.barycentric, 0);
-  sample.moved = s.moved & 1u, sample.unresolved = s.unresolved & 1u, sample.outside = s.outside & 1u, sample.leak = s.leak & 1u;
+  sample.moved = s.moved & 1u, sample.unresolved = s.unresolved & 1u, sample.outside = s.outside & 1u,
+  sample.leak = s.leak & 1u;
   return sample;
 }
 
 ReferenceResult Reference::render(scene::Image reuse) const {
-  return scene::dispatchLighting(impl_->features, [&](auto kernel) { return impl_->renderWith(kernel, std::move(reuse)); });
+  return scene::dispatchLighting(impl_->features,
+                                 [&](auto kernel) { return impl_->renderWith(kernel, std::move(reuse)); });
 }
 
 std::size_t Reference::trace() const {

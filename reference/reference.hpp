@@ -42,19 +42,19 @@ struct ReferenceOptions {
 
 // Times in milliseconds and counts of one frame.
 struct ReferenceStats {
-  double buildMs = 0;   // Embree scene and BVH (once per Reference, not per frame)
-  double setupMs = 0;   // per-vertex and per-face lighting for gouraud/flat (once per Reference)
+  double buildMs = 0;  // Embree scene and BVH (once per Reference, not per frame)
+  double setupMs = 0;  // per-vertex and per-face lighting for gouraud/flat (once per Reference)
   // The stages of a frame run interleaved tile by tile: these are the workers' time in each
   // stage, summed and divided by the number of workers.
-  double hitMs = 0;     // ray generation and traversal
-  double shadeMs = 0;   // double-precision refinement, lighting and the image writes
-  double frameMs = 0;   // hit + shade + image assembly
-  std::size_t rays = 0;            // rays cast (pixels inside the geometry's screen bounds)
+  double hitMs = 0;      // ray generation and traversal
+  double shadeMs = 0;    // double-precision refinement, lighting and the image writes
+  double frameMs = 0;    // hit + shade + image assembly
+  std::size_t rays = 0;  // rays cast (pixels inside the geometry's screen bounds)
   std::size_t hits = 0;
-  std::size_t leaks = 0;           // primary hits on a back face of a closed mesh
-  std::size_t refinedHits = 0;     // hits moved to a neighbouring triangle by refinement
-  std::size_t unresolvedHits = 0;  // double hit inside no candidate triangle (kept, clamped)
-  std::size_t outsideHits = 0;     // hits shaded with barycentrics outside their triangle (0 when refined)
+  std::size_t leaks = 0;             // primary hits on a back face of a closed mesh
+  std::size_t refinedHits = 0;       // hits moved to a neighbouring triangle by refinement
+  std::size_t unresolvedHits = 0;    // double hit inside no candidate triangle (kept, clamped)
+  std::size_t outsideHits = 0;       // hits shaded with barycentrics outside their triangle (0 when refined)
   std::vector<std::string> explain;  // which specializations and culling applied
 };
 
@@ -65,9 +65,9 @@ struct ReferenceResult {
 
 // What the reference computes at one pixel, in double.
 struct Sample {
-  std::uint32_t object = 0;  // index into scene.objects
-  double t = 0;              // the ray parameter: the view depth of the hit
-  glm::dvec3 position{0}, normal{0};  // world space
+  std::uint32_t object = 0;            // index into scene.objects
+  double t = 0;                        // the ray parameter: the view depth of the hit
+  glm::dvec3 position{0}, normal{0};   // world space
   scene::LightingTerms<double> terms;  // colour = terms.total()
   std::uint32_t triangle = 0;          // meshes: the hit triangle and its barycentrics
   glm::dvec3 barycentric{0};
@@ -93,7 +93,8 @@ class Reference {
 
   // The ray through image point (x, y) (a pixel centre is (i + 0.5, j + 0.5)), evaluated exactly
   // as render() does, with every quantity in double; nullopt for background.
-  std::optional<Sample> probe(double x, double y) const;  // rays a frame casts (pixels inside the geometry's screen bounds)
+  std::optional<Sample> probe(double x,
+                              double y) const;  // rays a frame casts (pixels inside the geometry's screen bounds)
 
  private:
   struct Impl;

@@ -121,9 +121,8 @@ void writeAtomically(const std::filesystem::path& destination,
   sweepOnce(folder);
   // ".name.tmp-PID-N.ext": hidden, unique per process and call, and with the extension kept so
   // writers that choose the format by extension still work.
-  const std::filesystem::path temporary =
-      folder / fmt::format(".{}.tmp-{}-{}{}", destination.stem().string(), getpid(), counter++,
-                           destination.extension().string());
+  const std::filesystem::path temporary = folder / fmt::format(".{}.tmp-{}-{}{}", destination.stem().string(), getpid(),
+                                                               counter++, destination.extension().string());
   const Registered registered(temporary);
   try {
     write(temporary);

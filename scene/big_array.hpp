@@ -44,14 +44,17 @@ struct BigAllocator {
   T* allocate(std::size_t n) { return static_cast<T*>(allocateBig(n * sizeof(T))); }
   void deallocate(T* p, std::size_t n) { freeBig(p, n * sizeof(T)); }
   template <class U>
-  bool operator==(const BigAllocator<U>&) const { return true; }
+  bool operator==(const BigAllocator<U>&) const {
+    return true;
+  }
 };
 
 template <class T>
 class BigArray {
  public:
   BigArray() = default;
-  explicit BigArray(std::size_t size) : size_(size), data_(size ? static_cast<T*>(allocateBig(size * sizeof(T))) : nullptr, Free{size}) {}
+  explicit BigArray(std::size_t size)
+      : size_(size), data_(size ? static_cast<T*>(allocateBig(size * sizeof(T))) : nullptr, Free{size}) {}
 
   T* data() { return data_.get(); }
   const T* data() const { return data_.get(); }

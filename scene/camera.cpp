@@ -24,9 +24,7 @@ glm::dmat4 Camera::viewFromWorld() const {
   return m;
 }
 
-glm::dmat4 Camera::clipFromView() const {
-  return glm::perspectiveRH_NO(glm::radians(fovYDeg), aspect(), near, far);
-}
+glm::dmat4 Camera::clipFromView() const { return glm::perspectiveRH_NO(glm::radians(fovYDeg), aspect(), near, far); }
 
 Camera::PrimaryRays Camera::primaryRays() const {
   // The image plane at distance 1 spans [-a t, a t] x [-t, t] with t = tan(fov_y / 2); row 0 is

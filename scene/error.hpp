@@ -22,14 +22,21 @@ inline std::string notAFile(const std::filesystem::path& file) {
   std::error_code ec;
   const fs::file_status status = fs::status(file, ec);
   switch (status.type()) {
-    case fs::file_type::regular: return "";
-    case fs::file_type::directory: return "is a directory, not a file";
-    case fs::file_type::fifo: return "is a FIFO (named pipe), not a file";
-    case fs::file_type::socket: return "is a socket, not a file";
+    case fs::file_type::regular:
+      return "";
+    case fs::file_type::directory:
+      return "is a directory, not a file";
+    case fs::file_type::fifo:
+      return "is a FIFO (named pipe), not a file";
+    case fs::file_type::socket:
+      return "is a socket, not a file";
     case fs::file_type::block:
-    case fs::file_type::character: return "is a device, not a file";
-    case fs::file_type::not_found: return "no such file";
-    default: return ec ? "cannot be examined: " + ec.message() : "is not a regular file";
+    case fs::file_type::character:
+      return "is a device, not a file";
+    case fs::file_type::not_found:
+      return "no such file";
+    default:
+      return ec ? "cannot be examined: " + ec.message() : "is not a regular file";
   }
 }
 

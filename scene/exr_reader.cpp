@@ -119,10 +119,11 @@ std::optional<LoadedImage> readScanlineExr(const std::filesystem::path& file, st
 
   exr_attr_box2i_t window{};
   context.check(exr_get_data_window(ctx, 0, &window));
-  const std::int64_t wide = std::int64_t(window.max.x) - window.min.x + 1, high = std::int64_t(window.max.y) - window.min.y + 1;
+  const std::int64_t wide = std::int64_t(window.max.x) - window.min.x + 1,
+                     high = std::int64_t(window.max.y) - window.min.y + 1;
   if (wide <= 0 || high <= 0 || wide > std::numeric_limits<int>::max() || high > std::numeric_limits<int>::max())
-    throw InputError(fmt::format("{}: cannot read image: data window {}x{} is not a valid image size", file.string(),
-                                 wide, high));
+    throw InputError(
+        fmt::format("{}: cannot read image: data window {}x{} is not a valid image size", file.string(), wide, high));
   const int w = int(wide), h = int(high);
   checkPixelCount(file, w, h, maxPixels);
   std::vector<std::string> names;

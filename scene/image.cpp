@@ -5,7 +5,9 @@
 namespace valo::scene {
 
 Image::Image(int width, int height, std::vector<std::string> channels)
-    : width_(width), height_(height), channels_(std::move(channels)),
+    : width_(width),
+      height_(height),
+      channels_(std::move(channels)),
       pixels_(std::size_t(width) * height * channels_.size(), 0.0f) {}
 
 std::vector<std::string> frameChannels(bool aov) {

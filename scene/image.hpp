@@ -42,9 +42,7 @@ class Image {
   std::map<std::string, std::string> metadata;
 
  private:
-  std::size_t index(int x, int y, int c) const {
-    return (std::size_t(y) * width_ + x) * channels_.size() + c;
-  }
+  std::size_t index(int x, int y, int c) const { return (std::size_t(y) * width_ + x) * channels_.size() + c; }
 
   int width_ = 0;
   int height_ = 0;

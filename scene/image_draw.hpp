@@ -25,6 +25,7 @@ enum class TextAlign { Left, Center, Right };
 
 // Draws one line of text with DejaVu Sans (Debian's fonts-dejavu-core) at `size` pixels, its top
 // at row y. Throws std::runtime_error when the font cannot be loaded.
-void drawText(Image& image, int x, int y, std::string_view text, int size, Rgb colour, TextAlign align = TextAlign::Left);
+void drawText(Image& image, int x, int y, std::string_view text, int size, Rgb colour,
+              TextAlign align = TextAlign::Left);
 
 }  // namespace valo::scene

@@ -11,8 +11,8 @@
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <unistd.h>
 #include <tbb/parallel_for.h>
+#include <unistd.h>
 
 #include "scene/atomic_file.hpp"
 #include "scene/error.hpp"
@@ -21,8 +21,8 @@
 namespace valo::scene {
 namespace {
 
-void writeWith(const std::filesystem::path& file, const char* format, const OIIO::ImageSpec& spec,
-               OIIO::TypeDesc type, const void* data) {
+void writeWith(const std::filesystem::path& file, const char* format, const OIIO::ImageSpec& spec, OIIO::TypeDesc type,
+               const void* data) {
   writeAtomically(file, [&](const std::filesystem::path& temporary) {
     auto out = OIIO::ImageOutput::create(format);
     if (!out) throw InputError(fmt::format("{}: no {} writer: {}", file.string(), format, OIIO::geterror()));
@@ -92,9 +92,7 @@ std::string readError(const std::string& error, StderrCapture& capture) {
 
 }  // namespace
 
-float srgbFromLinear(float x) {
-  return x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
-}
+float srgbFromLinear(float x) { return x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f; }
 
 float linearFromSrgb(float x) { return x <= 0.04045f ? x / 12.92f : std::pow((x + 0.055f) / 1.055f, 2.4f); }
 
@@ -153,7 +151,8 @@ LoadedImage readImage(const std::filesystem::path& file, std::size_t maxPixels) 
     if (std::optional<LoadedImage> exr = readScanlineExr(file, maxPixels)) return std::move(*exr);
   StderrCapture capture;
   auto in = OIIO::ImageInput::open(file.string());
-  if (!in) throw InputError(fmt::format("{}: cannot read image: {}", file.string(), readError(OIIO::geterror(), capture)));
+  if (!in)
+    throw InputError(fmt::format("{}: cannot read image: {}", file.string(), readError(OIIO::geterror(), capture)));
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.depth > 1) throw InputError(fmt::format("{}: volume images are not supported", file.string()));
   checkPixelCount(file, spec.width, spec.height, maxPixels);

@@ -26,7 +26,8 @@ class CountingIterator {
   using pointer = const char*;
   using reference = const char&;
 
-  CountingIterator(const char* begin, const char* p, std::size_t* consumed) : begin_(begin), p_(p), consumed_(consumed) {}
+  CountingIterator(const char* begin, const char* p, std::size_t* consumed)
+      : begin_(begin), p_(p), consumed_(consumed) {}
   reference operator*() const { return *p_; }
   CountingIterator& operator++() {
     ++p_;
@@ -161,7 +162,8 @@ class DuplicateKeys {
 
 int lineAt(const std::string& text, std::size_t consumed) {
   const std::size_t end = consumed > 0 ? consumed - 1 : 0;
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(std::min(end, text.size())), '\n'));
+  return 1 + static_cast<int>(std::count(text.begin(),
+                                         text.begin() + static_cast<std::ptrdiff_t>(std::min(end, text.size())), '\n'));
 }
 
 const char* typeName(const nlohmann::json& j) { return j.type_name(); }
@@ -189,7 +191,8 @@ std::shared_ptr<const JsonDocument> JsonDocument::parse(std::string text, std::f
   } catch (const nlohmann::json::parse_error& e) {
     // "[json.exception.parse_error.101] parse error at line 3, column 5: ..." without the prefix.
     std::string what = e.what();
-    if (const auto close = what.find("] "); what.starts_with("[json") && close != std::string::npos) what.erase(0, close + 2);
+    if (const auto close = what.find("] "); what.starts_with("[json") && close != std::string::npos)
+      what.erase(0, close + 2);
     throw InputError(fmt::format("{}: {}", doc->file_.string(), what));
   } catch (const nlohmann::json::out_of_range& e) {
     // A literal beyond double's range ("number overflow parsing '1e999'"): name it and its line.
@@ -198,9 +201,11 @@ std::shared_ptr<const JsonDocument> JsonDocument::parse(std::string text, std::f
     const std::string literal = open < close ? what.substr(open + 1, close - open - 1) : "";
     const auto at = literal.empty() ? std::string::npos : doc->text_.find(literal);
     const std::string where =
-        at == std::string::npos ? doc->file_.string()
-                                : fmt::format("{}:{}", doc->file_.string(),
-                                              1 + std::count(doc->text_.begin(), doc->text_.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+        at == std::string::npos
+            ? doc->file_.string()
+            : fmt::format(
+                  "{}:{}", doc->file_.string(),
+                  1 + std::count(doc->text_.begin(), doc->text_.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
     throw InputError(fmt::format("{}: number out of range: {}", where, literal));
   }
   std::size_t consumed = 0;
@@ -209,8 +214,9 @@ std::shared_ptr<const JsonDocument> JsonDocument::parse(std::string text, std::f
   nlohmann::json::sax_parse(CountingIterator(begin, begin, &consumed),
                             CountingIterator(begin, begin + doc->text_.size(), &consumed), &duplicates);
   if (const auto& d = duplicates.found)
-    throw InputError(fmt::format("{}:{}: duplicate key \"{}\" (also on line {}; JSON keeps only one of them)", doc->file_.string(),
-                                 lineAt(doc->text_, d->second), d->key, lineAt(doc->text_, d->first)));
+    throw InputError(fmt::format("{}:{}: duplicate key \"{}\" (also on line {}; JSON keeps only one of them)",
+                                 doc->file_.string(), lineAt(doc->text_, d->second), d->key,
+                                 lineAt(doc->text_, d->first)));
   return doc;
 }
 
@@ -236,8 +242,10 @@ JsonNode JsonDocument::root() const {
 std::string JsonNode::path() const {
   std::string s;
   for (const PathStep& step : path_) {
-    if (step.key.empty()) s += fmt::format("[{}]", step.index);
-    else s += (s.empty() ? "" : ".") + step.key;
+    if (step.key.empty())
+      s += fmt::format("[{}]", step.index);
+    else
+      s += (s.empty() ? "" : ".") + step.key;
   }
   return s;
 }

@@ -75,9 +75,9 @@ class JsonNode {
   std::uint64_t count() const;  // an integer ≥ 0 (a count or size in a file valo wrote)
   std::string string() const;
   bool boolean() const;
-  glm::dvec3 vec3() const;             // [x, y, z], finite
+  glm::dvec3 vec3() const;  // [x, y, z], finite
   glm::dvec3 vec3AtLeast(double bound) const;
-  glm::dvec3 direction() const;        // a vec3 other than [0, 0, 0], as a unit vector (unit_vector.hpp)
+  glm::dvec3 direction() const;  // a vec3 other than [0, 0, 0], as a unit vector (unit_vector.hpp)
   std::string choice(std::initializer_list<std::string_view> options) const;
   std::string choice(const std::vector<std::string>& options) const;
   template <class E, std::size_t N>

@@ -202,23 +202,41 @@ Vec3L<T> splat(const glm::vec<3, T>& v) {
   return {broadcast(v.x), broadcast(v.y), broadcast(v.z)};
 }
 template <typename T>
-const Lanes<T>& component(const Vec3L<T>& v, int k) { return k == 0 ? v.x : k == 1 ? v.y : v.z; }
+const Lanes<T>& component(const Vec3L<T>& v, int k) {
+  return k == 0 ? v.x : k == 1 ? v.y : v.z;
+}
 template <typename T>
-Lanes<T>& component(Vec3L<T>& v, int k) { return k == 0 ? v.x : k == 1 ? v.y : v.z; }
+Lanes<T>& component(Vec3L<T>& v, int k) {
+  return k == 0 ? v.x : k == 1 ? v.y : v.z;
+}
 template <typename T>
-Vec3L<T> operator+(const Vec3L<T>& a, const Vec3L<T>& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+Vec3L<T> operator+(const Vec3L<T>& a, const Vec3L<T>& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
 template <typename T>
-Vec3L<T> operator-(const Vec3L<T>& a, const Vec3L<T>& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+Vec3L<T> operator-(const Vec3L<T>& a, const Vec3L<T>& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
 template <typename T>
-Vec3L<T> operator-(const Vec3L<T>& a) { return {-a.x, -a.y, -a.z}; }
+Vec3L<T> operator-(const Vec3L<T>& a) {
+  return {-a.x, -a.y, -a.z};
+}
 template <typename T>
-Vec3L<T> operator*(const Vec3L<T>& a, Lanes<T> s) { return {a.x * s, a.y * s, a.z * s}; }
+Vec3L<T> operator*(const Vec3L<T>& a, Lanes<T> s) {
+  return {a.x * s, a.y * s, a.z * s};
+}
 template <typename T>
-Vec3L<T> operator*(const Vec3L<T>& a, const glm::vec<3, T>& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
+Vec3L<T> operator*(const Vec3L<T>& a, const glm::vec<3, T>& b) {
+  return {a.x * b.x, a.y * b.y, a.z * b.z};
+}
 template <typename T>
-Vec3L<T> operator/(const Vec3L<T>& a, Lanes<T> s) { return {a.x / s, a.y / s, a.z / s}; }
+Vec3L<T> operator/(const Vec3L<T>& a, Lanes<T> s) {
+  return {a.x / s, a.y / s, a.z / s};
+}
 template <typename T>
-Lanes<T> dot(const Vec3L<T>& a, const Vec3L<T>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+Lanes<T> dot(const Vec3L<T>& a, const Vec3L<T>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 // glm::cross.
 template <typename T>
 Vec3L<T> cross(const Vec3L<T>& x, const Vec3L<T>& y) {
@@ -226,7 +244,9 @@ Vec3L<T> cross(const Vec3L<T>& x, const Vec3L<T>& y) {
 }
 // glm::normalize: x · inversesqrt(dot(x, x)), with inversesqrt = 1 / sqrt.
 template <typename T>
-Vec3L<T> normalize(const Vec3L<T>& v) { return v * (T(1) / sqrtLanes(dot(v, v))); }
+Vec3L<T> normalize(const Vec3L<T>& v) {
+  return v * (T(1) / sqrtLanes(dot(v, v)));
+}
 template <typename T>
 Vec3L<T> select(LaneMask<T> mask, const Vec3L<T>& a, const Vec3L<T>& b) {
   return {mask ? a.x : b.x, mask ? a.y : b.y, mask ? a.z : b.z};

@@ -79,8 +79,8 @@ T specularBase(const Vec3<T>& N, const Vec3<T>& L, const Vec3<T>& V, T NdotL) {
 // Adds one light's I_v [k_d max(0, N.L) + k_s max(0, base)^n] to `terms`. N, L and V are unit
 // vectors; `Specular` is false when the scene's k_s is zero everywhere, so no specular work is done.
 template <LightingModel M, bool Specular = true, typename T>
-void addLight(LightingTerms<T>& terms, const MaterialT<T>& material, const Vec3<T>& N,
-              const Vec3<T>& V, const LightSample<T>& light) {
+void addLight(LightingTerms<T>& terms, const MaterialT<T>& material, const Vec3<T>& N, const Vec3<T>& V,
+              const LightSample<T>& light) {
   const T NdotL = glm::dot(N, light.toLight);
   if (!(NdotL > T(0))) return;  // unlit side (and NaN): neither diffuse nor specular
   terms.diffuse += light.intensity * material.kd * NdotL;
@@ -94,21 +94,20 @@ void addLight(LightingTerms<T>& terms, const MaterialT<T>& material, const Vec3<
 // eye), over every light of the scene.
 template <LightingModel M, bool Specular = true, typename T>
 LightingTerms<T> evaluateLighting(const MaterialT<T>& material, const Vec3<T>& ambient,
-                                  std::span<const LightT<T>> lights, const Vec3<T>& P,
-                                  const Vec3<T>& N, const Vec3<T>& V) {
+                                  std::span<const LightT<T>> lights, const Vec3<T>& P, const Vec3<T>& N,
+                                  const Vec3<T>& V) {
   LightingTerms<T> terms;
   terms.ambient = material.ka * ambient;
   for (const LightT<T>& light : lights)
-    std::visit([&](const auto& l) { addLight<M, Specular>(terms, material, N, V, sampleLight(l, P)); },
-               light);
+    std::visit([&](const auto& l) { addLight<M, Specular>(terms, material, N, V, sampleLight(l, P)); }, light);
   return terms;
 }
 
 // Runtime choice of the model, resolved once (not per pixel) by the callers' dispatch.
 template <typename T>
-LightingTerms<T> evaluateLighting(LightingModel model, const MaterialT<T>& material,
-                                  const Vec3<T>& ambient, std::span<const LightT<T>> lights,
-                                  const Vec3<T>& P, const Vec3<T>& N, const Vec3<T>& V) {
+LightingTerms<T> evaluateLighting(LightingModel model, const MaterialT<T>& material, const Vec3<T>& ambient,
+                                  std::span<const LightT<T>> lights, const Vec3<T>& P, const Vec3<T>& N,
+                                  const Vec3<T>& V) {
   return model == LightingModel::Phong
              ? evaluateLighting<LightingModel::Phong>(material, ambient, lights, P, N, V)
              : evaluateLighting<LightingModel::BlinnPhong>(material, ambient, lights, P, N, V);

@@ -12,7 +12,9 @@ LightingFeatures LightingFeatures::of(const Scene& scene, LightingModel model) {
   f.ambient = scene.ambient != glm::dvec3(0);
   const bool allDirectional = std::all_of(scene.lights.begin(), scene.lights.end(),
                                           [](const Light& l) { return std::holds_alternative<DirectionalLight>(l); });
-  f.lights = !allDirectional ? LightSet::Mixed : scene.lights.size() == 1 ? LightSet::SingleDirectional : LightSet::Directional;
+  f.lights = !allDirectional            ? LightSet::Mixed
+             : scene.lights.size() == 1 ? LightSet::SingleDirectional
+                                        : LightSet::Directional;
   return f;
 }
 
@@ -21,9 +23,12 @@ std::vector<std::string> LightingFeatures::explain() const {
   lines.push_back(std::string("lighting model: ") + lightingModelName(model));
   if (!specular) lines.push_back("no specular term: every k_s is 0");
   if (!ambient) lines.push_back("no ambient term: I_a is 0");
-  if (lights == LightSet::SingleDirectional) lines.push_back("single directional light: L and I constant, one evaluation per point");
-  else if (lights == LightSet::Directional) lines.push_back("all lights directional: L computed once per light, not per point");
-  else lines.push_back("point lights present: L and attenuation per shaded point");
+  if (lights == LightSet::SingleDirectional)
+    lines.push_back("single directional light: L and I constant, one evaluation per point");
+  else if (lights == LightSet::Directional)
+    lines.push_back("all lights directional: L computed once per light, not per point");
+  else
+    lines.push_back("point lights present: L and attenuation per shaded point");
   return lines;
 }
 

@@ -49,7 +49,8 @@ struct PreparedLights {
     p.ambient = Vec3<T>(scene.ambient);
     for (const Light& light : scene.lights) {
       if (const auto* d = std::get_if<DirectionalLight>(&light))
-        p.directional.push_back(sampleLight(DirectionalLightT<T>{Vec3<T>(d->direction), Vec3<T>(d->intensity)}, Vec3<T>(0)));
+        p.directional.push_back(
+            sampleLight(DirectionalLightT<T>{Vec3<T>(d->direction), Vec3<T>(d->intensity)}, Vec3<T>(0)));
       else
         p.point.push_back(std::get<PointLightT<T>>(lightCast<T>(light)));
     }
@@ -86,9 +87,12 @@ decltype(auto) dispatchLighting(const LightingFeatures& f, F&& fn) {
     constexpr LightingModel m = decltype(model)::value;
     constexpr bool s = decltype(specular)::value, a = decltype(ambient)::value;
     switch (f.lights) {
-      case LightSet::SingleDirectional: return fn(LightingKernel<m, s, a, LightSet::SingleDirectional>{});
-      case LightSet::Directional: return fn(LightingKernel<m, s, a, LightSet::Directional>{});
-      default: return fn(LightingKernel<m, s, a, LightSet::Mixed>{});
+      case LightSet::SingleDirectional:
+        return fn(LightingKernel<m, s, a, LightSet::SingleDirectional>{});
+      case LightSet::Directional:
+        return fn(LightingKernel<m, s, a, LightSet::Directional>{});
+      default:
+        return fn(LightingKernel<m, s, a, LightSet::Mixed>{});
     }
   };
   const auto withAmbient = [&](auto model, auto specular) -> decltype(auto) {

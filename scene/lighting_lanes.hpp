@@ -63,8 +63,8 @@ LightSampleL<T> sampleLight(const PointLightT<T>& light, const Vec3L<T>& P) {
 
 // scene::addLight: I_v [k_d max(0, N.L) + k_s max(0, base)^n], base = V.R or N.H.
 template <LightingModel M, bool Specular, typename T>
-[[gnu::always_inline]] inline void addLight(TermsL<T>& terms, const LaneMaterial<T>& lane, const Vec3L<T>& N, const Vec3L<T>& V,
-              const LightSampleL<T>& light) {
+[[gnu::always_inline]] inline void addLight(TermsL<T>& terms, const LaneMaterial<T>& lane, const Vec3L<T>& N,
+                                            const Vec3L<T>& V, const LightSampleL<T>& light) {
   const MaterialT<T>& material = lane.material;
   const Lanes<T> NdotL = dot(N, light.toLight);
   const LaneMask<T> lit = NdotL > T(0);  // false on the unlit side and for NaN

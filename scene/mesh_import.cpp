@@ -7,12 +7,12 @@
 #include <tuple>
 #include <unordered_map>
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <fmt/format.h>
 #include <fmt/std.h>
 #include <zlib.h>
+#include <assimp/Importer.hpp>
 
 #include "scene/error.hpp"
 #include "scene/unit_vector.hpp"
@@ -126,8 +126,8 @@ Corners readCorners(const std::filesystem::path& file) {
       if (face.mNumIndices != 3) continue;  // points and lines: nothing to shade
       for (unsigned k = 0; k < 3; ++k)
         if (face.mIndices[k] >= mesh.mNumVertices)
-          fail(file, fmt::format("face {} index {} is out of range ({} vertices)", f, face.mIndices[k],
-                                 mesh.mNumVertices));
+          fail(file,
+               fmt::format("face {} index {} is out of range ({} vertices)", f, face.mIndices[k], mesh.mNumVertices));
       c.triangles.emplace_back(base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]);
     }
   }

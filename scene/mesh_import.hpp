@@ -11,8 +11,8 @@
 namespace valo::scene {
 
 struct ImportedMesh {
-  Mesh mesh;                    // welded, with unit vertex normals
-  bool normalsFromFile = false; // false: generated (vertex_normals.hpp)
+  Mesh mesh;                         // welded, with unit vertex normals
+  bool normalsFromFile = false;      // false: generated (vertex_normals.hpp)
   std::size_t droppedTriangles = 0;  // triangles with two corners at one welded position
   MeshTopology topology;
 };

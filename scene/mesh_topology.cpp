@@ -34,9 +34,12 @@ MeshTopology analyzeTopology(const Mesh& mesh) {
     while (j < records.size() && (records[j] >> 1) == (records[i] >> 1)) forward += (records[j++] & 1u) == 0;
     const std::size_t uses = j - i;
     ++t.edges;
-    if (uses == 1) ++t.boundaryEdges;
-    else if (uses > 2) ++t.nonManifoldEdges;
-    else if (forward != 1) ++t.misorientedEdges;
+    if (uses == 1)
+      ++t.boundaryEdges;
+    else if (uses > 2)
+      ++t.nonManifoldEdges;
+    else if (forward != 1)
+      ++t.misorientedEdges;
     i = j;
   }
   return t;

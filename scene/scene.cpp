@@ -19,7 +19,8 @@ Tessellation effectiveTessellation(const Object& object, int segments) {
 }
 
 long long objectTriangles(const Object& object, int segments) {
-  if (const auto* mesh = std::get_if<MeshShape>(&object.shape)) return static_cast<long long>(mesh->mesh->triangles.size());
+  if (const auto* mesh = std::get_if<MeshShape>(&object.shape))
+    return static_cast<long long>(mesh->mesh->triangles.size());
   return triangleCount(effectiveTessellation(object, segments));
 }
 
@@ -39,8 +40,10 @@ Mesh objectMesh(const Object& object, int segments) {
           center = std::exchange(centered.center, glm::dvec3(0));
           return std::visit(
               [&](const auto& tess) -> Mesh {
-                if constexpr (requires { tessellate(centered, tess); }) return tessellate(centered, tess);
-                else return Mesh{};  // the parser only pairs a shape with its own tessellations
+                if constexpr (requires { tessellate(centered, tess); })
+                  return tessellate(centered, tess);
+                else
+                  return Mesh{};  // the parser only pairs a shape with its own tessellations
               },
               t);
         }
@@ -83,7 +86,8 @@ Bounds worldBounds(const Object& object) {
   if (local.empty()) return world;
   const glm::dmat4 worldFromObject = object.transform.worldFromObject();
   for (int c = 0; c < 8; ++c) {
-    const glm::dvec3 p((c & 1) ? local.max.x : local.min.x, (c & 2) ? local.max.y : local.min.y, (c & 4) ? local.max.z : local.min.z);
+    const glm::dvec3 p((c & 1) ? local.max.x : local.min.x, (c & 2) ? local.max.y : local.min.y,
+                       (c & 4) ? local.max.z : local.min.z);
     world.extend(glm::dvec3(worldFromObject * glm::dvec4(p, 1.0)));
   }
   return world;
@@ -95,9 +99,10 @@ double largestCoordinate(const glm::dvec3& p) {
 }
 
 [[noreturn]] void tooFar(const Scene& scene, const std::string& what, double distance) {
-  throw InputError(fmt::format("{}: {} lies {:g} from the camera; the renderers' float cannot square it (render-space "
-                               "coordinates must stay within {:g}): move the camera nearer or scale the scene down",
-                               scene.file.empty() ? "scene" : scene.file.string(), what, distance, kMaxRenderCoordinate));
+  throw InputError(
+      fmt::format("{}: {} lies {:g} from the camera; the renderers' float cannot square it (render-space "
+                  "coordinates must stay within {:g}): move the camera nearer or scale the scene down",
+                  scene.file.empty() ? "scene" : scene.file.string(), what, distance, kMaxRenderCoordinate));
 }
 
 }  // namespace
@@ -111,7 +116,8 @@ Scene eyeCentered(Scene scene) {
   for (Object& object : scene.objects) object.transform.translate -= eye;
   for (const Light& light : scene.lights)
     if (const auto* point = std::get_if<PointLight>(&light))
-      if (const double d = largestCoordinate(point->position); !(d <= kMaxRenderCoordinate)) tooFar(scene, "a point light", d);
+      if (const double d = largestCoordinate(point->position); !(d <= kMaxRenderCoordinate))
+        tooFar(scene, "a point light", d);
   for (const Object& object : scene.objects) {
     const Bounds b = worldBounds(object);
     if (b.empty()) continue;

@@ -48,7 +48,6 @@ long long objectTriangles(const Object& object, int segments = 0);
 // The object's tessellation after the override.
 Tessellation effectiveTessellation(const Object& object, int segments = 0);
 
-
 // Every object's visibility overridden where an option is given (`--cull`, `--two-sided`).
 void overrideVisibility(Scene& scene, std::optional<CullMode> cull, std::optional<bool> twoSided);
 
@@ -58,8 +57,8 @@ void overrideVisibility(Scene& scene, std::optional<CullMode> cull, std::optiona
 // camera-relative rendering (docs/conventions.md, "Render space"), not luck.
 Scene eyeCentered(Scene scene);
 
-// The scene as a renderer draws it: in render space (eyeCentered), the camera resized to width x height (0 keeps the scene's;
-// the field of view is kept) and the lighting model overridden when one is given.
+// The scene as a renderer draws it: in render space (eyeCentered), the camera resized to width x height (0 keeps the
+// scene's; the field of view is kept) and the lighting model overridden when one is given.
 Scene sceneForFrame(Scene scene, int width, int height, std::optional<LightingModel> model = std::nullopt);
 
 }  // namespace valo::scene

@@ -20,14 +20,13 @@ class SceneReader {
       : dataPath_(dataPath), sceneDir_(std::move(sceneDir)) {}
 
   Scene read(const JsonNode& root) {
-    root.expectObject({"description", "camera", "lighting_model", "ambient", "background", "cull", "two_sided", "lights",
-                       "objects"});
+    root.expectObject(
+        {"description", "camera", "lighting_model", "ambient", "background", "cull", "two_sided", "lights", "objects"});
     Scene s;
     const Visibility sceneVisibility = visibility(root, Visibility{});
     if (auto d = root.find("description")) d->string();
     s.camera = camera(root.at("camera"));
-    if (auto m = root.find("lighting_model"))
-      s.lightingModel = m->choice(kLightingModelNames);
+    if (auto m = root.find("lighting_model")) s.lightingModel = m->choice(kLightingModelNames);
     if (auto a = root.find("ambient")) s.ambient = a->vec3AtLeast(0);
     if (auto b = root.find("background")) s.background = b->vec3AtLeast(0);
     if (auto lights = root.find("lights"))
@@ -60,7 +59,8 @@ class SceneReader {
       if (!(c.far > c.near))
         far->fail(fmt::format("must be > near ({}) (got {})", formatNumber(c.near), formatNumber(c.far)));
     }
-    if (!(c.far > c.near)) n.fail(fmt::format("far ({}) must be > near ({})", formatNumber(c.far), formatNumber(c.near)));
+    if (!(c.far > c.near))
+      n.fail(fmt::format("far ({}) must be > near ({})", formatNumber(c.far), formatNumber(c.near)));
     const glm::dvec3 view = c.target - c.position;
     if (!std::isfinite(view.x) || !std::isfinite(view.y) || !std::isfinite(view.z))
       n.at("target").fail("target - position overflows double: bring them nearer each other");
@@ -124,7 +124,8 @@ class SceneReader {
     if (auto v = n.find("translate")) t.translate = v->vec3();
     if (auto v = n.find("rotate_deg")) t.rotateDeg = v->vec3();
     if (auto v = n.find("scale")) {
-      if (v->json().is_number()) t.scale = glm::dvec3(v->numberAbove(0));
+      if (v->json().is_number())
+        t.scale = glm::dvec3(v->numberAbove(0));
       else {
         t.scale = v->vec3();
         for (std::size_t i = 0; i < 3; ++i) (*v)[i].numberAbove(0);
@@ -151,7 +152,8 @@ class SceneReader {
       if (size.json().is_number()) {
         p.size = glm::dvec2(size.numberAbove(0));
       } else {
-        if (size.expectArray() != 2) size.fail(fmt::format("must be a number or [width, depth] (got {} elements)", size.json().size()));
+        if (size.expectArray() != 2)
+          size.fail(fmt::format("must be a number or [width, depth] (got {} elements)", size.json().size()));
         p.size = {size[0].numberAbove(0), size[1].numberAbove(0)};
       }
       return p;
@@ -164,8 +166,9 @@ class SceneReader {
       t.majorRadius = n.at("major_radius").numberAbove(0);
       t.minorRadius = n.at("minor_radius").numberAbove(0);
       if (!(t.minorRadius < t.majorRadius))
-        n.at("minor_radius").fail(fmt::format("must be < major_radius ({}) for a ring torus (got {})",
-                                              formatNumber(t.majorRadius), formatNumber(t.minorRadius)));
+        n.at("minor_radius")
+            .fail(fmt::format("must be < major_radius ({}) for a ring torus (got {})", formatNumber(t.majorRadius),
+                              formatNumber(t.minorRadius)));
       return t;
     }
     n.expectObject({"type", "path", "normals", "crease_angle_deg"});
@@ -173,11 +176,14 @@ class SceneReader {
     m.path = n.at("path").string();
     if (auto s = n.find("normals")) {
       const std::string source = s->choice({"auto", "file", "generate"});
-      m.options.normals = source == "auto" ? NormalSource::Auto : source == "file" ? NormalSource::File : NormalSource::Generate;
+      m.options.normals = source == "auto"   ? NormalSource::Auto
+                          : source == "file" ? NormalSource::File
+                                             : NormalSource::Generate;
     }
     if (auto c = n.find("crease_angle_deg")) {
       m.options.creaseAngleDeg = c->numberAtLeast(0);
-      if (m.options.creaseAngleDeg > 180) c->fail(fmt::format("must be in [0, 180] (got {})", formatNumber(m.options.creaseAngleDeg)));
+      if (m.options.creaseAngleDeg > 180)
+        c->fail(fmt::format("must be in [0, 180] (got {})", formatNumber(m.options.creaseAngleDeg)));
     }
     const auto resolved = dataPath_.resolve(m.path, sceneDir_);
     if (!resolved) {

@@ -14,13 +14,18 @@ std::string text(const nlohmann::json& v) {
 
 nlohmann::json shapeJson(const Shape& shape) {
   struct {
-    nlohmann::json operator()(const Sphere& s) const { return {{"type", "sphere"}, {"center", vec(s.center)}, {"radius", s.radius}}; }
+    nlohmann::json operator()(const Sphere& s) const {
+      return {{"type", "sphere"}, {"center", vec(s.center)}, {"radius", s.radius}};
+    }
     nlohmann::json operator()(const Plane& p) const {
       return {{"type", "plane"}, {"center", vec(p.center)}, {"normal", vec(p.normal)}, {"size", {p.size.x, p.size.y}}};
     }
     nlohmann::json operator()(const Torus& t) const {
-      return {{"type", "torus"}, {"center", vec(t.center)}, {"axis", vec(t.axis)},
-              {"major_radius", t.majorRadius}, {"minor_radius", t.minorRadius}};
+      return {{"type", "torus"},
+              {"center", vec(t.center)},
+              {"axis", vec(t.axis)},
+              {"major_radius", t.majorRadius},
+              {"minor_radius", t.minorRadius}};
     }
     nlohmann::json operator()(const MeshShape& m) const {
       return {{"type", "mesh"}, {"path", m.path.string()}, {"resolved_path", m.resolvedPath.string()}};
@@ -33,20 +38,28 @@ nlohmann::json shapeJson(const Shape& shape) {
 
 nlohmann::json sceneInfo(const Scene& scene, int segments) {
   const Camera& c = scene.camera;
-  nlohmann::json info = {
-      {"scene", scene.file.string()},
-      {"camera", {{"position", vec(c.position)}, {"target", vec(c.target)}, {"up", vec(c.up)},
-                  {"fov_y_deg", c.fovYDeg}, {"width", c.width}, {"height", c.height}, {"near", c.near}, {"far", c.far}}},
-      {"lighting_model", lightingModelName(scene.lightingModel)},
-      {"ambient", vec(scene.ambient)},
-      {"background", vec(scene.background)},
-      {"lights", nlohmann::json::array()},
-      {"objects", nlohmann::json::array()}};
+  nlohmann::json info = {{"scene", scene.file.string()},
+                         {"camera",
+                          {{"position", vec(c.position)},
+                           {"target", vec(c.target)},
+                           {"up", vec(c.up)},
+                           {"fov_y_deg", c.fovYDeg},
+                           {"width", c.width},
+                           {"height", c.height},
+                           {"near", c.near},
+                           {"far", c.far}}},
+                         {"lighting_model", lightingModelName(scene.lightingModel)},
+                         {"ambient", vec(scene.ambient)},
+                         {"background", vec(scene.background)},
+                         {"lights", nlohmann::json::array()},
+                         {"objects", nlohmann::json::array()}};
   for (const Light& light : scene.lights)
     info["lights"].push_back(std::visit(
         [](const auto& l) -> nlohmann::json {
           if constexpr (std::is_same_v<std::decay_t<decltype(l)>, PointLight>)
-            return {{"type", "point"}, {"position", vec(l.position)}, {"intensity", vec(l.intensity)},
+            return {{"type", "point"},
+                    {"position", vec(l.position)},
+                    {"intensity", vec(l.intensity)},
                     {"attenuation", vec(l.attenuation)}};
           else
             return {{"type", "directional"}, {"direction", vec(l.direction)}, {"intensity", vec(l.intensity)}};

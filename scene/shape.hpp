@@ -55,7 +55,7 @@ struct MeshShape {
   std::filesystem::path path;          // as written in the scene file
   std::filesystem::path resolvedPath;  // where it was found
   MeshImportOptions options;
-  std::shared_ptr<const Mesh> mesh;    // object space, shared by objects that use the same file
+  std::shared_ptr<const Mesh> mesh;  // object space, shared by objects that use the same file
 };
 
 using Shape = std::variant<Sphere, Plane, Torus, MeshShape>;

@@ -57,14 +57,12 @@ Mesh tessellate(const Sphere& s, const UvSphereTessellation& t) {
 Mesh tessellate(const Sphere& s, const IcosphereTessellation& t) {
   // The regular icosahedron on (0, +-1, +-g), (+-1, +-g, 0), (+-g, 0, +-1), g the golden ratio.
   const double g = std::numbers::phi;
-  std::vector<glm::dvec3> dirs = {{-1, g, 0}, {1, g, 0},  {-1, -g, 0}, {1, -g, 0},
-                                  {0, -1, g}, {0, 1, g},  {0, -1, -g}, {0, 1, -g},
-                                  {g, 0, -1}, {g, 0, 1},  {-g, 0, -1}, {-g, 0, 1}};
+  std::vector<glm::dvec3> dirs = {{-1, g, 0},  {1, g, 0},  {-1, -g, 0}, {1, -g, 0}, {0, -1, g},  {0, 1, g},
+                                  {0, -1, -g}, {0, 1, -g}, {g, 0, -1},  {g, 0, 1},  {-g, 0, -1}, {-g, 0, 1}};
   for (glm::dvec3& d : dirs) d = glm::normalize(d);
-  std::vector<glm::uvec3> faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                   {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                   {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                   {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  std::vector<glm::uvec3> faces = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                                   {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                                   {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (int level = 0; level < t.subdivisions; ++level) {
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> midpoints;
     const auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
@@ -138,19 +136,27 @@ Mesh tessellate(const Plane& plane, const PlaneTessellation& t) {
 
 Tessellation defaultTessellation(const Shape& shape) {
   switch (shape.index()) {
-    case 0: return UvSphereTessellation{};
-    case 1: return PlaneTessellation{};
-    case 2: return TorusTessellation{};
-    default: return std::monostate{};
+    case 0:
+      return UvSphereTessellation{};
+    case 1:
+      return PlaneTessellation{};
+    case 2:
+      return TorusTessellation{};
+    default:
+      return std::monostate{};
   }
 }
 
 Tessellation tessellationForSegments(const Shape& shape, int n) {
   switch (shape.index()) {
-    case 0: return UvSphereTessellation{n, std::max(2, n / 2)};
-    case 1: return PlaneTessellation{n};
-    case 2: return TorusTessellation{n, std::max(3, n / 2)};
-    default: return std::monostate{};
+    case 0:
+      return UvSphereTessellation{n, std::max(2, n / 2)};
+    case 1:
+      return PlaneTessellation{n};
+    case 2:
+      return TorusTessellation{n, std::max(3, n / 2)};
+    default:
+      return std::monostate{};
   }
 }
 
@@ -168,14 +174,14 @@ long long triangleCount(const Tessellation& t) {
 std::string describe(const Tessellation& t) {
   struct {
     std::string operator()(std::monostate) const { return "as imported"; }
-    std::string operator()(const UvSphereTessellation& u) const {
-      return fmt::format("UV {}x{}", u.segments, u.rings);
-    }
+    std::string operator()(const UvSphereTessellation& u) const { return fmt::format("UV {}x{}", u.segments, u.rings); }
     std::string operator()(const IcosphereTessellation& i) const {
       return fmt::format("icosphere level {}", i.subdivisions);
     }
     std::string operator()(const TorusTessellation& r) const { return fmt::format("torus {}x{}", r.major, r.minor); }
-    std::string operator()(const PlaneTessellation& p) const { return fmt::format("grid {}x{}", p.segments, p.segments); }
+    std::string operator()(const PlaneTessellation& p) const {
+      return fmt::format("grid {}x{}", p.segments, p.segments);
+    }
   } visitor;
   return std::visit(visitor, t);
 }

@@ -35,8 +35,8 @@ struct PlaneTessellation {
 };
 
 // std::monostate: an imported mesh, drawn as it is.
-using Tessellation = std::variant<std::monostate, UvSphereTessellation, IcosphereTessellation,
-                                  TorusTessellation, PlaneTessellation>;
+using Tessellation =
+    std::variant<std::monostate, UvSphereTessellation, IcosphereTessellation, TorusTessellation, PlaneTessellation>;
 
 Mesh tessellate(const Sphere& sphere, const UvSphereTessellation& t);
 Mesh tessellate(const Sphere& sphere, const IcosphereTessellation& t);

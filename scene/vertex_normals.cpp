@@ -27,7 +27,7 @@ class Corners {
 };
 
 struct EdgeUse {
-  std::uint64_t key;    // (low vertex, high vertex)
+  std::uint64_t key;  // (low vertex, high vertex)
   std::uint32_t face;
   std::uint8_t corner;  // the corner at the edge's low vertex; the high one is the next or previous
   std::uint8_t other;

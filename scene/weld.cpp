@@ -12,8 +12,7 @@ Welding weldPositions(std::span<const glm::vec3> positions) {
   using Key = std::array<std::uint32_t, 3>;
   const auto key = [&](std::uint32_t i) {
     const glm::vec3 p = positions[i] + glm::vec3(0.0f);  // -0 + 0 = +0
-    return Key{std::bit_cast<std::uint32_t>(p.x), std::bit_cast<std::uint32_t>(p.y),
-               std::bit_cast<std::uint32_t>(p.z)};
+    return Key{std::bit_cast<std::uint32_t>(p.x), std::bit_cast<std::uint32_t>(p.y), std::bit_cast<std::uint32_t>(p.z)};
   };
   std::vector<std::uint32_t> order(positions.size());
   std::iota(order.begin(), order.end(), 0u);

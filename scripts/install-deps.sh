@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package valo's build, tests and benchmarks need (Mesa's EGL and
 # llvmpipe included, so the OpenGL backend runs without a GPU; Chromium and python3-jsonschema for
-# the report and results tests; clang and libFuzzer for the fuzz targets), then the report's Chart.js from the npm registry
+# the report and results tests; clang and libFuzzer for the fuzz targets, clang-format for the layout check), then the report's Chart.js from the npm registry
 # (package.json, package-lock.json) into node_modules/, which the build embeds.
 # Idempotent: packages already present are left alone. Works as root or through sudo.
 set -euo pipefail
@@ -14,7 +14,7 @@ packages=(
   libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   fonts-dejavu-core libxxhash-dev libpugixml-dev
   chromium python3 python3-jsonschema
-  clang-14 libclang-rt-14-dev
+  clang-14 libclang-rt-14-dev clang-format-14
 )
 
 missing=()

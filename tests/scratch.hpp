@@ -3,10 +3,10 @@
 // (ctest runs tests in parallel processes, and two builds' test runs may overlap). The folder
 // is removed when the test program ends with every test passed; a failing run keeps it, to be
 // looked at.
+#include <unistd.h>
 #include <filesystem>
 #include <string>
 #include <system_error>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 

@@ -87,7 +87,9 @@ scene::Scene moved(scene::Scene s, const glm::dvec3& offset, double scale = 1) {
 // at its terminator float cannot decide the sign of N·L, and a specular term there would switch
 // on or off (StressBounds::specularGate), which is not what these cases measure.
 scene::Scene directionsScene(double k) {
-  const auto v = [k](double x, double y, double z) { return fmt::format("[{:.17g}, {:.17g}, {:.17g}]", x * k, y * k, z * k); };
+  const auto v = [k](double x, double y, double z) {
+    return fmt::format("[{:.17g}, {:.17g}, {:.17g}]", x * k, y * k, z * k);
+  };
   const std::string text = fmt::format(R"({{
   "camera": {{"position": [0, 0, 5], "target": [0, 0, 0], "up": {}, "fov_y_deg": 40, "width": 160, "height": 120}},
   "ambient": [0.05, 0.05, 0.05],
@@ -119,7 +121,8 @@ constexpr int kGrid = 16;
 
 double height(double x, double z) { return 0.15 * std::sin(3 * x) * std::cos(2 * z); }
 glm::dvec3 heightNormal(double x, double z) {
-  return glm::normalize(glm::dvec3(-0.45 * std::cos(3 * x) * std::cos(2 * z), 1, 0.3 * std::sin(3 * x) * std::sin(2 * z)));
+  return glm::normalize(
+      glm::dvec3(-0.45 * std::cos(3 * x) * std::cos(2 * z), 1, 0.3 * std::sin(3 * x) * std::sin(2 * z)));
 }
 
 struct ObjWriter {
@@ -127,7 +130,8 @@ struct ObjWriter {
   int vertices = 0;
 
   int vertex(const glm::dvec3& p, const glm::dvec3& normal) {
-    text += fmt::format("v {:.9g} {:.9g} {:.9g}\nvn {:.9g} {:.9g} {:.9g}\n", p.x, p.y, p.z, normal.x, normal.y, normal.z);
+    text +=
+        fmt::format("v {:.9g} {:.9g} {:.9g}\nvn {:.9g} {:.9g} {:.9g}\n", p.x, p.y, p.z, normal.x, normal.y, normal.z);
     return ++vertices;  // OBJ indices start at 1
   }
   // Counter-clockwise seen from above (+y), the front of the height field.
@@ -152,7 +156,8 @@ std::string heightFieldObj(MeshVariant variant) {
       if (variant == MeshVariant::NonUnitNormals) n *= std::array{1e3, 1e-3, 1e-18, 1e30, 1e-30}[counter % 5];
       ++counter;
       id[j * (kGrid + 1) + i] = w.vertex(point(i, j), n);
-      copy[j * (kGrid + 1) + i] = variant == MeshVariant::DuplicateVertices ? w.vertex(point(i, j), n) : id[j * (kGrid + 1) + i];
+      copy[j * (kGrid + 1) + i] =
+          variant == MeshVariant::DuplicateVertices ? w.vertex(point(i, j), n) : id[j * (kGrid + 1) + i];
     }
   for (int j = 0; j < kGrid; ++j)
     for (int i = 0; i < kGrid; ++i) {
@@ -206,9 +211,11 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
   // (-sqrt(1 - s^2), -s, 0); tangent (s = 0) and behind it (s < 0).
   for (const double s : {1e-3, 1e-5, 1e-7, 0.0, -1e-7}) {
     const std::string which = s > 0 ? fmt::format("N.L = {:g}", s) : s == 0 ? "exactly tangent" : "behind by 1e-7";
-    add(make("grazing", s > 0 ? fmt::format("grazing-light-{:g}", s) : s == 0 ? "light-tangent" : "light-behind-1e-7",
-             "directional light " + which + " on a floor",
-             floorScene({-std::sqrt(1 - s * s), -s, 0})));
+    add(make("grazing",
+             s > 0    ? fmt::format("grazing-light-{:g}", s)
+             : s == 0 ? "light-tangent"
+                      : "light-behind-1e-7",
+             "directional light " + which + " on a floor", floorScene({-std::sqrt(1 - s * s), -s, 0})));
   }
   add(make("grazing", "light-behind", "directional light from below the floor", floorScene({0.3, 1, 0.2})));
   {
@@ -223,10 +230,12 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
     s.camera.far = 4e6;
     s.ambient = {0.05, 0.05, 0.05};
     s.lights = {scene::DirectionalLight{{0.2, -1, -0.5}, {1, 1, 1}}};
-    scene::Object floor = object("floor", scene::Plane{{0, 0, 0}, {0, 1, 0}, {1e7, 1e7}}, material({0.7, 0.7, 0.7}, 0.3, 20));
+    scene::Object floor =
+        object("floor", scene::Plane{{0, 0, 0}, {0, 1, 0}, {1e7, 1e7}}, material({0.7, 0.7, 0.7}, 0.3, 20));
     floor.tessellation = scene::PlaneTessellation{16};
     s.objects = {floor};
-    add(make("grazing", "view-to-horizon", "a floor from under the camera to the far plane: N.V from 1 down to 1e-7", s));
+    add(make("grazing", "view-to-horizon", "a floor from under the camera to the far plane: N.V from 1 down to 1e-7",
+             s));
   }
 
   // Shininess: pow underflow, and a highlight narrower than a pixel. The exponent multiplies the
@@ -242,7 +251,8 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
     scene::Scene s = sphereScene();
     s.lightingModel = scene::LightingModel::BlinnPhong;
     s.objects[0].material.shininess = n;
-    StressCase& c = add(make("shininess", fmt::format("blinn-shininess-{:g}", n), fmt::format("Blinn-Phong, n = {:g}", n), s));
+    StressCase& c =
+        add(make("shininess", fmt::format("blinn-shininess-{:g}", n), fmt::format("Blinn-Phong, n = {:g}", n), s));
     c.bounds.realtime = std::max(2e-4, 0.6 * n * 0x1p-22);
     c.bounds.floatEvaluation = std::max(1e-5, 0.6 * n * 0x1p-22);
   }
@@ -276,8 +286,8 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
     c.bounds.invariance = 1e-6;  // render space is the same scene to double precision
   }
   for (const double k : {1e-4, 1e4}) {
-    StressCase& c = add(make("far-from-origin", fmt::format("scaled-{:g}", k), fmt::format("the whole scene scaled by {:g}", k),
-                             moved(sphereScene(), glm::dvec3(0), k)));
+    StressCase& c = add(make("far-from-origin", fmt::format("scaled-{:g}", k),
+                             fmt::format("the whole scene scaled by {:g}", k), moved(sphereScene(), glm::dvec3(0), k)));
     c.invariantTo = "origin";
     // Scaled float vertices round differently from the unscaled ones: the two frames are float
     // renderings of slightly different inputs, held to the realtime budget.
@@ -287,10 +297,12 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
   // Directions whose squared length overflows or underflows double (|v|^2 of 1e154 is inf, of
   // 1e-300 is 0): the scene loader normalizes them by their largest component, so each renders
   // as the unit-length scene, to the last bit of the direction (docs/stress.md).
-  add(make("directions", "unit-directions", "light direction, panel normal, torus axis and camera up of unit magnitude", directionsScene(1)));
+  add(make("directions", "unit-directions", "light direction, panel normal, torus axis and camera up of unit magnitude",
+           directionsScene(1)));
   for (const double k : {1e154, 1e300, 1e-300}) {
-    StressCase& c = add(make("directions", fmt::format("directions-x{:g}", k),
-                             fmt::format("every direction of the scene file multiplied by {:g}", k), directionsScene(k)));
+    StressCase& c =
+        add(make("directions", fmt::format("directions-x{:g}", k),
+                 fmt::format("every direction of the scene file multiplied by {:g}", k), directionsScene(k)));
     c.invariantTo = "unit-directions";
     c.bounds.invariance = 1e-6;  // the directions agree to an ulp or two
   }
@@ -317,30 +329,34 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
   {
     scene::Scene s = sphereScene();
     s.ambient = {100, 100, 100};
-    for (scene::Light& l : s.lights)
-      std::visit([](auto& light) { light.intensity = glm::dvec3(1e4); }, l);
+    for (scene::Light& l : s.lights) std::visit([](auto& light) { light.intensity = glm::dvec3(1e4); }, l);
     add(make("hdr", "intensity-1e4", "both lights at intensity 1e4, ambient 100 (HDR)", s));
   }
 
   // Mesh files.
   fs::create_directories(meshDir);
-  add(make("mesh", "mesh-clean", "a height field OBJ with unit normals (what the other mesh cases are measured against)",
+  add(make("mesh", "mesh-clean",
+           "a height field OBJ with unit normals (what the other mesh cases are measured against)",
            heightFieldScene(meshDir, "mesh-clean", MeshVariant::Clean)));
-  add(make("mesh", "mesh-degenerate-and-sliver", "the height field with a 1e-6-high sliver and two zero-area triangles per cell",
+  add(make("mesh", "mesh-degenerate-and-sliver",
+           "the height field with a 1e-6-high sliver and two zero-area triangles per cell",
            heightFieldScene(meshDir, "mesh-degenerate-and-sliver", MeshVariant::Degenerate)));
-  StressCase& duplicates = add(make("mesh", "mesh-duplicate-vertices", "every vertex written twice, the faces alternating between the copies",
-                                    heightFieldScene(meshDir, "mesh-duplicate-vertices", MeshVariant::DuplicateVertices)));
+  StressCase& duplicates = add(
+      make("mesh", "mesh-duplicate-vertices", "every vertex written twice, the faces alternating between the copies",
+           heightFieldScene(meshDir, "mesh-duplicate-vertices", MeshVariant::DuplicateVertices)));
   duplicates.invariantTo = "mesh-clean";
   add(make("mesh", "mesh-zero-normals", "every 7th vertex normal (0, 0, 0): valo generates the mesh's normals instead",
            heightFieldScene(meshDir, "mesh-zero-normals", MeshVariant::ZeroNormals)));
-  StressCase& nonUnit = add(make("mesh", "mesh-non-unit-normals", "vertex normals of length 1e3, 1e-3, 1e-18, 1e30 and 1e-30",
-                                 heightFieldScene(meshDir, "mesh-non-unit-normals", MeshVariant::NonUnitNormals)));
+  StressCase& nonUnit =
+      add(make("mesh", "mesh-non-unit-normals", "vertex normals of length 1e3, 1e-3, 1e-18, 1e30 and 1e-30",
+               heightFieldScene(meshDir, "mesh-non-unit-normals", MeshVariant::NonUnitNormals)));
   nonUnit.invariantTo = "mesh-clean";
   if (large) {
     // A 3163 x 1581 UV sphere: 10.0M triangles. The memory bound is 300 B per triangle: the mesh
     // (24 B), the reference's copy, welding, adjacency and Embree's BVH, the rasterizer's
     // clip-space vertices and set-up triangles, and the GL buffers.
-    StressCase& c = add(make("mesh", "mesh-10m-triangles", "the sphere tessellated into 10.0M triangles", sphereScene()));
+    StressCase& c =
+        add(make("mesh", "mesh-10m-triangles", "the sphere tessellated into 10.0M triangles", sphereScene()));
     c.segments = 3163;
     c.techniques = {Shading::Phong};
     c.bounds.peakMiB = 300.0 * 9995080 / (1 << 20);
@@ -368,8 +384,8 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
   // through each other, and views of the inside of closed objects, under each cull mode. Beyond
   // the usual checks, the exact reference must see what its 512-segment ray-cast sees, and each
   // frame what its technique's ray-cast sees, at every pixel off an object's boundary.
-  const auto visibility = [&](const std::string& name, const std::string& description, scene::Scene s, scene::CullMode cull,
-                              bool twoSided) {
+  const auto visibility = [&](const std::string& name, const std::string& description, scene::Scene s,
+                              scene::CullMode cull, bool twoSided) {
     for (scene::Object& o : s.objects) o.visibility = {cull, twoSided};
     add(make("visibility", name, description, std::move(s))).visibilitySegments = 512;
   };
@@ -383,9 +399,11 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
   };
   {
     scene::Scene s = sphereScene();
-    s.objects.push_back(meshOf("ball-mesh", scene::tessellate(scene::Sphere{{0, 0, 0}, 0.45}, scene::IcosphereTessellation{3}),
+    s.objects.push_back(meshOf("ball-mesh",
+                               scene::tessellate(scene::Sphere{{0, 0, 0}, 0.45}, scene::IcosphereTessellation{3}),
                                material({0.2, 0.5, 0.3}, 0.4, 40), {-0.5, 0.3, 1.1}));
-    scene::Mesh ring = scene::tessellate(scene::Torus{{0, 0, 0}, glm::normalize(glm::dvec3(0.3, 1, 0.2)), 1.0, 0.15}, {64, 24});
+    scene::Mesh ring =
+        scene::tessellate(scene::Torus{{0, 0, 0}, glm::normalize(glm::dvec3(0.3, 1, 0.2)), 1.0, 0.15}, {64, 24});
     s.objects.push_back(meshOf("ring-mesh", std::move(ring), material({0.75, 0.6, 0.15}, 0.5, 30), {0, 0, 0}));
     visibility("mesh-before-and-through-sphere", "a mesh ball before the analytic sphere, a mesh ring through it", s,
                scene::CullMode::Back, false);
@@ -400,8 +418,8 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
                                                  {scene::CullMode::Front, true, "front-two-sided"},
                                                  {scene::CullMode::None, true, "none-two-sided"}})
       visibility(fmt::format("sphere-opened-by-near-{}", suffix),
-                 fmt::format("a sphere 0.15 from the eye, opened by the near plane, a wall behind; cull {}", suffix), s, cull,
-                 twoSided);
+                 fmt::format("a sphere 0.15 from the eye, opened by the near plane, a wall behind; cull {}", suffix), s,
+                 cull, twoSided);
   }
   {
     scene::Scene s = sphereScene();
@@ -411,8 +429,8 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
                         material({0.6, 0.6, 0.5}, 0.2, 10), {0, 0, 0}),
                  object("ball", scene::Sphere{{0.3, -0.2, -0.9}, 0.35}, material({0.7, 0.3, 0.2}, 0.5, 30))};
     s.lights.push_back(scene::DirectionalLight{{0.4, 0.2, 1}, {0.5, 0.5, 0.5}});
-    visibility("inside-closed-mesh-back", "the eye inside a closed mesh, a sphere in it; back faces culled", s, scene::CullMode::Back,
-               false);
+    visibility("inside-closed-mesh-back", "the eye inside a closed mesh, a sphere in it; back faces culled", s,
+               scene::CullMode::Back, false);
     visibility("inside-closed-mesh-none", "the eye inside a closed mesh, a sphere in it; nothing culled, two-sided", s,
                scene::CullMode::None, true);
   }
@@ -420,7 +438,8 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
     scene::Scene s = sphereScene();
     s.camera = camera({0, 0.3, 3}, {0, 0.2, 0});
     s.camera.far = 3.1;
-    s.objects.push_back(object("ring", scene::Torus{{1.2, 0, -0.3}, {0, 0, 1}, 0.5, 0.18}, material({0.2, 0.3, 0.8}, 0.4, 30)));
+    s.objects.push_back(
+        object("ring", scene::Torus{{1.2, 0, -0.3}, {0, 0, 1}, 0.5, 0.18}, material({0.2, 0.3, 0.8}, 0.4, 30)));
     visibility("cut-by-far", "a sphere and a torus cut by the far plane", s, scene::CullMode::Back, false);
   }
   {
@@ -431,8 +450,8 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
     s.objects = {meshOf("grid", std::move(grid), material({0.6, 0.5, 0.3}, 0.3, 20), {0, 0, 0}),
                  object("wall", scene::Plane{{0, 0, -2}, {0, 0, 1}, {8, 8}}, material({0.3, 0.6, 0.3}, 0, 1))};
     s.lights.push_back(scene::DirectionalLight{{0.4, 0.2, 1}, {0.5, 0.5, 0.5}});
-    visibility("inconsistent-winding-back", "an open grid wound both ways before a wall; back faces culled", s, scene::CullMode::Back,
-               false);
+    visibility("inconsistent-winding-back", "an open grid wound both ways before a wall; back faces culled", s,
+               scene::CullMode::Back, false);
     visibility("inconsistent-winding-none", "an open grid wound both ways before a wall; nothing culled, two-sided", s,
                scene::CullMode::None, true);
   }

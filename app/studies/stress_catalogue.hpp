@@ -38,12 +38,14 @@ struct StressBounds {
 };
 
 struct StressCase {
-  std::string category;  // grazing, shininess, half-vector, far-from-origin, directions, point-light, hdr, mesh, depth, visibility
+  std::string category;  // grazing, shininess, half-vector, far-from-origin, directions, point-light, hdr, mesh, depth,
+                         // visibility
   std::string name;      // unique, file-safe
   std::string description;
   scene::Scene scene;
-  std::vector<realtime::Shading> techniques{realtime::Shading::Flat, realtime::Shading::Gouraud, realtime::Shading::Phong};
-  int segments = 0;       // > 0: the --tessellation override for every technique
+  std::vector<realtime::Shading> techniques{realtime::Shading::Flat, realtime::Shading::Gouraud,
+                                            realtime::Shading::Phong};
+  int segments = 0;         // > 0: the --tessellation override for every technique
   std::string invariantTo;  // the case this one must render as (moved or scaled copies)
   // > 0 (the visibility cases): the exact reference must see the objects its ray-cast of this
   // tessellation sees, and every realtime frame those of its technique's ray-cast, at every pixel

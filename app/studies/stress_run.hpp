@@ -13,8 +13,8 @@ namespace valo::studies {
 
 struct StressOptions {
   std::vector<std::string> backends{"soft", "gl"};
-  bool large = true;      // include the 10M-triangle case
-  std::string only;       // run only the cases whose name or category is this ("" for all)
+  bool large = true;  // include the 10M-triangle case
+  std::string only;   // run only the cases whose name or category is this ("" for all)
   std::function<void(const nlohmann::json& result)> onCase;  // called as each case finishes
 };
 

@@ -46,14 +46,16 @@ std::vector<double> luminance(const scene::Image& image, const std::string& pref
   std::vector<double> y(std::size_t(image.width()) * image.height());
   for (int j = 0; j < image.height(); ++j)
     for (int i = 0; i < image.width(); ++i)
-      y[std::size_t(j) * image.width() + i] = 0.2126 * image.at(i, j, r) + 0.7152 * image.at(i, j, g) + 0.0722 * image.at(i, j, b);
+      y[std::size_t(j) * image.width() + i] =
+          0.2126 * image.at(i, j, r) + 0.7152 * image.at(i, j, g) + 0.0722 * image.at(i, j, b);
   return y;
 }
 
 bool covered(const scene::Image& image, int x, int y) { return image.at(x, y, image.channel("A")) > 0; }
 
 double interiorRmse(const scene::Image& reference, const scene::Image& test) {
-  const compare::ComparedImage a{reference, compare::Encoding::Linear, "reference"}, b{test, compare::Encoding::Linear, "test"};
+  const compare::ComparedImage a{reference, compare::Encoding::Linear, "reference"},
+      b{test, compare::Encoding::Linear, "test"};
   const compare::ImagePair pair(a, b);
   compare::CompareOptions o;
   o.ssim = o.flip = false;
@@ -88,7 +90,7 @@ nlohmann::json meshVisibility(const scene::Scene& matte, const scene::Image& ref
   const scene::Image& flat = images.at("flat");
   std::map<std::string, std::vector<double>> Y = {{"exact", luminance(reference)}};
   for (const auto& [name, image] : images) Y[name] = luminance(image);
-  const std::vector<double>& yFlat = Y["flat"], &yExact = Y["exact"];
+  const std::vector<double>&yFlat = Y["flat"], &yExact = Y["exact"];
   const auto error = [&](int x, int y) { return yFlat[std::size_t(y) * w + x] - yExact[std::size_t(y) * w + x]; };
   std::map<std::string, double> steps;
   double errorStepAcross = 0, errorStepWithin = 0;
@@ -130,8 +132,9 @@ nlohmann::json meshVisibility(const scene::Scene& matte, const scene::Image& ref
   const double stepRatio = stepJson["flat"].get<double>() / stepJson["exact"].get<double>();
   const double concentration = errorStepAcross / errorStepWithin;
   return {{"claim", "flat shading shows the mesh"},
-          {"criterion", "flat's mean luminance step across triangle edges is at least 3x the exact image's there, "
-                        "and its error changes at least 3x as much across an edge as between neighbours on one triangle"},
+          {"criterion",
+           "flat's mean luminance step across triangle edges is at least 3x the exact image's there, "
+           "and its error changes at least 3x as much across an edge as between neighbours on one triangle"},
           {"holds", stepRatio >= 3 && concentration >= 3},
           {"numbers",
            {{"pixel_pairs_across_edges", across},
@@ -149,13 +152,15 @@ nlohmann::json meshVisibility(const scene::Scene& matte, const scene::Image& ref
 // exact over Phong's, on the matte sphere and on the sphere with its highlight.
 nlohmann::json gouraudForMatte(double matteGouraud, double mattePhong, double shinyGouraud, double shinyPhong) {
   const double matte = matteGouraud / mattePhong, shiny = shinyGouraud / shinyPhong;
-  return {{"claim", "Gouraud shading suffices for matte surfaces"},
-          {"criterion", "on the matte sphere Gouraud's interior RMSE is within 2x of Phong's; with the highlight it is "
-                        "more than 2x Phong's and more than twice the matte ratio"},
-          {"holds", matte <= 2 && shiny > 2 && shiny > 2 * matte},
-          {"numbers",
-           {{"matte", {{"gouraud_rmse", matteGouraud}, {"phong_rmse", mattePhong}, {"gouraud_over_phong", matte}}},
-            {"specular", {{"gouraud_rmse", shinyGouraud}, {"phong_rmse", shinyPhong}, {"gouraud_over_phong", shiny}}}}}};
+  return {
+      {"claim", "Gouraud shading suffices for matte surfaces"},
+      {"criterion",
+       "on the matte sphere Gouraud's interior RMSE is within 2x of Phong's; with the highlight it is "
+       "more than 2x Phong's and more than twice the matte ratio"},
+      {"holds", matte <= 2 && shiny > 2 && shiny > 2 * matte},
+      {"numbers",
+       {{"matte", {{"gouraud_rmse", matteGouraud}, {"phong_rmse", mattePhong}, {"gouraud_over_phong", matte}}},
+        {"specular", {{"gouraud_rmse", shinyGouraud}, {"phong_rmse", shinyPhong}, {"gouraud_over_phong", shiny}}}}}};
 }
 
 // The highlight of an image: pixels whose specular luminance is above half the exact
@@ -183,14 +188,20 @@ nlohmann::json thesisFigures(const fs::path& dataDir, const scene::DataPath& dat
                           const scene::Image& image) {
     const std::string stem = fmt::format("fig{:02}-{}", number, name);
     scene::writePng(image, out / (stem + ".png"));
-    const compare::ComparedImage a{reference, compare::Encoding::Linear, "exact"}, b{image, compare::Encoding::Linear, name};
+    const compare::ComparedImage a{reference, compare::Encoding::Linear, "exact"},
+        b{image, compare::Encoding::Linear, name};
     const compare::ImagePair pair(a, b);
     const compare::Comparison c = compare::compareImages(pair, {});
     const scene::Image map = compare::heatmap(pair, {});
-    scene::writePng(compare::strip(pair, map, "|error| against exact"), out / (stem + ".strip.png"), scene::PngValues::Display);
+    scene::writePng(compare::strip(pair, map, "|error| against exact"), out / (stem + ".strip.png"),
+                    scene::PngValues::Display);
     const auto& interior = c.stats(compare::Mask::Interior);
-    figures.push_back({{"figure", number}, {"title", title}, {"image", stem + ".png"}, {"strip", stem + ".strip.png"},
-                       {"interior_rmse", interior.rmse}, {"interior_max", interior.max},
+    figures.push_back({{"figure", number},
+                       {"title", title},
+                       {"image", stem + ".png"},
+                       {"strip", stem + ".strip.png"},
+                       {"interior_rmse", interior.rmse},
+                       {"interior_max", interior.max},
                        {"silhouette_pixels", c.metrics[int(compare::Mask::Silhouette)].pixels},
                        {"flip_mean", c.metrics[int(compare::Mask::All)].flip->mean}});
     return interior.rmse;
@@ -203,7 +214,8 @@ nlohmann::json thesisFigures(const fs::path& dataDir, const scene::DataPath& dat
                                                      {"gouraud", raster(matte, Shading::Gouraud)},
                                                      {"phong", raster(matte, Shading::Phong)}};
   figure(7, "flat-matte", "Flat shading without specular", matteExact, matteImages["flat"]);
-  const double matteGouraud = figure(9, "gouraud-matte", "Gouraud shading without specular", matteExact, matteImages["gouraud"]);
+  const double matteGouraud =
+      figure(9, "gouraud-matte", "Gouraud shading without specular", matteExact, matteImages["gouraud"]);
   const double mattePhong = interiorRmse(matteExact, matteImages["phong"]);
   const double shinyPhong = figure(12, "phong", "Phong shading", shinyExact, raster(shiny, Shading::Phong));
   const double shinyGouraud = interiorRmse(shinyExact, raster(shiny, Shading::Gouraud));
@@ -232,7 +244,8 @@ nlohmann::json thesisFigures(const fs::path& dataDir, const scene::DataPath& dat
         areas[name].push_back(double(highlightArea(image, threshold)));
         if (k == 0) first[name] = image;
         drift[name].push_back(interiorRmse(first[name], image));
-        row[name] = {{"highlight_area_px", areas[name].back()}, {"rmse_against_0deg", drift[name].back()},
+        row[name] = {{"highlight_area_px", areas[name].back()},
+                     {"rmse_against_0deg", drift[name].back()},
                      {"rmse_against_exact", interiorRmse(shinyExact, image)}};
         if (name == std::string("gouraud") && (k == 0 || k == 2 || k == 4))
           figure(10, fmt::format("gouraud-rot{:02}", int(std::lround(degrees))),
@@ -248,8 +261,9 @@ nlohmann::json thesisFigures(const fs::path& dataDir, const scene::DataPath& dat
     const double gouraudDrift = *std::max_element(drift["gouraud"].begin(), drift["gouraud"].end());
     const double phongDrift = *std::max_element(drift["phong"].begin(), drift["phong"].end());
     claims.push_back({{"claim", "Gouraud's highlight changes shape as the sphere rotates, Phong's does not"},
-                      {"criterion", "over one segment's turn, the spread (max − min) of Gouraud's highlight area is at "
-                                    "least 3x Phong's, and Gouraud's image drifts at least 3x as much (RMSE against 0°)"},
+                      {"criterion",
+                       "over one segment's turn, the spread (max − min) of Gouraud's highlight area is at "
+                       "least 3x Phong's, and Gouraud's image drifts at least 3x as much (RMSE against 0°)"},
                       {"holds", gouraudSpread >= 3 * phongSpread && gouraudDrift >= 3 * phongDrift},
                       {"numbers",
                        {{"exact_highlight_area_px", exactArea},
@@ -290,26 +304,33 @@ nlohmann::json thesisFigures(const fs::path& dataDir, const scene::DataPath& dat
       const double g = (std::sqrt(5.0) - 1) / 2;
       double a = hi - g * (hi - lo), b = lo + g * (hi - lo), fa = cost(a), fb = cost(b);
       for (int i = 0; i < 40 && hi - lo > 1e-4; ++i) {
-        if (fa < fb) hi = b, b = a, fb = fa, a = hi - g * (hi - lo), fa = cost(a);
-        else lo = a, a = b, fa = fb, b = lo + g * (hi - lo), fb = cost(b);
+        if (fa < fb)
+          hi = b, b = a, fb = fa, a = hi - g * (hi - lo), fa = cost(a);
+        else
+          lo = a, a = b, fa = fb, b = lo + g * (hi - lo), fb = cost(b);
       }
       const double fitted = std::exp(0.5 * (lo + hi));
       const double sameExponentRmse = cost(std::log(phongExponent)), fittedRmse = cost(std::log(fitted));
       holds = holds && fitted >= 2 * phongExponent && fittedRmse < sameExponentRmse;
-      fits.push_back({{"phong_exponent", phongExponent}, {"fitted_blinn_exponent", fitted},
-                      {"ratio", fitted / phongExponent}, {"specular_rmse_at_fitted", fittedRmse},
+      fits.push_back({{"phong_exponent", phongExponent},
+                      {"fitted_blinn_exponent", fitted},
+                      {"ratio", fitted / phongExponent},
+                      {"specular_rmse_at_fitted", fittedRmse},
                       {"specular_rmse_with_phong_exponent", sameExponentRmse}});
     }
     claims.push_back({{"claim", "Blinn-Phong needs a different exponent than Phong for the same highlight"},
-                      {"criterion", "the best-matching Blinn-Phong exponent is at least twice Phong's and matches better than "
-                                    "Phong's own exponent (the known relation: n_blinn ≈ 4 n_phong)"},
+                      {"criterion",
+                       "the best-matching Blinn-Phong exponent is at least twice Phong's and matches better than "
+                       "Phong's own exponent (the known relation: n_blinn ≈ 4 n_phong)"},
                       {"holds", holds},
                       {"numbers", {{"known_ratio", 4}, {"fits", fits}}}});
   }
 
   const nlohmann::json result = {{"schema", "valo.figures/1"}, {"figures", figures}, {"claims", claims}};
   scene::writeTextAtomically(out / "figures.json", result.dump(2) + "\n");
-  std::string md = "# The thesis' figures, regenerated\n\n| fig. | what | image | beside exact | interior RMSE | FLIP mean |\n|---|---|---|---|---|---|\n";
+  std::string md =
+      "# The thesis' figures, regenerated\n\n| fig. | what | image | beside exact | interior RMSE | FLIP mean "
+      "|\n|---|---|---|---|---|---|\n";
   for (const auto& f : figures)
     md += fmt::format("| {} | {} | [png]({}) | [strip]({}) | {:.3g} | {:.4f} |\n", f["figure"].get<int>(),
                       f["title"].get<std::string>(), f["image"].get<std::string>(), f["strip"].get<std::string>(),
@@ -317,7 +338,8 @@ nlohmann::json thesisFigures(const fs::path& dataDir, const scene::DataPath& dat
   md += "\n## The claims, measured\n\n";
   for (const auto& c : claims)
     md += fmt::format("- **{}**: {}. Criterion: {}.\n  Numbers: `{}`\n", c["claim"].get<std::string>(),
-                      c["holds"].get<bool>() ? "holds" : "DOES NOT HOLD", c["criterion"].get<std::string>(), c["numbers"].dump());
+                      c["holds"].get<bool>() ? "holds" : "DOES NOT HOLD", c["criterion"].get<std::string>(),
+                      c["numbers"].dump());
   scene::writeTextAtomically(out / "figures.md", md);
   return result;
 }

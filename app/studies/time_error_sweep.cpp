@@ -43,7 +43,8 @@ nlohmann::json equalError(const std::vector<const nlohmann::json*>& points, doub
   nlohmann::json out = nlohmann::json::object();
   std::map<std::string, std::vector<const nlohmann::json*>> byTechnique;
   for (const nlohmann::json* p : points)
-    if ((*p)["backend"] == points.front()->at("backend")) byTechnique[(*p)["technique"].get<std::string>()].push_back(p);
+    if ((*p)["backend"] == points.front()->at("backend"))
+      byTechnique[(*p)["technique"].get<std::string>()].push_back(p);
   for (auto& [technique, list] : byTechnique) {
     std::sort(list.begin(), list.end(), [](auto* a, auto* b) { return (*a)["triangles"] < (*b)["triangles"]; });
     nlohmann::json r = {{"reached", false}};
@@ -51,7 +52,9 @@ nlohmann::json equalError(const std::vector<const nlohmann::json*>& points, doub
       const nlohmann::json& p = *list[i];
       const double e = p["interior_rmse"];
       if (!(e <= target)) continue;
-      r = {{"reached", true}, {"first_point", p["id"]}, {"first_point_triangles", p["triangles"]},
+      r = {{"reached", true},
+           {"first_point", p["id"]},
+           {"first_point_triangles", p["triangles"]},
            {"first_point_ms", p["frame_ms"]}};
       double triangles = p["triangles"].get<double>(), ms = p["frame_ms"];
       if (i > 0) {
@@ -65,12 +68,14 @@ nlohmann::json equalError(const std::vector<const nlohmann::json*>& points, doub
       r["frame_ms"] = ms;
       break;
     }
-    if (!r["reached"].get<bool>()) r["reason"] = fmt::format("not reached up to {} triangles", (*list.back())["triangles"].get<std::size_t>());
+    if (!r["reached"].get<bool>())
+      r["reason"] = fmt::format("not reached up to {} triangles", (*list.back())["triangles"].get<std::size_t>());
     out[technique] = r;
   }
   if (out.contains("phong") && out["phong"]["reached"].get<bool>())
     for (auto& [technique, r] : out.items())
-      if (r["reached"].get<bool>()) r["triangles_over_phong"] = r["triangles"].get<double>() / out["phong"]["triangles"].get<double>();
+      if (r["reached"].get<bool>())
+        r["triangles_over_phong"] = r["triangles"].get<double>() / out["phong"]["triangles"].get<double>();
   return out;
 }
 
@@ -81,19 +86,21 @@ nlohmann::json timeErrorSweep(const scene::Scene& scene, const SweepOptions& o, 
   const std::vector<int> tessellations = hasAnalyticShape(scene) ? o.tessellations : std::vector<int>{0};
   const std::size_t total = tessellations.size() * o.techniques.size() * o.lighting.size() * o.backends.size();
   std::size_t done = 0;
-  nlohmann::json points = nlohmann::json::array(), errors = nlohmann::json::array(), references = nlohmann::json::object();
+  nlohmann::json points = nlohmann::json::array(), errors = nlohmann::json::array(),
+                 references = nlohmann::json::object();
 
   for (scene::LightingModel model : o.lighting) {
     const scene::Scene s = scene::sceneForFrame(scene, o.width, o.height, model);
     const reference::ReferenceResult exact = reference::renderReference(s, {});
-    references[scene::lightingModelName(model)] = {{"ms", exact.stats.frameMs}, {"width", exact.image.width()},
-                                                   {"height", exact.image.height()}};
+    references[scene::lightingModelName(model)] = {
+        {"ms", exact.stats.frameMs}, {"width", exact.image.width()}, {"height", exact.image.height()}};
     const compare::ComparedImage ref{exact.image, compare::Encoding::Linear, "exact"};
     for (const std::string& backend : o.backends)
       for (realtime::Shading technique : o.techniques)
         for (int tessellation : tessellations) {
-          const std::string id = fmt::format("{}.{}.{}{}", realtime::shadingName(technique), scene::lightingModelName(model),
-                                             backend, tessellation ? fmt::format(".t{}", tessellation) : "");
+          const std::string id =
+              fmt::format("{}.{}.{}{}", realtime::shadingName(technique), scene::lightingModelName(model), backend,
+                          tessellation ? fmt::format(".t{}", tessellation) : "");
           realtime::RasterOptions options;
           options.shading = technique;
           options.segments = tessellation;
@@ -104,8 +111,12 @@ nlohmann::json timeErrorSweep(const scene::Scene& scene, const SweepOptions& o, 
             for (int i = 0; i < o.frames; ++i) {
               r = frame(std::move(r.image));
               const realtime::RasterStats& st = r.stats;
-              for (const auto& [k, v] : {std::pair{"vertex", st.vertexMs}, {"setup", st.setupMs}, {"raster", st.rasterMs},
-                                         {"shade", st.shadeMs}, {"frame", st.frameMs}, {"gpu", st.gpuMs}})
+              for (const auto& [k, v] : {std::pair{"vertex", st.vertexMs},
+                                         {"setup", st.setupMs},
+                                         {"raster", st.rasterMs},
+                                         {"shade", st.shadeMs},
+                                         {"frame", st.frameMs},
+                                         {"gpu", st.gpuMs}})
                 stages[k].push_back(v);
             }
             nlohmann::json stageMs = nlohmann::json::object();
@@ -116,17 +127,25 @@ nlohmann::json timeErrorSweep(const scene::Scene& scene, const SweepOptions& o, 
             co.ssim = false;
             const compare::Comparison c = compare::compareImages(pair, co);
             const auto& interior = c.stats(compare::Mask::Interior);
-            points.push_back({{"id", id}, {"technique", realtime::shadingName(technique)},
-                              {"lighting", scene::lightingModelName(model)}, {"backend", backend},
-                              {"tessellation", tessellation}, {"triangles", r.stats.triangles}, {"drawn", r.stats.drawn},
-                              {"frames", o.frames}, {"frame_ms", stageMs["frame"]}, {"stages_ms", stageMs},
+            points.push_back({{"id", id},
+                              {"technique", realtime::shadingName(technique)},
+                              {"lighting", scene::lightingModelName(model)},
+                              {"backend", backend},
+                              {"tessellation", tessellation},
+                              {"triangles", r.stats.triangles},
+                              {"drawn", r.stats.drawn},
+                              {"frames", o.frames},
+                              {"frame_ms", stageMs["frame"]},
+                              {"stages_ms", stageMs},
                               {"interior_rmse", compare::jsonNumber(interior.rmse)},
                               {"interior_max", compare::jsonNumber(interior.max)},
                               {"flip_mean", compare::jsonNumber(c.metrics[int(compare::Mask::All)].flip->mean)},
-                              {"silhouette_pixels", c.metrics[int(compare::Mask::Silhouette)].pixels}, {"pareto", false}});
+                              {"silhouette_pixels", c.metrics[int(compare::Mask::Silhouette)].pixels},
+                              {"pareto", false}});
             if (o.progress)
-              o.progress(++done, total, fmt::format("{:<28} {:>9} tris {:9.3f} ms  RMSE {:.3g}", id, r.stats.triangles,
-                                                    stageMs["frame"].get<double>(), interior.rmse));
+              o.progress(++done, total,
+                         fmt::format("{:<28} {:>9} tris {:9.3f} ms  RMSE {:.3g}", id, r.stats.triangles,
+                                     stageMs["frame"].get<double>(), interior.rmse));
           } catch (const std::exception& e) {
             errors.push_back({{"id", id}, {"error", e.what()}});
             if (o.progress) o.progress(++done, total, fmt::format("{:<28} error: {}", id, e.what()));
@@ -144,7 +163,8 @@ nlohmann::json timeErrorSweep(const scene::Scene& scene, const SweepOptions& o, 
       if (p["lighting"] == name && p["interior_rmse"].is_number()) mine.push_back(&p);
     if (mine.empty()) continue;
     std::sort(mine.begin(), mine.end(), [](auto* a, auto* b) {
-      return (*a)["frame_ms"] != (*b)["frame_ms"] ? (*a)["frame_ms"] < (*b)["frame_ms"] : (*a)["interior_rmse"] < (*b)["interior_rmse"];
+      return (*a)["frame_ms"] != (*b)["frame_ms"] ? (*a)["frame_ms"] < (*b)["frame_ms"]
+                                                  : (*a)["interior_rmse"] < (*b)["interior_rmse"];
     });
     double best = std::numeric_limits<double>::infinity();
     nlohmann::json frontier = nlohmann::json::array();
@@ -157,9 +177,12 @@ nlohmann::json timeErrorSweep(const scene::Scene& scene, const SweepOptions& o, 
     nlohmann::json cheapest = nlohmann::json::array(), equal = nlohmann::json::array();
     const std::vector<const nlohmann::json*> view(mine.begin(), mine.end());
     for (double target : o.errorTargets) {
-      const auto it = std::find_if(mine.begin(), mine.end(), [&](const nlohmann::json* p) { return (*p)["interior_rmse"].get<double>() <= target; });
+      const auto it = std::find_if(mine.begin(), mine.end(), [&](const nlohmann::json* p) {
+        return (*p)["interior_rmse"].get<double>() <= target;
+      });
       cheapest.push_back(it == mine.end() ? nlohmann::json{{"target", target}, {"point", nullptr}}
-                                          : nlohmann::json{{"target", target}, {"point", (**it)["id"]},
+                                          : nlohmann::json{{"target", target},
+                                                           {"point", (**it)["id"]},
                                                            {"frame_ms", (**it)["frame_ms"]},
                                                            {"interior_rmse", (**it)["interior_rmse"]}});
       equal.push_back({{"target", target}, {"techniques", equalError(view, target)}});
@@ -167,22 +190,21 @@ nlohmann::json timeErrorSweep(const scene::Scene& scene, const SweepOptions& o, 
     analysis[name] = {{"pareto", frontier}, {"cheapest_below", cheapest}, {"equal_error", equal}};
   }
 
-  const nlohmann::json result = {{"schema", "valo.bench/1"},
-                                 {"scene", scene.file.string()},
-                                 {"frames", o.frames},
-                                 {"references", references},
-                                 {"points", points},
-                                 {"errors", errors},
+  const nlohmann::json result = {{"schema", "valo.bench/1"}, {"scene", scene.file.string()},
+                                 {"frames", o.frames},       {"references", references},
+                                 {"points", points},         {"errors", errors},
                                  {"analysis", analysis}};
   scene::writeTextAtomically(out / "bench.json", result.dump(2) + "\n");
-  std::string csv = "id,technique,lighting,backend,tessellation,triangles,frame_ms,vertex_ms,setup_ms,raster_ms,shade_ms,"
-                    "interior_rmse,interior_max,flip_mean,silhouette_pixels,pareto\n";
+  std::string csv =
+      "id,technique,lighting,backend,tessellation,triangles,frame_ms,vertex_ms,setup_ms,raster_ms,shade_ms,"
+      "interior_rmse,interior_max,flip_mean,silhouette_pixels,pareto\n";
   for (const auto& p : points) {
     const auto& st = p["stages_ms"];
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p["id"].get<std::string>(), p["technique"].get<std::string>(),
-                       p["lighting"].get<std::string>(), p["backend"].get<std::string>(), p["tessellation"].get<int>(),
-                       p["triangles"].get<std::size_t>(), p["frame_ms"].get<double>(), st["vertex"].get<double>(),
-                       st["setup"].get<double>(), st["raster"].get<double>(), st["shade"].get<double>(), p["interior_rmse"].dump(),
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p["id"].get<std::string>(),
+                       p["technique"].get<std::string>(), p["lighting"].get<std::string>(),
+                       p["backend"].get<std::string>(), p["tessellation"].get<int>(), p["triangles"].get<std::size_t>(),
+                       p["frame_ms"].get<double>(), st["vertex"].get<double>(), st["setup"].get<double>(),
+                       st["raster"].get<double>(), st["shade"].get<double>(), p["interior_rmse"].dump(),
                        p["interior_max"].dump(), p["flip_mean"].dump(), p["silhouette_pixels"].get<std::size_t>(),
                        p["pareto"].get<bool>() ? 1 : 0);
   }

@@ -20,16 +20,18 @@ namespace valo::studies {
 struct SweepOptions {
   // Segments for the analytic shapes; a scene of meshes only has one point, the meshes as they are.
   std::vector<int> tessellations = {8, 16, 32, 64, 128, 256, 512, 1024};
-  std::vector<realtime::Shading> techniques = {realtime::Shading::Flat, realtime::Shading::Gouraud, realtime::Shading::Phong};
+  std::vector<realtime::Shading> techniques = {realtime::Shading::Flat, realtime::Shading::Gouraud,
+                                               realtime::Shading::Phong};
   std::vector<scene::LightingModel> lighting = {scene::LightingModel::Phong, scene::LightingModel::BlinnPhong};
-  std::vector<std::string> backends = {"soft"};  // soft, gl
-  int frames = 5;             // timed frames per point, after one warm-up frame
-  int width = 0, height = 0;  // 0: the camera's
+  std::vector<std::string> backends = {"soft"};                 // soft, gl
+  int frames = 5;                                               // timed frames per point, after one warm-up frame
+  int width = 0, height = 0;                                    // 0: the camera's
   std::vector<double> errorTargets = {3e-2, 1e-2, 3e-3, 1e-3};  // interior RMSE
   // Called after each point: points done, points in all, what was measured.
   std::function<void(std::size_t, std::size_t, const std::string&)> progress;
 };
 
-nlohmann::json timeErrorSweep(const scene::Scene& scene, const SweepOptions& options, const std::filesystem::path& output);
+nlohmann::json timeErrorSweep(const scene::Scene& scene, const SweepOptions& options,
+                              const std::filesystem::path& output);
 
 }  // namespace valo::studies

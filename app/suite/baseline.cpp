@@ -29,7 +29,8 @@ RegressTerm parseRegress(const std::string& text) {
     // The gate parser's reason, after its "gate term '…': ".
     const std::string reason = e.what();
     const auto at = reason.find("': ");
-    throw scene::InputError(fmt::format("--regress '{}': {}", text, at == std::string::npos ? reason : reason.substr(at + 3)));
+    throw scene::InputError(
+        fmt::format("--regress '{}': {}", text, at == std::string::npos ? reason : reason.substr(at + 3)));
   }
   t.higherIsBetter = t.metric.metric == compare::GateMetric::Psnr || t.metric.metric == compare::GateMetric::Ssim;
   return t;
@@ -54,7 +55,9 @@ std::vector<RegressionResult> checkRegressions(const std::vector<RegressTerm>& t
     } else if (!old || std::isnan(*old)) {
       // Nothing to measure a regression from: a term that cannot be checked does not pass.
       r.reason = old ? "the baseline value is NaN" : "the baseline has no value for it";
-      if (!baselineCase->metrics) r.reason = fmt::format("the baseline case has no metrics (its status: {})", nameOf(kCaseStatusNames, baselineCase->status));
+      if (!baselineCase->metrics)
+        r.reason = fmt::format("the baseline case has no metrics (its status: {})",
+                               nameOf(kCaseStatusNames, baselineCase->status));
     } else if (!std::isfinite(*value) || !std::isfinite(*old)) {
       // An infinity (PSNR of identical images, max of a non-finite pixel) compares as a limit:
       // the same one is no change, and no tolerance is finite next to it.

@@ -13,7 +13,7 @@
 namespace valo::suite {
 
 struct RegressTerm {
-  std::string text;        // as written
+  std::string text;          // as written
   compare::GateTerm metric;  // the metric path (its op and bound unused)
   double tolerance = 0;
   bool relative = false;

@@ -40,9 +40,10 @@ std::string junitXml(const SuiteResults& results) {
       pugi::xml_node f = tc.append_child("failure");
       f.append_attribute("message") = fmt::format("{}", fmt::join(c.failures, "; ")).c_str();
       f.append_attribute("type") = "gate";
-      f.append_child(pugi::node_pcdata).set_value(fmt::format("{}\ngate: {}\nfiles: {}\n", fmt::join(c.failures, "\n"), c.gate,
-                                                              c.files ? c.files->strip : "")
-                                                      .c_str());
+      f.append_child(pugi::node_pcdata)
+          .set_value(fmt::format("{}\ngate: {}\nfiles: {}\n", fmt::join(c.failures, "\n"), c.gate,
+                                 c.files ? c.files->strip : "")
+                         .c_str());
     }
   }
   std::ostringstream out;

@@ -17,7 +17,8 @@ SuiteResults mergeShards(const std::vector<fs::path>& inputs, const fs::path& ou
   if (inputs.empty()) throw scene::InputError("valo merge: no shard folders given");
   for (const fs::path& dir : inputs)
     if (app::sameFile(dir, output))
-      throw scene::InputError(fmt::format("-o {}: is the shard folder {}; merge into a folder of its own", output.string(), dir.string()));
+      throw scene::InputError(
+          fmt::format("-o {}: is the shard folder {}; merge into a folder of its own", output.string(), dir.string()));
   std::optional<SuiteResults> merged;
   std::vector<CaseResult> cases;
   std::vector<Shard> shards;
@@ -34,19 +35,25 @@ SuiteResults mergeShards(const std::vector<fs::path>& inputs, const fs::path& ou
         throw scene::InputError(fmt::format("{}: ran a different suite file than {} ({} vs {})", dir.string(),
                                             inputs.front().string(), r.suite.file, merged->suite.file));
       if (r.valo.code != merged->valo.code)
-        throw scene::InputError(fmt::format("{}: made by a different valo build than {}", dir.string(), inputs.front().string()));
+        throw scene::InputError(
+            fmt::format("{}: made by a different valo build than {}", dir.string(), inputs.front().string()));
       // The same suite file can name scenes whose content changed between two shards' runs.
       for (const auto& [name, hash] : r.suite.scenes)
-        if (const auto ours = merged->suite.scenes.find(name); ours != merged->suite.scenes.end() && ours->second != hash)
-          throw scene::InputError(fmt::format("{}: scene {} was rendered from different content than in {} (hash {} vs {})",
-                                              dir.string(), name, inputs.front().string(), hash, ours->second));
+        if (const auto ours = merged->suite.scenes.find(name);
+            ours != merged->suite.scenes.end() && ours->second != hash)
+          throw scene::InputError(
+              fmt::format("{}: scene {} was rendered from different content than in {} (hash {} vs {})", dir.string(),
+                          name, inputs.front().string(), hash, ours->second));
       if (r.suite.caseKeys != merged->suite.caseKeys || r.suite.caseKeys.empty())
-        throw scene::InputError(fmt::format("{}: its cases' keys differ from {}'s (a scene, mesh or valo build changed "
-                                            "between the shards' runs)", dir.string(), inputs.front().string()));
+        throw scene::InputError(
+            fmt::format("{}: its cases' keys differ from {}'s (a scene, mesh or valo build changed "
+                        "between the shards' runs)",
+                        dir.string(), inputs.front().string()));
     }
     for (const Shard& s : r.shards) {
       if (count && s.count != count)
-        throw scene::InputError(fmt::format("{}: shard {}/{} does not match the others' count {}", dir.string(), s.index, s.count, count));
+        throw scene::InputError(
+            fmt::format("{}: shard {}/{} does not match the others' count {}", dir.string(), s.index, s.count, count));
       count = s.count;
       if (!seen.insert(s.index).second)
         throw scene::InputError(fmt::format("{}: shard {}/{} is given twice", dir.string(), s.index, s.count));
@@ -55,19 +62,22 @@ SuiteResults mergeShards(const std::vector<fs::path>& inputs, const fs::path& ou
     seconds += r.seconds;
     FileDigests digests(dir);
     for (CaseResult& c : r.cases) {
-      if (!ids.insert(c.id).second) throw scene::InputError(fmt::format("{}: case {} is in two shards", dir.string(), c.id));
+      if (!ids.insert(c.id).second)
+        throw scene::InputError(fmt::format("{}: case {} is in two shards", dir.string(), c.id));
       // A shard folder written into after its results.json (a later, interrupted run) holds
       // files its results do not describe.
       if (c.status != CaseStatus::Error)
         if (const auto bad = digests.mismatch(c))
-          throw scene::InputError(fmt::format("{}: case {}: {} is not the file its results.json describes (changed since the run)",
-                                              dir.string(), c.id, *bad));
+          throw scene::InputError(
+              fmt::format("{}: case {}: {} is not the file its results.json describes (changed since the run)",
+                          dir.string(), c.id, *bad));
       for (const std::string& f : caseFiles(c)) {
         const fs::path from = dir / f, to = output / f;
         if (!fs::exists(from)) throw scene::InputError(fmt::format("{}: {} is missing", dir.string(), f));
         if (fs::exists(to) && fs::equivalent(from, to)) continue;
         fs::create_directories(to.parent_path());
-        scene::writeAtomically(to, [&](const fs::path& tmp) { fs::copy_file(from, tmp, fs::copy_options::overwrite_existing); });
+        scene::writeAtomically(
+            to, [&](const fs::path& tmp) { fs::copy_file(from, tmp, fs::copy_options::overwrite_existing); });
       }
       cases.push_back(std::move(c));
     }

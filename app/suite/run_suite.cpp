@@ -29,7 +29,8 @@ namespace {
 // The readable name of a case's reference in OUTPUT/references (unique within a run).
 std::string referenceName(const SuiteCase& c) {
   const RealtimeConfig& r = c.realtime;
-  return fmt::format("{}.{}.{}{}.{}x{}", c.scene->name, reference::surfaceName(c.against), scene::lightingModelName(r.lighting),
+  return fmt::format("{}.{}.{}{}.{}x{}", c.scene->name, reference::surfaceName(c.against),
+                     scene::lightingModelName(r.lighting),
                      c.againstSame && r.tessellation ? fmt::format(".t{}", r.tessellation) : "", r.width, r.height);
 }
 
@@ -74,7 +75,8 @@ class References {
         ref.image = scene::readImage(cached).image;
         const auto stored = ref.image.metadata.find("valo:key");
         if (stored == ref.image.metadata.end() || stored->second != key)
-          discarded = fmt::format("stored key {} differs", stored == ref.image.metadata.end() ? "(none)" : stored->second);
+          discarded =
+              fmt::format("stored key {} differs", stored == ref.image.metadata.end() ? "(none)" : stored->second);
       } catch (const std::exception& e) {
         discarded = e.what();
       }
@@ -98,10 +100,18 @@ class References {
     };
     const std::string exr = "references/" + name + ".exr", png = "references/" + name + ".png";
     // The cache's file is the output's: copied, not encoded again.
-    scene::writeAtomically(output_ / exr, [&](const fs::path& tmp) { fs::copy_file(cached, tmp, fs::copy_options::overwrite_existing); });
+    scene::writeAtomically(
+        output_ / exr, [&](const fs::path& tmp) { fs::copy_file(cached, tmp, fs::copy_options::overwrite_existing); });
     scene::writePng(ref.image, output_ / png);
-    ref.info = {key, name, source, reference::surfaceName(c.against), std::strtod(meta("valo:frame_ms").c_str(), nullptr),
-                std::strtoull(meta("valo:leaks").c_str(), nullptr, 10), exr, png, std::nullopt};
+    ref.info = {key,
+                name,
+                source,
+                reference::surfaceName(c.against),
+                std::strtod(meta("valo:frame_ms").c_str(), nullptr),
+                std::strtoull(meta("valo:leaks").c_str(), nullptr, 10),
+                exr,
+                png,
+                std::nullopt};
     if (!discarded.empty()) ref.info.cacheDiscarded = discarded;
     return run_.emplace(key, std::move(ref)).first->second;
   }
@@ -137,8 +147,12 @@ RealtimeFrame renderRealtime(const SuiteCase& c, int frames, const fs::path& out
   for (int i = 0; i < frames; ++i) {
     result = frame(std::move(result.image));
     const realtime::RasterStats& st = result.stats;
-    times.add({{"vertex", st.vertexMs}, {"setup", st.setupMs}, {"raster", st.rasterMs}, {"shade", st.shadeMs},
-               {"frame", st.frameMs}, {"gpu", st.gpuMs}});
+    times.add({{"vertex", st.vertexMs},
+               {"setup", st.setupMs},
+               {"raster", st.rasterMs},
+               {"shade", st.shadeMs},
+               {"frame", st.frameMs},
+               {"gpu", st.gpuMs}});
   }
   RealtimeFrame f{c.realtimeId, std::move(result.image), {}};
   const std::string exr = "realtime/" + f.id + ".exr", png = "realtime/" + f.id + ".png";
@@ -149,8 +163,10 @@ RealtimeFrame renderRealtime(const SuiteCase& c, int frames, const fs::path& out
 }
 
 // Compares and gates one case, writes its maps and metrics, and fills in the comparison.
-void runCase(const SuiteCase& c, const Reference& ref, const RealtimeFrame& rt, const fs::path& output, CaseResult& entry) {
-  const std::vector<compare::GateTerm> terms = c.gate.empty() ? std::vector<compare::GateTerm>{} : compare::parseGate(c.gate);
+void runCase(const SuiteCase& c, const Reference& ref, const RealtimeFrame& rt, const fs::path& output,
+             CaseResult& entry) {
+  const std::vector<compare::GateTerm> terms =
+      c.gate.empty() ? std::vector<compare::GateTerm>{} : compare::parseGate(c.gate);
   compare::CompareOptions options;
   for (double t : compare::overThresholds(terms)) options.thresholds.push_back(t);
   const compare::ComparedImage a{ref.image, compare::Encoding::Linear, ref.info.name};
@@ -201,7 +217,8 @@ void settle(CaseResult& entry) {
   entry.failures.clear();
   for (const compare::GateResult& g : entry.gates)
     if (!g.pass)
-      entry.failures.push_back(fmt::format("{} (value {})", g.term, g.value ? fmt::format("{:.6g}", *g.value) : "missing"));
+      entry.failures.push_back(
+          fmt::format("{} (value {})", g.term, g.value ? fmt::format("{:.6g}", *g.value) : "missing"));
   if (entry.regressions)
     for (const RegressionResult& r : *entry.regressions)
       if (!r.pass) entry.failures.push_back(fmt::format("regression {}: {}", r.term, r.reason));
@@ -247,9 +264,11 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
     if (int(c.index % std::size_t(options.shards)) == options.shard - 1) {
       app::checkPixels({c.realtime.width, c.realtime.height}, 0, 0, options.maxPixels,
                        fmt::format("{}: case {}", suite.file.string(), c.id));
-      if (const std::size_t strip = compare::stripPixels(c.realtime.width, c.realtime.height); strip > options.maxPixels)
-        throw scene::InputError(fmt::format("{}: case {}: its strip image would be {} pixels, more than --max-pixels {}",
-                                            suite.file.string(), c.id, strip, options.maxPixels));
+      if (const std::size_t strip = compare::stripPixels(c.realtime.width, c.realtime.height);
+          strip > options.maxPixels)
+        throw scene::InputError(
+            fmt::format("{}: case {}: its strip image would be {} pixels, more than --max-pixels {}",
+                        suite.file.string(), c.id, strip, options.maxPixels));
       app::checkTriangles(c.scene->scene, c.realtime.tessellation, true, options.maxTriangles,
                           fmt::format("{}: case {}", suite.file.string(), c.id));
       cases.push_back(&c);
@@ -263,12 +282,13 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
     baseline = casesById(b);
     // A baseline of another suite would judge every case "new" and so pass it: only on request.
     const std::string& theirs = b.suite.name;
-    const bool shared = std::any_of(cases.begin(), cases.end(), [&](const SuiteCase* c) { return baseline.count(c->id) > 0; });
+    const bool shared =
+        std::any_of(cases.begin(), cases.end(), [&](const SuiteCase* c) { return baseline.count(c->id) > 0; });
     if (!options.allowNew && (theirs != suite.name || (!cases.empty() && !shared)))
-      throw scene::InputError(fmt::format("--baseline {}: {} (pass --allow-new to judge every case as new)",
-                                          options.baselineFile.string(),
-                                          theirs != suite.name ? fmt::format("results of suite '{}', not '{}'", theirs, suite.name)
-                                                               : "has none of this run's cases"));
+      throw scene::InputError(
+          fmt::format("--baseline {}: {} (pass --allow-new to judge every case as new)", options.baselineFile.string(),
+                      theirs != suite.name ? fmt::format("results of suite '{}', not '{}'", theirs, suite.name)
+                                           : "has none of this run's cases"));
     baselineInfo = BaselineInfo{options.baselineFile.string(), theirs, {}};
     for (const RegressTerm& t : options.regress) baselineInfo->regress.push_back(t.text);
   }
@@ -285,8 +305,8 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
     keys.push_back(allKeys[c->index]);
     refKeys.push_back(referenceKey(*c));
     const auto p = previous.find(c->id);
-    const bool reusable = p != previous.end() && p->second.key == keys.back() && p->second.status != CaseStatus::Error &&
-                          !before.mismatch(p->second);
+    const bool reusable = p != previous.end() && p->second.key == keys.back() &&
+                          p->second.status != CaseStatus::Error && !before.mismatch(p->second);
     reuse.push_back(reusable ? &p->second : nullptr);
     if (!reusable) references.expect(refKeys.back());
   }

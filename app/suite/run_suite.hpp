@@ -17,11 +17,11 @@ namespace valo::suite {
 
 struct RunOptions {
   std::filesystem::path output;
-  std::filesystem::path cache;  // "": OUTPUT/cache
-  int shard = 1, shards = 1;    // --shard K/N: the cases whose index is K−1 modulo N
-  bool incremental = false;     // reuse a case of OUTPUT/results.json whose key is unchanged
+  std::filesystem::path cache;         // "": OUTPUT/cache
+  int shard = 1, shards = 1;           // --shard K/N: the cases whose index is K−1 modulo N
+  bool incremental = false;            // reuse a case of OUTPUT/results.json whose key is unchanged
   std::filesystem::path baselineFile;  // "": no baseline
-  bool allowNew = false;  // a baseline of another suite (or with none of this run's cases) is not an error
+  bool allowNew = false;               // a baseline of another suite (or with none of this run's cases) is not an error
   std::vector<RegressTerm> regress;
   std::size_t maxPixels = std::size_t(64) << 20;
   std::size_t maxTriangles = 100'000'000;

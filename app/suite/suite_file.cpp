@@ -21,7 +21,8 @@ using scene::JsonNode;
 
 // The matrix of one scene entry: the suite's defaults with the entry's keys over them.
 struct Matrix {
-  std::vector<realtime::Shading> techniques = {realtime::Shading::Flat, realtime::Shading::Gouraud, realtime::Shading::Phong};
+  std::vector<realtime::Shading> techniques = {realtime::Shading::Flat, realtime::Shading::Gouraud,
+                                               realtime::Shading::Phong};
   std::vector<std::string> lighting = {"scene"};  // "scene": the scene's own model, else a model's name
   std::vector<std::string> backends = {"soft"};
   std::vector<realtime::Interpolation> interpolations = {realtime::Interpolation::Perspective};
@@ -30,7 +31,6 @@ struct Matrix {
   std::vector<std::string> against = {"exact", "same"};
   std::map<std::string, std::string> gates;  // key: "*", "exact", "same", "TECHNIQUE.AGAINST"
 };
-
 
 std::vector<std::string> choices(const JsonNode& node, const std::vector<std::string>& options) {
   const std::size_t n = node.expectArray();
@@ -88,7 +88,8 @@ void readMatrix(const JsonNode& node, Matrix& m) {
       const bool known = key == "*" || (std::count(kAgainst.begin(), kAgainst.end(), against) &&
                                         (technique.empty() || scene::valueOf(realtime::kTechniqueNames, technique)));
       if (!known)
-        gate.fail("unknown gate key (expected \"*\", \"exact\", \"same\" or TECHNIQUE.exact|same, e.g. \"flat.exact\")");
+        gate.fail(
+            "unknown gate key (expected \"*\", \"exact\", \"same\" or TECHNIQUE.exact|same, e.g. \"flat.exact\")");
       const std::string expression = gate.string();
       try {
         compare::parseGate(expression);
@@ -120,7 +121,8 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
   if (auto v = root.find("frames")) suite.frames = v->integer(1, 1000);
   Matrix defaults;
   if (auto v = root.find("defaults")) {
-    v->expectObject({"techniques", "lighting", "backends", "interpolations", "tessellations", "sizes", "against", "gates"});
+    v->expectObject(
+        {"techniques", "lighting", "backends", "interpolations", "tessellations", "sizes", "against", "gates"});
     readMatrix(*v, defaults);
   }
 
@@ -130,8 +132,8 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
   std::set<std::string> ids, names;
   for (std::size_t e = 0; e < n; ++e) {
     const JsonNode entry = entries[e];
-    entry.expectObject({"scene", "name", "techniques", "lighting", "backends", "interpolations", "tessellations", "sizes",
-                        "against", "gates"});
+    entry.expectObject({"scene", "name", "techniques", "lighting", "backends", "interpolations", "tessellations",
+                        "sizes", "against", "gates"});
     Matrix m = defaults;
     const auto gates = m.gates;
     m.gates.clear();
@@ -141,7 +143,8 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
     const JsonNode sceneNode = entry.at("scene");
     const std::string path = sceneNode.string();
     const auto resolved = dataPath.resolve(path, file.parent_path());
-    if (!resolved) sceneNode.fail(fmt::format("scene file '{}' not found (looked beside the suite and on the data path)", path));
+    if (!resolved)
+      sceneNode.fail(fmt::format("scene file '{}' not found (looked beside the suite and on the data path)", path));
     auto s = std::make_shared<SuiteScene>();
     s->file = *resolved;
     s->name = resolved->stem().string();

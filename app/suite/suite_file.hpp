@@ -20,10 +20,10 @@ namespace valo::suite {
 
 // One scene of the suite, loaded once and shared by its cases.
 struct SuiteScene {
-  std::string name;             // the entry's "name", or the scene file's stem
-  std::filesystem::path file;   // resolved
+  std::string name;            // the entry's "name", or the scene file's stem
+  std::filesystem::path file;  // resolved
   scene::Scene scene;
-  std::string contentHash;      // the scene file and every mesh it names (content_hash.hpp)
+  std::string contentHash;  // the scene file and every mesh it names (content_hash.hpp)
 };
 
 // What a case renders on the realtime side. Cases that differ only in what they are judged
@@ -33,19 +33,19 @@ struct RealtimeConfig {
   scene::LightingModel lighting = scene::LightingModel::Phong;
   std::string backend = "soft";  // soft | gl
   realtime::Interpolation interpolation = realtime::Interpolation::Perspective;
-  int tessellation = 0;          // segments; 0: each object's own
-  int width = 0, height = 0;     // resolved: never 0
+  int tessellation = 0;       // segments; 0: each object's own
+  int width = 0, height = 0;  // resolved: never 0
 };
 
 struct SuiteCase {
-  std::size_t index = 0;  // position in the expanded matrix
-  std::string id;         // unique, also the stem of the case's files
-  std::string realtimeId; // shared by the cases of one realtime frame
+  std::size_t index = 0;   // position in the expanded matrix
+  std::string id;          // unique, also the stem of the case's files
+  std::string realtimeId;  // shared by the cases of one realtime frame
   std::shared_ptr<const SuiteScene> scene;
   RealtimeConfig realtime;
   bool againstSame = false;  // judged against the ray-cast of its own technique, else exact
   reference::Surface against = reference::Surface::Exact;
-  std::string gate;          // "" when no gate applies
+  std::string gate;  // "" when no gate applies
 };
 
 struct Suite {
@@ -60,6 +60,5 @@ struct Suite {
 // Throws scene::InputError naming the suite file, line and key (or the scene file and its
 // problem) for anything wrong, including a scene file that does not exist.
 Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPath);
-
 
 }  // namespace valo::suite

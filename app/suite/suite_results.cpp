@@ -36,8 +36,9 @@ E readChoice(const JsonNode& node, const scene::EnumNames<E, N>& names) {
 }
 
 nlohmann::json toJson(const ReferenceRecord& r) {
-  nlohmann::json j = {{"key", r.key}, {"name", r.name}, {"source", nameOf(kReferenceSourceNames, r.source)},
-                      {"surface", r.surface}, {"ms", r.ms}, {"leaks", r.leaks}, {"exr", r.exr}, {"png", r.png}};
+  nlohmann::json j = {{"key", r.key},         {"name", r.name}, {"source", nameOf(kReferenceSourceNames, r.source)},
+                      {"surface", r.surface}, {"ms", r.ms},     {"leaks", r.leaks},
+                      {"exr", r.exr},         {"png", r.png}};
   if (r.cacheDiscarded) j["cache_discarded"] = *r.cacheDiscarded;
   return j;
 }
@@ -57,8 +58,14 @@ ReferenceRecord readReference(const JsonNode& n) {
 }
 
 nlohmann::json toJson(const RealtimeRecord& r) {
-  return {{"id", r.id},           {"ms", r.ms},       {"stages_ms", r.stagesMs}, {"frames", r.frames},
-          {"triangles", r.triangles}, {"drawn", r.drawn}, {"exr", r.exr},          {"png", r.png}};
+  return {{"id", r.id},
+          {"ms", r.ms},
+          {"stages_ms", r.stagesMs},
+          {"frames", r.frames},
+          {"triangles", r.triangles},
+          {"drawn", r.drawn},
+          {"exr", r.exr},
+          {"png", r.png}};
 }
 
 RealtimeRecord readRealtime(const JsonNode& n) {
@@ -84,8 +91,12 @@ CaseOutputs readOutputs(const JsonNode& n) {
 }
 
 nlohmann::json toJson(const RegressionResult& r) {
-  return {{"term", r.term},         {"value", jsonNumber(r.value)}, {"baseline", jsonNumber(r.baseline)},
-          {"change", jsonNumber(r.change)}, {"pass", r.pass},            {"reason", r.reason}};
+  return {{"term", r.term},
+          {"value", jsonNumber(r.value)},
+          {"baseline", jsonNumber(r.baseline)},
+          {"change", jsonNumber(r.change)},
+          {"pass", r.pass},
+          {"reason", r.reason}};
 }
 
 RegressionResult readRegression(const JsonNode& n) {
@@ -191,20 +202,34 @@ nlohmann::json toJson(const SuiteResults& r) {
   const Summary& s = r.summary;
   nlohmann::json j = {
       {"schema", kResultsSchema},
-      {"suite", {{"name", r.suite.name}, {"file", r.suite.file}, {"hash", r.suite.hash}, {"cases", r.suite.cases},
-                 {"frames", r.suite.frames}, {"scenes", r.suite.scenes}, {"case_keys", r.suite.caseKeys}}},
+      {"suite",
+       {{"name", r.suite.name},
+        {"file", r.suite.file},
+        {"hash", r.suite.hash},
+        {"cases", r.suite.cases},
+        {"frames", r.suite.frames},
+        {"scenes", r.suite.scenes},
+        {"case_keys", r.suite.caseKeys}}},
       {"valo", {{"version", r.valo.version}, {"code", r.valo.code}, {"reference_code", r.valo.referenceCode}}},
       {"shards", nlohmann::json::array()},
       {"cache", r.cache},
       {"seconds", r.seconds},
-      {"baseline", r.baseline ? nlohmann::json{{"file", r.baseline->file}, {"suite", r.baseline->suite},
-                                               {"regress", r.baseline->regress}}
-                              : nlohmann::json()},
+      {"baseline",
+       r.baseline
+           ? nlohmann::json{{"file", r.baseline->file}, {"suite", r.baseline->suite}, {"regress", r.baseline->regress}}
+           : nlohmann::json()},
       {"cases", nlohmann::json::array()},
-      {"summary", {{"cases", s.cases}, {"passed", s.passed}, {"failed", s.failed}, {"errors", s.errors},
-                   {"unchanged", s.unchanged},
-                   {"references", {{"rendered", s.references.rendered}, {"cache", s.references.cache},
-                                   {"run", s.references.run}, {"cache_discarded", s.references.cacheDiscarded}}}}}};
+      {"summary",
+       {{"cases", s.cases},
+        {"passed", s.passed},
+        {"failed", s.failed},
+        {"errors", s.errors},
+        {"unchanged", s.unchanged},
+        {"references",
+         {{"rendered", s.references.rendered},
+          {"cache", s.references.cache},
+          {"run", s.references.run},
+          {"cache_discarded", s.references.cacheDiscarded}}}}}};
   for (const Shard& shard : r.shards) j["shards"].push_back({{"index", shard.index}, {"count", shard.count}});
   for (const CaseResult& c : r.cases) j["cases"].push_back(toJson(c));
   return j;
@@ -215,7 +240,8 @@ SuiteResults readResults(const std::filesystem::path& file) {
   const auto doc = scene::JsonDocument::load(file);
   const JsonNode root = doc->root();
   if (!root.json().is_object() || root.json().value("schema", "") != kResultsSchema)
-    throw scene::InputError(fmt::format("{}: not a valo results file (expected schema \"{}\")", file.string(), kResultsSchema));
+    throw scene::InputError(
+        fmt::format("{}: not a valo results file (expected schema \"{}\")", file.string(), kResultsSchema));
   SuiteResults r;
   const JsonNode suite = root.at("suite");
   r.suite.name = suite.at("name").string();

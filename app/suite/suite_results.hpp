@@ -35,7 +35,7 @@ struct ReferenceRecord {
   std::string surface;
   double ms = 0;
   std::uint64_t leaks = 0;
-  std::string exr, png;  // relative to the output folder
+  std::string exr, png;                       // relative to the output folder
   std::optional<std::string> cacheDiscarded;  // why a cache entry was not trusted
 };
 

@@ -24,14 +24,14 @@ std::string summaryMarkdown(const SuiteResults& results) {
   const Summary& s = results.summary;
   std::string md =
       fmt::format("# valo suite `{}`: {}\n\n", results.suite.name, s.failed + s.errors == 0 ? "passed" : "FAILED");
-  md += fmt::format("{} cases: **{} passed**, **{} failed**, {} could not run; {} unchanged since the last run "
-                    "(--incremental). References: {} rendered, {} from the cache, {} reused within the run{}.\n\n",
-                    s.cases, s.passed, s.failed, s.errors, s.unchanged, s.references.rendered, s.references.cache,
-                    s.references.run,
-                    s.references.cacheDiscarded
-                        ? fmt::format("; {} unreadable or mismatched cache entries were discarded and rendered again",
-                                      s.references.cacheDiscarded)
-                        : "");
+  md += fmt::format(
+      "{} cases: **{} passed**, **{} failed**, {} could not run; {} unchanged since the last run "
+      "(--incremental). References: {} rendered, {} from the cache, {} reused within the run{}.\n\n",
+      s.cases, s.passed, s.failed, s.errors, s.unchanged, s.references.rendered, s.references.cache, s.references.run,
+      s.references.cacheDiscarded
+          ? fmt::format("; {} unreadable or mismatched cache entries were discarded and rendered again",
+                        s.references.cacheDiscarded)
+          : "");
   if (results.baseline) md += fmt::format("Baseline: `{}`.\n\n", results.baseline->file);
   bool header = false;
   for (const CaseResult& c : results.cases) {
@@ -42,8 +42,9 @@ std::string summaryMarkdown(const SuiteResults& results) {
       for (const std::string& f : c.failures) what += fmt::format("{}`{}`", what.empty() ? "" : "<br>", f);
     md += fmt::format("| `{}` | {} |\n", c.id, what);
   }
-  md += "\n## Cases\n\n| case | status | interior RMSE | interior max | silhouette px | FLIP mean | ms |\n"
-        "|---|---|---|---|---|---|---|\n";
+  md +=
+      "\n## Cases\n\n| case | status | interior RMSE | interior max | silhouette px | FLIP mean | ms |\n"
+      "|---|---|---|---|---|---|---|\n";
   for (const CaseResult& c : results.cases)
     md += fmt::format("| `{}` | {} | {} | {} | {} | {} | {} |\n", c.id, nameOf(kCaseStatusNames, c.status),
                       number(interior(c, &compare::ErrorStats::rmse)), number(interior(c, &compare::ErrorStats::max)),

@@ -16,11 +16,13 @@ std::string base64(std::string_view bytes) {
   out.reserve((bytes.size() + 2) / 3 * 4);
   std::size_t i = 0;
   for (; i + 2 < bytes.size(); i += 3) {
-    const unsigned v = unsigned(std::uint8_t(bytes[i])) << 16 | unsigned(std::uint8_t(bytes[i + 1])) << 8 | std::uint8_t(bytes[i + 2]);
+    const unsigned v =
+        unsigned(std::uint8_t(bytes[i])) << 16 | unsigned(std::uint8_t(bytes[i + 1])) << 8 | std::uint8_t(bytes[i + 2]);
     for (int s : {18, 12, 6, 0}) out += kDigits[(v >> s) & 63];
   }
   if (const std::size_t rest = bytes.size() - i) {
-    const unsigned v = unsigned(std::uint8_t(bytes[i])) << 16 | (rest == 2 ? unsigned(std::uint8_t(bytes[i + 1])) << 8 : 0u);
+    const unsigned v =
+        unsigned(std::uint8_t(bytes[i])) << 16 | (rest == 2 ? unsigned(std::uint8_t(bytes[i + 1])) << 8 : 0u);
     out += kDigits[(v >> 18) & 63];
     out += kDigits[(v >> 12) & 63];
     out += rest == 2 ? kDigits[(v >> 6) & 63] : '=';

@@ -13,17 +13,28 @@ namespace {
 
 std::string eglErrorName(EGLint e) {
   switch (e) {
-    case EGL_SUCCESS: return "EGL_SUCCESS";
-    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
-    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
-    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
-    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
-    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
-    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
-    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
-    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
-    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
-    default: return fmt::format("EGL error 0x{:x}", e);
+    case EGL_SUCCESS:
+      return "EGL_SUCCESS";
+    case EGL_NOT_INITIALIZED:
+      return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ACCESS:
+      return "EGL_BAD_ACCESS";
+    case EGL_BAD_ALLOC:
+      return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE:
+      return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG:
+      return "EGL_BAD_CONFIG";
+    case EGL_BAD_CONTEXT:
+      return "EGL_BAD_CONTEXT";
+    case EGL_BAD_DISPLAY:
+      return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH:
+      return "EGL_BAD_MATCH";
+    case EGL_BAD_PARAMETER:
+      return "EGL_BAD_PARAMETER";
+    default:
+      return fmt::format("EGL error 0x{:x}", e);
   }
 }
 
@@ -71,7 +82,8 @@ GlContext::GlContext() {
   const char* env = std::getenv("VALO_EGL_PLATFORM");
   const std::string platform = env ? env : "";
   if (!platform.empty() && platform != "surfaceless" && platform != "device")
-    throw GlUnavailable(fmt::format("no EGL display: VALO_EGL_PLATFORM=\"{}\" is not a platform valo knows (surfaceless, device)", platform));
+    throw GlUnavailable(fmt::format(
+        "no EGL display: VALO_EGL_PLATFORM=\"{}\" is not a platform valo knows (surfaceless, device)", platform));
 
   std::string why;
   EGLDisplay display = EGL_NO_DISPLAY;
@@ -89,11 +101,13 @@ GlContext::GlContext() {
   if (display == EGL_NO_DISPLAY) throw GlUnavailable("no EGL display: " + why);
   display_ = display;
 
-  if (!eglBindAPI(EGL_OPENGL_API)) throw GlUnavailable("no OpenGL through EGL: eglBindAPI: " + eglErrorName(eglGetError()));
+  if (!eglBindAPI(EGL_OPENGL_API))
+    throw GlUnavailable("no OpenGL through EGL: eglBindAPI: " + eglErrorName(eglGetError()));
   // A context without a config or surface (EGL_KHR_no_config_context, EGL_KHR_surfaceless_context).
   for (const auto& [maj, min] : {std::pair{4, 5}, std::pair{3, 3}}) {
-    const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION, maj, EGL_CONTEXT_MINOR_VERSION, min,
-                                 EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+    const EGLint attributes[] = {
+        EGL_CONTEXT_MAJOR_VERSION,           maj,     EGL_CONTEXT_MINOR_VERSION, min, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+        EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
     EGLContext c = eglCreateContext(display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attributes);
     if (c != EGL_NO_CONTEXT) {
       context_ = c;

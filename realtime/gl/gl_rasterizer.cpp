@@ -32,7 +32,8 @@ GLuint compile(GLenum stage, const std::string& source) {
     glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
     std::string log(std::size_t(std::max(length, 1)), '\0');
     glGetShaderInfoLog(shader, length, nullptr, log.data());
-    throw std::runtime_error(fmt::format("{} shader does not compile:\n{}", stage == GL_VERTEX_SHADER ? "vertex" : "fragment", log));
+    throw std::runtime_error(
+        fmt::format("{} shader does not compile:\n{}", stage == GL_VERTEX_SHADER ? "vertex" : "fragment", log));
   }
   return shader;
 }
@@ -82,11 +83,14 @@ GlRasterizer::Impl::~Impl() {
 
 void GlRasterizer::Impl::buildProgram() {
   std::size_t directional = 0, point = 0;
-  for (const scene::Light& l : scene.lights) (std::holds_alternative<scene::DirectionalLight>(l) ? directional : point)++;
-  static constexpr const char* shadingDefine[] = {"SHADING_FLAT", "SHADING_GOURAUD", "SHADING_PHONG", "SHADING_UNLIT", "SHADING_WIREFRAME"};
+  for (const scene::Light& l : scene.lights)
+    (std::holds_alternative<scene::DirectionalLight>(l) ? directional : point)++;
+  static constexpr const char* shadingDefine[] = {"SHADING_FLAT", "SHADING_GOURAUD", "SHADING_PHONG", "SHADING_UNLIT",
+                                                  "SHADING_WIREFRAME"};
   // The scene's features become defines: the GLSL counterpart of the C++ kernel instantiation.
   std::string header = fmt::format(
-      "#version {}0 core\n#define {} 1\n#define INTERP {}\n#define SPECULAR {}\n#define AMBIENT {}\n#define NUM_DIRECTIONAL {}\n"
+      "#version {}0 core\n#define {} 1\n#define INTERP {}\n#define SPECULAR {}\n#define AMBIENT {}\n#define "
+      "NUM_DIRECTIONAL {}\n"
       "#define NUM_POINT {}\n#define AOV {}\n{}",
       context.version(), shadingDefine[int(options.shading)],
       options.interpolation == Interpolation::Perspective ? "smooth" : "noperspective", int(features.specular),
@@ -132,11 +136,13 @@ void GlRasterizer::Impl::upload() {
       glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
       for (GLuint a = 0; a < 2; ++a) {
         glEnableVertexAttribArray(a);
-        glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(a * 3 * sizeof(float)));
+        glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                              reinterpret_cast<void*>(a * 3 * sizeof(float)));
       }
       glGenBuffers(1, &b.ibo);
       glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.ibo);
-      glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.triangles.size() * sizeof(glm::uvec3)), mesh.triangles.data(), GL_STATIC_DRAW);
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.triangles.size() * sizeof(glm::uvec3)),
+                   mesh.triangles.data(), GL_STATIC_DRAW);
       b.count = GLsizei(mesh.triangles.size() * 3);
     } else {
       // Three vertices per triangle carrying the face normal and centroid (computed in float,
@@ -155,7 +161,8 @@ void GlRasterizer::Impl::upload() {
       glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
       for (GLuint a = 0; a < 4; ++a) {
         glEnableVertexAttribArray(a);
-        glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, 12 * sizeof(float), reinterpret_cast<void*>(a * 3 * sizeof(float)));
+        glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, 12 * sizeof(float),
+                              reinterpret_cast<void*>(a * 3 * sizeof(float)));
       }
       b.indexed = false;
       b.count = GLsizei(mesh.triangleCount() * 3);
@@ -176,8 +183,10 @@ void GlRasterizer::Impl::setUniforms() const {
   const scene::PreparedLights<float> lights = scene::PreparedLights<float>::of(scene);
   glUniform3fv(loc("uAmbient"), 1, glm::value_ptr(lights.ambient));
   for (std::size_t i = 0; i < lights.directional.size(); ++i) {
-    glUniform3fv(loc(fmt::format("uDirectionalToLight[{}]", i).c_str()), 1, glm::value_ptr(lights.directional[i].toLight));
-    glUniform3fv(loc(fmt::format("uDirectionalIntensity[{}]", i).c_str()), 1, glm::value_ptr(lights.directional[i].intensity));
+    glUniform3fv(loc(fmt::format("uDirectionalToLight[{}]", i).c_str()), 1,
+                 glm::value_ptr(lights.directional[i].toLight));
+    glUniform3fv(loc(fmt::format("uDirectionalIntensity[{}]", i).c_str()), 1,
+                 glm::value_ptr(lights.directional[i].intensity));
   }
   for (std::size_t i = 0; i < lights.point.size(); ++i) {
     glUniform3fv(loc(fmt::format("uPointPosition[{}]", i).c_str()), 1, glm::value_ptr(lights.point[i].position));
@@ -268,8 +277,10 @@ RasterResult GlRasterizer::render() const {
     glUniform1f(glGetUniformLocation(m.program, "uShininess"), b.material.shininess);
     glUniform1f(glGetUniformLocation(m.program, "uObjectId"), float(i));
     glBindVertexArray(b.vao);
-    if (b.indexed) glDrawElements(GL_TRIANGLES, b.count, GL_UNSIGNED_INT, nullptr);
-    else glDrawArrays(GL_TRIANGLES, 0, b.count);
+    if (b.indexed)
+      glDrawElements(GL_TRIANGLES, b.count, GL_UNSIGNED_INT, nullptr);
+    else
+      glDrawArrays(GL_TRIANGLES, 0, b.count);
     result.stats.triangles += std::size_t(b.count / 3);
   }
   glEndQuery(GL_TIME_ELAPSED);
@@ -294,7 +305,8 @@ RasterResult GlRasterizer::render() const {
     glReadPixels(0, 0, m.width, m.height, GL_RGBA, GL_FLOAT, rgba.data());
     if (targets == 1) {  // R, G, B, A only: the image's rows are GL's, in the other order
       for (int y = 0; y < m.height; ++y)
-        std::memcpy(result.image.row(y), rgba.data() + std::size_t(m.height - 1 - y) * m.width * 4, std::size_t(m.width) * 4 * sizeof(float));
+        std::memcpy(result.image.row(y), rgba.data() + std::size_t(m.height - 1 - y) * m.width * 4,
+                    std::size_t(m.width) * 4 * sizeof(float));
       continue;
     }
     for (int y = 0; y < m.height; ++y) {
@@ -311,8 +323,9 @@ RasterResult GlRasterizer::render() const {
   result.stats.drawn = result.stats.triangles;
   result.stats.explain = m.features.explain();
   result.stats.explain.push_back("OpenGL: " + m.context.description());
-  result.stats.explain.push_back(fmt::format("draw {:.3f} ms to glFinish, GPU time {:.3f} ms (GL_TIME_ELAPSED), readback {:.3f} ms",
-                                             result.stats.rasterMs, result.stats.gpuMs, result.stats.shadeMs));
+  result.stats.explain.push_back(
+      fmt::format("draw {:.3f} ms to glFinish, GPU time {:.3f} ms (GL_TIME_ELAPSED), readback {:.3f} ms",
+                  result.stats.rasterMs, result.stats.gpuMs, result.stats.shadeMs));
   result.image.metadata["valo:shading"] = shadingName(m.options.shading);
   result.image.metadata["valo:backend"] = "gl";
   result.image.metadata["valo:gl_renderer"] = m.context.description();

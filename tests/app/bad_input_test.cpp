@@ -42,10 +42,12 @@ std::string write(const std::string& name, const std::string& text) {
 // A valo.results/1 document of suite `name` with no shard's work in it but `cases`.
 std::string results(const std::string& name, const std::string& cases) {
   return R"({"schema": "valo.results/1",
-  "suite": {"name": ")" + name + R"(", "file": "s.json", "hash": "0", "cases": 0, "frames": 1, "scenes": {}, "case_keys": "0"},
+  "suite": {"name": ")" +
+         name + R"(", "file": "s.json", "hash": "0", "cases": 0, "frames": 1, "scenes": {}, "case_keys": "0"},
   "valo": {"version": "0", "code": "0", "reference_code": "0"}, "shards": [{"index": 1, "count": 1}],
   "cache": "cache", "seconds": 0, "baseline": null,
-  "cases": )" + cases + R"(,
+  "cases": )" +
+         cases + R"(,
   "summary": {"cases": 0, "passed": 0, "failed": 0, "errors": 0, "unchanged": 0,
               "references": {"rendered": 0, "cache": 0, "run": 0, "cache_discarded": 0}}})";
 }
@@ -61,7 +63,7 @@ std::string sphereWith(const std::string& name, const std::function<void(nlohman
 struct Case {
   const char* what;
   std::function<std::string()> command;  // prepares the files, returns the arguments
-  std::vector<std::string> message;     // substrings of the one line on stderr
+  std::vector<std::string> message;      // substrings of the one line on stderr
 };
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.what; }
@@ -85,15 +87,22 @@ std::string exr(const std::string& name, const std::string& size) {
 }
 
 const Case kCases[] = {
-    {"malformed JSON", [] { return "scene-info " + write("malformed.json", "{\"camera\": {\n  \"fov_y_deg\": 40,,\n}"); },
+    {"malformed JSON",
+     [] { return "scene-info " + write("malformed.json", "{\"camera\": {\n  \"fov_y_deg\": 40,,\n}"); },
      {"malformed.json", "line 2, column 19"}},
-    {"unknown key", [] { return "scene-info " + sphereWith("unknown.json", [](auto& j) { j["colour"] = 1; }); },
+    {"unknown key",
+     [] { return "scene-info " + sphereWith("unknown.json", [](auto& j) { j["colour"] = 1; }); },
      {"unknown.json:", "colour: unknown key"}},
     {"wrong type",
-     [] { return "scene-info " + sphereWith("type.json", [](auto& j) { j["objects"][0]["material"]["shininess"] = "high"; }); },
+     [] {
+       return "scene-info " +
+              sphereWith("type.json", [](auto& j) { j["objects"][0]["material"]["shininess"] = "high"; });
+     },
      {"type.json:", "objects[0].material.shininess: must be a number (got string)"}},
     {"out-of-range value",
-     [] { return "scene-info " + sphereWith("range.json", [](auto& j) { j["objects"][0]["material"]["shininess"] = -3; }); },
+     [] {
+       return "scene-info " + sphereWith("range.json", [](auto& j) { j["objects"][0]["material"]["shininess"] = -3; });
+     },
      {"range.json:", "objects[0].material.shininess: must be > 0 (got -3)"}},
     {"missing scene file", [] { return "scene-info " + (kDir / "none.json").string(); }, {"none.json: no such file"}},
     {"missing mesh file",
@@ -155,17 +164,22 @@ const Case kCases[] = {
               write("colour.ppm", "P3\n2 2\n255\n0 0 0 10 10 10\n20 20 20 30 30 30\n");
      },
      {"colour.ppm: channel set", "differs from the reference"}},
-    {"unreadable image", [] { return "compare " + (kDir / "none.exr").string() + " " + exr("c.exr", "8x8"); },
+    {"unreadable image",
+     [] { return "compare " + (kDir / "none.exr").string() + " " + exr("c.exr", "8x8"); },
      {"none.exr: no such file"}},
-    {"unsupported image format", [] { return "compare " + write("notes.txt", "hello") + " " + exr("d.exr", "8x8"); },
+    {"unsupported image format",
+     [] { return "compare " + write("notes.txt", "hello") + " " + exr("d.exr", "8x8"); },
      {"notes.txt: cannot read image"}},
-    {"size above --max-pixels", [] { return "reference " + kSphere + " -o " + (kDir / "big.exr").string() + " --size 20000x20000"; },
+    {"size above --max-pixels",
+     [] { return "reference " + kSphere + " -o " + (kDir / "big.exr").string() + " --size 20000x20000"; },
      {"--size 20000x20000: 20000x20000 is 400000000 pixels, more than --max-pixels 67108864"}},
     {"image above --max-pixels",
      [] { return "--max-pixels 1000 compare " + exr("e.exr", "64x48") + " " + exr("f.exr", "64x48"); },
      {"e.exr: 64x48 is 3072 pixels, more than --max-pixels 1000"}},
     {"gate expression with a typo",
-     [] { return "compare " + exr("g.exr", "16x16") + " " + exr("h.exr", "16x16") + " --gate 'interior.max<1,rmse<1e-3x'"; },
+     [] {
+       return "compare " + exr("g.exr", "16x16") + " " + exr("h.exr", "16x16") + " --gate 'interior.max<1,rmse<1e-3x'";
+     },
      {"gate term 'rmse<1e-3x': '1e-3x' is not a finite number"}},
     {"bad option value", [] { return "raster " + kSphere + " -o x.exr --shading toon"; }, {"--shading"}},
     {"suite that names a missing scene",
@@ -176,39 +190,51 @@ const Case kCases[] = {
      {"missing-scene.json:2:", "scenes[0].scene: scene file 'nowhere.json' not found"}},
     {"suite with an unknown key",
      [] {
-       return "suite " + write("suite-key.json", "{\"scenes\": [{\"scene\": \"" + kSphere + "\", \"technique\": [\"flat\"]}]}") +
+       return "suite " +
+              write("suite-key.json", "{\"scenes\": [{\"scene\": \"" + kSphere + "\", \"technique\": [\"flat\"]}]}") +
               " -o " + (kDir / "out").string();
      },
      {"suite-key.json:1:", "scenes[0].technique: unknown key"}},
     {"suite with a gate typo",
      [] {
-       return "suite " + write("suite-gate.json", "{\"defaults\": {\"gates\": {\"exact\": \"interior.rsme<1\"}}, \"scenes\": [{\"scene\": \"" +
-                               kSphere + "\"}]}") + " -o " + (kDir / "out").string();
+       return "suite " +
+              write("suite-gate.json",
+                    "{\"defaults\": {\"gates\": {\"exact\": \"interior.rsme<1\"}}, \"scenes\": [{\"scene\": \"" +
+                        kSphere + "\"}]}") +
+              " -o " + (kDir / "out").string();
      },
      {"suite-gate.json:1:", "defaults.gates.exact: gate term 'interior.rsme<1': unknown metric 'rsme'"}},
     {"suite scene name that is not a file name",
      [] {
-       return "suite " + write("suite-name.json", "{\"scenes\": [{\"scene\": \"" + kSphere + "\", \"name\": \"../x\"}]}") +
+       return "suite " +
+              write("suite-name.json", "{\"scenes\": [{\"scene\": \"" + kSphere + "\", \"name\": \"../x\"}]}") +
               " -o " + (kDir / "out").string();
      },
      {"suite-name.json:1:", "scenes[0].name: must be letters, digits"}},
-    {"suite with a bad --shard", [] { return "suite " + write("s.json", "{}") + " -o " + (kDir / "out").string() + " --shard 4/3"; },
+    {"suite with a bad --shard",
+     [] { return "suite " + write("s.json", "{}") + " -o " + (kDir / "out").string() + " --shard 4/3"; },
      {"--shard: expected K/N with 1 <= K <= N (got \"4/3\")"}},
-    {"merge of a folder without results", [] { return "merge " + kDir.string() + " -o " + (kDir / "out").string(); },
+    {"merge of a folder without results",
+     [] { return "merge " + kDir.string() + " -o " + (kDir / "out").string(); },
      {"results.json: cannot be read"}},
     {"regression term with a typo",
      [] { return "suite " + write("r.json", "{}") + " -o x --baseline b.json --regress interior.rmse:5p"; },
      {"--regress 'interior.rmse:5p': tolerance '5p' is not a number"}},
-    {"size that wraps at 2^32", [] { return "raster " + kSphere + " -o " + (kDir / "w.exr").string() + " --shading flat --size 4294967328x24"; },
+    {"size that wraps at 2^32",
+     [] { return "raster " + kSphere + " -o " + (kDir / "w.exr").string() + " --shading flat --size 4294967328x24"; },
      {"--size: expected WxH with each in 1..65536 (got \"4294967328x24\")"}},
     {"suite size that wraps at 2^32",
      [] {
-       return "suite " + write("wrap.json", "{\"defaults\": {\"sizes\": [\"4294967328x24\"]}, \"scenes\": [{\"scene\": \"" + kSphere + "\"}]}") +
+       return "suite " +
+              write("wrap.json", "{\"defaults\": {\"sizes\": [\"4294967328x24\"]}, \"scenes\": [{\"scene\": \"" +
+                                     kSphere + "\"}]}") +
               " -o " + (kDir / "out").string();
      },
      {"wrap.json:1:", "defaults.sizes[0]: expected \"scene\" or WxH"}},
     {"shard that wraps at 2^32",
-     [] { return "suite " + write("s.json", "{}") + " -o " + (kDir / "out").string() + " --shard 4294967297/4294967298"; },
+     [] {
+       return "suite " + write("s.json", "{}") + " -o " + (kDir / "out").string() + " --shard 4294967297/4294967298";
+     },
      {"--shard: expected K/N"}},
     {"reference written over its scene",
      [] {
@@ -217,7 +243,9 @@ const Case kCases[] = {
      },
      {"-o ", "v.json: is the input scene"}},
     {"compare metrics written over the reference",
-     [] { return "compare " + exr("a.exr", "8x8") + " " + exr("b.exr", "8x8") + " --json " + (kDir / "a.exr").string(); },
+     [] {
+       return "compare " + exr("a.exr", "8x8") + " " + exr("b.exr", "8x8") + " --json " + (kDir / "a.exr").string();
+     },
      {"--json ", "a.exr: is the input ref"}},
     {"output whose extension does not say what is written",
      [] { return "reference " + kSphere + " -o " + (kDir / "x.png").string() + " --size 8x8"; },
@@ -228,57 +256,81 @@ const Case kCases[] = {
               " --strip " + (kDir / "m.png").string();
      },
      {"--strip ", "m.png: is also the output of --heatmap"}},
-    {"merge into one of its shards", [] { return "merge " + kDir.string() + " -o " + kDir.string(); },
+    {"merge into one of its shards",
+     [] { return "merge " + kDir.string() + " -o " + kDir.string(); },
      {"is the shard folder"}},
     {"tessellation over --max-triangles",
      [] { return "raster " + kSphere + " -o " + (kDir / "t.exr").string() + " --shading flat --tessellation 65536"; },
      {"--tessellation 65536: would draw 4294836224 triangles", "more than --max-triangles 100000000"}},
     {"icosphere over --max-triangles",
      [] {
-       return "reference " + sphereWith("ico.json", [](auto& j) { j["objects"][0]["tessellation"] = {{"subdivisions", 12}}; }) +
+       return "reference " +
+              sphereWith("ico.json",
+                         [](auto& j) {
+                           j["objects"][0]["tessellation"] = {{"subdivisions", 12}};
+                         }) +
               " --surface phong -o " + (kDir / "i.exr").string();
      },
      {"ico.json: would draw 335544320 triangles (335544320 of them object \"sphere\"), more than --max-triangles"}},
     {"suite tessellation over --max-triangles",
      [] {
-       return "suite " + write("tess.json", "{\"defaults\": {\"tessellations\": [65536]}, \"scenes\": [{\"scene\": \"" + kSphere + "\"}]}") +
+       return "suite " +
+              write("tess.json",
+                    "{\"defaults\": {\"tessellations\": [65536]}, \"scenes\": [{\"scene\": \"" + kSphere + "\"}]}") +
               " -o " + (kDir / "out").string();
      },
      {"tess.json: case thesis-sphere.flat.phong.soft.t65536.640x480.vs-exact: would draw 4294836224 triangles"}},
     {"output folder that is a file",
-     [] { return "suite " + write("suite-ok.json", "{\"scenes\": [{\"scene\": \"" + kSphere + "\"}]}") + " -o " + write("file", "x"); },
+     [] {
+       return "suite " + write("suite-ok.json", "{\"scenes\": [{\"scene\": \"" + kSphere + "\"}]}") + " -o " +
+              write("file", "x");
+     },
      {"file/references: cannot create directories: Not a directory"}},
-    {"output under a file", [] { return "reference " + kSphere + " -o " + write("plain", "x") + "/x.exr --size 8x8"; },
+    {"output under a file",
+     [] { return "reference " + kSphere + " -o " + write("plain", "x") + "/x.exr --size 8x8"; },
      {"plain/x.exr: cannot write:", "plain is not a folder"}},
-    {"output under /proc", [] { return "reference " + kSphere + " -o /proc/valo-x.exr --size 8x8"; },
+    {"output under /proc",
+     [] { return "reference " + kSphere + " -o /proc/valo-x.exr --size 8x8"; },
      {"/proc/valo-x.exr: cannot write"}},
-    {"--max-pixels 0", [] { return "--max-pixels 0 scene-info " + kSphere; },
+    {"--max-pixels 0",
+     [] { return "--max-pixels 0 scene-info " + kSphere; },
      {"--max-pixels: must be a whole number of at least 1 (got \"0\")"}},
     {"mesh beyond the renderers' float range",
      [] {
        write("huge.obj", "v -1e30 -1e30 0\nv 1e30 -1e30 0\nv 0 1e30 0\nf 1 2 3\n");
-       return "raster " + sphereWith("huge.json", [](auto& j) {
-                j["camera"]["position"] = {0, 0, 3e30};
-                j["camera"]["far"] = 1e31;
-                j["objects"][0]["shape"] = {{"type", "mesh"}, {"path", "huge.obj"}};
-                j["objects"][0].erase("tessellation");
-              }) + " --shading flat -o " + (kDir / "h.exr").string();
+       return "raster " +
+              sphereWith("huge.json",
+                         [](auto& j) {
+                           j["camera"]["position"] = {0, 0, 3e30};
+                           j["camera"]["far"] = 1e31;
+                           j["objects"][0]["shape"] = {{"type", "mesh"}, {"path", "huge.obj"}};
+                           j["objects"][0].erase("tessellation");
+                         }) +
+              " --shading flat -o " + (kDir / "h.exr").string();
      },
      {"huge.json: object \"sphere\" lies 3e+30 from the camera", "within 1e+18"}},
     {"point light beyond the renderers' float range",
      [] {
-       return "reference " + sphereWith("far-light.json", [](auto& j) {
-                j["lights"].push_back({{"type", "point"}, {"position", {0, 1e300, 0}}, {"intensity", {1, 1, 1}}});
-              }) + " -o " + (kDir / "l.exr").string();
+       return "reference " +
+              sphereWith(
+                  "far-light.json",
+                  [](auto& j) {
+                    j["lights"].push_back({{"type", "point"}, {"position", {0, 1e300, 0}}, {"intensity", {1, 1, 1}}});
+                  }) +
+              " -o " + (kDir / "l.exr").string();
      },
      {"far-light.json: a point light lies 1e+300 from the camera"}},
-    {"duplicate JSON key", [] { return "scene-info " + write("dup.json", "{\n  \"ambient\": [0, 0, 0],\n  \"ambient\": [1, 1, 1]\n}\n"); },
+    {"duplicate JSON key",
+     [] { return "scene-info " + write("dup.json", "{\n  \"ambient\": [0, 0, 0],\n  \"ambient\": [1, 1, 1]\n}\n"); },
      {"dup.json:3: duplicate key \"ambient\" (also on line 2"}},
-    {"empty --gate", [] { return "compare " + exr("a.exr", "8x8") + " " + exr("b.exr", "8x8") + " --gate ''"; },
+    {"empty --gate",
+     [] { return "compare " + exr("a.exr", "8x8") + " " + exr("b.exr", "8x8") + " --gate ''"; },
      {"gate '': empty term"}},
-    {"--threshold nan", [] { return "compare " + exr("a.exr", "8x8") + " " + exr("b.exr", "8x8") + " --threshold nan"; },
+    {"--threshold nan",
+     [] { return "compare " + exr("a.exr", "8x8") + " " + exr("b.exr", "8x8") + " --threshold nan"; },
      {"--threshold", "must be a finite number >= 0 (got \"nan\")"}},
-    {"--threshold -1", [] { return "compare " + exr("a.exr", "8x8") + " " + exr("b.exr", "8x8") + " --threshold -1"; },
+    {"--threshold -1",
+     [] { return "compare " + exr("a.exr", "8x8") + " " + exr("b.exr", "8x8") + " --threshold -1"; },
      {"--threshold", "must be a finite number >= 0 (got \"-1\")"}},
     {"gate bound outside double's range",
      [] { return "compare " + exr("a.exr", "8x8") + " " + exr("b.exr", "8x8") + " --gate 'max<1e-400'"; },
@@ -286,8 +338,8 @@ const Case kCases[] = {
     {"baseline of another suite",
      [] {
        const std::string baseline = write("other.json", results("other", "[]"));
-       return "suite " + write("mine.json", "{\"name\": \"mine\", \"scenes\": [{\"scene\": \"" + kSphere + "\"}]}") + " -o " +
-              (kDir / "out").string() + " --baseline " + baseline;
+       return "suite " + write("mine.json", "{\"name\": \"mine\", \"scenes\": [{\"scene\": \"" + kSphere + "\"}]}") +
+              " -o " + (kDir / "out").string() + " --baseline " + baseline;
      },
      {"--baseline ", "other.json: results of suite 'other', not 'mine' (pass --allow-new"}},
     {"merge of a results.json whose case has a damaged member",
@@ -313,15 +365,22 @@ const Case kCases[] = {
        return "compare " + (kDir / "pipe.exr").string() + " " + exr("b.exr", "8x8");
      },
      {"pipe.exr: is a FIFO (named pipe), not a file"}},
-    {"device given as an image", [] { return "compare /dev/null " + exr("b.exr", "8x8"); }, {"/dev/null: is a device, not a file"}},
+    {"device given as an image",
+     [] { return "compare /dev/null " + exr("b.exr", "8x8"); },
+     {"/dev/null: is a device, not a file"}},
     {"strip above --max-pixels",
-     [] { return "--max-pixels 4000 compare " + exr("a.exr", "64x48") + " " + exr("b.exr", "64x48") + " --strip " + (kDir / "s.png").string(); },
+     [] {
+       return "--max-pixels 4000 compare " + exr("a.exr", "64x48") + " " + exr("b.exr", "64x48") + " --strip " +
+              (kDir / "s.png").string();
+     },
      {"--strip ", "s.png: the map of a 64x48 pair is", "more than --max-pixels 4000"}},
     {"PNG of 0x0 pixels",  // libpng printed its own error lines before valo's
      [] {
        const std::string zero(
-           "\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x00\x00\x00\x00\x00\x00\x08\x02\x00\x00"
-           "\x00\xb4\xe9\xeb\x45\x00\x00\x00\x08\x49\x44\x41\x54\x78\x9c\x03\x00\x00\x00\x00\x01\x48\x06\x89\xd2\x00\x00\x00"
+           "\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x00\x00\x00\x00\x00\x00\x08\x02"
+           "\x00\x00"
+           "\x00\xb4\xe9\xeb\x45\x00\x00\x00\x08\x49\x44\x41\x54\x78\x9c\x03\x00\x00\x00\x00\x01\x48\x06\x89\xd2\x00"
+           "\x00\x00"
            "\x00\x49\x45\x4e\x44\xae\x42\x60\x82",
            65);
        return "compare " + write("zero.png", zero) + " " + exr("b.exr", "8x8");
@@ -340,11 +399,14 @@ TEST(BadInput, VectorsWhoseSquareOverflowsRenderAsTheirSmallTwins) {
   const auto scene = [](const std::string& name, double k) {
     return sphereWith(name, [k](auto& j) {
       j["lights"][0]["direction"] = {-1 * k, -1 * k, -1.5 * k};
-      j["objects"].push_back({{"name", "floor"}, {"shape", {{"type", "plane"}, {"center", {0, -1.2, 0}}, {"normal", {0, k, 0.2 * k}}, {"size", 4}}},
-                              {"material", {{"kd", {0.5, 0.5, 0.5}}}}});
-      j["objects"].push_back({{"name", "ring"},
-                              {"shape", {{"type", "torus"}, {"axis", {0, k, k}}, {"major_radius", 1.3}, {"minor_radius", 0.1}}},
-                              {"material", {{"kd", {0.2, 0.8, 0.2}}}}});
+      j["objects"].push_back(
+          {{"name", "floor"},
+           {"shape", {{"type", "plane"}, {"center", {0, -1.2, 0}}, {"normal", {0, k, 0.2 * k}}, {"size", 4}}},
+           {"material", {{"kd", {0.5, 0.5, 0.5}}}}});
+      j["objects"].push_back(
+          {{"name", "ring"},
+           {"shape", {{"type", "torus"}, {"axis", {0, k, k}}, {"major_radius", 1.3}, {"minor_radius", 0.1}}},
+           {"material", {{"kd", {0.2, 0.8, 0.2}}}}});
     });
   };
   const std::string small = scene("small.json", 1), huge = scene("huge.json", 1e300), big = scene("big.json", 1e154);
@@ -353,8 +415,8 @@ TEST(BadInput, VectorsWhoseSquareOverflowsRenderAsTheirSmallTwins) {
     for (const auto& [file, name] : {std::pair{small, "small"}, std::pair{huge, "huge"}, std::pair{big, "big"}})
       ASSERT_EQ(valo(command + " " + file + " --size 96x72 -o " + (kDir / (stem + name + ".exr")).string()).code, 0);
     for (const char* name : {"huge", "big"}) {
-      const Result r = valo("compare " + (kDir / (stem + "small.exr")).string() + " " + (kDir / (stem + name + ".exr")).string() +
-                            " --gate 'all.max<1e-6'");
+      const Result r = valo("compare " + (kDir / (stem + "small.exr")).string() + " " +
+                            (kDir / (stem + name + ".exr")).string() + " --gate 'all.max<1e-6'");
       EXPECT_EQ(r.code, 0) << command << " " << name << ": " << r.out;
     }
   }
@@ -364,11 +426,16 @@ TEST(BadInput, ALinearImageAgainstADisplayImageIsComparedWithAWarning) {
   useFolder("mixed-encodings");
   const std::string linear = exr("frame.exr", "32x24");
   ASSERT_EQ(valo("raster " + kSphere + " -o " + (kDir / "frame2.exr").string() + " --shading flat --size 32x24 --png " +
-                 (kDir / "frame.png").string()).code, 0);
-  const Result r = valo("compare " + linear + " " + (kDir / "frame.png").string() + " --json " + (kDir / "m.json").string());
+                 (kDir / "frame.png").string())
+                .code,
+            0);
+  const Result r =
+      valo("compare " + linear + " " + (kDir / "frame.png").string() + " --json " + (kDir / "m.json").string());
   EXPECT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("warning: " + (kDir / "frame.png").string() + " is a display image (sRGB) and " + linear + " linear"),
-            std::string::npos) << r.out;
+  EXPECT_NE(
+      r.out.find("warning: " + (kDir / "frame.png").string() + " is a display image (sRGB) and " + linear + " linear"),
+      std::string::npos)
+      << r.out;
   std::ifstream in(kDir / "m.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   ASSERT_TRUE(j.contains("warnings")) << j.dump();
@@ -388,7 +455,8 @@ TEST(BadInput, AFailedRunLeavesEarlierOutputsIntactAndNoPartialFile) {
   EXPECT_EQ(fs::file_size(out), before);
   // A compare whose gate fails still writes its outputs whole; one that cannot read leaves none.
   const fs::path metrics = kDir / "metrics.json";
-  EXPECT_EQ(valo("compare " + out.string() + " " + (kDir / "none.exr").string() + " --json " + metrics.string()).code, 2);
+  EXPECT_EQ(valo("compare " + out.string() + " " + (kDir / "none.exr").string() + " --json " + metrics.string()).code,
+            2);
   EXPECT_FALSE(fs::exists(metrics));
   for (const auto& entry : fs::directory_iterator(kDir))
     EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();

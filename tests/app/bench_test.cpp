@@ -18,7 +18,8 @@ TEST(Bench, SweepReportsEveryPointWithAParetoFrontierAndCheapestAnswersThatCheck
   fs::remove_all(out);
   const valo::test::Result r =
       valo::test::valo("bench " + std::string(VALO_DATA_DIR) + "/scenes/thesis-sphere.json -o " + out.string() +
-                       " --tessellations 8,16,32,64 --frames 1 --backends soft --lighting phong --size 160x120 --targets 0.05,0.01,1e-9");
+                       " --tessellations 8,16,32,64 --frames 1 --backends soft --lighting phong --size 160x120 "
+                       "--targets 0.05,0.01,1e-9");
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream in(out / "bench.json");
   const auto j = nlohmann::json::parse(in);
@@ -41,9 +42,13 @@ TEST(Bench, SweepReportsEveryPointWithAParetoFrontierAndCheapestAnswersThatCheck
   for (const auto& c : cheapest) {
     const nlohmann::json* best = nullptr;
     for (const auto& p : points)
-      if (p["interior_rmse"].get<double>() <= c["target"].get<double>() && (!best || p["frame_ms"] < (*best)["frame_ms"])) best = &p;
-    if (best) EXPECT_EQ(c["point"], (*best)["id"]) << c;
-    else EXPECT_TRUE(c["point"].is_null()) << c;
+      if (p["interior_rmse"].get<double>() <= c["target"].get<double>() &&
+          (!best || p["frame_ms"] < (*best)["frame_ms"]))
+        best = &p;
+    if (best)
+      EXPECT_EQ(c["point"], (*best)["id"]) << c;
+    else
+      EXPECT_TRUE(c["point"].is_null()) << c;
   }
   EXPECT_TRUE(cheapest[2]["point"].is_null()) << "nothing reaches 1e-9";
   // More segments, less error, for each technique (the sweep measures what it says). From 16

@@ -26,7 +26,8 @@ TEST(Cli, HelpAndVersionSucceed) {
   const Result v = valo("--version");
   EXPECT_EQ(v.code, 0);
   EXPECT_EQ(v.out.rfind("valo ", 0), 0u) << v.out;
-  for (const char* sub : {"scene-info", "reference", "raster", "compare", "suite", "merge", "bench", "stress", "figures", "demo"})
+  for (const char* sub :
+       {"scene-info", "reference", "raster", "compare", "suite", "merge", "bench", "stress", "figures", "demo"})
     EXPECT_EQ(valo(std::string(sub) + " --help").code, 0) << sub;
 }
 
@@ -80,7 +81,9 @@ TEST(Cli, ReferenceWritesTheImageAndItsStats) {
   EXPECT_EQ(stats["width"], 64);
   EXPECT_TRUE(stats["median_ms"].contains("hit"));
   EXPECT_NE(r.out.find("single directional light"), std::string::npos) << r.out;
-  EXPECT_EQ(valo("reference " + kData + "/scenes/thesis-sphere.json -o " + (dir / "x.exr").string() + " --size 64by48").code, 2);
+  EXPECT_EQ(
+      valo("reference " + kData + "/scenes/thesis-sphere.json -o " + (dir / "x.exr").string() + " --size 64by48").code,
+      2);
   EXPECT_EQ(valo("reference " + kData + "/scenes/thesis-sphere.json -o /nonexistent/dir/x.exr").code, 2);
 }
 
@@ -88,9 +91,11 @@ TEST(Cli, RasterWritesTheImageAndRejectsBadOptions) {
   const fs::path dir = scratch("raster");
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const Result r = valo("raster " + kData + "/scenes/multi-object.json -o " + (dir / "out.exr").string() +
-                        " --shading gouraud --lighting phong --tessellation 24 --interpolation screen --size 96x54 --aov --repeat 2"
-                        " --stats " + (dir / "stats.json").string() + " --explain");
+  const Result r =
+      valo("raster " + kData + "/scenes/multi-object.json -o " + (dir / "out.exr").string() +
+           " --shading gouraud --lighting phong --tessellation 24 --interpolation screen --size 96x54 --aov --repeat 2"
+           " --stats " +
+           (dir / "stats.json").string() + " --explain");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(fs::exists(dir / "out.exr"));
   EXPECT_NE(r.out.find("screen-linear"), std::string::npos) << r.out;
@@ -102,11 +107,13 @@ TEST(Cli, RasterWritesTheImageAndRejectsBadOptions) {
 
 #ifdef VALO_HAS_GL
 TEST(Cli, GlBackendWithAnImpossibleEglPlatformExitsTwoAndSaysWhy) {
-  const Result r = valo("raster " + kData + "/scenes/thesis-sphere.json -o " + scratch("gl.exr").string() + " --shading phong --backend gl",
+  const Result r = valo("raster " + kData + "/scenes/thesis-sphere.json -o " + scratch("gl.exr").string() +
+                            " --shading phong --backend gl",
                         "VALO_EGL_PLATFORM=no-such-platform");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_EQ(r.out.rfind("valo: no EGL display: ", 0), 0u) << r.out;
-  const Result ok = valo("raster " + kData + "/scenes/thesis-sphere.json -o " + scratch("gl.exr").string() + " --shading phong --backend gl --explain");
+  const Result ok = valo("raster " + kData + "/scenes/thesis-sphere.json -o " + scratch("gl.exr").string() +
+                         " --shading phong --backend gl --explain");
   EXPECT_EQ(ok.code, 0) << ok.out;
   EXPECT_NE(ok.out.find("OpenGL"), std::string::npos) << ok.out;
 }
@@ -120,7 +127,8 @@ TEST(Cli, CompareWritesMetricsMapsAndGates) {
   const std::string ref = (dir / "ref.exr").string(), test = (dir / "test.exr").string();
   ASSERT_EQ(valo("reference " + scene + " -o " + ref + " --size 96x64 --surface gouraud").code, 0);
   ASSERT_EQ(valo("raster " + scene + " -o " + test + " --size 96x64 --shading gouraud").code, 0);
-  ASSERT_EQ(valo("raster " + scene + " -o " + (dir / "small.exr").string() + " --size 48x32 --shading gouraud").code, 0);
+  ASSERT_EQ(valo("raster " + scene + " -o " + (dir / "small.exr").string() + " --size 48x32 --shading gouraud").code,
+            0);
 
   const Result r = valo("compare " + ref + " " + test + " --heatmap " + (dir / "h.png").string() + " --signed " +
                         (dir / "s.png").string() + " --strip " + (dir / "strip.png").string() + " --json " +
@@ -170,7 +178,8 @@ TEST(Cli, DemoRunsTheDefaultSuiteAndSaysWhereTheReportIs) {
   // Each technique judged against the exact sphere and against the ray-cast of its own technique
   // on the same mesh: the second is implementation error, far below the first.
   std::map<std::string, double> rmse;
-  for (const auto& c : results["cases"]) rmse[c["id"].get<std::string>()] = c["metrics"]["interior"]["rgb"]["rmse"].get<double>();
+  for (const auto& c : results["cases"])
+    rmse[c["id"].get<std::string>()] = c["metrics"]["interior"]["rgb"]["rmse"].get<double>();
   for (const char* technique : {"flat", "gouraud", "phong"}) {
     const std::string id = std::string("thesis-sphere.") + technique + ".phong.soft.t16.640x480.vs-";
     ASSERT_TRUE(rmse.count(id + "exact") && rmse.count(id + "same")) << id;

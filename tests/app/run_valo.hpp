@@ -1,12 +1,12 @@
 #pragma once
 // Runs the valo executable (and the other programs the app tests need) as a user does, and
 // captures the exit code and output.
+#include <sys/wait.h>
+#include <unistd.h>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "tests/scratch.hpp"
 
@@ -37,10 +37,11 @@ inline Result valo(const std::string& args, const std::string& environment = "")
 // which holds the page's console messages, goes to `log`.
 inline Result chromiumDom(const std::filesystem::path& page, const std::filesystem::path& profile,
                           const std::filesystem::path& log) {
-  return run("/usr/bin/chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
-             "--disable-background-networking --disable-component-update --disable-sync --user-data-dir=" +
-             profile.string() + " --enable-logging=stderr --v=0 --virtual-time-budget=10000 --dump-dom file://" +
-             std::filesystem::absolute(page).string() + " 2>" + log.string());
+  return run(
+      "/usr/bin/chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+      "--disable-background-networking --disable-component-update --disable-sync --user-data-dir=" +
+      profile.string() + " --enable-logging=stderr --v=0 --virtual-time-budget=10000 --dump-dom file://" +
+      std::filesystem::absolute(page).string() + " 2>" + log.string());
 }
 
 }  // namespace valo::test

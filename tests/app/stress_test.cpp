@@ -42,9 +42,11 @@ void expectCaseHolds(const nlohmann::json& c, const std::set<std::string>& backe
     }
   }
   EXPECT_EQ(seen, backends) << name;
-  if (c["category"] == "visibility") {  // object ids, exact against its fine tessellation and each frame against its ray-cast
+  if (c["category"] ==
+      "visibility") {  // object ids, exact against its fine tessellation and each frame against its ray-cast
     EXPECT_EQ(c["visibility"]["exact_vs_tessellated"], 0) << name;
-    for (const auto& r : c["realtime"]) EXPECT_EQ(r["visibility_differs"], 0) << name << " " << r["technique"] << " " << r["backend"];
+    for (const auto& r : c["realtime"])
+      EXPECT_EQ(r["visibility_differs"], 0) << name << " " << r["technique"] << " " << r["backend"];
   }
   if (c.contains("invariant_to")) {
     for (const auto& [k, v] : c["invariance"].items())
@@ -74,18 +76,41 @@ TEST(Stress, EveryCaseOfTheIssueIsReportedAndKeepsItsBounds) {
     names.insert(c["name"].get<std::string>());
     expectCaseHolds(c, builtBackends());
   }
-  for (const char* expected : {
-           "grazing-light-1e-07", "light-tangent", "light-behind", "view-to-horizon",               // N.L, N.V to 1e-7
-           "shininess-1", "shininess-10", "shininess-100", "shininess-1000", "shininess-10000",
-           "shininess-100000",                                                                       // pow underflow
-           "l-equals-minus-v", "l-nearly-minus-v",                                                   // |L + V| -> 0
-           "translated-10000", "translated-1e+06", "translated-1e+07", "scaled-0.0001", "scaled-10000",
-           "point-light-on-surface", "point-light-1e-9-above", "intensity-1e4",
-           "mesh-degenerate-and-sliver", "mesh-zero-normals", "mesh-non-unit-normals", "mesh-duplicate-vertices",
-           "near-far-1e6", "crossing-near-plane",
-           "mesh-before-and-through-sphere", "sphere-opened-by-near-back", "sphere-opened-by-near-front-two-sided",
-           "sphere-opened-by-near-none-two-sided", "inside-closed-mesh-back", "inside-closed-mesh-none", "cut-by-far",
-           "inconsistent-winding-back", "inconsistent-winding-none"})
+  for (const char* expected : {"grazing-light-1e-07",
+                               "light-tangent",
+                               "light-behind",
+                               "view-to-horizon",  // N.L, N.V to 1e-7
+                               "shininess-1",
+                               "shininess-10",
+                               "shininess-100",
+                               "shininess-1000",
+                               "shininess-10000",
+                               "shininess-100000",  // pow underflow
+                               "l-equals-minus-v",
+                               "l-nearly-minus-v",  // |L + V| -> 0
+                               "translated-10000",
+                               "translated-1e+06",
+                               "translated-1e+07",
+                               "scaled-0.0001",
+                               "scaled-10000",
+                               "point-light-on-surface",
+                               "point-light-1e-9-above",
+                               "intensity-1e4",
+                               "mesh-degenerate-and-sliver",
+                               "mesh-zero-normals",
+                               "mesh-non-unit-normals",
+                               "mesh-duplicate-vertices",
+                               "near-far-1e6",
+                               "crossing-near-plane",
+                               "mesh-before-and-through-sphere",
+                               "sphere-opened-by-near-back",
+                               "sphere-opened-by-near-front-two-sided",
+                               "sphere-opened-by-near-none-two-sided",
+                               "inside-closed-mesh-back",
+                               "inside-closed-mesh-none",
+                               "cut-by-far",
+                               "inconsistent-winding-back",
+                               "inconsistent-winding-none"})
     EXPECT_TRUE(names.count(expected)) << "missing case " << expected;
 
   // The grazing cases reach what they claim, measured on the reference's own samples.
@@ -100,12 +125,14 @@ TEST(Stress, EveryCaseOfTheIssueIsReportedAndKeepsItsBounds) {
       EXPECT_GT(c["float_evaluation"]["world_space_max_error"].get<double>(), 1e-2);
     }
   }
-  const std::set<std::string> categories = {"grazing", "shininess", "half-vector", "far-from-origin", "directions", "point-light", "hdr", "mesh", "depth", "visibility"};
+  const std::set<std::string> categories = {"grazing",     "shininess", "half-vector", "far-from-origin", "directions",
+                                            "point-light", "hdr",       "mesh",        "depth",           "visibility"};
   for (const std::string& category : categories) EXPECT_TRUE(report["worst"].contains(category)) << category;
 
   std::ifstream md(out / "stress.md");
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
-  for (const std::string& name : names) EXPECT_NE(text.find("| " + name + " |"), std::string::npos) << name << " not in stress.md";
+  for (const std::string& name : names)
+    EXPECT_NE(text.find("| " + name + " |"), std::string::npos) << name << " not in stress.md";
 }
 
 #ifndef __SANITIZE_ADDRESS__  // ASan's shadow memory would be measured too

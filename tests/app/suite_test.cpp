@@ -2,11 +2,11 @@
 // valo (python3-jsonschema for results.json, Python's XML parser for junit.xml, headless
 // Chromium for the report), the cache and --incremental asserted from results.json, shards
 // merged against the unsharded run, a broken realtime case and a regression failing by name.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <vector>
-#include <algorithm>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -40,8 +40,8 @@ fs::path writeSmallSuite(const fs::path& dir, const std::string& extraScene = ""
     "techniques": ["flat", "phong"], "tessellations": [8, 32], "sizes": ["160x120"],
     "gates": {"same": "interior.p999<1e-4,interior.over(0.001).fraction<0.002", "exact": "interior.rmse<0.2"}
   },
-  "scenes": [{"scene": ")" << kData << R"(/scenes/thesis-sphere.json"})"
-                      << extraScene << "]\n}\n";
+  "scenes": [{"scene": ")"
+                      << kData << R"(/scenes/thesis-sphere.json"})" << extraScene << "]\n}\n";
   return file;
 }
 
@@ -52,9 +52,9 @@ nlohmann::json readJson(const fs::path& file) {
 
 // The checks of tests/app/validate_results.py: {"testcases", "failures", ...}, or a failure.
 nlohmann::json validateOutputs(const fs::path& out) {
-  const Result r = valo::test::run(std::string("/usr/bin/python3 ") + VALO_SOURCE_DIR + "/tests/app/validate_results.py " +
-                                   VALO_SOURCE_DIR + "/docs/results.schema.json " + (out / "results.json").string() + " " +
-                                   (out / "junit.xml").string() + " 2>&1");
+  const Result r = valo::test::run(std::string("/usr/bin/python3 ") + VALO_SOURCE_DIR +
+                                   "/tests/app/validate_results.py " + VALO_SOURCE_DIR + "/docs/results.schema.json " +
+                                   (out / "results.json").string() + " " + (out / "junit.xml").string() + " 2>&1");
   EXPECT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out, nullptr, false);
   EXPECT_FALSE(j.is_discarded()) << r.out;
@@ -90,7 +90,8 @@ TEST(Suite, SmallSuiteRunsEndToEndAndItsOutputsValidate) {
   EXPECT_EQ(checked["failures"], 0);
   for (const auto& c : results["cases"]) {
     for (const char* part : {"reference", "realtime"})
-      for (const char* f : {"exr", "png"}) EXPECT_TRUE(fs::exists(dir / "out" / c[part][f].get<std::string>())) << c["id"];
+      for (const char* f : {"exr", "png"})
+        EXPECT_TRUE(fs::exists(dir / "out" / c[part][f].get<std::string>())) << c["id"];
     for (const auto& [k, f] : c["files"].items()) EXPECT_TRUE(fs::exists(dir / "out" / f.get<std::string>())) << f;
     // The case's metrics file is the same comparison valo compare writes.
     EXPECT_EQ(readJson(dir / "out" / c["files"]["metrics"].get<std::string>())["metrics"], c["metrics"]);
@@ -109,10 +110,12 @@ TEST(Suite, BrokenRealtimeCaseFailsNamingTheTerm) {
   std::ofstream(file) << R"({"name": "broken", "frames": 1,
     "defaults": {"techniques": ["gouraud"], "against": ["same"], "sizes": ["160x120"], "tessellations": [8],
                  "gates": {"same": "interior.p999<1e-4"}},
-    "scenes": [{"scene": ")" << kData << R"(/scenes/thesis-sphere.json", "interpolations": ["perspective", "screen"]}]})";
+    "scenes": [{"scene": ")"
+                      << kData << R"(/scenes/thesis-sphere.json", "interpolations": ["perspective", "screen"]}]})";
   const Result r = valo("suite " + file.string() + " -o " + (dir / "out").string());
   EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("fail thesis-sphere.gouraud.phong.soft.screen.t8.160x120.vs-same: interior.p999<1e-4"), std::string::npos)
+  EXPECT_NE(r.out.find("fail thesis-sphere.gouraud.phong.soft.screen.t8.160x120.vs-same: interior.p999<1e-4"),
+            std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("pass  thesis-sphere.gouraud.phong.soft.t8.160x120.vs-same"), std::string::npos) << r.out;
   const nlohmann::json checked = validateOutputs(dir / "out");
@@ -127,7 +130,8 @@ TEST(Suite, ReRunWithTheCacheRendersNoReferenceAndIncrementalSkipsUnchangedCases
   ASSERT_EQ(valo("suite " + suite.string() + " -o " + (dir / "a").string() + " -q").code, 0);
   // A new output folder sharing the first run's cache: every reference comes from the cache or
   // from this run, none is rendered.
-  const Result again = valo("suite " + suite.string() + " -o " + (dir / "b").string() + " --cache " + (dir / "a" / "cache").string());
+  const Result again =
+      valo("suite " + suite.string() + " -o " + (dir / "b").string() + " --cache " + (dir / "a" / "cache").string());
   ASSERT_EQ(again.code, 0) << again.out;
   const nlohmann::json b = readJson(dir / "b" / "results.json");
   EXPECT_EQ(b["summary"]["references"]["rendered"], 0);
@@ -147,7 +151,8 @@ TEST(Suite, ReRunWithTheCacheRendersNoReferenceAndIncrementalSkipsUnchangedCases
   text.replace(text.find("interior.rmse<0.2"), 17, "interior.rmse<0.3");
   std::ofstream(suite) << text;
   ASSERT_EQ(valo("suite " + suite.string() + " -o " + (dir / "b").string() + " --incremental -q").code, 0);
-  EXPECT_EQ(readJson(dir / "b" / "results.json")["summary"]["unchanged"], 4) << "the 4 cases judged against exact ran again";
+  EXPECT_EQ(readJson(dir / "b" / "results.json")["summary"]["unchanged"], 4)
+      << "the 4 cases judged against exact ran again";
 }
 
 std::string readText(const fs::path& file) {
@@ -205,7 +210,8 @@ TEST(Suite, IncrementalKeepsNoCaseWhoseFilesAnInterruptedRunOverwrote) {
   ASSERT_EQ(valo("suite " + suite.string() + " -o " + (dir / "out").string() + " --incremental -q").code, 0);
   EXPECT_EQ(readJson(dir / "out" / "results.json")["summary"]["unchanged"], 3);
   ASSERT_EQ(valo("suite " + suite.string() + " -o " + (dir / "out").string() + " --incremental -q").code, 0);
-  EXPECT_EQ(readJson(dir / "out" / "results.json")["summary"]["unchanged"], 4) << "the digests written are those on disk";
+  EXPECT_EQ(readJson(dir / "out" / "results.json")["summary"]["unchanged"], 4)
+      << "the digests written are those on disk";
 }
 
 TEST(Suite, ACorruptOrMisnamedCacheEntryIsDiscardedAndRenderedAgain) {
@@ -217,20 +223,25 @@ TEST(Suite, ACorruptOrMisnamedCacheEntryIsDiscardedAndRenderedAgain) {
   for (const auto& e : fs::directory_iterator(dir / "a" / "cache")) entries.push_back(e.path());
   ASSERT_EQ(entries.size(), 3u) << "exact, flat and phong references";
   std::sort(entries.begin(), entries.end());
-  fs::resize_file(entries[0], fs::file_size(entries[0]) / 2);                           // truncated
+  fs::resize_file(entries[0], fs::file_size(entries[0]) / 2);                   // truncated
   fs::copy_file(entries[2], entries[1], fs::copy_options::overwrite_existing);  // another key's
 
-  const Result b = valo("suite " + suite.string() + " -o " + (dir / "b").string() + " --cache " + (dir / "a" / "cache").string());
+  const Result b =
+      valo("suite " + suite.string() + " -o " + (dir / "b").string() + " --cache " + (dir / "a" / "cache").string());
   ASSERT_EQ(b.code, 0) << b.out;
   const nlohmann::json results = readJson(dir / "b" / "results.json");
   EXPECT_EQ(results["summary"]["references"]["cache_discarded"], 2) << b.out;
   EXPECT_EQ(results["summary"]["references"]["rendered"], 2);
   EXPECT_EQ(comparable(results), comparable(readJson(dir / "a" / "results.json")));
   EXPECT_NE(b.out.find("(cache entry discarded: stored key"), std::string::npos) << b.out;
-  EXPECT_NE(readText(dir / "b" / "summary.md").find("2 unreadable or mismatched cache entries were discarded"), std::string::npos);
+  EXPECT_NE(readText(dir / "b" / "summary.md").find("2 unreadable or mismatched cache entries were discarded"),
+            std::string::npos);
   validateOutputs(dir / "b");
   // The entries were rewritten: the next run trusts them.
-  ASSERT_EQ(valo("suite " + suite.string() + " -o " + (dir / "c").string() + " -q --cache " + (dir / "a" / "cache").string()).code, 0);
+  ASSERT_EQ(
+      valo("suite " + suite.string() + " -o " + (dir / "c").string() + " -q --cache " + (dir / "a" / "cache").string())
+          .code,
+      0);
   EXPECT_EQ(readJson(dir / "c" / "results.json")["summary"]["references"]["cache_discarded"], 0);
   EXPECT_EQ(readJson(dir / "c" / "results.json")["summary"]["references"]["rendered"], 0);
 }
@@ -255,7 +266,8 @@ TEST(Suite, ShardsMergedEqualTheUnshardedRun) {
   std::string shards;
   for (int k = 1; k <= 3; ++k) {
     const fs::path out = dir / ("shard" + std::to_string(k));
-    const Result r = valo("suite " + suite.string() + " -o " + out.string() + " -q --shard " + std::to_string(k) + "/3");
+    const Result r =
+        valo("suite " + suite.string() + " -o " + out.string() + " -q --shard " + std::to_string(k) + "/3");
     ASSERT_EQ(r.code, 0) << r.out;
     EXPECT_LT(readJson(out / "results.json")["cases"].size(), 8u);
     shards += " " + out.string();
@@ -269,7 +281,8 @@ TEST(Suite, ShardsMergedEqualTheUnshardedRun) {
   for (const auto& c : m["cases"]) EXPECT_TRUE(fs::exists(dir / "merged" / c["files"]["heatmap"].get<std::string>()));
 
   // A missing or repeated shard is an error that names it.
-  const Result missing = valo("merge " + (dir / "shard1").string() + " " + (dir / "shard3").string() + " -o " + (dir / "m2").string());
+  const Result missing =
+      valo("merge " + (dir / "shard1").string() + " " + (dir / "shard3").string() + " -o " + (dir / "m2").string());
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.out.find("shard 2/3 not given"), std::string::npos) << missing.out;
   const Result twice = valo("merge" + shards + " " + (dir / "shard2").string() + " -o " + (dir / "m3").string());
@@ -305,8 +318,8 @@ TEST(Suite, BaselineRegressionFailsNamingTheMetric) {
   rmse = rmse.get<double>() / 2;
   const fs::path edited = dir / "better.json";
   std::ofstream(edited) << better.dump();
-  const Result worse = valo("suite " + suite.string() + " -o " + (dir / "worse").string() + " -q --baseline " + edited.string() +
-                            " --regress interior.rmse:5%");
+  const Result worse = valo("suite " + suite.string() + " -o " + (dir / "worse").string() + " -q --baseline " +
+                            edited.string() + " --regress interior.rmse:5%");
   EXPECT_EQ(worse.code, 1) << worse.out;
   const std::string id = better["cases"][0]["id"];
   EXPECT_NE(worse.out.find("fail " + id + ": regression interior.rmse:5%"), std::string::npos) << worse.out;
@@ -320,15 +333,16 @@ TEST(Suite, BaselineRegressionFailsNamingTheMetric) {
                           (dir / "nan.json").string() + " --regress interior.rmse:5%");
   EXPECT_EQ(nan.code, 1) << nan.out;
   const std::string poisonedId = poisoned["cases"][1]["id"];
-  EXPECT_NE(nan.out.find("fail " + poisonedId + ": regression interior.rmse:5%: the baseline value is NaN"), std::string::npos)
+  EXPECT_NE(nan.out.find("fail " + poisonedId + ": regression interior.rmse:5%: the baseline value is NaN"),
+            std::string::npos)
       << nan.out;
 
   // A baseline of another suite judges nothing: exit 2, unless every case may be new.
   nlohmann::json other = readJson(old);
   other["suite"]["name"] = "another";
   std::ofstream(dir / "other.json") << other.dump();
-  const std::string withOther = "suite " + suite.string() + " -o " + (dir / "other").string() + " -q --baseline " +
-                                (dir / "other.json").string();
+  const std::string withOther =
+      "suite " + suite.string() + " -o " + (dir / "other").string() + " -q --baseline " + (dir / "other.json").string();
   const Result refused = valo(withOther);
   EXPECT_EQ(refused.code, 2) << refused.out;
   EXPECT_NE(refused.out.find("results of suite 'another', not 'small'"), std::string::npos) << refused.out;
@@ -342,14 +356,19 @@ TEST(Suite, GlBackendCasesAreJudgedLikeSoftOnesAndOneThatCannotRunIsAnErrorNotAP
   std::ofstream(file) << R"({"name": "gl", "frames": 1,
     "defaults": {"techniques": ["phong"], "backends": ["soft", "gl"], "against": ["same"], "sizes": ["160x120"],
                  "tessellations": [16], "gates": {"same": "interior.p999<1e-4"}},
-    "scenes": [{"scene": ")" << kData << R"(/scenes/thesis-sphere.json"}]})";
+    "scenes": [{"scene": ")"
+                      << kData << R"(/scenes/thesis-sphere.json"}]})";
   const Result r = valo("suite " + file.string() + " -o " + (dir / "ok").string());
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_EQ(readJson(dir / "ok" / "results.json")["summary"]["references"]["run"], 1) << "both backends share one reference";
+  EXPECT_EQ(readJson(dir / "ok" / "results.json")["summary"]["references"]["run"], 1)
+      << "both backends share one reference";
   // No EGL display: the GL case cannot run; it is an error in every output, and the run fails.
-  const Result broken = valo("suite " + file.string() + " -o " + (dir / "broken").string(), "VALO_EGL_PLATFORM=no-such-platform");
+  const Result broken =
+      valo("suite " + file.string() + " -o " + (dir / "broken").string(), "VALO_EGL_PLATFORM=no-such-platform");
   EXPECT_EQ(broken.code, 1) << broken.out;
-  EXPECT_NE(broken.out.find("error thesis-sphere.phong.phong.gl.t16.160x120.vs-same: no EGL display"), std::string::npos) << broken.out;
+  EXPECT_NE(broken.out.find("error thesis-sphere.phong.phong.gl.t16.160x120.vs-same: no EGL display"),
+            std::string::npos)
+      << broken.out;
   const nlohmann::json checked = validateOutputs(dir / "broken");
   EXPECT_EQ(checked["errors"], 1);
   EXPECT_EQ(checked["testcases"], 2);
@@ -361,7 +380,8 @@ TEST(Suite, ReportLoadsInHeadlessChromiumWithoutErrorsAndDrawsItsPlots) {
   ASSERT_EQ(valo("suite " + writeSmallSuite(dir).string() + " -o " + (dir / "out").string() + " -q").code, 0);
   ASSERT_TRUE(fs::exists("/usr/bin/chromium")) << "Debian's chromium (scripts/install-deps.sh installs it)";
   // The report records its own errors and plots on <html> (docs/suite.md, "The report").
-  const Result page = valo::test::chromiumDom(dir / "out" / "report" / "index.html", dir / "profile", dir / "console.txt");
+  const Result page =
+      valo::test::chromiumDom(dir / "out" / "report" / "index.html", dir / "profile", dir / "console.txt");
   ASSERT_EQ(page.code, 0) << page.out;
   const std::string& dom = page.out;
   std::smatch m;

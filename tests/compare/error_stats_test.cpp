@@ -40,15 +40,26 @@ Pair generate(int kind, unsigned seed) {
       for (int c = 0; c < 3; ++c) {
         float r = 0, t = 0;
         switch (kind) {
-          case 0: r = u(rng), t = u(rng); break;
-          case 1: r = float(x) / kW * float(c + 1) / 3, t = r + 0.01f * float(y) / kH; break;
-          case 2: r = 100.0f * u(rng) * u(rng), t = r * (1.0f + 0.1f * (u(rng) - 0.5f)); break;
-          case 3: r = u(rng), t = u(rng) < 0.3f ? r : r + 0.05f * u(rng); break;
+          case 0:
+            r = u(rng), t = u(rng);
+            break;
+          case 1:
+            r = float(x) / kW * float(c + 1) / 3, t = r + 0.01f * float(y) / kH;
+            break;
+          case 2:
+            r = 100.0f * u(rng) * u(rng), t = r * (1.0f + 0.1f * (u(rng) - 0.5f));
+            break;
+          case 3:
+            r = u(rng), t = u(rng) < 0.3f ? r : r + 0.05f * u(rng);
+            break;
           default: {
             const float pick = u(rng);
-            if (pick < 0.2f) r = t = u(rng);
-            else if (pick < 0.4f) r = 0, t = float(1 + int(u(rng) * 1000)) * std::numeric_limits<float>::denorm_min();
-            else r = u(rng), t = r + std::pow(10.0f, -30.0f * u(rng));
+            if (pick < 0.2f)
+              r = t = u(rng);
+            else if (pick < 0.4f)
+              r = 0, t = float(1 + int(u(rng) * 1000)) * std::numeric_limits<float>::denorm_min();
+            else
+              r = u(rng), t = r + std::pow(10.0f, -30.0f * u(rng));
           }
         }
         a[p + c] = r, b[p + c] = t;
@@ -87,7 +98,8 @@ void expectRelative(double ours, double theirs, double tolerance, const std::str
     EXPECT_EQ(ours, theirs) << what;
     return;
   }
-  EXPECT_NEAR(ours, theirs, tolerance * std::max(std::fabs(theirs), 1e-300)) << what << ": ours " << ours << ", OIIO " << theirs;
+  EXPECT_NEAR(ours, theirs, tolerance * std::max(std::fabs(theirs), 1e-300))
+      << what << ": ours " << ours << ", OIIO " << theirs;
 }
 
 class ErrorStatsAgainstOiio : public ::testing::TestWithParam<int> {};
@@ -216,7 +228,8 @@ TEST(ErrorStats, RelMseAndSmapeEqualADirectEvaluation) {
         }
         if (values == 0) continue;
         const ErrorStats& e = stats[int(mask)][c];
-        const std::string what = "kind " + std::to_string(kind) + " mask " + maskName(mask) + " channel " + std::to_string(c);
+        const std::string what =
+            "kind " + std::to_string(kind) + " mask " + maskName(mask) + " channel " + std::to_string(c);
         expectRelative(e.relmse, rel / double(values), 1e-6, what + " relMSE");
         expectRelative(e.smape, smape / double(values), 1e-6, what + " SMAPE");
       }

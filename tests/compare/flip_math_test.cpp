@@ -47,7 +47,8 @@ TEST(FlipMath, Exp2WithinOnePartInAMillion) {
 // up to 6e-8 · |y log2 x| in the result, so the error is measured against max(1, |y log2 x|).
 TEST(FlipMath, PowWithinOnePartInAMillionPerUnitOfItsExponentAndExactAtZero) {
   double worst = 0;
-  for (float y = 0.0f; y <= 1.0f; y += 1.0f / 64) overPowersOfTwo(-100, 8, [&](float x) {
+  for (float y = 0.0f; y <= 1.0f; y += 1.0f / 64)
+    overPowersOfTwo(-100, 8, [&](float x) {
       const double exact = std::pow(double(x), double(y));
       const double scale = std::max(1.0, std::fabs(double(y) * std::log2(double(x))));
       worst = std::max(worst, std::fabs(double(powPositive(x, y)) - exact) / exact / scale);

@@ -41,8 +41,9 @@ TEST_P(FlipReferenceValues, MeanAndMaxMatchTheReferenceImplementation) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedFlipPairs, FlipReferenceValues,
-                         ::testing::Values(Expected{"p1", {}, 0.096780, 0.345652}, Expected{"p2", {}, 0.081444, 0.302652},
-                                           Expected{"p3", {}, 0.0, 0.0}, Expected{"p4", {}, 0.245091, 0.957461},
+                         ::testing::Values(Expected{"p1", {}, 0.096780, 0.345652},
+                                           Expected{"p2", {}, 0.081444, 0.302652}, Expected{"p3", {}, 0.0, 0.0},
+                                           Expected{"p4", {}, 0.245091, 0.957461},
                                            Expected{"h1", std::pair{-2.0, 1.0}, 0.152060, 0.628350},
                                            Expected{"h2", std::pair{-2.0, 1.0}, 0.598751, 0.964508}),
                          [](const ::testing::TestParamInfo<Expected>& param) { return std::string(param.param.pair); });
@@ -90,7 +91,8 @@ TEST(Flip, MostlyBlackHdrPairIsStillEvaluated) {
   scene::Image r3(256, 256, {"R", "G", "B"}), t3(256, 256, {"R", "G", "B"});
   for (int y = 0; y < 256; ++y)
     for (int x = 0; x < 256; ++x)
-      for (int ch = 0; ch < 3; ++ch) r3.at(x, y, ch) = ref.image.at(x, y, ch), t3.at(x, y, ch) = test.image.at(x, y, ch);
+      for (int ch = 0; ch < 3; ++ch)
+        r3.at(x, y, ch) = ref.image.at(x, y, ch), t3.at(x, y, ch) = test.image.at(x, y, ch);
   const ImagePair noCoverage({r3, Encoding::Linear, "ref"}, {t3, Encoding::Linear, "test"});
   const FlipResult f = flip(noCoverage, {});
   EXPECT_NE(f.exposureSource.find("non-zero"), std::string::npos) << f.exposureSource;

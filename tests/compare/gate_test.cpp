@@ -93,7 +93,8 @@ TEST(Gate, TyposAreReportedWithTheTerm) {
   EXPECT_NE(message("interior.max<2e-4x").find("'2e-4x' is not a finite number"), std::string::npos);
   EXPECT_NE(message("interior.max").find("no comparison"), std::string::npos);
   EXPECT_NE(message("over(abc).fraction<1").find("over(T) needs a finite threshold"), std::string::npos);
-  EXPECT_NE(message("max<1e-400").find("'1e-400' is outside double's range"), std::string::npos) << message("max<1e-400");
+  EXPECT_NE(message("max<1e-400").find("'1e-400' is outside double's range"), std::string::npos)
+      << message("max<1e-400");
   EXPECT_NE(message("max<1e400").find("'1e400' is outside double's range"), std::string::npos);
   EXPECT_NE(message("").find("empty term"), std::string::npos);
   EXPECT_NE(message("flip.median<1").find("unknown statistic 'median' of flip"), std::string::npos);

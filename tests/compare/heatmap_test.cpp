@@ -69,7 +69,8 @@ TEST(Heatmap, LogScaleAndNonFinitePixels) {
   // the colormap's nearest entry (one entry either way where rounding is a tie).
   const std::vector<scene::Rgb> table = scene::colormap(o.colormap, 256);
   std::vector<double> delta(w);
-  for (int x = 0; x < w; ++x) delta[x] = std::fabs(double(pair.plane(true, Channel::R)[x]) - pair.plane(false, Channel::R)[x]);
+  for (int x = 0; x < w; ++x)
+    delta[x] = std::fabs(double(pair.plane(true, Channel::R)[x]) - pair.plane(false, Channel::R)[x]);
   const double top = *std::max_element(delta.begin(), delta.end()), bottom = top * std::pow(10.0, -o.decades);
   int checked = 0;
   for (int x = 0; x < w; ++x) {
@@ -78,7 +79,8 @@ TEST(Heatmap, LogScaleAndNonFinitePixels) {
     bool matches = false;
     for (int k = std::max(0, expected - 1); k <= std::min(255, expected + 1); ++k) {
       bool same = true;
-      for (int c = 0; c < 3; ++c) same = same && std::fabs(heat.at(x, h / 2, c) - table[std::size_t(k)][std::size_t(c)]) < 1e-6;
+      for (int c = 0; c < 3; ++c)
+        same = same && std::fabs(heat.at(x, h / 2, c) - table[std::size_t(k)][std::size_t(c)]) < 1e-6;
       matches = matches || same;
     }
     EXPECT_TRUE(matches) << "x " << x << ": |delta| " << delta[x] << ", expected entry " << expected;

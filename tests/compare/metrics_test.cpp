@@ -47,9 +47,12 @@ TEST(MetricsJson, ReadsBackEveryValueAGateOrRegressionCanName) {
     for (const char* channel : {"rgb", "r", "g", "b", "y"})
       for (const auto& metric : allNames(kGateMetricNames)) {
         std::string term = mask + ".";
-        if (metric == "over") term += std::string(channel) + ".over(0.025).count";
-        else if (metric == "ssim" || metric == "flip") term += metric;
-        else term += std::string(channel) + "." + metric;
+        if (metric == "over")
+          term += std::string(channel) + ".over(0.025).count";
+        else if (metric == "ssim" || metric == "flip")
+          term += metric;
+        else
+          term += std::string(channel) + "." + metric;
         const GateTerm t = parseGate(term + "<1").front();
         const auto a = gateValue(t, c.metrics), b = gateValue(t, back);
         ASSERT_TRUE(a && b) << term;
@@ -79,7 +82,8 @@ TEST(MetricsJson, ADamagedMemberIsAnErrorNamingIt) {
       << message(text);
   nlohmann::json missing = j;
   missing["background"].erase("pixels");
-  EXPECT_NE(message(missing).find("background: missing required key \"pixels\""), std::string::npos) << message(missing);
+  EXPECT_NE(message(missing).find("background: missing required key \"pixels\""), std::string::npos)
+      << message(missing);
   nlohmann::json negative = j;
   negative["all"]["g"]["values"] = -3;
   EXPECT_NE(message(negative).find("all.g.values: must be an integer ≥ 0"), std::string::npos) << message(negative);

@@ -41,7 +41,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (std::size_t p = 0; p < pair.pixels(); ++p) {
       bool finite = true;
       for (int i = 0; i < 2; ++i)
-        for (int ch = 0; ch < 3; ++ch) finite = finite && std::isfinite(pair.plane(i == 1, valo::compare::Channel(ch))[p]);
+        for (int ch = 0; ch < 3; ++ch)
+          finite = finite && std::isfinite(pair.plane(i == 1, valo::compare::Channel(ch))[p]);
       const float e = c.flip->error[p];
       if (finite && !(e >= 0.0f && e <= 1.0f)) std::abort();  // FLIP outside [0, 1] on finite input
     }

@@ -1,13 +1,13 @@
 #pragma once
 // What the fuzz targets share: the input as a file (the mesh and image paths take files), named
 // with the extension its first bytes suggest, so one corpus of real files seeds every format.
+#include <unistd.h>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <string_view>
 #include <system_error>
-#include <unistd.h>
 
 namespace valo::fuzz {
 
@@ -15,7 +15,8 @@ namespace valo::fuzz {
 class InputFile {
  public:
   InputFile(const std::uint8_t* data, std::size_t size, std::string_view extension)
-      : path_(std::filesystem::temp_directory_path() / ("valo-fuzz-" + std::to_string(::getpid()) + std::string(extension))) {
+      : path_(std::filesystem::temp_directory_path() /
+              ("valo-fuzz-" + std::to_string(::getpid()) + std::string(extension))) {
     std::ofstream(path_, std::ios::binary).write(reinterpret_cast<const char*>(data), std::streamsize(size));
   }
   InputFile(const InputFile&) = delete;

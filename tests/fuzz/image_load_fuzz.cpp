@@ -8,9 +8,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using valo::fuzz::startsWith;
-  const char* extension = startsWith(data, size, "v/1\x01") ? ".exr"
-                          : startsWith(data, size, "\x89PNG") ? ".png"
-                          : startsWith(data, size, "#?")      ? ".hdr"
+  const char* extension = startsWith(data, size, "v/1\x01")                                  ? ".exr"
+                          : startsWith(data, size, "\x89PNG")                                ? ".png"
+                          : startsWith(data, size, "#?")                                     ? ".hdr"
                           : startsWith(data, size, "II*") || startsWith(data, size, "MM\0*") ? ".tif"
                                                                                              : ".ppm";
   const valo::fuzz::InputFile file(data, size, extension);

@@ -37,8 +37,10 @@ std::pair<bool, double> insidePolygon(const ClipPolygon& poly, double u, double 
     const double cross = (ex * (v - p.z) - ey * (u - p.y)) / length;
     nearest = std::min(nearest, std::abs(cross));
     if (cross != 0) {
-      if (sign == 0) sign = cross > 0 ? 1 : -1;
-      else if ((cross > 0 ? 1 : -1) != sign) inside = false;
+      if (sign == 0)
+        sign = cross > 0 ? 1 : -1;
+      else if ((cross > 0 ? 1 : -1) != sign)
+        inside = false;
     }
   }
   return {inside, nearest};
@@ -59,8 +61,10 @@ TEST(Clipper, ClippedPolygonIsExactlyThePartOfTheTriangleInsideTheConstraints) {
       const ClipVertex& cv = poly.v[i];
       EXPECT_NEAR(cv.bary.x + cv.bary.y + cv.bary.z, 1.0, 1e-12) << "triangle " << n;
       const glm::dvec4 expected = at(t, cv.bary);
-      for (int k = 0; k < 4; ++k) EXPECT_NEAR(cv.clip[k], expected[k], 1e-9 * (1 + std::abs(expected[k]))) << "triangle " << n;
-      EXPECT_GE(margin(cv.clip, guard), -1e-9 * (1 + std::abs(cv.clip.w))) << "triangle " << n << " vertex " << i << " outside";
+      for (int k = 0; k < 4; ++k)
+        EXPECT_NEAR(cv.clip[k], expected[k], 1e-9 * (1 + std::abs(expected[k]))) << "triangle " << n;
+      EXPECT_GE(margin(cv.clip, guard), -1e-9 * (1 + std::abs(cv.clip.w)))
+          << "triangle " << n << " vertex " << i << " outside";
     }
     for (int s = 0; s < 200; ++s) {
       double u = unit(rng), v = unit(rng);

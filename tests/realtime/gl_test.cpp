@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "realtime/gl/gl_rasterizer.hpp"
-#include "scene/scene_file.hpp"
 #include "reference/reference.hpp"
+#include "scene/scene_file.hpp"
 #include "tests/realtime/raycast_agreement.hpp"
 #include "tests/realtime/visibility_agreement.hpp"
 #include "tests/realtime/visibility_scenes.hpp"
@@ -45,8 +45,8 @@ TEST(GlBackend, VisibilityContractMatchesTheRayCast) {
     for (const bool twoSided : {false, true})
       for (const test::VisibilityScene& v : test::visibilityScenes(cull, twoSided))
         for (const Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
-          const std::string what = fmt::format("{} {} cull {}{}", v.name, shadingName(shading), scene::cullModeName(cull),
-                                               twoSided ? " two-sided" : "");
+          const std::string what = fmt::format("{} {} cull {}{}", v.name, shadingName(shading),
+                                               scene::cullModeName(cull), twoSided ? " two-sided" : "");
           RasterOptions options;
           options.shading = shading;
           options.aov = true;
@@ -54,7 +54,8 @@ TEST(GlBackend, VisibilityContractMatchesTheRayCast) {
           if (cull == scene::CullMode::Back) expectMatchesRayCast(v.scene, shading, gl, what, 2.0 / 256, true);
           reference::ReferenceOptions ray;
           ray.surface = surfaceOf(shading), ray.aov = true;
-          EXPECT_EQ(test::unexplainedIdDifferences(reference::renderReference(v.scene, ray).image, gl, what), 0u) << what;
+          EXPECT_EQ(test::unexplainedIdDifferences(reference::renderReference(v.scene, ray).image, gl, what), 0u)
+              << what;
         }
 }
 

@@ -98,8 +98,8 @@ TEST(Coverage, RandomTrianglesMatchTheExactRule) {
         const bool got = r.writes[std::size_t(j) * S + i] > 0;
         covered += expected;
         if (expected != got && ++mismatches <= 5)
-          ADD_FAILURE() << "triangle " << n << " (" << X[0] << "," << Y[0] << ") (" << X[1] << "," << Y[1] << ") (" << X[2]
-                        << "," << Y[2] << ") pixel " << i << "," << j << ": rule says " << expected;
+          ADD_FAILURE() << "triangle " << n << " (" << X[0] << "," << Y[0] << ") (" << X[1] << "," << Y[1] << ") ("
+                        << X[2] << "," << Y[2] << ") pixel " << i << "," << j << ": rule says " << expected;
       }
   }
   EXPECT_EQ(mismatches, 0);

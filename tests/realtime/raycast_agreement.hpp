@@ -13,7 +13,7 @@
 namespace valo::realtime {
 
 inline reference::Surface surfaceOf(Shading shading) {
-  return shading == Shading::Flat ? reference::Surface::Flat
+  return shading == Shading::Flat      ? reference::Surface::Flat
          : shading == Shading::Gouraud ? reference::Surface::Gouraud
                                        : reference::Surface::Phong;
 }
@@ -22,9 +22,9 @@ inline reference::Surface surfaceOf(Shading shading) {
 // interior max |difference|. `edgeDistance`: how far from an edge a centre may change owner.
 // `against`: compare with this image instead of the reference's (another backend), the reference
 // still deciding which differences lie at edges.
-inline double expectMatchesRayCast(const scene::Scene& s, Shading shading, const scene::Image& img, const std::string& what,
-                                   double edgeDistance = 1.0 / 256, bool snappedInterpolation = false,
-                                   const scene::Image* against = nullptr) {
+inline double expectMatchesRayCast(const scene::Scene& s, Shading shading, const scene::Image& img,
+                                   const std::string& what, double edgeDistance = 1.0 / 256,
+                                   bool snappedInterpolation = false, const scene::Image* against = nullptr) {
   const reference::Reference ref(s, {surfaceOf(shading)});
   const scene::Image rendered = against ? scene::Image() : ref.render().image;
   reference::AgreementOptions options;
@@ -43,8 +43,12 @@ inline double expectMatchesRayCast(const scene::Scene& s, Shading shading, const
 }
 
 // Every data/ scene, and the test-name generator for (scene file, technique) parameters.
-inline const std::string kDataScenes[] = {"thesis-sphere.json",      "thesis-sphere-matte.json", "thesis-sphere-rot06.json",
-                                          "thesis-sphere-rot12.json", "multi-object.json",        "meshes.json",
+inline const std::string kDataScenes[] = {"thesis-sphere.json",
+                                          "thesis-sphere-matte.json",
+                                          "thesis-sphere-rot06.json",
+                                          "thesis-sphere-rot12.json",
+                                          "multi-object.json",
+                                          "meshes.json",
                                           "mixed.json"};
 
 inline std::string sceneAndShadingName(const ::testing::TestParamInfo<std::tuple<std::string, Shading>>& param) {

@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 
 // The thesis sphere with a point light added, so that positions enter the lighting too.
 scene::Scene sphereScene() {
-  scene::Scene s = scene::loadScene(fs::path(VALO_DATA_DIR) / "scenes" / "thesis-sphere.json", scene::DataPath(std::vector<fs::path>{}));
+  scene::Scene s = scene::loadScene(fs::path(VALO_DATA_DIR) / "scenes" / "thesis-sphere.json",
+                                    scene::DataPath(std::vector<fs::path>{}));
   s.lights.push_back(scene::PointLight{{1.5, 2, 3}, {0.5, 0.5, 0.5}, {1, 0, 0.05}});
   s.camera.width = 160, s.camera.height = 120;
   return s;
@@ -32,8 +33,10 @@ scene::Scene translated(scene::Scene s, const glm::dvec3& offset, bool viaCenter
   for (scene::Light& light : s.lights)
     if (auto* p = std::get_if<scene::PointLight>(&light)) p->position += offset;
   for (scene::Object& o : s.objects) {
-    if (viaCenter) std::get<scene::Sphere>(o.shape).center += offset;
-    else o.transform.translate += offset;
+    if (viaCenter)
+      std::get<scene::Sphere>(o.shape).center += offset;
+    else
+      o.transform.translate += offset;
   }
   return s;
 }
@@ -59,7 +62,8 @@ TEST_P(FarFromTheOrigin, RendersAsAtTheOrigin) {
   for (const bool viaCenter : {false, true}) {
     const scene::Scene far = translated(base, offset, viaCenter);
     const std::string what = fmt::format("offset {:g}{}", GetParam(), viaCenter ? " (sphere centre)" : " (transform)");
-    for (const reference::Surface surface : {reference::Surface::Exact, reference::Surface::Phong, reference::Surface::Gouraud}) {
+    for (const reference::Surface surface :
+         {reference::Surface::Exact, reference::Surface::Phong, reference::Surface::Gouraud}) {
       const double d = maxDifference(reference::renderReference(base, {surface}).image,
                                      reference::renderReference(far, {surface}).image);
       EXPECT_LE(d, 1e-6) << what << ": reference, surface " << reference::surfaceName(surface);

@@ -52,9 +52,11 @@ inline std::vector<VisibilityScene> visibilityScenes(scene::CullMode cull, bool 
   scene::Scene opened = base;
   opened.camera.position = {0, 0, 1.05}, opened.camera.near = 0.3;
   // A mesh ball crosses the near plane too, and the sphere's surface.
-  opened.objects = {visibilityObject("sphere", scene::Sphere{{0, 0, 0}, 0.9}, {0.7, 0.3, 0.2}), wall,
-                    visibilityMesh("mesh-ball", scene::tessellate(scene::Sphere{{0.35, 0.2, 0.75}, 0.15}, scene::IcosphereTessellation{3}),
-                                   {0.2, 0.5, 0.3})};
+  opened.objects = {
+      visibilityObject("sphere", scene::Sphere{{0, 0, 0}, 0.9}, {0.7, 0.3, 0.2}), wall,
+      visibilityMesh("mesh-ball",
+                     scene::tessellate(scene::Sphere{{0.35, 0.2, 0.75}, 0.15}, scene::IcosphereTessellation{3}),
+                     {0.2, 0.5, 0.3})};
   scenes.push_back({"sphere-opened-by-near", opened});
 
   // Inside an analytic sphere, with a smaller one inside it.
@@ -67,8 +69,10 @@ inline std::vector<VisibilityScene> visibilityScenes(scene::CullMode cull, bool 
   // Inside a closed mesh (a room), a sphere in it.
   scene::Scene room = base;
   room.camera.position = {0.2, 0.1, 0.5};
-  room.objects = {visibilityMesh("room", scene::tessellate(scene::Sphere{{0, 0, 0}, 2}, scene::IcosphereTessellation{3}), {0.6, 0.6, 0.5}),
-                  visibilityObject("ball", scene::Sphere{{0.3, -0.2, -0.9}, 0.35}, {0.7, 0.3, 0.2})};
+  room.objects = {
+      visibilityMesh("room", scene::tessellate(scene::Sphere{{0, 0, 0}, 2}, scene::IcosphereTessellation{3}),
+                     {0.6, 0.6, 0.5}),
+      visibilityObject("ball", scene::Sphere{{0.3, -0.2, -0.9}, 0.35}, {0.7, 0.3, 0.2})};
   scenes.push_back({"inside-closed-mesh", room});
 
   // A sphere and a torus cut by the far plane.
@@ -76,7 +80,8 @@ inline std::vector<VisibilityScene> visibilityScenes(scene::CullMode cull, bool 
   cut.camera.position = {0, 0.3, 3}, cut.camera.far = 3.1;
   cut.objects = {visibilityObject("sphere", scene::Sphere{{-0.5, 0, 0}, 0.8}, {0.7, 0.3, 0.2}),
                  visibilityObject("torus", scene::Torus{{0.8, 0, -0.1}, {0, 0, 1}, 0.6, 0.2}, {0.2, 0.3, 0.8}),
-                 visibilityMesh("mesh-ball", scene::tessellate(scene::Sphere{{0.1, -0.7, 0}, 0.4}, scene::IcosphereTessellation{3}),
+                 visibilityMesh("mesh-ball",
+                                scene::tessellate(scene::Sphere{{0.1, -0.7, 0}, 0.4}, scene::IcosphereTessellation{3}),
                                 {0.2, 0.5, 0.3})};
   scenes.push_back({"cut-by-far", cut});  // meshes and analytic shapes alike
 

@@ -64,7 +64,8 @@ TEST(Visibility, OpenedSphereShowsTheWallOnlyWhenBackFacesAreCulled) {
 }
 
 INSTANTIATE_TEST_SUITE_P(CullModes, Visibility,
-                         ::testing::Combine(::testing::Values(scene::CullMode::Back, scene::CullMode::Front, scene::CullMode::None),
+                         ::testing::Combine(::testing::Values(scene::CullMode::Back, scene::CullMode::Front,
+                                                              scene::CullMode::None),
                                             ::testing::Bool()),
                          [](const auto& p) {
                            return std::string(scene::cullModeName(std::get<0>(p.param))) +

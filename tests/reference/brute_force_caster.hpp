@@ -59,13 +59,16 @@ inline V lighting(const scene::Scene& s, const scene::Material& m, const V& P, c
       const V toLight = V(p.position) - P;
       const LD dist = glm::length(toLight);
       L = toLight / dist;
-      intensity = V(p.intensity) / (LD(p.attenuation.x) + LD(p.attenuation.y) * dist + LD(p.attenuation.z) * dist * dist);
+      intensity =
+          V(p.intensity) / (LD(p.attenuation.x) + LD(p.attenuation.y) * dist + LD(p.attenuation.z) * dist * dist);
     }
     const LD NL = glm::dot(N, L);
     if (NL <= 0) continue;
     LD base;
-    if (s.lightingModel == scene::LightingModel::Phong) base = glm::dot(Vw, 2 * NL * N - L);
-    else base = glm::dot(N, glm::normalize(L + Vw));
+    if (s.lightingModel == scene::LightingModel::Phong)
+      base = glm::dot(Vw, 2 * NL * N - L);
+    else
+      base = glm::dot(N, glm::normalize(L + Vw));
     const LD spec = base > 0 ? std::pow(base, LD(m.shininess)) : 0;
     I += intensity * (V(m.kd) * NL + V(m.ks) * spec);
   }
@@ -75,17 +78,17 @@ inline V lighting(const scene::Scene& s, const scene::Material& m, const V& P, c
 // One surface the ray crosses.
 struct Candidate {
   int object = -1;
-  LD depth = 0;        // view depth: distance along the viewing direction
-  bool front = true;   // the ray meets the surface's front (its normal points towards the eye)
+  LD depth = 0;       // view depth: distance along the viewing direction
+  bool front = true;  // the ray meets the surface's front (its normal points towards the eye)
   bool certain = true;
   V position{0}, normal{0};  // world; the shading normal, unit, as the surface defines it
 };
 
 // What the oracle sees at one pixel.
 struct Pixel {
-  int object = -1;             // -1: background
+  int object = -1;  // -1: background
   bool objectCertain = true;
-  bool valueCertain = true;    // depth, normal and colour below are decided
+  bool valueCertain = true;  // depth, normal and colour below are decided
   LD depth = 0;
   V normal{0}, colour{0};
   bool front = true;
@@ -149,16 +152,19 @@ class BruteForceCaster {
     M4 worldFromObject{1}, objectFromWorld{1};
     scene::Mesh mesh;  // meshes only: world space, as objectMesh draws them
     V centre{0};
-    LD radius = 0;     // and a sphere that holds them
+    LD radius = 0;  // and a sphere that holds them
   };
 
   scene::CullMode cull(int object) const { return scene_.objects[std::size_t(object)].visibility.cull; }
   bool twoSided(int object) const { return scene_.objects[std::size_t(object)].visibility.twoSided; }
   bool visible(const Candidate& c) const {
     switch (cull(c.object)) {
-      case scene::CullMode::Back: return c.front;
-      case scene::CullMode::Front: return !c.front;
-      case scene::CullMode::None: return true;
+      case scene::CullMode::Back:
+        return c.front;
+      case scene::CullMode::Front:
+        return !c.front;
+      case scene::CullMode::None:
+        return true;
     }
     return true;
   }
@@ -168,7 +174,8 @@ class BruteForceCaster {
     const LD depth = t * glm::dot(d, forward_);
     const scene::Camera& c = scene_.camera;
     if (!(depth > LD(c.near) * (1 - kDepthTie) && depth < LD(c.far) * (1 + kDepthTie))) return;
-    const bool atPlane = std::abs(depth - LD(c.near)) <= kDepthTie * LD(c.near) || std::abs(depth - LD(c.far)) <= kDepthTie * LD(c.far);
+    const bool atPlane =
+        std::abs(depth - LD(c.near)) <= kDepthTie * LD(c.near) || std::abs(depth - LD(c.far)) <= kDepthTie * LD(c.far);
     out.push_back({object, depth, front, certain && !atPlane, eye_ + t * d, glm::normalize(normal)});
   }
 
@@ -184,7 +191,9 @@ class BruteForceCaster {
     // The ray in object space; an affine map keeps the ray parameter.
     const V o = V(p.objectFromWorld * glm::vec<4, LD, glm::defaultp>(eye_, 1));
     const V e = V(p.objectFromWorld * glm::vec<4, LD, glm::defaultp>(d, 0));
-    const auto toWorldNormal = [&](const V& n) { return V(glm::transpose(p.objectFromWorld) * glm::vec<4, LD, glm::defaultp>(n, 0)); };
+    const auto toWorldNormal = [&](const V& n) {
+      return V(glm::transpose(p.objectFromWorld) * glm::vec<4, LD, glm::defaultp>(n, 0));
+    };
     if (const auto* s = std::get_if<scene::Sphere>(&shape)) {
       const V f = o - V(s->center);
       const LD a = glm::dot(e, e), b = glm::dot(f, e), c = glm::dot(f, f) - LD(s->radius) * LD(s->radius);
@@ -202,7 +211,8 @@ class BruteForceCaster {
       const LD t = glm::dot(V(pl->center) - o, n) / denom;
       const scene::AxisFrame f = scene::axisFrame(pl->normal);
       const V q = o + t * e - V(pl->center);
-      const LD u = std::abs(glm::dot(q, V(f.u))) / (LD(pl->size.x) / 2), w = std::abs(glm::dot(q, V(f.w))) / (LD(pl->size.y) / 2);
+      const LD u = std::abs(glm::dot(q, V(f.u))) / (LD(pl->size.x) / 2),
+               w = std::abs(glm::dot(q, V(f.w))) / (LD(pl->size.y) / 2);
       if (u > 1 + 1e-9L || w > 1 + 1e-9L) return;
       add(out, object, d, t, denom < 0, u < 1 - 1e-9L && w < 1 - 1e-9L, toWorldNormal(n));
     } else if (const auto* tor = std::get_if<scene::Torus>(&shape)) {
@@ -227,7 +237,7 @@ class BruteForceCaster {
       const V N = b0 * V(m.normals[tri.x]) + b1 * V(m.normals[tri.y]) + b2 * V(m.normals[tri.z]);
       // Grazing a triangle's plane, the depth itself is ill-conditioned.
       const bool grazing = denom * denom < 1e-12L * n2;
-      add(out, object, d, t, denom < 0, least > kEdge && !grazing, N);
+      add(out, object, d, t, denom<0, least> kEdge && !grazing, N);
     }
   }
 
@@ -262,8 +272,10 @@ class BruteForceCaster {
         LD lo = ta, hi = tb, glo = ga;
         for (int k = 0; k < 80; ++k) {
           const LD mid = (lo + hi) / 2, gm = g(mid);
-          if ((gm < 0) == (glo < 0)) lo = mid, glo = gm;
-          else hi = mid;
+          if ((gm < 0) == (glo < 0))
+            lo = mid, glo = gm;
+          else
+            hi = mid;
         }
         const LD t = (lo + hi) / 2;
         const V q = local(oc + t * e);

@@ -102,8 +102,10 @@ std::optional<Exact> exactTorus(const scene::Scene& s, const V& d, LD R, LD r) {
     if ((ga < 0) != (gb < 0)) {
       for (int k = 0; k < 200; ++k) {
         const LD m = (a + b) / 2, gm = g(m);
-        if ((gm < 0) == (ga < 0)) a = m, ga = gm;
-        else b = m;
+        if ((gm < 0) == (ga < 0))
+          a = m, ga = gm;
+        else
+          b = m;
       }
       const V P = eye + a * d;
       const V ring = R * glm::normalize(V(P.x, 0, P.z));
@@ -167,7 +169,8 @@ class ClosedForm : public ::testing::TestWithParam<std::tuple<scene::LightingMod
 TEST_P(ClosedForm, Sphere) {
   const auto [model, n] = GetParam();
   const scene::Scene s = testScene(scene::Sphere{{0.1, -0.2, 0.3}, 1.2}, model, n);
-  checkAgainstClosedForm(s, [&](const V& d) { return exactSphere(s, d, V(0.1L, -0.2L, 0.3L), 1.2L); }, "sphere");
+  checkAgainstClosedForm(
+      s, [&](const V& d) { return exactSphere(s, d, V(0.1L, -0.2L, 0.3L), 1.2L); }, "sphere");
 }
 
 TEST_P(ClosedForm, TransformedSphereIsTheSphereItMapsTo) {
@@ -175,28 +178,33 @@ TEST_P(ClosedForm, TransformedSphereIsTheSphereItMapsTo) {
   scene::Scene s = testScene(scene::Sphere{{0.1, 0, 0}, 0.8}, model, n);
   s.objects[0].transform = {{0.2, -0.1, 0.3}, {10, 20, 30}, glm::dvec3(1.5)};
   const glm::dvec3 centre(s.objects[0].transform.worldFromObject() * glm::dvec4(0.1, 0, 0, 1));
-  checkAgainstClosedForm(s, [&](const V& d) { return exactSphere(s, d, V(centre), 1.2L); }, "transformed sphere");
+  checkAgainstClosedForm(
+      s, [&](const V& d) { return exactSphere(s, d, V(centre), 1.2L); }, "transformed sphere");
 }
 
 TEST_P(ClosedForm, Plane) {
   const auto [model, n] = GetParam();
   const scene::Plane p{{0, -0.5, 0}, glm::normalize(glm::dvec3(0.1, 1, 0.4)), {3, 2}};
   const scene::Scene s = testScene(p, model, n);
-  checkAgainstClosedForm(s, [&](const V& d) { return exactPlane(s, d, p); }, "plane");
+  checkAgainstClosedForm(
+      s, [&](const V& d) { return exactPlane(s, d, p); }, "plane");
 }
 
 TEST_P(ClosedForm, Torus) {
   const auto [model, n] = GetParam();
   scene::Scene s = testScene(scene::Torus{{0, 0, 0}, {0, 1, 0}, 1.2, 0.4}, model, n);
   s.camera.position = {0.5, 3, 5};  // looking down through the hole
-  checkAgainstClosedForm(s, [&](const V& d) { return exactTorus(s, d, 1.2L, 0.4L); }, "torus");
+  checkAgainstClosedForm(
+      s, [&](const V& d) { return exactTorus(s, d, 1.2L, 0.4L); }, "torus");
 }
 
 INSTANTIATE_TEST_SUITE_P(ModelsAndExponents, ClosedForm,
-                         ::testing::Combine(::testing::Values(scene::LightingModel::Phong, scene::LightingModel::BlinnPhong),
+                         ::testing::Combine(::testing::Values(scene::LightingModel::Phong,
+                                                              scene::LightingModel::BlinnPhong),
                                             ::testing::Values(10.0, 100.0, 10000.0)),
                          [](const auto& param) {
-                           return std::string(std::get<0>(param.param) == scene::LightingModel::Phong ? "Phong" : "BlinnPhong") +
+                           return std::string(std::get<0>(param.param) == scene::LightingModel::Phong ? "Phong"
+                                                                                                      : "BlinnPhong") +
                                   "_n" + std::to_string(int(std::get<1>(param.param)));
                          });
 
@@ -256,7 +264,8 @@ TEST(Specialization, EveryKernelMatchesTheGeneralOne) {
   // several directional lights, point lights.
   std::vector<scene::Scene> scenes;
   for (int variant = 0; variant < 5; ++variant) {
-    scene::Scene s = testScene(scene::Sphere{{0, 0, 0}, 1.2}, variant % 2 ? scene::LightingModel::Phong : scene::LightingModel::BlinnPhong, 40);
+    scene::Scene s = testScene(scene::Sphere{{0, 0, 0}, 1.2},
+                               variant % 2 ? scene::LightingModel::Phong : scene::LightingModel::BlinnPhong, 40);
     s.camera.width = 320, s.camera.height = 180;
     if (variant == 0) s.objects[0].material.ks = glm::dvec3(0);
     if (variant == 1) s.ambient = glm::dvec3(0);
@@ -296,8 +305,10 @@ TEST(ScreenBounds, PixelsOutsideTheGeometryAreNotCast) {
     for (int x = 0; x < s.camera.width; ++x) {
       const oracle::V d = rayDirection(s.camera, x + 0.5L, y + 0.5L);
       const oracle::LD b = glm::dot(eye, d), disc = b * b - (glm::dot(eye, eye) - 0.3L * 0.3L);
-      if (std::fabs(disc) <= 1e-9L * b * b) ++tangent;
-      else inside += disc > 0;
+      if (std::fabs(disc) <= 1e-9L * b * b)
+        ++tangent;
+      else
+        inside += disc > 0;
     }
   const std::size_t covered = coveredPixels(r.image);
   EXPECT_GT(inside, 10000u);
@@ -319,7 +330,8 @@ TEST(ScreenBounds, CullingLosesNoPixel) {
     const ReferenceResult r = ref.render();
     std::size_t mismatched = 0;
     for (int y = 0; y < r.image.height(); ++y)
-      for (int x = 0; x < r.image.width(); ++x) mismatched += ref.probe(x + 0.5, y + 0.5).has_value() != isCovered(r.image, x, y);
+      for (int x = 0; x < r.image.width(); ++x)
+        mismatched += ref.probe(x + 0.5, y + 0.5).has_value() != isCovered(r.image, x, y);
     EXPECT_GT(coveredPixels(r.image), 1000u) << surfaceName(surface);
     EXPECT_LT(r.stats.rays, std::size_t(480) * 270 / 4) << surfaceName(surface);
     EXPECT_EQ(mismatched, 0u) << surfaceName(surface) << ": pixels where render() and probe() disagree on coverage";

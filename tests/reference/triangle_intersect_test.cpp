@@ -29,7 +29,7 @@ TEST(TriangleIntersect, LanesEqualTheScalarIntersectionBitForBit) {
     glm::dvec3 ds[scene::kLanes], as[scene::kLanes], bs[scene::kLanes], cs[scene::kLanes];
     for (int k = 0; k < scene::kLanes; ++k) {
       as[k] = point(), bs[k] = point(), cs[k] = point();
-      if (k == 7) cs[k] = as[k];                           // degenerate: det = 0 exactly
+      if (k == 7) cs[k] = as[k];                          // degenerate: det = 0 exactly
       if (k == 5) cs[k] = as[k] + 0.5 * (bs[k] - as[k]);  // degenerate up to rounding
       // Aimed at the triangle's centroid, nudged: some rays hit inside, some outside, some on an edge.
       const glm::dvec3 target = (as[k] + bs[k] + cs[k]) / 3.0 + 0.6 * (point() - glm::dvec3(0));

@@ -102,7 +102,8 @@ std::size_t checkAgainstOracle(const scene::Scene& s, const std::string& what, i
       if (!o.objectCertain) continue;
       ++figures.idChecked;
       const int probed = p ? int(p->object) : -1;
-      for (const auto& [name, img] : {std::pair{"render()", &image}, {"one ray at a time", &single}, {"unrefined", &unrefined}})
+      for (const auto& [name, img] :
+           {std::pair{"render()", &image}, {"one ray at a time", &single}, {"unrefined", &unrefined}})
         if (const int id = int(img->at(x, y, idChannel)); id != o.object)
           fail(x, y, fmt::format("{} sees object {}, the oracle {}", name, id, o.object));
       if (probed != o.object) fail(x, y, fmt::format("probe() sees object {}, the oracle {}", probed, o.object));
@@ -114,9 +115,11 @@ std::size_t checkAgainstOracle(const scene::Scene& s, const std::string& what, i
       double value = 0;
       for (int c = 0; c < 3; ++c) value = std::max(value, double(std::abs(LD(p->terms.total()[c]) - o.colour[c])));
       figures.depth = std::max(figures.depth, depth), figures.value = std::max(figures.value, value);
-      if (depth > 1e-9) fail(x, y, fmt::format("depth {} against the oracle's {} (relative {:.2e})", p->t, double(o.depth), depth));
+      if (depth > 1e-9)
+        fail(x, y, fmt::format("depth {} against the oracle's {} (relative {:.2e})", p->t, double(o.depth), depth));
       if (value > 1e-11)
-        fail(x, y, fmt::format("value differs by {:.2e} (object {}, {} face)", value, o.object, o.front ? "front" : "back"));
+        fail(x, y,
+             fmt::format("value differs by {:.2e} (object {}, {} face)", value, o.object, o.front ? "front" : "back"));
       if (image.at(x, y, zChannel) != float(p->t)) fail(x, y, "render()'s Z is not probe()'s depth");
       if (image.at(x, y, 0) != float(p->terms.total().x)) fail(x, y, "render()'s R is not probe()'s value");
     }
@@ -183,7 +186,9 @@ scene::Scene randomScene(unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1), sym(-1, 1);
   const auto between = [&](double lo, double hi) { return lo + (hi - lo) * u(rng); };
-  const auto direction = [&] { return glm::normalize(glm::dvec3(sym(rng), sym(rng), sym(rng)) + glm::dvec3(0, 1e-6, 0)); };
+  const auto direction = [&] {
+    return glm::normalize(glm::dvec3(sym(rng), sym(rng), sym(rng)) + glm::dvec3(0, 1e-6, 0));
+  };
   scene::Scene s = baseScene();
   s.camera.width = 40, s.camera.height = 30;
   s.camera.fovYDeg = between(30, 70);
@@ -203,14 +208,25 @@ scene::Scene randomScene(unsigned seed) {
     scene::Object o;
     const std::string name = fmt::format("o{}", i);
     switch (rng() % 6) {
-      case 0: o = analytic(name, scene::Sphere{{0, 0, 0}, between(0.3, 0.9)}); break;
-      case 1: o = analytic(name, scene::Plane{{0, 0, 0}, direction(), {between(0.5, 3), between(0.5, 3)}}); break;
-      case 2: o = analytic(name, scene::Torus{{0, 0, 0}, direction(), between(0.5, 0.9), between(0.1, 0.35)}); break;
-      case 3: o = meshObject(name, blob(rng)); break;
-      case 4: o = meshObject(name, soup(rng)); break;
+      case 0:
+        o = analytic(name, scene::Sphere{{0, 0, 0}, between(0.3, 0.9)});
+        break;
+      case 1:
+        o = analytic(name, scene::Plane{{0, 0, 0}, direction(), {between(0.5, 3), between(0.5, 3)}});
+        break;
+      case 2:
+        o = analytic(name, scene::Torus{{0, 0, 0}, direction(), between(0.5, 0.9), between(0.1, 0.35)});
+        break;
+      case 3:
+        o = meshObject(name, blob(rng));
+        break;
+      case 4:
+        o = meshObject(name, soup(rng));
+        break;
       default: {
         scene::Object t = analytic(name, scene::Torus{{0, 0, 0}, direction(), 0.7, 0.25});
-        o = meshObject(name, std::make_shared<const scene::Mesh>(scene::tessellate(std::get<scene::Torus>(t.shape), {16, 8})));
+        o = meshObject(
+            name, std::make_shared<const scene::Mesh>(scene::tessellate(std::get<scene::Torus>(t.shape), {16, 8})));
       }
     }
     place(o);
@@ -229,7 +245,8 @@ scene::Scene randomScene(unsigned seed) {
   s.camera.target = 0.5 * glm::dvec3(sym(rng), sym(rng), sym(rng));
   if (u(rng) < 0.2) {
     scene::Object& first = s.objects.front();
-    first.shape = std::holds_alternative<scene::MeshShape>(first.shape) ? first.shape : scene::Shape(scene::Sphere{{0, 0, 0}, 1});
+    first.shape =
+        std::holds_alternative<scene::MeshShape>(first.shape) ? first.shape : scene::Shape(scene::Sphere{{0, 0, 0}, 1});
     first.tessellation = scene::defaultTessellation(first.shape);
     s.camera.position = first.transform.translate + 0.2 * direction();
   }
@@ -246,9 +263,10 @@ TEST(VisibilityOracle, RandomMixedScenes) {
   EXPECT_EQ(failing, 0u) << "scenes where the reference and the oracle disagree";
   EXPECT_GT(double(figures.valueChecked), 0.9 * double(figures.surfaceIds))
       << "the oracle decides the value of too few of the surface pixels whose object it decides";
-  std::cout << fmt::format("oracle: {} scenes, {} pixels, {} ids and {} values checked; worst depth {:.2e} relative, "
-                           "worst value {:.2e}\n",
-                           figures.scenes, figures.pixels, figures.idChecked, figures.valueChecked, figures.depth, figures.value);
+  std::cout << fmt::format(
+      "oracle: {} scenes, {} pixels, {} ids and {} values checked; worst depth {:.2e} relative, "
+      "worst value {:.2e}\n",
+      figures.scenes, figures.pixels, figures.idChecked, figures.valueChecked, figures.depth, figures.value);
 }
 
 }  // namespace

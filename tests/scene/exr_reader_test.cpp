@@ -42,8 +42,14 @@ Written writeWithOiio(const std::string& name, int w, int h, std::vector<std::st
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(-1e3f, 1e3f);
   for (float& v : values) v = u(rng);
-  const float specials[] = {0.0f, -0.0f, std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
-                            std::numeric_limits<float>::quiet_NaN(), 1e-30f, 6e-8f, 65504.0f};
+  const float specials[] = {0.0f,
+                            -0.0f,
+                            std::numeric_limits<float>::infinity(),
+                            -std::numeric_limits<float>::infinity(),
+                            std::numeric_limits<float>::quiet_NaN(),
+                            1e-30f,
+                            6e-8f,
+                            65504.0f};
   for (std::size_t i = 0; i < std::size(specials) && i * 7 < values.size(); ++i) values[i * 7] = specials[i];
   const fs::path file = test::scratchPath(name + ".exr");
   auto out = OIIO::ImageOutput::create("openexr");

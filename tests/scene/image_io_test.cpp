@@ -33,9 +33,14 @@ TEST(ImageIo, ExrRoundTripIsBitExactWithAovsAndMetadata) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> u(-1e3f, 1e3f);
   for (float& v : img.pixels()) v = u(rng);
-  const float specials[] = {0.0f, -0.0f, std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
-                            std::numeric_limits<float>::denorm_min(), std::numeric_limits<float>::max(),
-                            std::numeric_limits<float>::quiet_NaN(), 1e-30f};
+  const float specials[] = {0.0f,
+                            -0.0f,
+                            std::numeric_limits<float>::infinity(),
+                            -std::numeric_limits<float>::infinity(),
+                            std::numeric_limits<float>::denorm_min(),
+                            std::numeric_limits<float>::max(),
+                            std::numeric_limits<float>::quiet_NaN(),
+                            1e-30f};
   for (std::size_t i = 0; i < std::size(specials); ++i) img.pixels()[i * 13] = specials[i];
   img.metadata["valo:leaks"] = "0";
   img.metadata["valo:surface"] = "exact";
@@ -53,9 +58,11 @@ TEST(ImageIo, ExrRoundTripIsBitExactWithAovsAndMetadata) {
     for (int y = 0; y < img.height(); ++y)
       for (int x = 0; x < img.width(); ++x) {
         const float a = img.at(x, y, c), b = back.image.at(x, y, d);
-        if (std::isnan(a)) EXPECT_TRUE(std::isnan(b)) << img.channels()[c] << " at " << x << "," << y;
-        else EXPECT_EQ(std::bit_cast<std::uint32_t>(a), std::bit_cast<std::uint32_t>(b))
-            << img.channels()[c] << " at " << x << "," << y << ": " << a << " vs " << b;
+        if (std::isnan(a))
+          EXPECT_TRUE(std::isnan(b)) << img.channels()[c] << " at " << x << "," << y;
+        else
+          EXPECT_EQ(std::bit_cast<std::uint32_t>(a), std::bit_cast<std::uint32_t>(b))
+              << img.channels()[c] << " at " << x << "," << y << ": " << a << " vs " << b;
       }
   }
   EXPECT_EQ(back.image.metadata.at("valo:leaks"), "0");

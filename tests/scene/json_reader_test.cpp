@@ -54,16 +54,19 @@ TEST(JsonReader, TheLineOfAKeyPathIsWhereItIsInTheText) {
   EXPECT_EQ(doc->lineOf({{"missing"}}), 0);
   // And the error a node raises names that line and its path.
   const JsonNode er = root.at("objects")[1].at("c").at("deep").at("er");
-  EXPECT_EQ(failure([&] { er.number(); }),
-            "t.json:" + std::to_string(lineOf(kText, "\"er\"")) + ": objects[1].c.deep.er: must be a number (got boolean)");
+  EXPECT_EQ(failure([&] { er.number(); }), "t.json:" + std::to_string(lineOf(kText, "\"er\"")) +
+                                               ": objects[1].c.deep.er: must be a number (got boolean)");
 }
 
 TEST(JsonReader, ARepeatedKeyIsAnErrorWithinOneObjectOnly) {
   EXPECT_EQ(failure([] { JsonDocument::parse("{\"a\": 1,\n\"b\": {\"a\": 2, \"c\": 3},\n\"a\": 4}", "d.json"); }),
             "d.json:3: duplicate key \"a\" (also on line 1; JSON keeps only one of them)");
-  EXPECT_EQ(failure([] { JsonDocument::parse("{\"l\": [{\"k\": 1}, {\"k\": 2}], \"m\": {\"k\": {\"k\": 3}}}", "ok.json"); }),
-            "no error");
-  EXPECT_NE(failure([] { JsonDocument::parse("[{\"x\": 1, \"y\": 2,\n \"x\": 3}]", "e.json"); }).find("e.json:2: duplicate key \"x\""),
+  EXPECT_EQ(
+      failure([] { JsonDocument::parse("{\"l\": [{\"k\": 1}, {\"k\": 2}], \"m\": {\"k\": {\"k\": 3}}}", "ok.json"); }),
+      "no error");
+  EXPECT_NE(failure([] {
+              JsonDocument::parse("[{\"x\": 1, \"y\": 2,\n \"x\": 3}]", "e.json");
+            }).find("e.json:2: duplicate key \"x\""),
             std::string::npos);
 }
 
@@ -78,11 +81,13 @@ TEST(JsonReader, TypedAccessorsAcceptAndRefuseWhatTheySay) {
   EXPECT_NE(failure([&] { r.at("neg").integer(1, 100); }).find("must be in 1..100 (got -3)"), std::string::npos);
   EXPECT_NE(failure([&] { r.at("neg").numberAbove(0); }).find("must be > 0 (got -3)"), std::string::npos);
   EXPECT_EQ(r.at("v").vec3(), glm::dvec3(1, 2, 3));
-  EXPECT_NE(failure([&] { r.at("v2").vec3(); }).find("must be an array of 3 numbers (got 2 elements)"), std::string::npos);
+  EXPECT_NE(failure([&] { r.at("v2").vec3(); }).find("must be an array of 3 numbers (got 2 elements)"),
+            std::string::npos);
   EXPECT_NE(failure([&] { r.at("z").direction(); }).find("must not be [0, 0, 0]"), std::string::npos);
   EXPECT_EQ(r.at("tiny").direction(), glm::dvec3(1, 0, 0));
   EXPECT_EQ(r.at("s").choice({"phong", "blinn-phong"}), "phong");
-  EXPECT_NE(failure([&] { r.at("s").choice({"flat"}); }).find("must be one of flat (got \"phong\")"), std::string::npos);
+  EXPECT_NE(failure([&] { r.at("s").choice({"flat"}); }).find("must be one of flat (got \"phong\")"),
+            std::string::npos);
   EXPECT_NE(failure([&] { r.expectObject({"i"}); }).find("unknown key (expected one of: i)"), std::string::npos);
   EXPECT_NE(failure([&] { r.at("nothere"); }).find("missing required key \"nothere\""), std::string::npos);
 }

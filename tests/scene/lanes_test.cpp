@@ -24,7 +24,9 @@ TEST(Lanes, FloatPowIsWithinItsStatedErrorOfDoublePow) {
     for (int round = 0; round < 20000; ++round) {
       Lanes<float> x;
       for (int k = 0; k < kLanes; ++k) x[k] = float(base(rng));
-      if (round == 0) x[0] = float(lo) * 1.0001f, x[1] = 1.0f, x[2] = std::max(0.5f, float(0.5 * (lo + 1))), x[3] = std::nextafter(1.0f, 0.0f);
+      if (round == 0)
+        x[0] = float(lo) * 1.0001f, x[1] = 1.0f, x[2] = std::max(0.5f, float(0.5 * (lo + 1))),
+        x[3] = std::nextafter(1.0f, 0.0f);
       const Lanes<float> r = powLanes(x, n);
       for (int k = 0; k < kLanes; ++k) {
         const double exact = std::pow(double(x[k]), double(n));

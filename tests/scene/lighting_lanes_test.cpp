@@ -30,10 +30,12 @@ PreparedLights<T> lightsFor(std::mt19937& rng, LightSet set) {
   Scene s;
   s.ambient = {0.1, 0.2, 0.05};
   const int directional = set == LightSet::SingleDirectional ? 1 : 2;
-  for (int i = 0; i < directional; ++i) s.lights.push_back(DirectionalLight{glm::dvec3(unit<double>(rng)), {u(rng), u(rng), u(rng)}});
+  for (int i = 0; i < directional; ++i)
+    s.lights.push_back(DirectionalLight{glm::dvec3(unit<double>(rng)), {u(rng), u(rng), u(rng)}});
   if (set == LightSet::Mixed)
     for (int i = 0; i < 2; ++i)
-      s.lights.push_back(PointLight{{u(rng), u(rng), -u(rng)}, {u(rng), u(rng), u(rng)}, {1, 0.1 * u(rng), 0.01 * u(rng)}});
+      s.lights.push_back(
+          PointLight{{u(rng), u(rng), -u(rng)}, {u(rng), u(rng), u(rng)}, {1, 0.1 * u(rng), 0.01 * u(rng)}});
   return PreparedLights<T>::of(s);
 }
 
@@ -65,8 +67,10 @@ void expectLanesMatchScalar(const std::string& name) {
     for (int k = 0; k < kLanes; ++k) {
       const LightingTerms<T> scalar = Kernel::shade(lights, m, P[k], N[k], V[k]);
       for (int c = 0; c < 3; ++c) {
-        ASSERT_EQ(component(lanes.ambient, c)[k], scalar.ambient[c]) << name << " ambient, lane " << k << ", round " << round;
-        ASSERT_EQ(component(lanes.diffuse, c)[k], scalar.diffuse[c]) << name << " diffuse, lane " << k << ", round " << round;
+        ASSERT_EQ(component(lanes.ambient, c)[k], scalar.ambient[c])
+            << name << " ambient, lane " << k << ", round " << round;
+        ASSERT_EQ(component(lanes.diffuse, c)[k], scalar.diffuse[c])
+            << name << " diffuse, lane " << k << ", round " << round;
         const double a = component(lanes.specular, c)[k], b = scalar.specular[c];
         const double bound = relPow * std::abs(b) + absPow * 4 + 2 * double(std::numeric_limits<T>::min());
         ASSERT_LE(std::abs(a - b), bound) << name << " specular, lane " << k << ", round " << round << ": lanes " << a
@@ -80,7 +84,8 @@ void expectLanesMatchScalar(const std::string& name) {
 
 template <typename T, LightingModel M, bool Specular, bool Ambient>
 void everyLightSet(const std::string& type) {
-  const std::string name = type + " " + lightingModelName(M) + (Specular ? " specular" : "") + (Ambient ? " ambient" : "");
+  const std::string name =
+      type + " " + lightingModelName(M) + (Specular ? " specular" : "") + (Ambient ? " ambient" : "");
   expectLanesMatchScalar<LightingKernel<M, Specular, Ambient, LightSet::SingleDirectional>, T>(name + " single");
   expectLanesMatchScalar<LightingKernel<M, Specular, Ambient, LightSet::Directional>, T>(name + " directional");
   expectLanesMatchScalar<LightingKernel<M, Specular, Ambient, LightSet::Mixed>, T>(name + " mixed");

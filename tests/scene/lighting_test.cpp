@@ -91,13 +91,15 @@ TEST(Lighting, PointLightAtTheShadedPointAddsNothing) {
   EXPECT_EQ(f.toLight, glm::vec3(0));
   EXPECT_EQ(f.intensity, glm::vec3(0));
   const std::vector<Light> lights = {p};
-  const auto t = evaluateLighting<M::Phong>(testMaterial(), glm::dvec3(0), std::span(lights), p.position, {0, 0, 1}, {0, 0, 1});
+  const auto t =
+      evaluateLighting<M::Phong>(testMaterial(), glm::dvec3(0), std::span(lights), p.position, {0, 0, 1}, {0, 0, 1});
   EXPECT_EQ(t.total(), glm::dvec3(0));
 }
 
 TEST(Lighting, WholeEquationSumsAmbientAndEveryLight) {
   const Material m = testMaterial();
-  const std::vector<Light> lights = {DirectionalLight{{0, 0, -1}, {1, 1, 1}}, DirectionalLight{{0, 0, -1}, {0.5, 0.5, 0.5}}};
+  const std::vector<Light> lights = {DirectionalLight{{0, 0, -1}, {1, 1, 1}},
+                                     DirectionalLight{{0, 0, -1}, {0.5, 0.5, 0.5}}};
   const glm::dvec3 ambient(0.1, 0.2, 0.3);
   const auto t = evaluateLighting<M::Phong>(m, ambient, std::span(lights), glm::dvec3(0), {0, 0, 1}, {0, 0, 1});
   // Light along N and viewer along N: N.L = 1 and V.R = 1 for both lights.
@@ -116,7 +118,8 @@ TEST(Lighting, FloatAgreesWithDoubleAndHugeExponentsUnderflowCleanly) {
     LightingTerms<double> d;
     LightingTerms<float> f;
     addLight<M::Phong>(d, m, N, V, L);
-    addLight<M::Phong>(f, m.cast<float>(), glm::vec3(N), glm::vec3(V), LightSample<float>{glm::vec3(L.toLight), glm::vec3(1)});
+    addLight<M::Phong>(f, m.cast<float>(), glm::vec3(N), glm::vec3(V),
+                       LightSample<float>{glm::vec3(L.toLight), glm::vec3(1)});
     EXPECT_TRUE(std::isfinite(f.specular.x)) << "n = " << n;
     EXPECT_NEAR(f.specular.x, d.specular.x, 1e-6 + 1e-4 * d.specular.x) << "n = " << n;
     EXPECT_NEAR(f.diffuse.x, d.diffuse.x, 1e-6) << "n = " << n;

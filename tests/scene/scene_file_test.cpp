@@ -99,9 +99,13 @@ TEST(SceneFile, UnknownKey) {
 }
 
 TEST(SceneFile, WrongType) {
-  expectError([](json& j) { j["camera"]["width"] = "wide"; }, "camera.width: must be an integer (got string)", "\"width\"");
-  expectError([](json& j) { j["objects"][0]["material"]["kd"] = {1, 2}; },
-              "objects[0].material.kd: must be an array of 3 numbers (got 2 elements)", "\"kd\"");
+  expectError([](json& j) { j["camera"]["width"] = "wide"; }, "camera.width: must be an integer (got string)",
+              "\"width\"");
+  expectError(
+      [](json& j) {
+        j["objects"][0]["material"]["kd"] = {1, 2};
+      },
+      "objects[0].material.kd: must be an array of 3 numbers (got 2 elements)", "\"kd\"");
 }
 
 TEST(SceneFile, MissingRequiredField) {
@@ -121,8 +125,8 @@ TEST(SceneFile, NonFiniteNumber) {
 TEST(SceneFile, NegativeCoefficient) {
   expectError([](json& j) { j["objects"][0]["material"]["kd"][1] = -0.2; },
               "objects[0].material.kd[1]: must be >= 0 (got -0.2)", "-0.2");
-  expectError([](json& j) { j["lights"][0]["intensity"][0] = -1.5; },
-              "lights[0].intensity[0]: must be >= 0 (got -1.5)", "-1.5");
+  expectError([](json& j) { j["lights"][0]["intensity"][0] = -1.5; }, "lights[0].intensity[0]: must be >= 0 (got -1.5)",
+              "-1.5");
 }
 
 TEST(SceneFile, ShininessMustBePositive) {
@@ -133,8 +137,11 @@ TEST(SceneFile, ShininessMustBePositive) {
 }
 
 TEST(SceneFile, ZeroLengthDirection) {
-  expectError([](json& j) { j["lights"][0]["direction"] = {0, 0, 0}; },
-              "lights[0].direction: must not be [0, 0, 0]: a direction needs a non-zero component", "\"direction\"");
+  expectError(
+      [](json& j) {
+        j["lights"][0]["direction"] = {0, 0, 0};
+      },
+      "lights[0].direction: must not be [0, 0, 0]: a direction needs a non-zero component", "\"direction\"");
 }
 
 TEST(SceneFile, DirectionsOfAnyFiniteMagnitudeKeepTheirDirection) {
@@ -145,11 +152,13 @@ TEST(SceneFile, DirectionsOfAnyFiniteMagnitudeKeepTheirDirection) {
   j["camera"]["up"] = {0, 1e300, 0};
   j["lights"] = {{{"type", "directional"}, {"direction", {-1e154, -1e154, -1.5e154}}, {"intensity", {1, 1, 1}}},
                  {{"type", "directional"}, {"direction", {1e-320, 0, 0}}, {"intensity", {1, 1, 1}}}};
-  j["objects"].push_back({{"name", "floor"}, {"shape", {{"type", "plane"}, {"normal", {0, 0, 1e300}}, {"size", 2}}},
+  j["objects"].push_back({{"name", "floor"},
+                          {"shape", {{"type", "plane"}, {"normal", {0, 0, 1e300}}, {"size", 2}}},
                           {"material", {{"kd", {1, 1, 1}}}}});
-  j["objects"].push_back({{"name", "ring"},
-                          {"shape", {{"type", "torus"}, {"axis", {0, 1e300, 1e300}}, {"major_radius", 1}, {"minor_radius", 0.2}}},
-                          {"material", {{"kd", {1, 1, 1}}}}});
+  j["objects"].push_back(
+      {{"name", "ring"},
+       {"shape", {{"type", "torus"}, {"axis", {0, 1e300, 1e300}}, {"major_radius", 1}, {"minor_radius", 0.2}}},
+       {"material", {{"kd", {1, 1, 1}}}}});
   const Scene s = parseScene(j.dump(), "scenes/x.json", kDataPath);
   const auto expectUnit = [](const glm::dvec3& got, const glm::dvec3& twin, const char* what) {
     const glm::dvec3 want = twin / std::sqrt(glm::dot(twin, twin));
@@ -175,24 +184,35 @@ TEST(SceneFile, AWholeNumberWrittenWithADecimalPointIsAnInteger) {
 
 TEST(SceneFile, ImageSizeOutOfRange) {
   expectError([](json& j) { j["camera"]["width"] = 0; }, "camera.width: must be in 1..16384 (got 0)", "\"width\"");
-  expectError([](json& j) { j["camera"]["height"] = 20000; }, "camera.height: must be in 1..16384 (got 20000)", "\"height\"");
+  expectError([](json& j) { j["camera"]["height"] = 20000; }, "camera.height: must be in 1..16384 (got 20000)",
+              "\"height\"");
 }
 
 TEST(SceneFile, FieldOfViewOutOfRange) {
-  expectError([](json& j) { j["camera"]["fov_y_deg"] = 180; }, "camera.fov_y_deg: must be in (0, 180) (got 180)", "\"fov_y_deg\"");
-  expectError([](json& j) { j["camera"]["fov_y_deg"] = 0; }, "camera.fov_y_deg: must be in (0, 180) (got 0)", "\"fov_y_deg\"");
+  expectError([](json& j) { j["camera"]["fov_y_deg"] = 180; }, "camera.fov_y_deg: must be in (0, 180) (got 180)",
+              "\"fov_y_deg\"");
+  expectError([](json& j) { j["camera"]["fov_y_deg"] = 0; }, "camera.fov_y_deg: must be in (0, 180) (got 0)",
+              "\"fov_y_deg\"");
 }
 
 TEST(SceneFile, OtherOutOfRangeValues) {
   expectError([](json& j) { j["camera"]["far"] = 0.01; }, "camera.far: must be > near (0.1) (got 0.01)", "\"far\"");
   expectError([](json& j) { j["lighting_model"] = "gouraud"; },
               "lighting_model: must be one of phong, blinn-phong (got \"gouraud\")", "\"lighting_model\"");
-  expectError([](json& j) { j["objects"][0]["tessellation"] = {{"segments", 2}}; },
-              "objects[0].tessellation.segments: must be in 3..65536 (got 2)", "\"segments\"");
-  expectError([](json& j) { j["objects"][0]["transform"] = {{"scale", -1}}; },
-              "objects[0].transform.scale: must be > 0 (got -1)", "\"scale\"");
+  expectError(
+      [](json& j) {
+        j["objects"][0]["tessellation"] = {{"segments", 2}};
+      },
+      "objects[0].tessellation.segments: must be in 3..65536 (got 2)", "\"segments\"");
+  expectError(
+      [](json& j) {
+        j["objects"][0]["transform"] = {{"scale", -1}};
+      },
+      "objects[0].transform.scale: must be > 0 (got -1)", "\"scale\"");
   expectError([](json& j) { j["objects"].push_back(j["objects"][0]); },
-              "objects[1].name: duplicate object name \"ball\"", "\"name\": \"ball\",\n      \"shape\": {\n        \"radius\": 1,\n        \"type\": \"sphere\"\n      }\n    }\n  ]");
+              "objects[1].name: duplicate object name \"ball\"",
+              "\"name\": \"ball\",\n      \"shape\": {\n        \"radius\": 1,\n        \"type\": \"sphere\"\n      "
+              "}\n    }\n  ]");
 }
 
 TEST(SceneFile, MissingMeshFileNamesThePathAndWhereItLooked) {

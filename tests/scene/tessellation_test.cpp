@@ -38,12 +38,15 @@ void expectExactAndOutward(const Mesh& m, const Surface& s, double scale, const 
   int bad = 0;
   for (std::size_t v = 0; v < m.positions.size() && bad < 5; ++v) {
     const glm::dvec3 p(m.positions[v]), n(m.normals[v]);
-    if (s.distance(p) > 1e-6 * scale) ++bad, ADD_FAILURE() << what << ": vertex " << v << " is " << s.distance(p) << " off the surface";
+    if (s.distance(p) > 1e-6 * scale)
+      ++bad, ADD_FAILURE() << what << ": vertex " << v << " is " << s.distance(p) << " off the surface";
     if (glm::length(n - s.normal(p)) > 1e-6)
-      ++bad, ADD_FAILURE() << what << ": vertex " << v << " normal differs from the analytic one by " << glm::length(n - s.normal(p));
+      ++bad, ADD_FAILURE() << what << ": vertex " << v << " normal differs from the analytic one by "
+                           << glm::length(n - s.normal(p));
   }
   for (std::size_t t = 0; t < m.triangles.size() && bad < 5; ++t) {
-    const glm::dvec3 a(m.positions[m.triangles[t].x]), b(m.positions[m.triangles[t].y]), c(m.positions[m.triangles[t].z]);
+    const glm::dvec3 a(m.positions[m.triangles[t].x]), b(m.positions[m.triangles[t].y]),
+        c(m.positions[m.triangles[t].z]);
     // Outward: the face normal points the way of the analytic normals at its corners (at the
     // centroid of a very coarse torus triangle the nearest surface normal can point elsewhere).
     const glm::dvec3 faceNormal = glm::cross(b - a, c - a);
@@ -84,7 +87,8 @@ TEST(Tessellation, TorusIsClosedExactAndOutward) {
     const std::string what = "torus " + std::to_string(major) + "x" + std::to_string(minor);
     EXPECT_EQ(m.triangleCount(), std::size_t(2 * major * minor)) << what;
     const MeshTopology topo = analyzeTopology(m);
-    EXPECT_TRUE(topo.closed()) << what << ": " << topo.boundaryEdges << " boundary, " << topo.misorientedEdges << " misoriented";
+    EXPECT_TRUE(topo.closed()) << what << ": " << topo.boundaryEdges << " boundary, " << topo.misorientedEdges
+                               << " misoriented";
     expectExactAndOutward(m, torusSurface(t), t.majorRadius, what);
   }
 }
