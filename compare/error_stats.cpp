@@ -68,6 +68,9 @@ struct Histogram {
   std::uint32_t* bins(int mask, int channel) {
     return counts.data() + (std::size_t(mask) * kChannels + channel) * kBinStride;
   }
+  const std::uint32_t* bins(int mask, int channel) const {
+    return counts.data() + (std::size_t(mask) * kChannels + channel) * kBinStride;
+  }
 };
 
 // Eight values at a time (compare/vec8.hpp): the sums are kept per lane (in double) and added in
@@ -233,27 +236,25 @@ std::vector<std::pair<int, int>> parts(Mask mask, int channel) {
   return p;
 }
 
-}  // namespace
+// The planes compared: [0] the reference's, [1] the test's, by channel.
+using Planes = std::array<std::array<const float*, kChannels>, 2>;
 
-const char* statChannelName(int channel) { return channel == kPooled ? "rgb" : channelName(Channel(channel)); }
+// Pass 1: sums, maxima and over-threshold counts per block of rows; histograms per thread.
+struct FirstPass {
+  std::vector<BlockSums> blocks;
+  tbb::enumerable_thread_specific<Histogram> histograms;
+};
 
-MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresholds) {
+void firstPass(const ImagePair& pair, const Planes& plane, const std::vector<double>& thresholds, FirstPass& out) {
   const int w = pair.width(), h = pair.height();
-  const std::size_t nt = thresholds.size();
   const Mask* masks = pair.masks();
-  std::array<std::array<const float*, kChannels>, 2> plane;
-  for (int i = 0; i < 2; ++i)
-    for (int c = 0; c < kChannels; ++c) plane[i][c] = pair.plane(i == 1, Channel(c));
-
-  // Pass 1: sums, maxima and over-threshold counts per block of rows; histograms per thread.
-  std::vector<BlockSums> blocks(std::size_t((h + kBlockRows - 1) / kBlockRows));
-  for (BlockSums& block : blocks)
+  out.blocks.resize(std::size_t((h + kBlockRows - 1) / kBlockRows));
+  for (BlockSums& block : out.blocks)
     for (auto& mask : block)
-      for (Sums& s : mask) s.over.assign(nt, 0);
-  tbb::enumerable_thread_specific<Histogram> local;
-  tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t b) {
-    Histogram& acc = local.local();
-    BlockSums& block = blocks[b];
+      for (Sums& s : mask) s.over.assign(thresholds.size(), 0);
+  tbb::parallel_for(std::size_t(0), out.blocks.size(), [&](std::size_t b) {
+    Histogram& acc = out.histograms.local();
+    BlockSums& block = out.blocks[b];
     std::array<std::vector<float>, kChannels> delta;
     for (std::vector<float>& d : delta) d.resize(std::size_t(w));
     std::vector<float> pixelMax(static_cast<std::size_t>(w));
@@ -281,7 +282,11 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
       });
     }
   });
+}
 
+// The blocks' sums added in block order per sub-mask and channel, the pooled channel's from R, G
+// and B but for its per-pixel counts (its own).
+BlockSums addBlocks(const std::vector<BlockSums>& blocks, std::size_t nt) {
   BlockSums sums;
   for (auto& mask : sums)
     for (Sums& s : mask) s.over.assign(nt, 0);
@@ -289,14 +294,24 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
     for (int m = 0; m < kSubMasks; ++m)
       for (int c = 0; c < kStatChannels; ++c) {
         if (c == kPooled) {
-          // Pooled per-value sums are the channels' sums; only the per-pixel counts are its own.
           for (std::size_t k = 0; k < nt; ++k) sums[m][c].over[k] += block[m][c].over[k];
           sums[m][c].nonfinitePixels += block[m][c].nonfinitePixels;
         } else {
           sums[m][c].add(block[m][c]);
         }
       }
-  // The threads' histograms added into the first one.
+  for (int m = 0; m < kSubMasks; ++m) {
+    const Sums pixel = sums[m][kPooled];
+    sums[m][kPooled] = Sums{};
+    for (int c = 0; c < 3; ++c) sums[m][kPooled].add(sums[m][c]);
+    sums[m][kPooled].over = pixel.over;
+    sums[m][kPooled].nonfinitePixels = pixel.nonfinitePixels;
+  }
+  return sums;
+}
+
+// The threads' histograms added into the first one, over the bins each population's values fall in.
+const Histogram& addHistograms(tbb::enumerable_thread_specific<Histogram>& local, const BlockSums& sums) {
   if (local.empty()) local.local();
   Histogram& histogram = *local.begin();
   for (auto acc = std::next(local.begin()); acc != local.end(); ++acc)
@@ -307,114 +322,129 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
         std::uint32_t* to = histogram.bins(m, c);
         for (std::uint32_t bin = r.lo; bin <= r.hi; ++bin) to[bin] += from[bin];
       }
-  for (int m = 0; m < kSubMasks; ++m) {
-    const Sums pixel = sums[m][kPooled];
-    sums[m][kPooled] = Sums{};
-    for (int c = 0; c < 3; ++c) sums[m][kPooled].add(sums[m][c]);
-    sums[m][kPooled].over = pixel.over;
-    sums[m][kPooled].nonfinitePixels = pixel.nonfinitePixels;
+  return histogram;
+}
+
+// The sums of one stat population: its members', and for the pooled channel the per-pixel counts
+// of its sub-masks.
+Sums populationSums(const BlockSums& sums, Mask mask, int c, const std::vector<std::pair<int, int>>& members,
+                    std::size_t nt) {
+  Sums total;
+  total.over.assign(nt, 0);
+  for (const auto& [m, ch] : members) total.add(sums[m][ch]);
+  if (c == kPooled) {
+    total.over.assign(nt, 0);
+    total.nonfinitePixels = 0;
+    for (int m = 0; m < kSubMasks; ++m)
+      if (mask == Mask::All || m == int(mask)) {
+        for (std::size_t k = 0; k < nt; ++k) total.over[k] += sums[m][kPooled].over[k];
+        total.nonfinitePixels += sums[m][kPooled].nonfinitePixels;
+      }
   }
+  return total;
+}
 
-  // Percentiles: find each rank's bin, then select exactly within that bin (pass 2).
-  struct Target {
-    Mask mask;
-    int channel, percentile;
-    std::uint32_t bin;
-    std::uint64_t rank;  // within the bin, zeros first
-  };
+// A population's statistics from its sums; the percentiles come from pass 2.
+ErrorStats statisticsOf(const Sums& total, int c, int w, const std::vector<double>& thresholds) {
+  const std::size_t nt = thresholds.size();
+  ErrorStats e;
+  e.values = total.values;
+  e.nonfinite = total.nonfinite;
+  const double n = double(total.values);
+  e.mae = n > 0 ? total.abs / n : 0;
+  e.mse = n > 0 ? total.sq / n : 0;
+  e.rmse = std::sqrt(e.mse);
+  e.relmse = n > 0 ? total.rel / n : 0;
+  e.smape = n > 0 ? total.smape / n : 0;
+  e.peak = std::max(1.0, double(total.peak));
+  e.psnr = 20.0 * std::log10(e.peak / e.rmse);
+  if (total.max >= 0) {
+    e.max = total.max;
+    e.maxX = int(total.maxIndex % std::size_t(w)), e.maxY = int(total.maxIndex / std::size_t(w));
+    e.maxChannel = total.maxChannel, e.maxRef = total.maxRef, e.maxTest = total.maxTest;
+  }
+  if (total.nonfinite > 0) e.max = std::numeric_limits<double>::infinity();
+  const std::size_t pixels = c == kPooled ? total.values / 3 : total.values;
+  e.pixels = pixels;
+  e.nonfinitePixels = c == kPooled ? total.nonfinitePixels : total.nonfinite;
+  for (std::size_t k = 0; k < nt; ++k)
+    e.over.push_back({thresholds[k], total.over[k], pixels ? double(total.over[k]) / double(pixels) : 0.0});
+  return e;
+}
+
+// Percentiles: each rank's bin from the population's histogram; pass 2 then selects exactly
+// within that bin.
+struct Target {
+  Mask mask;
+  int channel, percentile;
+  std::uint32_t bin;
+  std::uint64_t rank;  // within the bin, zeros first
+};
+struct Wanted {
+  std::vector<std::uint16_t> slot;  // per bin: 1 + the slot its values are collected in; empty: none wanted
+  // Bit bin % 32 of word bin / 32 set for each wanted bin: pass 2 gathers eight values' words at
+  // once. (A 256-bit filter in one register, bit bin % 256, passed five values for every one
+  // wanted, each a mispredicted branch: slower, docs/performance.md.)
+  std::vector<std::int32_t> filter;
+};
+struct PercentilePlan {
   std::vector<Target> targets;
-  struct Wanted {
-    std::vector<std::uint16_t> slot;  // per bin: 1 + the slot its values are collected in; empty: none wanted
-    // Bit bin % 32 of word bin / 32 set for each wanted bin: pass 2 gathers eight values' words at
-    // once. (A 256-bit filter in one register, bit bin % 256, passed five values for every one
-    // wanted, each a mispredicted branch: slower, docs/performance.md.)
-    std::vector<std::int32_t> filter;
-  };
-  std::size_t slots = 0;
   std::array<std::array<Wanted, kChannels>, kSubMasks> wanted;
-  MaskedStats stats;
-  std::vector<std::uint64_t> combined(kBins);
-  for (Mask mask : kMasks)
-    for (int c = 0; c < kStatChannels; ++c) {
-      Sums total;
-      total.over.assign(nt, 0);
-      const auto members = parts(mask, c);
-      for (const auto& [m, ch] : members) total.add(sums[m][ch]);
-      if (c == kPooled) {
-        total.over.assign(nt, 0);
-        total.nonfinitePixels = 0;
-        for (int m = 0; m < kSubMasks; ++m)
-          if (mask == Mask::All || m == int(mask)) {
-            for (std::size_t k = 0; k < nt; ++k) total.over[k] += sums[m][kPooled].over[k];
-            total.nonfinitePixels += sums[m][kPooled].nonfinitePixels;
+  std::size_t slots = 0;
+};
+
+// Adds a population's percentile targets and the bins pass 2 must collect for them. `combined`
+// is scratch of kBins counts.
+void planPercentiles(Mask mask, int c, const Sums& total, const std::vector<std::pair<int, int>>& members,
+                     const BlockSums& sums, const Histogram& histogram, std::vector<std::uint64_t>& combined,
+                     PercentilePlan& out) {
+  const std::uint64_t finite = total.values - total.nonfinite;
+  if (finite == 0) return;
+  std::uint64_t below = 0;
+  std::size_t next = 0;
+  std::array<std::uint64_t, kPercentiles.size()> ranks;
+  for (std::size_t i = 0; i < ranks.size(); ++i)
+    ranks[i] = std::uint64_t(std::ceil(kPercentiles[i] / 100.0 * double(finite))) - 1;
+  // The population's histogram: its members' added one member at a time (contiguous loads;
+  // added bin by bin across the members, the compiler used gathers, slow on this machine).
+  BinRange range;
+  for (const auto& [m, ch] : members) range = range | BinRange::of(sums[m][ch]);
+  std::fill(combined.begin() + range.lo, combined.begin() + std::max(range.lo, range.hi + 1), 0);
+  for (const auto& [m, ch] : members) {
+    const std::uint32_t* counts = histogram.bins(m, ch);
+    for (std::uint32_t bin = range.lo; bin <= range.hi; ++bin) combined[bin] += counts[bin];
+  }
+  // Bin 0, then the population's range.
+  for (std::uint32_t bin = 0; bin <= range.hi && next < ranks.size();
+       bin = bin == 0 ? std::max(range.lo, 1u) : bin + 1) {
+    std::uint64_t count = bin >= range.lo ? combined[bin] : 0;
+    if (bin == 0) count += total.zeros;  // zeros are counted apart from the histogram
+    while (next < ranks.size() && ranks[next] < below + count) {
+      out.targets.push_back({mask, c, int(next), bin, ranks[next] - below});
+      // A rank among the zeros of bin 0 needs no values collected.
+      if (bin != 0 || ranks[next] - below >= total.zeros)
+        for (const auto& [m, ch] : members) {
+          Wanted& want = out.wanted[m][ch];
+          if (want.slot.empty()) want.slot.assign(kBins, 0), want.filter.assign(kBins / 32, 0);
+          if (want.slot[bin] == 0) {
+            want.slot[bin] = std::uint16_t(++out.slots);
+            want.filter[bin / 32] |= std::int32_t(1u << (bin % 32));
           }
-      }
-      ErrorStats& e = stats[int(mask)][c];
-      e.values = total.values;
-      e.nonfinite = total.nonfinite;
-      const double n = double(total.values);
-      e.mae = n > 0 ? total.abs / n : 0;
-      e.mse = n > 0 ? total.sq / n : 0;
-      e.rmse = std::sqrt(e.mse);
-      e.relmse = n > 0 ? total.rel / n : 0;
-      e.smape = n > 0 ? total.smape / n : 0;
-      e.peak = std::max(1.0, double(total.peak));
-      e.psnr = 20.0 * std::log10(e.peak / e.rmse);
-      if (total.max >= 0) {
-        e.max = total.max;
-        e.maxX = int(total.maxIndex % std::size_t(w)), e.maxY = int(total.maxIndex / std::size_t(w));
-        e.maxChannel = total.maxChannel, e.maxRef = total.maxRef, e.maxTest = total.maxTest;
-      }
-      if (total.nonfinite > 0) e.max = std::numeric_limits<double>::infinity();
-      const std::size_t pixels = c == kPooled ? total.values / 3 : total.values;
-      e.pixels = pixels;
-      e.nonfinitePixels = c == kPooled ? total.nonfinitePixels : total.nonfinite;
-      for (std::size_t k = 0; k < nt; ++k)
-        e.over.push_back({thresholds[k], total.over[k], pixels ? double(total.over[k]) / double(pixels) : 0.0});
-
-      const std::uint64_t finite = total.values - total.nonfinite;
-      if (finite == 0) continue;
-      std::uint64_t below = 0;
-      std::size_t next = 0;
-      std::array<std::uint64_t, kPercentiles.size()> ranks;
-      for (std::size_t i = 0; i < ranks.size(); ++i)
-        ranks[i] = std::uint64_t(std::ceil(kPercentiles[i] / 100.0 * double(finite))) - 1;
-      // The population's histogram: its members' added one member at a time (contiguous loads;
-      // added bin by bin across the members, the compiler used gathers, slow on this machine).
-      BinRange range;
-      for (const auto& [m, ch] : members) range = range | BinRange::of(sums[m][ch]);
-      std::fill(combined.begin() + range.lo, combined.begin() + std::max(range.lo, range.hi + 1), 0);
-      for (const auto& [m, ch] : members) {
-        const std::uint32_t* counts = histogram.bins(m, ch);
-        for (std::uint32_t bin = range.lo; bin <= range.hi; ++bin) combined[bin] += counts[bin];
-      }
-      // Bin 0, then the population's range.
-      for (std::uint32_t bin = 0; bin <= range.hi && next < ranks.size();
-           bin = bin == 0 ? std::max(range.lo, 1u) : bin + 1) {
-        std::uint64_t count = bin >= range.lo ? combined[bin] : 0;
-        if (bin == 0) count += total.zeros;  // zeros are counted apart from the histogram
-        while (next < ranks.size() && ranks[next] < below + count) {
-          targets.push_back({mask, c, int(next), bin, ranks[next] - below});
-          // A rank among the zeros of bin 0 needs no values collected.
-          if (bin != 0 || ranks[next] - below >= total.zeros)
-            for (const auto& [m, ch] : members) {
-              Wanted& want = wanted[m][ch];
-              if (want.slot.empty()) want.slot.assign(kBins, 0), want.filter.assign(kBins / 32, 0);
-              if (want.slot[bin] == 0) {
-                want.slot[bin] = std::uint16_t(++slots);
-                want.filter[bin / 32] |= std::int32_t(1u << (bin % 32));
-              }
-            }
-          ++next;
         }
-        below += count;
-      }
+      ++next;
     }
+    below += count;
+  }
+}
 
-  // Pass 2: collect the values of the wanted bins (bin 0's zeros are counted, not collected),
-  // skipping the blocks where pass 1 saw only zeros for a mask and channel.
-  using Collection = std::vector<std::vector<std::uint32_t>>;  // per slot: value bits
-  tbb::enumerable_thread_specific<Collection> collections([slots] { return Collection(slots); });
+using Collection = std::vector<std::vector<std::uint32_t>>;  // per slot: value bits
+
+// Pass 2: the values of the wanted bins collected (bin 0's zeros are counted, not collected),
+// skipping the blocks where pass 1 saw only zeros for a mask and channel.
+void secondPass(const ImagePair& pair, const Planes& plane, const std::vector<BlockSums>& blocks,
+                const PercentilePlan& plan, tbb::enumerable_thread_specific<Collection>& collections) {
+  const int w = pair.width(), h = pair.height();
+  const Mask* masks = pair.masks();
   tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t b) {
     Collection& col = collections.local();
     const int y0 = int(b) * kBlockRows, y1 = std::min(h, y0 + kBlockRows);
@@ -423,7 +453,7 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
       forEachMaskRun(masks + row, w, [&](int x0, int x1, Mask mask) {
         const int m = int(mask);
         for (int c = 0; c < kChannels; ++c) {
-          const Wanted& want = wanted[m][c];
+          const Wanted& want = plan.wanted[m][c];
           const Sums& seen = blocks[b][m][c];
           if (want.slot.empty() || seen.zeros + seen.nonfinite == seen.values) continue;
           const float* ref = plane[0][c] + row;
@@ -450,12 +480,17 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
       });
     }
   });
-  for (const Target& target : targets) {
+}
+
+// Each target's value: the rank-th smallest of its bin's values, the bin's zeros first.
+void selectPercentiles(const PercentilePlan& plan, const BlockSums& sums,
+                       const tbb::enumerable_thread_specific<Collection>& collections, MaskedStats& stats) {
+  for (const Target& target : plan.targets) {
     std::uint64_t zeros = 0;
     std::vector<std::uint32_t> values;
     for (const auto& [m, ch] : parts(target.mask, target.channel)) {
       if (target.bin == 0) zeros += sums[m][ch].zeros;
-      const Wanted& want = wanted[m][ch];
+      const Wanted& want = plan.wanted[m][ch];
       if (want.slot.empty() || want.slot[target.bin] == 0) continue;
       for (const Collection& col : collections) {
         const std::vector<std::uint32_t>& v = col[want.slot[target.bin] - 1u];
@@ -471,6 +506,33 @@ MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresho
     }
     stats[int(target.mask)][target.channel].percentiles[std::size_t(target.percentile)] = value;
   }
+}
+
+}  // namespace
+
+const char* statChannelName(int channel) { return channel == kPooled ? "rgb" : channelName(Channel(channel)); }
+
+MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresholds) {
+  Planes plane;
+  for (int i = 0; i < 2; ++i)
+    for (int c = 0; c < kChannels; ++c) plane[i][c] = pair.plane(i == 1, Channel(c));
+  FirstPass first;
+  firstPass(pair, plane, thresholds, first);
+  const BlockSums sums = addBlocks(first.blocks, thresholds.size());
+  const Histogram& histogram = addHistograms(first.histograms, sums);
+  MaskedStats stats;
+  PercentilePlan plan;
+  std::vector<std::uint64_t> combined(kBins);
+  for (Mask mask : kMasks)
+    for (int c = 0; c < kStatChannels; ++c) {
+      const auto members = parts(mask, c);
+      const Sums total = populationSums(sums, mask, c, members, thresholds.size());
+      stats[int(mask)][c] = statisticsOf(total, c, pair.width(), thresholds);
+      planPercentiles(mask, c, total, members, sums, histogram, combined, plan);
+    }
+  tbb::enumerable_thread_specific<Collection> collections([&plan] { return Collection(plan.slots); });
+  secondPass(pair, plane, first.blocks, plan, collections);
+  selectPercentiles(plan, sums, collections, stats);
   return stats;
 }
 

@@ -201,23 +201,22 @@ scene::Scene heightFieldScene(const fs::path& meshDir, const std::string& name, 
   return scene::parseScene(json, meshDir / (name + ".json"), scene::DataPath(std::vector<fs::path>{}));
 }
 
-}  // namespace
+// Appends `c`; returns it, for its bounds to be set.
+StressCase& add(std::vector<StressCase>& cases, StressCase c) { return cases.emplace_back(std::move(c)); }
 
-std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
-  std::vector<StressCase> cases;
-  const auto add = [&](StressCase c) -> StressCase& { return cases.emplace_back(std::move(c)); };
-
+// Grazing light and a view to the horizon.
+void grazingCases(std::vector<StressCase>& cases) {
   // Grazing light: N.L = s exactly on the floor (normal +y) for a light travelling along
   // (-sqrt(1 - s^2), -s, 0); tangent (s = 0) and behind it (s < 0).
   for (const double s : {1e-3, 1e-5, 1e-7, 0.0, -1e-7}) {
     const std::string which = s > 0 ? fmt::format("N.L = {:g}", s) : s == 0 ? "exactly tangent" : "behind by 1e-7";
-    add(make("grazing",
-             s > 0    ? fmt::format("grazing-light-{:g}", s)
-             : s == 0 ? "light-tangent"
-                      : "light-behind-1e-7",
-             "directional light " + which + " on a floor", floorScene({-std::sqrt(1 - s * s), -s, 0})));
+    add(cases, make("grazing",
+                    s > 0    ? fmt::format("grazing-light-{:g}", s)
+                    : s == 0 ? "light-tangent"
+                             : "light-behind-1e-7",
+                    "directional light " + which + " on a floor", floorScene({-std::sqrt(1 - s * s), -s, 0})));
   }
-  add(make("grazing", "light-behind", "directional light from below the floor", floorScene({0.3, 1, 0.2})));
+  add(cases, make("grazing", "light-behind", "directional light from below the floor", floorScene({0.3, 1, 0.2})));
   {
     // A floor to the horizon, 0.1 below the camera: N.V = 0.1 / distance. The camera is tilted up
     // so that the centres of row 60 run 1e-7 rad below the horizon, meeting the floor 1e6 away
@@ -234,16 +233,19 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
         object("floor", scene::Plane{{0, 0, 0}, {0, 1, 0}, {1e7, 1e7}}, material({0.7, 0.7, 0.7}, 0.3, 20));
     floor.tessellation = scene::PlaneTessellation{16};
     s.objects = {floor};
-    add(make("grazing", "view-to-horizon", "a floor from under the camera to the far plane: N.V from 1 down to 1e-7",
-             s));
+    add(cases, make("grazing", "view-to-horizon",
+                    "a floor from under the camera to the far plane: N.V from 1 down to 1e-7", s));
   }
+}
 
+void shininessCases(std::vector<StressCase>& cases) {
   // Shininess: pow underflow, and a highlight narrower than a pixel. The exponent multiplies the
   // float rounding of the specular base (~2^-24 relative): n * 2^-22 is the slack it needs.
   for (const double n : {1.0, 10.0, 100.0, 1e3, 1e4, 1e5}) {
     scene::Scene s = sphereScene();
     s.objects[0].material.shininess = n;
-    StressCase& c = add(make("shininess", fmt::format("shininess-{:g}", n), fmt::format("Phong, n = {:g}", n), s));
+    StressCase& c =
+        add(cases, make("shininess", fmt::format("shininess-{:g}", n), fmt::format("Phong, n = {:g}", n), s));
     c.bounds.realtime = std::max(2e-4, 0.6 * n * 0x1p-22);
     c.bounds.floatEvaluation = std::max(1e-5, 0.6 * n * 0x1p-22);
   }
@@ -251,12 +253,14 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
     scene::Scene s = sphereScene();
     s.lightingModel = scene::LightingModel::BlinnPhong;
     s.objects[0].material.shininess = n;
-    StressCase& c =
-        add(make("shininess", fmt::format("blinn-shininess-{:g}", n), fmt::format("Blinn-Phong, n = {:g}", n), s));
+    StressCase& c = add(
+        cases, make("shininess", fmt::format("blinn-shininess-{:g}", n), fmt::format("Blinn-Phong, n = {:g}", n), s));
     c.bounds.realtime = std::max(2e-4, 0.6 * n * 0x1p-22);
     c.bounds.floatEvaluation = std::max(1e-5, 0.6 * n * 0x1p-22);
   }
+}
 
+void halfVectorCases(std::vector<StressCase>& cases) {
   // L = -V: a floor seen from its back, lit from behind along the viewing axis; at the centre pixel
   // of the odd-sized image (and the floor's centre vertex) L + V = 0 exactly.
   for (const double tilt : {0.0, 1e-7}) {
@@ -269,44 +273,51 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
     back.tessellation = scene::PlaneTessellation{8};
     back.visibility.cull = scene::CullMode::None;  // seen from its back, which the default culls
     s.objects = {back};
-    add(make("half-vector", tilt == 0 ? "l-equals-minus-v" : "l-nearly-minus-v",
-             tilt == 0 ? "Blinn-Phong (n = 1) with L = -V exactly at the centre pixel: H undefined"
-                       : "Blinn-Phong (n = 1) with L = -V but for 1e-7 rad: |L + V| = 1e-7",
-             s));
+    add(cases, make("half-vector", tilt == 0 ? "l-equals-minus-v" : "l-nearly-minus-v",
+                    tilt == 0 ? "Blinn-Phong (n = 1) with L = -V exactly at the centre pixel: H undefined"
+                              : "Blinn-Phong (n = 1) with L = -V but for 1e-7 rad: |L + V| = 1e-7",
+                    s));
   }
+}
 
+void farFromOriginCases(std::vector<StressCase>& cases) {
   // Far from the origin and scaled: the same image as at the origin.
-  add(make("far-from-origin", "origin", "the sphere scene at the origin (what the moved and scaled cases must match)",
-           sphereScene()));
+  add(cases, make("far-from-origin", "origin",
+                  "the sphere scene at the origin (what the moved and scaled cases must match)", sphereScene()));
   for (const double d : {1e4, 1e6, 1e7}) {
-    StressCase& c = add(make("far-from-origin", fmt::format("translated-{:g}", d),
-                             fmt::format("the whole scene moved {:g} from the origin", d),
-                             moved(sphereScene(), d * glm::dvec3(0.7316829, -0.4182736, 0.5381904))));
+    StressCase& c = add(cases, make("far-from-origin", fmt::format("translated-{:g}", d),
+                                    fmt::format("the whole scene moved {:g} from the origin", d),
+                                    moved(sphereScene(), d * glm::dvec3(0.7316829, -0.4182736, 0.5381904))));
     c.invariantTo = "origin";
     c.bounds.invariance = 1e-6;  // render space is the same scene to double precision
   }
   for (const double k : {1e-4, 1e4}) {
-    StressCase& c = add(make("far-from-origin", fmt::format("scaled-{:g}", k),
-                             fmt::format("the whole scene scaled by {:g}", k), moved(sphereScene(), glm::dvec3(0), k)));
+    StressCase& c =
+        add(cases, make("far-from-origin", fmt::format("scaled-{:g}", k),
+                        fmt::format("the whole scene scaled by {:g}", k), moved(sphereScene(), glm::dvec3(0), k)));
     c.invariantTo = "origin";
     // Scaled float vertices round differently from the unscaled ones: the two frames are float
     // renderings of slightly different inputs, held to the realtime budget.
     c.bounds.invariance = 2e-4;
   }
+}
 
+void directionCases(std::vector<StressCase>& cases) {
   // Directions whose squared length overflows or underflows double (|v|^2 of 1e154 is inf, of
   // 1e-300 is 0): the scene loader normalizes them by their largest component, so each renders
   // as the unit-length scene, to the last bit of the direction (docs/stress.md).
-  add(make("directions", "unit-directions", "light direction, panel normal, torus axis and camera up of unit magnitude",
-           directionsScene(1)));
+  add(cases, make("directions", "unit-directions",
+                  "light direction, panel normal, torus axis and camera up of unit magnitude", directionsScene(1)));
   for (const double k : {1e154, 1e300, 1e-300}) {
     StressCase& c =
-        add(make("directions", fmt::format("directions-x{:g}", k),
-                 fmt::format("every direction of the scene file multiplied by {:g}", k), directionsScene(k)));
+        add(cases, make("directions", fmt::format("directions-x{:g}", k),
+                        fmt::format("every direction of the scene file multiplied by {:g}", k), directionsScene(k)));
     c.invariantTo = "unit-directions";
     c.bounds.invariance = 1e-6;  // the directions agree to an ulp or two
   }
+}
 
+void pointLightCases(std::vector<StressCase>& cases) {
   // A point light on the floor, and 1e-9 above it, at the point the centre pixel of the odd-sized
   // image sees (the floor is shifted so that no vertex lies there). Both are below float's
   // position resolution at that distance (|P| 2^-24 ~ 1.3e-7), and on the surface N.L has no
@@ -318,50 +329,58 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
     s.camera.width = 161, s.camera.height = 121;
     std::get<scene::Plane>(s.objects[0].shape).center = {0.0173, 0, -0.0291};
     s.lights = {scene::PointLight{{0, h, 0}, {1, 1, 1}}};
-    StressCase& c = add(make("point-light", h == 0 ? "point-light-on-surface" : "point-light-1e-9-above",
-                             h == 0 ? "a point light exactly on the floor, where the centre pixel's ray meets it"
-                                    : "a point light 1e-9 above the floor, over the centre pixel's hit",
-                             s));
+    StressCase& c = add(cases, make("point-light", h == 0 ? "point-light-on-surface" : "point-light-1e-9-above",
+                                    h == 0 ? "a point light exactly on the floor, where the centre pixel's ray meets it"
+                                           : "a point light 1e-9 above the floor, over the centre pixel's hit",
+                                    s));
     c.bounds.outliers = 1;
     c.bounds.outlierMax = 1;
     c.bounds.specularGate = true;
   }
-  {
-    scene::Scene s = sphereScene();
-    s.ambient = {100, 100, 100};
-    for (scene::Light& l : s.lights) std::visit([](auto& light) { light.intensity = glm::dvec3(1e4); }, l);
-    add(make("hdr", "intensity-1e4", "both lights at intensity 1e4, ambient 100 (HDR)", s));
-  }
+}
 
-  // Mesh files.
+// HDR: intensities far above 1.
+void hdrCases(std::vector<StressCase>& cases) {
+  scene::Scene s = sphereScene();
+  s.ambient = {100, 100, 100};
+  for (scene::Light& l : s.lights) std::visit([](auto& light) { light.intensity = glm::dvec3(1e4); }, l);
+  add(cases, make("hdr", "intensity-1e4", "both lights at intensity 1e4, ambient 100 (HDR)", s));
+}
+
+// Mesh files written into `meshDir` and imported like a user's.
+void meshCases(std::vector<StressCase>& cases, const fs::path& meshDir, bool large) {
   fs::create_directories(meshDir);
-  add(make("mesh", "mesh-clean",
-           "a height field OBJ with unit normals (what the other mesh cases are measured against)",
-           heightFieldScene(meshDir, "mesh-clean", MeshVariant::Clean)));
-  add(make("mesh", "mesh-degenerate-and-sliver",
-           "the height field with a 1e-6-high sliver and two zero-area triangles per cell",
-           heightFieldScene(meshDir, "mesh-degenerate-and-sliver", MeshVariant::Degenerate)));
-  StressCase& duplicates = add(
-      make("mesh", "mesh-duplicate-vertices", "every vertex written twice, the faces alternating between the copies",
-           heightFieldScene(meshDir, "mesh-duplicate-vertices", MeshVariant::DuplicateVertices)));
+  add(cases, make("mesh", "mesh-clean",
+                  "a height field OBJ with unit normals (what the other mesh cases are measured against)",
+                  heightFieldScene(meshDir, "mesh-clean", MeshVariant::Clean)));
+  add(cases, make("mesh", "mesh-degenerate-and-sliver",
+                  "the height field with a 1e-6-high sliver and two zero-area triangles per cell",
+                  heightFieldScene(meshDir, "mesh-degenerate-and-sliver", MeshVariant::Degenerate)));
+  StressCase& duplicates =
+      add(cases, make("mesh", "mesh-duplicate-vertices",
+                      "every vertex written twice, the faces alternating between the copies",
+                      heightFieldScene(meshDir, "mesh-duplicate-vertices", MeshVariant::DuplicateVertices)));
   duplicates.invariantTo = "mesh-clean";
-  add(make("mesh", "mesh-zero-normals", "every 7th vertex normal (0, 0, 0): valo generates the mesh's normals instead",
+  add(cases,
+      make("mesh", "mesh-zero-normals", "every 7th vertex normal (0, 0, 0): valo generates the mesh's normals instead",
            heightFieldScene(meshDir, "mesh-zero-normals", MeshVariant::ZeroNormals)));
   StressCase& nonUnit =
-      add(make("mesh", "mesh-non-unit-normals", "vertex normals of length 1e3, 1e-3, 1e-18, 1e30 and 1e-30",
-               heightFieldScene(meshDir, "mesh-non-unit-normals", MeshVariant::NonUnitNormals)));
+      add(cases, make("mesh", "mesh-non-unit-normals", "vertex normals of length 1e3, 1e-3, 1e-18, 1e30 and 1e-30",
+                      heightFieldScene(meshDir, "mesh-non-unit-normals", MeshVariant::NonUnitNormals)));
   nonUnit.invariantTo = "mesh-clean";
   if (large) {
     // A 3163 x 1581 UV sphere: 10.0M triangles. The memory bound is 300 B per triangle: the mesh
     // (24 B), the reference's copy, welding, adjacency and Embree's BVH, the rasterizer's
     // clip-space vertices and set-up triangles, and the GL buffers.
     StressCase& c =
-        add(make("mesh", "mesh-10m-triangles", "the sphere tessellated into 10.0M triangles", sphereScene()));
+        add(cases, make("mesh", "mesh-10m-triangles", "the sphere tessellated into 10.0M triangles", sphereScene()));
     c.segments = 3163;
     c.techniques = {Shading::Phong};
     c.bounds.peakMiB = 300.0 * 9995080 / (1 << 20);
   }
+}
 
+void depthCases(std::vector<StressCase>& cases) {
   // Depth: near/far = 1e6 with two surfaces crossing, and triangles crossing the near plane.
   {
     scene::Scene s = sphereScene();
@@ -370,16 +389,20 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
                                 material({0.2, 0.3, 0.7}, 0.2, 10));
     slab.tessellation = scene::PlaneTessellation{6};
     s.objects.push_back(slab);
-    add(make("depth", "near-far-1e6", "near 1e-4, far 100: a tilted plane through the sphere, 32-bit float depth", s));
+    add(cases,
+        make("depth", "near-far-1e6", "near 1e-4, far 100: a tilted plane through the sphere, 32-bit float depth", s));
   }
   {
     scene::Scene s = floorScene({-0.4, -1, -0.6});
     s.camera = camera({0, 0.5, 1}, {0, 0.2, -1});
     std::get<scene::Plane>(s.objects[0].shape).size = {20, 20};
     s.objects[0].tessellation = scene::PlaneTessellation{4};
-    add(make("depth", "crossing-near-plane", "a 20 x 20 floor of 5 x 5 cells running under and behind the camera", s));
+    add(cases,
+        make("depth", "crossing-near-plane", "a 20 x 20 floor of 5 x 5 cells running under and behind the camera", s));
   }
+}
 
+void visibilityCases(std::vector<StressCase>& cases) {
   // Visibility (docs/conventions.md, "Visibility"): meshes and analytic shapes in front of and
   // through each other, and views of the inside of closed objects, under each cull mode. Beyond
   // the usual checks, the exact reference must see what its 512-segment ray-cast sees, and each
@@ -387,7 +410,7 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
   const auto visibility = [&](const std::string& name, const std::string& description, scene::Scene s,
                               scene::CullMode cull, bool twoSided) {
     for (scene::Object& o : s.objects) o.visibility = {cull, twoSided};
-    add(make("visibility", name, description, std::move(s))).visibilitySegments = 512;
+    add(cases, make("visibility", name, description, std::move(s))).visibilitySegments = 512;
   };
   const auto meshOf = [](std::string name, scene::Mesh mesh, const scene::Material& m, const glm::dvec3& at) {
     scene::MeshShape shape;
@@ -455,6 +478,22 @@ std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
     visibility("inconsistent-winding-none", "an open grid wound both ways before a wall; nothing culled, two-sided", s,
                scene::CullMode::None, true);
   }
+}
+
+}  // namespace
+
+std::vector<StressCase> stressCatalogue(const fs::path& meshDir, bool large) {
+  std::vector<StressCase> cases;
+  grazingCases(cases);
+  shininessCases(cases);
+  halfVectorCases(cases);
+  farFromOriginCases(cases);
+  directionCases(cases);
+  pointLightCases(cases);
+  hdrCases(cases);
+  meshCases(cases, meshDir, large);
+  depthCases(cases);
+  visibilityCases(cases);
   return cases;
 }
 

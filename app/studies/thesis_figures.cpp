@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include <fmt/format.h>
@@ -175,6 +176,115 @@ double peakSpecular(const scene::Image& image) {
   return *std::max_element(specular.begin(), specular.end());
 }
 
+// Writes figure `number` (the image and its strip against `reference`) and returns its interior
+// RMSE.
+using FigureWriter = std::function<double(int number, const std::string& name, const std::string& title,
+                                          const scene::Image& reference, const scene::Image& image)>;
+
+// Claim 3 (fig. 10): over a turn of one segment (18° for the sphere's 20), Gouraud's highlight
+// changes shape and Phong's does not. The exact image does not change (a sphere); the highlight
+// area of each technique and its image's RMSE against its own image at 0° are measured.
+nlohmann::json highlightUnderRotation(const scene::Scene& shiny, const scene::Image& shinyExact,
+                                      const FigureWriter& figure) {
+  const int segments = 20;
+  const double period = 360.0 / segments;
+  const scene::Image exactAov = exact(shiny, true);
+  const double threshold = 0.5 * peakSpecular(exactAov);
+  const double exactArea = double(highlightArea(exactAov, threshold));
+  nlohmann::json rows = nlohmann::json::array();
+  std::map<std::string, std::vector<double>> areas, drift;
+  std::map<std::string, scene::Image> first;
+  for (int k = 0; k <= 5; ++k) {
+    const double degrees = period * k / 6;
+    const scene::Scene s = rotated(shiny, degrees);
+    nlohmann::json row = {{"rotation_deg", degrees}};
+    for (const auto& [name, shading] : {std::pair{"gouraud", Shading::Gouraud}, std::pair{"phong", Shading::Phong}}) {
+      const scene::Image image = raster(s, shading, true);
+      areas[name].push_back(double(highlightArea(image, threshold)));
+      if (k == 0) first[name] = image;
+      drift[name].push_back(interiorRmse(first[name], image));
+      row[name] = {{"highlight_area_px", areas[name].back()},
+                   {"rmse_against_0deg", drift[name].back()},
+                   {"rmse_against_exact", interiorRmse(shinyExact, image)}};
+      if (name == std::string("gouraud") && (k == 0 || k == 2 || k == 4))
+        figure(10, fmt::format("gouraud-rot{:02}", int(std::lround(degrees))),
+               fmt::format("Gouraud shading with specular, turned {:.0f} degrees", degrees), exact(s), image);
+    }
+    rows.push_back(row);
+  }
+  const auto spread = [&](const std::vector<double>& v) {
+    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+    return (*hi - *lo) / exactArea;
+  };
+  const double gouraudSpread = spread(areas["gouraud"]), phongSpread = spread(areas["phong"]);
+  const double gouraudDrift = *std::max_element(drift["gouraud"].begin(), drift["gouraud"].end());
+  const double phongDrift = *std::max_element(drift["phong"].begin(), drift["phong"].end());
+  return {{"claim", "Gouraud's highlight changes shape as the sphere rotates, Phong's does not"},
+          {"criterion",
+           "over one segment's turn, the spread (max − min) of Gouraud's highlight area is at "
+           "least 3x Phong's, and Gouraud's image drifts at least 3x as much (RMSE against 0°)"},
+          {"holds", gouraudSpread >= 3 * phongSpread && gouraudDrift >= 3 * phongDrift},
+          {"numbers",
+           {{"exact_highlight_area_px", exactArea},
+            {"highlight_threshold", threshold},
+            {"gouraud_area_spread_over_exact_area", gouraudSpread},
+            {"phong_area_spread_over_exact_area", phongSpread},
+            {"gouraud_max_rmse_against_0deg", gouraudDrift},
+            {"phong_max_rmse_against_0deg", phongDrift},
+            {"rotations", rows}}}};
+}
+
+// Claim 4: the Blinn-Phong exponent whose highlight best matches Phong's, fitted on the exact
+// sphere (golden-section search on log n over the specular term's RMSE).
+nlohmann::json blinnExponentFit(const scene::Scene& shiny) {
+  nlohmann::json fits = nlohmann::json::array();
+  bool holds = true;
+  for (double phongExponent : {10.0, 30.0, 100.0}) {
+    scene::Scene s = shiny;
+    s.objects[0].material.shininess = phongExponent;
+    s.lightingModel = scene::LightingModel::Phong;
+    const scene::Image target = exact(s, true);
+    const int spec[3] = {target.channel("specular.R"), target.channel("specular.G"), target.channel("specular.B")};
+    const auto cost = [&](double logN) {
+      scene::Scene blinn = s;
+      blinn.lightingModel = scene::LightingModel::BlinnPhong;
+      blinn.objects[0].material.shininess = std::exp(logN);
+      const scene::Image image = exact(blinn, true);
+      double sum = 0;
+      std::size_t n = 0;
+      for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x) {
+          if (!covered(image, x, y)) continue;
+          for (int c : spec) sum += std::pow(double(image.at(x, y, c)) - double(target.at(x, y, c)), 2), ++n;
+        }
+      return std::sqrt(sum / double(n));
+    };
+    double lo = std::log(phongExponent / 2), hi = std::log(phongExponent * 16);
+    const double g = (std::sqrt(5.0) - 1) / 2;
+    double a = hi - g * (hi - lo), b = lo + g * (hi - lo), fa = cost(a), fb = cost(b);
+    for (int i = 0; i < 40 && hi - lo > 1e-4; ++i) {
+      if (fa < fb)
+        hi = b, b = a, fb = fa, a = hi - g * (hi - lo), fa = cost(a);
+      else
+        lo = a, a = b, fa = fb, b = lo + g * (hi - lo), fb = cost(b);
+    }
+    const double fitted = std::exp(0.5 * (lo + hi));
+    const double sameExponentRmse = cost(std::log(phongExponent)), fittedRmse = cost(std::log(fitted));
+    holds = holds && fitted >= 2 * phongExponent && fittedRmse < sameExponentRmse;
+    fits.push_back({{"phong_exponent", phongExponent},
+                    {"fitted_blinn_exponent", fitted},
+                    {"ratio", fitted / phongExponent},
+                    {"specular_rmse_at_fitted", fittedRmse},
+                    {"specular_rmse_with_phong_exponent", sameExponentRmse}});
+  }
+  return {{"claim", "Blinn-Phong needs a different exponent than Phong for the same highlight"},
+          {"criterion",
+           "the best-matching Blinn-Phong exponent is at least twice Phong's and matches better than "
+           "Phong's own exponent (the known relation: n_blinn ≈ 4 n_phong)"},
+          {"holds", holds},
+          {"numbers", {{"known_ratio", 4}, {"fits", fits}}}};
+}
+
 }  // namespace
 
 nlohmann::json thesisFigures(const fs::path& dataDir, const scene::DataPath& dataPath, const fs::path& out) {
@@ -184,8 +294,8 @@ nlohmann::json thesisFigures(const fs::path& dataDir, const scene::DataPath& dat
   nlohmann::json figures = nlohmann::json::array(), claims = nlohmann::json::array();
 
   // Each figure: the technique's image, and exact | technique | |error| as a strip.
-  const auto figure = [&](int number, const std::string& name, const std::string& title, const scene::Image& reference,
-                          const scene::Image& image) {
+  const FigureWriter figure = [&](int number, const std::string& name, const std::string& title,
+                                  const scene::Image& reference, const scene::Image& image) {
     const std::string stem = fmt::format("fig{:02}-{}", number, name);
     scene::writePng(image, out / (stem + ".png"));
     const compare::ComparedImage a{reference, compare::Encoding::Linear, "exact"},
@@ -223,108 +333,8 @@ nlohmann::json thesisFigures(const fs::path& dataDir, const scene::DataPath& dat
   claims.push_back(meshVisibility(matte, matteExact, matteImages));
   claims.push_back(gouraudForMatte(matteGouraud, mattePhong, shinyGouraud, shinyPhong));
 
-  // Claim 3 (fig. 10): over a turn of one segment (18° for the sphere's 20), Gouraud's highlight
-  // changes shape and Phong's does not. The exact image does not change (a sphere); the highlight
-  // area of each technique and its image's RMSE against its own image at 0° are measured.
-  {
-    const int segments = 20;
-    const double period = 360.0 / segments;
-    const scene::Image exactAov = exact(shiny, true);
-    const double threshold = 0.5 * peakSpecular(exactAov);
-    const double exactArea = double(highlightArea(exactAov, threshold));
-    nlohmann::json rows = nlohmann::json::array();
-    std::map<std::string, std::vector<double>> areas, drift;
-    std::map<std::string, scene::Image> first;
-    for (int k = 0; k <= 5; ++k) {
-      const double degrees = period * k / 6;
-      const scene::Scene s = rotated(shiny, degrees);
-      nlohmann::json row = {{"rotation_deg", degrees}};
-      for (const auto& [name, shading] : {std::pair{"gouraud", Shading::Gouraud}, std::pair{"phong", Shading::Phong}}) {
-        const scene::Image image = raster(s, shading, true);
-        areas[name].push_back(double(highlightArea(image, threshold)));
-        if (k == 0) first[name] = image;
-        drift[name].push_back(interiorRmse(first[name], image));
-        row[name] = {{"highlight_area_px", areas[name].back()},
-                     {"rmse_against_0deg", drift[name].back()},
-                     {"rmse_against_exact", interiorRmse(shinyExact, image)}};
-        if (name == std::string("gouraud") && (k == 0 || k == 2 || k == 4))
-          figure(10, fmt::format("gouraud-rot{:02}", int(std::lround(degrees))),
-                 fmt::format("Gouraud shading with specular, turned {:.0f} degrees", degrees), exact(s), image);
-      }
-      rows.push_back(row);
-    }
-    const auto spread = [&](const std::vector<double>& v) {
-      const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-      return (*hi - *lo) / exactArea;
-    };
-    const double gouraudSpread = spread(areas["gouraud"]), phongSpread = spread(areas["phong"]);
-    const double gouraudDrift = *std::max_element(drift["gouraud"].begin(), drift["gouraud"].end());
-    const double phongDrift = *std::max_element(drift["phong"].begin(), drift["phong"].end());
-    claims.push_back({{"claim", "Gouraud's highlight changes shape as the sphere rotates, Phong's does not"},
-                      {"criterion",
-                       "over one segment's turn, the spread (max − min) of Gouraud's highlight area is at "
-                       "least 3x Phong's, and Gouraud's image drifts at least 3x as much (RMSE against 0°)"},
-                      {"holds", gouraudSpread >= 3 * phongSpread && gouraudDrift >= 3 * phongDrift},
-                      {"numbers",
-                       {{"exact_highlight_area_px", exactArea},
-                        {"highlight_threshold", threshold},
-                        {"gouraud_area_spread_over_exact_area", gouraudSpread},
-                        {"phong_area_spread_over_exact_area", phongSpread},
-                        {"gouraud_max_rmse_against_0deg", gouraudDrift},
-                        {"phong_max_rmse_against_0deg", phongDrift},
-                        {"rotations", rows}}}});
-  }
-
-  // Claim 4: the Blinn-Phong exponent whose highlight best matches Phong's, fitted on the exact
-  // sphere (golden-section search on log n over the specular term's RMSE).
-  {
-    nlohmann::json fits = nlohmann::json::array();
-    bool holds = true;
-    for (double phongExponent : {10.0, 30.0, 100.0}) {
-      scene::Scene s = shiny;
-      s.objects[0].material.shininess = phongExponent;
-      s.lightingModel = scene::LightingModel::Phong;
-      const scene::Image target = exact(s, true);
-      const int spec[3] = {target.channel("specular.R"), target.channel("specular.G"), target.channel("specular.B")};
-      const auto cost = [&](double logN) {
-        scene::Scene blinn = s;
-        blinn.lightingModel = scene::LightingModel::BlinnPhong;
-        blinn.objects[0].material.shininess = std::exp(logN);
-        const scene::Image image = exact(blinn, true);
-        double sum = 0;
-        std::size_t n = 0;
-        for (int y = 0; y < image.height(); ++y)
-          for (int x = 0; x < image.width(); ++x) {
-            if (!covered(image, x, y)) continue;
-            for (int c : spec) sum += std::pow(double(image.at(x, y, c)) - double(target.at(x, y, c)), 2), ++n;
-          }
-        return std::sqrt(sum / double(n));
-      };
-      double lo = std::log(phongExponent / 2), hi = std::log(phongExponent * 16);
-      const double g = (std::sqrt(5.0) - 1) / 2;
-      double a = hi - g * (hi - lo), b = lo + g * (hi - lo), fa = cost(a), fb = cost(b);
-      for (int i = 0; i < 40 && hi - lo > 1e-4; ++i) {
-        if (fa < fb)
-          hi = b, b = a, fb = fa, a = hi - g * (hi - lo), fa = cost(a);
-        else
-          lo = a, a = b, fa = fb, b = lo + g * (hi - lo), fb = cost(b);
-      }
-      const double fitted = std::exp(0.5 * (lo + hi));
-      const double sameExponentRmse = cost(std::log(phongExponent)), fittedRmse = cost(std::log(fitted));
-      holds = holds && fitted >= 2 * phongExponent && fittedRmse < sameExponentRmse;
-      fits.push_back({{"phong_exponent", phongExponent},
-                      {"fitted_blinn_exponent", fitted},
-                      {"ratio", fitted / phongExponent},
-                      {"specular_rmse_at_fitted", fittedRmse},
-                      {"specular_rmse_with_phong_exponent", sameExponentRmse}});
-    }
-    claims.push_back({{"claim", "Blinn-Phong needs a different exponent than Phong for the same highlight"},
-                      {"criterion",
-                       "the best-matching Blinn-Phong exponent is at least twice Phong's and matches better than "
-                       "Phong's own exponent (the known relation: n_blinn ≈ 4 n_phong)"},
-                      {"holds", holds},
-                      {"numbers", {{"known_ratio", 4}, {"fits", fits}}}});
-  }
+  claims.push_back(highlightUnderRotation(shiny, shinyExact, figure));
+  claims.push_back(blinnExponentFit(shiny));
 
   const nlohmann::json result = {{"schema", "valo.figures/1"}, {"figures", figures}, {"claims", claims}};
   scene::writeTextAtomically(out / "figures.json", result.dump(2) + "\n");

@@ -1,9 +1,15 @@
 // valo figures: every figure written, every claim of the thesis measured and holding, and the
 // fitted Blinn-Phong exponent near the known n_blinn ≈ 4 n_phong (an expectation from theory,
-// not from valo).
+// not from valo). The numbers behind the Gouraud-for-matte claim are measured again here, apart
+// from valo's compare: the same frames from `valo reference` and `valo raster`, read with
+// OpenImageIO, their interior RMSE summed in long double by this test.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
+
+#include <OpenImageIO/imagebuf.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -13,6 +19,51 @@
 namespace {
 
 namespace fs = std::filesystem;
+
+// Interior RMSE (covered in both: A > 0), R, G and B pooled, of two EXR files.
+// (OIIO::ImageBuf::getchannel returns float.)
+double interiorRmse(const fs::path& reference, const fs::path& test) {
+  OIIO::ImageBuf a(reference.string()), b(test.string());
+  EXPECT_TRUE(a.read(0, 0, true, OIIO::TypeDesc::FLOAT) && b.read(0, 0, true, OIIO::TypeDesc::FLOAT)) << reference;
+  const int w = a.spec().width, h = a.spec().height, alpha = a.spec().alpha_channel;
+  EXPECT_EQ(b.spec().width, w);
+  EXPECT_GE(alpha, 3) << reference << ": no coverage channel";
+  long double sum = 0;
+  std::size_t n = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (!(a.getchannel(x, y, 0, alpha) > 0 && b.getchannel(x, y, 0, alpha) > 0)) continue;
+      for (int c = 0; c < 3; ++c) {
+        // Δ formed in float, as docs/compare.md defines it; squared and summed in long double.
+        const long double d = b.getchannel(x, y, 0, c) - a.getchannel(x, y, 0, c);
+        sum += d * d, ++n;
+      }
+    }
+  EXPECT_GT(n, 1000u) << reference;
+  return double(std::sqrt(sum / (long double)n));
+}
+
+// The claim "Gouraud shading suffices for matte surfaces": its four RMSEs against this test's,
+// and its verdict against its criterion applied to them.
+void expectGouraudClaimMeasuredAgain(const nlohmann::json& claim, const fs::path& dir) {
+  std::map<std::string, double> rmse;
+  for (const auto& [key, scene] : {std::pair{"matte", "thesis-sphere-matte"}, std::pair{"specular", "thesis-sphere"}}) {
+    const std::string file = std::string(VALO_DATA_DIR) + "/scenes/" + scene + ".json";
+    const fs::path ref = dir / (std::string(key) + ".exact.exr");
+    ASSERT_EQ(valo::test::valo("reference " + file + " -o " + ref.string()).code, 0);
+    for (const char* shading : {"gouraud", "phong"}) {
+      const fs::path frame = dir / (std::string(key) + "." + shading + ".exr");
+      ASSERT_EQ(valo::test::valo("raster " + file + " --shading " + shading + " -o " + frame.string()).code, 0);
+      const double ours = interiorRmse(ref, frame), theirs = claim["numbers"][key][std::string(shading) + "_rmse"];
+      EXPECT_NEAR(theirs, ours, 1e-9 * ours) << key << " " << shading;
+      rmse[std::string(key) + "." + shading] = ours;
+    }
+  }
+  const double matte = rmse["matte.gouraud"] / rmse["matte.phong"];
+  const double shiny = rmse["specular.gouraud"] / rmse["specular.phong"];
+  EXPECT_EQ(claim["holds"].get<bool>(), matte <= 2 && shiny > 2 && shiny > 2 * matte)
+      << "matte ratio " << matte << ", specular ratio " << shiny;
+}
 
 TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
   const fs::path out = valo::test::scratchPath("figures");
@@ -38,6 +89,8 @@ TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
     EXPECT_LT(fit["ratio"].get<double>(), 5.0) << fit;
   }
   EXPECT_TRUE(fs::exists(out / "figures.md"));
+  ASSERT_EQ(j["claims"][1]["claim"], "Gouraud shading suffices for matte surfaces");
+  expectGouraudClaimMeasuredAgain(j["claims"][1], out);
 }
 
 }  // namespace
