@@ -3,7 +3,6 @@
 #include <limits>
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 
 #include "scene/error.hpp"
 #include "scene/json_reader.hpp"
@@ -28,13 +27,6 @@ std::map<std::string, std::string> readStringMap(const JsonNode& node) {
   return map;
 }
 
-template <class E, std::size_t N>
-E readChoice(const JsonNode& node, const scene::EnumNames<E, N>& names) {
-  const std::string name = node.string();
-  if (const auto value = scene::valueOf(names, name)) return *value;
-  node.fail(fmt::format("must be one of {} (got \"{}\")", fmt::join(scene::allNames(names), ", "), name));
-}
-
 nlohmann::json toJson(const ReferenceRecord& r) {
   nlohmann::json j = {{"key", r.key},         {"name", r.name}, {"source", nameOf(kReferenceSourceNames, r.source)},
                       {"surface", r.surface}, {"ms", r.ms},     {"leaks", r.leaks},
@@ -47,7 +39,7 @@ ReferenceRecord readReference(const JsonNode& n) {
   ReferenceRecord r;
   r.key = n.at("key").string();
   r.name = n.at("name").string();
-  r.source = readChoice(n.at("source"), kReferenceSourceNames);
+  r.source = n.at("source").choice(kReferenceSourceNames);
   r.surface = n.at("surface").string();
   r.ms = n.at("ms").number();
   r.leaks = n.at("leaks").count();
@@ -170,7 +162,7 @@ CaseResult readCase(const JsonNode& n) {
   c.surface = n.at("surface").string();
   c.gate = n.at("gate").string();
   c.incremental = n.at("incremental").boolean();
-  c.status = readChoice(n.at("status"), kCaseStatusNames);
+  c.status = n.at("status").choice(kCaseStatusNames);
   if (const auto s = n.find("seconds")) c.seconds = s->number();
   if (c.status == CaseStatus::Error) c.error = n.at("error").string();
   if (const auto r = n.find("reference")) c.reference = readReference(*r);
