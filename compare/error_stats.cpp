@@ -510,8 +510,6 @@ void selectPercentiles(const PercentilePlan& plan, const BlockSums& sums,
 
 }  // namespace
 
-const char* statChannelName(int channel) { return channel == kPooled ? "rgb" : channelName(Channel(channel)); }
-
 MaskedStats errorStats(const ImagePair& pair, const std::vector<double>& thresholds) {
   Planes plane;
   for (int i = 0; i < 2; ++i)

@@ -16,7 +16,7 @@ namespace valo::compare {
 // values together, as OpenImageIO's compare pools all channels).
 inline constexpr int kStatChannels = 5;
 inline constexpr int kPooled = 4;
-const char* statChannelName(int channel);
+inline const char* statChannelName(int channel) { return channel == kPooled ? "rgb" : channelName(Channel(channel)); }
 
 // Nearest-rank percentiles of |Δ|: the smallest value with at least p % of the finite values
 // at or below it (sorted[ceil(p/100 · n) − 1]).

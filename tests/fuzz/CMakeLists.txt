@@ -1,11 +1,13 @@
 # libFuzzer targets (docs/testing.md, "Fuzzing"), built by the fuzz preset with clang and
 # AddressSanitizer + UBSan: cmake --preset fuzz && cmake --build --preset fuzz && scripts/fuzz.sh 60
-# Each links only what its input reaches: scene/ for scene files and meshes, the two compare/
-# files that parse gates and load images, and all of compare/ for the pairs of compare_fuzz.
+# Each links only what its input reaches: scene/ for scene files and meshes, the compare/ files
+# that parse and evaluate gates (over typed metrics) and load images, and all of compare/ for the
+# pairs of compare_fuzz.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "VALO_FUZZ needs clang (libFuzzer): use the fuzz preset (Debian: clang-14 libclang-rt-14-dev)")
 endif()
-add_library(valo_compare_inputs STATIC ${PROJECT_SOURCE_DIR}/compare/gate.cpp ${PROJECT_SOURCE_DIR}/compare/image_pair.cpp)
+add_library(valo_compare_inputs STATIC ${PROJECT_SOURCE_DIR}/compare/gate.cpp ${PROJECT_SOURCE_DIR}/compare/image_pair.cpp
+                                       ${PROJECT_SOURCE_DIR}/compare/metrics.cpp)
 target_include_directories(valo_compare_inputs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(valo_compare_inputs PUBLIC valo::scene nlohmann_json::nlohmann_json PRIVATE TBB::tbb fmt::fmt)
 
