@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "realtime/raster_options.hpp"
 #include "scene/atomic_file.hpp"
 #include "scene/error.hpp"
 #include "scene/scene.hpp"
@@ -102,6 +103,15 @@ class StageTimes {
  public:
   void add(const std::map<std::string, double>& frame) {
     for (const auto& [stage, ms] : frame) samples_[stage].push_back(ms);
+  }
+  // A realtime frame's stages (either backend).
+  void add(const realtime::RasterStats& st) {
+    add({{"vertex", st.vertexMs},
+         {"setup", st.setupMs},
+         {"raster", st.rasterMs},
+         {"shade", st.shadeMs},
+         {"frame", st.frameMs},
+         {"gpu", st.gpuMs}});
   }
   double median(const std::string& stage) const {
     std::vector<double> v = samples_.at(stage);

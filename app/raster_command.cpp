@@ -70,13 +70,7 @@ Command addRaster(CLI::App& app, const GlobalOptions& globals) {
             realtime::RasterResult result;
             for (int i = 0; i < o->repeat; ++i) {
               result = renderFrame(std::move(result.image));
-              const realtime::RasterStats& st = result.stats;
-              times.add({{"vertex", st.vertexMs},
-                         {"setup", st.setupMs},
-                         {"raster", st.rasterMs},
-                         {"shade", st.shadeMs},
-                         {"frame", st.frameMs},
-                         {"gpu", st.gpuMs}});
+              times.add(result.stats);
             }
             const realtime::RasterStats& st = result.stats;
             scene::writeExr(result.image, o->output);

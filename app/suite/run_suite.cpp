@@ -146,13 +146,7 @@ RealtimeFrame renderRealtime(const SuiteCase& c, int frames, const fs::path& out
   realtime::RasterResult result;
   for (int i = 0; i < frames; ++i) {
     result = frame(std::move(result.image));
-    const realtime::RasterStats& st = result.stats;
-    times.add({{"vertex", st.vertexMs},
-               {"setup", st.setupMs},
-               {"raster", st.rasterMs},
-               {"shade", st.shadeMs},
-               {"frame", st.frameMs},
-               {"gpu", st.gpuMs}});
+    times.add(result.stats);
   }
   RealtimeFrame f{c.realtimeId, std::move(result.image), {}};
   const std::string exr = "realtime/" + f.id + ".exr", png = "realtime/" + f.id + ".png";
