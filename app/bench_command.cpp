@@ -92,15 +92,15 @@ Command addBench(CLI::App& app, const GlobalOptions& globals) {
               options.progress = [](std::size_t done, std::size_t total, const std::string& line) {
                 fmt::print("  [{}/{}] {}\n", done, total, line);
               };
-            const nlohmann::json r = studies::timeErrorSweep(s, options, o->output);
-            for (const auto& [lighting, a] : r["analysis"].items())
-              for (const auto& c : a["cheapest_below"])
-                fmt::print("  {}: cheapest with interior RMSE <= {}: {}\n", lighting, c["target"].get<double>(),
-                           c["point"].is_null() ? "none"
-                                                : fmt::format("{} ({:.3f} ms)", c["point"].get<std::string>(),
-                                                              c["frame_ms"].get<double>()));
-            fmt::print("valo bench: {} points ({} could not run) in {}, {}, {}\n", r["points"].size(),
-                       r["errors"].size(), (std::filesystem::path(o->output) / "bench.json").string(),
+            const studies::SweepReport r = studies::timeErrorSweep(s, options, o->output);
+            for (const auto& [lighting, a] : r.analysis)
+              for (const studies::TargetAnswer& t : a.targets)
+                fmt::print("  {}: cheapest with interior RMSE <= {}: {}\n", lighting, t.target,
+                           t.cheapest ? fmt::format("{} ({:.3f} ms)", r.points[*t.cheapest].id,
+                                                    r.points[*t.cheapest].stages.frame)
+                                      : "none");
+            fmt::print("valo bench: {} points ({} could not run) in {}, {}, {}\n", r.points.size(), r.errors.size(),
+                       (std::filesystem::path(o->output) / "bench.json").string(),
                        (std::filesystem::path(o->output) / "bench.csv").string(),
                        (std::filesystem::path(o->output) / "index.html").string());
             return int(kOk);

@@ -27,16 +27,12 @@ Command addFigures(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--data", o->data, "The data folder (default: ./data, else the source tree's)");
   return {sub, [o, &globals] {
             const auto data = defaultDataDir(o->data);
-            const nlohmann::json r =
+            const studies::ThesisFigures r =
                 studies::thesisFigures(data, scene::DataPath::fromEnvironment(globals.dataPath), o->output);
-            bool all = true;
-            for (const auto& c : r["claims"]) {
-              fmt::print("  {:<5} {}\n", c["holds"].get<bool>() ? "holds" : "FAILS", c["claim"].get<std::string>());
-              all = all && c["holds"].get<bool>();
-            }
-            fmt::print("valo figures: {} figures and the numbers in {}\n", r["figures"].size(),
+            for (const studies::Claim& c : r.claims) fmt::print("  {:<5} {}\n", c.holds ? "holds" : "FAILS", c.claim);
+            fmt::print("valo figures: {} figures and the numbers in {}\n", r.figures.size(),
                        (std::filesystem::path(o->output) / "figures.md").string());
-            return all ? int(kOk) : int(kGateFailed);
+            return r.allHold() ? int(kOk) : int(kGateFailed);
           }};
 }
 

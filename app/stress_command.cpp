@@ -27,15 +27,14 @@ Command addStress(CLI::App& app, const GlobalOptions& /*globals*/) {
   sub->add_flag("--no-large", o->noLarge, "Leave out the 10M-triangle case");
   return {sub, [o] {
             o->stress.large = !o->noLarge;
-            o->stress.onCase = [](const nlohmann::json& c) {
-              fmt::print("  {:<4} {:<28} {:.1f} s\n", c["passed"].get<bool>() ? "ok" : "FAIL",
-                         c["name"].get<std::string>(), c["seconds"].get<double>());
-              for (const auto& f : c["failures"]) fmt::print("         {}\n", f.get<std::string>());
+            o->stress.onCase = [](const studies::StressCaseReport& c) {
+              fmt::print("  {:<4} {:<28} {:.1f} s\n", c.passed() ? "ok" : "FAIL", c.name, c.seconds);
+              for (const std::string& f : c.failures) fmt::print("         {}\n", f);
             };
-            const nlohmann::json r = studies::runStress(o->output, o->stress);
-            fmt::print("valo stress: {} of {} cases within their bounds; report in {}\n", r["cases_passed"].get<int>(),
-                       r["cases"].size(), (std::filesystem::path(o->output) / "stress.md").string());
-            return r["passed"].get<bool>() ? int(kOk) : int(kGateFailed);
+            const studies::StressReport r = studies::runStress(o->output, o->stress);
+            fmt::print("valo stress: {} of {} cases within their bounds; report in {}\n", r.casesPassed(),
+                       r.cases.size(), (std::filesystem::path(o->output) / "stress.md").string());
+            return r.passed() ? int(kOk) : int(kGateFailed);
           }};
 }
 

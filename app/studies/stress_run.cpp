@@ -5,12 +5,12 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <sstream>
 
 #include <fmt/format.h>
 
 #include "app/realtime_backend.hpp"
 #include "app/studies/stress_catalogue.hpp"
+#include "app/studies/stress_report.hpp"
 #include "reference/agreement.hpp"
 #include "reference/reference.hpp"
 #include "scene/atomic_file.hpp"
@@ -52,35 +52,28 @@ double maxDifference(const scene::Image& a, const scene::Image& b) {
   return worst;
 }
 
-// JSON has no Inf or NaN: they are written as strings, so that no reader mistakes them for 0.
-nlohmann::json number(double v) {
-  if (std::isfinite(v)) return v;
-  return std::isnan(v) ? "nan" : v > 0 ? "inf" : "-inf";
-}
-
-// The lighting equation in float at each of the exact reference's hits, from the same position,
-// normal and view ray: in render space (how valo's rasterizers evaluate) and in world space (what
-// evaluating there would give, for comparison).
-struct FloatEvaluation {
-  double renderSpace = 0, worldSpace = 0;
-  std::size_t nonFinite = 0, samples = 0, overBound = 0;
-  double minNdotL = INFINITY, minNdotV = INFINITY;  // smallest positive values met
+// The float evaluation of the case's samples (stress_report.hpp), with the smallest positive N.L
+// and N.V the exact reference met there.
+struct FloatSamples {
+  FloatEvaluation evaluation;
+  double minNdotL = INFINITY, minNdotV = INFINITY;
 };
 
-FloatEvaluation evaluateInFloat(const scene::Scene& s, const reference::Reference& exact, const scene::Image& image,
-                                double bound) {
+FloatSamples evaluateInFloat(const scene::Scene& s, const reference::Reference& exact, const scene::Image& image,
+                             double bound) {
   const scene::Scene render = scene::eyeCentered(s);
   std::vector<scene::LightT<float>> renderLights, worldLights;
   for (const scene::Light& l : render.lights) renderLights.push_back(scene::lightCast<float>(l));
   for (const scene::Light& l : s.lights) worldLights.push_back(scene::lightCast<float>(l));
   const glm::vec3 ambient(s.ambient), worldEye(s.camera.position);
-  FloatEvaluation f;
+  FloatSamples f;
+  FloatEvaluation& e = f.evaluation;
   for (int y = 0; y < image.height(); ++y)
     for (int x = 0; x < image.width(); ++x) {
       if (!(image.at(x, y, 3) > 0)) continue;
       const std::optional<reference::Sample> sample = exact.probe(x + 0.5, y + 0.5);
       if (!sample) continue;
-      ++f.samples;
+      ++e.samples;
       const scene::MaterialT<float> material = s.objects[sample->object].material.cast<float>();
       const glm::vec3 N(sample->normal);
       const glm::vec3 renderP(sample->position - s.camera.position), worldP(sample->position);
@@ -93,12 +86,12 @@ FloatEvaluation evaluateInFloat(const scene::Scene& s, const reference::Referenc
                                     .total();
       double worst = 0;
       for (int c = 0; c < 3; ++c) {
-        f.nonFinite += !std::isfinite(inRender[c]);
+        e.nonFinite += !std::isfinite(inRender[c]);
         worst = std::max(worst, relativeError(inRender[c], expected[c]));
-        f.worldSpace = std::max(f.worldSpace, relativeError(inWorld[c], expected[c]));
+        e.worldSpaceMaxError = std::max(e.worldSpaceMaxError, relativeError(inWorld[c], expected[c]));
       }
-      f.renderSpace = std::max(f.renderSpace, worst);
-      f.overBound += worst > bound;
+      e.maxError = std::max(e.maxError, worst);
+      e.overBound += worst > bound;
       const glm::dvec3 V = glm::normalize(s.camera.position - sample->position);
       if (const double NdotV = glm::dot(sample->normal, V); NdotV > 0) f.minNdotV = std::min(f.minNdotV, NdotV);
       for (const scene::Light& l : s.lights) {
@@ -123,39 +116,24 @@ class Runner {
  public:
   explicit Runner(const StressOptions& options) : options_(options) {}
 
-  nlohmann::json run(const StressCase& c) {
+  StressCaseReport run(const StressCase& c) {
     const auto start = Clock::now();
     resetPeakMemory();
-    std::vector<std::string> failures;
+    StressCaseReport out;
+    out.name = c.name, out.category = c.category, out.description = c.description, out.bounds = c.bounds;
+    out.invariantTo = c.invariantTo;
     const auto check = [&](bool ok, const std::string& what) {
-      if (!ok) failures.push_back(what);
+      if (!ok) out.failures.push_back(what);
     };
-    StressBounds b = c.bounds;
-    nlohmann::json out = {{"name", c.name}, {"category", c.category}, {"description", c.description}};
+    StressBounds& b = out.bounds;
     Frames frames;
     const reference::Reference exact(c.scene, {});
     frames.exact = exact.render().image;
     if (b.specularGate) {
-      reference::ReferenceOptions aov;
-      aov.aov = true;
-      const scene::Image terms = reference::renderReference(c.scene, aov).image;
-      double specular = 0;
-      for (const char* channel : {"specular.R", "specular.G", "specular.B"})
-        for (int y = 0; y < terms.height(); ++y)
-          for (int x = 0; x < terms.width(); ++x)
-            specular = std::max(specular, double(terms.at(x, y, terms.channel(channel))));
-      out["max_specular"] = specular;
-      b.realtime += specular, b.floatEvaluation += specular;
+      out.maxSpecular = maxSpecular(c.scene);
+      b.realtime += *out.maxSpecular, b.floatEvaluation += *out.maxSpecular;
     }
-    out["bounds"] = {{"realtime", b.realtime},
-                     {"unexplained_coverage", b.unexplainedCoverage},
-                     {"float_evaluation", b.floatEvaluation},
-                     {"invariance", b.invariance}};
-    if (b.peakMiB > 0) out["bounds"]["peak_mib"] = b.peakMiB;
-    if (b.outliers > 0) out["bounds"]["outliers"] = b.outliers, out["bounds"]["outlier_max"] = b.outlierMax;
-    if (!c.invariantTo.empty()) out["invariant_to"] = c.invariantTo;
-
-    std::size_t referenceNonFinite = nonFinite(frames.exact);
+    out.referenceNonFinite = nonFinite(frames.exact);
     // Ids need the AOV channels; the visibility cases render with them.
     const bool ids = c.visibilitySegments > 0;
     if (ids) {
@@ -165,7 +143,7 @@ class Runner {
       aov.surface = reference::Surface::Phong, aov.segments = c.visibilitySegments;
       const reference::VisibilityDifference d =
           reference::visibilityDifference(exactIds, reference::renderReference(c.scene, aov).image);
-      out["visibility"] = {{"tessellation", c.visibilitySegments}, {"exact_vs_tessellated", d.count}};
+      out.visibility = {c.visibilitySegments, d.count};
       check(d.count == 0,
             fmt::format("visibility: the exact reference and its {}-segment ray-cast see different objects at {} "
                         "pixels off any boundary (first {},{})",
@@ -176,21 +154,15 @@ class Runner {
     const auto within = [&](double max, std::size_t over, double bound) {
       return max <= bound || (over <= b.outliers && max <= b.outlierMax);
     };
-    const FloatEvaluation f = evaluateInFloat(c.scene, exact, frames.exact, b.floatEvaluation);
-    out["float_evaluation"] = {{"samples", f.samples},
-                               {"max_error", number(f.renderSpace)},
-                               {"over_bound", f.overBound},
-                               {"world_space_max_error", number(f.worldSpace)},
-                               {"non_finite", f.nonFinite}};
-    if (std::isfinite(f.minNdotL)) out["min_n_dot_l"] = f.minNdotL;
-    if (std::isfinite(f.minNdotV)) out["min_n_dot_v"] = f.minNdotV;
-    check(f.nonFinite == 0, fmt::format("float evaluation: {} NaN/Inf", f.nonFinite));
-    check(within(f.renderSpace, f.overBound, b.floatEvaluation),
-          fmt::format("float evaluation: max error {:.3g} > {:.3g} ({} samples over)", f.renderSpace, b.floatEvaluation,
-                      f.overBound));
+    const FloatSamples f = evaluateInFloat(c.scene, exact, frames.exact, b.floatEvaluation);
+    const FloatEvaluation& fe = out.floatEvaluation = f.evaluation;
+    if (std::isfinite(f.minNdotL)) out.minNdotL = f.minNdotL;
+    if (std::isfinite(f.minNdotV)) out.minNdotV = f.minNdotV;
+    check(fe.nonFinite == 0, fmt::format("float evaluation: {} NaN/Inf", fe.nonFinite));
+    check(within(fe.maxError, fe.overBound, b.floatEvaluation),
+          fmt::format("float evaluation: max error {:.3g} > {:.3g} ({} samples over)", fe.maxError, b.floatEvaluation,
+                      fe.overBound));
 
-    nlohmann::json realtimeOut = nlohmann::json::array();
-    std::size_t triangles = 0;
     for (const realtime::Shading technique : c.techniques) {
       reference::ReferenceOptions ro;
       ro.surface = app::techniqueSurface(technique);
@@ -198,31 +170,26 @@ class Runner {
       ro.aov = ids;
       const reference::Reference ray(c.scene, ro);
       const scene::Image rayImage = ray.render().image;
-      referenceNonFinite += nonFinite(rayImage);
+      out.referenceNonFinite += nonFinite(rayImage);
       for (const std::string& backend : options_.backends) {
-        const std::string id = fmt::format("{}.{}", realtime::shadingName(technique), backend);
-        nlohmann::json r = {{"technique", realtime::shadingName(technique)}, {"backend", backend}};
+        StressFrame& r = out.realtime.emplace_back();
+        r.technique = realtime::shadingName(technique), r.backend = backend;
+        const std::string id = r.technique + "." + backend;
         try {
           realtime::RasterOptions o;
           o.shading = technique;
           o.segments = c.segments;
           o.aov = ids;
           const realtime::RasterResult frame = app::makeRenderer(c.scene, o, backend)({});
-          triangles = std::max(triangles, frame.stats.triangles);
+          out.triangles = std::max(out.triangles, frame.stats.triangles);
           reference::AgreementOptions ao;
           ao.budget = b.realtime;
           if (backend == scene::nameOf(app::kBackendNames, app::Backend::Gl))
             ao.edgeDistance = 2.0 / 256, ao.snappedInterpolation = true;  // tests/realtime/gl_test.cpp
           const reference::Agreement a = reference::measureAgreement(ray, rayImage, frame.image, ao);
-          r.update({{"non_finite", a.nonFinite},
-                    {"max_error", number(a.maxError)},
-                    {"at", {a.maxX, a.maxY}},
-                    {"mean_error", number(a.meanError)},
-                    {"interior", a.interior},
-                    {"over_bound", a.overBudget},
-                    {"at_edges", a.atEdges},
-                    {"coverage_differs", a.coverageDiffers},
-                    {"unexplained_coverage", a.unexplainedCoverage}});
+          r.nonFinite = a.nonFinite, r.maxError = a.maxError, r.maxX = a.maxX, r.maxY = a.maxY;
+          r.meanError = a.meanError, r.interior = a.interior, r.overBound = a.overBudget, r.atEdges = a.atEdges;
+          r.coverageDiffers = a.coverageDiffers, r.unexplainedCoverage = a.unexplainedCoverage;
           check(a.nonFinite == 0, fmt::format("{}: {} NaN/Inf", id, a.nonFinite));
           check(within(a.maxError, a.overBudget, b.realtime),
                 fmt::format("{}: max error {:.3g} at {},{} > {:.3g} ({} pixels over)", id, a.maxError, a.maxX, a.maxY,
@@ -232,160 +199,69 @@ class Runner {
                             a.unexplainedCoverage, a.unexplainedX, a.unexplainedY));
           if (ids) {
             const reference::VisibilityDifference d = reference::visibilityDifference(rayImage, frame.image);
-            r["visibility_differs"] = d.count;
+            r.visibilityDiffers = d.count;
             check(d.count == 0,
                   fmt::format("{}: sees other objects than the ray-cast at {} pixels off any boundary (first {},{})",
                               id, d.count, d.x, d.y));
           }
-          if (backend == scene::nameOf(app::kBackendNames, app::Backend::Soft))
-            frames.soft[realtime::shadingName(technique)] = frame.image;
+          if (backend == scene::nameOf(app::kBackendNames, app::Backend::Soft)) frames.soft[r.technique] = frame.image;
         } catch (const std::exception& e) {
-          r["error"] = e.what();
-          failures.push_back(fmt::format("{}: cannot render: {}", id, e.what()));
+          r.error = e.what();
+          out.failures.push_back(fmt::format("{}: cannot render: {}", id, e.what()));
         }
-        realtimeOut.push_back(std::move(r));
       }
     }
-    out["realtime"] = std::move(realtimeOut);
-    out["triangles"] = triangles;
-    out["reference_non_finite"] = referenceNonFinite;
-    check(referenceNonFinite == 0, fmt::format("reference: {} NaN/Inf", referenceNonFinite));
+    check(out.referenceNonFinite == 0, fmt::format("reference: {} NaN/Inf", out.referenceNonFinite));
 
-    if (!c.invariantTo.empty()) {
-      const auto base = done_.find(c.invariantTo);
-      if (base == done_.end()) {
-        failures.push_back("invariance: case " + c.invariantTo + " did not run first");
-      } else {
-        double worst = maxDifference(frames.exact, base->second.exact);
-        nlohmann::json inv = {{"exact", number(worst)}};
-        for (const auto& [technique, image] : frames.soft) {
-          const auto it = base->second.soft.find(technique);
-          const double d = it == base->second.soft.end() ? INFINITY : maxDifference(image, it->second);
-          inv["soft." + technique] = number(d);
-          worst = std::max(worst, d);
-        }
-        out["invariance"] = std::move(inv);
-        check(worst <= b.invariance,
-              fmt::format("invariance: differs from {} by {:.3g} > {:.3g}", c.invariantTo, worst, b.invariance));
-      }
-    }
-    const double peak = peakMemoryMiB();
-    out["peak_mib"] = peak;
-    if (b.peakMiB > 0) check(peak <= b.peakMiB, fmt::format("peak memory {:.0f} MiB > {:.0f} MiB", peak, b.peakMiB));
-
-    out["seconds"] = std::chrono::duration<double>(Clock::now() - start).count();
-    out["failures"] = failures;
-    out["passed"] = failures.empty();
+    if (!c.invariantTo.empty()) measureInvariance(c.invariantTo, frames, out);
+    out.peakMiB = peakMemoryMiB();
+    if (b.peakMiB > 0)
+      check(out.peakMiB <= b.peakMiB, fmt::format("peak memory {:.0f} MiB > {:.0f} MiB", out.peakMiB, b.peakMiB));
+    out.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     done_[c.name] = std::move(frames);
     return out;
   }
 
  private:
+  // The exact reference's largest specular term, from its AOV channels.
+  static double maxSpecular(const scene::Scene& s) {
+    reference::ReferenceOptions aov;
+    aov.aov = true;
+    const scene::Image terms = reference::renderReference(s, aov).image;
+    double specular = 0;
+    for (const char* channel : {"specular.R", "specular.G", "specular.B"})
+      for (int y = 0; y < terms.height(); ++y)
+        for (int x = 0; x < terms.width(); ++x)
+          specular = std::max(specular, double(terms.at(x, y, terms.channel(channel))));
+    return specular;
+  }
+
+  // The exact frame and each software frame against the same frame of `base`, which ran before.
+  void measureInvariance(const std::string& base, const Frames& frames, StressCaseReport& out) const {
+    const auto it = done_.find(base);
+    if (it == done_.end()) {
+      out.failures.push_back("invariance: case " + base + " did not run first");
+      return;
+    }
+    out.invariance.emplace_back("exact", maxDifference(frames.exact, it->second.exact));
+    for (const auto& [technique, image] : frames.soft) {
+      const auto same = it->second.soft.find(technique);
+      out.invariance.emplace_back("soft." + technique,
+                                  same == it->second.soft.end() ? INFINITY : maxDifference(image, same->second));
+    }
+    const double worst = out.worstInvariance();
+    if (!(worst <= out.bounds.invariance))
+      out.failures.push_back(
+          fmt::format("invariance: differs from {} by {:.3g} > {:.3g}", base, worst, out.bounds.invariance));
+  }
+
   const StressOptions& options_;
   std::map<std::string, Frames> done_;
 };
 
-// Per category, the case with the largest realtime max error, and the largest float-evaluation
-// error: what the closing summary quotes.
-nlohmann::json worstPerCategory(const nlohmann::json& cases) {
-  nlohmann::json worst = nlohmann::json::object();
-  const auto value = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : INFINITY; };
-  for (const nlohmann::json& c : cases) {
-    nlohmann::json& w = worst[c["category"].get<std::string>()];
-    for (const nlohmann::json& r : c["realtime"]) {
-      if (!r.contains("max_error")) continue;
-      if (!w.contains("realtime") || value(r["max_error"]) > value(w["realtime"]["max_error"]))
-        w["realtime"] = {{"case", c["name"]},
-                         {"frame", r["technique"].get<std::string>() + "." + r["backend"].get<std::string>()},
-                         {"max_error", r["max_error"]},
-                         {"bound", c["bounds"]["realtime"]}};
-    }
-    const nlohmann::json& fe = c["float_evaluation"];
-    if (!w.contains("float_evaluation") || value(fe["max_error"]) > value(w["float_evaluation"]["max_error"]))
-      w["float_evaluation"] = {{"case", c["name"]},
-                               {"max_error", fe["max_error"]},
-                               {"world_space_max_error", fe["world_space_max_error"]},
-                               {"bound", c["bounds"]["float_evaluation"]}};
-  }
-  return worst;
-}
-
-std::string text(const nlohmann::json& v) {
-  if (v.is_string()) return v.get<std::string>();
-  if (v.is_number_float()) return fmt::format("{:.3g}", v.get<double>());
-  return v.dump();
-}
-
-std::string markdown(const nlohmann::json& report) {
-  std::ostringstream md;
-  md << "# valo stress\n\n"
-     << "Each case through the double reference, the realtime backends (" << text(report["backends"])
-     << ") against the ray-cast of their technique, and a float evaluation of the reference's samples. Errors are "
-        "|difference| relative to max(1, |reference|). See docs/stress.md.\n\n"
-     << fmt::format("**{}**: {} of {} cases within their bounds.\n\n",
-                    report["passed"].get<bool>() ? "passed" : "FAILED", report["cases_passed"].get<int>(),
-                    report["cases"].size())
-     << "| case | category | NaN/Inf | realtime max error (worst frame) | bound | float eval: render / world space | "
-        "bound | "
-        "invariance | peak MiB | s | status |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const nlohmann::json& c : report["cases"]) {
-    std::size_t bad =
-        c["reference_non_finite"].get<std::size_t>() + c["float_evaluation"]["non_finite"].get<std::size_t>();
-    std::string worst = "–";
-    double worstValue = -1;
-    for (const nlohmann::json& r : c["realtime"]) {
-      if (r.contains("error")) {
-        worst = "error";
-        continue;
-      }
-      bad += r["non_finite"].get<std::size_t>();
-      const double v = r["max_error"].is_number() ? r["max_error"].get<double>() : INFINITY;
-      if (v > worstValue && worst != "error")
-        worstValue = v,
-        worst = fmt::format("{} ({}.{})", text(r["max_error"]), text(r["technique"]), text(r["backend"]));
-    }
-    std::string invariance = "–";
-    if (c.contains("invariance")) {
-      double w = 0;
-      for (const auto& [k, v] : c["invariance"].items()) w = std::max(w, v.is_number() ? v.get<double>() : INFINITY);
-      invariance = fmt::format("{:.3g} vs {}", w, text(c["invariant_to"]));
-    }
-    md << fmt::format("| {} | {} | {} | {} | {} | {} / {} | {} | {} | {:.0f} | {:.1f} | {} |\n", text(c["name"]),
-                      text(c["category"]), bad, worst, text(c["bounds"]["realtime"]),
-                      text(c["float_evaluation"]["max_error"]), text(c["float_evaluation"]["world_space_max_error"]),
-                      text(c["bounds"]["float_evaluation"]), invariance, c["peak_mib"].get<double>(),
-                      c["seconds"].get<double>(), c["passed"].get<bool>() ? "ok" : "**FAIL**");
-  }
-  md << "\n## Cases\n\n";
-  for (const nlohmann::json& c : report["cases"]) {
-    md << fmt::format("- **{}**: {}.", text(c["name"]), text(c["description"]));
-    if (c.contains("min_n_dot_l"))
-      md << fmt::format(" Smallest positive N·L met: {:.3g}.", c["min_n_dot_l"].get<double>());
-    if (c.contains("min_n_dot_v"))
-      md << fmt::format(" Smallest positive N·V met: {:.3g}.", c["min_n_dot_v"].get<double>());
-    if (c["triangles"].get<std::size_t>() > 0) md << fmt::format(" {} triangles.", c["triangles"].get<std::size_t>());
-    for (const nlohmann::json& f : c["failures"]) md << "\n  - FAIL: " << f.get<std::string>();
-    md << "\n";
-  }
-  md << "\n## Worst case per category\n\n| category | realtime: case, frame, max error / bound | float evaluation: "
-        "case, max error / bound |\n"
-        "|---|---|---|\n";
-  for (const auto& [category, w] : report["worst"].items()) {
-    const std::string rt =
-        w.contains("realtime")
-            ? fmt::format("{}, {}, {} / {}", text(w["realtime"]["case"]), text(w["realtime"]["frame"]),
-                          text(w["realtime"]["max_error"]), text(w["realtime"]["bound"]))
-            : "–";
-    md << fmt::format("| {} | {} | {}, {} / {} |\n", category, rt, text(w["float_evaluation"]["case"]),
-                      text(w["float_evaluation"]["max_error"]), text(w["float_evaluation"]["bound"]));
-  }
-  return md.str();
-}
-
 }  // namespace
 
-nlohmann::json runStress(const fs::path& output, const StressOptions& options) {
+StressReport runStress(const fs::path& output, const StressOptions& options) {
   std::vector<StressCase> cases = stressCatalogue(output / "meshes", options.large);
   if (!options.only.empty()) {
     // A case that another is measured against runs too.
@@ -401,19 +277,13 @@ nlohmann::json runStress(const fs::path& output, const StressOptions& options) {
                   [&](const StressCase& c) { return std::find(keep.begin(), keep.end(), c.name) == keep.end(); });
   }
   Runner runner(options);
-  nlohmann::json report = {
-      {"schema", "valo.stress/1"}, {"backends", options.backends}, {"cases", nlohmann::json::array()}};
-  int passed = 0;
+  StressReport report;
+  report.backends = options.backends;
   for (const StressCase& c : cases) {
-    nlohmann::json r = runner.run(c);
-    passed += r["passed"].get<bool>();
-    if (options.onCase) options.onCase(r);
-    report["cases"].push_back(std::move(r));
+    report.cases.push_back(runner.run(c));
+    if (options.onCase) options.onCase(report.cases.back());
   }
-  report["cases_passed"] = passed;
-  report["passed"] = passed == int(cases.size());
-  report["worst"] = worstPerCategory(report["cases"]);
-  scene::writeTextAtomically(output / "stress.json", report.dump(2) + "\n");
+  scene::writeTextAtomically(output / "stress.json", toJson(report).dump(2) + "\n");
   scene::writeTextAtomically(output / "stress.md", markdown(report));
   return report;
 }

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "app/studies/stress_report.hpp"
 
 namespace valo::studies {
 
@@ -15,12 +15,11 @@ struct StressOptions {
   std::vector<std::string> backends{"soft", "gl"};
   bool large = true;  // include the 10M-triangle case
   std::string only;   // run only the cases whose name or category is this ("" for all)
-  std::function<void(const nlohmann::json& result)> onCase;  // called as each case finishes
+  std::function<void(const StressCaseReport& result)> onCase;  // called as each case finishes
 };
 
 // Runs the catalogue and writes stress.json and stress.md (and the mesh files the mesh cases
-// load, under meshes/) into `output`. Returns stress.json's content; its "passed" is false when a
-// case exceeds one of its bounds or cannot run.
-nlohmann::json runStress(const std::filesystem::path& output, const StressOptions& options);
+// load, under meshes/) into `output`. A case fails when it exceeds one of its bounds or cannot run.
+StressReport runStress(const std::filesystem::path& output, const StressOptions& options);
 
 }  // namespace valo::studies

@@ -10,6 +10,7 @@
 
 #include "compare/compare.hpp"
 #include "compare/heatmap.hpp"
+#include "compare/metrics.hpp"
 #include "realtime/rasterizer.hpp"
 #include "reference/reference.hpp"
 #include "scene/atomic_file.hpp"
@@ -83,8 +84,8 @@ std::vector<std::int64_t> triangleIds(const scene::Scene& s) {
 // and where flat's error changes: the mean step of its error |e(p) − e(q)| (e = Y_flat − Y_exact)
 // across triangle edges against between neighbours on one triangle. For information, the mean
 // |error| next to an edge against at least 3 pixels from every edge.
-nlohmann::json meshVisibility(const scene::Scene& matte, const scene::Image& reference,
-                              const std::map<std::string, scene::Image>& images) {
+Claim meshVisibility(const scene::Scene& matte, const scene::Image& reference,
+                     const std::map<std::string, scene::Image>& images) {
   const std::vector<std::int64_t> ids = triangleIds(matte);
   const int w = reference.width(), h = reference.height();
   const auto id = [&](int x, int y) { return ids[std::size_t(y) * w + x]; };
@@ -132,36 +133,35 @@ nlohmann::json meshVisibility(const scene::Scene& matte, const scene::Image& ref
   const double farMean = farError / double(std::max<std::size_t>(farPixels, 1));
   const double stepRatio = stepJson["flat"].get<double>() / stepJson["exact"].get<double>();
   const double concentration = errorStepAcross / errorStepWithin;
-  return {{"claim", "flat shading shows the mesh"},
-          {"criterion",
-           "flat's mean luminance step across triangle edges is at least 3x the exact image's there, "
-           "and its error changes at least 3x as much across an edge as between neighbours on one triangle"},
-          {"holds", stepRatio >= 3 && concentration >= 3},
-          {"numbers",
-           {{"pixel_pairs_across_edges", across},
-            {"pixel_pairs_within_triangles", within},
-            {"mean_luminance_step_across_edges", stepJson},
-            {"flat_step_over_exact_step", stepRatio},
-            {"flat_error_step_across_edges", errorStepAcross},
-            {"flat_error_step_within_triangles", errorStepWithin},
-            {"error_step_across_over_within", concentration},
-            {"flat_mean_abs_error_next_to_edges", edgeMean},
-            {"flat_mean_abs_error_far_from_edges", farMean}}}};
+  return {.claim = "flat shading shows the mesh",
+          .criterion =
+              "flat's mean luminance step across triangle edges is at least 3x the exact image's there, "
+              "and its error changes at least 3x as much across an edge as between neighbours on one triangle",
+          .holds = stepRatio >= 3 && concentration >= 3,
+          .numbers = {{"pixel_pairs_across_edges", across},
+                      {"pixel_pairs_within_triangles", within},
+                      {"mean_luminance_step_across_edges", stepJson},
+                      {"flat_step_over_exact_step", stepRatio},
+                      {"flat_error_step_across_edges", errorStepAcross},
+                      {"flat_error_step_within_triangles", errorStepWithin},
+                      {"error_step_across_over_within", concentration},
+                      {"flat_mean_abs_error_next_to_edges", edgeMean},
+                      {"flat_mean_abs_error_far_from_edges", farMean}}};
 }
 
 // Claim 2 (figs. 9 and 10): Gouraud suffices for matte surfaces. Gouraud's interior RMSE against
 // exact over Phong's, on the matte sphere and on the sphere with its highlight.
-nlohmann::json gouraudForMatte(double matteGouraud, double mattePhong, double shinyGouraud, double shinyPhong) {
+Claim gouraudForMatte(double matteGouraud, double mattePhong, double shinyGouraud, double shinyPhong) {
   const double matte = matteGouraud / mattePhong, shiny = shinyGouraud / shinyPhong;
   return {
-      {"claim", "Gouraud shading suffices for matte surfaces"},
-      {"criterion",
-       "on the matte sphere Gouraud's interior RMSE is within 2x of Phong's; with the highlight it is "
-       "more than 2x Phong's and more than twice the matte ratio"},
-      {"holds", matte <= 2 && shiny > 2 && shiny > 2 * matte},
-      {"numbers",
-       {{"matte", {{"gouraud_rmse", matteGouraud}, {"phong_rmse", mattePhong}, {"gouraud_over_phong", matte}}},
-        {"specular", {{"gouraud_rmse", shinyGouraud}, {"phong_rmse", shinyPhong}, {"gouraud_over_phong", shiny}}}}}};
+      .claim = "Gouraud shading suffices for matte surfaces",
+      .criterion =
+          "on the matte sphere Gouraud's interior RMSE is within 2x of Phong's; with the highlight it is "
+          "more than 2x Phong's and more than twice the matte ratio",
+      .holds = matte <= 2 && shiny > 2 && shiny > 2 * matte,
+      .numbers = {
+          {"matte", {{"gouraud_rmse", matteGouraud}, {"phong_rmse", mattePhong}, {"gouraud_over_phong", matte}}},
+          {"specular", {{"gouraud_rmse", shinyGouraud}, {"phong_rmse", shinyPhong}, {"gouraud_over_phong", shiny}}}}};
 }
 
 // The highlight of an image: pixels whose specular luminance is above half the exact
@@ -176,16 +176,44 @@ double peakSpecular(const scene::Image& image) {
   return *std::max_element(specular.begin(), specular.end());
 }
 
-// Writes figure `number` (the image and its strip against `reference`) and returns its interior
-// RMSE.
-using FigureWriter = std::function<double(int number, const std::string& name, const std::string& title,
-                                          const scene::Image& reference, const scene::Image& image)>;
+// Writes each figure (the image and its strip against the reference) into one folder and keeps
+// its record.
+class FigureWriter {
+ public:
+  FigureWriter(const fs::path& folder, std::vector<Figure>& figures) : folder_(folder), figures_(figures) {}
+
+  // Returns the figure's interior RMSE.
+  double operator()(int number, const std::string& name, const std::string& title, const scene::Image& reference,
+                    const scene::Image& image) const {
+    const std::string stem = fmt::format("fig{:02}-{}", number, name);
+    scene::writePng(image, folder_ / (stem + ".png"));
+    const compare::ComparedImage a{reference, compare::Encoding::Linear, "exact"},
+        b{image, compare::Encoding::Linear, name};
+    const compare::ImagePair pair(a, b);
+    const compare::Comparison c = compare::compareImages(pair, {});
+    scene::writePng(compare::strip(pair, compare::heatmap(pair, {}), "|error| against exact"),
+                    folder_ / (stem + ".strip.png"), scene::PngValues::Display);
+    const compare::ErrorStats& interior = c.stats(compare::Mask::Interior);
+    figures_.push_back({.number = number,
+                        .title = title,
+                        .image = stem + ".png",
+                        .strip = stem + ".strip.png",
+                        .interiorRmse = interior.rmse,
+                        .interiorMax = interior.max,
+                        .flipMean = c.metrics[int(compare::Mask::All)].flip->mean,
+                        .silhouettePixels = c.metrics[int(compare::Mask::Silhouette)].pixels});
+    return interior.rmse;
+  }
+
+ private:
+  fs::path folder_;
+  std::vector<Figure>& figures_;
+};
 
 // Claim 3 (fig. 10): over a turn of one segment (18° for the sphere's 20), Gouraud's highlight
 // changes shape and Phong's does not. The exact image does not change (a sphere); the highlight
 // area of each technique and its image's RMSE against its own image at 0° are measured.
-nlohmann::json highlightUnderRotation(const scene::Scene& shiny, const scene::Image& shinyExact,
-                                      const FigureWriter& figure) {
+Claim highlightUnderRotation(const scene::Scene& shiny, const scene::Image& shinyExact, const FigureWriter& figure) {
   const int segments = 20;
   const double period = 360.0 / segments;
   const scene::Image exactAov = exact(shiny, true);
@@ -219,24 +247,23 @@ nlohmann::json highlightUnderRotation(const scene::Scene& shiny, const scene::Im
   const double gouraudSpread = spread(areas["gouraud"]), phongSpread = spread(areas["phong"]);
   const double gouraudDrift = *std::max_element(drift["gouraud"].begin(), drift["gouraud"].end());
   const double phongDrift = *std::max_element(drift["phong"].begin(), drift["phong"].end());
-  return {{"claim", "Gouraud's highlight changes shape as the sphere rotates, Phong's does not"},
-          {"criterion",
-           "over one segment's turn, the spread (max − min) of Gouraud's highlight area is at "
-           "least 3x Phong's, and Gouraud's image drifts at least 3x as much (RMSE against 0°)"},
-          {"holds", gouraudSpread >= 3 * phongSpread && gouraudDrift >= 3 * phongDrift},
-          {"numbers",
-           {{"exact_highlight_area_px", exactArea},
-            {"highlight_threshold", threshold},
-            {"gouraud_area_spread_over_exact_area", gouraudSpread},
-            {"phong_area_spread_over_exact_area", phongSpread},
-            {"gouraud_max_rmse_against_0deg", gouraudDrift},
-            {"phong_max_rmse_against_0deg", phongDrift},
-            {"rotations", rows}}}};
+  return {.claim = "Gouraud's highlight changes shape as the sphere rotates, Phong's does not",
+          .criterion =
+              "over one segment's turn, the spread (max − min) of Gouraud's highlight area is at "
+              "least 3x Phong's, and Gouraud's image drifts at least 3x as much (RMSE against 0°)",
+          .holds = gouraudSpread >= 3 * phongSpread && gouraudDrift >= 3 * phongDrift,
+          .numbers = {{"exact_highlight_area_px", exactArea},
+                      {"highlight_threshold", threshold},
+                      {"gouraud_area_spread_over_exact_area", gouraudSpread},
+                      {"phong_area_spread_over_exact_area", phongSpread},
+                      {"gouraud_max_rmse_against_0deg", gouraudDrift},
+                      {"phong_max_rmse_against_0deg", phongDrift},
+                      {"rotations", rows}}};
 }
 
 // Claim 4: the Blinn-Phong exponent whose highlight best matches Phong's, fitted on the exact
 // sphere (golden-section search on log n over the specular term's RMSE).
-nlohmann::json blinnExponentFit(const scene::Scene& shiny) {
+Claim blinnExponentFit(const scene::Scene& shiny) {
   nlohmann::json fits = nlohmann::json::array();
   bool holds = true;
   for (double phongExponent : {10.0, 30.0, 100.0}) {
@@ -277,45 +304,56 @@ nlohmann::json blinnExponentFit(const scene::Scene& shiny) {
                     {"specular_rmse_at_fitted", fittedRmse},
                     {"specular_rmse_with_phong_exponent", sameExponentRmse}});
   }
-  return {{"claim", "Blinn-Phong needs a different exponent than Phong for the same highlight"},
-          {"criterion",
-           "the best-matching Blinn-Phong exponent is at least twice Phong's and matches better than "
-           "Phong's own exponent (the known relation: n_blinn ≈ 4 n_phong)"},
-          {"holds", holds},
-          {"numbers", {{"known_ratio", 4}, {"fits", fits}}}};
+  return {.claim = "Blinn-Phong needs a different exponent than Phong for the same highlight",
+          .criterion =
+              "the best-matching Blinn-Phong exponent is at least twice Phong's and matches better than "
+              "Phong's own exponent (the known relation: n_blinn ≈ 4 n_phong)",
+          .holds = holds,
+          .numbers = {{"known_ratio", 4}, {"fits", fits}}};
+}
+
+std::string markdown(const ThesisFigures& r) {
+  std::string md =
+      "# The thesis' figures, regenerated\n\n| fig. | what | image | beside exact | interior RMSE | FLIP mean "
+      "|\n|---|---|---|---|---|---|\n";
+  for (const Figure& f : r.figures)
+    md += fmt::format("| {} | {} | [png]({}) | [strip]({}) | {:.3g} | {:.4f} |\n", f.number, f.title, f.image, f.strip,
+                      f.interiorRmse, f.flipMean);
+  md += "\n## The claims, measured\n\n";
+  for (const Claim& c : r.claims)
+    md += fmt::format("- **{}**: {}. Criterion: {}.\n  Numbers: `{}`\n", c.claim, c.holds ? "holds" : "DOES NOT HOLD",
+                      c.criterion, c.numbers.dump());
+  return md;
 }
 
 }  // namespace
 
-nlohmann::json thesisFigures(const fs::path& dataDir, const scene::DataPath& dataPath, const fs::path& out) {
+bool ThesisFigures::allHold() const {
+  return std::all_of(claims.begin(), claims.end(), [](const Claim& c) { return c.holds; });
+}
+
+nlohmann::json toJson(const ThesisFigures& r) {
+  nlohmann::json figures = nlohmann::json::array(), claims = nlohmann::json::array();
+  for (const Figure& f : r.figures)
+    figures.push_back({{"figure", f.number},
+                       {"title", f.title},
+                       {"image", f.image},
+                       {"strip", f.strip},
+                       {"interior_rmse", compare::jsonNumber(f.interiorRmse)},
+                       {"interior_max", compare::jsonNumber(f.interiorMax)},
+                       {"silhouette_pixels", f.silhouettePixels},
+                       {"flip_mean", compare::jsonNumber(f.flipMean)}});
+  for (const Claim& c : r.claims)
+    claims.push_back({{"claim", c.claim}, {"criterion", c.criterion}, {"holds", c.holds}, {"numbers", c.numbers}});
+  return {{"schema", "valo.figures/1"}, {"figures", figures}, {"claims", claims}};
+}
+
+ThesisFigures thesisFigures(const fs::path& dataDir, const scene::DataPath& dataPath, const fs::path& out) {
   const scene::Scene shiny = scene::loadScene(dataDir / "scenes" / "thesis-sphere.json", dataPath);
   const scene::Scene matte = scene::loadScene(dataDir / "scenes" / "thesis-sphere-matte.json", dataPath);
   fs::create_directories(out);
-  nlohmann::json figures = nlohmann::json::array(), claims = nlohmann::json::array();
-
-  // Each figure: the technique's image, and exact | technique | |error| as a strip.
-  const FigureWriter figure = [&](int number, const std::string& name, const std::string& title,
-                                  const scene::Image& reference, const scene::Image& image) {
-    const std::string stem = fmt::format("fig{:02}-{}", number, name);
-    scene::writePng(image, out / (stem + ".png"));
-    const compare::ComparedImage a{reference, compare::Encoding::Linear, "exact"},
-        b{image, compare::Encoding::Linear, name};
-    const compare::ImagePair pair(a, b);
-    const compare::Comparison c = compare::compareImages(pair, {});
-    const scene::Image map = compare::heatmap(pair, {});
-    scene::writePng(compare::strip(pair, map, "|error| against exact"), out / (stem + ".strip.png"),
-                    scene::PngValues::Display);
-    const auto& interior = c.stats(compare::Mask::Interior);
-    figures.push_back({{"figure", number},
-                       {"title", title},
-                       {"image", stem + ".png"},
-                       {"strip", stem + ".strip.png"},
-                       {"interior_rmse", interior.rmse},
-                       {"interior_max", interior.max},
-                       {"silhouette_pixels", c.metrics[int(compare::Mask::Silhouette)].pixels},
-                       {"flip_mean", c.metrics[int(compare::Mask::All)].flip->mean}});
-    return interior.rmse;
-  };
+  ThesisFigures result;
+  const FigureWriter figure(out, result.figures);
 
   const scene::Image shinyExact = exact(shiny), matteExact = exact(matte);
   figure(1, "wireframe", "The sphere as triangles", shinyExact, raster(shiny, Shading::Wireframe));
@@ -330,27 +368,13 @@ nlohmann::json thesisFigures(const fs::path& dataDir, const scene::DataPath& dat
   const double shinyPhong = figure(12, "phong", "Phong shading", shinyExact, raster(shiny, Shading::Phong));
   const double shinyGouraud = interiorRmse(shinyExact, raster(shiny, Shading::Gouraud));
 
-  claims.push_back(meshVisibility(matte, matteExact, matteImages));
-  claims.push_back(gouraudForMatte(matteGouraud, mattePhong, shinyGouraud, shinyPhong));
+  result.claims.push_back(meshVisibility(matte, matteExact, matteImages));
+  result.claims.push_back(gouraudForMatte(matteGouraud, mattePhong, shinyGouraud, shinyPhong));
+  result.claims.push_back(highlightUnderRotation(shiny, shinyExact, figure));
+  result.claims.push_back(blinnExponentFit(shiny));
 
-  claims.push_back(highlightUnderRotation(shiny, shinyExact, figure));
-  claims.push_back(blinnExponentFit(shiny));
-
-  const nlohmann::json result = {{"schema", "valo.figures/1"}, {"figures", figures}, {"claims", claims}};
-  scene::writeTextAtomically(out / "figures.json", result.dump(2) + "\n");
-  std::string md =
-      "# The thesis' figures, regenerated\n\n| fig. | what | image | beside exact | interior RMSE | FLIP mean "
-      "|\n|---|---|---|---|---|---|\n";
-  for (const auto& f : figures)
-    md += fmt::format("| {} | {} | [png]({}) | [strip]({}) | {:.3g} | {:.4f} |\n", f["figure"].get<int>(),
-                      f["title"].get<std::string>(), f["image"].get<std::string>(), f["strip"].get<std::string>(),
-                      f["interior_rmse"].get<double>(), f["flip_mean"].get<double>());
-  md += "\n## The claims, measured\n\n";
-  for (const auto& c : claims)
-    md += fmt::format("- **{}**: {}. Criterion: {}.\n  Numbers: `{}`\n", c["claim"].get<std::string>(),
-                      c["holds"].get<bool>() ? "holds" : "DOES NOT HOLD", c["criterion"].get<std::string>(),
-                      c["numbers"].dump());
-  scene::writeTextAtomically(out / "figures.md", md);
+  scene::writeTextAtomically(out / "figures.json", toJson(result).dump(2) + "\n");
+  scene::writeTextAtomically(out / "figures.md", markdown(result));
   return result;
 }
 

@@ -7,7 +7,10 @@
 //   - Gouraud suffices for matte surfaces, not for highlights;
 //   - Gouraud's highlight changes shape as the sphere turns, Phong's does not;
 //   - Blinn-Phong needs a different exponent than Phong for the same highlight (n_B ≈ 4 n_P).
+#include <cstddef>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -15,9 +18,35 @@
 
 namespace valo::studies {
 
-// Writes the figures (PNG), figures.json and figures.md into `output`; returns figures.json's
-// content: {"figures": [...], "claims": [{"claim", "holds", "criterion", "numbers"}...]}.
-nlohmann::json thesisFigures(const std::filesystem::path& dataDir, const scene::DataPath& dataPath,
-                             const std::filesystem::path& output);
+// One figure: the technique's image and its strip beside the exact reference (PNG files in the
+// output folder), with its error against the reference.
+struct Figure {
+  int number = 0;  // the thesis' figure number
+  std::string title, image, strip;
+  double interiorRmse = 0, interiorMax = 0, flipMean = 0;
+  std::size_t silhouettePixels = 0;
+};
+
+// One of the thesis' claims, with the criterion it is judged by and the numbers measured (a JSON
+// object of the claim's own shape, for readers only).
+struct Claim {
+  std::string claim, criterion;
+  bool holds = false;
+  nlohmann::json numbers;
+};
+
+struct ThesisFigures {
+  std::vector<Figure> figures;
+  std::vector<Claim> claims;
+
+  bool allHold() const;
+};
+
+// figures.json (schema "valo.figures/1").
+nlohmann::json toJson(const ThesisFigures& result);
+
+// Writes the figures (PNG), figures.json and figures.md into `output`.
+ThesisFigures thesisFigures(const std::filesystem::path& dataDir, const scene::DataPath& dataPath,
+                            const std::filesystem::path& output);
 
 }  // namespace valo::studies

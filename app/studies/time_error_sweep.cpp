@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "app/realtime_backend.hpp"
+#include "app/studies/sweep_report.hpp"
 #include "app/web/web_page.hpp"
 #include "compare/compare.hpp"
 #include "reference/reference.hpp"
@@ -36,181 +37,159 @@ double logLerp(double x, double x0, double y0, double x1, double y1) {
   return std::exp(std::log(y0) + t * (std::log(y1) - std::log(y0)));
 }
 
-// Per technique (soft backend, else the first), the triangles and frame time to reach interior
-// RMSE ≤ target: the first sweep point that does, and the log-log interpolation between it and
-// the point before.
-nlohmann::json equalError(const std::vector<const nlohmann::json*>& points, double target) {
-  nlohmann::json out = nlohmann::json::object();
-  std::map<std::string, std::vector<const nlohmann::json*>> byTechnique;
-  for (const nlohmann::json* p : points)
-    if ((*p)["backend"] == points.front()->at("backend"))
-      byTechnique[(*p)["technique"].get<std::string>()].push_back(p);
+// Per technique (on `backend`), the triangles and frame time to reach interior RMSE ≤ target: the
+// first sweep point that does, and the log-log interpolation between it and the point before.
+std::map<std::string, EqualError> equalError(const std::vector<SweepPoint>& points,
+                                             const std::vector<std::size_t>& finite, const std::string& backend,
+                                             double target) {
+  std::map<std::string, std::vector<std::size_t>> byTechnique;
+  for (std::size_t i : finite)
+    if (points[i].backend == backend) byTechnique[points[i].technique].push_back(i);
+  std::map<std::string, EqualError> out;
   for (auto& [technique, list] : byTechnique) {
-    std::sort(list.begin(), list.end(), [](auto* a, auto* b) { return (*a)["triangles"] < (*b)["triangles"]; });
-    nlohmann::json r = {{"reached", false}};
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const nlohmann::json& p = *list[i];
-      const double e = p["interior_rmse"];
-      if (!(e <= target)) continue;
-      r = {{"reached", true},
-           {"first_point", p["id"]},
-           {"first_point_triangles", p["triangles"]},
-           {"first_point_ms", p["frame_ms"]}};
-      double triangles = p["triangles"].get<double>(), ms = p["frame_ms"];
-      if (i > 0) {
-        const nlohmann::json& q = *list[i - 1];
-        const double eq = q["interior_rmse"];
-        triangles = logLerp(target, eq, q["triangles"].get<double>(), e, p["triangles"].get<double>());
-        ms = logLerp(triangles, q["triangles"].get<double>(), q["frame_ms"].get<double>(), p["triangles"].get<double>(),
-                     p["frame_ms"].get<double>());
-      }
-      r["triangles"] = triangles;
-      r["frame_ms"] = ms;
-      break;
+    std::stable_sort(list.begin(), list.end(),
+                     [&](std::size_t a, std::size_t b) { return points[a].triangles < points[b].triangles; });
+    EqualError& r = out[technique];
+    const auto reached =
+        std::find_if(list.begin(), list.end(), [&](std::size_t i) { return points[i].interiorRmse <= target; });
+    if (reached == list.end()) {
+      r.reason = fmt::format("not reached up to {} triangles", points[list.back()].triangles);
+      continue;
     }
-    if (!r["reached"].get<bool>())
-      r["reason"] = fmt::format("not reached up to {} triangles", (*list.back())["triangles"].get<std::size_t>());
-    out[technique] = r;
+    const SweepPoint& p = points[*reached];
+    r.firstPoint = *reached;
+    r.triangles = double(p.triangles), r.frameMs = p.stages.frame;
+    if (reached != list.begin()) {
+      const SweepPoint& q = points[*(reached - 1)];
+      r.triangles = logLerp(target, q.interiorRmse, double(q.triangles), p.interiorRmse, double(p.triangles));
+      r.frameMs = logLerp(r.triangles, double(q.triangles), q.stages.frame, double(p.triangles), p.stages.frame);
+    }
   }
-  if (out.contains("phong") && out["phong"]["reached"].get<bool>())
-    for (auto& [technique, r] : out.items())
-      if (r["reached"].get<bool>())
-        r["triangles_over_phong"] = r["triangles"].get<double>() / out["phong"]["triangles"].get<double>();
+  if (const auto phong = out.find("phong"); phong != out.end() && phong->second.firstPoint)
+    for (auto& [technique, r] : out)
+      if (r.firstPoint) r.trianglesOverPhong = r.triangles / phong->second.triangles;
   return out;
+}
+
+// Per lighting model: the Pareto frontier of (frame time, interior RMSE), the cheapest point
+// under each error target, and equal-error triangle counts. Marks the frontier's points.
+LightingAnalysis analyse(std::vector<SweepPoint>& points, const std::string& lighting, const SweepOptions& o) {
+  std::vector<std::size_t> mine;  // the model's points with a finite error, by frame time then error
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (points[i].lighting == lighting && std::isfinite(points[i].interiorRmse)) mine.push_back(i);
+  std::stable_sort(mine.begin(), mine.end(), [&](std::size_t a, std::size_t b) {
+    const SweepPoint &p = points[a], &q = points[b];
+    return p.stages.frame != q.stages.frame ? p.stages.frame < q.stages.frame : p.interiorRmse < q.interiorRmse;
+  });
+  LightingAnalysis a;
+  double best = INFINITY;
+  for (std::size_t i : mine)
+    if (points[i].interiorRmse < best) {
+      best = points[i].interiorRmse;
+      points[i].pareto = true;
+      a.pareto.push_back(i);
+    }
+  for (double target : o.errorTargets) {
+    TargetAnswer& t = a.targets.emplace_back();
+    t.target = target;
+    const auto it =
+        std::find_if(mine.begin(), mine.end(), [&](std::size_t i) { return points[i].interiorRmse <= target; });
+    if (it != mine.end()) t.cheapest = *it;
+    t.equalError = equalError(points, mine, o.backends.front(), target);
+  }
+  return a;
+}
+
+StageMs medianStages(const std::vector<realtime::RasterStats>& frames) {
+  const auto stage = [&](double realtime::RasterStats::*member) {
+    std::vector<double> v;
+    for (const realtime::RasterStats& f : frames) v.push_back(f.*member);
+    return median(std::move(v));
+  };
+  return {.vertex = stage(&realtime::RasterStats::vertexMs),
+          .setup = stage(&realtime::RasterStats::setupMs),
+          .raster = stage(&realtime::RasterStats::rasterMs),
+          .shade = stage(&realtime::RasterStats::shadeMs),
+          .frame = stage(&realtime::RasterStats::frameMs),
+          .gpu = stage(&realtime::RasterStats::gpuMs)};
 }
 
 }  // namespace
 
-nlohmann::json timeErrorSweep(const scene::Scene& scene, const SweepOptions& o, const std::filesystem::path& out) {
+SweepReport timeErrorSweep(const scene::Scene& scene, const SweepOptions& o, const std::filesystem::path& out) {
   std::filesystem::create_directories(out);
   const std::vector<int> tessellations = hasAnalyticShape(scene) ? o.tessellations : std::vector<int>{0};
   const std::size_t total = tessellations.size() * o.techniques.size() * o.lighting.size() * o.backends.size();
   std::size_t done = 0;
-  nlohmann::json points = nlohmann::json::array(), errors = nlohmann::json::array(),
-                 references = nlohmann::json::object();
+  SweepReport report;
+  report.scene = scene.file.string(), report.frames = o.frames;
 
   for (scene::LightingModel model : o.lighting) {
+    const std::string lighting = scene::lightingModelName(model);
     const scene::Scene s = scene::sceneForFrame(scene, o.width, o.height, model);
     const reference::ReferenceResult exact = reference::renderReference(s, {});
-    references[scene::lightingModelName(model)] = {
-        {"ms", exact.stats.frameMs}, {"width", exact.image.width()}, {"height", exact.image.height()}};
+    report.references[lighting] = {exact.stats.frameMs, exact.image.width(), exact.image.height()};
     const compare::ComparedImage ref{exact.image, compare::Encoding::Linear, "exact"};
     for (const std::string& backend : o.backends)
       for (realtime::Shading technique : o.techniques)
         for (int tessellation : tessellations) {
-          const std::string id =
-              fmt::format("{}.{}.{}{}", realtime::shadingName(technique), scene::lightingModelName(model), backend,
-                          tessellation ? fmt::format(".t{}", tessellation) : "");
+          const std::string id = fmt::format("{}.{}.{}{}", realtime::shadingName(technique), lighting, backend,
+                                             tessellation ? fmt::format(".t{}", tessellation) : "");
           realtime::RasterOptions options;
           options.shading = technique;
           options.segments = tessellation;
           try {
             const app::FrameRenderer frame = app::makeRenderer(s, options, backend);
             realtime::RasterResult r = frame({});  // warm-up: first-touch page faults, GL compilation
-            std::map<std::string, std::vector<double>> stages;
+            std::vector<realtime::RasterStats> timed;
             for (int i = 0; i < o.frames; ++i) {
               r = frame(std::move(r.image));
-              const realtime::RasterStats& st = r.stats;
-              for (const auto& [k, v] : {std::pair{"vertex", st.vertexMs},
-                                         {"setup", st.setupMs},
-                                         {"raster", st.rasterMs},
-                                         {"shade", st.shadeMs},
-                                         {"frame", st.frameMs},
-                                         {"gpu", st.gpuMs}})
-                stages[k].push_back(v);
+              timed.push_back(r.stats);
             }
-            nlohmann::json stageMs = nlohmann::json::object();
-            for (const auto& [k, v] : stages) stageMs[k] = median(v);
             const compare::ComparedImage test{r.image, compare::Encoding::Linear, id};
             const compare::ImagePair pair(ref, test);
             compare::CompareOptions co;
             co.ssim = false;
             const compare::Comparison c = compare::compareImages(pair, co);
-            const auto& interior = c.stats(compare::Mask::Interior);
-            points.push_back({{"id", id},
-                              {"technique", realtime::shadingName(technique)},
-                              {"lighting", scene::lightingModelName(model)},
-                              {"backend", backend},
-                              {"tessellation", tessellation},
-                              {"triangles", r.stats.triangles},
-                              {"drawn", r.stats.drawn},
-                              {"frames", o.frames},
-                              {"frame_ms", stageMs["frame"]},
-                              {"stages_ms", stageMs},
-                              {"interior_rmse", compare::jsonNumber(interior.rmse)},
-                              {"interior_max", compare::jsonNumber(interior.max)},
-                              {"flip_mean", compare::jsonNumber(c.metrics[int(compare::Mask::All)].flip->mean)},
-                              {"silhouette_pixels", c.metrics[int(compare::Mask::Silhouette)].pixels},
-                              {"pareto", false}});
+            const compare::ErrorStats& interior = c.stats(compare::Mask::Interior);
+            const SweepPoint& p = report.points.emplace_back(
+                SweepPoint{.id = id,
+                           .technique = std::string(realtime::shadingName(technique)),
+                           .lighting = lighting,
+                           .backend = backend,
+                           .tessellation = tessellation,
+                           .triangles = r.stats.triangles,
+                           .drawn = r.stats.drawn,
+                           .frames = o.frames,
+                           .stages = medianStages(timed),
+                           .interiorRmse = interior.rmse,
+                           .interiorMax = interior.max,
+                           .flipMean = c.metrics[int(compare::Mask::All)].flip->mean,
+                           .silhouettePixels = c.metrics[int(compare::Mask::Silhouette)].pixels,
+                           .pareto = false});
             if (o.progress)
               o.progress(++done, total,
-                         fmt::format("{:<28} {:>9} tris {:9.3f} ms  RMSE {:.3g}", id, r.stats.triangles,
-                                     stageMs["frame"].get<double>(), interior.rmse));
+                         fmt::format("{:<28} {:>9} tris {:9.3f} ms  RMSE {:.3g}", id, p.triangles, p.stages.frame,
+                                     p.interiorRmse));
           } catch (const std::exception& e) {
-            errors.push_back({{"id", id}, {"error", e.what()}});
+            report.errors.push_back({id, e.what()});
             if (o.progress) o.progress(++done, total, fmt::format("{:<28} error: {}", id, e.what()));
           }
         }
   }
-
-  // Per lighting model: the Pareto frontier of (frame time, interior RMSE), the cheapest point
-  // under each error target, and equal-error triangle counts.
-  nlohmann::json analysis = nlohmann::json::object();
   for (scene::LightingModel model : o.lighting) {
-    const std::string name = scene::lightingModelName(model);
-    std::vector<nlohmann::json*> mine;
-    for (auto& p : points)
-      if (p["lighting"] == name && p["interior_rmse"].is_number()) mine.push_back(&p);
-    if (mine.empty()) continue;
-    std::sort(mine.begin(), mine.end(), [](auto* a, auto* b) {
-      return (*a)["frame_ms"] != (*b)["frame_ms"] ? (*a)["frame_ms"] < (*b)["frame_ms"]
-                                                  : (*a)["interior_rmse"] < (*b)["interior_rmse"];
+    const std::string lighting = scene::lightingModelName(model);
+    const bool any = std::any_of(report.points.begin(), report.points.end(), [&](const SweepPoint& p) {
+      return p.lighting == lighting && std::isfinite(p.interiorRmse);
     });
-    double best = std::numeric_limits<double>::infinity();
-    nlohmann::json frontier = nlohmann::json::array();
-    for (nlohmann::json* p : mine)
-      if ((*p)["interior_rmse"].get<double>() < best) {
-        best = (*p)["interior_rmse"];
-        (*p)["pareto"] = true;
-        frontier.push_back((*p)["id"]);
-      }
-    nlohmann::json cheapest = nlohmann::json::array(), equal = nlohmann::json::array();
-    const std::vector<const nlohmann::json*> view(mine.begin(), mine.end());
-    for (double target : o.errorTargets) {
-      const auto it = std::find_if(mine.begin(), mine.end(), [&](const nlohmann::json* p) {
-        return (*p)["interior_rmse"].get<double>() <= target;
-      });
-      cheapest.push_back(it == mine.end() ? nlohmann::json{{"target", target}, {"point", nullptr}}
-                                          : nlohmann::json{{"target", target},
-                                                           {"point", (**it)["id"]},
-                                                           {"frame_ms", (**it)["frame_ms"]},
-                                                           {"interior_rmse", (**it)["interior_rmse"]}});
-      equal.push_back({{"target", target}, {"techniques", equalError(view, target)}});
-    }
-    analysis[name] = {{"pareto", frontier}, {"cheapest_below", cheapest}, {"equal_error", equal}};
+    if (any) report.analysis[lighting] = analyse(report.points, lighting, o);
   }
 
-  const nlohmann::json result = {{"schema", "valo.bench/1"}, {"scene", scene.file.string()},
-                                 {"frames", o.frames},       {"references", references},
-                                 {"points", points},         {"errors", errors},
-                                 {"analysis", analysis}};
-  scene::writeTextAtomically(out / "bench.json", result.dump(2) + "\n");
-  std::string csv =
-      "id,technique,lighting,backend,tessellation,triangles,frame_ms,vertex_ms,setup_ms,raster_ms,shade_ms,"
-      "interior_rmse,interior_max,flip_mean,silhouette_pixels,pareto\n";
-  for (const auto& p : points) {
-    const auto& st = p["stages_ms"];
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p["id"].get<std::string>(),
-                       p["technique"].get<std::string>(), p["lighting"].get<std::string>(),
-                       p["backend"].get<std::string>(), p["tessellation"].get<int>(), p["triangles"].get<std::size_t>(),
-                       p["frame_ms"].get<double>(), st["vertex"].get<double>(), st["setup"].get<double>(),
-                       st["raster"].get<double>(), st["shade"].get<double>(), p["interior_rmse"].dump(),
-                       p["interior_max"].dump(), p["flip_mean"].dump(), p["silhouette_pixels"].get<std::size_t>(),
-                       p["pareto"].get<bool>() ? 1 : 0);
-  }
-  scene::writeTextAtomically(out / "bench.csv", csv);
-  scene::writeTextAtomically(out / "index.html", web::page(web::Page::Bench, result));
-  return result;
+  const nlohmann::json json = toJson(report);
+  scene::writeTextAtomically(out / "bench.json", json.dump(2) + "\n");
+  scene::writeTextAtomically(out / "bench.csv", csv(report));
+  scene::writeTextAtomically(out / "index.html", web::page(web::Page::Bench, json));
+  return report;
 }
 
 }  // namespace valo::studies

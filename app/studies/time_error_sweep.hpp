@@ -10,8 +10,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "app/studies/sweep_report.hpp"
 #include "realtime/raster_options.hpp"
 #include "scene/scene.hpp"
 
@@ -31,7 +30,6 @@ struct SweepOptions {
   std::function<void(std::size_t, std::size_t, const std::string&)> progress;
 };
 
-nlohmann::json timeErrorSweep(const scene::Scene& scene, const SweepOptions& options,
-                              const std::filesystem::path& output);
+SweepReport timeErrorSweep(const scene::Scene& scene, const SweepOptions& options, const std::filesystem::path& output);
 
 }  // namespace valo::studies
