@@ -18,6 +18,7 @@
 #include "realtime/fixed_point.hpp"
 #include "realtime/lanes.hpp"
 #include "realtime/reversed_depth.hpp"
+#include "scene/frame_channels.hpp"
 #include "scene/lighting_kernel.hpp"
 
 namespace valo::realtime {
@@ -26,6 +27,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using scene::LightingTerms;
 using Terms = LightingTerms<float>;
+using Channel = scene::FrameChannel;
 
 double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -701,14 +703,18 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
   if (stride == 4 && count == kLanes && streamPixels(out, colour.x, colour.y, colour.z, alpha)) return;
   for (int i = 0; i < count; ++i) {
     float* px = out + std::size_t(i) * stride;
-    px[0] = colour.x[i], px[1] = colour.y[i], px[2] = colour.z[i], px[3] = alpha[i];
+    const auto put = [&](Channel first, const Vec3x& v) {
+      px[offset(first)] = v.x[i], px[offset(first) + 1] = v.y[i], px[offset(first) + 2] = v.z[i];
+    };
+    put(Channel::R, colour);
+    px[offset(Channel::A)] = alpha[i];
     if (!options.aov) continue;
-    px[4] = viewDepth[i];
-    px[5] = normal.x[i], px[6] = normal.y[i], px[7] = normal.z[i];
-    px[8] = object[i];
-    px[9] = terms.ambient.x[i], px[10] = terms.ambient.y[i], px[11] = terms.ambient.z[i];
-    px[12] = terms.diffuse.x[i], px[13] = terms.diffuse.y[i], px[14] = terms.diffuse.z[i];
-    px[15] = terms.specular.x[i], px[16] = terms.specular.y[i], px[17] = terms.specular.z[i];
+    px[offset(Channel::Z)] = viewDepth[i];
+    put(Channel::NX, normal);
+    px[offset(Channel::Id)] = object[i];
+    put(Channel::AmbientR, terms.ambient);
+    put(Channel::DiffuseR, terms.diffuse);
+    put(Channel::SpecularR, terms.specular);
   }
 }
 

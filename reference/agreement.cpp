@@ -4,6 +4,8 @@
 #include <cmath>
 #include <optional>
 
+#include "scene/frame_channels.hpp"
+
 namespace valo::reference {
 namespace {
 
@@ -119,7 +121,8 @@ Agreement measureAgreement(const Reference& ray, const scene::Image& against, co
 }
 
 VisibilityDifference visibilityDifference(const scene::Image& a, const scene::Image& b) {
-  const int ia = a.channel("id"), ib = b.channel("id");
+  const std::string_view idChannel = scene::channelName(scene::FrameChannel::Id);
+  const int ia = a.channel(idChannel), ib = b.channel(idChannel);
   const auto id = [&](int x, int y) { return a.at(x, y, ia); };
   VisibilityDifference d;
   for (int y = 0; y < a.height(); ++y)

@@ -14,6 +14,7 @@
 
 #include "reference/embree_scene.hpp"
 #include "reference/triangle_intersect.hpp"
+#include "scene/frame_channels.hpp"
 #include "scene/lighting_lanes.hpp"
 #include "scene/weld.hpp"
 
@@ -21,6 +22,7 @@ namespace valo::reference {
 namespace {
 
 using scene::LightingTerms;
+using Channel = scene::FrameChannel;
 using Clock = std::chrono::steady_clock;
 using DLanes = scene::Lanes<double>;
 using DVec3L = scene::Vec3L<double>;
@@ -580,20 +582,22 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
                 px[0] = background.x, px[1] = background.y, px[2] = background.z;
                 px[3] = 0;
                 if (options.aov) {
-                  std::fill(px + 4, px + stride, 0.0f);
-                  px[8] = -1;  // id: no object
+                  std::fill(px + offset(Channel::Z), px + stride, 0.0f);
+                  px[offset(Channel::Id)] = -1;  // no object
                 }
                 continue;
               }
-              px[0] = float(colour.x[k]), px[1] = float(colour.y[k]), px[2] = float(colour.z[k]), px[3] = 1;
+              px[offset(Channel::R)] = float(colour.x[k]), px[offset(Channel::G)] = float(colour.y[k]);
+              px[offset(Channel::B)] = float(colour.z[k]), px[offset(Channel::A)] = 1;
               if (options.aov) {
-                px[4] = float(s.t[k]);  // the ray parameter is the view depth
-                px[5] = float(s.N.x[k]), px[6] = float(s.N.y[k]), px[7] = float(s.N.z[k]);
-                px[8] = float(s.object[k]);
+                px[offset(Channel::Z)] = float(s.t[k]);  // the ray parameter is the view depth
+                px[offset(Channel::NX)] = float(s.N.x[k]), px[offset(Channel::NY)] = float(s.N.y[k]);
+                px[offset(Channel::NZ)] = float(s.N.z[k]);
+                px[offset(Channel::Id)] = float(s.object[k]);
                 for (int c = 0; c < 3; ++c) {
-                  px[9 + c] = float(component(s.terms.ambient, c)[k]);
-                  px[12 + c] = float(component(s.terms.diffuse, c)[k]);
-                  px[15 + c] = float(component(s.terms.specular, c)[k]);
+                  px[offset(Channel::AmbientR) + c] = float(component(s.terms.ambient, c)[k]);
+                  px[offset(Channel::DiffuseR) + c] = float(component(s.terms.diffuse, c)[k]);
+                  px[offset(Channel::SpecularR) + c] = float(component(s.terms.specular, c)[k]);
                 }
               }
             }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "scene/frame_channels.hpp"
+
 namespace valo::scene {
 
 Image::Image(int width, int height, std::vector<std::string> channels)
@@ -11,10 +13,9 @@ Image::Image(int width, int height, std::vector<std::string> channels)
       pixels_(std::size_t(width) * height * channels_.size(), 0.0f) {}
 
 std::vector<std::string> frameChannels(bool aov) {
-  std::vector<std::string> c = {"R", "G", "B", "A"};
-  if (aov)
-    c.insert(c.end(), {"Z", "N.X", "N.Y", "N.Z", "id", "ambient.R", "ambient.G", "ambient.B", "diffuse.R", "diffuse.G",
-                       "diffuse.B", "specular.R", "specular.G", "specular.B"});
+  std::vector<std::string> c;
+  for (const auto& [channel, name] : kFrameChannelNames)
+    if (aov || offset(channel) <= offset(FrameChannel::A)) c.emplace_back(name);
   return c;
 }
 

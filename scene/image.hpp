@@ -1,7 +1,7 @@
 #pragma once
 // valo's image: linear float channels, interleaved, row 0 at the top (docs/conventions.md, "Images").
 // Colour is R, G, B; A is coverage (1 where a surface was hit or covered, 0 for background); any
-// further channels are AOVs (Z, N.X, N.Y, N.Z, id, ambient.R, ...). Channels are found by name:
+// further channels are AOVs (scene/frame_channels.hpp). Channels are found by name:
 // EXR files store them by name, and a read may list them in another order than they were written.
 
 #include <map>
@@ -12,10 +12,6 @@
 #include "scene/big_array.hpp"
 
 namespace valo::scene {
-
-// The channels every renderer writes: colour and coverage, and with `aov` the AOVs in this order
-// (docs/reference.md): Z, N.X N.Y N.Z, id, then the ambient, diffuse and specular terms.
-std::vector<std::string> frameChannels(bool aov);
 
 class Image {
  public:

@@ -17,6 +17,7 @@
 #include "scene/atomic_file.hpp"
 #include "scene/error.hpp"
 #include "scene/exr_reader.hpp"
+#include "scene/frame_channels.hpp"
 
 namespace valo::scene {
 namespace {
@@ -99,10 +100,8 @@ float linearFromSrgb(float x) { return x <= 0.04045f ? x / 12.92f : std::pow((x 
 void writeExr(const Image& image, const std::filesystem::path& file) {
   OIIO::ImageSpec spec(image.width(), image.height(), image.channelCount(), OIIO::TypeDesc::FLOAT);
   spec.channelnames = image.channels();
-  const int a = image.channel("A");
-  spec.alpha_channel = a;
-  const int z = image.channel("Z");
-  spec.z_channel = z;
+  spec.alpha_channel = image.channel(channelName(FrameChannel::A));
+  spec.z_channel = image.channel(channelName(FrameChannel::Z));
   spec.attribute("compression", "zip");
   // No write time in the header (OpenImageIO adds one unless told otherwise): the same image
   // gives the same file, byte for byte, so outputs can be compared and cached by content.

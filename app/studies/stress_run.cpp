@@ -15,6 +15,7 @@
 #include "reference/reference.hpp"
 #include "scene/atomic_file.hpp"
 #include "scene/error.hpp"
+#include "scene/frame_channels.hpp"
 
 namespace valo::studies {
 namespace {
@@ -229,10 +230,11 @@ class Runner {
     aov.aov = true;
     const scene::Image terms = reference::renderReference(s, aov).image;
     double specular = 0;
-    for (const char* channel : {"specular.R", "specular.G", "specular.B"})
+    for (const scene::FrameChannel channel :
+         {scene::FrameChannel::SpecularR, scene::FrameChannel::SpecularG, scene::FrameChannel::SpecularB})
       for (int y = 0; y < terms.height(); ++y)
         for (int x = 0; x < terms.width(); ++x)
-          specular = std::max(specular, double(terms.at(x, y, terms.channel(channel))));
+          specular = std::max(specular, double(terms.at(x, y, terms.channel(scene::channelName(channel)))));
     return specular;
   }
 

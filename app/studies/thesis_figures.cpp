@@ -14,6 +14,7 @@
 #include "realtime/rasterizer.hpp"
 #include "reference/reference.hpp"
 #include "scene/atomic_file.hpp"
+#include "scene/frame_channels.hpp"
 #include "scene/image_io.hpp"
 #include "scene/scene_file.hpp"
 
@@ -41,10 +42,13 @@ scene::Scene rotated(scene::Scene s, double degrees) {
   return s;
 }
 
-// BT.709 luminance of the image's R, G, B channels (or of PREFIX.R, ... such as the specular AOV),
-// row-major.
-std::vector<double> luminance(const scene::Image& image, const std::string& prefix = "") {
-  const int r = image.channel(prefix + "R"), g = image.channel(prefix + "G"), b = image.channel(prefix + "B");
+using Channel = scene::FrameChannel;
+
+// BT.709 luminance of the image's colour (`red` = R) or of one lighting term's R, G, B (`red` =
+// SpecularR, ...), row-major.
+std::vector<double> luminance(const scene::Image& image, Channel red = Channel::R) {
+  const auto find = [&](int k) { return image.channel(scene::channelName(Channel(offset(red) + k))); };
+  const int r = find(0), g = find(1), b = find(2);
   std::vector<double> y(std::size_t(image.width()) * image.height());
   for (int j = 0; j < image.height(); ++j)
     for (int i = 0; i < image.width(); ++i)
@@ -53,7 +57,9 @@ std::vector<double> luminance(const scene::Image& image, const std::string& pref
   return y;
 }
 
-bool covered(const scene::Image& image, int x, int y) { return image.at(x, y, image.channel("A")) > 0; }
+bool covered(const scene::Image& image, int x, int y) {
+  return image.at(x, y, image.channel(scene::channelName(Channel::A))) > 0;
+}
 
 double interiorRmse(const scene::Image& reference, const scene::Image& test) {
   const compare::ComparedImage a{reference, compare::Encoding::Linear, "reference"},
@@ -167,12 +173,12 @@ Claim gouraudForMatte(double matteGouraud, double mattePhong, double shinyGourau
 // The highlight of an image: pixels whose specular luminance is above half the exact
 // highlight's peak; its area in pixels.
 std::size_t highlightArea(const scene::Image& image, double threshold) {
-  const std::vector<double> specular = luminance(image, "specular.");
+  const std::vector<double> specular = luminance(image, Channel::SpecularR);
   return std::size_t(std::count_if(specular.begin(), specular.end(), [&](double v) { return v > threshold; }));
 }
 
 double peakSpecular(const scene::Image& image) {
-  const std::vector<double> specular = luminance(image, "specular.");
+  const std::vector<double> specular = luminance(image, Channel::SpecularR);
   return *std::max_element(specular.begin(), specular.end());
 }
 
@@ -271,7 +277,8 @@ Claim blinnExponentFit(const scene::Scene& shiny) {
     s.objects[0].material.shininess = phongExponent;
     s.lightingModel = scene::LightingModel::Phong;
     const scene::Image target = exact(s, true);
-    const int spec[3] = {target.channel("specular.R"), target.channel("specular.G"), target.channel("specular.B")};
+    int spec[3];
+    for (int c = 0; c < 3; ++c) spec[c] = target.channel(scene::channelName(Channel(offset(Channel::SpecularR) + c)));
     const auto cost = [&](double logN) {
       scene::Scene blinn = s;
       blinn.lightingModel = scene::LightingModel::BlinnPhong;

@@ -13,6 +13,7 @@
 #include "realtime/gl/gl_context.hpp"
 #include "realtime/gl/shaders.hpp"
 #include "realtime/reversed_depth.hpp"
+#include "scene/frame_channels.hpp"
 #include "scene/lighting_kernel.hpp"
 
 namespace valo::realtime::gl {
@@ -297,8 +298,14 @@ RasterResult GlRasterizer::render() const {
   result.image = scene::Image(m.width, m.height, scene::frameChannels(m.options.aov));
   std::vector<float> rgba(std::size_t(m.width) * m.height * 4);
   const int targets = m.options.aov ? 1 + kAovTargets : 1;
-  // Where each target's four values go among the image channels (-1: dropped).
-  const int layout[5][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {8, 9, 10, 11}, {12, 13, 14, -1}, {15, 16, 17, -1}};
+  // Where each target's four values go among the image channels (-1: dropped): the fragment
+  // shader's outputs by location (shaders/raster.frag).
+  using C = scene::FrameChannel;
+  const int layout[5][4] = {{offset(C::R), offset(C::G), offset(C::B), offset(C::A)},
+                            {offset(C::Z), offset(C::NX), offset(C::NY), offset(C::NZ)},
+                            {offset(C::Id), offset(C::AmbientR), offset(C::AmbientG), offset(C::AmbientB)},
+                            {offset(C::DiffuseR), offset(C::DiffuseG), offset(C::DiffuseB), -1},
+                            {offset(C::SpecularR), offset(C::SpecularG), offset(C::SpecularB), -1}};
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   for (int target = 0; target < targets; ++target) {
     glReadBuffer(GLenum(GL_COLOR_ATTACHMENT0 + target));
