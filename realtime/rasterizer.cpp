@@ -162,6 +162,79 @@ bool coversACentre(const FixedPoint (&v)[3], int x0, int y0, int w, int h) {
 std::int64_t ceilDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); }
 std::int64_t floorDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
+// One triangle's barycentrics over a span: the kLanes pixel centres from (x, y) on.
+struct SpanWeights {
+  const SetupTriangle& t;
+  F32x dx;  // each lane's offset from the triangle's first candidate pixel
+  float dy;
+
+  SpanWeights(const SetupTriangle& triangle, int x, int y)
+      : t(triangle), dx(float(x - triangle.x0) + kLaneIndexF), dy(float(y - triangle.y0)) {}
+
+  // Screen-space barycentrics, from the unsnapped vertices, at the centres offset by (ox, oy).
+  [[gnu::always_inline]] Vec3x lambdaAt(F32x ox, float oy) const {
+    return Vec3x{(t.lambda0.x + ox * t.lambdaDx.x) + oy * t.lambdaDy.x,
+                 (t.lambda0.y + ox * t.lambdaDx.y) + oy * t.lambdaDy.y,
+                 (t.lambda0.z + ox * t.lambdaDx.z) + oy * t.lambdaDy.z};
+  }
+  Vec3x lambda() const { return lambdaAt(dx, dy); }
+  // lambda_i / w_i: perspective-correct weights, unnormalized (GL 4.6 eq. 14.9).
+  Vec3x weighted(const Vec3x& l) const { return Vec3x{l.x * t.invW[0], l.y * t.invW[1], l.z * t.invW[2]}; }
+  // Weights of the setup vertices as weights of the original triangle's vertices.
+  Vec3x originalOf(const Vec3x& l) const {
+    if (t.bary) return splat(t.bary[0]) * l.x + splat(t.bary[1]) * l.y + splat(t.bary[2]) * l.z;
+    return t.swapped ? Vec3x{l.x, l.z, l.y} : l;
+  }
+};
+
+// Wireframe (the thesis' figure 1): k_d on pixels within half a pixel of one of the original
+// triangle's edges (beta_i = 0), the background elsewhere. `beta` sums to `betaSum`.
+template <bool Perspective>
+Vec3x wireframeColour(const SpanWeights& weights, const Vec3x& beta, F32x betaSum, const glm::vec3& kd,
+                      const glm::vec3& background) {
+  const auto betaAt = [&](float ox, float oy) {
+    Vec3x lo = weights.lambdaAt(weights.dx + ox, weights.dy + oy);
+    if constexpr (Perspective) {
+      lo = weights.weighted(lo);
+      lo = lo / (lo.x + lo.y + lo.z);
+    }
+    return weights.originalOf(lo);
+  };
+  const Vec3x b = beta / betaSum, gx = betaAt(1, 0) - b, gy = betaAt(0, 1) - b;
+  F32x distance = F32x{} + INFINITY;
+  for (int i = 0; i < kLanes; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const float g = std::max(1e-20f, std::hypot(component(gx, k)[i], component(gy, k)[i]));
+      distance[i] = std::min(distance[i], component(b, k)[i] / g);
+    }
+  return select(distance < 0.5f, splat(kd), splat(background));
+}
+
+// Lanes 0 .. count - 1 into a row of pixels from `out` on: streamed where they are a whole span of
+// colour and coverage only, else channel by channel (scene/frame_channels.hpp).
+// The values are apart, not in one struct: GCC keeps a struct of this size in memory through the
+// passes that build it (7% of a flat frame's shade stage).
+[[gnu::always_inline]] inline void writeSpan(int count, bool aov, float* out, int stride, const Vec3x& colour,
+                                             const F32x& alpha, const Vec3x& normal, const F32x& viewDepth,
+                                             const F32x& object, const TermsX& terms) {
+  if (stride == 4 && count == kLanes && streamPixels(out, colour.x, colour.y, colour.z, alpha)) return;
+  for (int i = 0; i < count; ++i) {
+    float* px = out + std::size_t(i) * stride;
+    const auto put = [&](Channel first, const Vec3x& c) {
+      px[offset(first)] = c.x[i], px[offset(first) + 1] = c.y[i], px[offset(first) + 2] = c.z[i];
+    };
+    put(Channel::R, colour);
+    px[offset(Channel::A)] = alpha[i];
+    if (!aov) continue;
+    px[offset(Channel::Z)] = viewDepth[i];
+    put(Channel::NX, normal);
+    px[offset(Channel::Id)] = object[i];
+    put(Channel::AmbientR, terms.ambient);
+    put(Channel::DiffuseR, terms.diffuse);
+    put(Channel::SpecularR, terms.specular);
+  }
+}
+
 }  // namespace
 
 struct Rasterizer::Impl {
@@ -180,6 +253,20 @@ struct Rasterizer::Impl {
   mutable std::vector<Chunk> chunks;
 
   void setupChunk(std::uint32_t object, std::size_t first, std::size_t last, Chunk& chunk) const;
+  // One triangle of three screen vertices (`bary`: their barycentrics in the original triangle,
+  // null when they are its own) oriented, culled, given its candidate pixels and plane equations,
+  // and its tiles counted. Inlined into setupChunk's loop (GCC otherwise calls it, with its state
+  // on the stack).
+  [[gnu::always_inline]] inline void emitTriangle(const ObjectDraw& o, const ScreenVertex* const (&screen)[3],
+                                                  const glm::dvec3* bary, std::uint32_t object, std::uint32_t triangle,
+                                                  Chunk& chunk) const;
+  // A triangle crossing the near plane or the guard band: clipped (realtime/clipper.hpp), its
+  // polygon emitted as a fan.
+  void emitClipped(const ObjectDraw& o, std::uint32_t object, std::uint32_t triangle, const glm::dmat4& clipFromWorld,
+                   const ReversedDepth& depth, Chunk& chunk) const;
+  // Binning: each of the chunk's triangles into every tile its candidate pixels touch, in
+  // submission order, from the counts emitTriangle left in binStart.
+  void binChunk(Chunk& chunk) const;
   // Flat: the lighting of the chunk's triangles (those that survived culling), once per
   // triangle at its centroid with the face normal (docs/design.md, "Shading techniques"), kLanes at a time.
   template <typename Kernel>
@@ -188,6 +275,11 @@ struct Rasterizer::Impl {
   void drawTile(int tile, scene::Image& image, std::uint32_t* writes, double& rasterMs, double& shadeMs) const;
   template <Shading S, bool Perspective, typename Kernel>
   void shadeSpan(const SetupTriangle* const* visible, int count, int x, int y, float* out, int stride) const;
+  // Phong: per-pixel lighting (scene/lighting_lanes.hpp) of the covered lanes, once per object
+  // among them (one, but at an object's silhouette). Without `position`, V is the pixel's view ray.
+  template <bool kPosition, typename Kernel>
+  void lightSpan(int x, int y, const I32x& covered, const I32x& objectIndex, const Vec3x& position,
+                 const Vec3x& interpolated, Vec3x& colour, TermsX& terms) const;
 };
 
 Rasterizer::Rasterizer(const scene::Scene& s, const RasterOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -308,124 +400,105 @@ void Rasterizer::Impl::lightFaces(const ObjectDraw& o, const Chunk& chunk) const
   }
 }
 
-void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::size_t last, Chunk& chunk) const {
-  const ObjectDraw& o = objects[object];
-  chunk.triangles.clear();
-  chunk.tiles.clear();
-  chunk.bary.clear();
-  chunk.clippedIndex.clear();
-  // Binning counts each triangle's tiles as it is emitted, while it is in cache.
-  const std::size_t tiles = std::size_t(tilesX) * tilesY;
-  chunk.binStart.assign(tiles + 1, 0);
-  chunk.backCulled = chunk.frustumCulled = chunk.clipped = 0;
-  const double W = width, H = height;
-  const ReversedDepth depth = ReversedDepth::of(scene.camera);
-  const glm::dmat4 clipFromWorld = scene.camera.clipFromWorld();
-  // `bary`: the clipped vertices' barycentrics in the original triangle; null for the original's.
-  // Inlined into the loop over triangles (GCC otherwise calls it, with its state on the stack).
-  const auto emit = [&](const ScreenVertex* const(&screen)[3], const glm::dvec3* bary, std::uint32_t triangle)
-      __attribute__((always_inline)) {
-    SetupTriangle t;
-    glm::vec3 clippedBary[3];
-    double sx[3], sy[3], z[3];
-    for (int k = 0; k < 3; ++k) {
-      sx[k] = screen[k]->x, sy[k] = screen[k]->y, z[k] = screen[k]->z;
-      t.v[k] = {snap(sx[k]), snap(sy[k])};
-      t.invW[k] = float(screen[k]->invW);
-      if (bary) clippedBary[k] = glm::vec3(bary[k]);
-    }
-    const std::int64_t area = doubleArea(t.v[0], t.v[1], t.v[2]);
-    if (area == 0) return ++chunk.frustumCulled, void();  // covers no pixel centre
-    // Counter-clockwise front faces (seen with y up) have negative area in y-down coordinates. The
-    // object's cull mode drops one side (scene/visibility.hpp), as glCullFace does.
-    const bool front = area < 0;
-    if (o.visibility.cull == scene::CullMode::Back ? !front : o.visibility.cull == scene::CullMode::Front && front)
-      return ++chunk.backCulled, void();
-    if (area < 0) {  // orient positive-inside: swap the last two vertices with all their data
-      std::swap(t.v[1], t.v[2]);
-      std::swap(sx[1], sx[2]), std::swap(sy[1], sy[2]), std::swap(z[1], z[2]);
-      std::swap(t.invW[1], t.invW[2]);
-      std::swap(clippedBary[1], clippedBary[2]);
-      t.swapped = true;
-    }
-    const std::int64_t minX = std::min({t.v[0].x, t.v[1].x, t.v[2].x}), maxX = std::max({t.v[0].x, t.v[1].x, t.v[2].x});
-    const std::int64_t minY = std::min({t.v[0].y, t.v[1].y, t.v[2].y}), maxY = std::max({t.v[0].y, t.v[1].y, t.v[2].y});
-    // Pixels whose centre (i + 0.5) * 256 lies in [min, max].
-    t.x0 = int(std::max<std::int64_t>(0, ceilDiv(minX - kSubpixel / 2, kSubpixel)));
-    t.x1 = int(std::min<std::int64_t>(width - 1, floorDiv(maxX - kSubpixel / 2, kSubpixel)));
-    t.y0 = int(std::max<std::int64_t>(0, ceilDiv(minY - kSubpixel / 2, kSubpixel)));
-    t.y1 = int(std::min<std::int64_t>(height - 1, floorDiv(maxY - kSubpixel / 2, kSubpixel)));
-    if (t.x0 > t.x1 || t.y0 > t.y1) return ++chunk.frustumCulled, void();
-    // A small triangle that covers none of its candidate centres is dropped before its plane
-    // equations and binning.
-    if (const int w = t.x1 - t.x0 + 1, h = t.y1 - t.y0 + 1;
-        w * h <= kSmallCandidates && !coversACentre(t.v, t.x0, t.y0, w, h))
-      return ++chunk.frustumCulled, void();
-    // Plane equations in double: lambda_i is the edge function opposite vertex i over twice the
-    // area (of the unsnapped triangle), and window depth their combination.
-    const double cx = t.x0 + 0.5, cy = t.y0 + 0.5;
-    const auto edgeAt = [&](int a, int b, double x, double y) {
-      return (sx[b] - sx[a]) * (y - sy[a]) - (sy[b] - sy[a]) * (x - sx[a]);
-    };
-    const double area2 = edgeAt(0, 1, sx[2], sy[2]);
-    if (!(area2 != 0)) return ++chunk.frustumCulled, void();
-    const int next[3] = {1, 2, 0}, prev[3] = {2, 0, 1};
-    const double inverseArea = 1.0 / area2;  // one division: setup is most of a 1M-triangle frame
-    double z0 = 0, zDx = 0, zDy = 0;
-    for (int k = 0; k < 3; ++k) {
-      const int a = next[k], b = prev[k];
-      const double l0 = edgeAt(a, b, cx, cy) * inverseArea, lx = -(sy[b] - sy[a]) * inverseArea,
-                   ly = (sx[b] - sx[a]) * inverseArea;
-      t.lambda0[k] = float(l0), t.lambdaDx[k] = float(lx), t.lambdaDy[k] = float(ly);
-      z0 += z[k] * l0, zDx += z[k] * lx, zDy += z[k] * ly;
-    }
-    t.z0 = float(z0), t.zDx = float(zDx), t.zDy = float(zDy);
-    t.object = object;
-    t.triangle = triangle;
-    if (bary) {
-      chunk.clippedIndex.push_back(std::uint32_t(chunk.triangles.size()));
-      chunk.bary.insert(chunk.bary.end(), clippedBary, clippedBary + 3);
-    }
-    chunk.triangles.push_back(t);
-    const TileRange range = {std::uint16_t(t.x0 / kTile), std::uint16_t(t.y0 / kTile), std::uint16_t(t.x1 / kTile),
-                             std::uint16_t(t.y1 / kTile)};
-    chunk.tiles.push_back(range);
-    for (int ty = range.y0; ty <= range.y1; ++ty)
-      for (int tx = range.x0; tx <= range.x1; ++tx) ++chunk.binStart[std::size_t(ty) * tilesX + tx + 1];
+// Pixels whose centre (i + 0.5) * 256 lies in the snapped triangle's bounds, within the image.
+// False where there are none, or where a small triangle covers none of them: it is dropped before
+// its plane equations and binning.
+[[gnu::always_inline]] inline bool candidatePixels(SetupTriangle& t, int width, int height) {
+  const std::int64_t minX = std::min({t.v[0].x, t.v[1].x, t.v[2].x}), maxX = std::max({t.v[0].x, t.v[1].x, t.v[2].x});
+  const std::int64_t minY = std::min({t.v[0].y, t.v[1].y, t.v[2].y}), maxY = std::max({t.v[0].y, t.v[1].y, t.v[2].y});
+  t.x0 = int(std::max<std::int64_t>(0, ceilDiv(minX - kSubpixel / 2, kSubpixel)));
+  t.x1 = int(std::min<std::int64_t>(width - 1, floorDiv(maxX - kSubpixel / 2, kSubpixel)));
+  t.y0 = int(std::max<std::int64_t>(0, ceilDiv(minY - kSubpixel / 2, kSubpixel)));
+  t.y1 = int(std::min<std::int64_t>(height - 1, floorDiv(maxY - kSubpixel / 2, kSubpixel)));
+  if (t.x0 > t.x1 || t.y0 > t.y1) return false;
+  const int w = t.x1 - t.x0 + 1, h = t.y1 - t.y0 + 1;
+  return w * h > kSmallCandidates || coversACentre(t.v, t.x0, t.y0, w, h);
+}
+
+// Plane equations in double, relative to the centre of pixel (x0, y0): lambda_i is the edge
+// function opposite vertex i over twice the area (of the unsnapped triangle at sx, sy), and window
+// depth their combination. False for a triangle of no area.
+[[gnu::always_inline]] inline bool planeEquations(SetupTriangle& t, const double (&sx)[3], const double (&sy)[3],
+                                                  const double (&z)[3]) {
+  const double cx = t.x0 + 0.5, cy = t.y0 + 0.5;
+  const auto edgeAt = [&](int a, int b, double x, double y) {
+    return (sx[b] - sx[a]) * (y - sy[a]) - (sy[b] - sy[a]) * (x - sx[a]);
   };
-
-  for (std::size_t i = first; i < last; ++i) {
-    const glm::uvec3 tri = o.mesh.triangles[i];
-    const ScreenVertex* const v[3] = {&o.screen[tri.x], &o.screen[tri.y], &o.screen[tri.z]};
-    // Outside one plane of the view volume with all three vertices: nothing to draw.
-    if (v[0]->outcode & v[1]->outcode & v[2]->outcode & kOutside) {
-      ++chunk.frustumCulled;
-      continue;
-    }
-    const auto triangle = static_cast<std::uint32_t>(i);
-    if (!((v[0]->outcode | v[1]->outcode | v[2]->outcode) & kNeedsClip)) {
-      emit(v, nullptr, triangle);
-      continue;
-    }
-    ++chunk.clipped;
-    const auto clipOf = [&](std::uint32_t vertex) {
-      return clipFromWorld * glm::dvec4(glm::dvec3(o.mesh.positions[vertex]), 1.0);
-    };
-    const ClipPolygon poly = clipTriangle(clipOf(tri.x), clipOf(tri.y), clipOf(tri.z), kGuardBand);
-    ScreenVertex corners[ClipPolygon::kMax];
-    for (int k = 0; k < poly.count; ++k) corners[k] = toScreen(poly.v[k].clip, W, H, depth);
-    for (int k = 1; k + 1 < poly.count; ++k) {
-      const glm::dvec3 bary[3] = {poly.v[0].bary, poly.v[k].bary, poly.v[k + 1].bary};
-      emit({&corners[0], &corners[k], &corners[k + 1]}, bary, triangle);
-    }
+  const double area2 = edgeAt(0, 1, sx[2], sy[2]);
+  if (!(area2 != 0)) return false;
+  const int next[3] = {1, 2, 0}, prev[3] = {2, 0, 1};
+  const double inverseArea = 1.0 / area2;  // one division: setup is most of a 1M-triangle frame
+  double z0 = 0, zDx = 0, zDy = 0;
+  for (int k = 0; k < 3; ++k) {
+    const int a = next[k], b = prev[k];
+    const double l0 = edgeAt(a, b, cx, cy) * inverseArea, lx = -(sy[b] - sy[a]) * inverseArea,
+                 ly = (sx[b] - sx[a]) * inverseArea;
+    t.lambda0[k] = float(l0), t.lambdaDx[k] = float(lx), t.lambdaDy[k] = float(ly);
+    z0 += z[k] * l0, zDx += z[k] * lx, zDy += z[k] * ly;
   }
-  if (options.shading == Shading::Flat)
-    scene::dispatchLighting(features, [&](auto kernel) { lightFaces<decltype(kernel)>(o, chunk); });
-  // Now that chunk.bary no longer grows.
-  for (std::size_t i = 0; i < chunk.clippedIndex.size(); ++i)
-    chunk.triangles[chunk.clippedIndex[i]].bary = &chunk.bary[3 * i];
+  t.z0 = float(z0), t.zDx = float(zDx), t.zDy = float(zDy);
+  return true;
+}
 
-  // Binning: each triangle into every tile its candidate pixels touch, in submission order.
+void Rasterizer::Impl::emitTriangle(const ObjectDraw& o, const ScreenVertex* const (&screen)[3], const glm::dvec3* bary,
+                                    std::uint32_t object, std::uint32_t triangle, Chunk& chunk) const {
+  SetupTriangle t;
+  glm::vec3 clippedBary[3];
+  double sx[3], sy[3], z[3];
+  for (int k = 0; k < 3; ++k) {
+    sx[k] = screen[k]->x, sy[k] = screen[k]->y, z[k] = screen[k]->z;
+    t.v[k] = {snap(sx[k]), snap(sy[k])};
+    t.invW[k] = float(screen[k]->invW);
+    if (bary) clippedBary[k] = glm::vec3(bary[k]);
+  }
+  const std::int64_t area = doubleArea(t.v[0], t.v[1], t.v[2]);
+  if (area == 0) return ++chunk.frustumCulled, void();  // covers no pixel centre
+  // Counter-clockwise front faces (seen with y up) have negative area in y-down coordinates. The
+  // object's cull mode drops one side (scene/visibility.hpp), as glCullFace does.
+  const bool front = area < 0;
+  if (o.visibility.cull == scene::CullMode::Back ? !front : o.visibility.cull == scene::CullMode::Front && front)
+    return ++chunk.backCulled, void();
+  if (area < 0) {  // orient positive-inside: swap the last two vertices with all their data
+    std::swap(t.v[1], t.v[2]);
+    std::swap(sx[1], sx[2]), std::swap(sy[1], sy[2]), std::swap(z[1], z[2]);
+    std::swap(t.invW[1], t.invW[2]);
+    std::swap(clippedBary[1], clippedBary[2]);
+    t.swapped = true;
+  }
+  if (!candidatePixels(t, width, height) || !planeEquations(t, sx, sy, z)) return ++chunk.frustumCulled, void();
+  t.object = object;
+  t.triangle = triangle;
+  if (bary) {
+    chunk.clippedIndex.push_back(std::uint32_t(chunk.triangles.size()));
+    chunk.bary.insert(chunk.bary.end(), clippedBary, clippedBary + 3);
+  }
+  chunk.triangles.push_back(t);
+  // Binning counts each triangle's tiles as it is emitted, while it is in cache.
+  const TileRange range = {std::uint16_t(t.x0 / kTile), std::uint16_t(t.y0 / kTile), std::uint16_t(t.x1 / kTile),
+                           std::uint16_t(t.y1 / kTile)};
+  chunk.tiles.push_back(range);
+  for (int ty = range.y0; ty <= range.y1; ++ty)
+    for (int tx = range.x0; tx <= range.x1; ++tx) ++chunk.binStart[std::size_t(ty) * tilesX + tx + 1];
+}
+
+void Rasterizer::Impl::emitClipped(const ObjectDraw& o, std::uint32_t object, std::uint32_t triangle,
+                                   const glm::dmat4& clipFromWorld, const ReversedDepth& depth, Chunk& chunk) const {
+  ++chunk.clipped;
+  const glm::uvec3 tri = o.mesh.triangles[triangle];
+  const auto clipOf = [&](std::uint32_t vertex) {
+    return clipFromWorld * glm::dvec4(glm::dvec3(o.mesh.positions[vertex]), 1.0);
+  };
+  const ClipPolygon poly = clipTriangle(clipOf(tri.x), clipOf(tri.y), clipOf(tri.z), kGuardBand);
+  ScreenVertex corners[ClipPolygon::kMax];
+  for (int k = 0; k < poly.count; ++k) corners[k] = toScreen(poly.v[k].clip, width, height, depth);
+  for (int k = 1; k + 1 < poly.count; ++k) {
+    const glm::dvec3 bary[3] = {poly.v[0].bary, poly.v[k].bary, poly.v[k + 1].bary};
+    emitTriangle(o, {&corners[0], &corners[k], &corners[k + 1]}, bary, object, triangle, chunk);
+  }
+}
+
+void Rasterizer::Impl::binChunk(Chunk& chunk) const {
+  const std::size_t tiles = std::size_t(tilesX) * tilesY;
   for (std::size_t i = 0; i < tiles; ++i) chunk.binStart[i + 1] += chunk.binStart[i];
   chunk.binTriangles.resize(chunk.binStart.back());
   std::vector<std::uint32_t> fill(chunk.binStart.begin(), chunk.binStart.end() - 1);
@@ -434,6 +507,36 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
     for (int ty = range.y0; ty <= range.y1; ++ty)
       for (int tx = range.x0; tx <= range.x1; ++tx) chunk.binTriangles[fill[std::size_t(ty) * tilesX + tx]++] = i;
   }
+}
+
+void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::size_t last, Chunk& chunk) const {
+  const ObjectDraw& o = objects[object];
+  chunk.triangles.clear();
+  chunk.tiles.clear();
+  chunk.bary.clear();
+  chunk.clippedIndex.clear();
+  chunk.binStart.assign(std::size_t(tilesX) * tilesY + 1, 0);
+  chunk.backCulled = chunk.frustumCulled = chunk.clipped = 0;
+  const ReversedDepth depth = ReversedDepth::of(scene.camera);
+  const glm::dmat4 clipFromWorld = scene.camera.clipFromWorld();
+  for (std::size_t i = first; i < last; ++i) {
+    const glm::uvec3 tri = o.mesh.triangles[i];
+    const ScreenVertex* const v[3] = {&o.screen[tri.x], &o.screen[tri.y], &o.screen[tri.z]};
+    const auto triangle = static_cast<std::uint32_t>(i);
+    // Outside one plane of the view volume with all three vertices: nothing to draw.
+    if (v[0]->outcode & v[1]->outcode & v[2]->outcode & kOutside)
+      ++chunk.frustumCulled;
+    else if ((v[0]->outcode | v[1]->outcode | v[2]->outcode) & kNeedsClip)
+      emitClipped(o, object, triangle, clipFromWorld, depth, chunk);
+    else
+      emitTriangle(o, v, nullptr, object, triangle, chunk);
+  }
+  if (options.shading == Shading::Flat)
+    scene::dispatchLighting(features, [&](auto kernel) { lightFaces<decltype(kernel)>(o, chunk); });
+  // Now that chunk.bary no longer grows.
+  for (std::size_t i = 0; i < chunk.clippedIndex.size(); ++i)
+    chunk.triangles[chunk.clippedIndex[i]].bary = &chunk.bary[3 * i];
+  binChunk(chunk);
 }
 
 template <Shading S, bool Perspective, typename Kernel>
@@ -552,16 +655,17 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
   I64x triangle;  // each lane's SetupTriangle*, 0 for the background
   std::memcpy(&triangle, visible, sizeof triangle);
   I64x pending = (triangle != 0) & (kLaneIndex64 < count);
+  const glm::vec3 background(scene.background);
   // A span of background only (two thirds of the benchmarks' frames): its colour, nothing else.
   if (stride == 4 && count == kLanes && laneBits(pending) == 0) {
-    const Vec3x background = splat(glm::vec3(scene.background));
-    if (streamPixels(out, background.x, background.y, background.z, F32x{})) return;
+    const Vec3x b = splat(background);
+    if (streamPixels(out, b.x, b.y, b.z, F32x{})) return;
   }
   // Phong needs each pixel's position for point lights, and for V where it is interpolated in
   // screen space. Otherwise V is the pixel's view ray reversed: the perspective-correct position
   // lies on that ray (the reference takes V from it too), and the passes need not interpolate it.
   constexpr bool kPosition = !Perspective || Kernel::lightSet == scene::LightSet::Mixed;
-  Vec3x colour = splat(glm::vec3(scene.background)), normal{};
+  Vec3x colour = splat(background), normal{};
   TermsX terms;
   F32x viewDepth{}, object = F32x{} - 1.0f;
   Vec3x position{}, interpolated{};  // Phong: each lane's P and (unnormalized) N
@@ -580,30 +684,18 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
     const auto& t = *reinterpret_cast<const SetupTriangle*>(triangle[first]);
     const ObjectDraw& o = objects[t.object];
     const glm::uvec3 tri = o.mesh.triangles[t.triangle];
-    // Screen-space barycentrics at the pixel centres, from the unsnapped vertices.
-    const F32x dx = float(x - t.x0) + kLaneIndexF;
-    const float dy = float(y - t.y0);
-    const auto lambdaAt = [&](F32x ox, float oy) {
-      return Vec3x{(t.lambda0.x + ox * t.lambdaDx.x) + oy * t.lambdaDy.x,
-                   (t.lambda0.y + ox * t.lambdaDx.y) + oy * t.lambdaDy.y,
-                   (t.lambda0.z + ox * t.lambdaDx.z) + oy * t.lambdaDy.z};
-    };
-    const auto weighted = [&](const Vec3x& l) { return Vec3x{l.x * t.invW[0], l.y * t.invW[1], l.z * t.invW[2]}; };
-    const auto baryOf = [&](const Vec3x& l) {
-      if (t.bary) return splat(t.bary[0]) * l.x + splat(t.bary[1]) * l.y + splat(t.bary[2]) * l.z;
-      return t.swapped ? Vec3x{l.x, l.z, l.y} : l;
-    };
+    const SpanWeights weights(t, x, y);
     // Perspective-correct weights (GL 4.6 eq. 14.9): lambda_i / w_i, normalized (by weightSum,
     // after the passes). A centre covered by the snapped triangle may lie just outside the
     // unsnapped one; its weights are clamped onto the triangle (as GL's `centroid` moves a sample
     // inside) rather than extrapolated, which near a horizon, where 1/256 px spans a vast depth
     // range, would give values the surface never takes (valo stress, view-to-horizon).
-    Vec3x l = lambdaAt(dx, dy);
+    Vec3x l = weights.lambda();
     l = {l.x < 0.0f ? F32x{} : l.x, l.y < 0.0f ? F32x{} : l.y, l.z < 0.0f ? F32x{} : l.z};
-    const Vec3x q = Perspective ? weighted(l) : l;
+    const Vec3x q = Perspective ? weights.weighted(l) : l;
     const F32x qs = q.x + q.y + q.z;
     weightSum = mine ? qs : weightSum;
-    const Vec3x beta = baryOf(q);  // the original vertices' weights, also summing to qs
+    const Vec3x beta = weights.originalOf(q);  // the original vertices' weights, also summing to qs
     const auto interpolate = [&](const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
       return splat(a) * beta.x + splat(b) * beta.y + splat(c) * beta.z;
     };
@@ -613,7 +705,7 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
     if (flip) n = -n;
     TermsX tt;
     Vec3x c;
-    if constexpr (S == Shading::Phong) {  // lit below, once per object
+    if constexpr (S == Shading::Phong) {  // lit by lightSpan, once per object
       if constexpr (kPosition)
         position = select(mine, interpolate(o.mesh.positions[tri.x], o.mesh.positions[tri.y], o.mesh.positions[tri.z]),
                           position);
@@ -637,24 +729,7 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
     } else if constexpr (S == Shading::Unlit) {
       c = splat(o.kd);  // the thesis' figure 3
     } else {
-      // Wireframe (the thesis' figure 1): k_d on pixels within half a pixel of one of the original
-      // triangle's edges (beta_i = 0), the background elsewhere.
-      const auto betaAt = [&](float ox, float oy) {
-        Vec3x lo = lambdaAt(dx + ox, dy + oy);
-        if constexpr (Perspective) {
-          lo = weighted(lo);
-          lo = lo / (lo.x + lo.y + lo.z);
-        }
-        return baryOf(lo);
-      };
-      const Vec3x b = beta / qs, gx = betaAt(1, 0) - b, gy = betaAt(0, 1) - b;
-      F32x distance = F32x{} + INFINITY;
-      for (int i = 0; i < kLanes; ++i)
-        for (int k = 0; k < 3; ++k) {
-          const float g = std::max(1e-20f, std::hypot(component(gx, k)[i], component(gy, k)[i]));
-          distance[i] = std::min(distance[i], component(b, k)[i] / g);
-        }
-      c = select(distance < 0.5f, splat(o.kd), splat(glm::vec3(scene.background)));
+      c = wireframeColour<Perspective>(weights, beta, qs, o.kd, background);
     }
     if constexpr (S != Shading::Phong) colour = select(mine, c, colour);
     if (options.aov) {
@@ -666,7 +741,7 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
       }
       normal = select(mine, shadingNormal, normal);
       if constexpr (S != Shading::Phong) terms = select(mine, tt, terms);
-      const Vec3x w = weighted(l);
+      const Vec3x w = weights.weighted(l);
       viewDepth = mine ? 1.0f / (w.x + w.y + w.z) : viewDepth;
       object = mine ? broadcast(float(t.object)) : object;
     }
@@ -678,43 +753,31 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
   }
   const I32x covered = __builtin_convertvector(triangle != 0, I32x);
   const F32x alpha = covered ? F32x{} + 1.0f : F32x{};
-  if constexpr (S == Shading::Phong) {
-    // Per-pixel lighting (lighting_lanes.hpp), once per object among the lanes (one, but at an
-    // object's silhouette).
-    const Vec3x N = normalize(interpolated);
-    Vec3x V;
-    if constexpr (kPosition) {
-      V = normalize(splat(glm::vec3(scene.camera.position)) - position);
-    } else {  // -throughPixel(x + 0.5, y + 0.5) = (back - b up) - a right
-      const F32x a = ((float(x) + 0.5f - float(rays.halfWidth)) + kLaneIndexF) * float(rays.scaleX);
-      const double b = (rays.halfHeight - (y + 0.5)) * rays.scaleY;
-      V = normalize(splat(glm::vec3(rays.back - b * rays.up)) - splat(glm::vec3(rays.right)) * a);
-    }
-    I32x unlit = covered;
-    for (unsigned left = laneBits(unlit); left != 0; left = laneBits(unlit)) {
-      const int first = std::countr_zero(left);
-      const I32x mine = unlit & (objectIndex == objectIndex[first]);
-      unlit &= ~mine;
-      const TermsX tt = shadeLanes<Kernel>(lights, objects[std::size_t(objectIndex[first])].lane, position, N, V);
-      colour = select(mine, tt.ambient + tt.diffuse + tt.specular, colour);
-      terms = select(mine, tt, terms);
-    }
+  if constexpr (S == Shading::Phong)
+    lightSpan<kPosition, Kernel>(x, y, covered, objectIndex, position, interpolated, colour, terms);
+  writeSpan(count, options.aov, out, stride, colour, alpha, normal, viewDepth, object, terms);
+}
+
+template <bool kPosition, typename Kernel>
+void Rasterizer::Impl::lightSpan(int x, int y, const I32x& covered, const I32x& objectIndex, const Vec3x& position,
+                                 const Vec3x& interpolated, Vec3x& colour, TermsX& terms) const {
+  const Vec3x N = normalize(interpolated);
+  Vec3x V;
+  if constexpr (kPosition) {
+    V = normalize(splat(glm::vec3(scene.camera.position)) - position);
+  } else {  // -throughPixel(x + 0.5, y + 0.5) = (back - b up) - a right
+    const F32x a = ((float(x) + 0.5f - float(rays.halfWidth)) + kLaneIndexF) * float(rays.scaleX);
+    const double b = (rays.halfHeight - (y + 0.5)) * rays.scaleY;
+    V = normalize(splat(glm::vec3(rays.back - b * rays.up)) - splat(glm::vec3(rays.right)) * a);
   }
-  if (stride == 4 && count == kLanes && streamPixels(out, colour.x, colour.y, colour.z, alpha)) return;
-  for (int i = 0; i < count; ++i) {
-    float* px = out + std::size_t(i) * stride;
-    const auto put = [&](Channel first, const Vec3x& v) {
-      px[offset(first)] = v.x[i], px[offset(first) + 1] = v.y[i], px[offset(first) + 2] = v.z[i];
-    };
-    put(Channel::R, colour);
-    px[offset(Channel::A)] = alpha[i];
-    if (!options.aov) continue;
-    px[offset(Channel::Z)] = viewDepth[i];
-    put(Channel::NX, normal);
-    px[offset(Channel::Id)] = object[i];
-    put(Channel::AmbientR, terms.ambient);
-    put(Channel::DiffuseR, terms.diffuse);
-    put(Channel::SpecularR, terms.specular);
+  I32x unlit = covered;
+  for (unsigned left = laneBits(unlit); left != 0; left = laneBits(unlit)) {
+    const int first = std::countr_zero(left);
+    const I32x mine = unlit & (objectIndex == objectIndex[first]);
+    unlit &= ~mine;
+    const TermsX tt = shadeLanes<Kernel>(lights, objects[std::size_t(objectIndex[first])].lane, position, N, V);
+    colour = select(mine, tt.ambient + tt.diffuse + tt.specular, colour);
+    terms = select(mine, tt, terms);
   }
 }
 

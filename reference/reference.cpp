@@ -184,6 +184,17 @@ struct Reference::Impl {
   void precomputeTerms(Kernel);
   template <typename Kernel>
   ReferenceResult renderWith(Kernel, scene::Image&& reuse) const;
+  // What a frame's tiles count, per thread.
+  struct TileCounts {
+    std::size_t hits = 0, leaks = 0, moved = 0, unresolved = 0, outside = 0;
+    double hitMs = 0, shadeMs = 0;  // thread time
+  };
+  // One tile: its hit stage (traceTile into `hits`), then its shade stage into `image`.
+  template <typename Kernel>
+  void renderTile(const scene::Camera::PrimaryRays& rays, int tile, PrimaryHit* hits, scene::Image& image,
+                  TileCounts& n) const;
+  // Lanes 0 .. count - 1 of `s` into a row of pixels from `px` on: colour and coverage, and the AOVs.
+  void writeSamples(const SampleLanes& s, int count, float* px, int stride) const;
   // Lanes 0 .. count - 1 of `s`, whose rays are s.D and primary hits hitOf(0 .. count - 1):
   // every hit recomputed in double, then lit in double.
   template <typename Kernel, typename HitOf>
@@ -510,6 +521,82 @@ void Reference::Impl::light(SampleLanes& s) const {
 }
 
 template <typename Kernel>
+void Reference::Impl::renderTile(const scene::Camera::PrimaryRays& rays, int tile, PrimaryHit* hits,
+                                 scene::Image& image, TileCounts& n) const {
+  const PixelRect t = tileRect(tile);
+  const int tx0 = t.x0, ty0 = t.y0, tx1 = t.x1, ty1 = t.y1;
+  // The tile's hits in packet order, as the hit stage writes them.
+  const auto hitIndex = [tilePackets = (tx1 - tx0 + kPacketWidth - 1) / kPacketWidth](int x, int y) {
+    return (y / kPacketHeight * tilePackets + x / kPacketWidth) * RayPacket::kSize + y % kPacketHeight * kPacketWidth +
+           x % kPacketWidth;
+  };
+  const auto hitStart = Clock::now();
+  const bool cast = traceTile(rays, tile, hits) > 0;
+  const auto shadeStart = Clock::now();
+  n.hitMs += std::chrono::duration<double, std::milli>(shadeStart - hitStart).count();
+
+  // Shade stage: every hit recomputed in double and lit in double, kLanes pixels of a row at a time.
+  constexpr DLanes column = {0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5};
+  const int stride = image.channelCount();
+  for (int y = ty0; y < ty1; ++y)
+    for (int x0 = tx0; x0 < tx1; x0 += kLanes) {
+      const int count = std::min(kLanes, tx1 - x0);
+      SampleLanes s;
+      if (cast) {
+        s.D = throughPixels(rays, double(x0) + column, scene::broadcast(double(y) + 0.5));
+        shade<Kernel>([&](int k) -> const PrimaryHit& { return hits[hitIndex(x0 - tx0 + k, y - ty0)]; }, count, s);
+      }
+      n.hits += std::popcount(s.hit);
+      n.moved += std::popcount(s.moved);
+      n.unresolved += std::popcount(s.unresolved);
+      n.outside += std::popcount(s.outside);
+      n.leaks += std::popcount(s.leak);
+      writeSamples(s, count, image.row(y) + std::size_t(x0) * stride, stride);
+    }
+  scene::streamFence();  // the streamed pixels are visible once the tile is done
+  n.shadeMs += msSince(shadeStart);
+}
+
+void Reference::Impl::writeSamples(const SampleLanes& s, int count, float* px, int stride) const {
+  // LightingTerms::total(), then rounded to float as the image stores it.
+  const DVec3L colour = s.terms.ambient + s.terms.diffuse + s.terms.specular;
+  const glm::vec3 background(scene.background);
+  if (!options.aov && count == kLanes) {
+    using FLanes = scene::Lanes<float>;
+    const scene::LaneMask<float> hit = scene::maskOfBits<float>(s.hit);
+    const auto channel = [&](const DLanes& c, float none) {
+      return hit ? __builtin_convertvector(c, FLanes) : scene::broadcast(none);
+    };
+    if (scene::streamPixels(px, channel(colour.x, background.x), channel(colour.y, background.y),
+                            channel(colour.z, background.z), hit ? scene::broadcast(1.0f) : FLanes{}))
+      return;
+  }
+  for (int k = 0; k < count; ++k, px += stride) {
+    if (!((s.hit >> k) & 1u)) {
+      px[offset(Channel::R)] = background.x, px[offset(Channel::G)] = background.y;
+      px[offset(Channel::B)] = background.z, px[offset(Channel::A)] = 0;
+      if (options.aov) {
+        std::fill(px + offset(Channel::Z), px + stride, 0.0f);
+        px[offset(Channel::Id)] = -1;  // no object
+      }
+      continue;
+    }
+    px[offset(Channel::R)] = float(colour.x[k]), px[offset(Channel::G)] = float(colour.y[k]);
+    px[offset(Channel::B)] = float(colour.z[k]), px[offset(Channel::A)] = 1;
+    if (!options.aov) continue;
+    px[offset(Channel::Z)] = float(s.t[k]);  // the ray parameter is the view depth
+    px[offset(Channel::NX)] = float(s.N.x[k]), px[offset(Channel::NY)] = float(s.N.y[k]);
+    px[offset(Channel::NZ)] = float(s.N.z[k]);
+    px[offset(Channel::Id)] = float(s.object[k]);
+    for (int c = 0; c < 3; ++c) {
+      px[offset(Channel::AmbientR) + c] = float(component(s.terms.ambient, c)[k]);
+      px[offset(Channel::DiffuseR) + c] = float(component(s.terms.diffuse, c)[k]);
+      px[offset(Channel::SpecularR) + c] = float(component(s.terms.specular, c)[k]);
+    }
+  }
+}
+
+template <typename Kernel>
 ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const {
   const auto frameStart = Clock::now();
   const scene::Camera& cam = scene.camera;
@@ -521,95 +608,19 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
                            ? std::move(reuse)
                            : scene::Image(width, height, channels);
   image.metadata.clear();
-  const int stride = image.channelCount();
 
-  struct Counts {
-    std::size_t hits = 0, leaks = 0, moved = 0, unresolved = 0, outside = 0;
-    double hitMs = 0, shadeMs = 0;  // thread time
-  };
-  tbb::combinable<Counts> counts;
-  const glm::vec3 background(scene.background);
+  tbb::combinable<TileCounts> counts;
   arena->execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, tileCount(), 1), [&](const tbb::blocked_range<int>& tiles) {
-      // Per task, not per tile: the arrays' constructors would otherwise write them for every tile.
+      // Per task, not per tile: the array's constructors would otherwise write it for every tile.
       PrimaryHit hits[kTile * kTile];
-      for (int tile = tiles.begin(); tile < tiles.end(); ++tile) {
-        Counts& n = counts.local();
-        const PixelRect t = tileRect(tile);
-        const int tx0 = t.x0, ty0 = t.y0, tx1 = t.x1, ty1 = t.y1;
-        // The tile's hits in packet order, as the hit stage writes them.
-        const auto hitIndex = [tilePackets = (tx1 - tx0 + kPacketWidth - 1) / kPacketWidth](int x, int y) {
-          return (y / kPacketHeight * tilePackets + x / kPacketWidth) * RayPacket::kSize +
-                 y % kPacketHeight * kPacketWidth + x % kPacketWidth;
-        };
-        const auto hitStart = Clock::now();
-        const bool cast = traceTile(rays, tile, hits) > 0;
-        const auto shadeStart = Clock::now();
-        n.hitMs += std::chrono::duration<double, std::milli>(shadeStart - hitStart).count();
-
-        // Shade stage: every hit recomputed in double and lit in double, kLanes pixels of a row at
-        // a time.
-        constexpr DLanes column = {0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5};
-        for (int y = ty0; y < ty1; ++y)
-          for (int x0 = tx0; x0 < tx1; x0 += kLanes) {
-            const int count = std::min(kLanes, tx1 - x0);
-            SampleLanes s;
-            if (cast) {
-              s.D = throughPixels(rays, double(x0) + column, scene::broadcast(double(y) + 0.5));
-              shade<Kernel>([&](int k) -> const PrimaryHit& { return hits[hitIndex(x0 - tx0 + k, y - ty0)]; }, count,
-                            s);
-            }
-            n.hits += std::popcount(s.hit);
-            n.moved += std::popcount(s.moved);
-            n.unresolved += std::popcount(s.unresolved);
-            n.outside += std::popcount(s.outside);
-            n.leaks += std::popcount(s.leak);
-            // LightingTerms::total(), then rounded to float as the image stores it.
-            const DVec3L colour = s.terms.ambient + s.terms.diffuse + s.terms.specular;
-            float* px = image.row(y) + std::size_t(x0) * stride;
-            if (!options.aov && count == kLanes) {
-              using FLanes = scene::Lanes<float>;
-              const scene::LaneMask<float> hit = scene::maskOfBits<float>(s.hit);
-              const auto channel = [&](const DLanes& c, float none) {
-                return hit ? __builtin_convertvector(c, FLanes) : scene::broadcast(none);
-              };
-              if (scene::streamPixels(px, channel(colour.x, background.x), channel(colour.y, background.y),
-                                      channel(colour.z, background.z), hit ? scene::broadcast(1.0f) : FLanes{}))
-                continue;
-            }
-            for (int k = 0; k < count; ++k, px += stride) {
-              if (!((s.hit >> k) & 1u)) {
-                px[0] = background.x, px[1] = background.y, px[2] = background.z;
-                px[3] = 0;
-                if (options.aov) {
-                  std::fill(px + offset(Channel::Z), px + stride, 0.0f);
-                  px[offset(Channel::Id)] = -1;  // no object
-                }
-                continue;
-              }
-              px[offset(Channel::R)] = float(colour.x[k]), px[offset(Channel::G)] = float(colour.y[k]);
-              px[offset(Channel::B)] = float(colour.z[k]), px[offset(Channel::A)] = 1;
-              if (options.aov) {
-                px[offset(Channel::Z)] = float(s.t[k]);  // the ray parameter is the view depth
-                px[offset(Channel::NX)] = float(s.N.x[k]), px[offset(Channel::NY)] = float(s.N.y[k]);
-                px[offset(Channel::NZ)] = float(s.N.z[k]);
-                px[offset(Channel::Id)] = float(s.object[k]);
-                for (int c = 0; c < 3; ++c) {
-                  px[offset(Channel::AmbientR) + c] = float(component(s.terms.ambient, c)[k]);
-                  px[offset(Channel::DiffuseR) + c] = float(component(s.terms.diffuse, c)[k]);
-                  px[offset(Channel::SpecularR) + c] = float(component(s.terms.specular, c)[k]);
-                }
-              }
-            }
-          }
-        scene::streamFence();  // the streamed pixels are visible once the tile is done
-        n.shadeMs += msSince(shadeStart);
-      }
+      for (int tile = tiles.begin(); tile < tiles.end(); ++tile)
+        renderTile<Kernel>(rays, tile, hits, image, counts.local());
     });
   });
 
   ReferenceStats stats;
-  const Counts total = counts.combine([](Counts a, const Counts& b) {
+  const TileCounts total = counts.combine([](TileCounts a, const TileCounts& b) {
     a.hits += b.hits, a.leaks += b.leaks, a.moved += b.moved, a.unresolved += b.unresolved, a.outside += b.outside;
     a.hitMs += b.hitMs, a.shadeMs += b.shadeMs;
     return a;
