@@ -91,7 +91,8 @@ Agreement measureAgreement(const Reference& ray, const scene::Image& against, co
     for (int x = 0; x < frame.width(); ++x) {
       const float* px = frame.row(y) + std::size_t(x) * stride;
       for (int c = 0; c < stride; ++c) a.nonFinite += !std::isfinite(px[c]);
-      const bool covered = frame.at(x, y, 3) > 0, refCovered = against.at(x, y, 3) > 0;
+      constexpr int kA = offset(scene::FrameChannel::A);  // both are frames renderers wrote
+      const bool covered = frame.at(x, y, kA) > 0, refCovered = against.at(x, y, kA) > 0;
       if (covered && refCovered) {
         double d = 0, mean = 0;
         for (int c = 0; c < 3; ++c) {

@@ -71,7 +71,7 @@ FloatSamples evaluateInFloat(const scene::Scene& s, const reference::Reference& 
   FloatEvaluation& e = f.evaluation;
   for (int y = 0; y < image.height(); ++y)
     for (int x = 0; x < image.width(); ++x) {
-      if (!(image.at(x, y, 3) > 0)) continue;
+      if (!(image.at(x, y, offset(scene::FrameChannel::A)) > 0)) continue;
       const std::optional<reference::Sample> sample = exact.probe(x + 0.5, y + 0.5);
       if (!sample) continue;
       ++e.samples;
