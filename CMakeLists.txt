@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(valo VERSION 0.1.0 DESCRIPTION "Reference-vs-realtime lighting validation" LANGUAGES CXX)
+project(valo VERSION 0.2.0 DESCRIPTION "Reference-vs-realtime lighting validation" LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -8,8 +8,14 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(VALO_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(VALO_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# A project that adds valo with add_subdirectory or FetchContent gets the libraries only, unless it
+# asks for more. The app needs npm's Chart.js (app/web); the libraries do not.
+option(VALO_BUILD_APP "Build the valo command line, its suites and studies" ${PROJECT_IS_TOP_LEVEL})
+option(VALO_BUILD_TESTS "Build the GoogleTest suites (needs VALO_BUILD_APP)" ${PROJECT_IS_TOP_LEVEL})
+option(VALO_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+if(VALO_BUILD_TESTS AND NOT VALO_BUILD_APP)
+  message(FATAL_ERROR "VALO_BUILD_TESTS needs VALO_BUILD_APP: the tests run the valo command line")
+endif()
 option(VALO_FUZZ "Build the libFuzzer targets (tests/fuzz; clang only: the fuzz preset)" OFF)
 
 # Where valo looks for meshes that scene files name by relative path, after the scene's own folder
@@ -24,16 +30,8 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)
 find_package(OpenImageIO CONFIG REQUIRED)
+include(cmake/OpenImageIOIncludes.cmake)
 find_package(OpenEXR CONFIG REQUIRED)
-# Debian 12's OpenImageIO config lists /usr/include/opencv4 as an include directory although
-# valo needs no OpenCV headers; drop include directories that do not exist rather than install OpenCV.
-get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
-foreach(_dir IN LISTS _oiio_includes)
-  if(NOT EXISTS "${_dir}")
-    list(REMOVE_ITEM _oiio_includes "${_dir}")
-  endif()
-endforeach()
-set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_includes}")
 find_package(embree 3.13 CONFIG REQUIRED)
 find_package(ZLIB REQUIRED)  # FindZLIB: Debian's zlib ships no CMake config
 # The OpenGL backend is built when libepoxy is there (it ships pkg-config only, no CMake config).
@@ -41,12 +39,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY IMPORTED_TARGET epoxy)
 option(VALO_GL "Build the OpenGL/EGL backend (realtime/gl/)" ${EPOXY_FOUND})
 
+include(GNUInstallDirs)
 include(cmake/CompileOptions.cmake)
 include(cmake/LoaderOrder.cmake)
-# GLM's functions always inlined (GLM_FORCE_INLINE): in the large specialized kernels GCC's inlining
-# limits otherwise leave glm's vector operators as calls (a fifth of the reference's frame time).
-# For every target, so that every translation unit sees the same GLM.
-add_compile_definitions(GLM_FORCE_INLINE)
 
 add_subdirectory(scene)
 add_subdirectory(reference)
@@ -59,6 +54,8 @@ if(VALO_GL)
   add_subdirectory(realtime/gl)
 endif()
 add_subdirectory(app)
+add_subdirectory(library)
+include(cmake/Install.cmake)
 
 if(VALO_BUILD_BENCH)
   find_package(benchmark CONFIG REQUIRED)

@@ -7,6 +7,10 @@ if(VALO_GL)
   target_link_libraries(valo_backend PRIVATE valo::realtime_gl)
 endif()
 
+if(NOT VALO_BUILD_APP)
+  return()
+endif()
+
 add_subdirectory(web)
 add_subdirectory(suite)
 add_subdirectory(studies)

@@ -77,3 +77,8 @@ add_executable(valo_compare_tests
 target_compile_definitions(valo_compare_tests PRIVATE ${VALO_TEST_DEFINITIONS} VALO_SHARED_FLIP="${PROJECT_SOURCE_DIR}/../shared/flip")
 target_link_libraries(valo_compare_tests PRIVATE valo::compare valo::scene valo::options OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json GTest::gtest_main)
 gtest_discover_tests(valo_compare_tests DISCOVERY_TIMEOUT 60)
+
+# The library facade and the GoogleTest matchers (library/).
+add_executable(valo_library_tests library/testing_test.cpp)
+target_link_libraries(valo_library_tests PRIVATE valo::testing valo::options GTest::gtest_main)
+gtest_discover_tests(valo_library_tests DISCOVERY_TIMEOUT 60)
