@@ -34,3 +34,6 @@ valo_loader_first(valo)
 if(VALO_GL)
   target_link_libraries(valo PRIVATE valo::realtime_gl)
 endif()
+# The command line beside the libraries (cmake/Install.cmake). It finds data/ through --data or
+# the source tree it was built from.
+install(TARGETS valo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
