@@ -38,6 +38,21 @@ class GateMatcher : public ::testing::MatcherInterface<const scene::Image&> {
       : reference_(std::move(reference)), gate_(std::move(gate)), terms_(compare::parseGate(gate_)) {}
 
   bool MatchAndExplain(const scene::Image& test, ::testing::MatchResultListener* listener) const override {
+    try {
+      return judge(test, listener);
+    } catch (const std::exception& e) {  // images that cannot be compared (another size): a failure that says why
+      *listener << e.what();
+      return false;
+    }
+  }
+
+  void DescribeTo(std::ostream* os) const override { *os << "passes the gate " << gate_ << " against the reference"; }
+  void DescribeNegationTo(std::ostream* os) const override {
+    *os << "fails the gate " << gate_ << " against the reference";
+  }
+
+ private:
+  bool judge(const scene::Image& test, ::testing::MatchResultListener* listener) const {
     const compare::ComparedImage a{reference_, compare::Encoding::Linear, "reference"},
         b{test, compare::Encoding::Linear, "test"};
     const compare::ImagePair pair(a, b);
@@ -60,12 +75,6 @@ class GateMatcher : public ::testing::MatcherInterface<const scene::Image&> {
     return false;
   }
 
-  void DescribeTo(std::ostream* os) const override { *os << "passes the gate " << gate_ << " against the reference"; }
-  void DescribeNegationTo(std::ostream* os) const override {
-    *os << "fails the gate " << gate_ << " against the reference";
-  }
-
- private:
   scene::Image reference_;
   std::string gate_;
   std::vector<compare::GateTerm> terms_;

@@ -58,6 +58,12 @@ TEST(Testing, AFailingMatcherNamesEachFailingTermWithItsValueAndWritesItsImages)
   EXPECT_EQ(fs::path(paths[3].str()).filename(), "heatmap.png");
 }
 
+TEST(Testing, ImagesOfAnotherSizeFailSayingWhy) {
+  ::testing::StringMatchResultListener listener;
+  EXPECT_FALSE(valo::testing::PassesGate(grey(), "all.max<1").MatchAndExplain(valo::scene::Image(8, 8), &listener));
+  EXPECT_NE(listener.str().find("32x24"), std::string::npos) << listener.str();
+}
+
 TEST(Testing, AFailureDescribesTheImageNotItsBytes) {
   EXPECT_EQ(::testing::PrintToString(grey()), "32x24 image (R G B A)");
 }
