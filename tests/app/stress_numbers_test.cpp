@@ -156,7 +156,9 @@ TEST(StressNumbers, RealtimeErrorsAreThePixelsCoveredInBothCountedAgain) {
         }
         // The bound stress states, judged on this test's numbers: every pixel over the budget is
         // one stress explains by snapping, or one of the case's allowed outliers.
-        if (n.overBudget > atEdges) EXPECT_LE(n.overBudget - atEdges, c["bounds"].value("outliers", 0u)) << id;
+        if (n.overBudget > atEdges) {
+          EXPECT_LE(n.overBudget - atEdges, c["bounds"].value("outliers", 0u)) << id;
+        }
         ++checked;
       }
     }
