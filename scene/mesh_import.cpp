@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <string_view>
 #include <tuple>
 #include <unordered_map>
+#include <vector>
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -41,15 +43,69 @@ std::string gunzip(const std::filesystem::path& file) {
   return data;
 }
 
-// Assimp's PLY reader loops forever on a header that never ends (found by
-// tests/fuzz/mesh_import_fuzz.cpp). A header is a few lines, so a PLY file whose first 64 KiB
-// hold no end_header line is refused before Assimp sees it.
+// A PLY header (Bourke, "PLY - Polygon File Format"): "ply", then format, element, property,
+// comment and obj_info lines, up to end_header. Assimp's PLY reader loops forever on headers that
+// break this grammar (one that never ends; a line it does not know, or a NUL byte, found by
+// tests/fuzz/mesh_import_fuzz.cpp), so the header is read line by line before Assimp sees the
+// file, and the first line that is not PLY is named. A header is a few lines: it must end within
+// the file's first 64 KiB.
 void checkPlyHeader(std::string_view head, const std::filesystem::path& file) {
   if (!head.starts_with("ply")) return;
   head = head.substr(0, std::size_t(1) << 16);
-  for (std::size_t at = 0; (at = head.find("\nend_header", at)) != std::string_view::npos; ++at) {
-    const std::string_view rest = head.substr(at + 11);
-    if (rest.empty() || rest.front() == '\n' || rest.starts_with("\r\n")) return;
+  static constexpr std::string_view kTypes[] = {"char",  "uchar",  "short",   "ushort", "int",   "uint",
+                                                "float", "double", "int8",    "uint8",  "int16", "uint16",
+                                                "int32", "uint32", "float32", "float64"};
+  const auto isType = [](std::string_view w) {
+    return std::find(std::begin(kTypes), std::end(kTypes), w) != std::end(kTypes);
+  };
+  const auto isCount = [](std::string_view w) {
+    return !w.empty() && w.size() <= 10 && std::all_of(w.begin(), w.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  bool format = false, element = false;
+  for (int number = 1; !head.empty(); ++number) {
+    const std::size_t end = head.find('\n');
+    if (end == std::string_view::npos) break;  // a line cut off: no end_header within reach
+    std::string_view line = head.substr(0, end);
+    head.remove_prefix(end + 1);
+    if (line.ends_with('\r')) line.remove_suffix(1);
+    const auto bad = [&](std::string_view why) {
+      std::string shown(line.substr(0, 40));
+      for (char& c : shown)
+        if (c < ' ' || c > '~') c = '?';
+      fail(file, fmt::format("PLY header line {} ('{}'): {}", number, shown, why));
+    };
+    if (line.find('\0') != std::string_view::npos) bad("holds a NUL byte");
+    std::vector<std::string_view> words;
+    for (std::size_t at = 0; at < line.size();) {
+      const std::size_t from = line.find_first_not_of(" \t", at);
+      if (from == std::string_view::npos) break;
+      const std::size_t to = std::min(line.find_first_of(" \t", from), line.size());
+      words.push_back(line.substr(from, to - from));
+      at = to;
+    }
+    const std::string_view key = words.empty() ? std::string_view() : words[0];
+    if (number == 1) {
+      if (line != "ply") bad("the first line must be 'ply'");
+    } else if (key == "comment" || key == "obj_info") {
+    } else if (key == "format") {
+      if (words.size() != 3 ||
+          (words[1] != "ascii" && words[1] != "binary_little_endian" && words[1] != "binary_big_endian"))
+        bad("not 'format ascii|binary_little_endian|binary_big_endian VERSION'");
+      format = true;
+    } else if (key == "element") {
+      if (words.size() != 3 || !isCount(words[2])) bad("not 'element NAME COUNT'");
+      element = true;
+    } else if (key == "property") {
+      const bool list = words.size() == 5 && words[1] == "list" && isType(words[2]) && isType(words[3]);
+      if (!list && !(words.size() == 3 && isType(words[1])))
+        bad("not 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
+      if (!element) bad("a property before any element");
+    } else if (key == "end_header") {
+      if (!format) bad("the header has no format line");
+      return;
+    } else {
+      bad("not a format, element, property, comment, obj_info or end_header line");
+    }
   }
   fail(file, "PLY header has no end_header line in its first 64 KiB");
 }

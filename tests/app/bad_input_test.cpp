@@ -128,14 +128,14 @@ const Case kCases[] = {
               });
      },
      {"bad-index.obj:", "index out of range"}},
-    {"PLY whose header never ends",  // found by tests/fuzz/mesh_import_fuzz.cpp: Assimp looped forever
+    {"PLY whose header breaks the grammar",  // found by tests/fuzz/mesh_import_fuzz.cpp: Assimp looped forever
      [] {
        write("endless.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty l0\n0 1 0\n3 0 1 2\n");
        return "scene-info " + sphereWith("endless.json", [](auto& j) {
                 j["objects"][0]["shape"] = {{"type", "mesh"}, {"path", "endless.ply"}};
               });
      },
-     {"endless.ply: PLY header has no end_header line"}},
+     {"endless.ply: PLY header line 5 ('property l0'): not 'property TYPE NAME'"}},
     {"PLY face list without indices",  // found by tests/fuzz/mesh_import_fuzz.cpp: Assimp's triangulation aborted
      [] {
        write("no-indices.ply",

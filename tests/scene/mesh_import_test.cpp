@@ -177,5 +177,53 @@ TEST(MeshImport, BrokenFilesNameTheFileAndTheProblem) {
   EXPECT_NE(importError(notGzip).find(notGzip.string()), std::string::npos) << importError(notGzip);
 }
 
+// Assimp's PLY reader loops forever on some malformed headers (the fuzz target found one with a
+// line Assimp does not know and a NUL byte), so valo reads the header first: each malformed line
+// is named, by number and content, in a one-line error.
+TEST(MeshImport, MalformedPlyHeadersNameTheirFirstBadLine) {
+  const std::string body = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const std::string faces = "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const struct {
+    const char* name;
+    std::string header, expected;
+  } cases[] = {
+      {"unknown-line.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nprop float x\nproperty float y\nproperty float z\n" + faces,
+       "PLY header line 4 ('prop float x'): not a format, element, property, comment, obj_info or end_header line"},
+      {"nul-byte.ply",
+       std::string("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\0\nproperty float y\nproperty float z\n",
+                   90) +
+           faces,
+       "PLY header line 4 ('property float x?'): holds a NUL byte"},
+      {"bad-type.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty real x\n" + faces,
+       "PLY header line 4 ('property real x'): not 'property TYPE NAME' or 'property list TYPE TYPE NAME'"},
+      {"property-first.ply", "ply\nformat ascii 1.0\nproperty float x\nelement vertex 3\n" + faces,
+       "PLY header line 3 ('property float x'): a property before any element"},
+      {"no-format.ply", "ply\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n" + faces,
+       "PLY header line 8 ('end_header'): the header has no format line"},
+      {"bad-format.ply", "ply\nformat text 1.0\n" + faces,
+       "PLY header line 2 ('format text 1.0'): not 'format ascii|binary_little_endian|binary_big_endian VERSION'"},
+      {"bad-count.ply", "ply\nformat ascii 1.0\nelement vertex three\n" + faces,
+       "PLY header line 3 ('element vertex three'): not 'element NAME COUNT'"},
+  };
+  for (const auto& c : cases) {
+    const fs::path file = writeTemp(c.name, c.header + body);
+    EXPECT_EQ(importError(file), file.string() + ": " + c.expected);
+  }
+  // Well-formed lines that never reach end_header within 64 KiB.
+  std::string endless = "ply\nformat ascii 1.0\n";
+  while (endless.size() < (1 << 16)) endless += "comment the header goes on\n";
+  const fs::path file = writeTemp("endless.ply", endless + body);
+  EXPECT_EQ(importError(file), file.string() + ": PLY header has no end_header line in its first 64 KiB");
+  // The same header, well formed, with the comment and obj_info lines PLY allows (and CRLF
+  // line ends), imports.
+  const fs::path good = writeTemp("good.ply",
+                                  "ply\r\nformat ascii 1.0\r\ncomment by hand\r\nobj_info a triangle\r\nelement vertex "
+                                  "3\r\nproperty float x\r\nproperty float y\r\nproperty float z\r\n"
+                                  "element face 1\r\nproperty list uchar int vertex_indices\r\nend_header\r\n" +
+                                      body);
+  EXPECT_EQ(importError(good), "(no error)");
+}
+
 }  // namespace
 }  // namespace valo::scene
