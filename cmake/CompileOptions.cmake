@@ -1,5 +1,14 @@
 # Compile options as an INTERFACE target: every valo target links valo::options PRIVATE.
-option(VALO_NATIVE "Generate code for the building machine's instruction set (SIMD width)" ON)
+# Native: everything for the building machine's instruction set, the fastest valo there and the
+# default where valo is the top-level project (the command line, its benchmarks). Portable (OFF,
+# the package preset, and for a project that adds valo as a subdirectory): x86-64-v2, with the hot
+# loops compiled again for x86-64-v3 and v4 and picked at run time (scene/isa.hpp); the same bits
+# either way, and the cost of portability is in docs/performance.md, "Instruction sets".
+option(VALO_NATIVE "Generate code for the building machine's instruction set (SIMD width)" ${PROJECT_IS_TOP_LEVEL})
+set(VALO_ISA_LEVELS OFF)
+if(NOT VALO_NATIVE AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set(VALO_ISA_LEVELS ON)
+endif()
 option(VALO_DCHECKS "Check the hot paths' invariants (VALO_DCHECK, scene/check.hpp) in any build type" OFF)
 
 add_library(valo_options INTERFACE)
@@ -12,7 +21,14 @@ target_compile_options(valo_options INTERFACE
   # valo never reads errno: without it sqrt needs no error branch, and loops over it vectorize.
   # Results are unchanged.
   $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>
-  # valo is built where it runs (README); the rasterizer's vector lanes need the machine's SIMD.
-  $<$<AND:$<BOOL:${VALO_NATIVE}>,$<CXX_COMPILER_ID:GNU,Clang>>:-march=native>)
+  # GCC and Clang note that vector arguments change ABI across target attributes: they never
+  # cross a library's interface (scene/isa.hpp's runAt takes a callable).
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-psabi>
+  # Clang notes each `omp simd` loop over a vector's lanes (scene/lanes.hpp) that it does not
+  # vectorize as a loop; the result is the same either way.
+  $<$<CXX_COMPILER_ID:Clang>:-Wno-pass-failed>
+  $<$<AND:$<BOOL:${VALO_NATIVE}>,$<CXX_COMPILER_ID:GNU,Clang>>:-march=native>
+  $<$<BOOL:${VALO_ISA_LEVELS}>:-march=x86-64-v2>)
+target_compile_definitions(valo_options INTERFACE $<$<BOOL:${VALO_ISA_LEVELS}>:VALO_ISA_LEVELS>)
 # The hot paths' invariant checks: in Debug builds, and where asked for (the asan preset).
 target_compile_definitions(valo_options INTERFACE $<$<OR:$<CONFIG:Debug>,$<BOOL:${VALO_DCHECKS}>>:VALO_DCHECKS>)

@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 
 #include "compare/vec8.hpp"
+#include "scene/isa.hpp"
 #include "scene/lanes.hpp"
 
 namespace valo::compare {
@@ -52,6 +53,12 @@ struct RowBuffers {
 // is weighted (six products per output instead of eleven), and each weighting is fused with its
 // sum (fmaLanes). `at(k)` is tap k's value; `w − V{}` is w in every lane (exactly, and without the
 // addition `V{} + w` would need).
+// GCC 12 warns that fmaLanes' first operand "may be used uninitialized" where this is flattened
+// into the x86-64-v4 loop (scene/isa.hpp); every lane of it is g[k]: a false positive.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 template <class At>
 auto weighted(const Window& g, At at) {
   using V = decltype(at(0));
@@ -60,6 +67,9 @@ auto weighted(const Window& g, At at) {
   for (int k = 0; k < kRadius; ++k) sum = fmaLanes(g[k] - V{}, at(k) + at(kTaps - 1 - k), sum);
   return sum;
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 // The vertical sums of x, y, x², y² and xy over input rows top .. top + 10 of a w-wide image, at
 // input columns [c0, c1). Eight columns at a time are summed over every row in registers and
@@ -86,8 +96,8 @@ void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, i
     }
     return s;
   };
-  std::array<D8, kRadius + 1> weight8;
-  std::array<double, kRadius + 1> weight1;
+  std::array<D8, kRadius + 1> weight8{};
+  std::array<double, kRadius + 1> weight1{};
   for (std::size_t k = 0; k <= kRadius; ++k) weight8[k] = g[k] - D8{}, weight1[k] = g[k];
   int c = c0;
   for (; c + 8 <= c1; c += 8) {
@@ -170,29 +180,30 @@ std::array<SsimMean, 4> meanSsim(const ImagePair& pair) {
     while (hi > lo && a[hi - 1] == b[hi - 1]) --hi;
     differing[std::size_t(r)] = {lo, hi};
   });
-  tbb::parallel_for(std::size_t(0), bands.size(), [&](std::size_t index) {
-    const int first = int(index) * kBand, last = std::min(oh, first + kBand);
-    int lo = w, hi = 0;
-    for (int r = first; r < last + kTaps - 1; ++r)
-      lo = std::min(lo, differing[std::size_t(r)].first), hi = std::max(hi, differing[std::size_t(r)].second);
-    // Output column c's window covers input columns c .. c + 10.
-    const int c0 = std::max(0, lo - (kTaps - 1)), c1 = std::max(c0, std::min(ow, hi));
-    RowBuffers& buf = buffers.local();
-    buf.size(std::size_t(ow));
-    std::fill(buf.ssim.begin(), buf.ssim.end(), 1.0);
-    Sums& sums = bands[index];
-    for (int r = first; r < last; ++r) {
-      if (c1 > c0) {
-        vertical(buf, x, y, w, r, c0, c1 + kTaps - 1, g);
-        horizontalSsim(buf, c0, c1, g);
-      }
-      const Mask* mask = masks + std::size_t(r + kRadius) * w + kRadius;
-      forEachMaskRun(mask, ow, [&](int r0, int r1, Mask m) {
-        sums.sum[int(m)] += sumRun(buf.ssim.data() + r0, r1 - r0);
-        sums.count[int(m)] += std::size_t(r1 - r0);
-      });
-    }
-  });
+  tbb::parallel_for(std::size_t(0), bands.size(), scene::atIsa(scene::kernelIsa(), [&](std::size_t index) {
+                      const int first = int(index) * kBand, last = std::min(oh, first + kBand);
+                      int lo = w, hi = 0;
+                      for (int r = first; r < last + kTaps - 1; ++r)
+                        lo = std::min(lo, differing[std::size_t(r)].first),
+                        hi = std::max(hi, differing[std::size_t(r)].second);
+                      // Output column c's window covers input columns c .. c + 10.
+                      const int c0 = std::max(0, lo - (kTaps - 1)), c1 = std::max(c0, std::min(ow, hi));
+                      RowBuffers& buf = buffers.local();
+                      buf.size(std::size_t(ow));
+                      std::fill(buf.ssim.begin(), buf.ssim.end(), 1.0);
+                      Sums& sums = bands[index];
+                      for (int r = first; r < last; ++r) {
+                        if (c1 > c0) {
+                          vertical(buf, x, y, w, r, c0, c1 + kTaps - 1, g);
+                          horizontalSsim(buf, c0, c1, g);
+                        }
+                        const Mask* mask = masks + std::size_t(r + kRadius) * w + kRadius;
+                        forEachMaskRun(mask, ow, [&](int r0, int r1, Mask m) {
+                          sums.sum[int(m)] += sumRun(buf.ssim.data() + r0, r1 - r0);
+                          sums.count[int(m)] += std::size_t(r1 - r0);
+                        });
+                      }
+                    }));
   Sums total;
   for (const Sums& s : bands)
     for (int m = 0; m < 3; ++m) total.sum[m] += s.sum[m], total.count[m] += s.count[m];

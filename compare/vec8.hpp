@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <cstring>
 
-#if defined(__AVX2__)
+#if defined(__SSE2__)
 #include <immintrin.h>
 #endif
 
@@ -48,6 +48,10 @@ inline D8 widen(F8 v) {
 inline unsigned laneMask(I8 comparison) {
 #if defined(__AVX2__)
   return unsigned(_mm256_movemask_ps(__m256(comparison)));
+#elif defined(__SSE2__)
+  // Portable builds: the sign bits four lanes at a time (SSE2 is every x86-64 machine's).
+  return unsigned(_mm_movemask_ps(__m128(__builtin_shufflevector(comparison, comparison, 0, 1, 2, 3)))) |
+         unsigned(_mm_movemask_ps(__m128(__builtin_shufflevector(comparison, comparison, 4, 5, 6, 7)))) << 4;
 #else
   unsigned mask = 0;
   for (int l = 0; l < 8; ++l) mask |= unsigned(comparison[l] != 0) << l;

@@ -19,6 +19,7 @@
 #include "realtime/lanes.hpp"
 #include "realtime/reversed_depth.hpp"
 #include "scene/frame_channels.hpp"
+#include "scene/isa.hpp"
 #include "scene/lighting_kernel.hpp"
 
 namespace valo::realtime {
@@ -246,6 +247,7 @@ struct Rasterizer::Impl {
   scene::Camera::PrimaryRays rays;  // Phong's view vector without point lights
   std::vector<ObjectDraw> objects;
   std::unique_ptr<tbb::task_arena> arena;
+  scene::Isa isa = scene::kernelIsa();  // what the parallel loops' bodies run at (scene/isa.hpp)
 
   void vertexStage() const;
   // Per frame, kept between frames so that their storage is reused: a fresh 1M-triangle frame
@@ -320,8 +322,10 @@ void Rasterizer::Impl::vertexStage() const {
     o.screen.resize(mesh.vertexCount());
     const ReversedDepth depth = ReversedDepth::of(scene.camera);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.vertexCount(), 4096), [&](const auto& r) {
-      for (std::size_t v = r.begin(); v < r.end(); ++v)
-        o.screen[v] = toScreen(clipFromWorld * glm::dvec4(glm::dvec3(mesh.positions[v]), 1.0), width, height, depth);
+      scene::runAt(isa, [&] {
+        for (std::size_t v = r.begin(); v < r.end(); ++v)
+          o.screen[v] = toScreen(clipFromWorld * glm::dvec4(glm::dvec3(mesh.positions[v]), 1.0), width, height, depth);
+      });
     });
     scene::dispatchLighting(features, [&](auto kernel) {
       using Kernel = decltype(kernel);
@@ -336,28 +340,31 @@ void Rasterizer::Impl::vertexStage() const {
       o.vertexBackTerms.resize(back && options.aov ? mesh.vertexCount() : 0);
       const Vec3x eyeLanes = splat(eye);
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.vertexCount(), 4096), [&](const auto& r) {
-        for (std::size_t v0 = r.begin(); v0 < r.end(); v0 += kLanes) {
-          const int count = int(std::min<std::size_t>(kLanes, r.end() - v0));
-          Vec3x P, N;
-          for (int l = 0; l < kLanes; ++l) {
-            const std::size_t v = v0 + std::size_t(std::min(l, count - 1));
-            for (int c = 0; c < 3; ++c)
-              component(P, c)[l] = mesh.positions[v][c], component(N, c)[l] = mesh.normals[v][c];
-          }
-          const auto store = [&](const TermsX& t, std::vector<glm::vec3>& colours, std::vector<Terms>& terms) {
-            const Vec3x colour = t.ambient + t.diffuse + t.specular;
-            for (int l = 0; l < count; ++l) {
-              colours[v0 + std::size_t(l)] = {colour.x[l], colour.y[l], colour.z[l]};
-              if (options.aov)
-                terms[v0 + std::size_t(l)] = {{t.ambient.x[l], t.ambient.y[l], t.ambient.z[l]},
-                                              {t.diffuse.x[l], t.diffuse.y[l], t.diffuse.z[l]},
-                                              {t.specular.x[l], t.specular.y[l], t.specular.z[l]}};
+        scene::runAt(isa, [&] {
+          for (std::size_t v0 = r.begin(); v0 < r.end(); v0 += kLanes) {
+            const int count = int(std::min<std::size_t>(kLanes, r.end() - v0));
+            Vec3x P, N;
+            for (int l = 0; l < kLanes; ++l) {
+              const std::size_t v = v0 + std::size_t(std::min(l, count - 1));
+              for (int c = 0; c < 3; ++c)
+                component(P, c)[l] = mesh.positions[v][c], component(N, c)[l] = mesh.normals[v][c];
             }
-          };
-          const Vec3x unitN = normalize(N), toEye = normalize(eyeLanes - P);
-          store(shadeLanes<Kernel>(lights, o.lane, P, unitN, toEye), o.vertexColour, o.vertexTerms);
-          if (back) store(shadeLanes<Kernel>(lights, o.lane, P, -unitN, toEye), o.vertexBackColour, o.vertexBackTerms);
-        }
+            const auto store = [&](const TermsX& t, std::vector<glm::vec3>& colours, std::vector<Terms>& terms) {
+              const Vec3x colour = t.ambient + t.diffuse + t.specular;
+              for (int l = 0; l < count; ++l) {
+                colours[v0 + std::size_t(l)] = {colour.x[l], colour.y[l], colour.z[l]};
+                if (options.aov)
+                  terms[v0 + std::size_t(l)] = {{t.ambient.x[l], t.ambient.y[l], t.ambient.z[l]},
+                                                {t.diffuse.x[l], t.diffuse.y[l], t.diffuse.z[l]},
+                                                {t.specular.x[l], t.specular.y[l], t.specular.z[l]}};
+              }
+            };
+            const Vec3x unitN = normalize(N), toEye = normalize(eyeLanes - P);
+            store(shadeLanes<Kernel>(lights, o.lane, P, unitN, toEye), o.vertexColour, o.vertexTerms);
+            if (back)
+              store(shadeLanes<Kernel>(lights, o.lane, P, -unitN, toEye), o.vertexBackColour, o.vertexBackTerms);
+          }
+        });
       });
     });
   }
@@ -811,7 +818,9 @@ RasterResult Rasterizer::render(scene::Image reuse) const {
     chunks.resize(ranges.size());
     tbb::parallel_for(std::size_t(0), ranges.size(), [&](std::size_t c) {
       const auto [object, first] = ranges[c];
-      m.setupChunk(object, first, std::min(first + kChunk, m.objects[object].mesh.triangleCount()), chunks[c]);
+      scene::runAt(m.isa, [&] {
+        m.setupChunk(object, first, std::min(first + kChunk, m.objects[object].mesh.triangleCount()), chunks[c]);
+      });
     });
     for (const Chunk& c : chunks) {
       stats.backCulled += c.backCulled, stats.frustumCulled += c.frustumCulled, stats.clipped += c.clipped;
@@ -830,7 +839,7 @@ RasterResult Rasterizer::render(scene::Image reuse) const {
         bool any = false;
         for (const Chunk& c : chunks) any |= c.binStart[tile + 1] > c.binStart[tile];
         touched.local() += any;
-        draw(tile, rasterMs, shadeMs);
+        scene::runAt(m.isa, [&] { draw(tile, rasterMs, shadeMs); });
       });
     };
     const bool perspective = m.options.interpolation == Interpolation::Perspective;
@@ -886,6 +895,7 @@ RasterResult Rasterizer::render(scene::Image reuse) const {
                   stats.triangles, stats.backCulled, stats.frustumCulled, stats.clipped, stats.drawn));
   stats.explain.push_back(fmt::format("tiles: {} of {} ({}x{} px) touched; empty tiles only cleared",
                                       stats.tilesTouched, stats.tiles, kTile, kTile));
+  stats.explain.push_back("instruction set: " + scene::isaDescription(m.isa));
   result.image.metadata["valo:shading"] = shadingName(m.options.shading);
   result.image.metadata["valo:lighting_model"] = scene::lightingModelName(m.scene.lightingModel);
   result.image.metadata["valo:interpolation"] =

@@ -67,7 +67,6 @@ void intersectCallback(const RTCIntersectFunctionNArguments* args) {
   const auto& g = *static_cast<const AnalyticGeometry*>(args->geometryUserPtr);
   auto* ctx = reinterpret_cast<TraceContext*>(args->context);
   RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, args->N);
-  RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, args->N);
   const glm::dvec3 localOrigin = g.shape.localPoint(ctx->origin);  // rays of a call share their origin
   // kLanes rays at a time; a lane of the call's last group without a ray repeats ray 0's.
   constexpr int kLanes = scene::kLanes;
@@ -151,10 +150,14 @@ struct EmbreeScene::Impl {
   }
 };
 
-EmbreeScene::EmbreeScene(std::vector<Geometry> geometries) : impl_(std::make_unique<Impl>()) {
+EmbreeScene::EmbreeScene(std::vector<Geometry> geometries, scene::Isa isa) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.geometries = std::move(geometries);
-  m.device = rtcNewDevice(nullptr);
+  // Embree's configuration string (Embree 3 API, rtcNewDevice): its ISA names.
+  const char* config = isa == scene::Isa::X86_64_V2   ? "max_isa=sse4.2"
+                       : isa == scene::Isa::X86_64_V3 ? "max_isa=avx2"
+                                                      : nullptr;
+  m.device = rtcNewDevice(config);
   if (!m.device) throw std::runtime_error("Embree: cannot create a device");
   rtcSetDeviceErrorFunction(m.device, errorCallback, &m.lastError);
   m.scene = rtcNewScene(m.device);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "reference/analytic_intersect.hpp"
+#include "scene/isa.hpp"
 #include "scene/mesh.hpp"
 
 namespace valo::reference {
@@ -54,7 +55,9 @@ struct RayPacket {
 class EmbreeScene {
  public:
   // Geometry i is valo object i. Builds the BVH (robust, medium quality); throws on an Embree error.
-  explicit EmbreeScene(std::vector<Geometry> geometries);
+  // Embree's own kernels are capped at `isa`'s (SSE4.2 at x86-64-v2, AVX2 at v3), so that a
+  // capped run traces as a machine of that level would.
+  explicit EmbreeScene(std::vector<Geometry> geometries, scene::Isa isa = scene::Isa::Native);
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;

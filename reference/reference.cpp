@@ -15,6 +15,7 @@
 #include "reference/embree_scene.hpp"
 #include "reference/triangle_intersect.hpp"
 #include "scene/frame_channels.hpp"
+#include "scene/isa.hpp"
 #include "scene/lighting_lanes.hpp"
 #include "scene/weld.hpp"
 
@@ -174,6 +175,7 @@ struct Reference::Impl {
   std::vector<scene::LaneMaterial<double>> laneMaterials;  // per object
   std::unique_ptr<EmbreeScene> embree;
   std::unique_ptr<tbb::task_arena> arena;
+  scene::Isa isa = scene::kernelIsa();  // what the tiles run at (scene/isa.hpp)
   double buildMs = 0, setupMs = 0;
 
   PixelRect rect;  // the pixels cast: screenRect(), once the objects are built
@@ -273,7 +275,7 @@ Reference::Reference(const scene::Scene& s, const ReferenceOptions& options) : i
       geometries.push_back(TriangleGeometry{&o.mesh, o.cullFilter ? obj.visibility.cull : scene::CullMode::None});
     }
   }
-  m.arena->execute([&] { m.embree = std::make_unique<EmbreeScene>(std::move(geometries)); });
+  m.arena->execute([&] { m.embree = std::make_unique<EmbreeScene>(std::move(geometries), m.isa); });
   m.rect = m.screenRect();
   m.buildMs = msSince(buildStart);
 
@@ -614,8 +616,10 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
     tbb::parallel_for(tbb::blocked_range<int>(0, tileCount(), 1), [&](const tbb::blocked_range<int>& tiles) {
       // Per task, not per tile: the array's constructors would otherwise write it for every tile.
       PrimaryHit hits[kTile * kTile];
-      for (int tile = tiles.begin(); tile < tiles.end(); ++tile)
-        renderTile<Kernel>(rays, tile, hits, image, counts.local());
+      scene::runAt(isa, [&] {
+        for (int tile = tiles.begin(); tile < tiles.end(); ++tile)
+          renderTile<Kernel>(rays, tile, hits, image, counts.local());
+      });
     });
   });
 
@@ -640,6 +644,7 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
 
   stats.explain = features.explain();
   stats.explain.push_back(fmt::format("surface: {}", surfaceName(options.surface)));
+  stats.explain.push_back("instruction set: " + scene::isaDescription(isa));
   stats.explain.push_back(fmt::format("screen bounds: x {}..{}, y {}..{}: {} of {} pixels cast ({:.1f}%)", rect.x0,
                                       rect.x1, rect.y0, rect.y1, rect.area(), std::size_t(width) * height,
                                       100.0 * double(rect.area()) / (double(width) * height)));
@@ -763,9 +768,11 @@ std::size_t Reference::trace() const {
     tbb::parallel_for(tbb::blocked_range<int>(0, m.tileCount(), 1), [&](const tbb::blocked_range<int>& tiles) {
       PrimaryHit out[kTile * kTile];
       std::size_t& n = hits.local();
-      for (int tile = tiles.begin(); tile < tiles.end(); ++tile)
-        for (int k = 0, written = m.traceTile(rays, tile, out); k < written; ++k)
-          n += out[k].triangleObject != kNoObject || out[k].analyticObject != kNoObject;
+      scene::runAt(m.isa, [&] {
+        for (int tile = tiles.begin(); tile < tiles.end(); ++tile)
+          for (int k = 0, written = m.traceTile(rays, tile, out); k < written; ++k)
+            n += out[k].triangleObject != kNoObject || out[k].analyticObject != kNoObject;
+      });
     });
   });
   return hits.combine(std::plus<>());

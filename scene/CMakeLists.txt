@@ -6,6 +6,7 @@ add_library(valo_scene
   image.cpp
   image_draw.cpp
   image_io.cpp
+  isa.cpp
   json_reader.cpp
   lighting_kernel.cpp
   mesh.cpp
@@ -29,10 +30,5 @@ target_compile_definitions(valo_scene PUBLIC GLM_FORCE_INLINE)
 target_link_libraries(valo_scene
   PUBLIC glm::glm nlohmann_json::nlohmann_json
   PRIVATE valo::options fmt::fmt assimp::assimp OpenImageIO::OpenImageIO OpenEXR::OpenEXRCore ZLIB::ZLIB TBB::tbb)
-# scene/lanes.hpp, for whoever includes it: OpenMP's simd directives only (no OpenMP runtime), and
-# glibc's vector math library, whose pow and powf the vectorized lighting calls.
+# scene/lanes.hpp, for whoever includes it: OpenMP's simd directives only (no OpenMP runtime).
 target_compile_options(valo_scene PUBLIC $<$<CXX_COMPILER_ID:GNU,Clang>:-fopenmp-simd>)
-find_library(VALO_LIBMVEC mvec)
-if(VALO_LIBMVEC)
-  target_link_libraries(valo_scene PUBLIC ${VALO_LIBMVEC})
-endif()

@@ -29,8 +29,8 @@ TermsL<T> select(LaneMask<T> mask, const TermsL<T>& a, const TermsL<T>& b) {
 // A material for the lanes. Below smallestBase = 2^(min_exponent/n) the power base^n is not a
 // normal number (nor twice the smallest); such a term is taken as 0 instead of the subnormal
 // scene::addLight's pow would return: a difference below 2.4e-38 in float, 4.5e-308 in double
-// (docs/realtime.md). Subnormals cost a microcode assist per operation in float, and send
-// libmvec's pow down its scalar path in double.
+// (docs/realtime.md). Subnormals cost a microcode assist per operation in float, and are outside
+// the double powLanes' range.
 template <typename T>
 struct LaneMaterial {
   MaterialT<T> material;

@@ -12,6 +12,7 @@ add_executable(valo_scene_tests
   scene/data_path_test.cpp
   scene/exr_reader_test.cpp
   scene/image_io_test.cpp
+  scene/isa_test.cpp
   scene/json_reader_test.cpp
   scene/lanes_test.cpp
   scene/lighting_lanes_test.cpp
@@ -79,6 +80,8 @@ target_link_libraries(valo_compare_tests PRIVATE valo::compare valo::scene valo:
 gtest_discover_tests(valo_compare_tests DISCOVERY_TIMEOUT 60)
 
 # The library facade and the GoogleTest matchers (library/).
-add_executable(valo_library_tests library/testing_test.cpp)
-target_link_libraries(valo_library_tests PRIVATE valo::testing valo::options GTest::gtest_main)
+add_executable(valo_library_tests library/testing_test.cpp library/isa_identity_test.cpp)
+target_compile_definitions(valo_library_tests PRIVATE ${VALO_TEST_DEFINITIONS})
+target_include_directories(valo_library_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(valo_library_tests PRIVATE valo::testing valo::options GTest::gtest_main fmt::fmt)
 gtest_discover_tests(valo_library_tests DISCOVERY_TIMEOUT 60)

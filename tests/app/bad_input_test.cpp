@@ -422,6 +422,24 @@ TEST(BadInput, VectorsWhoseSquareOverflowsRenderAsTheirSmallTwins) {
   }
 }
 
+TEST(BadInput, AnUnknownInstructionSetLevelIsNamed) {
+  useFolder("max-isa");
+  const std::string out = (kDir / "frame.exr").string();
+  const Result r = valo("raster " + kSphere + " -o " + out + " --shading phong --size 32x24", "VALO_MAX_ISA=avx9000");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(r.out, "valo: VALO_MAX_ISA: 'avx9000' is not one of x86-64-v2, x86-64-v3, x86-64-v4\n");
+  EXPECT_FALSE(fs::exists(out));
+  // A known level is what --explain reports (a native build has one level, whatever the cap).
+  const Result capped =
+      valo("raster " + kSphere + " -o " + out + " --shading phong --size 32x24 --explain", "VALO_MAX_ISA=x86-64-v2");
+  EXPECT_EQ(capped.code, 0) << capped.out;
+#if defined(VALO_ISA_LEVELS)
+  EXPECT_NE(capped.out.find("instruction set: x86-64-v2 (SSE4.2"), std::string::npos) << capped.out;
+#else
+  EXPECT_NE(capped.out.find("instruction set: native"), std::string::npos) << capped.out;
+#endif
+}
+
 TEST(BadInput, ALinearImageAgainstADisplayImageIsComparedWithAWarning) {
   useFolder("mixed-encodings");
   const std::string linear = exr("frame.exr", "32x24");

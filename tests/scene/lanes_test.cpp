@@ -1,7 +1,8 @@
 // The lanes' float pow (exp2(n log2 x), as GLSL defines pow) against std::pow in double, over the
 // bases the lighting passes it: [2^(-125/n), 1] and a little above 1 (a dot product of unit
 // vectors rounds up), for exponents from 1 to the stress catalogue's 10^4. The bounds are
-// docs/realtime.md's: 1e-7 absolutely, 2e-5 relatively.
+// docs/realtime.md's: 1e-7 absolutely, 2e-5 relatively. The double pow (valo's own, the same bits
+// at every instruction set) against glibc's, which is within 0.52 ulp of x^n.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -47,6 +48,45 @@ TEST(Lanes, FloatPowOfOneIsOne) {
     const Lanes<float> r = powLanes(Lanes<float>{} + 1.0f, n);
     for (int k = 0; k < kLanes; ++k) EXPECT_EQ(r[k], 1.0f) << "n = " << n;
   }
+}
+
+// How many units in the last place of `b` a and b are apart.
+double ulpsApart(double a, double b) { return std::abs(a - b) / (std::nextafter(b, 2 * b) - b); }
+
+// Over the bases the reference passes (scene/lighting_lanes.hpp): from 2^(-1021/n), where x^n
+// is still normal, to a little above 1, evenly in x and in log x (which reaches the large
+// |n ln x| where a power's rounding grows), for exponents from 0.5 to 10^4.
+TEST(Lanes, DoublePowIsWithinTwoUlpOfGlibcs) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double worst = 0, worstX = 0, worstN = 0;
+  for (int round = 0; round < 40000; ++round) {
+    const double n = round % 5 == 0 ? 0.5 + 10 * unit(rng) : std::exp(std::log(1e4) * unit(rng));
+    const double lo = std::max(std::exp2(-1021.0 / n), std::numeric_limits<double>::min());
+    Lanes<double> x;
+    for (int k = 0; k < kLanes; ++k) {
+      const double v = k % 2 == 0 ? lo + (1.0 + 1e-12 - lo) * unit(rng) : lo * std::pow(1.0 / lo, unit(rng));
+      x[k] = std::max(lo, v);
+    }
+    const Lanes<double> r = powLanes(x, n);
+    for (int k = 0; k < kLanes; ++k) {
+      const double expected = std::pow(x[k], n);
+      if (expected < std::numeric_limits<double>::min()) continue;  // outside the stated range
+      const double apart = ulpsApart(r[k], expected);
+      if (!(apart <= worst)) worst = apart, worstX = x[k], worstN = n;
+    }
+  }
+  EXPECT_LE(worst, 2.0) << "at x = " << worstX << ", n = " << worstN;
+}
+
+TEST(Lanes, DoublePowOfOneIsOneAndOfAnyBaseToZeroIsOne) {
+  for (const double n : {0.5, 1.0, 60.0, 10000.0}) {
+    const Lanes<double> r = powLanes(Lanes<double>{} + 1.0, n);
+    for (int k = 0; k < kLanes; ++k) EXPECT_EQ(r[k], 1.0) << "n = " << n;
+  }
+  const Lanes<double> x = {1e-300, 1e-10, 0.25, 0.5, 0.75, 0.999, 1.0, 1.0 + 1e-15};
+  const Lanes<double> r = powLanes(x, 0.0);
+  for (int k = 0; k < kLanes; ++k) EXPECT_EQ(r[k], 1.0) << "x = " << x[k];
 }
 
 }  // namespace

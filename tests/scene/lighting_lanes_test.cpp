@@ -3,7 +3,7 @@
 // float (the rasterizer) and double (the reference). Ambient and diffuse use the same operations
 // in the same order, so they must be bit-identical. The specular term differs only by the power:
 // the lanes' float pow is exp2(n log2 x) (tests/scene/lanes_test.cpp holds it to 2e-5 relative,
-// 1e-7 absolute), double lanes call libmvec's pow (within 4 ulp of glibc's), and a power whose
+// 1e-7 absolute), double lanes take valo's own pow (within 2 ulp of glibc's), and a power whose
 // base is below 2^(min_exponent/n) is 0 in the lanes where the scalar pow returns a subnormal.
 #include <cmath>
 #include <limits>

@@ -1,0 +1,92 @@
+#pragma once
+// Instruction-set levels: which x86-64 micro-architecture level (x86-64 psABI, "Micro-Architecture
+// Levels") valo's hot loops run at. A portable build (VALO_NATIVE=OFF) compiles everything for
+// x86-64-v2 and each hot loop again for v3 (AVX2, FMA) and v4 (AVX-512); runAt picks one at run
+// time. A native build (VALO_NATIVE=ON, VALO_NATIVE_ISA) compiles for the building machine only.
+//
+// Every level computes the same bits: the arithmetic is written out (no contraction,
+// cmake/CompileOptions.cmake), fused multiply-adds only where the code says so (std::fma, exact on
+// every machine), and no vector math library whose variants differ (scene/lanes.hpp's pow).
+// tests/library/isa_identity_test.cpp compares the bytes.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scene/enum_names.hpp"
+
+namespace valo::scene {
+
+enum class Isa {
+  Native,     // the native build's one level: whatever the compiler targeted
+  X86_64_V2,  // SSE4.2, POPCNT
+  X86_64_V3,  // AVX2, FMA, BMI2
+  X86_64_V4,  // AVX-512 F, BW, CD, DQ, VL
+};
+
+inline constexpr EnumNames<Isa, 4> kIsaNames{{
+    {Isa::Native, "native"},
+    {Isa::X86_64_V2, "x86-64-v2"},
+    {Isa::X86_64_V3, "x86-64-v3"},
+    {Isa::X86_64_V4, "x86-64-v4"},
+}};
+
+// The levels this build can run on this machine, lowest first: {Native} in a native build.
+std::vector<Isa> runnableIsas();
+
+// The level the hot loops run at: the highest runnable, at most the cap that setMaxIsa gave, or
+// else the environment's VALO_MAX_ISA (a level's name). Throws InputError naming VALO_MAX_ISA
+// where it is not a level's name. Renderers read it once, when they are made.
+Isa kernelIsa();
+// Caps kernelIsa for the whole process (nullopt: no cap but VALO_MAX_ISA's); for tests and for
+// reproducing another machine's run.
+void setMaxIsa(std::optional<Isa> cap);
+
+// "x86-64-v3 (AVX2, FMA; portable build, highest of x86-64-v2, x86-64-v3 here)": what explain prints.
+std::string isaDescription(Isa isa);
+
+namespace detail {
+// `f` compiled for a level. flatten inlines everything f calls that the compiler can see, so the
+// whole loop body is compiled for that level, not only its outermost call.
+template <typename F>
+[[gnu::target("arch=x86-64-v3"), gnu::flatten]] void runV3(F& f) {
+  f();
+}
+template <typename F>
+#if defined(__clang__)
+[[gnu::target("arch=x86-64-v4"), gnu::flatten]]
+#else
+// GCC prefers 256-bit vectors on AVX-512 machines unless told otherwise (-mprefer-vector-width):
+// valo's eight-double lanes are one 512-bit register.
+[[gnu::target("arch=x86-64-v4,prefer-vector-width=512"), gnu::flatten]]
+#endif
+void runV4(F& f) {
+  f();
+}
+}  // namespace detail
+
+// Calls f(), compiled for `isa`. Call it inside a parallel loop's body, around the work of one
+// task (a tile, a band, a block of vertices): what it calls is what is compiled for the level.
+template <typename F>
+void runAt(Isa isa, F&& f) {
+#if defined(VALO_ISA_LEVELS)
+  switch (isa) {
+    case Isa::X86_64_V3:
+      return detail::runV3(f);
+    case Isa::X86_64_V4:
+      return detail::runV4(f);
+    default:
+      break;
+  }
+#endif
+  (void)isa;
+  f();
+}
+
+// A parallel loop's body compiled for `isa`: tbb::parallel_for(0, n, atIsa(isa, [&](int i) { ... })).
+template <typename F>
+auto atIsa(Isa isa, F f) {
+  return [isa, f](auto&&... args) { runAt(isa, [&] { f(args...); }); };
+}
+
+}  // namespace valo::scene
