@@ -5,6 +5,9 @@
 # loops compiled again for x86-64-v3 and v4 and picked at run time (scene/isa.hpp); the same bits
 # either way, and the cost of portability is in docs/performance.md, "Instruction sets".
 option(VALO_NATIVE "Generate code for the building machine's instruction set (SIMD width)" ${PROJECT_IS_TOP_LEVEL})
+# A portable build's tuning (GCC's -mtune), the same for its baseline and its levels' loops
+# (scene/isa.hpp): docs/performance.md, "Instruction sets", has what it was chosen by.
+set(VALO_PORTABLE_TUNE "znver3" CACHE STRING "Tuning of a portable build (-mtune)")
 set(VALO_ISA_LEVELS OFF)
 if(NOT VALO_NATIVE AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set(VALO_ISA_LEVELS ON)
@@ -27,8 +30,10 @@ target_compile_options(valo_options INTERFACE
   # Clang notes each `omp simd` loop over a vector's lanes (scene/lanes.hpp) that it does not
   # vectorize as a loop; the result is the same either way.
   $<$<CXX_COMPILER_ID:Clang>:-Wno-pass-failed>
-  $<$<AND:$<BOOL:${VALO_NATIVE}>,$<CXX_COMPILER_ID:GNU,Clang>>:-march=native>
-  $<$<BOOL:${VALO_ISA_LEVELS}>:-march=x86-64-v2>)
-target_compile_definitions(valo_options INTERFACE $<$<BOOL:${VALO_ISA_LEVELS}>:VALO_ISA_LEVELS>)
+  $<$<AND:$<BOOL:${VALO_NATIVE}>,$<CXX_COMPILER_ID:GNU,Clang>>:-march=native>)
+if(VALO_ISA_LEVELS)
+  target_compile_options(valo_options INTERFACE -march=x86-64-v2 -mtune=${VALO_PORTABLE_TUNE})
+  target_compile_definitions(valo_options INTERFACE VALO_ISA_LEVELS VALO_TUNE="${VALO_PORTABLE_TUNE}")
+endif()
 # The hot paths' invariant checks: in Debug builds, and where asked for (the asan preset).
 target_compile_definitions(valo_options INTERFACE $<$<OR:$<CONFIG:Debug>,$<BOOL:${VALO_DCHECKS}>>:VALO_DCHECKS>)

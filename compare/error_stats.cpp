@@ -253,37 +253,37 @@ void firstPass(const ImagePair& pair, const Planes& plane, const std::vector<dou
   for (BlockSums& block : out.blocks)
     for (auto& mask : block)
       for (Sums& s : mask) s.over.assign(thresholds.size(), 0);
-  tbb::parallel_for(std::size_t(0), out.blocks.size(), scene::atIsa(scene::kernelIsa(), [&](std::size_t b) {
-                      Histogram& acc = out.histograms.local();
-                      BlockSums& block = out.blocks[b];
-                      std::array<std::vector<float>, kChannels> delta;
-                      for (std::vector<float>& d : delta) d.resize(std::size_t(w));
-                      std::vector<float> pixelMax(static_cast<std::size_t>(w));
-                      const int y0 = int(b) * kBlockRows, y1 = std::min(h, y0 + kBlockRows);
-                      for (int y = y0; y < y1; ++y) {
-                        const std::size_t row = std::size_t(y) * w;
-                        forEachMaskRun(masks + row, w, [&](int x0, int x1, Mask mask) {
-                          const int m = int(mask), n = x1 - x0;
-                          std::fill(pixelMax.begin(), pixelMax.begin() + n, 0.0f);
-                          std::size_t nonzero = 0;
-                          for (int c = 0; c < kChannels; ++c)
-                            nonzero += accumulateRun(plane[0][c] + row + x0, plane[1][c] + row + x0, n, row + x0, c,
-                                                     thresholds, block[m][c], delta[std::size_t(c)].data(),
-                                                     c < 3 ? pixelMax.data() : nullptr);
-                          if (nonzero == 0) return;  // a run of agreeing pixels (the background, mostly)
-                          // The four channels' histograms, counted together. Zeros (and non-finite values, stored
-                          // as 0) are counted apart: they add 0 to bin 0.
-                          std::array<std::uint32_t*, kChannels> bins;
-                          for (int c = 0; c < kChannels; ++c) bins[std::size_t(c)] = acc.bins(m, c);
-                          for (int i = 0; i < n; ++i)
-                            for (std::size_t c = 0; c < kChannels; ++c) {
-                              const std::uint32_t bits = bitsOf(delta[c][std::size_t(i)]);
-                              bins[c][bits >> 16] += bits != 0;
-                            }
-                          countPixels(pixelMax.data(), n, thresholds, block[m][kPooled]);
-                        });
-                      }
-                    }));
+  const auto firstPassBlock = [&](std::size_t b) {
+    Histogram& acc = out.histograms.local();
+    BlockSums& block = out.blocks[b];
+    std::array<std::vector<float>, kChannels> delta;
+    for (std::vector<float>& d : delta) d.resize(std::size_t(w));
+    std::vector<float> pixelMax(static_cast<std::size_t>(w));
+    const int y0 = int(b) * kBlockRows, y1 = std::min(h, y0 + kBlockRows);
+    for (int y = y0; y < y1; ++y) {
+      const std::size_t row = std::size_t(y) * w;
+      forEachMaskRun(masks + row, w, [&](int x0, int x1, Mask mask) {
+        const int m = int(mask), n = x1 - x0;
+        std::fill(pixelMax.begin(), pixelMax.begin() + n, 0.0f);
+        std::size_t nonzero = 0;
+        for (int c = 0; c < kChannels; ++c)
+          nonzero += accumulateRun(plane[0][c] + row + x0, plane[1][c] + row + x0, n, row + x0, c, thresholds,
+                                   block[m][c], delta[std::size_t(c)].data(), c < 3 ? pixelMax.data() : nullptr);
+        if (nonzero == 0) return;  // a run of agreeing pixels (the background, mostly)
+        // The four channels' histograms, counted together. Zeros (and non-finite values, stored
+        // as 0) are counted apart: they add 0 to bin 0.
+        std::array<std::uint32_t*, kChannels> bins;
+        for (int c = 0; c < kChannels; ++c) bins[std::size_t(c)] = acc.bins(m, c);
+        for (int i = 0; i < n; ++i)
+          for (std::size_t c = 0; c < kChannels; ++c) {
+            const std::uint32_t bits = bitsOf(delta[c][std::size_t(i)]);
+            bins[c][bits >> 16] += bits != 0;
+          }
+        countPixels(pixelMax.data(), n, thresholds, block[m][kPooled]);
+      });
+    }
+  };
+  tbb::parallel_for(std::size_t(0), out.blocks.size(), scene::atIsa(scene::kernelIsa(), firstPassBlock));
 }
 
 // The blocks' sums added in block order per sub-mask and channel, the pooled channel's from R, G
@@ -447,42 +447,42 @@ void secondPass(const ImagePair& pair, const Planes& plane, const std::vector<Bl
                 const PercentilePlan& plan, tbb::enumerable_thread_specific<Collection>& collections) {
   const int w = pair.width(), h = pair.height();
   const Mask* masks = pair.masks();
-  tbb::parallel_for(
-      std::size_t(0), blocks.size(), scene::atIsa(scene::kernelIsa(), [&](std::size_t b) {
-        Collection& col = collections.local();
-        const int y0 = int(b) * kBlockRows, y1 = std::min(h, y0 + kBlockRows);
-        for (int y = y0; y < y1; ++y) {
-          const std::size_t row = std::size_t(y) * w;
-          forEachMaskRun(masks + row, w, [&](int x0, int x1, Mask mask) {
-            const int m = int(mask);
-            for (int c = 0; c < kChannels; ++c) {
-              const Wanted& want = plan.wanted[m][c];
-              const Sums& seen = blocks[b][m][c];
-              if (want.slot.empty() || seen.zeros + seen.nonfinite == seen.values) continue;
-              const float* ref = plane[0][c] + row;
-              const float* test = plane[1][c] + row;
-              // One value: collected when its bin is wanted. Non-finite values have the exponent
-              // bits set: above every finite bin, never wanted.
-              const auto offer = [&](int i) {
-                const std::uint32_t bits = bitsOf(std::fabs(test[i] - ref[i]));
-                const std::uint32_t bin = bits >> 16;
-                if (bits == 0 || want.slot[bin] == 0) return;
-                if (std::isfinite(ref[i]) && std::isfinite(test[i])) col[want.slot[bin] - 1u].push_back(bits);
-              };
-              int x = x0;
-              // Eight values at a time through the filter; only the values it passes are offered.
-              for (; x + 8 <= x1; x += 8) {
-                __builtin_prefetch(test + x + 256), __builtin_prefetch(ref + x + 256);  // as in accumulateRun
-                const I8 bin = std::bit_cast<I8>(abs8(load8(test + x) - load8(ref + x))) >> 16;
-                const I8 word = gather8(want.filter.data(), bin >> 5);
-                for (unsigned pass = laneMask(((word >> (bin & 31)) & 1) != 0); pass != 0; pass &= pass - 1)
-                  offer(x + std::countr_zero(pass));
-              }
-              for (; x < x1; ++x) offer(x);
-            }
-          });
+  const auto secondPassBlock = [&](std::size_t b) {
+    Collection& col = collections.local();
+    const int y0 = int(b) * kBlockRows, y1 = std::min(h, y0 + kBlockRows);
+    for (int y = y0; y < y1; ++y) {
+      const std::size_t row = std::size_t(y) * w;
+      forEachMaskRun(masks + row, w, [&](int x0, int x1, Mask mask) {
+        const int m = int(mask);
+        for (int c = 0; c < kChannels; ++c) {
+          const Wanted& want = plan.wanted[m][c];
+          const Sums& seen = blocks[b][m][c];
+          if (want.slot.empty() || seen.zeros + seen.nonfinite == seen.values) continue;
+          const float* ref = plane[0][c] + row;
+          const float* test = plane[1][c] + row;
+          // One value: collected when its bin is wanted. Non-finite values have the exponent
+          // bits set: above every finite bin, never wanted.
+          const auto offer = [&](int i) {
+            const std::uint32_t bits = bitsOf(std::fabs(test[i] - ref[i]));
+            const std::uint32_t bin = bits >> 16;
+            if (bits == 0 || want.slot[bin] == 0) return;
+            if (std::isfinite(ref[i]) && std::isfinite(test[i])) col[want.slot[bin] - 1u].push_back(bits);
+          };
+          int x = x0;
+          // Eight values at a time through the filter; only the values it passes are offered.
+          for (; x + 8 <= x1; x += 8) {
+            __builtin_prefetch(test + x + 256), __builtin_prefetch(ref + x + 256);  // as in accumulateRun
+            const I8 bin = std::bit_cast<I8>(abs8(load8(test + x) - load8(ref + x))) >> 16;
+            const I8 word = gather8(want.filter.data(), bin >> 5);
+            for (unsigned pass = laneMask(((word >> (bin & 31)) & 1) != 0); pass != 0; pass &= pass - 1)
+              offer(x + std::countr_zero(pass));
+          }
+          for (; x < x1; ++x) offer(x);
         }
-      }));
+      });
+    }
+  };
+  tbb::parallel_for(std::size_t(0), blocks.size(), scene::atIsa(scene::kernelIsa(), secondPassBlock));
 }
 
 // Each target's value: the rank-th smallest of its bin's values, the bin's zeros first.

@@ -366,37 +366,37 @@ void ldrFlip(const std::array<std::array<const float*, 3>, 2>& rgb, const Input&
     const int width = strips > 0 ? ((x1 - x0 + strips - 1) / strips + 15) / 16 * 16 : 0;  // equal, whole vectors
     for (int x = x0; x < x1; x += width) tiles.push_back({band, x, std::min(width, x1 - x)});
   }
-  tbb::parallel_for(std::size_t(0), tiles.size(), scene::atIsa(scene::kernelIsa(), [&](std::size_t t) {
-                      const auto [band, x0, n] = tiles[t];
-                      const int y0 = band * kTileRows, y1 = std::min(h, y0 + kTileRows);
-                      const int first = std::max(0, y0 - f.radius), last = std::min(h, y1 + f.radius);
-                      TileBuffers& buf = buffers.local();
-                      buf.size(std::size_t(last - first), n, f.radius);
-                      for (int i = 0; i < 2; ++i)
-                        for (int row = first; row < last; ++row)
-                          horizontal(rgb[i], input, w, x0, n, row, f, buf, buf.image[i], std::size_t(row - first) * n);
-                      for (int y = y0; y < y1; ++y) {
-                        for (TileBuffers::Image& im : buf.image) {
-                          vertical(im.y, f.y, y, h, first, n, buf.rows, im.fy);
-                          vertical(im.cx, f.cx, y, h, first, n, buf.rows, im.fcx);
-                          vertical(im.cz1, f.cz1, y, h, first, n, buf.rows, im.fcz1);
-                          vertical(im.cz2, f.cz2, y, h, first, n, buf.rows, im.fcz2);
-                          vertical(im.d, f.g, y, h, first, n, buf.rows, im.dx);
-                          vertical(im.dd, f.g, y, h, first, n, buf.rows, im.ddx);
-                          vertical(im.g, f.dg, y, h, first, n, buf.rows, im.dy);
-                          vertical(im.g, f.ddg, y, h, first, n, buf.rows, im.ddy);
-                          toLab(im.fy.data(), im.fcx.data(), im.fcz1.data(), im.fcz2.data(), im.l.data(), im.a.data(),
-                                im.b.data(), n);
-                          magnitudes(im.dx.data(), im.dy.data(), im.edge.data(), n);
-                          magnitudes(im.ddx.data(), im.ddy.data(), im.point.data(), n);
-                        }
-                        const TileBuffers::Image& p = buf.image[0];
-                        const TileBuffers::Image& q = buf.image[1];
-                        combine({p.l.data(), p.a.data(), p.b.data(), p.edge.data(), p.point.data()},
-                                {q.l.data(), q.a.data(), q.b.data(), q.edge.data(), q.point.data()}, cmax, keepMax, n,
-                                error + std::size_t(y) * w + x0);
-                      }
-                    }));
+  const auto tile = [&](std::size_t t) {
+    const auto [band, x0, n] = tiles[t];
+    const int y0 = band * kTileRows, y1 = std::min(h, y0 + kTileRows);
+    const int first = std::max(0, y0 - f.radius), last = std::min(h, y1 + f.radius);
+    TileBuffers& buf = buffers.local();
+    buf.size(std::size_t(last - first), n, f.radius);
+    for (int i = 0; i < 2; ++i)
+      for (int row = first; row < last; ++row)
+        horizontal(rgb[i], input, w, x0, n, row, f, buf, buf.image[i], std::size_t(row - first) * n);
+    for (int y = y0; y < y1; ++y) {
+      for (TileBuffers::Image& im : buf.image) {
+        vertical(im.y, f.y, y, h, first, n, buf.rows, im.fy);
+        vertical(im.cx, f.cx, y, h, first, n, buf.rows, im.fcx);
+        vertical(im.cz1, f.cz1, y, h, first, n, buf.rows, im.fcz1);
+        vertical(im.cz2, f.cz2, y, h, first, n, buf.rows, im.fcz2);
+        vertical(im.d, f.g, y, h, first, n, buf.rows, im.dx);
+        vertical(im.dd, f.g, y, h, first, n, buf.rows, im.ddx);
+        vertical(im.g, f.dg, y, h, first, n, buf.rows, im.dy);
+        vertical(im.g, f.ddg, y, h, first, n, buf.rows, im.ddy);
+        toLab(im.fy.data(), im.fcx.data(), im.fcz1.data(), im.fcz2.data(), im.l.data(), im.a.data(), im.b.data(), n);
+        magnitudes(im.dx.data(), im.dy.data(), im.edge.data(), n);
+        magnitudes(im.ddx.data(), im.ddy.data(), im.point.data(), n);
+      }
+      const TileBuffers::Image& p = buf.image[0];
+      const TileBuffers::Image& q = buf.image[1];
+      combine({p.l.data(), p.a.data(), p.b.data(), p.edge.data(), p.point.data()},
+              {q.l.data(), q.a.data(), q.b.data(), q.edge.data(), q.point.data()}, cmax, keepMax, n,
+              error + std::size_t(y) * w + x0);
+    }
+  };
+  tbb::parallel_for(std::size_t(0), tiles.size(), scene::atIsa(scene::kernelIsa(), tile));
 }
 
 // Narkowicz's fit of the ACES filmic curve, with HDR-FLIP's 0.6 pre-exposure folded in:

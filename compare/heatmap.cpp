@@ -56,10 +56,10 @@ scene::Image mapImage(int w, int h) {
 // Calls row(y) for every row, rows in parallel.
 template <class Row>
 void forEachRow(int h, Row row) {
-  tbb::parallel_for(tbb::blocked_range<int>(0, h, 16),
-                    scene::atIsa(scene::kernelIsa(), [&](const tbb::blocked_range<int>& rows) {
-                      for (int y = rows.begin(); y < rows.end(); ++y) row(y);
-                    }));
+  const auto rowsOf = [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y < rows.end(); ++y) row(y);
+  };
+  tbb::parallel_for(tbb::blocked_range<int>(0, h, 16), scene::atIsa(scene::kernelIsa(), rowsOf));
 }
 
 // The largest finite value (at least 0) of f(p) over the pixels, rows in parallel (max is

@@ -89,46 +89,46 @@ ImagePair::ImagePair(const ComparedImage& reference, const ComparedImage& test)
   referenceCovers_ = scene::BigArray<std::uint8_t>(pixels());
 
   std::vector<char> rowFinite(std::size_t(height_), 1);
-  tbb::parallel_for(
-      0, height_, scene::atIsa(scene::kernelIsa(), [&](int y) {
-        for (int i = 0; i < 2; ++i) {
-          const scene::Image& image = i ? tst : ref;
-          const bool display = (i ? test : reference).encoding == Encoding::Display;
-          const float* row = image.row(y);
-          const int stride = image.channelCount();
-          for (int x = 0; x < width_; ++x) {
-            const std::size_t p = std::size_t(y) * width_ + x;
-            float rgb[3];
-            for (int c = 0; c < 3; ++c) {
-              const float v = row[x * stride + colour[i][c]];
-              rgb[c] = display ? decode(v, table) : v;
-              planes_[(std::size_t(i) * kChannels + c) * stride_ + p] = rgb[c];
-            }
-            const float lum = 0.2126f * rgb[0] + 0.7152f * rgb[1] + 0.0722f * rgb[2];
-            planes_[(std::size_t(i) * kChannels + int(Channel::Y)) * stride_ + p] = lum;
-            if (!(std::isfinite(rgb[0]) && std::isfinite(rgb[1]) && std::isfinite(rgb[2]) && std::isfinite(lum)))
-              rowFinite[std::size_t(y)] = 0;
-          }
+  const auto scanRow = [&](int y) {
+    for (int i = 0; i < 2; ++i) {
+      const scene::Image& image = i ? tst : ref;
+      const bool display = (i ? test : reference).encoding == Encoding::Display;
+      const float* row = image.row(y);
+      const int stride = image.channelCount();
+      for (int x = 0; x < width_; ++x) {
+        const std::size_t p = std::size_t(y) * width_ + x;
+        float rgb[3];
+        for (int c = 0; c < 3; ++c) {
+          const float v = row[x * stride + colour[i][c]];
+          rgb[c] = display ? decode(v, table) : v;
+          planes_[(std::size_t(i) * kChannels + c) * stride_ + p] = rgb[c];
         }
-        for (int x = 0; x < width_; ++x) {
-          const std::size_t p = std::size_t(y) * width_ + x;
-          // Coverage is A > 0 (docs/conventions.md, "Images": A is 1 where a surface was hit, fractional where partly).
-          // A non-finite A is a non-finite pixel: covered, and NaN in every plane, so that it
-          // counts in nonfinite_pixels and fails the gates instead of leaving the interior.
-          const auto covers = [&](int i) {
-            if (alpha[i] < 0) return true;
-            const float value = (i ? tst : ref).at(x, y, alpha[i]);
-            if (std::isfinite(value)) return value > 0.0f;
-            for (int c = 0; c < kChannels; ++c)
-              planes_[(std::size_t(i) * kChannels + c) * stride_ + p] = std::numeric_limits<float>::quiet_NaN();
-            rowFinite[std::size_t(y)] = 0;
-            return true;
-          };
-          const bool a = covers(0), b = covers(1);
-          referenceCovers_[p] = a;
-          masks_[p] = a && b ? Mask::Interior : a || b ? Mask::Silhouette : Mask::Background;
-        }
-      }));
+        const float lum = 0.2126f * rgb[0] + 0.7152f * rgb[1] + 0.0722f * rgb[2];
+        planes_[(std::size_t(i) * kChannels + int(Channel::Y)) * stride_ + p] = lum;
+        if (!(std::isfinite(rgb[0]) && std::isfinite(rgb[1]) && std::isfinite(rgb[2]) && std::isfinite(lum)))
+          rowFinite[std::size_t(y)] = 0;
+      }
+    }
+    for (int x = 0; x < width_; ++x) {
+      const std::size_t p = std::size_t(y) * width_ + x;
+      // Coverage is A > 0 (docs/conventions.md, "Images": A is 1 where a surface was hit, fractional where partly).
+      // A non-finite A is a non-finite pixel: covered, and NaN in every plane, so that it
+      // counts in nonfinite_pixels and fails the gates instead of leaving the interior.
+      const auto covers = [&](int i) {
+        if (alpha[i] < 0) return true;
+        const float value = (i ? tst : ref).at(x, y, alpha[i]);
+        if (std::isfinite(value)) return value > 0.0f;
+        for (int c = 0; c < kChannels; ++c)
+          planes_[(std::size_t(i) * kChannels + c) * stride_ + p] = std::numeric_limits<float>::quiet_NaN();
+        rowFinite[std::size_t(y)] = 0;
+        return true;
+      };
+      const bool a = covers(0), b = covers(1);
+      referenceCovers_[p] = a;
+      masks_[p] = a && b ? Mask::Interior : a || b ? Mask::Silhouette : Mask::Background;
+    }
+  };
+  tbb::parallel_for(0, height_, scene::atIsa(scene::kernelIsa(), scanRow));
   finite_ = std::all_of(rowFinite.begin(), rowFinite.end(), [](char f) { return f != 0; });
 }
 

@@ -51,25 +51,26 @@ struct RowBuffers {
 
 // The window is symmetric: tap k and tap 10 - k share a weight, so each pair is added before it
 // is weighted (six products per output instead of eleven), and each weighting is fused with its
-// sum (fmaLanes). `at(k)` is tap k's value; `w − V{}` is w in every lane (exactly, and without the
-// addition `V{} + w` would need).
-// GCC 12 warns that fmaLanes' first operand "may be used uninitialized" where this is flattened
-// into the x86-64-v4 loop (scene/isa.hpp); every lane of it is g[k]: a false positive.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-template <class At>
-auto weighted(const Window& g, At at) {
-  using V = decltype(at(0));
-  V sum = (g[kRadius] - V{}) * at(kRadius);
+// sum (fmaLanes). `at(k)` is tap k's value; w[k] is tap k's weight in every lane of V (Halves).
+template <class V, class At>
+V weighted(const std::array<V, kRadius + 1>& w, At at) {
+  V sum = w[kRadius] * at(kRadius);
 #pragma GCC unroll 5
-  for (int k = 0; k < kRadius; ++k) sum = fmaLanes(g[k] - V{}, at(k) + at(kTaps - 1 - k), sum);
+  for (int k = 0; k < kRadius; ++k) sum = fmaLanes(w[std::size_t(k)], at(k) + at(kTaps - 1 - k), sum);
   return sum;
 }
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+
+// The window's taps 0 .. 5 (the rest mirror them) for one column (double) and for eight (D8),
+// broadcast once: GCC 12 builds an eight-double vector from a double through the stack where
+// the target's vectors are narrower (AVX2), and a store-forwarding stall per weight per output
+// in the loops was most of SSIM's time there.
+struct Halves {
+  std::array<double, kRadius + 1> one;
+  std::array<D8, kRadius + 1> eight;
+  explicit Halves(const Window& g) {
+    for (std::size_t k = 0; k <= kRadius; ++k) one[k] = g[k], eight[k] = g[k] - D8{};
+  }
+};
 
 // The vertical sums of x, y, x², y² and xy over input rows top .. top + 10 of a w-wide image, at
 // input columns [c0, c1). Eight columns at a time are summed over every row in registers and
@@ -96,18 +97,16 @@ void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, i
     }
     return s;
   };
-  std::array<D8, kRadius + 1> weight8{};
-  std::array<double, kRadius + 1> weight1{};
-  for (std::size_t k = 0; k <= kRadius; ++k) weight8[k] = g[k] - D8{}, weight1[k] = g[k];
+  const Halves weight(g);
   int c = c0;
   for (; c + 8 <= c1; c += 8) {
     const std::array<D8, 5> s = sums(
-        c, [](const float* p) { return widen(load8(p)); }, weight8);
+        c, [](const float* p) { return widen(load8(p)); }, weight.eight);
     for (int p = 0; p < 5; ++p) store8(buf.vertical[std::size_t(p)].data() + c, s[std::size_t(p)]);
   }
   for (; c < c1; ++c) {
     const std::array<double, 5> s = sums(
-        c, [](const float* p) { return double(*p); }, weight1);
+        c, [](const float* p) { return double(*p); }, weight.one);
     for (int p = 0; p < 5; ++p) buf.vertical[std::size_t(p)][std::size_t(c)] = s[std::size_t(p)];
   }
 }
@@ -116,14 +115,21 @@ void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, i
 // the horizontal sums of the vertical ones, then eq. 13 from the window's means and second
 // moments, eight columns at a time in registers.
 void horizontalSsim(RowBuffers& buf, int c0, int c1, const Window& window) {
-  const Window g = window;  // a local copy: the stores below cannot change it
+  const Halves g(window);  // a local copy: the stores below cannot change it
   std::array<const double*, 5> v;
   for (int p = 0; p < 5; ++p) v[std::size_t(p)] = buf.vertical[std::size_t(p)].data();
   double* __restrict out = buf.ssim.data();
   // V is double (one column) or D8 (eight); load(p) reads V's columns at p.
   const auto ssim = [&]<class V>(int c, auto load) {
+    const auto& w = [&]() -> const auto& {
+      if constexpr (std::is_same_v<V, D8>)
+        return g.eight;
+      else
+        return g.one;
+    }
+    ();
     std::array<V, 5> m;
-    for (std::size_t p = 0; p < 5; ++p) m[p] = weighted(g, [&](int k) { return load(v[p] + c + k); });
+    for (std::size_t p = 0; p < 5; ++p) m[p] = weighted(w, [&](int k) { return load(v[p] + c + k); });
     const V mx = m[0], my = m[1];
     const V vx = m[2] - mx * mx, vy = m[3] - my * my, cov = m[4] - mx * my;
     return ((2 * mx * my + kC1) * (2 * cov + kC2)) / ((mx * mx + my * my + kC1) * (vx + vy + kC2));
@@ -180,30 +186,30 @@ std::array<SsimMean, 4> meanSsim(const ImagePair& pair) {
     while (hi > lo && a[hi - 1] == b[hi - 1]) --hi;
     differing[std::size_t(r)] = {lo, hi};
   });
-  tbb::parallel_for(std::size_t(0), bands.size(), scene::atIsa(scene::kernelIsa(), [&](std::size_t index) {
-                      const int first = int(index) * kBand, last = std::min(oh, first + kBand);
-                      int lo = w, hi = 0;
-                      for (int r = first; r < last + kTaps - 1; ++r)
-                        lo = std::min(lo, differing[std::size_t(r)].first),
-                        hi = std::max(hi, differing[std::size_t(r)].second);
-                      // Output column c's window covers input columns c .. c + 10.
-                      const int c0 = std::max(0, lo - (kTaps - 1)), c1 = std::max(c0, std::min(ow, hi));
-                      RowBuffers& buf = buffers.local();
-                      buf.size(std::size_t(ow));
-                      std::fill(buf.ssim.begin(), buf.ssim.end(), 1.0);
-                      Sums& sums = bands[index];
-                      for (int r = first; r < last; ++r) {
-                        if (c1 > c0) {
-                          vertical(buf, x, y, w, r, c0, c1 + kTaps - 1, g);
-                          horizontalSsim(buf, c0, c1, g);
-                        }
-                        const Mask* mask = masks + std::size_t(r + kRadius) * w + kRadius;
-                        forEachMaskRun(mask, ow, [&](int r0, int r1, Mask m) {
-                          sums.sum[int(m)] += sumRun(buf.ssim.data() + r0, r1 - r0);
-                          sums.count[int(m)] += std::size_t(r1 - r0);
-                        });
-                      }
-                    }));
+  const auto band = [&](std::size_t index) {
+    const int first = int(index) * kBand, last = std::min(oh, first + kBand);
+    int lo = w, hi = 0;
+    for (int r = first; r < last + kTaps - 1; ++r)
+      lo = std::min(lo, differing[std::size_t(r)].first), hi = std::max(hi, differing[std::size_t(r)].second);
+    // Output column c's window covers input columns c .. c + 10.
+    const int c0 = std::max(0, lo - (kTaps - 1)), c1 = std::max(c0, std::min(ow, hi));
+    RowBuffers& buf = buffers.local();
+    buf.size(std::size_t(ow));
+    std::fill(buf.ssim.begin(), buf.ssim.end(), 1.0);
+    Sums& sums = bands[index];
+    for (int r = first; r < last; ++r) {
+      if (c1 > c0) {
+        vertical(buf, x, y, w, r, c0, c1 + kTaps - 1, g);
+        horizontalSsim(buf, c0, c1, g);
+      }
+      const Mask* mask = masks + std::size_t(r + kRadius) * w + kRadius;
+      forEachMaskRun(mask, ow, [&](int r0, int r1, Mask m) {
+        sums.sum[int(m)] += sumRun(buf.ssim.data() + r0, r1 - r0);
+        sums.count[int(m)] += std::size_t(r1 - r0);
+      });
+    }
+  };
+  tbb::parallel_for(std::size_t(0), bands.size(), scene::atIsa(scene::kernelIsa(), band));
   Sums total;
   for (const Sums& s : bands)
     for (int m = 0; m < 3; ++m) total.sum[m] += s.sum[m], total.count[m] += s.count[m];

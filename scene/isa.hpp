@@ -1,8 +1,9 @@
 #pragma once
 // Instruction-set levels: which x86-64 micro-architecture level (x86-64 psABI, "Micro-Architecture
-// Levels") valo's hot loops run at. A portable build (VALO_NATIVE=OFF) compiles everything for
-// x86-64-v2 and each hot loop again for v3 (AVX2, FMA) and v4 (AVX-512); runAt picks one at run
-// time. A native build (VALO_NATIVE=ON, VALO_NATIVE_ISA) compiles for the building machine only.
+// Levels") valo's hot loops run at. A portable build (VALO_NATIVE=OFF, which defines
+// VALO_ISA_LEVELS on x86-64) compiles everything for x86-64-v2 and each hot loop again for v3
+// (AVX2, FMA) and v4 (AVX-512); runAt picks one at run time. A native build (VALO_NATIVE=ON)
+// compiles for the building machine only, and runAt just calls.
 //
 // Every level computes the same bits: the arithmetic is written out (no contraction,
 // cmake/CompileOptions.cmake), fused multiply-adds only where the code says so (std::fma, exact on
@@ -42,27 +43,32 @@ Isa kernelIsa();
 // reproducing another machine's run.
 void setMaxIsa(std::optional<Isa> cap);
 
-// "x86-64-v3 (AVX2, FMA; portable build, highest of x86-64-v2, x86-64-v3 here)": what explain prints.
+// "x86-64-v3 (AVX2, FMA; portable build, runnable here: x86-64-v2, x86-64-v3)": what explain prints.
 std::string isaDescription(Isa isa);
 
 namespace detail {
 // `f` compiled for a level. flatten inlines everything f calls that the compiler can see, so the
-// whole loop body is compiled for that level, not only its outermost call.
+// whole loop body is compiled for that level, not only its outermost call. The level's tuning is
+// the build's (VALO_TUNE, cmake/CompileOptions.cmake): an arch= target otherwise resets it to
+// GCC's generic tuning (which splits unaligned 256-bit loads in two), and a tune= that differs
+// from the build's keeps GCC from inlining anything into the loop.
+#if defined(VALO_ISA_LEVELS)
 template <typename F>
-[[gnu::target("arch=x86-64-v3"), gnu::flatten]] void runV3(F& f) {
+[[gnu::target("arch=x86-64-v3,tune=" VALO_TUNE), gnu::flatten]] void runV3(F& f) {
   f();
 }
 template <typename F>
 #if defined(__clang__)
-[[gnu::target("arch=x86-64-v4"), gnu::flatten]]
+[[gnu::target("arch=x86-64-v4,tune=" VALO_TUNE), gnu::flatten]]
 #else
 // GCC prefers 256-bit vectors on AVX-512 machines unless told otherwise (-mprefer-vector-width):
 // valo's eight-double lanes are one 512-bit register.
-[[gnu::target("arch=x86-64-v4,prefer-vector-width=512"), gnu::flatten]]
+[[gnu::target("arch=x86-64-v4,tune=" VALO_TUNE ",prefer-vector-width=512"), gnu::flatten]]
 #endif
 void runV4(F& f) {
   f();
 }
+#endif
 }  // namespace detail
 
 // Calls f(), compiled for `isa`. Call it inside a parallel loop's body, around the work of one
