@@ -12,6 +12,7 @@ if(NOT VALO_BUILD_APP)
 endif()
 
 add_subdirectory(web)
+add_subdirectory(export)
 add_subdirectory(suite)
 add_subdirectory(studies)
 
@@ -21,6 +22,7 @@ add_executable(valo
   cli.cpp
   compare_command.cpp
   demo_command.cpp
+  export_command.cpp
   figures_command.cpp
   raster_command.cpp
   reference_command.cpp
@@ -29,7 +31,7 @@ add_executable(valo
   suite_command.cpp)
 target_include_directories(valo PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(valo PRIVATE VALO_VERSION="${PROJECT_VERSION}" VALO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(valo PRIVATE valo::scene valo::reference valo::realtime valo::compare valo::backend valo::suite valo::studies valo::options CLI11::CLI11 fmt::fmt TBB::tbb)
+target_link_libraries(valo PRIVATE valo::scene valo::reference valo::realtime valo::compare valo::backend valo::export valo::suite valo::studies valo::options CLI11::CLI11 fmt::fmt TBB::tbb)
 valo_loader_first(valo)
 if(VALO_GL)
   target_link_libraries(valo PRIVATE valo::realtime_gl)

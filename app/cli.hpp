@@ -43,6 +43,7 @@ Command addMerge(CLI::App& app, const GlobalOptions& globals);
 Command addFigures(CLI::App& app, const GlobalOptions& globals);
 Command addBench(CLI::App& app, const GlobalOptions& globals);
 Command addStress(CLI::App& app, const GlobalOptions& globals);
+Command addExport(CLI::App& app, const GlobalOptions& globals);
 
 int run(int argc, char** argv);
 

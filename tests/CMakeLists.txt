@@ -85,3 +85,10 @@ target_compile_definitions(valo_library_tests PRIVATE ${VALO_TEST_DEFINITIONS})
 target_include_directories(valo_library_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(valo_library_tests PRIVATE valo::testing valo::options GTest::gtest_main fmt::fmt)
 gtest_discover_tests(valo_library_tests DISCOVERY_TIMEOUT 60)
+
+# valo export: the glTF read back by hand and through valo's importer (tests/export).
+add_executable(valo_export_tests export/scene_export_test.cpp)
+target_compile_definitions(valo_export_tests PRIVATE ${VALO_TEST_DEFINITIONS})
+target_include_directories(valo_export_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(valo_export_tests PRIVATE valo::export valo::reference valo::scene valo::options GTest::gtest_main fmt::fmt)
+gtest_discover_tests(valo_export_tests DISCOVERY_TIMEOUT 60)
