@@ -1,5 +1,5 @@
 // valo suite SUITE.json -o OUTDIR [--shard K/N] [--baseline OLD/results.json] [--regress M:TOL]...
-//            [--cache DIR] [--incremental]
+//            [--cache DIR] [--incremental] [--explain]
 // valo merge OUTDIR... -o OUTDIR
 #include <fmt/format.h>
 
@@ -54,7 +54,7 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
   struct Options {
     std::string file, output, shard = "1/1", baseline, cache;
     std::vector<std::string> regress;
-    bool incremental = false, quiet = false, allowNew = false;
+    bool incremental = false, quiet = false, allowNew = false, explain = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("suite", "Run a suite of cases: render, compare, gate, report");
@@ -69,6 +69,7 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--cache", o->cache, "Reference cache folder (default: OUTDIR/cache)");
   sub->add_flag("--incremental", o->incremental, "Keep the results of cases whose inputs and code are unchanged");
   sub->add_flag("-q,--quiet", o->quiet, "No line per case");
+  sub->add_flag("--explain", o->explain, "Print each external renderer's command line before it runs");
   return {sub, [o, &globals] {
             suite::RunOptions options;
             options.output = o->output;
@@ -84,6 +85,7 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
             options.maxPixels = globals.maxPixels;
             options.maxTriangles = globals.maxTriangles;
             if (!o->quiet) options.progress = [](const std::string& line) { fmt::print("  {}\n", line); };
+            if (o->explain) options.explain = [](const std::string& line) { fmt::print("  $ {}\n", line); };
             return runSuiteFile(o->file, options, globals);
           }};
 }

@@ -12,9 +12,11 @@ add_custom_target(valo_code_version
 add_library(valo_suite
   baseline.cpp
   content_hash.cpp
+  external_renderer.cpp
   html_report.cpp
   junit.cpp
   merge.cpp
+  process.cpp
   results.cpp
   run_suite.cpp
   suite_file.cpp
@@ -29,5 +31,5 @@ pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 find_package(pugixml CONFIG REQUIRED)
 target_link_libraries(valo_suite
   PUBLIC valo::scene valo::reference valo::realtime valo::compare nlohmann_json::nlohmann_json CLI11::CLI11
-  PRIVATE valo::backend valo::web valo::options PkgConfig::XXHASH pugixml::pugixml fmt::fmt)
+  PRIVATE valo::backend valo::export valo::web valo::options PkgConfig::XXHASH pugixml::pugixml fmt::fmt)
 

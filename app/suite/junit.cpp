@@ -36,6 +36,7 @@ std::string junitXml(const SuiteResults& results) {
     if (c.status == CaseStatus::Error) {
       pugi::xml_node e = tc.append_child("error");
       e.append_attribute("message") = c.error.c_str();
+      e.append_child(pugi::node_pcdata).set_value(c.error.c_str());  // a renderer's stderr keeps its lines here
     } else if (c.status == CaseStatus::Fail) {
       pugi::xml_node f = tc.append_child("failure");
       f.append_attribute("message") = fmt::format("{}", fmt::join(c.failures, "; ")).c_str();

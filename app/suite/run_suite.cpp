@@ -13,6 +13,7 @@
 #include "app/realtime_backend.hpp"
 #include "app/suite/code_version.hpp"
 #include "app/suite/content_hash.hpp"
+#include "app/suite/external_renderer.hpp"
 #include "app/suite/results.hpp"
 #include "compare/compare.hpp"
 #include "compare/error_histogram.hpp"
@@ -129,11 +130,37 @@ class References {
 
 struct RealtimeFrame {
   std::string id;
-  scene::Image image;
+  compare::ComparedImage image;
   RealtimeRecord info;
+  std::optional<ExternalRun> external;
+  std::string failure;  // why it could not be rendered ("" when it was): every case of the frame is an error
 };
 
-RealtimeFrame renderRealtime(const SuiteCase& c, int frames, const fs::path& output) {
+// An external renderer's frame: its run's wall time is the frame time; its file is kept as it was
+// written (realtime/ID.exr or .png), beside a PNG for the report.
+RealtimeFrame renderWithExternal(const SuiteCase& c, const fs::path& output, const RunOptions& options) {
+  RealtimeFrame f{c.realtimeId, {}, {}, {}, ""};
+  try {
+    ExternalFrame e = renderExternal(c, output / "external" / f.id, options.maxPixels, options.explain);
+    const std::string ext = c.realtime.external->output;
+    const std::string file = "realtime/" + f.id + "." + ext, png = "realtime/" + f.id + ".png";
+    scene::writeAtomically(output / file, [&](const fs::path& tmp) {
+      fs::copy_file(output / "external" / f.id / ("output." + ext), tmp, fs::copy_options::overwrite_existing);
+    });
+    if (ext != "png") scene::writePng(e.image.image, output / png);
+    const double ms = e.run.seconds * 1e3;
+    f.info = {f.id, ms, {{"process", ms}}, 1, e.triangles, e.triangles, file, png};
+    f.image = std::move(e.image);
+    f.external = std::move(e.run);
+  } catch (const ExternalFailure& e) {
+    f.failure = e.what();
+    f.external = e.run();
+  }
+  return f;
+}
+
+RealtimeFrame renderRealtime(const SuiteCase& c, int frames, const fs::path& output, const RunOptions& runOptions) {
+  if (c.realtime.external) return renderWithExternal(c, output, runOptions);
   const RealtimeConfig& r = c.realtime;
   realtime::RasterOptions options;
   options.shading = r.technique;
@@ -148,12 +175,28 @@ RealtimeFrame renderRealtime(const SuiteCase& c, int frames, const fs::path& out
     result = frame(std::move(result.image));
     times.add(result.stats);
   }
-  RealtimeFrame f{c.realtimeId, std::move(result.image), {}};
+  RealtimeFrame f{c.realtimeId, {std::move(result.image), compare::Encoding::Linear, c.realtimeId}, {}, {}, ""};
   const std::string exr = "realtime/" + f.id + ".exr", png = "realtime/" + f.id + ".png";
-  scene::writeExr(f.image, output / exr);
-  scene::writePng(f.image, output / png);
+  scene::writeExr(f.image.image, output / exr);
+  scene::writePng(f.image.image, output / png);
   f.info = {f.id, times.median("frame"), times.medians(), frames, result.stats.triangles, result.stats.drawn, exr, png};
   return f;
+}
+
+// The test image with the reference's coverage channel, for a renderer whose image has none
+// (the report says so: ExternalRun::coverageFromReference).
+compare::ComparedImage withCoverageOf(const compare::ComparedImage& test, const scene::Image& reference) {
+  compare::ComparedImage out = test;
+  std::vector<std::string> channels = test.image.channels();
+  channels.push_back("A");
+  out.image = scene::Image(test.image.width(), test.image.height(), channels);
+  const int a = reference.channel("A"), n = test.image.channelCount();
+  for (int y = 0; y < test.image.height(); ++y)
+    for (int x = 0; x < test.image.width(); ++x) {
+      for (int k = 0; k < n; ++k) out.image.at(x, y, k) = test.image.at(x, y, k);
+      out.image.at(x, y, n) = a < 0 ? 1.0f : reference.at(x, y, a);
+    }
+  return out;
 }
 
 // Compares and gates one case, writes its maps and metrics, and fills in the comparison.
@@ -164,7 +207,9 @@ void runCase(const SuiteCase& c, const Reference& ref, const RealtimeFrame& rt, 
   compare::CompareOptions options;
   for (double t : compare::overThresholds(terms)) options.thresholds.push_back(t);
   const compare::ComparedImage a{ref.image, compare::Encoding::Linear, ref.info.name};
-  const compare::ComparedImage b{rt.image, compare::Encoding::Linear, rt.id};
+  const bool borrowCoverage = rt.external && rt.image.image.channel("A") < 0;
+  const compare::ComparedImage b = borrowCoverage ? withCoverageOf(rt.image, ref.image) : rt.image;
+  if (entry.external) entry.external->coverageFromReference = borrowCoverage;
   const compare::ImagePair pair(a, b);
   const compare::Comparison comparison = compare::compareImages(pair, options);
   const std::vector<compare::GateResult> gates = compare::evaluateGate(terms, comparison.metrics);
@@ -180,6 +225,7 @@ void runCase(const SuiteCase& c, const Reference& ref, const RealtimeFrame& rt, 
 
   entry.files = files;
   entry.coverage = compare::coverageNote(pair);
+  if (borrowCoverage) entry.coverage += "; the renderer's image has no A channel: the reference's coverage was used";
   entry.metrics = comparison.metrics;
   if (comparison.flip) entry.flip = *comparison.flip;
   entry.histogram = compare::errorHistogram(pair, compare::Mask::Interior);
@@ -299,7 +345,8 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
     keys.push_back(allKeys[c->index]);
     refKeys.push_back(referenceKey(*c));
     const auto p = previous.find(c->id);
-    const bool reusable = p != previous.end() && p->second.key == keys.back() &&
+    // An external renderer's case always runs again: valo cannot know what its program depends on.
+    const bool reusable = !c->realtime.external && p != previous.end() && p->second.key == keys.back() &&
                           p->second.status != CaseStatus::Error && !before.mismatch(p->second);
     reuse.push_back(reusable ? &p->second : nullptr);
     if (!reusable) references.expect(refKeys.back());
@@ -319,8 +366,14 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
       try {
         if (!frame || frame->id != c.realtimeId) {
           frame.reset();
-          frame = renderRealtime(c, suite.frames, out);
+          try {
+            frame = renderRealtime(c, suite.frames, out, options);
+          } catch (const std::exception& e) {  // e.g. no OpenGL: every case of the frame says why
+            frame = RealtimeFrame{c.realtimeId, {}, {}, {}, e.what()};
+          }
         }
+        entry.external = frame->external;
+        if (!frame->failure.empty()) throw std::runtime_error(frame->failure);
         const Reference& ref = references.get(c, refKeys[i]);
         entry.reference = ref.info;
         entry.realtime = frame->info;

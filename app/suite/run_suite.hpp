@@ -26,6 +26,7 @@ struct RunOptions {
   std::size_t maxPixels = std::size_t(64) << 20;
   std::size_t maxTriangles = 100'000'000;
   std::function<void(const std::string&)> progress;  // one line per case; may be empty
+  std::function<void(const std::string&)> explain;   // each external command line before it runs; may be empty
 };
 
 SuiteResults runSuite(const Suite& suite, const RunOptions& options);

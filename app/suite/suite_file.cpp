@@ -5,6 +5,7 @@
 #include <set>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "app/frame_options.hpp"
 #include "app/realtime_backend.hpp"
@@ -49,12 +50,75 @@ std::vector<E> choices(const JsonNode& node, const scene::EnumNames<E, N>& names
 
 const std::vector<std::string> kAgainst = {"exact", "same"};
 
-void readMatrix(const JsonNode& node, Matrix& m) {
+// Every "{name}" in a command argument must be a placeholder valo fills in.
+void checkPlaceholders(const JsonNode& arg) {
+  const std::string text = arg.string();
+  for (std::size_t open = text.find('{'); open != std::string::npos; open = text.find('{', open + 1)) {
+    const std::size_t close = text.find('}', open);
+    if (close == std::string::npos) break;
+    const std::string name = text.substr(open + 1, close - open - 1);
+    const bool identifier = !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char ch) {
+      return std::islower(ch) || ch == '_';
+    });
+    if (identifier && std::find(kPlaceholders.begin(), kPlaceholders.end(), name) == kPlaceholders.end())
+      arg.fail(
+          fmt::format("unknown placeholder {{{}}} (expected one of {{{}}})", name, fmt::join(kPlaceholders, "}, {")));
+  }
+}
+
+std::map<std::string, std::shared_ptr<const ExternalRenderer>> readRenderers(const JsonNode& node,
+                                                                             const std::filesystem::path& suiteDir) {
+  if (!node.json().is_object()) node.fail("must be an object of renderers by name");
+  std::map<std::string, std::shared_ptr<const ExternalRenderer>> renderers;
+  for (const std::string& name : node.keys()) {
+    const JsonNode r = node.at(name);
+    const bool fileSafe =
+        !name.empty() && name.front() != '.' && std::all_of(name.begin(), name.end(), [](unsigned char ch) {
+          return std::isalnum(ch) || ch == '-' || ch == '_' || ch == '.';
+        });
+    if (!fileSafe) r.fail("a renderer's name must be letters, digits, '-', '_' and '.' (not leading): it names files");
+    if (scene::valueOf(app::kBackendNames, name)) r.fail(fmt::format("'{}' is valo's own backend's name", name));
+    r.expectObject({"command", "timeout_s", "techniques", "env", "output", "description"});
+    auto e = std::make_shared<ExternalRenderer>();
+    e->name = name;
+    const JsonNode command = r.at("command");
+    const std::size_t n = command.expectArray();
+    if (n == 0) command.fail("must list the program and its arguments");
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i > 0) checkPlaceholders(command[i]);
+      e->command.push_back(command[i].string());
+    }
+    if (e->command[0].empty()) command[0].fail("must name a program");
+    if (e->command[0].find('{') != std::string::npos) command[0].fail("the program cannot hold a placeholder");
+    // "./render" is the suite's, not the case's fresh working directory's.
+    if (const std::filesystem::path program = e->command[0];
+        program.is_relative() && e->command[0].find('/') != std::string::npos)
+      e->command[0] = std::filesystem::absolute(suiteDir / program).lexically_normal().string();
+    if (auto v = r.find("timeout_s")) e->timeoutSeconds = v->numberAbove(0);
+    if (e->timeoutSeconds > 86400) r.at("timeout_s").fail("must be at most 86400 (a day)");
+    e->techniques = r.has("techniques")
+                        ? choices(r.at("techniques"), realtime::kTechniqueNames)
+                        : std::vector<realtime::Shading>{realtime::Shading::Flat, realtime::Shading::Gouraud,
+                                                         realtime::Shading::Phong};
+    if (auto v = r.find("env")) {
+      if (!v->json().is_object()) v->fail("must be an object of environment variables and their values");
+      for (const std::string& key : v->keys()) {
+        if (key.empty() || key.find('=') != std::string::npos) v->at(key).fail("is not an environment variable's name");
+        e->env[key] = v->at(key).string();
+      }
+    }
+    if (auto v = r.find("output")) e->output = v->choice({"exr", "png"});
+    renderers[name] = e;
+  }
+  return renderers;
+}
+
+void readMatrix(const JsonNode& node, Matrix& m, const std::vector<std::string>& backends) {
   std::vector<std::string> lighting = {"scene"};
   for (const std::string& model : scene::allNames(scene::kLightingModelNames)) lighting.push_back(model);
   if (auto v = node.find("techniques")) m.techniques = choices(*v, realtime::kTechniqueNames);
   if (auto v = node.find("lighting")) m.lighting = choices(*v, lighting);
-  if (auto v = node.find("backends")) m.backends = choices(*v, scene::allNames(app::kBackendNames));
+  if (auto v = node.find("backends")) m.backends = choices(*v, backends);
   if (auto v = node.find("interpolations")) m.interpolations = choices(*v, realtime::kInterpolationNames);
   if (auto v = node.find("against")) m.against = choices(*v, kAgainst);
   if (auto v = node.find("tessellations")) {
@@ -113,17 +177,20 @@ std::string gateFor(const Matrix& m, const std::string& technique, const std::st
 Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPath) {
   const auto doc = scene::JsonDocument::load(file);
   const JsonNode root = doc->root();
-  root.expectObject({"name", "description", "frames", "defaults", "scenes"});
+  root.expectObject({"name", "description", "frames", "renderers", "defaults", "scenes"});
   Suite suite;
   suite.file = file;
   suite.name = root.has("name") ? root.at("name").string() : file.stem().string();
   suite.contentHash = ContentHash().addFile(file).hex();
   if (auto v = root.find("frames")) suite.frames = v->integer(1, 1000);
+  if (auto v = root.find("renderers")) suite.renderers = readRenderers(*v, file.parent_path());
+  std::vector<std::string> backends = scene::allNames(app::kBackendNames);
+  for (const auto& [name, renderer] : suite.renderers) backends.push_back(name);
   Matrix defaults;
   if (auto v = root.find("defaults")) {
     v->expectObject(
         {"techniques", "lighting", "backends", "interpolations", "tessellations", "sizes", "against", "gates"});
-    readMatrix(*v, defaults);
+    readMatrix(*v, defaults, backends);
   }
 
   const JsonNode entries = root.at("scenes");
@@ -137,7 +204,7 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
     Matrix m = defaults;
     const auto gates = m.gates;
     m.gates.clear();
-    readMatrix(entry, m);
+    readMatrix(entry, m, backends);
     for (const auto& [key, expression] : gates) m.gates.try_emplace(key, expression);  // the entry's win
 
     const JsonNode sceneNode = entry.at("scene");
@@ -163,7 +230,10 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
 
     for (const realtime::Shading technique : m.techniques)
       for (const std::string& lighting : m.lighting)
-        for (const std::string& backend : m.backends)
+        for (const std::string& backend : m.backends) {
+          const auto external = suite.renderers.find(backend);
+          const auto& offered = external == suite.renderers.end() ? m.techniques : external->second->techniques;
+          if (std::find(offered.begin(), offered.end(), technique) == offered.end()) continue;
           for (const realtime::Interpolation interpolation : m.interpolations)
             for (int tessellation : m.tessellations)
               for (const std::string& size : m.sizes) {
@@ -173,6 +243,7 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
                 r.technique = technique;
                 r.lighting = scene::valueOf(scene::kLightingModelNames, lighting).value_or(s->scene.lightingModel);
                 r.backend = backend;
+                if (external != suite.renderers.end()) r.external = external->second;
                 r.interpolation = interpolation;
                 r.tessellation = tessellation;
                 r.width = s->scene.camera.width, r.height = s->scene.camera.height;
@@ -192,6 +263,7 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
                   suite.cases.push_back(c);
                 }
               }
+        }
   }
   return suite;
 }

@@ -26,12 +26,30 @@ struct SuiteScene {
   std::string contentHash;  // the scene file and every mesh it names (content_hash.hpp)
 };
 
+// A renderer valo did not write, declared under the suite's "renderers" and used as a backend
+// (docs/external-renderers.md): valo exports each case's scene, runs `command` with its
+// placeholders filled in, and judges the image it writes.
+struct ExternalRenderer {
+  std::string name;
+  std::vector<std::string> command;  // argv; command[0] with a '/' is resolved against the suite's folder
+  double timeoutSeconds = 300;
+  std::vector<realtime::Shading> techniques;  // those it implements (every case of another is not made)
+  std::map<std::string, std::string> env;     // over valo's environment
+  std::string output = "exr";                 // what {output} names: exr or png
+};
+
+// The placeholders a renderer's command may hold.
+inline const std::vector<std::string> kPlaceholders = {"scene",        "gltf",      "camera",   "width",
+                                                       "height",       "technique", "lighting", "interpolation",
+                                                       "tessellation", "output",    "case"};
+
 // What a case renders on the realtime side. Cases that differ only in what they are judged
 // against share one realtime frame.
 struct RealtimeConfig {
   realtime::Shading technique = realtime::Shading::Phong;
   scene::LightingModel lighting = scene::LightingModel::Phong;
-  std::string backend = "soft";  // soft | gl
+  std::string backend = "soft";                      // soft | gl | a renderer of the suite
+  std::shared_ptr<const ExternalRenderer> external;  // set when `backend` is a suite renderer
   realtime::Interpolation interpolation = realtime::Interpolation::Perspective;
   int tessellation = 0;       // segments; 0: each object's own
   int width = 0, height = 0;  // resolved: never 0
@@ -54,6 +72,7 @@ struct Suite {
   std::string contentHash;  // the suite file's text
   int frames = 3;           // realtime frames timed per case (the median is reported)
   std::vector<std::shared_ptr<const SuiteScene>> scenes;
+  std::map<std::string, std::shared_ptr<const ExternalRenderer>> renderers;
   std::vector<SuiteCase> cases;
 };
 

@@ -60,6 +60,32 @@ nlohmann::json toJson(const RealtimeRecord& r) {
           {"png", r.png}};
 }
 
+nlohmann::json toJson(const ExternalRun& r) {
+  nlohmann::json j = {{"renderer", r.renderer},
+                      {"argv", r.argv},
+                      {"exit_code", r.exitCode ? nlohmann::json(*r.exitCode) : nlohmann::json()},
+                      {"signal", r.signal},
+                      {"timed_out", r.timedOut},
+                      {"seconds", r.seconds},
+                      {"stderr_tail", r.stderrTail},
+                      {"coverage_from_reference", r.coverageFromReference}};
+  return j;
+}
+
+ExternalRun readExternal(const JsonNode& n) {
+  ExternalRun r;
+  r.renderer = n.at("renderer").string();
+  const JsonNode argv = n.at("argv");
+  for (std::size_t i = 0, count = argv.expectArray(); i < count; ++i) r.argv.push_back(argv[i].string());
+  if (const JsonNode code = n.at("exit_code"); !code.json().is_null()) r.exitCode = code.integer(0, 255);
+  r.signal = n.at("signal").integer(0, 1024);
+  r.timedOut = n.at("timed_out").boolean();
+  r.seconds = n.at("seconds").number();
+  r.stderrTail = n.at("stderr_tail").string();
+  r.coverageFromReference = n.at("coverage_from_reference").boolean();
+  return r;
+}
+
 RealtimeRecord readRealtime(const JsonNode& n) {
   RealtimeRecord r;
   r.id = n.at("id").string();
@@ -124,6 +150,7 @@ nlohmann::json toJson(const CaseResult& c) {
   if (c.status == CaseStatus::Error) j["error"] = c.error;
   if (c.reference) j["reference"] = toJson(*c.reference);
   if (c.realtime) j["realtime"] = toJson(*c.realtime);
+  if (c.external) j["external"] = toJson(*c.external);
   if (c.files) j["files"] = toJson(*c.files);
   if (c.metrics) {
     j["coverage"] = c.coverage;
@@ -167,6 +194,7 @@ CaseResult readCase(const JsonNode& n) {
   if (c.status == CaseStatus::Error) c.error = n.at("error").string();
   if (const auto r = n.find("reference")) c.reference = readReference(*r);
   if (const auto r = n.find("realtime")) c.realtime = readRealtime(*r);
+  if (const auto e = n.find("external")) c.external = readExternal(*e);
   if (const auto f = n.find("files")) c.files = readOutputs(*f);
   if (const auto m = n.find("metrics")) {
     c.metrics = compare::readMetrics(*m);

@@ -48,6 +48,18 @@ struct RealtimeRecord {
   std::string exr, png;
 };
 
+// How an external renderer's run went (docs/external-renderers.md), error or not.
+struct ExternalRun {
+  std::string renderer;
+  std::vector<std::string> argv;  // as run, placeholders filled in
+  std::optional<int> exitCode;    // nullopt: it was killed (timed out or by a signal)
+  int signal = 0;
+  bool timedOut = false;
+  double seconds = 0;
+  std::string stderrTail;              // the end of what it wrote to stderr
+  bool coverageFromReference = false;  // its image had no A: the reference's coverage was used
+};
+
 // The maps and metrics a compared case wrote, relative to the output folder.
 struct CaseOutputs {
   std::string heatmap, signedMap, strip, metrics;
@@ -75,6 +87,7 @@ struct CaseResult {
   double seconds = 0;
   std::optional<ReferenceRecord> reference;
   std::optional<RealtimeRecord> realtime;
+  std::optional<ExternalRun> external;  // the backend was a suite renderer
   // The comparison: present when the case was compared.
   std::optional<CaseOutputs> files;
   std::string coverage;

@@ -1,0 +1,223 @@
+// External renderers as suite backends (docs/external-renderers.md), end to end through the valo
+// executable: a renderer that works (valo raster behind a script, so its image is known good), one
+// for each way a renderer fails, arguments with spaces and quotes reaching argv intact, and the
+// outputs checked by the schema and junit validators.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/app/run_valo.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using valo::test::Result;
+using valo::test::valo;
+
+// A folder whose name holds a space and a quote, so that every path placeholder has them.
+fs::path scratch(const std::string& name) {
+  const fs::path dir = valo::test::scratchPath("external " + name + " it's");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// A path as the shell that runs valo must see it.
+std::string q(const fs::path& p) {
+  std::string out = "'";
+  for (char ch : p.string()) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return out + "'";
+}
+
+nlohmann::json readJson(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+std::string readText(const fs::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// A renderer in Python: records its argv, then has valo raster draw the case (so a correct
+// renderer), optionally dropping the coverage channel.
+fs::path writeScriptRenderer(const fs::path& dir) {
+  const fs::path script = dir / "render.py";
+  std::ofstream(script) << "import json, subprocess, sys\n"
+                           "scene, out, size, technique, label, argv_file, drop_alpha = sys.argv[1:8]\n"
+                           "json.dump(sys.argv[1:], open(argv_file, 'w'))\n"
+                           "subprocess.run(['"
+                        << VALO_EXECUTABLE
+                        << "', 'raster', scene, '-o', out, '--size', size, '--shading', technique],\n"
+                           "               check=True, stdout=subprocess.DEVNULL)\n"
+                           "if drop_alpha == 'yes':\n"
+                           "    subprocess.run(['oiiotool', out, '--ch', 'R,G,B', '-o', out], check=True)\n";
+  return script;
+}
+
+void writeImage(const fs::path& file, int width, int height, int channels, float value, bool nanHole) {
+  std::vector<float> pixels(std::size_t(width) * height * channels, value);
+  if (nanHole)
+    for (int c = 0; c < 3; ++c) pixels[(std::size_t(height / 2) * width + width / 2) * channels + c] = NAN;
+  const auto out = OIIO::ImageOutput::create(file.string());
+  ASSERT_TRUE(out);
+  OIIO::ImageSpec spec(width, height, channels,
+                       file.extension() == ".png" ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+  ASSERT_TRUE(out->open(file.string(), spec));
+  ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()));
+  out->close();
+}
+
+// One suite per test: the thesis sphere, Phong, 64x48, judged against `same` with a tight gate.
+fs::path writeSuite(const fs::path& dir, const std::string& renderers, const std::string& backends) {
+  const fs::path file = dir / "suite.json";
+  std::ofstream(file) << R"({"name": "external", "frames": 1, "renderers": )" << renderers
+                      << R"(, "defaults": {"backends": )" << backends
+                      << R"(, "techniques": ["phong"], "sizes": ["64x48"], "against": ["same"],
+                      "gates": {"same": "interior.p999<1e-4,interior.max<1e-3"}},
+  "scenes": [{"scene": ")"
+                      << VALO_DATA_DIR << R"(/scenes/thesis-sphere.json"}]})";
+  return file;
+}
+
+TEST(ExternalRenderer, AWorkingRendererPassesAndItsArgumentsArriveIntact) {
+  const fs::path dir = scratch("working");
+  const fs::path script = writeScriptRenderer(dir), argvFile = dir / "argv.json";
+  const std::string tricky = R"(--label={case} with "double" and 'single' quotes $HOME `x`)";
+  const nlohmann::json renderers = {{"script",
+                                     {{"command",
+                                       {"python3", script.string(), "{scene}", "{output}", "{width}x{height}",
+                                        "{technique}", tricky, argvFile.string(), "no"}},
+                                      {"env", {{"VALO_TEST_MARK", "1"}}}}}};
+  const fs::path out = dir / "out";
+  const Result r =
+      valo("suite " + q(writeSuite(dir, renderers.dump(), R"(["script"])")) + " -o " + q(out) + " --explain");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("$ thesis-sphere.phong.phong.script.64x48: (cd "), std::string::npos) << r.out;
+  const nlohmann::json argv = readJson(argvFile);
+  ASSERT_EQ(argv.size(), 7u) << argv;
+  EXPECT_EQ(argv[0], fs::absolute(std::string(VALO_DATA_DIR) + "/scenes/thesis-sphere.json").string());
+  EXPECT_EQ(argv[1], (fs::absolute(out) / "external/thesis-sphere.phong.phong.script.64x48/output.exr").string());
+  EXPECT_EQ(argv[2], "64x48");
+  EXPECT_EQ(argv[3], "phong");
+  EXPECT_EQ(argv[4], R"(--label=thesis-sphere.phong.phong.script.64x48 with "double" and 'single' quotes $HOME `x`)");
+  const nlohmann::json results = readJson(out / "results.json");
+  ASSERT_EQ(results["cases"].size(), 1u);
+  const nlohmann::json& c = results["cases"][0];
+  EXPECT_EQ(c["status"], "pass") << c.dump(2);
+  EXPECT_EQ(c["backend"], "script");
+  EXPECT_EQ(c["external"]["exit_code"], 0);
+  EXPECT_EQ(c["external"]["coverage_from_reference"], false);
+  EXPECT_EQ(c["realtime"]["frames"], 1);
+  EXPECT_TRUE(fs::exists(out / c["realtime"]["exr"].get<std::string>()));
+  // The exported scene the renderer could have read instead.
+  EXPECT_TRUE(fs::exists(out / "external/thesis-sphere.phong.phong.script.64x48/scene.gltf"));
+  EXPECT_EQ(readJson(out / "external/thesis-sphere.phong.phong.script.64x48/camera.json")["width"], 64);
+}
+
+TEST(ExternalRenderer, AnImageWithoutCoverageTakesTheReferencesAndSaysSo) {
+  const fs::path dir = scratch("no-alpha");
+  const fs::path script = writeScriptRenderer(dir);
+  const nlohmann::json renderers = {{"rgb",
+                                     {{"command",
+                                       {"python3", script.string(), "{scene}", "{output}", "{width}x{height}",
+                                        "{technique}", "x", (dir / "argv.json").string(), "yes"}}}}};
+  const Result r = valo("suite " + q(writeSuite(dir, renderers.dump(), R"(["rgb"])")) + " -o " + q(dir / "out"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json c = readJson(dir / "out/results.json")["cases"][0];
+  EXPECT_EQ(c["external"]["coverage_from_reference"], true);
+  EXPECT_NE(c["coverage"].get<std::string>().find("the reference's coverage was used"), std::string::npos)
+      << c["coverage"];
+}
+
+// Each way a renderer can fail makes its case an error (or, for NaN pixels, a failed gate) with
+// the reason in results.json and junit.xml; none passes, and the suite exits 1.
+TEST(ExternalRenderer, EveryFailureModeIsAnErrorOrAFailedGateWithItsReason) {
+  const fs::path dir = scratch("failures");
+  writeImage(dir / "small.png", 32, 24, 4, 0.5f, false);
+  writeImage(dir / "nan.exr", 64, 48, 4, 0.5f, true);
+  writeImage(dir / "grey.exr", 64, 48, 1, 0.5f, false);
+  std::ofstream(dir / "garbage.exr") << "not an image";
+  const auto cp = [&](const std::string& file, const std::string& output) {
+    return nlohmann::json{{"command", {"cp", (dir / file).string(), "{output}"}}, {"output", output}};
+  };
+  const nlohmann::json renderers = {
+      {"exit3", {{"command", {"sh", "-c", "echo 'shader compile failed: line 7' >&2; exit 3"}}}},
+      {"hang", {{"command", {"sh", "-c", "sleep 60 & sleep 60"}}, {"timeout_s", 1}}},
+      {"silent", {{"command", {"true"}}}},
+      {"crash", {{"command", {"sh", "-c", "kill -SEGV $$"}}}},
+      {"missing", {{"command", {"/nonexistent/renderer"}}}},
+      {"small", cp("small.png", "png")},
+      {"garbage", cp("garbage.exr", "exr")},
+      {"grey", cp("grey.exr", "exr")},
+      {"nan", cp("nan.exr", "exr")}};
+  const auto start = std::chrono::steady_clock::now();
+  const fs::path out = dir / "out";
+  const Result r =
+      valo("suite " +
+           q(writeSuite(dir, renderers.dump(),
+                        R"(["exit3", "hang", "silent", "crash", "missing", "small", "garbage", "grey", "nan"])")) +
+           " -o " + q(out) + "");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30)
+      << "the hanging renderer (and the sleep it started) was not killed at its timeout";
+  std::map<std::string, nlohmann::json> byBackend;
+  const nlohmann::json results = readJson(out / "results.json");
+  for (const auto& c : results["cases"]) byBackend[c["backend"].get<std::string>()] = c;
+  ASSERT_EQ(byBackend.size(), 9u) << r.out;
+  const std::map<std::string, std::string> reasons = {
+      {"exit3", "exited with status 3; its stderr ends:\nshader compile failed: line 7"},
+      {"hang", "timed out after 1 s and was killed"},
+      {"silent", "exited with status 0 but wrote nothing to"},
+      {"crash", "was killed by signal 11"},
+      {"missing", "cannot start /nonexistent/renderer"},
+      {"small", "wrote a 32x24 image; the case is 64x48"},
+      {"garbage", "wrote an image valo cannot use"},
+      {"grey", "without a R channel"}};
+  for (const auto& [backend, reason] : reasons) {
+    const nlohmann::json& c = byBackend[backend];
+    EXPECT_EQ(c["status"], "error") << backend << ": " << c.dump(2);
+    EXPECT_NE(c.value("error", "").find(reason), std::string::npos) << backend << ": " << c.value("error", "");
+    EXPECT_TRUE(c.contains("external")) << backend;
+  }
+  EXPECT_EQ(byBackend["exit3"]["external"]["stderr_tail"], "shader compile failed: line 7");
+  EXPECT_EQ(byBackend["hang"]["external"]["timed_out"], true);
+  const nlohmann::json& nan = byBackend["nan"];
+  EXPECT_EQ(nan["status"], "fail") << nan.dump(2);
+  // A NaN pixel is an infinite error: it can never pass a gate.
+  const auto& failures = nan["failures"];
+  EXPECT_NE(std::find(failures.begin(), failures.end(), "interior.max<1e-3 (value inf)"), failures.end()) << failures;
+  // results.json against its schema, junit.xml parsed (tests/app/validate_results.py).
+  const Result v = valo::test::run(std::string("/usr/bin/python3 ") + VALO_SOURCE_DIR +
+                                   "/tests/app/validate_results.py " + VALO_SOURCE_DIR + "/docs/results.schema.json " +
+                                   q(out / "results.json") + " " + q(out / "junit.xml") + " 2>&1");
+  EXPECT_EQ(v.code, 0) << v.out;
+  const std::string junit = readText(out / "junit.xml");
+  EXPECT_NE(junit.find("shader compile failed: line 7"), std::string::npos) << junit;
+  EXPECT_NE(junit.find("timed out after 1 s"), std::string::npos);
+}
+
+TEST(ExternalRenderer, ASuiteWithABadRendererIsBadInputNamingTheKey) {
+  const fs::path dir = scratch("bad");
+  const std::map<std::string, std::pair<std::string, std::string>> cases = {
+      {"placeholder", {R"({"r": {"command": ["x", "{sceen}"]}})", "unknown placeholder {sceen}"}},
+      {"own name", {R"({"soft": {"command": ["x"]}})", "'soft' is valo's own backend's name"}},
+      {"no command", {R"({"r": {"command": []}})", "must list the program"}},
+      {"timeout", {R"({"r": {"command": ["x"], "timeout_s": 0}})", "timeout_s"}},
+      {"unknown key", {R"({"r": {"command": ["x"], "shell": true}})", "shell"}}};
+  for (const auto& [what, c] : cases) {
+    const Result r = valo("suite " + q(writeSuite(dir, c.first, R"(["soft"])")) + " -o " + q(dir / "out"));
+    EXPECT_EQ(r.code, 2) << what << ": " << r.out;
+    EXPECT_NE(r.out.find(c.second), std::string::npos) << what << ": " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << what << ": one line\n" << r.out;
+  }
+  const Result r = valo("suite " + q(writeSuite(dir, "{}", R"(["nosuch"])")) + " -o " + q(dir / "out"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("nosuch"), std::string::npos) << r.out;
+}
+
+}  // namespace
