@@ -69,5 +69,6 @@ endif()
 if(VALO_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
   enable_testing()
+  add_subdirectory(examples/minimal-renderer)  # the external renderer the example suite gates
   add_subdirectory(tests)
 endif()

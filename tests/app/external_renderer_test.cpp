@@ -221,3 +221,34 @@ TEST(ExternalRenderer, ASuiteWithABadRendererIsBadInputNamingTheKey) {
 }
 
 }  // namespace
+
+namespace {
+
+// examples/suite.json gates examples/minimal-renderer; the same renderer with a realistic bug
+// (the interpolated normal left unnormalized) fails it, and junit.xml names the failing gate.
+TEST(ExternalRenderer, TheExampleSuitePassesAndTheBuggedRendererFailsByName) {
+  const std::string path = "PATH=" + fs::path(VALO_MINIMAL_RENDERER).parent_path().string() + ":$PATH";
+  const fs::path dir = scratch("example");
+  const Result good =
+      valo("suite " + q(fs::path(VALO_SOURCE_DIR) / "examples/suite.json") + " -o " + q(dir / "good") + " -q", path);
+  ASSERT_EQ(good.code, 0) << good.out;
+  EXPECT_EQ(readJson(dir / "good/results.json")["summary"]["passed"], 10);
+
+  std::string suite = readText(fs::path(VALO_SOURCE_DIR) / "examples/suite.json");
+  for (std::size_t at; (at = suite.find("\"../data/")) != std::string::npos;)
+    suite.replace(at, 9, "\"" + std::string(VALO_DATA_DIR) + "/");
+  const std::string args = R"("{lighting}"])";
+  ASSERT_NE(suite.find(args), std::string::npos);
+  suite.replace(suite.find(args), args.size(), R"("{lighting}", "--bug=unnormalized-normal"])");
+  std::ofstream(dir / "bugged.json") << suite;
+  const Result bad = valo("suite " + q(dir / "bugged.json") + " -o " + q(dir / "bad") + " -q", path);
+  EXPECT_EQ(bad.code, 1) << bad.out;
+  const std::string junit = readText(dir / "bad/junit.xml");
+  const std::string failing = R"(name="thesis-sphere.phong.phong.minimal.t64.320x240.vs-same")";
+  const std::size_t at = junit.find(failing);
+  ASSERT_NE(at, std::string::npos) << junit;
+  const std::string testcase = junit.substr(at, junit.find("</testcase>", at) - at);
+  EXPECT_NE(testcase.find("<failure message=\"interior.p999&lt;1e-4 (value"), std::string::npos) << testcase;
+}
+
+}  // namespace
