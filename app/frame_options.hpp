@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <charconv>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <optional>
 #include <string>
@@ -68,6 +70,23 @@ struct VisibilityOverride {
     scene::overrideVisibility(s, cull.empty() ? std::nullopt : scene::valueOf(scene::kCullModeNames, cull), twoSided);
   }
 };
+
+// A user's GLSL lighting function (`--shader-lighting`, suite key "shader_lighting"), read whole;
+// only the gl backend runs it.
+inline void readShaderLighting(const std::filesystem::path& file, const std::string& backend, const std::string& what,
+                               realtime::RasterOptions& options) {
+  if (backend != "gl")
+    throw scene::InputError(
+        fmt::format("{} {}: only the gl backend runs GLSL (the backend is {})", what, file.string(), backend));
+  std::ifstream in(file, std::ios::binary);
+  if (!in || std::filesystem::is_directory(file))
+    throw scene::InputError(fmt::format("{} {}: cannot read the file", what, file.string()));
+  options.shaderLighting.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (options.shaderLighting.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw scene::InputError(
+        fmt::format("{} {}: is empty (it must define Terms shade(vec3 P, vec3 N, vec3 V))", what, file.string()));
+  options.shaderLightingName = file.filename().string();
+}
 
 // The frame's size (`size`, or the scene camera's) against --max-pixels, before anything is allocated.
 inline void checkPixels(const ImageSize& size, int cameraWidth, int cameraHeight, std::size_t maxPixels,

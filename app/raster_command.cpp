@@ -1,6 +1,7 @@
 // valo raster SCENE -o out.exr --shading flat|gouraud|phong|unlit|wireframe [--backend soft|gl]
 //             [--lighting phong|blinn-phong] [--tessellation N] [--interpolation perspective|screen]
 //             [--size WxH] [--aov] [--png F] [--explain] [--repeat N --stats F] [--threads N]
+//             [--shader-lighting FILE.glsl]
 
 #include <fmt/format.h>
 
@@ -17,6 +18,7 @@ namespace valo::app {
 Command addRaster(CLI::App& app, const GlobalOptions& globals) {
   struct Options {
     std::string scene, output, shading, backend = "soft", lighting, interpolation = "perspective", size, png, stats;
+    std::string shaderLighting;
     bool aov = false, explain = false;
     int repeat = 1, tessellation = 0, threads = 0;
     VisibilityOverride visibility;
@@ -29,6 +31,8 @@ Command addRaster(CLI::App& app, const GlobalOptions& globals) {
       ->check(oneOf(realtime::kShadingNames))
       ->required();
   sub->add_option("--backend", o->backend, "soft | gl")->check(oneOf(kBackendNames))->capture_default_str();
+  sub->add_option("--shader-lighting", o->shaderLighting,
+                  "GLSL file that replaces valo's lighting function in the gl backend (docs/external-renderers.md)");
   sub->add_option("--lighting", o->lighting, "phong | blinn-phong (overrides the scene)")
       ->check(oneOf(scene::kLightingModelNames));
   sub->add_option("--tessellation", o->tessellation, "Segments around each analytic shape")
@@ -63,6 +67,8 @@ Command addRaster(CLI::App& app, const GlobalOptions& globals) {
             options.width = size.width, options.height = size.height;
             options.aov = o->aov;
             options.threads = o->threads;
+            if (!o->shaderLighting.empty())
+              readShaderLighting(o->shaderLighting, o->backend, "--shader-lighting", options);
 
             // One frame of the chosen backend; the software one reuses the previous image's memory.
             const FrameRenderer renderFrame = makeRenderer(s, options, o->backend);

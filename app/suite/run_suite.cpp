@@ -41,6 +41,7 @@ std::string caseKey(const Suite& suite, const SuiteCase& c) {
   ContentHash h;
   h.add("valo.case/1").add(kCode).add(c.id).add(c.gate).add(suite.frames).add(referenceKey(c));
   h.add(realtime::shadingName(r.technique)).add(r.backend).add(realtime::interpolationName(r.interpolation));
+  h.add(r.shaderLighting ? r.shaderLighting->contentHash : "");
   return h.hex();
 }
 
@@ -168,6 +169,10 @@ RealtimeFrame renderRealtime(const SuiteCase& c, int frames, const fs::path& out
   options.interpolation = r.interpolation;
   options.segments = r.tessellation;
   options.width = r.width, options.height = r.height;
+  if (r.shaderLighting) {
+    options.shaderLighting = r.shaderLighting->text;
+    options.shaderLightingName = r.shaderLighting->file.filename().string();
+  }
   const app::FrameRenderer frame = app::makeRenderer(c.scene->scene, options, r.backend);
   app::StageTimes times;
   realtime::RasterResult result;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <fstream>
 #include <set>
 
 #include <fmt/format.h>
@@ -31,6 +32,7 @@ struct Matrix {
   std::vector<std::string> sizes = {"scene"};
   std::vector<std::string> against = {"exact", "same"};
   std::map<std::string, std::string> gates;  // key: "*", "exact", "same", "TECHNIQUE.AGAINST"
+  std::shared_ptr<const ShaderFile> shaderLighting;
 };
 
 std::vector<std::string> choices(const JsonNode& node, const std::vector<std::string>& options) {
@@ -113,7 +115,20 @@ std::map<std::string, std::shared_ptr<const ExternalRenderer>> readRenderers(con
   return renderers;
 }
 
-void readMatrix(const JsonNode& node, Matrix& m, const std::vector<std::string>& backends) {
+std::shared_ptr<const ShaderFile> readShader(const JsonNode& node, const std::filesystem::path& suiteDir) {
+  const std::filesystem::path file = suiteDir / node.string();
+  std::ifstream in(file, std::ios::binary);
+  if (!in || std::filesystem::is_directory(file)) node.fail(fmt::format("cannot read '{}'", file.string()));
+  auto shader = std::make_shared<ShaderFile>();
+  shader->file = file;
+  shader->text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  shader->contentHash = ContentHash().add(shader->text).hex();
+  return shader;
+}
+
+void readMatrix(const JsonNode& node, Matrix& m, const std::vector<std::string>& backends,
+                const std::filesystem::path& suiteDir) {
+  if (auto v = node.find("shader_lighting")) m.shaderLighting = readShader(*v, suiteDir);
   std::vector<std::string> lighting = {"scene"};
   for (const std::string& model : scene::allNames(scene::kLightingModelNames)) lighting.push_back(model);
   if (auto v = node.find("techniques")) m.techniques = choices(*v, realtime::kTechniqueNames);
@@ -188,9 +203,9 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
   for (const auto& [name, renderer] : suite.renderers) backends.push_back(name);
   Matrix defaults;
   if (auto v = root.find("defaults")) {
-    v->expectObject(
-        {"techniques", "lighting", "backends", "interpolations", "tessellations", "sizes", "against", "gates"});
-    readMatrix(*v, defaults, backends);
+    v->expectObject({"techniques", "lighting", "backends", "interpolations", "tessellations", "sizes", "against",
+                     "gates", "shader_lighting"});
+    readMatrix(*v, defaults, backends, file.parent_path());
   }
 
   const JsonNode entries = root.at("scenes");
@@ -200,11 +215,13 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
   for (std::size_t e = 0; e < n; ++e) {
     const JsonNode entry = entries[e];
     entry.expectObject({"scene", "name", "techniques", "lighting", "backends", "interpolations", "tessellations",
-                        "sizes", "against", "gates"});
+                        "sizes", "against", "gates", "shader_lighting"});
     Matrix m = defaults;
     const auto gates = m.gates;
     m.gates.clear();
-    readMatrix(entry, m, backends);
+    readMatrix(entry, m, backends, file.parent_path());
+    if (entry.has("shader_lighting") && std::find(m.backends.begin(), m.backends.end(), "gl") == m.backends.end())
+      entry.at("shader_lighting").fail("has a shader_lighting but no gl case to run it (add \"gl\" to its backends)");
     for (const auto& [key, expression] : gates) m.gates.try_emplace(key, expression);  // the entry's win
 
     const JsonNode sceneNode = entry.at("scene");
@@ -244,12 +261,14 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
                 r.lighting = scene::valueOf(scene::kLightingModelNames, lighting).value_or(s->scene.lightingModel);
                 r.backend = backend;
                 if (external != suite.renderers.end()) r.external = external->second;
+                if (backend == "gl") r.shaderLighting = m.shaderLighting;
                 r.interpolation = interpolation;
                 r.tessellation = tessellation;
                 r.width = s->scene.camera.width, r.height = s->scene.camera.height;
                 if (const auto wxh = app::parseWxH(size)) r.width = wxh->width, r.height = wxh->height;
-                c.realtimeId = fmt::format("{}.{}.{}.{}{}{}.{}x{}", s->name, realtime::shadingName(technique),
+                c.realtimeId = fmt::format("{}.{}.{}.{}{}{}{}.{}x{}", s->name, realtime::shadingName(technique),
                                            scene::lightingModelName(r.lighting), backend,
+                                           r.shaderLighting ? ".glsl-" + r.shaderLighting->file.stem().string() : "",
                                            interpolation == realtime::Interpolation::Screen ? ".screen" : "",
                                            tessellation ? fmt::format(".t{}", tessellation) : "", r.width, r.height);
                 for (const std::string& against : m.against) {

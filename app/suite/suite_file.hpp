@@ -38,6 +38,12 @@ struct ExternalRenderer {
   std::string output = "exr";                 // what {output} names: exr or png
 };
 
+// A user's GLSL lighting function for the gl backend's cases (suite key "shader_lighting").
+struct ShaderFile {
+  std::filesystem::path file;  // resolved
+  std::string text, contentHash;
+};
+
 // The placeholders a renderer's command may hold.
 inline const std::vector<std::string> kPlaceholders = {"scene",        "gltf",      "camera",   "width",
                                                        "height",       "technique", "lighting", "interpolation",
@@ -50,6 +56,7 @@ struct RealtimeConfig {
   scene::LightingModel lighting = scene::LightingModel::Phong;
   std::string backend = "soft";                      // soft | gl | a renderer of the suite
   std::shared_ptr<const ExternalRenderer> external;  // set when `backend` is a suite renderer
+  std::shared_ptr<const ShaderFile> shaderLighting;  // gl cases of a scene with "shader_lighting"
   realtime::Interpolation interpolation = realtime::Interpolation::Perspective;
   int tessellation = 0;       // segments; 0: each object's own
   int width = 0, height = 0;  // resolved: never 0

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cstring>
+#include <regex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -13,6 +15,7 @@
 #include "realtime/gl/gl_context.hpp"
 #include "realtime/gl/shaders.hpp"
 #include "realtime/reversed_depth.hpp"
+#include "scene/error.hpp"
 #include "scene/frame_channels.hpp"
 #include "scene/lighting_kernel.hpp"
 
@@ -21,7 +24,46 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-GLuint compile(GLenum stage, const std::string& source) {
+// Where each part of a program with a user's lighting function starts (GLSL 3.30, 3.4
+// "Preprocessor", #line): the user's file at line 1, valo's stage code at kStageLine, the interface
+// at kInterfaceLine. The parts are told apart by line, not by source string number, which Mesa
+// reports as 0 for semantic errors.
+constexpr int kStageLine = 100001, kInterfaceLine = 200001;
+
+// A driver's log with each line named by its file: Mesa writes "0:17(5): error: ...", NVIDIA
+// "0(17) : error C1008: ..."; either becomes "my_lighting.glsl:17: error: ...", or
+// "raster.frag:40: ..." for valo's stage code that calls it.
+std::string mapLog(const std::string& log, const std::string& userFile, const std::string& stageFile) {
+  static const std::regex mesa(R"(^\s*\d+:(\d+)\(\d+\):\s*(.*)$)"), nvidia(R"(^\s*\d+\((\d+)\)\s*:\s*(.*)$)");
+  std::istringstream in(log);
+  std::string out, line;
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(std::string_view(" \t\r\0", 4)) == std::string::npos) continue;
+    std::smatch m;
+    if (std::regex_match(line, m, mesa) || std::regex_match(line, m, nvidia)) {
+      const int at = std::stoi(m[1]);
+      const auto [file, number] = at >= kInterfaceLine
+                                      ? std::pair{std::string("lighting_interface.glsl"), at - kInterfaceLine + 1}
+                                  : at >= kStageLine ? std::pair{stageFile, at - kStageLine + 1}
+                                                     : std::pair{userFile, at};
+      out += fmt::format("  {}:{}: {}\n", file, number, m[2].str());
+    } else {
+      out += "  " + line + "\n";
+    }
+  }
+  return out;
+}
+
+// A compile error of valo's own shaders is a bug (runtime_error); with a user's lighting function,
+// it is theirs: bad input naming their file.
+[[noreturn]] void shaderError(const std::string& what, const std::string& log, const std::string& userFile,
+                              const std::string& stageFile) {
+  if (userFile.empty()) throw std::runtime_error(what + ":\n" + log);
+  throw scene::InputError(fmt::format("{}: {} with valo's GL shaders (docs/external-renderers.md, \"User GLSL\"):\n{}",
+                                      userFile, what, mapLog(log, userFile, stageFile)));
+}
+
+GLuint compile(GLenum stage, const std::string& source, const std::string& userFile) {
   const GLuint shader = glCreateShader(stage);
   const char* text = source.c_str();
   glShaderSource(shader, 1, &text, nullptr);
@@ -33,8 +75,10 @@ GLuint compile(GLenum stage, const std::string& source) {
     glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
     std::string log(std::size_t(std::max(length, 1)), '\0');
     glGetShaderInfoLog(shader, length, nullptr, log.data());
-    throw std::runtime_error(
-        fmt::format("{} shader does not compile:\n{}", stage == GL_VERTEX_SHADER ? "vertex" : "fragment", log));
+    glDeleteShader(shader);
+    const bool vertex = stage == GL_VERTEX_SHADER;
+    shaderError(fmt::format("the {} shader does not compile", vertex ? "vertex" : "fragment"), log, userFile,
+                vertex ? "raster.vert" : "raster.frag");
   }
   return shader;
 }
@@ -98,8 +142,13 @@ void GlRasterizer::Impl::buildProgram() {
       int(features.ambient), directional, point, int(options.aov),
       scene.lightingModel == scene::LightingModel::Phong ? "#define MODEL_PHONG 1\n" : "");
   if (context.version() < 40) header += "#extension GL_ARB_separate_shader_objects : enable\n";
-  const GLuint vs = compile(GL_VERTEX_SHADER, header + shaders::lighting_glsl + shaders::raster_vert);
-  const GLuint fs = compile(GL_FRAGMENT_SHADER, header + shaders::lighting_glsl + shaders::raster_frag);
+  const bool user = !options.shaderLighting.empty();
+  const std::string& userFile = options.shaderLightingName;
+  const std::string prefix = user ? fmt::format("{}#line {}\n{}#line 1\n{}\n#line {}\n", header, kInterfaceLine,
+                                                shaders::lighting_interface_glsl, options.shaderLighting, kStageLine)
+                                  : header + shaders::lighting_interface_glsl + shaders::lighting_glsl;
+  const GLuint vs = compile(GL_VERTEX_SHADER, prefix + shaders::raster_vert, user ? userFile : "");
+  const GLuint fs = compile(GL_FRAGMENT_SHADER, prefix + shaders::raster_frag, user ? userFile : "");
   program = glCreateProgram();
   glAttachShader(program, vs);
   glAttachShader(program, fs);
@@ -113,7 +162,7 @@ void GlRasterizer::Impl::buildProgram() {
     glGetProgramiv(program, GL_INFO_LOG_LENGTH, &length);
     std::string log(std::size_t(std::max(length, 1)), '\0');
     glGetProgramInfoLog(program, length, nullptr, log.data());
-    throw std::runtime_error("shader program does not link:\n" + log);
+    shaderError("the shader program does not link", log, user ? userFile : "", "raster.vert/raster.frag");
   }
 }
 

@@ -252,3 +252,75 @@ TEST(ExternalRenderer, TheExampleSuitePassesAndTheBuggedRendererFailsByName) {
 }
 
 }  // namespace
+
+#ifdef VALO_HAS_GL
+namespace {
+
+const fs::path kValoLighting = fs::path(VALO_SOURCE_DIR) / "realtime/gl/shaders/lighting.glsl";
+const fs::path kBuggyLighting = fs::path(VALO_SOURCE_DIR) / "examples/shader-lighting/unnormalized-half.glsl";
+
+// valo's own lighting.glsl passed as the user's file draws the very image the backend draws
+// without it (so the hook replaces the function and nothing else), and the buggy one does not.
+TEST(ShaderLighting, ValosOwnFunctionAsTheUsersDrawsTheSameImage) {
+  const fs::path dir = scratch("glsl-same");
+  const std::string scene = std::string(VALO_DATA_DIR) + "/scenes/multi-object.json";
+  const std::string base = "raster " + scene + " --backend gl --shading phong --size 160x120 -o ";
+  ASSERT_EQ(valo(base + q(dir / "own.exr")).code, 0);
+  const Result user = valo(base + q(dir / "user.exr") + " --shader-lighting " + q(kValoLighting));
+  ASSERT_EQ(user.code, 0) << user.out;
+  const Result same = valo("compare " + q(dir / "own.exr") + " " + q(dir / "user.exr") + " --gate 'all.max<=0'");
+  EXPECT_EQ(same.code, 0) << same.out;
+  ASSERT_EQ(valo(base + q(dir / "bug.exr") + " --shader-lighting " + q(kBuggyLighting)).code, 0);
+  const Result differs = valo("compare " + q(dir / "own.exr") + " " + q(dir / "bug.exr") + " --gate 'all.max<=0'");
+  EXPECT_EQ(differs.code, 1) << "multi-object.json is Blinn-Phong: the bug must show\n" << differs.out;
+}
+
+TEST(ShaderLighting, ACompileErrorExitsTwoWithTheLogOnTheUsersLines) {
+  const fs::path dir = scratch("glsl-error");
+  std::ofstream(dir / "my_lighting.glsl") << "// line 1\n"
+                                             "Terms shade(vec3 P, vec3 N, vec3 V) {\n"
+                                             "  Terms t = Terms(vec3(0.0), vec3(0.0), vec3(0.0));\n"
+                                             "  t.diffuse = uKd * undeclaredThing;\n"
+                                             "  return t;\n"
+                                             "}\n";
+  const Result r = valo("raster " + std::string(VALO_DATA_DIR) + "/scenes/thesis-sphere.json --backend gl " +
+                        "--shading phong -o " + q(dir / "x.exr") + " --shader-lighting " + q(dir / "my_lighting.glsl"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("my_lighting.glsl:4: error:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("undeclaredThing"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "x.exr"));
+  const Result soft = valo("raster " + std::string(VALO_DATA_DIR) + "/scenes/thesis-sphere.json --shading phong -o " +
+                           q(dir / "x.exr") + " --shader-lighting " + q(dir / "my_lighting.glsl"));
+  EXPECT_EQ(soft.code, 2) << soft.out;
+  EXPECT_NE(soft.out.find("only the gl backend runs GLSL"), std::string::npos) << soft.out;
+}
+
+// The suite key: the correct function passes the `same` gate, the buggy one fails it by name.
+TEST(ShaderLighting, ASuitesBuggyShaderFailsItsGateAndTheCorrectOnePasses) {
+  const fs::path dir = scratch("glsl-suite");
+  std::ofstream(dir / "suite.json") << R"({"name": "glsl", "frames": 1,
+    "defaults": {"techniques": ["phong", "gouraud"], "backends": ["gl"], "sizes": ["96x72"], "against": ["same"],
+                 "gates": {"same": "interior.p999<1e-4"}},
+    "scenes": [{"scene": ")" << VALO_DATA_DIR
+                                    << R"(/scenes/multi-object.json", "name": "valos", "shader_lighting": ")"
+                                    << kValoLighting.string() << R"("},
+               {"scene": ")" << VALO_DATA_DIR
+                                    << R"(/scenes/multi-object.json", "name": "buggy", "shader_lighting": ")"
+                                    << kBuggyLighting.string() << R"("}]})";
+  const Result r = valo("suite " + q(dir / "suite.json") + " -o " + q(dir / "out"));
+  EXPECT_EQ(r.code, 1) << r.out;
+  const nlohmann::json results = readJson(dir / "out/results.json");
+  ASSERT_EQ(results["cases"].size(), 4u) << r.out;
+  for (const auto& c : results["cases"]) {
+    const std::string id = c["id"];
+    EXPECT_NE(id.find(".gl.glsl-"), std::string::npos) << id;
+    EXPECT_EQ(c["status"], id.starts_with("buggy") ? "fail" : "pass") << id << ": " << c.dump(2);
+  }
+  const std::string junit = readText(dir / "out/junit.xml");
+  EXPECT_NE(junit.find("name=\"buggy.phong.blinn-phong.gl.glsl-unnormalized-half.96x72.vs-same\""), std::string::npos)
+      << junit;
+  EXPECT_NE(junit.find("<failure message=\"interior.p999&lt;1e-4"), std::string::npos) << junit;
+}
+
+}  // namespace
+#endif

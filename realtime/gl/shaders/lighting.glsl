@@ -1,28 +1,7 @@
 // The lighting equations of scene/lighting.hpp and the kernel of scene/lighting_kernel.hpp, line
-// by line, in GLSL. The host defines MODEL_PHONG (else Blinn-Phong), SPECULAR, AMBIENT,
-// NUM_DIRECTIONAL and NUM_POINT, so the scene's features select the code at compile time as the
-// C++ templates do. tests/realtime/gl_test.cpp holds the two together against the reference.
-
-struct Terms {
-  vec3 ambient;
-  vec3 diffuse;
-  vec3 specular;
-};
-
-uniform vec3 uAmbient;  // I_a
-uniform vec3 uKa;
-uniform vec3 uKd;
-uniform vec3 uKs;
-uniform float uShininess;
-#if NUM_DIRECTIONAL > 0
-uniform vec3 uDirectionalToLight[NUM_DIRECTIONAL];  // L = -normalize(direction), computed once per frame
-uniform vec3 uDirectionalIntensity[NUM_DIRECTIONAL];
-#endif
-#if NUM_POINT > 0
-uniform vec3 uPointPosition[NUM_POINT];
-uniform vec3 uPointIntensity[NUM_POINT];
-uniform vec3 uPointAttenuation[NUM_POINT];  // [c, l, q]
-#endif
+// by line, in GLSL, after lighting_interface.glsl (Terms and the uniforms). The scene's features
+// (MODEL_PHONG, SPECULAR, AMBIENT, NUM_DIRECTIONAL, NUM_POINT) select the code at compile time as
+// the C++ templates do. tests/realtime/gl_test.cpp holds the two together against the reference.
 
 // specularBase: V.R (Phong) or N.H (Blinn-Phong).
 float specularBase(vec3 N, vec3 L, vec3 V, float NdotL) {
