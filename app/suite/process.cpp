@@ -6,8 +6,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -34,6 +36,40 @@ struct SpawnSetup {
   }
   SpawnSetup(const SpawnSetup&) = delete;
   SpawnSetup& operator=(const SpawnSetup&) = delete;
+};
+
+// While a program runs, SIGINT, SIGTERM and SIGHUP to valo kill its process group first (it has
+// its own, so a ^C at the terminal does not reach it), then do what they did before (remove
+// valo's temporaries and end it: scene/atomic_file.hpp). Only async-signal-safe calls.
+constexpr int kForwarded[] = {SIGINT, SIGTERM, SIGHUP};
+std::atomic<pid_t> runningGroup{0};
+struct sigaction previous[3];
+
+extern "C" void killGroupThenChain(int signal) {
+  if (const pid_t group = runningGroup.load(); group > 0) ::kill(-group, SIGKILL);
+  for (int i = 0; i < 3; ++i)
+    if (kForwarded[i] == signal && previous[i].sa_handler != SIG_DFL && previous[i].sa_handler != SIG_IGN) {
+      previous[i].sa_handler(signal);
+      return;
+    }
+  std::signal(signal, SIG_DFL);
+  ::raise(signal);
+}
+
+class ForwardSignals {
+ public:
+  ForwardSignals() {
+    struct sigaction action {};
+    action.sa_handler = killGroupThenChain;
+    sigemptyset(&action.sa_mask);
+    for (int i = 0; i < 3; ++i) sigaction(kForwarded[i], &action, &previous[i]);
+  }
+  ~ForwardSignals() {
+    runningGroup.store(0);
+    for (int i = 0; i < 3; ++i) sigaction(kForwarded[i], &previous[i], nullptr);
+  }
+  ForwardSignals(const ForwardSignals&) = delete;
+  ForwardSignals& operator=(const ForwardSignals&) = delete;
 };
 
 std::vector<std::string> environment(const std::map<std::string, std::string>& extra) {
@@ -79,9 +115,11 @@ ProcessResult runProcess(const ProcessSpec& spec) {
   posix_spawn_file_actions_addchdir_np(&s.actions, spec.workingDirectory.c_str());
 
   const auto start = std::chrono::steady_clock::now();
+  const ForwardSignals forward;
   pid_t pid = 0;
   if (const int err = posix_spawnp(&pid, argp[0], &s.actions, &s.attr, argp.data(), envp.data()); err != 0)
     throw std::runtime_error(fmt::format("cannot start {}: {}", spec.argv[0], std::strerror(err)));
+  runningGroup.store(pid);  // its process group's id is its pid (setpgroup 0)
 
   ProcessResult result;
   const auto deadline = start + std::chrono::duration<double>(spec.timeoutSeconds);

@@ -2,9 +2,12 @@
 // executable: a renderer that works (valo raster behind a script, so its image is known good), one
 // for each way a renderer fails, arguments with spaces and quotes reaching argv intact, and the
 // outputs checked by the schema and junit validators.
+#include <signal.h>
+
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
@@ -324,3 +327,35 @@ TEST(ShaderLighting, ASuitesBuggyShaderFailsItsGateAndTheCorrectOnePasses) {
 
 }  // namespace
 #endif
+
+namespace {
+
+// A valo stopped by SIGTERM while a renderer runs takes the renderer's process group with it
+// (the renderer has a group of its own, out of reach of the terminal's signals).
+TEST(ExternalRenderer, StoppingValoStopsTheRendererItRuns) {
+  const fs::path dir = scratch("stopped");
+  const fs::path pidFile = dir / "renderer.pid";
+  const nlohmann::json renderers = {
+      {"slow", {{"command", {"sh", "-c", "echo $$ > \"$0\"; exec sleep 120", pidFile.string()}}}}};
+  const std::string command = "VALO_DATA_PATH=" + std::string(VALO_SHARED_MESHES) + " " + VALO_EXECUTABLE + " suite " +
+                              q(writeSuite(dir, renderers.dump(), R"(["slow"])")) + " -o " + q(dir / "out") +
+                              " >/dev/null 2>&1 & echo $!";
+  const pid_t valoPid = std::stoi(valo::test::run(command).out);
+  pid_t renderer = 0;
+  for (int i = 0; i < 400 && !renderer; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    std::ifstream in(pidFile);
+    in >> renderer;
+  }
+  ASSERT_GT(renderer, 0) << "the renderer never started";
+  ASSERT_EQ(::kill(valoPid, SIGTERM), 0);
+  bool gone = false;
+  for (int i = 0; i < 400 && !gone; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    gone = ::kill(renderer, 0) != 0;
+  }
+  EXPECT_TRUE(gone) << "renderer " << renderer << " still runs after valo was stopped";
+  if (!gone) ::kill(renderer, SIGKILL);
+}
+
+}  // namespace
