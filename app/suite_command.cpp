@@ -8,6 +8,7 @@
 #include "app/suite/merge.hpp"
 #include "app/suite/results.hpp"
 #include "app/suite/run_suite.hpp"
+#include "app/suite/shard_environment.hpp"
 #include "scene/error.hpp"
 
 namespace valo::app {
@@ -60,7 +61,9 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
   CLI::App* sub = app.add_subcommand("suite", "Run a suite of cases: render, compare, gate, report");
   sub->add_option("suite", o->file, "Suite file")->required();
   sub->add_option("-o,--output", o->output, "Output folder")->required();
-  sub->add_option("--shard", o->shard, "Run shard K of N (K/N): the cases whose index is K-1 modulo N")
+  sub->add_option("--shard", o->shard,
+                  "Run shard K of N (K/N): the cases whose index is K-1 modulo N; auto: from the CI engine's "
+                  "environment (docs/suite.md)")
       ->capture_default_str();
   sub->add_option("--baseline", o->baseline, "An earlier results.json to gate regressions against");
   sub->add_option("--regress", o->regress,
@@ -74,7 +77,15 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
             suite::RunOptions options;
             options.output = o->output;
             options.cache = o->cache;
-            parseShard(o->shard, options.shard, options.shards);
+            if (o->shard == "auto") {
+              const suite::ShardAssignment a = suite::shardFromEnvironment(suite::processEnvironment());
+              options.shard = a.index, options.shards = a.count;
+              if (!o->quiet)
+                fmt::print("valo suite: shard {}/{} {}\n", a.index, a.count,
+                           a.source.empty() ? "(no engine set a shard: every case)" : "from " + a.source);
+            } else {
+              parseShard(o->shard, options.shard, options.shards);
+            }
             options.incremental = o->incremental;
             options.baselineFile = o->baseline;
             options.allowNew = o->allowNew;

@@ -13,7 +13,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libfmt-dev libassimp-dev zlib1g-dev
   libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   fonts-dejavu-core libxxhash-dev libpugixml-dev libtinygltf-dev
-  chromium python3 python3-jsonschema
+  chromium python3 python3-jsonschema python3-yaml
   clang-14 libclang-rt-14-dev clang-format-14
 )
 

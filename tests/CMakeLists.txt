@@ -28,13 +28,13 @@ target_link_libraries(valo_scene_tests PRIVATE valo::scene valo::options GTest::
                                                OpenImageIO::OpenImageIO)
 gtest_discover_tests(valo_scene_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(valo_app_tests app/cli_test.cpp app/bad_input_test.cpp app/bench_test.cpp app/external_renderer_test.cpp app/figures_test.cpp app/stress_test.cpp app/stress_numbers_test.cpp
+add_executable(valo_app_tests app/cli_test.cpp app/bad_input_test.cpp app/bench_test.cpp app/distributed_examples_test.cpp app/external_renderer_test.cpp app/shard_environment_test.cpp app/figures_test.cpp app/stress_test.cpp app/stress_numbers_test.cpp
   app/suite_test.cpp)
 target_compile_definitions(valo_app_tests PRIVATE ${VALO_TEST_DEFINITIONS} VALO_EXECUTABLE="$<TARGET_FILE:valo>"
                            VALO_MINIMAL_RENDERER="$<TARGET_FILE:minimal-renderer>"
                            VALO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(valo_app_tests PRIVATE valo::options GTest::gtest_main fmt::fmt nlohmann_json::nlohmann_json
-                                             OpenImageIO::OpenImageIO valo::studies valo::reference valo::realtime)
+                                             OpenImageIO::OpenImageIO valo::studies valo::reference valo::realtime valo::suite)
 target_include_directories(valo_app_tests PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(valo_app_tests valo minimal-renderer)
 gtest_discover_tests(valo_app_tests DISCOVERY_TIMEOUT 60)

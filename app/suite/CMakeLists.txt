@@ -19,6 +19,7 @@ add_library(valo_suite
   process.cpp
   results.cpp
   run_suite.cpp
+  shard_environment.cpp
   suite_file.cpp
   suite_results.cpp
   summary_markdown.cpp)
