@@ -19,6 +19,7 @@ add_subdirectory(studies)
 add_executable(valo
   main.cpp
   bench_command.cpp
+  cache_command.cpp
   cli.cpp
   compare_command.cpp
   demo_command.cpp

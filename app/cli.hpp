@@ -44,6 +44,7 @@ Command addFigures(CLI::App& app, const GlobalOptions& globals);
 Command addBench(CLI::App& app, const GlobalOptions& globals);
 Command addStress(CLI::App& app, const GlobalOptions& globals);
 Command addExport(CLI::App& app, const GlobalOptions& globals);
+Command addCache(CLI::App& app, const GlobalOptions& globals);
 
 int run(int argc, char** argv);
 

@@ -3,6 +3,7 @@
 #include <array>
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstring>
 #include <fstream>
@@ -62,17 +63,48 @@ extern "C" void removeTemporariesAndExit(int signal) {
   raise(signal);
 }
 
-// The PID in ".STEM.tmp-PID-N.EXT", or 0 when `name` is not a temporary's.
-pid_t temporaryOwner(const std::string& name) {
-  if (name.empty() || name.front() != '.') return 0;
+// This machine's name as temporaries carry it: letters, digits and '_' of gethostname's, so that
+// a folder many machines write into (a reference cache on NFS) tells their temporaries apart.
+const std::string& hostTag() {
+  static const std::string tag = [] {
+    char name[256] = {};
+    if (gethostname(name, sizeof name - 1) != 0) return std::string("host");
+    std::string t;
+    for (const char* c = name; *c && t.size() < 40; ++c)
+      if (std::isalnum(static_cast<unsigned char>(*c)) || *c == '_') t += *c;
+    return t.empty() ? std::string("host") : t;
+  }();
+  return tag;
+}
+
+// The writer of ".STEM.tmp-PID.HOST-N.EXT" (or, as earlier valo wrote, ".STEM.tmp-PID-N.EXT",
+// taken for this machine's): pid 0 when `name` is not a temporary's.
+struct Owner {
+  pid_t pid = 0;
+  std::string host;
+};
+
+Owner temporaryOwner(const std::string& name) {
+  if (name.empty() || name.front() != '.') return {};
   const auto at = name.rfind(".tmp-");
-  if (at == std::string::npos) return 0;
+  if (at == std::string::npos) return {};
   long pid = 0;
   std::size_t i = at + 5;
   for (; i < name.size() && std::isdigit(static_cast<unsigned char>(name[i])); ++i) pid = pid * 10 + (name[i] - '0');
-  if (i == at + 5 || i >= name.size() || name[i] != '-' || pid <= 0 || pid > INT_MAX) return 0;
-  return static_cast<pid_t>(pid);
+  if (i == at + 5 || i >= name.size() || pid <= 0 || pid > INT_MAX) return {};
+  std::string host = hostTag();
+  if (name[i] == '.') {
+    const auto dash = name.find('-', i + 1);
+    if (dash == std::string::npos) return {};
+    host = name.substr(i + 1, dash - i - 1);
+    i = dash;
+  }
+  if (name[i] != '-') return {};
+  return {static_cast<pid_t>(pid), host};
 }
+
+// Another machine's temporary cannot be asked about its process: it is stale after a day.
+constexpr auto kForeignTemporaryAge = std::chrono::hours(24);
 
 // Each folder is swept once per process, on its first write.
 void sweepOnce(const std::filesystem::path& folder) {
@@ -93,10 +125,17 @@ std::size_t removeStaleTemporaries(const std::filesystem::path& folder) {
   std::size_t removed = 0;
   std::error_code ec;
   for (std::filesystem::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
-    const pid_t owner = temporaryOwner(it->path().filename().string());
-    // kill(pid, 0) fails with ESRCH only when no such process exists; a live one (or one we may
-    // not signal: EPERM) keeps its files.
-    if (owner == 0 || owner == getpid() || kill(owner, 0) == 0 || errno != ESRCH) continue;
+    const Owner owner = temporaryOwner(it->path().filename().string());
+    if (owner.pid == 0) continue;
+    if (owner.host != hostTag()) {
+      std::error_code timeError;
+      const auto written = std::filesystem::last_write_time(it->path(), timeError);
+      if (timeError || std::filesystem::file_time_type::clock::now() - written < kForeignTemporaryAge) continue;
+    } else if (owner.pid == getpid() || kill(owner.pid, 0) == 0 || errno != ESRCH) {
+      // kill(pid, 0) fails with ESRCH only when no such process exists; a live one (or one we
+      // may not signal: EPERM) keeps its files.
+      continue;
+    }
     std::error_code removeError;
     if (it->is_regular_file(removeError) && std::filesystem::remove(it->path(), removeError)) ++removed;
   }
@@ -119,10 +158,11 @@ void writeAtomically(const std::filesystem::path& destination,
     throw InputError(fmt::format("{}: cannot write: {} {}", destination.string(), folder.string(),
                                  std::filesystem::exists(folder, ec) ? "is not a folder" : "does not exist"));
   sweepOnce(folder);
-  // ".name.tmp-PID-N.ext": hidden, unique per process and call, and with the extension kept so
-  // writers that choose the format by extension still work.
-  const std::filesystem::path temporary = folder / fmt::format(".{}.tmp-{}-{}{}", destination.stem().string(), getpid(),
-                                                               counter++, destination.extension().string());
+  // ".name.tmp-PID.HOST-N.ext": hidden, unique per machine, process and call, and with the
+  // extension kept so writers that choose the format by extension still work.
+  const std::filesystem::path temporary =
+      folder / fmt::format(".{}.tmp-{}.{}-{}{}", destination.stem().string(), getpid(), hostTag(), counter++,
+                           destination.extension().string());
   const Registered registered(temporary);
   try {
     write(temporary);

@@ -3,7 +3,7 @@
 // folder, then renamed over it, so a failed or interrupted run never leaves a half-written file
 // and an earlier output survives a failed rewrite.
 //
-// Temporaries are named ".STEM.tmp-PID-N.EXT". They are removed when the write fails, when valo
+// Temporaries are named ".STEM.tmp-PID.HOST-N.EXT". They are removed when the write fails, when valo
 // is stopped by SIGINT, SIGTERM or SIGHUP (removeTemporariesOnSignal), and, after a kill -9 or a
 // crash, by the next valo that writes into the same folder: a temporary whose process is gone is
 // stale.

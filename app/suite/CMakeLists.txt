@@ -17,6 +17,7 @@ add_library(valo_suite
   junit.cpp
   merge.cpp
   process.cpp
+  reference_cache.cpp
   results.cpp
   run_suite.cpp
   shard_environment.cpp

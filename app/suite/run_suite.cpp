@@ -14,6 +14,7 @@
 #include "app/suite/code_version.hpp"
 #include "app/suite/content_hash.hpp"
 #include "app/suite/external_renderer.hpp"
+#include "app/suite/reference_cache.hpp"
 #include "app/suite/results.hpp"
 #include "compare/compare.hpp"
 #include "compare/error_histogram.hpp"
@@ -83,6 +84,7 @@ class References {
         discarded = e.what();
       }
     }
+    if (fs::exists(cached) && discarded.empty()) touchCacheEntry(cached);  // its last use, for valo cache prune
     if (!fs::exists(cached) || !discarded.empty()) {
       source = ReferenceSource::Rendered;
       reference::ReferenceOptions options;

@@ -1,6 +1,7 @@
 // Atomic outputs leave nothing behind: a temporary is removed when its write fails, when the
 // process is stopped by a signal, and, after a kill -9, by the next write into its folder. The
 // oracle is the folder's listing, and the child's wait status for how it ended.
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -81,6 +82,19 @@ TEST(AtomicFile, TheNextWriteIntoAFolderRemovesTemporariesOfProcessesThatAreGone
     std::ofstream(dir / name) << "x";
   valo::scene::writeTextAtomically(dir / "out.txt", "new");
   EXPECT_EQ(listing(dir), (std::vector<std::string>{live, ".notes.tmp-x.txt", "keep.exr", "out.txt"}));
+}
+
+// In a folder many machines share, another machine's temporary names a process this one cannot
+// see: it is kept (its writer may be running) until it is a day old.
+TEST(AtomicFile, AnotherMachinesTemporaryIsKeptUntilItIsADayOld) {
+  const fs::path dir = freshFolder("foreign");
+  const std::string fresh = ".ref.tmp-" + std::to_string(deadPid()) + ".othermachine-0.exr";
+  const std::string old = ".ref.tmp-" + std::to_string(deadPid()) + ".othermachine-1.exr";
+  const std::string mine = ".ref.tmp-" + std::to_string(deadPid()) + "-2.exr";  // no host: this machine's
+  for (const std::string& name : {fresh, old, mine}) std::ofstream(dir / name) << "x";
+  fs::last_write_time(dir / old, fs::file_time_type::clock::now() - std::chrono::hours(25));
+  EXPECT_EQ(valo::scene::removeStaleTemporaries(dir), 2u);
+  EXPECT_EQ(listing(dir), (std::vector<std::string>{fresh}));
 }
 
 }  // namespace
