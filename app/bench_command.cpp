@@ -9,25 +9,14 @@
 
 #include "app/cli.hpp"
 #include "app/frame_options.hpp"
+#include "app/progress_bar.hpp"
 #include "app/realtime_backend.hpp"
 #include "app/studies/time_error_sweep.hpp"
 #include "scene/error.hpp"
 #include "scene/scene_file.hpp"
 
 namespace valo::app {
-namespace {
-
-// "[=====>     ] 12/96 label" redrawn in place.
-void progressBar(std::size_t done, std::size_t total, const std::string& label) {
-  constexpr int kWidth = 30;
-  const int filled = int(kWidth * done / std::max<std::size_t>(total, 1));
-  fmt::print("\r\033[K  [{:=<{}}{}{:<{}}] {}/{} {}", "", filled, done < total ? ">" : "=", "", kWidth - filled - 1,
-             done, total, label.substr(0, 60));
-  if (done == total) fmt::print("\n");
-  std::fflush(stdout);
-}
-
-}  // namespace
+namespace {}  // namespace
 
 Command addBench(CLI::App& app, const GlobalOptions& globals) {
   struct Options {

@@ -70,7 +70,9 @@ std::filesystem::path defaultDataDir(const std::string& option);
 
 // Runs a suite file and writes its outputs (valo suite, valo demo); returns the exit code.
 // `command` names the subcommand in what it prints.
-int runSuiteFile(const std::string& file, const suite::RunOptions& options, const GlobalOptions& globals,
+int runSuiteFile(const std::string& file, suite::RunOptions options, const GlobalOptions& globals,
                  const char* command = "suite");
+// valo suite's progress: a line per case, or a bar on a terminal.
+std::function<void(const suite::SuiteProgress&)> suiteProgress();
 
 }  // namespace valo::app

@@ -33,7 +33,7 @@ Command addDemo(CLI::App& app, const GlobalOptions& globals) {
             options.output = o->output;
             options.maxPixels = globals.maxPixels;
             options.maxTriangles = globals.maxTriangles;
-            options.progress = [](const std::string& line) { fmt::print("  {}\n", line); };
+            options.progress = suiteProgress();
             return runSuiteFile(file.string(), options, globals, "demo");
           }};
 }

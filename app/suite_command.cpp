@@ -1,10 +1,15 @@
 // valo suite SUITE.json -o OUTDIR [--shard K/N] [--baseline OLD/results.json] [--regress M:TOL]...
 //            [--cache DIR] [--incremental] [--explain]
 // valo merge OUTDIR... -o OUTDIR
+#include <unistd.h>
+
+#include <cstdio>
+
 #include <fmt/format.h>
 
 #include "app/cli.hpp"
 #include "app/frame_options.hpp"
+#include "app/progress_bar.hpp"
 #include "app/suite/merge.hpp"
 #include "app/suite/results.hpp"
 #include "app/suite/run_suite.hpp"
@@ -42,9 +47,23 @@ void printOutcome(const char* command, const suite::SuiteResults& results, const
 
 }  // namespace
 
-int runSuiteFile(const std::string& file, const suite::RunOptions& options, const GlobalOptions& globals,
+// One line per case, or on a terminal a bar with the failures so far and the time left.
+std::function<void(const suite::SuiteProgress&)> suiteProgress() {
+  if (!isatty(fileno(stdout))) return [](const suite::SuiteProgress& p) { fmt::print("  {}\n", p.line); };
+  return [](const suite::SuiteProgress& p) {
+    const double left = p.done ? p.seconds / double(p.done) * double(p.total - p.done) : 0;
+    progressBar(p.done, p.total,
+                fmt::format("{} failed, {} errors, {}:{:02} left", p.failed, p.errors, int(left) / 60, int(left) % 60));
+  };
+}
+
+int runSuiteFile(const std::string& file, suite::RunOptions options, const GlobalOptions& globals,
                  const char* command) {
   const suite::Suite s = suite::loadSuite(file, scene::DataPath::fromEnvironment(globals.dataPath));
+  // A run killed midway leaves results.json of its finished cases (complete: false).
+  options.checkpoint = [&options](const suite::SuiteResults& partial) {
+    suite::writeCheckpoint(partial, options.output);
+  };
   const suite::SuiteResults results = suite::runSuite(s, options);
   suite::writeSuiteOutputs(results, options.output);
   printOutcome(command, results, options.output);
@@ -95,7 +114,7 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
               options.regress.push_back(suite::parseRegress("interior.rmse:5%"));
             options.maxPixels = globals.maxPixels;
             options.maxTriangles = globals.maxTriangles;
-            if (!o->quiet) options.progress = [](const std::string& line) { fmt::print("  {}\n", line); };
+            if (!o->quiet) options.progress = suiteProgress();
             if (o->explain) options.explain = [](const std::string& line) { fmt::print("  $ {}\n", line); };
             return runSuiteFile(o->file, options, globals);
           }};

@@ -28,6 +28,11 @@ SuiteResults mergeShards(const std::vector<fs::path>& inputs, const fs::path& ou
   double seconds = 0;
   for (const fs::path& dir : inputs) {
     SuiteResults r = readResults(dir / "results.json");
+    if (!r.complete)
+      throw scene::InputError(
+          fmt::format("{}: its run did not finish ({} of its cases done); run the shard again "
+                      "(--incremental keeps what it finished)",
+                      dir.string(), r.cases.size()));
     if (!merged) {
       merged = r;
     } else {

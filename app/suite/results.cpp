@@ -65,6 +65,10 @@ void writeSuiteOutputs(const SuiteResults& results, const std::filesystem::path&
   scene::writeTextAtomically(output / "results.json", json.dump(1) + "\n");
 }
 
+void writeCheckpoint(const SuiteResults& results, const std::filesystem::path& output) {
+  scene::writeTextAtomically(output / "results.json", toJson(results).dump(1) + "\n");
+}
+
 int exitCodeOf(const SuiteResults& results) { return results.summary.failed + results.summary.errors == 0 ? 0 : 1; }
 
 }  // namespace valo::suite

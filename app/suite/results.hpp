@@ -40,6 +40,9 @@ Summary summarize(const std::vector<CaseResult>& cases);
 // results.json, junit.xml, summary.md and report/index.html into `output` (each atomically).
 void writeSuiteOutputs(const SuiteResults& results, const std::filesystem::path& output);
 
+// results.json alone, for a checkpoint of a run still going (RunOptions::checkpoint).
+void writeCheckpoint(const SuiteResults& results, const std::filesystem::path& output);
+
 // 0 when every case passed, 1 when any failed or could not be run.
 int exitCodeOf(const SuiteResults& results);
 

@@ -359,6 +359,45 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
     if (!reusable) references.expect(refKeys.back());
   }
 
+  // The results of the cases done so far. The digests are of what this run wrote, read after
+  // its last write for the final results (cases share realtime frames and references), and as
+  // the files stand for a checkpoint; a kept case's other files are as its record says.
+  const auto assemble = [&](std::vector<CaseResult> done, FileDigests& digests, bool complete) {
+    std::set<std::string> written;
+    for (std::size_t i = 0; i < done.size(); ++i)
+      if (!reuse[i])
+        for (const std::string& f : caseFiles(done[i])) written.insert(f);
+    for (std::size_t i = 0; i < done.size(); ++i) {
+      CaseResult& entry = done[i];
+      if (entry.status == CaseStatus::Error) continue;
+      if (!reuse[i]) entry.digests.clear();
+      for (const std::string& f : caseFiles(entry))
+        if (!reuse[i] || written.count(f)) entry.digests[f] = digests.of(f);
+    }
+    // What every shard of this suite must agree on to be merged: the content of each scene and
+    // the key of every case, this shard's or not (a shard run after a scene file changed differs).
+    SuiteResults results;
+    results.suite = {suite.name, suite.file.string(), suite.contentHash, suite.cases.size(), suite.frames, {}, ""};
+    for (const auto& s : suite.scenes) results.suite.scenes[s->name] = s->contentHash;
+    ContentHash caseKeys;
+    for (const std::string& key : allKeys) caseKeys.add(key);
+    results.suite.caseKeys = caseKeys.hex();
+    results.valo = {VALO_VERSION, kCode, kReferenceCode};
+    results.shards = {{options.shard, options.shards}};
+    results.cache = cache.string();
+    results.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    results.baseline = baselineInfo;
+    results.complete = complete;
+    results.cases = std::move(done);
+    results.summary = summarize(results.cases);
+    return results;
+  };
+  // Checkpoints: results.json of the cases done so far, at most every second and taking at most
+  // a tenth of the run (each file is hashed once, as it stands when first named).
+  FileDigests sofar(out);
+  auto nextCheckpoint = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  SuiteProgress progress{0, cases.size(), 0, 0, 0, ""};
+
   std::vector<CaseResult> entries;
   std::optional<RealtimeFrame> frame;
   for (std::size_t i = 0; i < cases.size(); ++i) {
@@ -401,42 +440,24 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
       entry.baselineStatus = b == baseline.end() ? "new" : nameOf(kCaseStatusNames, b->second.status);
     }
     if (entry.status != CaseStatus::Error) settle(entry);
-    if (options.progress)
-      options.progress(fmt::format("[{:>{}}/{}] {:<5} {}{}", i + 1, std::to_string(cases.size()).size(), cases.size(),
-                                   nameOf(kCaseStatusNames, entry.status), c.id, progressNote(entry)));
+    ++progress.done;
+    progress.failed += entry.status == CaseStatus::Fail;
+    progress.errors += entry.status == CaseStatus::Error;
+    progress.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    progress.line = fmt::format("[{:>{}}/{}] {:<5} {}{}", i + 1, std::to_string(cases.size()).size(), cases.size(),
+                                nameOf(kCaseStatusNames, entry.status), c.id, progressNote(entry));
+    if (options.progress) options.progress(progress);
     entries.push_back(std::move(entry));
+    if (options.checkpoint && i + 1 < cases.size() && std::chrono::steady_clock::now() >= nextCheckpoint) {
+      const auto before = std::chrono::steady_clock::now();
+      options.checkpoint(assemble(entries, sofar, false));
+      const auto now = std::chrono::steady_clock::now();
+      nextCheckpoint =
+          now + std::max<std::chrono::steady_clock::duration>(std::chrono::seconds(1), 10 * (now - before));
+    }
   }
-  // The digests of what this run wrote, read after the last write (cases share realtime frames
-  // and references); a kept case's other files are as its record says.
   FileDigests after(out);
-  std::set<std::string> written;
-  for (std::size_t i = 0; i < cases.size(); ++i)
-    if (!reuse[i])
-      for (const std::string& f : caseFiles(entries[i])) written.insert(f);
-  for (std::size_t i = 0; i < cases.size(); ++i) {
-    CaseResult& entry = entries[i];
-    if (entry.status == CaseStatus::Error) continue;
-    if (!reuse[i]) entry.digests.clear();
-    for (const std::string& f : caseFiles(entry))
-      if (!reuse[i] || written.count(f)) entry.digests[f] = after.of(f);
-  }
-
-  // What every shard of this suite must agree on to be merged: the content of each scene and the
-  // key of every case, this shard's or not (a shard run after a scene file changed differs).
-  SuiteResults results;
-  results.suite = {suite.name, suite.file.string(), suite.contentHash, suite.cases.size(), suite.frames, {}, ""};
-  for (const auto& s : suite.scenes) results.suite.scenes[s->name] = s->contentHash;
-  ContentHash caseKeys;
-  for (const std::string& key : allKeys) caseKeys.add(key);
-  results.suite.caseKeys = caseKeys.hex();
-  results.valo = {VALO_VERSION, kCode, kReferenceCode};
-  results.shards = {{options.shard, options.shards}};
-  results.cache = cache.string();
-  results.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  results.baseline = baselineInfo;
-  results.cases = std::move(entries);
-  results.summary = summarize(results.cases);
-  return results;
+  return assemble(std::move(entries), after, true);
 }
 
 }  // namespace valo::suite

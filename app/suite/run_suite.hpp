@@ -15,6 +15,13 @@
 
 namespace valo::suite {
 
+// Where a run stands, after each case.
+struct SuiteProgress {
+  std::size_t done = 0, total = 0, failed = 0, errors = 0;
+  double seconds = 0;  // since the run started
+  std::string line;    // "[ 3/8] pass  CASE-ID"
+};
+
 struct RunOptions {
   std::filesystem::path output;
   std::filesystem::path cache;         // "": OUTPUT/cache
@@ -25,8 +32,11 @@ struct RunOptions {
   std::vector<RegressTerm> regress;
   std::size_t maxPixels = std::size_t(64) << 20;
   std::size_t maxTriangles = 100'000'000;
-  std::function<void(const std::string&)> progress;  // one line per case; may be empty
-  std::function<void(const std::string&)> explain;   // each external command line before it runs; may be empty
+  std::function<void(const SuiteProgress&)> progress;  // after each case; may be empty
+  // Called now and then with the results of the cases done so far (complete = false), so that a
+  // killed run leaves a results.json of its finished cases (writeCheckpoint); may be empty.
+  std::function<void(const SuiteResults&)> checkpoint;
+  std::function<void(const std::string&)> explain;  // each external command line before it runs; may be empty
 };
 
 SuiteResults runSuite(const Suite& suite, const RunOptions& options);

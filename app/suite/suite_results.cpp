@@ -234,6 +234,7 @@ nlohmann::json toJson(const SuiteResults& r) {
       {"shards", nlohmann::json::array()},
       {"cache", r.cache},
       {"seconds", r.seconds},
+      {"complete", r.complete},
       {"baseline",
        r.baseline
            ? nlohmann::json{{"file", r.baseline->file}, {"suite", r.baseline->suite}, {"regress", r.baseline->regress}}
@@ -285,6 +286,7 @@ SuiteResults readResults(const std::filesystem::path& file) {
   const JsonNode cases = root.at("cases");
   for (std::size_t i = 0, n = cases.expectArray(); i < n; ++i) r.cases.push_back(readCase(cases[i]));
   const JsonNode s = root.at("summary");
+  if (const auto c = root.find("complete")) r.complete = c->boolean();  // earlier files were always complete
   r.summary.cases = s.at("cases").count();
   r.summary.passed = s.at("passed").count();
   r.summary.failed = s.at("failed").count();

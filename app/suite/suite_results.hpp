@@ -139,6 +139,7 @@ struct SuiteResults {
   std::optional<BaselineInfo> baseline;
   std::vector<CaseResult> cases;
   Summary summary;
+  bool complete = true;  // false: a checkpoint of a run still going (or killed), its finished cases only
 };
 
 nlohmann::json toJson(const SuiteResults& results);

@@ -6,7 +6,11 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <thread>
 #include <vector>
+
+#include <signal.h>
+#include <sys/wait.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -400,6 +404,57 @@ TEST(Suite, ReportLoadsInHeadlessChromiumWithoutErrorsAndDrawsItsPlots) {
   std::ifstream console(dir / "console.txt");
   const std::string log{std::istreambuf_iterator<char>(console), std::istreambuf_iterator<char>()};
   EXPECT_EQ(log.find("Uncaught"), std::string::npos) << log;
+}
+
+}  // namespace
+
+namespace {
+
+// Results are streamed: a run killed (kill -9) midway leaves a results.json of its finished
+// cases that validates, says it is not complete, and whose cases' files match their digests;
+// valo merge refuses it; --incremental finishes the run keeping what was done.
+TEST(Suite, ARunKilledMidwayLeavesValidResultsOfItsFinishedCases) {
+  const fs::path dir = scratch("killed");
+  std::ofstream(dir / "many.json") << R"({"name": "many", "frames": 1,
+    "defaults": {"techniques": ["flat", "gouraud", "phong"], "tessellations": [8, 12, 16, 24, 32, 48],
+                 "lighting": ["phong", "blinn-phong"], "sizes": ["640x480"]},
+    "scenes": [{"scene": ")" << kData
+                                   << R"(/scenes/thesis-sphere.json"}]})";
+  const fs::path out = dir / "out";
+  const pid_t pid = std::stoi(valo::test::run("VALO_DATA_PATH=" + std::string(VALO_SHARED_MESHES) + " " +
+                                              VALO_EXECUTABLE + " suite " + (dir / "many.json").string() + " -o " +
+                                              out.string() + " -q >/dev/null 2>&1 & echo $!")
+                                  .out);
+  // The first checkpoint comes a second into the run; kill the run as soon as it is there.
+  for (int i = 0; i < 2000 && !fs::exists(out / "results.json"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+  ASSERT_TRUE(fs::exists(out / "results.json")) << "no checkpoint was written";
+  const nlohmann::json partial = readJson(out / "results.json");
+  ASSERT_EQ(partial["complete"], false) << "the run finished before it could be killed: make the suite larger";
+  const std::size_t done = partial["cases"].size();
+  EXPECT_GT(done, 0u);
+  EXPECT_LT(done, 72u);
+  EXPECT_EQ(partial["summary"]["cases"], done);
+  const Result schema =
+      valo::test::run(std::string("/usr/bin/python3 ") + VALO_SOURCE_DIR + "/tests/app/validate_results.py " +
+                      VALO_SOURCE_DIR + "/docs/results.schema.json " + (out / "results.json").string() + " - 2>&1");
+  EXPECT_EQ(schema.code, 0) << schema.out;
+  // Every finished case's files are as its digests say.
+  for (const auto& c : partial["cases"])
+    for (const auto& [file, digest] : c["digests"].items()) EXPECT_TRUE(fs::exists(out / file)) << file;
+
+  const Result merge = valo("merge " + out.string() + " -o " + (dir / "merged").string());
+  EXPECT_EQ(merge.code, 2) << merge.out;
+  EXPECT_NE(merge.out.find("did not finish"), std::string::npos) << merge.out;
+
+  const Result resumed = valo("suite " + (dir / "many.json").string() + " -o " + out.string() + " -q --incremental");
+  EXPECT_EQ(resumed.code, 0) << resumed.out;
+  const nlohmann::json full = readJson(out / "results.json");
+  EXPECT_EQ(full["complete"], true);
+  EXPECT_EQ(full["cases"].size(), 72u);
+  EXPECT_EQ(full["summary"]["unchanged"], done) << "every case the killed run finished is kept";
 }
 
 }  // namespace

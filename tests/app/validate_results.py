@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Checks a suite's outputs with tools independent of valo: results.json against
 docs/results.schema.json (python3-jsonschema, JSON Schema 2020-12), and junit.xml with Python's
-XML parser. Prints one JSON object: {"testcases", "failures", "errors", "failure_messages"}.
+XML parser. Prints one JSON object: {"testcases", "failures", "errors", "failure_messages"}; with
+"-" for junit.xml (a run's checkpoint has none), {"cases"} only.
 Exit 1, with the reason on stderr, when the results do not validate or the XML does not parse."""
 import json
 import sys
@@ -21,6 +22,9 @@ def main(schema_file, results_file, junit_file):
         e = errors[0]
         print(f"{results_file}: {'/'.join(map(str, e.path))}: {e.message}", file=sys.stderr)
         return 1
+    if junit_file == "-":
+        print(json.dumps({"cases": len(results["cases"])}))
+        return 0
     root = ET.parse(junit_file).getroot()
     cases = root.findall(".//testcase")
     failures = [f.get("message") for f in root.findall(".//testcase/failure")]
