@@ -52,6 +52,13 @@ std::vector<E> choices(const JsonNode& node, const scene::EnumNames<E, N>& names
 
 const std::vector<std::string> kAgainst = {"exact", "same"};
 
+// Letters, digits, '-', '_' and '.', not leading: a name that becomes part of file names.
+bool fileSafe(const std::string& name) {
+  return !name.empty() && name.front() != '.' && std::all_of(name.begin(), name.end(), [](unsigned char ch) {
+    return std::isalnum(ch) || ch == '-' || ch == '_' || ch == '.';
+  });
+}
+
 // Every "{name}" in a command argument must be a placeholder valo fills in.
 void checkPlaceholders(const JsonNode& arg) {
   const std::string text = arg.string();
@@ -74,11 +81,8 @@ std::map<std::string, std::shared_ptr<const ExternalRenderer>> readRenderers(con
   std::map<std::string, std::shared_ptr<const ExternalRenderer>> renderers;
   for (const std::string& name : node.keys()) {
     const JsonNode r = node.at(name);
-    const bool fileSafe =
-        !name.empty() && name.front() != '.' && std::all_of(name.begin(), name.end(), [](unsigned char ch) {
-          return std::isalnum(ch) || ch == '-' || ch == '_' || ch == '.';
-        });
-    if (!fileSafe) r.fail("a renderer's name must be letters, digits, '-', '_' and '.' (not leading): it names files");
+    if (!fileSafe(name))
+      r.fail("a renderer's name must be letters, digits, '-', '_' and '.' (not leading): it names files");
     if (scene::valueOf(app::kBackendNames, name)) r.fail(fmt::format("'{}' is valo's own backend's name", name));
     r.expectObject({"command", "timeout_s", "techniques", "env", "output", "description"});
     auto e = std::make_shared<ExternalRenderer>();
@@ -234,10 +238,8 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
     s->name = resolved->stem().string();
     if (auto v = entry.find("name")) {
       s->name = v->string();
-      const bool fileSafe = !s->name.empty() && std::all_of(s->name.begin(), s->name.end(), [](unsigned char ch) {
-        return std::isalnum(ch) || ch == '-' || ch == '_' || ch == '.';
-      }) && s->name.front() != '.';
-      if (!fileSafe) v->fail("must be letters, digits, '-', '_' and '.' (not leading): it names the case's files");
+      if (!fileSafe(s->name))
+        v->fail("must be letters, digits, '-', '_' and '.' (not leading): it names the case's files");
     }
     if (!names.insert(s->name).second)
       sceneNode.fail(fmt::format("a second scene named '{}' (give one a different \"name\")", s->name));
