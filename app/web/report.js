@@ -175,7 +175,13 @@ async function showCase(i) {
     if (c.reference.cache_discarded) info.push(`cache entry discarded: ${c.reference.cache_discarded}`);
   }
   if (c.realtime) info.push(`realtime ${c.realtime.ms.toFixed(2)} ms per frame, ${c.realtime.drawn} triangles drawn`);
-  if (c.error) info.push(`error: ${c.error}`);
+  if (c.external) {
+    const e = c.external;
+    const end = e.timed_out ? 'timed out' : e.exit_code === null ? `killed by signal ${e.signal}` : `exit ${e.exit_code}`;
+    info.push(`external renderer ${e.renderer}: ${end} after ${e.seconds.toFixed(2)} s`);
+    if (e.coverage_from_reference) info.push('its image has no A channel: the reference\'s coverage was used');
+  }
+  if (c.error) info.push(`error: ${c.error}`);  // a renderer's stderr keeps its lines (white-space: pre-wrap)
   document.getElementById('detail-info').textContent = info.join(' · ');
 
   const gates = document.getElementById('gates');
