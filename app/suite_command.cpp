@@ -1,5 +1,5 @@
 // valo suite SUITE.json -o OUTDIR [--shard K/N] [--baseline OLD/results.json] [--regress M:TOL]...
-//            [--cache DIR] [--incremental] [--explain]
+//            [--cache DIR] [--incremental] [--explain] [--jobs N]
 // valo merge OUTDIR... -o OUTDIR
 #include <unistd.h>
 
@@ -75,6 +75,7 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
     std::string file, output, shard = "1/1", baseline, cache;
     std::vector<std::string> regress;
     bool incremental = false, quiet = false, allowNew = false, explain = false;
+    int jobs = 1;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("suite", "Run a suite of cases: render, compare, gate, report");
@@ -91,6 +92,10 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--cache", o->cache, "Reference cache folder (default: OUTDIR/cache)");
   sub->add_flag("--incremental", o->incremental, "Keep the results of cases whose inputs and code are unchanged");
   sub->add_flag("-q,--quiet", o->quiet, "No line per case");
+  sub->add_option("--jobs", o->jobs,
+                  "Cases run at once (each frame's cases together; the renderers thread on their own too)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
   sub->add_flag("--explain", o->explain, "Print each external renderer's command line before it runs");
   return {sub, [o, &globals] {
             suite::RunOptions options;
@@ -106,6 +111,7 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
               parseShard(o->shard, options.shard, options.shards);
             }
             options.incremental = o->incremental;
+            options.jobs = o->jobs;
             options.baselineFile = o->baseline;
             options.allowNew = o->allowNew;
             if (!o->regress.empty() && o->baseline.empty()) throw scene::InputError("--regress needs --baseline");

@@ -1,11 +1,15 @@
 #include "app/suite/run_suite.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <fstream>
 #include <map>
+#include <mutex>
+#include <numeric>
 #include <optional>
 #include <set>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -52,21 +56,48 @@ struct Reference {
 };
 
 // The references of one run: each rendered or read from the cache once, kept while a case of
-// this run still needs it, then dropped.
+// this run still needs it, then dropped. Safe to call from the --jobs workers: one reference is
+// made once, by whichever case asks first, while the others that need it wait for it.
 class References {
  public:
   References(fs::path cache, fs::path output) : cache_(std::move(cache)), output_(std::move(output)) {}
 
-  void expect(const std::string& key) { ++uses_[key]; }
+  void expect(const std::string& key) { ++slots_[key].uses; }
 
-  const Reference& get(const SuiteCase& c, const std::string& key) {
-    auto it = run_.find(key);
-    if (it != run_.end()) {
-      it->second.info.source = ReferenceSource::Run;
-      it->second.info.cacheDiscarded.reset();
-      return it->second;
+  // The reference and the case's record of it (source "run" after the first).
+  std::pair<std::shared_ptr<const Reference>, ReferenceRecord> get(const SuiteCase& c, const std::string& key) {
+    Slot* slot = nullptr;
+    {
+      const std::lock_guard lock(mutex_);
+      slot = &slots_[key];
     }
-    Reference ref;
+    const std::lock_guard lock(slot->making);
+    if (slot->reference) {
+      ReferenceRecord info = slot->reference->info;
+      info.source = ReferenceSource::Run;
+      info.cacheDiscarded.reset();
+      return {slot->reference, info};
+    }
+    slot->reference = make(c, key);
+    return {slot->reference, slot->reference->info};
+  }
+
+  // A case is done with `key`: the image is dropped after its last use.
+  void release(const std::string& key) {
+    const std::lock_guard lock(mutex_);
+    Slot& slot = slots_[key];
+    if (--slot.uses == 0) slot.reference.reset();
+  }
+
+ private:
+  struct Slot {
+    int uses = 0;
+    std::mutex making;
+    std::shared_ptr<const Reference> reference;
+  };
+
+  std::shared_ptr<const Reference> make(const SuiteCase& c, const std::string& key) const {
+    auto ref = std::make_shared<Reference>();
     const std::string name = referenceName(c);
     const fs::path cached = cache_ / (key + ".exr");
     ReferenceSource source = ReferenceSource::Cache;
@@ -75,11 +106,11 @@ class References {
       // An entry that cannot be read, or was written for another key (a copied or truncated
       // file), is not trusted: it is rendered again and the record says why.
       try {
-        ref.image = scene::readImage(cached).image;
-        const auto stored = ref.image.metadata.find("valo:key");
-        if (stored == ref.image.metadata.end() || stored->second != key)
+        ref->image = scene::readImage(cached).image;
+        const auto stored = ref->image.metadata.find("valo:key");
+        if (stored == ref->image.metadata.end() || stored->second != key)
           discarded =
-              fmt::format("stored key {} differs", stored == ref.image.metadata.end() ? "(none)" : stored->second);
+              fmt::format("stored key {} differs", stored == ref->image.metadata.end() ? "(none)" : stored->second);
       } catch (const std::exception& e) {
         discarded = e.what();
       }
@@ -93,42 +124,36 @@ class References {
       options.segments = c.againstSame ? c.realtime.tessellation : 0;
       const reference::ReferenceResult r =
           reference::renderReference(scene::sceneForFrame(c.scene->scene, 0, 0, c.realtime.lighting), options);
-      ref.image = r.image;
-      ref.image.metadata["valo:frame_ms"] = fmt::format("{}", r.stats.frameMs);
-      ref.image.metadata["valo:key"] = key;
-      scene::writeExr(ref.image, cached);
+      ref->image = r.image;
+      ref->image.metadata["valo:frame_ms"] = fmt::format("{}", r.stats.frameMs);
+      ref->image.metadata["valo:key"] = key;
+      scene::writeExr(ref->image, cached);
     }
     const auto meta = [&](const char* k) {
-      auto m = ref.image.metadata.find(k);
-      return m == ref.image.metadata.end() ? std::string() : m->second;
+      auto m = ref->image.metadata.find(k);
+      return m == ref->image.metadata.end() ? std::string() : m->second;
     };
     const std::string exr = "references/" + name + ".exr", png = "references/" + name + ".png";
     // The cache's file is the output's: copied, not encoded again.
     scene::writeAtomically(
         output_ / exr, [&](const fs::path& tmp) { fs::copy_file(cached, tmp, fs::copy_options::overwrite_existing); });
-    scene::writePng(ref.image, output_ / png);
-    ref.info = {key,
-                name,
-                source,
-                reference::surfaceName(c.against),
-                std::strtod(meta("valo:frame_ms").c_str(), nullptr),
-                std::strtoull(meta("valo:leaks").c_str(), nullptr, 10),
-                exr,
-                png,
-                std::nullopt};
-    if (!discarded.empty()) ref.info.cacheDiscarded = discarded;
-    return run_.emplace(key, std::move(ref)).first->second;
+    scene::writePng(ref->image, output_ / png);
+    ref->info = {key,
+                 name,
+                 source,
+                 reference::surfaceName(c.against),
+                 std::strtod(meta("valo:frame_ms").c_str(), nullptr),
+                 std::strtoull(meta("valo:leaks").c_str(), nullptr, 10),
+                 exr,
+                 png,
+                 std::nullopt};
+    if (!discarded.empty()) ref->info.cacheDiscarded = discarded;
+    return ref;
   }
 
-  // A case is done with `key`: the image is dropped after its last use.
-  void release(const std::string& key) {
-    if (--uses_[key] == 0) run_.erase(key);
-  }
-
- private:
   fs::path cache_, output_;
-  std::map<std::string, int> uses_;
-  std::map<std::string, Reference> run_;
+  std::mutex mutex_;                   // guards slots_ (not the making of a reference)
+  std::map<std::string, Slot> slots_;  // std::map: a slot's address is stable
 };
 
 struct RealtimeFrame {
@@ -207,13 +232,13 @@ compare::ComparedImage withCoverageOf(const compare::ComparedImage& test, const 
 }
 
 // Compares and gates one case, writes its maps and metrics, and fills in the comparison.
-void runCase(const SuiteCase& c, const Reference& ref, const RealtimeFrame& rt, const fs::path& output,
-             CaseResult& entry) {
+void runCase(const SuiteCase& c, const Reference& ref, const ReferenceRecord& refInfo, const RealtimeFrame& rt,
+             const fs::path& output, CaseResult& entry) {
   const std::vector<compare::GateTerm> terms =
       c.gate.empty() ? std::vector<compare::GateTerm>{} : compare::parseGate(c.gate);
   compare::CompareOptions options;
   for (double t : compare::overThresholds(terms)) options.thresholds.push_back(t);
-  const compare::ComparedImage a{ref.image, compare::Encoding::Linear, ref.info.name};
+  const compare::ComparedImage a{ref.image, compare::Encoding::Linear, refInfo.name};
   const bool borrowCoverage = rt.external && rt.image.image.channel("A") < 0;
   const compare::ComparedImage b = borrowCoverage ? withCoverageOf(rt.image, ref.image) : rt.image;
   if (entry.external) entry.external->coverageFromReference = borrowCoverage;
@@ -359,38 +384,43 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
     if (!reusable) references.expect(refKeys.back());
   }
 
+  std::vector<std::optional<CaseResult>> finished(cases.size());  // by position in `cases`
+  std::mutex glMutex;
   // The results of the cases done so far. The digests are of what this run wrote, read after
   // its last write for the final results (cases share realtime frames and references), and as
   // the files stand for a checkpoint; a kept case's other files are as its record says.
-  const auto assemble = [&](std::vector<CaseResult> done, FileDigests& digests, bool complete) {
+  const auto assemble = [&](const std::vector<std::size_t>& done, FileDigests& digests, bool complete) {
+    std::vector<CaseResult> entries;
     std::set<std::string> written;
-    for (std::size_t i = 0; i < done.size(); ++i)
+    for (std::size_t i : done)
       if (!reuse[i])
-        for (const std::string& f : caseFiles(done[i])) written.insert(f);
-    for (std::size_t i = 0; i < done.size(); ++i) {
-      CaseResult& entry = done[i];
-      if (entry.status == CaseStatus::Error) continue;
-      if (!reuse[i]) entry.digests.clear();
-      for (const std::string& f : caseFiles(entry))
-        if (!reuse[i] || written.count(f)) entry.digests[f] = digests.of(f);
+        for (const std::string& f : caseFiles(*finished[i])) written.insert(f);
+    for (std::size_t i : done) {
+      CaseResult entry = *finished[i];
+      if (entry.status != CaseStatus::Error) {
+        if (!reuse[i]) entry.digests.clear();
+        for (const std::string& f : caseFiles(entry))
+          if (!reuse[i] || written.count(f)) entry.digests[f] = digests.of(f);
+      }
+      entries.push_back(std::move(entry));
     }
     // What every shard of this suite must agree on to be merged: the content of each scene and
     // the key of every case, this shard's or not (a shard run after a scene file changed differs).
-    SuiteResults results;
-    results.suite = {suite.name, suite.file.string(), suite.contentHash, suite.cases.size(), suite.frames, {}, ""};
-    for (const auto& s : suite.scenes) results.suite.scenes[s->name] = s->contentHash;
+    SuiteResults r;
+    r.suite = {suite.name, suite.file.string(), suite.contentHash, suite.cases.size(), suite.frames, {}, ""};
+    for (const auto& s : suite.scenes) r.suite.scenes[s->name] = s->contentHash;
     ContentHash caseKeys;
     for (const std::string& key : allKeys) caseKeys.add(key);
-    results.suite.caseKeys = caseKeys.hex();
-    results.valo = {VALO_VERSION, kCode, kReferenceCode};
-    results.shards = {{options.shard, options.shards}};
-    results.cache = cache.string();
-    results.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    results.baseline = baselineInfo;
-    results.complete = complete;
-    results.cases = std::move(done);
-    results.summary = summarize(results.cases);
-    return results;
+    r.suite.caseKeys = caseKeys.hex();
+    r.valo = {VALO_VERSION, kCode, kReferenceCode};
+    r.shards = {{options.shard, options.shards}};
+    r.cache = cache.string();
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.baseline = baselineInfo;
+    r.complete = complete;
+    r.cases = std::move(entries);
+    r.summary = summarize(r.cases);
+    return r;
   };
   // Checkpoints: results.json of the cases done so far, at most every second and taking at most
   // a tenth of the run (each file is hashed once, as it stands when first named).
@@ -398,9 +428,9 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
   auto nextCheckpoint = std::chrono::steady_clock::now() + std::chrono::seconds(1);
   SuiteProgress progress{0, cases.size(), 0, 0, 0, ""};
 
-  std::vector<CaseResult> entries;
-  std::optional<RealtimeFrame> frame;
-  for (std::size_t i = 0; i < cases.size(); ++i) {
+  // One case: its realtime frame (shared with the other cases of the frame, rendered by the first),
+  // its reference, the comparison, the gates and the regressions.
+  const auto runOne = [&](std::size_t i, std::optional<RealtimeFrame>& frame) {
     const SuiteCase& c = *cases[i];
     const auto caseStart = std::chrono::steady_clock::now();
     CaseResult entry;
@@ -413,6 +443,9 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
         if (!frame || frame->id != c.realtimeId) {
           frame.reset();
           try {
+            // valo's GL backend draws one frame at a time: one context, whatever --jobs says.
+            std::unique_lock gl(glMutex, std::defer_lock);
+            if (c.realtime.backend == "gl") gl.lock();
             frame = renderRealtime(c, suite.frames, out, options);
           } catch (const std::exception& e) {  // e.g. no OpenGL: every case of the frame says why
             frame = RealtimeFrame{c.realtimeId, {}, {}, {}, e.what()};
@@ -420,10 +453,10 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
         }
         entry.external = frame->external;
         if (!frame->failure.empty()) throw std::runtime_error(frame->failure);
-        const Reference& ref = references.get(c, refKeys[i]);
-        entry.reference = ref.info;
+        const auto [ref, refInfo] = references.get(c, refKeys[i]);
+        entry.reference = refInfo;
         entry.realtime = frame->info;
-        runCase(c, ref, *frame, out, entry);
+        runCase(c, *ref, refInfo, *frame, out, entry);
         references.release(refKeys[i]);
         entry.status = CaseStatus::Pass;  // settled below
       } catch (const std::exception& e) {
@@ -440,24 +473,66 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
       entry.baselineStatus = b == baseline.end() ? "new" : nameOf(kCaseStatusNames, b->second.status);
     }
     if (entry.status != CaseStatus::Error) settle(entry);
+    return entry;
+  };
+
+  // Cases are done in groups that share a realtime frame (consecutive in the matrix), by
+  // --jobs workers; their results are recorded, reported and checkpointed in the order they end.
+  std::vector<std::pair<std::size_t, std::size_t>> groups;  // [begin, end) in `cases`
+  for (std::size_t i = 0; i < cases.size(); ++i)
+    if (groups.empty() || cases[i]->realtimeId != cases[i - 1]->realtimeId)
+      groups.emplace_back(i, i + 1);
+    else
+      groups.back().second = i + 1;
+  std::vector<std::size_t> order;  // indices into `cases`, in the order they finished
+  std::mutex recording;
+  const auto record = [&](std::size_t i, CaseResult entry) {
+    const std::lock_guard lock(recording);
     ++progress.done;
     progress.failed += entry.status == CaseStatus::Fail;
     progress.errors += entry.status == CaseStatus::Error;
     progress.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    progress.line = fmt::format("[{:>{}}/{}] {:<5} {}{}", i + 1, std::to_string(cases.size()).size(), cases.size(),
-                                nameOf(kCaseStatusNames, entry.status), c.id, progressNote(entry));
+    progress.line =
+        fmt::format("[{:>{}}/{}] {:<5} {}{}", progress.done, std::to_string(cases.size()).size(), cases.size(),
+                    nameOf(kCaseStatusNames, entry.status), cases[i]->id, progressNote(entry));
+    finished[i] = std::move(entry);
+    order.push_back(i);
     if (options.progress) options.progress(progress);
-    entries.push_back(std::move(entry));
-    if (options.checkpoint && i + 1 < cases.size() && std::chrono::steady_clock::now() >= nextCheckpoint) {
+    if (options.checkpoint && progress.done < cases.size() && std::chrono::steady_clock::now() >= nextCheckpoint) {
       const auto before = std::chrono::steady_clock::now();
-      options.checkpoint(assemble(entries, sofar, false));
+      std::vector<std::size_t> done = order;
+      std::sort(done.begin(), done.end());
+      options.checkpoint(assemble(done, sofar, false));
       const auto now = std::chrono::steady_clock::now();
       nextCheckpoint =
           now + std::max<std::chrono::steady_clock::duration>(std::chrono::seconds(1), 10 * (now - before));
     }
-  }
+  };
+  std::atomic<std::size_t> nextGroup{0};
+  std::exception_ptr failure;  // what no case could catch (a full disk): the run stops with it
+  const auto work = [&] {
+    try {
+      std::optional<RealtimeFrame> frame;
+      for (std::size_t g; (g = nextGroup++) < groups.size();) {
+        for (std::size_t i = groups[g].first; i < groups[g].second; ++i) record(i, runOne(i, frame));
+        frame.reset();
+      }
+    } catch (...) {
+      const std::lock_guard lock(recording);
+      if (!failure) failure = std::current_exception();
+      nextGroup = groups.size();
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int w = 1; w < std::min<int>(options.jobs, int(groups.size())); ++w) workers.emplace_back(work);
+  work();
+  for (std::thread& t : workers) t.join();
+  if (failure) std::rethrow_exception(failure);
+
+  std::vector<std::size_t> all(cases.size());
+  std::iota(all.begin(), all.end(), std::size_t(0));
   FileDigests after(out);
-  return assemble(std::move(entries), after, true);
+  return assemble(all, after, true);
 }
 
 }  // namespace valo::suite

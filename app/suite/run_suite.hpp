@@ -30,6 +30,7 @@ struct RunOptions {
   std::filesystem::path baselineFile;  // "": no baseline
   bool allowNew = false;               // a baseline of another suite (or with none of this run's cases) is not an error
   std::vector<RegressTerm> regress;
+  int jobs = 1;  // --jobs: groups of cases (those sharing a realtime frame) run at once
   std::size_t maxPixels = std::size_t(64) << 20;
   std::size_t maxTriangles = 100'000'000;
   std::function<void(const SuiteProgress&)> progress;  // after each case; may be empty

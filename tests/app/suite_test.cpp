@@ -458,3 +458,24 @@ TEST(Suite, ARunKilledMidwayLeavesValidResultsOfItsFinishedCases) {
 }
 
 }  // namespace
+
+namespace {
+
+// --jobs runs groups of cases at once: the results are those of one job, in the same order, with
+// each reference made once.
+TEST(Suite, JobsGiveTheResultsOfOneJob) {
+  const fs::path dir = scratch("jobs");
+  const fs::path suite = writeSmallSuite(dir);
+  const Result one = valo("suite " + suite.string() + " -o " + (dir / "one").string() + " -q --jobs 1");
+  ASSERT_EQ(one.code, 0) << one.out;
+  const Result four = valo("suite " + suite.string() + " -o " + (dir / "four").string() + " -q --jobs 4");
+  ASSERT_EQ(four.code, 0) << four.out;
+  const nlohmann::json a = readJson(dir / "one" / "results.json"), b = readJson(dir / "four" / "results.json");
+  EXPECT_EQ(comparable(a), comparable(b));
+  EXPECT_EQ(b["summary"]["references"]["rendered"], 5) << "each reference made once, whichever job asked first";
+  EXPECT_EQ(validateOutputs(dir / "four")["testcases"], 8);
+  const Result bad = valo("suite " + suite.string() + " -o " + (dir / "bad").string() + " --jobs 0");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+}
+
+}  // namespace
