@@ -68,8 +68,8 @@ TEST(ReferenceCache, ManyProcessesWritingTheSameKeysLeaveOneWholeEntryEach) {
     std::ifstream log(dir / ("log" + std::to_string(i)));
     EXPECT_EQ(code, 0) << "run " << i << ":\n" << std::string(std::istreambuf_iterator<char>(log), {});
     nlohmann::json metrics;
-    for (const auto& c : readJson(dir / ("out" + std::to_string(i)) / "results.json")["cases"])
-      metrics[c["id"].get<std::string>()] = c["metrics"];
+    const nlohmann::json results = readJson(dir / ("out" + std::to_string(i)) / "results.json");
+    for (const auto& c : results["cases"]) metrics[c["id"].get<std::string>()] = c["metrics"];
     if (i == 0) first = metrics;
     EXPECT_EQ(metrics, first) << "run " << i << " saw other references";
   }
@@ -130,7 +130,7 @@ TEST(ReferenceCache, PruneRemovesByLastUseAndSize) {
             0);
   EXPECT_LT(fs::file_time_type::clock::now() - fs::last_write_time(files[4]), std::chrono::hours(1));
 
-  for (const std::string& bad : {"--max-size 20Q", "--older-than 30", "--older-than -1d", ""}) {
+  for (const std::string bad : {"--max-size 20Q", "--older-than 30", "--older-than -1d", ""}) {
     const Result b = valo("cache prune " + cache.string() + " " + bad);
     EXPECT_EQ(b.code, 2) << bad << ": " << b.out;
   }
