@@ -32,7 +32,9 @@ Command addExport(CLI::App& app, const GlobalOptions& globals) {
             const ImageSize size = parseSize(o->size);
             checkTriangles(s, o->tessellation, true, globals.maxTriangles,
                            o->tessellation ? fmt::format("--tessellation {}", o->tessellation) : o->scene);
-            const auto files = exporter::exportScene(s, dir, {o->tessellation, size.width, size.height});
+            const auto files = exporter::exportScene(
+                s, dir,
+                {.segments = o->tessellation, .width = size.width, .height = size.height, .lighting = std::nullopt});
             long long triangles = 0;
             for (const scene::Object& object : s.objects) triangles += scene::objectTriangles(object, o->tessellation);
             fmt::print("valo export: wrote {}, {} and {} ({} objects, {} triangles, {} lights)\n", files.gltf.string(),

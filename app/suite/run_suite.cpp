@@ -499,13 +499,13 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
     order.push_back(i);
     if (options.progress) options.progress(progress);
     if (options.checkpoint && progress.done < cases.size() && std::chrono::steady_clock::now() >= nextCheckpoint) {
-      const auto before = std::chrono::steady_clock::now();
+      const auto writing = std::chrono::steady_clock::now();
       std::vector<std::size_t> done = order;
       std::sort(done.begin(), done.end());
       options.checkpoint(assemble(done, sofar, false));
       const auto now = std::chrono::steady_clock::now();
       nextCheckpoint =
-          now + std::max<std::chrono::steady_clock::duration>(std::chrono::seconds(1), 10 * (now - before));
+          now + std::max<std::chrono::steady_clock::duration>(std::chrono::seconds(1), 10 * (now - writing));
     }
   };
   std::atomic<std::size_t> nextGroup{0};

@@ -2,8 +2,6 @@
 
 #include <chrono>
 #include <cstring>
-#include <regex>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -13,6 +11,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "realtime/gl/gl_context.hpp"
+#include "realtime/gl/shader_log.hpp"
 #include "realtime/gl/shaders.hpp"
 #include "realtime/reversed_depth.hpp"
 #include "scene/error.hpp"
@@ -24,43 +23,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Where each part of a program with a user's lighting function starts (GLSL 3.30, 3.4
-// "Preprocessor", #line): the user's file at line 1, valo's stage code at kStageLine, the interface
-// at kInterfaceLine. The parts are told apart by line, not by source string number, which Mesa
-// reports as 0 for semantic errors.
-constexpr int kStageLine = 100001, kInterfaceLine = 200001;
-
-// A driver's log with each line named by its file: Mesa writes "0:17(5): error: ...", NVIDIA
-// "0(17) : error C1008: ..."; either becomes "my_lighting.glsl:17: error: ...", or
-// "raster.frag:40: ..." for valo's stage code that calls it.
-std::string mapLog(const std::string& log, const std::string& userFile, const std::string& stageFile) {
-  static const std::regex mesa(R"(^\s*\d+:(\d+)\(\d+\):\s*(.*)$)"), nvidia(R"(^\s*\d+\((\d+)\)\s*:\s*(.*)$)");
-  std::istringstream in(log);
-  std::string out, line;
-  while (std::getline(in, line)) {
-    if (line.find_first_not_of(std::string_view(" \t\r\0", 4)) == std::string::npos) continue;
-    std::smatch m;
-    if (std::regex_match(line, m, mesa) || std::regex_match(line, m, nvidia)) {
-      const int at = std::stoi(m[1]);
-      const auto [file, number] = at >= kInterfaceLine
-                                      ? std::pair{std::string("lighting_interface.glsl"), at - kInterfaceLine + 1}
-                                  : at >= kStageLine ? std::pair{stageFile, at - kStageLine + 1}
-                                                     : std::pair{userFile, at};
-      out += fmt::format("  {}:{}: {}\n", file, number, m[2].str());
-    } else {
-      out += "  " + line + "\n";
-    }
-  }
-  return out;
-}
-
 // A compile error of valo's own shaders is a bug (runtime_error); with a user's lighting function,
 // it is theirs: bad input naming their file.
 [[noreturn]] void shaderError(const std::string& what, const std::string& log, const std::string& userFile,
                               const std::string& stageFile) {
   if (userFile.empty()) throw std::runtime_error(what + ":\n" + log);
   throw scene::InputError(fmt::format("{}: {} with valo's GL shaders (docs/external-renderers.md, \"User GLSL\"):\n{}",
-                                      userFile, what, mapLog(log, userFile, stageFile)));
+                                      userFile, what, shaderLogByFile(log, userFile, stageFile)));
 }
 
 GLuint compile(GLenum stage, const std::string& source, const std::string& userFile) {

@@ -42,6 +42,12 @@ std::vector<T> elements(const json& gltf, const std::vector<unsigned char>& bin,
   return out;
 }
 
+exporter::ExportOptions exportOptions(int segments, int width = 0, int height = 0) {
+  exporter::ExportOptions o;
+  o.segments = segments, o.width = width, o.height = height;
+  return o;
+}
+
 scene::Scene sceneFromText(const std::string& text, const std::string& name) {
   const fs::path file = test::scratchRoot() / (name + ".json");
   fs::create_directories(file.parent_path());
@@ -105,7 +111,7 @@ TEST(Export, MeshesAreExactlyWhatTheRasterizerDraws) {
 TEST(Export, SphereVerticesLieOnTheSphereWithItsNormals) {
   const scene::Scene s = sceneFromText(kMixed, "mixed");
   const fs::path dir = test::scratchRoot() / "export-sphere";
-  const auto files = exporter::exportScene(s, dir, {.segments = 40});
+  const auto files = exporter::exportScene(s, dir, exportOptions(40));
   const json gltf = readJson(files.gltf);
   const std::vector<unsigned char> bin = readBytes(files.bin);
   const json& prim = gltf["meshes"][0]["primitives"][0];
@@ -129,7 +135,7 @@ TEST(Export, SphereVerticesLieOnTheSphereWithItsNormals) {
 TEST(Export, CameraMatricesAreGluLookAtAndGluPerspective) {
   const scene::Scene s = sceneFromText(kMixed, "mixed");
   const fs::path dir = test::scratchRoot() / "export-camera";
-  const auto files = exporter::exportScene(s, dir, {.width = 320, .height = 200});
+  const auto files = exporter::exportScene(s, dir, exportOptions(0, 320, 200));
   const json cam = readJson(files.camera);
   EXPECT_EQ(cam["width"], 320);
   EXPECT_EQ(cam["height"], 200);
@@ -202,7 +208,7 @@ TEST(Export, LightsAreKhrLightsPunctualWithColourTimesIntensity) {
 TEST(Export, RoundTripThroughTheImporterRendersTheSameReference) {
   const scene::Scene original = sceneFromText(kMixed, "mixed");
   const fs::path dir = test::scratchRoot() / "export-roundtrip";
-  exporter::exportScene(original, dir, {.segments = 32});
+  exporter::exportScene(original, dir, exportOptions(32));
   const std::string text = fmt::format(
       R"({{"camera": {{"position": [0, 0, 0], "target": [-1.5, -1.7, -5], "up": [0.1, 1, 0], "fov_y_deg": 45,
                      "width": 160, "height": 120, "near": 0.5, "far": 50}},

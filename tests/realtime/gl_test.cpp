@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "realtime/gl/gl_rasterizer.hpp"
+#include "realtime/gl/shader_log.hpp"
 #include "reference/reference.hpp"
 #include "scene/scene_file.hpp"
 #include "tests/realtime/raycast_agreement.hpp"
@@ -87,3 +88,26 @@ TEST(GlBackend, EveryTechniqueAndInterpolationRenders) {
 
 }  // namespace
 }  // namespace valo::realtime
+
+namespace {
+
+// The shader log of a program with a user's lighting function: each driver's format, each part
+// of the program, and lines that are not a location, named as docs/external-renderers.md says.
+TEST(ShaderLog, EachDriversLinesAreNamedByTheirFile) {
+  using valo::realtime::gl::kInterfaceLine;
+  using valo::realtime::gl::kStageLine;
+  using valo::realtime::gl::shaderLogByFile;
+  const std::string mesa = "1:17(5): error: `x' undeclared\n0:" + std::to_string(kStageLine + 48) +
+                           "(12): error: no function with name 'shade'\n0:" + std::to_string(kInterfaceLine + 2) +
+                           "(1): warning: unused\nplain text\n";
+  EXPECT_EQ(shaderLogByFile(mesa, "mine.glsl", "raster.frag"),
+            "  mine.glsl:17: error: `x' undeclared\n"
+            "  raster.frag:49: error: no function with name 'shade'\n"
+            "  lighting_interface.glsl:3: warning: unused\n"
+            "  plain text\n");
+  const std::string nvidia = "0(17) : error C1008: undefined variable \"x\"\n" + std::string(1, '\0');
+  EXPECT_EQ(shaderLogByFile(nvidia, "mine.glsl", "raster.vert"),
+            "  mine.glsl:17: error C1008: undefined variable \"x\"\n");
+}
+
+}  // namespace
