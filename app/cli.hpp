@@ -69,9 +69,9 @@ E named(const scene::EnumNames<E, N>& names, const std::string& name) {
 std::filesystem::path defaultDataDir(const std::string& option);
 
 // Runs a suite file and writes its outputs (valo suite, valo demo); returns the exit code.
-// `command` names the subcommand in what it prints.
+// `command` names the subcommand in what it prints; `selfContainedReport` is --self-contained.
 int runSuiteFile(const std::string& file, suite::RunOptions options, const GlobalOptions& globals,
-                 const char* command = "suite");
+                 const char* command = "suite", bool selfContainedReport = false);
 // valo suite's progress: a line per case, or a bar on a terminal.
 std::function<void(const suite::SuiteProgress&)> suiteProgress();
 

@@ -1,6 +1,6 @@
 // valo suite SUITE.json -o OUTDIR [--shard K/N] [--baseline OLD/results.json] [--regress M:TOL]...
-//            [--cache DIR] [--incremental] [--explain] [--jobs N]
-// valo merge OUTDIR... -o OUTDIR
+//            [--cache DIR] [--incremental] [--explain] [--jobs N] [--self-contained]
+// valo merge OUTDIR... -o OUTDIR [--self-contained]
 #include <unistd.h>
 
 #include <cstdio>
@@ -11,6 +11,7 @@
 #include "app/frame_options.hpp"
 #include "app/progress_bar.hpp"
 #include "app/suite/merge.hpp"
+#include "app/suite/reference_cache.hpp"
 #include "app/suite/results.hpp"
 #include "app/suite/run_suite.hpp"
 #include "app/suite/shard_environment.hpp"
@@ -45,6 +46,12 @@ void printOutcome(const char* command, const suite::SuiteResults& results, const
   fmt::print("valo {}: report {}\n", command, (out / "report" / "index.html").string());
 }
 
+void addSelfContained(CLI::App& sub, bool& flag) {
+  sub.add_flag("--self-contained", flag,
+               "The report as one file with every image inlined (for small suites; default: images and data "
+               "beside it)");
+}
+
 }  // namespace
 
 // One line per case, or on a terminal a bar with the failures so far and the time left.
@@ -57,24 +64,24 @@ std::function<void(const suite::SuiteProgress&)> suiteProgress() {
   };
 }
 
-int runSuiteFile(const std::string& file, suite::RunOptions options, const GlobalOptions& globals,
-                 const char* command) {
+int runSuiteFile(const std::string& file, suite::RunOptions options, const GlobalOptions& globals, const char* command,
+                 bool selfContainedReport) {
   const suite::Suite s = suite::loadSuite(file, scene::DataPath::fromEnvironment(globals.dataPath));
   // A run killed midway leaves results.json of its finished cases (complete: false).
   options.checkpoint = [&options](const suite::SuiteResults& partial) {
     suite::writeCheckpoint(partial, options.output);
   };
   const suite::SuiteResults results = suite::runSuite(s, options);
-  suite::writeSuiteOutputs(results, options.output);
+  suite::writeSuiteOutputs(results, options.output, selfContainedReport);
   printOutcome(command, results, options.output);
   return suite::exitCodeOf(results);
 }
 
 Command addSuite(CLI::App& app, const GlobalOptions& globals) {
   struct Options {
-    std::string file, output, shard = "1/1", baseline, cache;
+    std::string file, output, shard = "1/1", baseline, cache, referenceMemory = "1G";
     std::vector<std::string> regress;
-    bool incremental = false, quiet = false, allowNew = false, explain = false;
+    bool incremental = false, quiet = false, allowNew = false, explain = false, selfContained = false;
     int jobs = 1;
   };
   auto o = std::make_shared<Options>();
@@ -96,7 +103,12 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
                   "Cases run at once (each frame's cases together; the renderers thread on their own too)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
+  sub->add_option("--reference-memory", o->referenceMemory,
+                  "References kept in memory for later cases, at most this much (K, M, G); beyond it the least "
+                  "recently used are read back from the cache")
+      ->capture_default_str();
   sub->add_flag("--explain", o->explain, "Print each external renderer's command line before it runs");
+  addSelfContained(*sub, o->selfContained);
   return {sub, [o, &globals] {
             suite::RunOptions options;
             options.output = o->output;
@@ -112,6 +124,11 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
             }
             options.incremental = o->incremental;
             options.jobs = o->jobs;
+            const auto referenceBytes = suite::parseSize(o->referenceMemory);
+            if (!referenceBytes)
+              throw scene::InputError(fmt::format("--reference-memory: expected a size such as 512M or 2G (got \"{}\")",
+                                                  o->referenceMemory));
+            options.maxReferenceBytes = *referenceBytes;
             options.baselineFile = o->baseline;
             options.allowNew = o->allowNew;
             if (!o->regress.empty() && o->baseline.empty()) throw scene::InputError("--regress needs --baseline");
@@ -122,7 +139,7 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
             options.maxTriangles = globals.maxTriangles;
             if (!o->quiet) options.progress = suiteProgress();
             if (o->explain) options.explain = [](const std::string& line) { fmt::print("  $ {}\n", line); };
-            return runSuiteFile(o->file, options, globals);
+            return runSuiteFile(o->file, options, globals, "suite", o->selfContained);
           }};
 }
 
@@ -130,15 +147,17 @@ Command addMerge(CLI::App& app, const GlobalOptions&) {
   struct Options {
     std::vector<std::string> inputs;
     std::string output;
+    bool selfContained = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("merge", "Merge shard outputs into one results.json, junit.xml and report");
   sub->add_option("inputs", o->inputs, "Shard output folders")->required();
   sub->add_option("-o,--output", o->output, "Output folder")->required();
+  addSelfContained(*sub, o->selfContained);
   return {sub, [o] {
             std::vector<std::filesystem::path> inputs(o->inputs.begin(), o->inputs.end());
             const suite::SuiteResults results = suite::mergeShards(inputs, o->output);
-            suite::writeSuiteOutputs(results, o->output);
+            suite::writeSuiteOutputs(results, o->output, o->selfContained);
             printOutcome("merge", results, o->output);
             return suite::exitCodeOf(results);
           }};

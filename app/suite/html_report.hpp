@@ -1,19 +1,24 @@
 #pragma once
-// report/index.html from results.json (docs/suite.md, "Report"): one self-contained page, the
-// results and every image of the cases inlined, Chart.js (from npm, embedded at build time) and
-// the page's own script (app/web/report.js) with it. It opens from disk with no network.
+// OUTPUT/report/ from results.json (docs/suite.md, "The report"). index.html holds the page, its
+// script, Chart.js (from npm, embedded at build time) and one row per case: what the summary,
+// the filters and the sorting need. The rest comes in pieces the page loads when it shows them,
+// as scripts beside it (report/data/*.js: a page opened from disk may load scripts, not fetch
+// files): each mask's metrics, and the full records in blocks of kReportBlock cases. Images are
+// the run's own PNGs, linked relatively. A self-contained report inlines every piece and image
+// into index.html instead: one file to mail or attach, for small suites.
+#include <cstddef>
 #include <filesystem>
-#include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "app/suite/suite_results.hpp"
 
 namespace valo::suite {
 
-// `output` is the folder the results' file paths are relative to; a missing image is left out
-// (the page says so when that case is opened).
-// `json` is toJson(results), which the page reads.
-std::string htmlReport(const SuiteResults& results, const nlohmann::json& json, const std::filesystem::path& output);
+inline constexpr std::size_t kReportBlock = 100;  // cases per report/data/cases-K.js
+
+// `output` is the folder the results' file paths are relative to. Each file is written
+// atomically, index.html last; pieces of an earlier, larger report are removed. The cases are
+// turned into JSON one at a time (a large suite's document would not fit in memory twice). A
+// missing image is left out of a self-contained report (the page says so when the case is shown).
+void writeReport(const SuiteResults& results, const std::filesystem::path& output, bool selfContained);
 
 }  // namespace valo::suite

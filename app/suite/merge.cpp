@@ -13,6 +13,25 @@
 
 namespace valo::suite {
 namespace fs = std::filesystem;
+namespace {
+
+// A shard's file into the merged output, atomically: a hard link where both are on one
+// filesystem (valo replaces files by renaming, never writes into one, so the shard and the merge
+// cannot change each other's), else a copy.
+void bring(const fs::path& shard, const std::string& file, const fs::path& output) {
+  const fs::path from = shard / file, to = output / file;
+  if (!fs::exists(from)) throw scene::InputError(fmt::format("{}: {} is missing", shard.string(), file));
+  if (fs::exists(to) && fs::equivalent(from, to)) return;
+  fs::create_directories(to.parent_path());
+  scene::writeAtomically(to, [&](const fs::path& tmp) {
+    std::error_code linked;
+    fs::create_hard_link(from, tmp, linked);
+    if (linked) fs::copy_file(from, tmp, fs::copy_options::overwrite_existing);
+  });
+}
+
+}  // namespace
+
 SuiteResults mergeShards(const std::vector<fs::path>& inputs, const fs::path& output) {
   if (inputs.empty()) throw scene::InputError("valo merge: no shard folders given");
   for (const fs::path& dir : inputs)
@@ -24,6 +43,7 @@ SuiteResults mergeShards(const std::vector<fs::path>& inputs, const fs::path& ou
   std::vector<Shard> shards;
   std::set<int> seen;
   std::set<std::string> ids;
+  std::set<std::string> copied;  // files already in the output (a reference is named by many cases)
   int count = 0;
   double seconds = 0;
   for (const fs::path& dir : inputs) {
@@ -76,14 +96,8 @@ SuiteResults mergeShards(const std::vector<fs::path>& inputs, const fs::path& ou
           throw scene::InputError(
               fmt::format("{}: case {}: {} is not the file its results.json describes (changed since the run)",
                           dir.string(), c.id, *bad));
-      for (const std::string& f : caseFiles(c)) {
-        const fs::path from = dir / f, to = output / f;
-        if (!fs::exists(from)) throw scene::InputError(fmt::format("{}: {} is missing", dir.string(), f));
-        if (fs::exists(to) && fs::equivalent(from, to)) continue;
-        fs::create_directories(to.parent_path());
-        scene::writeAtomically(
-            to, [&](const fs::path& tmp) { fs::copy_file(from, tmp, fs::copy_options::overwrite_existing); });
-      }
+      for (const std::string& f : caseFiles(c))
+        if (copied.insert(f).second) bring(dir, f, output);
       cases.push_back(std::move(c));
     }
   }

@@ -55,18 +55,17 @@ Summary summarize(const std::vector<CaseResult>& cases) {
   return s;
 }
 
-void writeSuiteOutputs(const SuiteResults& results, const std::filesystem::path& output) {
-  const nlohmann::json json = toJson(results);
+void writeSuiteOutputs(const SuiteResults& results, const std::filesystem::path& output, bool selfContainedReport) {
   std::filesystem::create_directories(output / "report");
   scene::writeTextAtomically(output / "junit.xml", junitXml(results));
   scene::writeTextAtomically(output / "summary.md", summaryMarkdown(results));
-  scene::writeTextAtomically(output / "report" / "index.html", htmlReport(results, json, output));
+  writeReport(results, output, selfContainedReport);
   // Last: an interrupted run leaves the previous results.json, which --incremental trusts.
-  scene::writeTextAtomically(output / "results.json", json.dump(1) + "\n");
+  writeResultsFile(results, output / "results.json");
 }
 
 void writeCheckpoint(const SuiteResults& results, const std::filesystem::path& output) {
-  scene::writeTextAtomically(output / "results.json", toJson(results).dump(1) + "\n");
+  writeResultsFile(results, output / "results.json");
 }
 
 int exitCodeOf(const SuiteResults& results) { return results.summary.failed + results.summary.errors == 0 ? 0 : 1; }

@@ -1,6 +1,6 @@
 #pragma once
 // The files a suite's results are written as: results.json (suite_results.hpp), junit.xml,
-// summary.md and report/index.html, written together so that they always agree; and the
+// summary.md and report/, written together so that they always agree; and the
 // digests that tie each case's record to the files it names.
 #include <filesystem>
 #include <map>
@@ -37,8 +37,9 @@ class FileDigests {
 // Counts of the cases by status and of the references by where they came from.
 Summary summarize(const std::vector<CaseResult>& cases);
 
-// results.json, junit.xml, summary.md and report/index.html into `output` (each atomically).
-void writeSuiteOutputs(const SuiteResults& results, const std::filesystem::path& output);
+// results.json, junit.xml, summary.md and the report (html_report.hpp) into `output` (each
+// atomically).
+void writeSuiteOutputs(const SuiteResults& results, const std::filesystem::path& output, bool selfContainedReport);
 
 // results.json alone, for a checkpoint of a run still going (RunOptions::checkpoint).
 void writeCheckpoint(const SuiteResults& results, const std::filesystem::path& output);

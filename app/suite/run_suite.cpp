@@ -1,8 +1,12 @@
 #include "app/suite/run_suite.hpp"
 
+#include <malloc.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -50,53 +54,128 @@ std::string caseKey(const Suite& suite, const SuiteCase& c) {
   return h.hex();
 }
 
+// Gives the heap's free memory back to the system when the process has grown by 64 MiB since the
+// last time. glibc keeps what a reference render freed (Embree's BVH of a mesh scene, the
+// tessellations) and, as the heap fragments, grows with the references rendered: on a 1,008-case
+// suite the heap held 216 MB with at most 61 MB in use (heaptrack), and a 5,040-case suite peaked
+// at 1.37 GB against 0.19 GB with its references cached. A trim costs tens of milliseconds (after
+// every render it doubled the run's time); reading the resident size costs microseconds. Measured
+// on the 1,008-case suite: 250 MB at peak instead of 360 MB, 2% slower.
+void returnFreedMemory() {
+#ifdef __GLIBC__
+  static std::mutex mutex;
+  static std::size_t after = 0;  // resident bytes after the last trim
+  const auto resident = [] {
+    std::size_t pages = 0, pagesResident = 0;
+    if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+      if (std::fscanf(f, "%zu %zu", &pages, &pagesResident) != 2) pagesResident = 0;
+      std::fclose(f);
+    }
+    return pagesResident * std::size_t(sysconf(_SC_PAGESIZE));
+  };
+  const std::lock_guard lock(mutex);
+  if (const std::size_t now = resident(); after == 0 || now > after + (std::size_t(64) << 20)) {
+    if (after) malloc_trim(0);
+    after = resident();
+  }
+#endif
+}
+
 struct Reference {
   scene::Image image;
   ReferenceRecord info;
 };
 
 // The references of one run: each rendered or read from the cache once, kept while a case of
-// this run still needs it, then dropped. Safe to call from the --jobs workers: one reference is
-// made once, by whichever case asks first, while the others that need it wait for it.
+// this run still needs it, then dropped. What is kept is bounded (RunOptions::maxReferenceBytes):
+// beyond the bound, the least recently used reference that no case is using is dropped and read
+// back from the cache when a later case needs it. Safe to call from the --jobs workers: one
+// reference is made once, by whichever case asks first, while the others that need it wait.
 class References {
  public:
-  References(fs::path cache, fs::path output) : cache_(std::move(cache)), output_(std::move(output)) {}
+  References(fs::path cache, fs::path output, std::size_t maxBytes)
+      : cache_(std::move(cache)), output_(std::move(output)), maxBytes_(maxBytes) {}
 
   void expect(const std::string& key) { ++slots_[key].uses; }
 
-  // The reference and the case's record of it (source "run" after the first).
+  // The reference and the case's record of it (source "run" after the first, "cache" when it
+  // was read back after the bound dropped it).
   std::pair<std::shared_ptr<const Reference>, ReferenceRecord> get(const SuiteCase& c, const std::string& key) {
     Slot* slot = nullptr;
     {
       const std::lock_guard lock(mutex_);
       slot = &slots_[key];
     }
-    const std::lock_guard lock(slot->making);
+    std::unique_lock making(slot->making);
     if (slot->reference) {
       ReferenceRecord info = slot->reference->info;
       info.source = ReferenceSource::Run;
       info.cacheDiscarded.reset();
+      const std::lock_guard lock(mutex_);
+      slot->lastUse = ++clock_;
       return {slot->reference, info};
     }
-    slot->reference = make(c, key);
-    return {slot->reference, slot->reference->info};
+    std::shared_ptr<const Reference> made = make(c, key, slot->published);
+    slot->published = true;
+    slot->reference = made;
+    making.unlock();
+    const std::lock_guard lock(mutex_);
+    slot->lastUse = ++clock_;
+    held_ += bytes(*made);
+    trim();
+    return {made, made->info};
   }
 
   // A case is done with `key`: the image is dropped after its last use.
   void release(const std::string& key) {
+    Slot* slot = nullptr;
+    {
+      const std::lock_guard lock(mutex_);
+      slot = &slots_[key];
+    }
+    const std::lock_guard making(slot->making);
     const std::lock_guard lock(mutex_);
-    Slot& slot = slots_[key];
-    if (--slot.uses == 0) slot.reference.reset();
+    if (--slot->uses == 0) drop(*slot);
+    trim();
   }
 
  private:
   struct Slot {
     int uses = 0;
-    std::mutex making;
+    std::mutex making;  // held while the reference is made or read back, and to change `reference`
     std::shared_ptr<const Reference> reference;
+    std::uint64_t lastUse = 0;
+    bool published = false;  // its files are in OUTPUT/references
   };
 
-  std::shared_ptr<const Reference> make(const SuiteCase& c, const std::string& key) const {
+  static std::size_t bytes(const Reference& r) {
+    return std::size_t(r.image.width()) * std::size_t(r.image.height()) * std::size_t(r.image.channelCount()) *
+           sizeof(float);
+  }
+
+  // Under mutex_, with the slot's `making` held.
+  void drop(Slot& slot) {
+    if (slot.reference) held_ -= bytes(*slot.reference);
+    slot.reference.reset();
+  }
+
+  // Under mutex_: the least recently used references no case holds now, dropped until what is
+  // kept fits the bound (those in use stay: at most one per worker).
+  void trim() {
+    while (held_ > maxBytes_) {
+      Slot* oldest = nullptr;
+      for (auto& [key, slot] : slots_)
+        if (slot.reference && slot.reference.use_count() == 1 && (!oldest || slot.lastUse < oldest->lastUse))
+          oldest = &slot;
+      if (!oldest) return;
+      std::unique_lock making(oldest->making, std::try_to_lock);
+      if (!making) return;  // being read or made right now: the next trim sees it
+      drop(*oldest);
+    }
+  }
+
+  // `published`: its files are in the output already (it was read back after being dropped).
+  std::shared_ptr<const Reference> make(const SuiteCase& c, const std::string& key, bool published) const {
     auto ref = std::make_shared<Reference>();
     const std::string name = referenceName(c);
     const fs::path cached = cache_ / (key + ".exr");
@@ -125,6 +204,7 @@ class References {
       const reference::ReferenceResult r =
           reference::renderReference(scene::sceneForFrame(c.scene->scene, 0, 0, c.realtime.lighting), options);
       ref->image = r.image;
+      returnFreedMemory();
       ref->image.metadata["valo:frame_ms"] = fmt::format("{}", r.stats.frameMs);
       ref->image.metadata["valo:key"] = key;
       scene::writeExr(ref->image, cached);
@@ -135,9 +215,12 @@ class References {
     };
     const std::string exr = "references/" + name + ".exr", png = "references/" + name + ".png";
     // The cache's file is the output's: copied, not encoded again.
-    scene::writeAtomically(
-        output_ / exr, [&](const fs::path& tmp) { fs::copy_file(cached, tmp, fs::copy_options::overwrite_existing); });
-    scene::writePng(ref->image, output_ / png);
+    if (!published) {
+      scene::writeAtomically(output_ / exr, [&](const fs::path& tmp) {
+        fs::copy_file(cached, tmp, fs::copy_options::overwrite_existing);
+      });
+      scene::writePng(ref->image, output_ / png);
+    }
     ref->info = {key,
                  name,
                  source,
@@ -152,8 +235,11 @@ class References {
   }
 
   fs::path cache_, output_;
-  std::mutex mutex_;                   // guards slots_ (not the making of a reference)
+  std::size_t maxBytes_;
+  std::mutex mutex_;                   // guards slots_, held_, clock_ and each slot's lastUse and uses
   std::map<std::string, Slot> slots_;  // std::map: a slot's address is stable
+  std::size_t held_ = 0;               // bytes of the references kept
+  std::uint64_t clock_ = 0;
 };
 
 struct RealtimeFrame {
@@ -366,7 +452,7 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
   }
 
   // What each case needs: its key, and whether an earlier result can stand for it.
-  References references(cache, out);
+  References references(cache, out, options.maxReferenceBytes);
   std::vector<std::string> keys, refKeys;
   std::vector<const CaseResult*> reuse;
   FileDigests before(out);

@@ -31,6 +31,9 @@ struct RunOptions {
   bool allowNew = false;               // a baseline of another suite (or with none of this run's cases) is not an error
   std::vector<RegressTerm> regress;
   int jobs = 1;  // --jobs: groups of cases (those sharing a realtime frame) run at once
+  // References kept in memory for the later cases that need them, at most this many bytes; beyond
+  // it, the least recently used are read back from the cache when needed (--reference-memory).
+  std::size_t maxReferenceBytes = std::size_t(1) << 30;
   std::size_t maxPixels = std::size_t(64) << 20;
   std::size_t maxTriangles = 100'000'000;
   std::function<void(const SuiteProgress&)> progress;  // after each case; may be empty

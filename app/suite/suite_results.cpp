@@ -1,9 +1,12 @@
 #include "app/suite/suite_results.hpp"
 
+#include <fstream>
 #include <limits>
+#include <string_view>
 
 #include <fmt/format.h>
 
+#include "scene/atomic_file.hpp"
 #include "scene/error.hpp"
 #include "scene/json_reader.hpp"
 
@@ -128,49 +131,6 @@ RegressionResult readRegression(const JsonNode& n) {
   return r;
 }
 
-nlohmann::json toJson(const CaseResult& c) {
-  nlohmann::json j = {{"index", c.index},
-                      {"id", c.id},
-                      {"key", c.key},
-                      {"scene", c.scene},
-                      {"scene_file", c.sceneFile},
-                      {"technique", c.technique},
-                      {"lighting", c.lighting},
-                      {"backend", c.backend},
-                      {"interpolation", c.interpolation},
-                      {"tessellation", c.tessellation},
-                      {"width", c.width},
-                      {"height", c.height},
-                      {"against", c.against},
-                      {"surface", c.surface},
-                      {"gate", c.gate},
-                      {"incremental", c.incremental},
-                      {"status", nameOf(kCaseStatusNames, c.status)},
-                      {"seconds", c.seconds}};
-  if (c.status == CaseStatus::Error) j["error"] = c.error;
-  if (c.reference) j["reference"] = toJson(*c.reference);
-  if (c.realtime) j["realtime"] = toJson(*c.realtime);
-  if (c.external) j["external"] = toJson(*c.external);
-  if (c.files) j["files"] = toJson(*c.files);
-  if (c.metrics) {
-    j["coverage"] = c.coverage;
-    j["metrics"] = toJson(*c.metrics);
-    j["gates"] = toJson(c.gates);
-  }
-  if (c.flip) j["flip"] = toJson(*c.flip);
-  if (c.histogram) j["histogram"] = toJson(*c.histogram, compare::Mask::Interior);
-  if (c.regressions) {
-    j["regressions"] = nlohmann::json::array();
-    for (const RegressionResult& r : *c.regressions) j["regressions"].push_back(toJson(r));
-    j["baseline_status"] = c.baselineStatus;
-  }
-  if (c.status != CaseStatus::Error) {
-    j["failures"] = c.failures;
-    j["digests"] = c.digests;
-  }
-  return j;
-}
-
 CaseResult readCase(const JsonNode& n) {
   CaseResult c;
   c.index = n.at("index").count();
@@ -218,7 +178,56 @@ CaseResult readCase(const JsonNode& n) {
 
 }  // namespace
 
+nlohmann::json toJson(const CaseResult& c) {
+  nlohmann::json j = {{"index", c.index},
+                      {"id", c.id},
+                      {"key", c.key},
+                      {"scene", c.scene},
+                      {"scene_file", c.sceneFile},
+                      {"technique", c.technique},
+                      {"lighting", c.lighting},
+                      {"backend", c.backend},
+                      {"interpolation", c.interpolation},
+                      {"tessellation", c.tessellation},
+                      {"width", c.width},
+                      {"height", c.height},
+                      {"against", c.against},
+                      {"surface", c.surface},
+                      {"gate", c.gate},
+                      {"incremental", c.incremental},
+                      {"status", nameOf(kCaseStatusNames, c.status)},
+                      {"seconds", c.seconds}};
+  if (c.status == CaseStatus::Error) j["error"] = c.error;
+  if (c.reference) j["reference"] = toJson(*c.reference);
+  if (c.realtime) j["realtime"] = toJson(*c.realtime);
+  if (c.external) j["external"] = toJson(*c.external);
+  if (c.files) j["files"] = toJson(*c.files);
+  if (c.metrics) {
+    j["coverage"] = c.coverage;
+    j["metrics"] = toJson(*c.metrics);
+    j["gates"] = toJson(c.gates);
+  }
+  if (c.flip) j["flip"] = toJson(*c.flip);
+  if (c.histogram) j["histogram"] = toJson(*c.histogram, compare::Mask::Interior);
+  if (c.regressions) {
+    j["regressions"] = nlohmann::json::array();
+    for (const RegressionResult& r : *c.regressions) j["regressions"].push_back(toJson(r));
+    j["baseline_status"] = c.baselineStatus;
+  }
+  if (c.status != CaseStatus::Error) {
+    j["failures"] = c.failures;
+    j["digests"] = c.digests;
+  }
+  return j;
+}
+
 nlohmann::json toJson(const SuiteResults& r) {
+  nlohmann::json j = headerJson(r);
+  for (const CaseResult& c : r.cases) j["cases"].push_back(toJson(c));
+  return j;
+}
+
+nlohmann::json headerJson(const SuiteResults& r) {
   const Summary& s = r.summary;
   nlohmann::json j = {
       {"schema", kResultsSchema},
@@ -252,8 +261,22 @@ nlohmann::json toJson(const SuiteResults& r) {
           {"run", s.references.run},
           {"cache_discarded", s.references.cacheDiscarded}}}}}};
   for (const Shard& shard : r.shards) j["shards"].push_back({{"index", shard.index}, {"count", shard.count}});
-  for (const CaseResult& c : r.cases) j["cases"].push_back(toJson(c));
   return j;
+}
+
+void writeResultsFile(const SuiteResults& r, const std::filesystem::path& file) {
+  // The header's text around its empty "cases" (keys are sorted: it is there once), the cases
+  // written into the gap one by one.
+  const std::string header = headerJson(r).dump(1);
+  const std::string marker = "\"cases\": []";
+  const std::size_t at = header.find(marker);
+  scene::writeAtomically(file, [&](const std::filesystem::path& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    out << std::string_view(header).substr(0, at) << "\"cases\": [";
+    for (std::size_t i = 0; i < r.cases.size(); ++i) out << (i ? ",\n" : "\n") << toJson(r.cases[i]).dump(1);
+    out << "\n ]" << std::string_view(header).substr(at + marker.size()) << "\n";
+    if (!out.flush()) throw scene::InputError(fmt::format("{}: cannot write", file.string()));
+  });
 }
 
 SuiteResults readResults(const std::filesystem::path& file) {

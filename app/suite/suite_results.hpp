@@ -143,6 +143,13 @@ struct SuiteResults {
 };
 
 nlohmann::json toJson(const SuiteResults& results);
+nlohmann::json toJson(const CaseResult& c);
+// Everything but the cases (an empty "cases").
+nlohmann::json headerJson(const SuiteResults& results);
+
+// results.json, atomically, one case at a time: the document of a large suite's results would
+// take ten times the file's size in memory.
+void writeResultsFile(const SuiteResults& results, const std::filesystem::path& file);
 
 // Throws scene::InputError naming the file, line and member when `file` cannot be read, is not
 // JSON, is not a valo.results/1 document or lacks what valo reads back.

@@ -1,17 +1,67 @@
-// valo's suite report (docs/suite.md, "Report"): a page that needs no network. The results and
-// every image arrive inlined (images as data: URLs, so canvases can read their pixels from a
-// file:// page); common.js, inlined before this script, holds the shared helpers.
+// valo's suite report (docs/suite.md, "The report"): a page that needs no network and opens at
+// any size. The page's data holds one row per case (app/suite/html_report.cpp): the summary,
+// filters and sorting work on those at once. Each mask's metrics and the cases' full records
+// are pieces, loaded when shown: scripts in report/data/ that call valoPiece (a page opened from
+// disk may load scripts but not fetch files), or inlined in a self-contained report. Images are
+// the run's PNGs beside the report, or data: URLs when self-contained. common.js, inlined
+// before this script, holds the shared helpers.
 
 const results = data.results;
-const cases = results.cases;
+const cases = data.rows.map((row, index) => {
+  const c = {index};
+  data.columns.forEach((name, k) => { c[name] = row[k]; });
+  return c;
+});
+
+// ---- pieces ----------------------------------------------------------------------------------
+const pieces = new Map();  // name -> {promise, resolve}
+
+function valoPiece(name, payload) {
+  if (!pieces.has(name)) piece(name);
+  pieces.get(name).resolve(payload);
+}
+
+function piece(name) {
+  if (!pieces.has(name)) {
+    const entry = {};
+    entry.promise = new Promise((resolve, reject) => { entry.resolve = resolve; entry.reject = reject; });
+    pieces.set(name, entry);
+    if (data.inline) {
+      if (name in data.inline) entry.resolve(data.inline[name]);
+      else entry.reject(new Error(`piece ${name} is not in the report`));
+    } else {
+      const script = document.createElement('script');
+      script.src = `data/${name}.js`;
+      script.onerror = () => entry.reject(new Error(`report/data/${name}.js could not be loaded`));
+      document.head.append(script);
+    }
+  }
+  return pieces.get(name).promise;
+}
+
+const metrics = {};  // mask -> per case [pixels, ssim, flip, data.stats of each of data.channels]
+async function loadMetrics(mask) {
+  if (!metrics[mask]) metrics[mask] = await piece(`metrics-${mask}`);
+}
+
+async function record(i) {
+  return (await piece(`cases-${Math.floor(i / data.block)}`))[i % data.block];
+}
 
 function stat(c, mask, channel, name) {
-  const m = c.metrics && c.metrics[mask];
+  const m = metrics[mask] && metrics[mask][c.index];
   if (!m) return null;
-  if (name === 'ssim') return m.ssim;
-  if (name === 'flip') return m.flip ? m.flip.mean : null;
-  if (name === 'pixels') return m.pixels;
-  return m[channel] ? m[channel][name] : null;
+  if (name === 'pixels') return m[0];
+  if (name === 'ssim') return m[1];
+  if (name === 'flip') return m[2];
+  const s = data.stats.indexOf(name);
+  return s < 0 ? null : m[3 + data.channels.indexOf(channel) * data.stats.length + s];
+}
+
+function imageUrl(path) {
+  if (!data.images) return `../${path}`;
+  if (!data.images[path]) throw new Error(`image ${path} is not in the report`);
+  return data.images[path];
 }
 
 // ---- header ----------------------------------------------------------------------------------
@@ -27,60 +77,135 @@ function stat(c, mask, channel, name) {
                 (s.references.cache_discarded ? `; ${s.references.cache_discarded} unreadable or mismatched cache ` +
                                                 `entries were discarded and rendered again.` : '.'));
   if (results.baseline) counts.append(` Baseline: ${results.baseline.file}.`);
+  if (results.complete === false) counts.append(' The run has not finished: these are the cases done so far.');
   const shards = results.shards.map((x) => `${x.index}/${x.count}`).join(', ');
   document.getElementById('footer').textContent =
       `valo ${results.valo.version}, code ${results.valo.code.slice(0, 12)}; suite ${results.suite.file}; ` +
       `shards ${shards}; ${results.seconds.toFixed(1)} s.`;
 }
 
+// ---- filters ---------------------------------------------------------------------------------
+// The parts of the matrix a case can be filtered and grouped by, and the failed gate term.
+const dimensions = ['scene', 'technique', 'lighting', 'backend', 'against'];
+const filters = {};  // dimension | 'term' -> <select>
+for (const name of [...dimensions, 'term']) {
+  const values = name === 'term' ? [...new Set(cases.flatMap((c) => c.failed))].sort()
+                                 : [...new Set(cases.map((c) => c[name]))].sort();
+  const select = el('select', {id: `filter-${name}`});
+  select.append(el('option', {value: ''}, name === 'term' ? 'any' : 'all'));
+  for (const v of values) select.append(el('option', {value: v}, v));
+  const label = el('label', {}, name === 'term' ? 'Failed term ' : `${name[0].toUpperCase()}${name.slice(1)} `);
+  label.append(select);
+  document.getElementById('filters').append(label);
+  filters[name] = select;
+}
+
+function matches(c) {
+  const status = document.getElementById('status').value;
+  if (status === 'failed' ? c.status === 'pass' : status !== 'all' && c.status !== status) return false;
+  for (const name of dimensions)
+    if (filters[name].value && c[name] !== filters[name].value) return false;
+  if (filters.term.value && !c.failed.includes(filters.term.value)) return false;
+  const search = document.getElementById('search').value.trim();
+  return !search || c.id.includes(search);
+}
+
+// Shows the cases of one group (a click in the summary): that filter alone, failures only.
+function showGroup(name, value) {
+  for (const f of Object.values(filters)) f.value = '';
+  document.getElementById('search').value = '';
+  document.getElementById('status').value = 'failed';
+  filters[name].value = value;
+  page = 0;
+  rerender();
+  document.getElementById('cases').scrollIntoView({behavior: 'smooth'});
+}
+
+// ---- the summary -----------------------------------------------------------------------------
+function renderSummary() {
+  const groups = document.getElementById('groups');
+  const table = (title, rows, name) => {
+    const t = el('table');
+    const head = el('tr');
+    head.append(el('th', {class: 'id'}, title), el('th', {}, 'cases'), el('th', {}, 'failed'), el('th', {}, 'errors'));
+    t.append(head);
+    for (const r of rows) {
+      const tr = el('tr', {class: 'group'});
+      tr.append(el('td', {class: 'id'}, r.value), el('td', {}, String(r.cases)),
+                el('td', {class: r.fail ? 'fail' : ''}, String(r.fail)), el('td', {class: r.error ? 'error' : ''}, String(r.error)));
+      tr.addEventListener('click', () => showGroup(name, r.value));
+      t.append(tr);
+    }
+    groups.append(t);
+  };
+  for (const name of dimensions) {
+    const rows = [...groupBy(cases, (c) => c[name])].map(([value, list]) => ({
+      value, cases: list.length, fail: list.filter((c) => c.status === 'fail').length,
+      error: list.filter((c) => c.status === 'error').length,
+    }));
+    rows.sort((a, b) => b.fail + b.error - a.fail - a.error || String(a.value).localeCompare(String(b.value)));
+    table(name, rows.slice(0, 12), name);
+  }
+  const terms = new Map();
+  for (const c of cases)
+    for (const t of c.failed) terms.set(t, (terms.get(t) || 0) + 1);
+  const rows = [...terms].sort((a, b) => b[1] - a[1]).slice(0, 12).map(([value, n]) => {
+    const holders = cases.filter((c) => c.failed.includes(value));
+    return {value, cases: holders.length, fail: n, error: 0};
+  });
+  if (rows.length) table('failed gate term', rows, 'term');
+  else groups.append(el('p', {class: 'note'}, 'No gate term failed.'));
+}
+
 // ---- the table of cases ----------------------------------------------------------------------
 const metricColumns = ['pixels', 'mae', 'rmse', 'max', 'psnr', 'p99', 'p999', 'relmse', 'smape', 'ssim', 'flip'];
 const hasBaseline = Boolean(results.baseline);
-let sortKey = null, sortDescending = false, selected = -1;
+const pageSize = 100;
+let sortKey = null, sortDescending = false, selected = -1, page = 0;
 
-function regressionChange(c) {
-  const r = (c.regressions || []).find((x) => x.change !== undefined && x.change !== null);
-  return r ? num(r.change) : null;
+function value(c, name, mask, channel) {
+  switch (name) {
+    case 'case': return c.id;
+    case 'tess.': return c.tessellation;
+    case 'size': return c.width * c.height;
+    case 'ms': return c.ms;
+    default: return metricColumns.includes(name) ? num(stat(c, mask, channel, name)) : c[name];
+  }
 }
 
-function renderTable() {
+async function renderTable() {
   const mask = document.getElementById('mask').value;
   const channel = document.getElementById('channel').value;
-  const onlyFailed = document.getElementById('filter').value === 'fail';
+  await loadMetrics(mask);
+  const order = cases.filter(matches);
+  if (sortKey) {
+    order.sort((a, b) => {
+      const x = value(a, sortKey, mask, channel), y = value(b, sortKey, mask, channel);
+      const r = typeof x === 'number' && typeof y === 'number' ? x - y : String(x).localeCompare(String(y));
+      return sortDescending ? -r : r;
+    });
+  }
+  const pages = Math.max(1, Math.ceil(order.length / pageSize));
+  page = Math.min(Math.max(page, 0), pages - 1);
+  document.getElementById('page-info').textContent =
+      `${order.length} of ${cases.length} cases; page ${page + 1} of ${pages}`;
   const table = document.getElementById('table');
   table.replaceChildren();
   const head = el('tr');
   const columns = ['status', 'case', 'technique', 'lighting', 'backend', 'tess.', 'size', 'against', ...metricColumns,
                    ...(hasBaseline ? ['change'] : []), 'ms', 'reference'];
   for (const name of columns) {
-    const th = el('th', name === 'case' ? {class: 'id'} : {}, name);
-    th.addEventListener('click', () => { sortDescending = sortKey === name ? !sortDescending : false; sortKey = name; renderTable(); });
+    const th = el('th', name === 'case' ? {class: 'id'} : {}, name + (sortKey === name ? (sortDescending ? ' ▼' : ' ▲') : ''));
+    th.addEventListener('click', () => {
+      sortDescending = sortKey === name ? !sortDescending : false;
+      sortKey = name;
+      renderTable().catch((e) => noteError(String(e)));
+    });
     head.append(th);
   }
   table.append(head);
-  const value = (c, name) => {
-    switch (name) {
-      case 'status': return c.status;
-      case 'case': return c.id;
-      case 'tess.': return c.tessellation;
-      case 'size': return c.width * c.height;
-      case 'change': return regressionChange(c);
-      case 'ms': return c.realtime ? c.realtime.ms : null;
-      case 'reference': return c.reference ? c.reference.source : (c.incremental ? 'unchanged' : '');
-      default: return metricColumns.includes(name) ? num(stat(c, mask, channel, name)) : c[name];
-    }
-  };
-  let order = cases.map((c, i) => i).filter((i) => !onlyFailed || cases[i].status !== 'pass');
-  if (sortKey) {
-    order.sort((a, b) => {
-      const x = value(cases[a], sortKey), y = value(cases[b], sortKey);
-      const r = typeof x === 'number' && typeof y === 'number' ? x - y : String(x).localeCompare(String(y));
-      return sortDescending ? -r : r;
-    });
-  }
-  for (const i of order) {
-    const c = cases[i];
-    const tr = el('tr', {class: 'case' + (i === selected ? ' selected' : '')});
+  for (const c of order.slice(page * pageSize, (page + 1) * pageSize)) {
+    const tr = el('tr', {class: 'case' + (c.index === selected ? ' selected' : '')});
     tr.append(el('td', {class: c.status}, c.status));
     tr.append(el('td', {class: 'id'}, c.id));
     for (const k of ['technique', 'lighting', 'backend']) tr.append(el('td', {}, c[k]));
@@ -89,47 +214,64 @@ function renderTable() {
     tr.append(el('td', {}, c.against));
     for (const m of metricColumns) tr.append(el('td', {}, fmt(stat(c, mask, channel, m))));
     if (hasBaseline) {
-      const change = regressionChange(c);
+      const change = num(c.change);
       tr.append(el('td', {class: change > 0 ? 'worse' : change < 0 ? 'better' : ''},
                    change === null ? '–' : `${change > 0 ? '+' : ''}${(100 * change).toFixed(1)}%`));
     }
-    tr.append(el('td', {}, c.realtime ? c.realtime.ms.toFixed(2) : '–'));
-    tr.append(el('td', {}, value(c, 'reference')));
+    tr.append(el('td', {}, c.ms === null ? '–' : num(c.ms).toFixed(2)));
+    tr.append(el('td', {}, c.reference));
     tr.addEventListener('click', () => {
-      showCase(i).catch((e) => noteError(String(e)));
+      showCase(c.index).catch((e) => noteError(String(e)));
       document.getElementById('detail').scrollIntoView({behavior: 'smooth'});
     });
     table.append(tr);
   }
 }
 
+const rerender = () => renderTable().catch((e) => noteError(String(e)));
+const turn = (to) => () => { page = to(page); rerender(); };
+document.getElementById('page-first').addEventListener('click', turn(() => 0));
+document.getElementById('page-previous').addEventListener('click', turn((p) => p - 1));
+document.getElementById('page-next').addEventListener('click', turn((p) => p + 1));
+document.getElementById('page-last').addEventListener('click', turn(() => Infinity));
+for (const e of [...Object.values(filters), ...['mask', 'channel', 'status'].map((id) => document.getElementById(id))])
+  e.addEventListener('change', () => { page = 0; rerender(); });
+document.getElementById('search').addEventListener('input', () => { page = 0; rerender(); });
+
 // ---- one case: images, pixel probe, gates ----------------------------------------------------
 const views = {toggle: document.getElementById('view-toggle'), heatmap: document.getElementById('view-heatmap'),
                signed: document.getElementById('view-signed')};
-const pixels = {};  // 'reference' | 'test' -> ImageData of the case on show
+const shown = {};   // 'reference' | 'test' -> the Image of the case on show
+const pixels = {};  // 'reference' | 'test' -> its ImageData, where the page may read it
 let showingTest = false;
 
 function loadImage(path) {
   return new Promise((resolve, reject) => {
-    if (!data.images[path]) { reject(new Error(`image ${path} is not in the report`)); return; }
     const img = new Image();
     img.onload = () => resolve(img);
-    img.onerror = () => reject(new Error(`image ${path} could not be decoded`));
-    img.src = data.images[path];
+    img.onerror = () => reject(new Error(`image ${path} could not be loaded`));
+    img.src = imageUrl(path);
   });
 }
 
+// The pixels of an image, or null where the browser does not let the page read them: images
+// beside a page opened from disk (file://) count as another origin.
 function imageData(img) {
   const canvas = document.createElement('canvas');
   canvas.width = img.width, canvas.height = img.height;
   const g = canvas.getContext('2d', {willReadFrequently: true});
   g.drawImage(img, 0, 0);
-  return g.getImageData(0, 0, img.width, img.height);
+  try {
+    return g.getImageData(0, 0, img.width, img.height);
+  } catch (e) {
+    if (e.name === 'SecurityError') return null;
+    throw e;
+  }
 }
 
 function paint(canvas, img) {
   canvas.width = img.width, canvas.height = img.height;
-  canvas.getContext('2d').putImageData(img instanceof ImageData ? img : imageData(img), 0, 0);
+  canvas.getContext('2d').drawImage(img, 0, 0);
 }
 
 // The first image shows the reference; while the pointer is over it, the realtime image (a
@@ -138,7 +280,7 @@ let hovering = false;
 function drawToggle() {
   const test = showingTest !== hovering;
   const which = test ? 'test' : 'reference';
-  if (pixels[which]) paint(views.toggle, pixels[which]);
+  if (shown[which]) paint(views.toggle, shown[which]);
   document.getElementById('toggle-label').textContent =
       `${test ? 'realtime' : 'reference'} (hover: ${test ? 'reference' : 'realtime'}; click: swap)`;
 }
@@ -150,11 +292,18 @@ function probe(event) {
   const x = Math.floor(event.offsetX * canvas.width / canvas.clientWidth);
   const y = Math.floor(event.offsetY * canvas.height / canvas.clientHeight);
   const ref = pixels.reference, test = pixels.test;
-  if (!ref || x < 0 || y < 0 || x >= ref.width || y >= ref.height) return;
+  const text = document.getElementById('probe');
+  if (!ref || !test) {
+    text.textContent = shown.reference ? 'Pixel values: a browser does not let a page opened from disk read the ' +
+        'pixels of the images beside it. Serve the output folder (python3 -m http.server -d OUTDIR, then open ' +
+        '/report/), or write the report with --self-contained.' : '';
+    return;
+  }
+  if (x < 0 || y < 0 || x >= ref.width || y >= ref.height) return;
   const i = 4 * (y * ref.width + x);
   const rgb = (d) => [0, 1, 2].map((k) => srgbToLinear(d.data[i + k]).toFixed(4)).join(' ');
   const srgb = (d) => [0, 1, 2].map((k) => d.data[i + k]).join(' ');
-  document.getElementById('probe').textContent =
+  text.textContent =
       `pixel (${x}, ${y})   reference ${rgb(ref)}   realtime ${rgb(test)}   (linear, from the 8-bit PNGs)\n` +
       `                 sRGB      ${srgb(ref)}            ${srgb(test)}      exact values: the EXRs`;
 }
@@ -166,7 +315,7 @@ views.toggle.addEventListener('mouseleave', () => { hovering = false; drawToggle
 
 async function showCase(i) {
   selected = i;
-  const c = cases[i];
+  const c = await record(i);
   document.getElementById('detail').hidden = false;
   document.getElementById('detail-title').textContent = c.id;
   const info = [`status ${c.status}`, `gate ${c.gate || '(none)'}`];
@@ -194,10 +343,11 @@ async function showCase(i) {
     gates.append(tr);
   }
   showHistogram(c);
-  renderTable();
+  rerender();
   if (!c.reference || !c.realtime || !c.files) return;
   const [ref, test, heat, signed] = await Promise.all(
       [c.reference.png, c.realtime.png, c.files.heatmap, c.files.signed].map(loadImage));
+  shown.reference = ref, shown.test = test;
   pixels.reference = imageData(ref);
   pixels.test = imageData(test);
   paint(views.heatmap, heat);
@@ -209,17 +359,15 @@ async function showCase(i) {
 // ---- plots -----------------------------------------------------------------------------------
 
 function exactCases() {
-  const judged = cases.filter((c) => c.metrics && c.realtime);
+  const judged = cases.filter((c) => metrics.interior[c.index] && c.ms !== null);
   const exact = judged.filter((c) => c.against === 'exact');
   return exact.length ? exact : judged;
 }
 
-
-
 function plotTime() {
   const datasets = [...groupBy(exactCases(), (c) => `${c.technique} · ${c.backend}`)].map(([label, list], k) => ({
     label,
-    data: list.map((c) => ({x: c.realtime.ms, y: positive(stat(c, 'interior', 'rgb', 'rmse')), id: c.id}))
+    data: list.map((c) => ({x: num(c.ms), y: positive(stat(c, 'interior', 'rgb', 'rmse')), id: c.id}))
               .filter((p) => p.y !== null),
     backgroundColor: palette[k % palette.length],
   }));
@@ -251,7 +399,8 @@ function plotTessellation() {
     options: {
       scales: {x: {type: 'logarithmic', title: {display: true, text: 'tessellation (segments)'}},
                y: {type: 'logarithmic', title: {display: true, text: 'interior RMSE'}}},
-      plugins: {legend: {position: 'right', labels: {boxWidth: 10, font: {size: 10}}},
+      // A legend of more lines than fit beside the plot hides it: the tooltips name each point.
+      plugins: {legend: {display: datasets.length <= 24, position: 'right', labels: {boxWidth: 10, font: {size: 10}}},
                 tooltip: {callbacks: {label: (t) => `${t.raw.id}: ${fmt(t.raw.y)}`}}},
     },
   });
@@ -283,17 +432,25 @@ function showHistogram(c) {
   });
 }
 
-
-for (const id of ['mask', 'channel', 'filter']) document.getElementById(id).addEventListener('change', renderTable);
+// The summary first, from the rows alone; then the table, the plots and the first failing case
+// (else the first), which wait for their pieces. <html> records when each was painted
+// (data-summary-ms, data-ready-ms: since the page began to load) for the scale benchmark.
+const painted = (name) => requestAnimationFrame(() => {
+  document.documentElement.dataset[name] = performance.now().toFixed(0);
+});
 try {
-  renderTable();
-  plotTime();
-  plotTessellation();
-  // The first failing case, else the first: the detail view always shows something.
-  const first = Math.max(0, cases.findIndex((c) => c.status !== 'pass'));
-  showHistogram(cases[first]);
-  if (cases.length) showCase(first).catch((e) => noteError(String(e)));
+  renderSummary();
+  painted('summaryMs');
 } catch (e) {
   noteError(String(e && e.stack || e));
 }
-document.documentElement.dataset.charts = JSON.stringify(paintedPixels());
+(async () => {
+  await renderTable();
+  plotTime();
+  plotTessellation();
+  const first = Math.max(0, cases.findIndex((c) => c.status !== 'pass'));
+  if (cases.length) await showCase(first);
+  else showHistogram(null);
+  document.documentElement.dataset.charts = JSON.stringify(paintedPixels());
+  painted('readyMs');
+})().catch((e) => noteError(String(e && e.stack || e)));
