@@ -4,7 +4,7 @@ of one suite of 500 and one of 5,000 small cases on this machine, the 5,000 as 4
 shared cache then `valo merge`, a merge of 100 shards, and the time headless Chromium takes to
 paint each report's summary.
 
-    bench/suite_scale.py --valo build/release/app/valo [--cases 500,5000] [--work DIR]
+    bench/suite_scale.py --valo build/release/app/valo [--cases 500,5000] [--repeat 3] [--work DIR]
 
 Needs VALO_DATA_PATH to find the shared meshes (as every valo run). Prints one JSON object.
 The 5,000-case suite is the 500-case one with ten sizes instead of one: the same scenes, ten
@@ -30,8 +30,10 @@ GATES = {"same": "interior.p999<1e-4,flip.mean<0.001", "exact": "interior.rmse<0
 
 def suite(cases):
     """A suite of 504 cases per size: 7 scenes x 3 techniques x 2 lighting models x 6
-    tessellations x 2 references; `cases` // 500 sizes of about 64x48."""
-    sizes = [f"{64 + 4 * k}x{48 + 3 * k}" for k in range(max(1, cases // 500))]
+    tessellations x 2 references; `cases` // 500 sizes, each of 64x48 pixels within 4%, so that
+    a case costs the same in every suite."""
+    sizes = ["64x48", "65x48", "64x49", "66x48", "64x50", "63x48", "64x47", "62x48", "65x47", "63x49"]
+    sizes = sizes[:max(1, cases // 500)]
     return {"name": f"scale-{cases}", "frames": 1,
             "defaults": {"techniques": ["flat", "gouraud", "phong"], "lighting": ["phong", "blinn-phong"],
                          "tessellations": [8, 12, 16, 24, 32, 48], "sizes": sizes, "against": ["exact", "same"],
@@ -79,12 +81,20 @@ def chromium(page, profile):
     return loads[1]
 
 
-def measure(valo, work, cases, report_extra):
+def measure(valo, work, cases, repeat):
+    """The suite run `repeat` times from an empty cache: the median time and peak memory."""
     name = f"scale-{cases}"
     (work / f"{name}.json").write_text(json.dumps(suite(cases)))
     out, row = work / name, {"cases": cases}
-    code, row["seconds"], row["peak_mib"] = run([valo, "suite", work / f"{name}.json", "-o", out, "-q", "--cache",
-                                                  work / f"{name}-cache"] + report_extra)
+    runs = []
+    for _ in range(repeat):
+        shutil.rmtree(work / f"{name}-cache", ignore_errors=True)
+        shutil.rmtree(out, ignore_errors=True)
+        runs.append(run([valo, "suite", work / f"{name}.json", "-o", out, "-q", "--cache", work / f"{name}-cache"]))
+    row["seconds_each"] = [round(r[1], 2) for r in runs]
+    row["peak_mib_each"] = [round(r[2], 1) for r in runs]
+    row["seconds"] = sorted(r[1] for r in runs)[len(runs) // 2]
+    row["peak_mib"] = sorted(r[2] for r in runs)[len(runs) // 2]
     row["report_mib"] = round(size_mib(out / "report"), 2)
     row["results_mib"] = round((out / "results.json").stat().st_size / 2**20, 2)
     row["chromium"] = chromium(out / "report" / "index.html", work / "profile")
@@ -115,6 +125,7 @@ def main():
     parser.add_argument("--cases", default="500,5000")
     parser.add_argument("--work", help="scratch folder (default: a temporary one, removed)")
     parser.add_argument("--merge-shards", type=int, default=100, help="shards of the largest suite to merge")
+    parser.add_argument("--repeat", type=int, default=3, help="runs of each suite (the median is quoted)")
     args = parser.parse_args()
     work = Path(args.work or tempfile.mkdtemp(prefix="valo-scale-"))
     if work.exists():  # every run starts with an empty cache
@@ -124,7 +135,7 @@ def main():
     counts = [int(c) for c in args.cases.split(",")]
     result = {"runs": [], "shards": []}
     for n in counts:
-        result["runs"].append(measure(valo, work, n, []))
+        result["runs"].append(measure(valo, work, n, args.repeat))
         print(json.dumps(result["runs"][-1]), file=sys.stderr)
     largest = counts[-1]
     for count in (4, args.merge_shards):

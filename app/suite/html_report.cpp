@@ -102,14 +102,14 @@ void writeReport(const SuiteResults& results, const fs::path& output, bool selfC
     fs::create_directories(data);
 
   std::set<std::string> written;
-  // A piece: a script handing its payload to the page (report.js, valoPiece), or inlined.
-  const auto emit = [&](const std::string& name, json payload) {
+  // A piece: a script handing its payload (JSON text) to the page (report.js, valoPiece), or inlined.
+  const auto emit = [&](const std::string& name, const std::string& payload) {
     if (selfContained) {
-      page["inline"][name] = std::move(payload);
+      page["inline"][name] = json::parse(payload);
       return;
     }
     const std::string file = name + ".js";
-    scene::writeTextAtomically(data / file, fmt::format("valoPiece({},{});\n", json(name).dump(), payload.dump()));
+    scene::writeTextAtomically(data / file, fmt::format("valoPiece({},{});\n", json(name).dump(), payload));
     written.insert(file);
   };
   const auto addImage = [&](const json& record, const char* key) {
@@ -117,23 +117,34 @@ void writeReport(const SuiteResults& results, const fs::path& output, bool selfC
     if (const auto path = record.find(key); path != record.end() && !images.contains(path->get<std::string>()))
       if (auto url = web::pngDataUrl(output / path->get<std::string>())) images[path->get<std::string>()] = *url;
   };
-  std::map<std::string, json> metrics;
-  for (const char* mask : kMasks) metrics[mask] = json::array();
+  // The metrics pieces grow as text, a case at a time: as documents they would take ten times
+  // the memory (they are most of a large suite's report).
+  const std::size_t n = results.cases.size();
+  std::map<std::string, std::string> metrics;
+  for (const char* mask : kMasks) metrics[mask].reserve(n * 450 + 2);  // about what a case takes
   json block = json::array();
-  for (std::size_t i = 0; i < results.cases.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const json c = toJson(results.cases[i]);
     page["rows"].push_back(row(c));
-    for (const char* mask : kMasks) metrics[mask].push_back(maskMetrics(c, mask));
+    for (const char* mask : kMasks) {
+      std::string& text = metrics[mask];
+      text += i ? ',' : '[';
+      text += maskMetrics(c, mask).dump();
+    }
     if (selfContained) {
       for (const char* r : {"reference", "realtime"})
         if (c.contains(r)) addImage(c[r], "png");
       if (c.contains("files")) addImage(c["files"], "heatmap"), addImage(c["files"], "signed");
     }
     block.push_back(detail(c));
-    if (block.size() == kReportBlock || i + 1 == results.cases.size())
-      emit(fmt::format("cases-{}", i / kReportBlock), std::exchange(block, json::array()));
+    if (block.size() == kReportBlock || i + 1 == n)
+      emit(fmt::format("cases-{}", i / kReportBlock), std::exchange(block, json::array()).dump());
   }
-  for (auto& [mask, list] : metrics) emit("metrics-" + mask, std::move(list));
+  for (const char* mask : kMasks) {
+    std::string& text = metrics[mask];
+    text += n ? "]" : "[]";
+    emit(std::string("metrics-") + mask, text);
+  }
   scene::writeTextAtomically(dir / "index.html", web::page(web::Page::SuiteReport, page));
   // What an earlier report left that this one does not name (a larger suite's blocks; every
   // piece, for a self-contained report).

@@ -54,14 +54,15 @@ std::string caseKey(const Suite& suite, const SuiteCase& c) {
   return h.hex();
 }
 
-// Gives the heap's free memory back to the system when the process has grown by 64 MiB since the
+// Gives the heap's free memory back to the system when the process has grown by 32 MiB since the
 // last time. glibc keeps what a reference render freed (Embree's BVH of a mesh scene, the
 // tessellations) and, as the heap fragments, grows with the references rendered: on a 1,008-case
 // suite the heap held 216 MB with at most 61 MB in use (heaptrack), and a 5,040-case suite peaked
 // at 1.37 GB against 0.19 GB with its references cached. A trim costs tens of milliseconds (after
 // every render it doubled the run's time); reading the resident size costs microseconds. Measured
 // on the 1,008-case suite: 250 MB at peak instead of 360 MB, 2% slower.
-void returnFreedMemory() {
+// `always`: now, whatever the growth (the run's renders are done).
+void returnFreedMemory(bool always = false) {
 #ifdef __GLIBC__
   static std::mutex mutex;
   static std::size_t after = 0;  // resident bytes after the last trim
@@ -74,8 +75,8 @@ void returnFreedMemory() {
     return pagesResident * std::size_t(sysconf(_SC_PAGESIZE));
   };
   const std::lock_guard lock(mutex);
-  if (const std::size_t now = resident(); after == 0 || now > after + (std::size_t(64) << 20)) {
-    if (after) malloc_trim(0);
+  if (const std::size_t now = resident(); always || after == 0 || now > after + (std::size_t(32) << 20)) {
+    if (after || always) malloc_trim(0);
     after = resident();
   }
 #endif
@@ -116,13 +117,12 @@ class References {
       return {slot->reference, info};
     }
     std::shared_ptr<const Reference> made = make(c, key, slot->published);
+    const std::lock_guard lock(mutex_);
     slot->published = true;
     slot->reference = made;
-    making.unlock();
-    const std::lock_guard lock(mutex_);
     slot->lastUse = ++clock_;
     held_ += bytes(*made);
-    trim();
+    trim();  // never this slot, whose `making` is held: `made` is a second owner
     return {made, made->info};
   }
 
@@ -133,9 +133,12 @@ class References {
       const std::lock_guard lock(mutex_);
       slot = &slots_[key];
     }
-    const std::lock_guard making(slot->making);
+    {
+      const std::lock_guard making(slot->making);
+      const std::lock_guard lock(mutex_);
+      if (--slot->uses == 0) drop(*slot);
+    }
     const std::lock_guard lock(mutex_);
-    if (--slot->uses == 0) drop(*slot);
     trim();
   }
 
@@ -159,8 +162,9 @@ class References {
     slot.reference.reset();
   }
 
-  // Under mutex_: the least recently used references no case holds now, dropped until what is
-  // kept fits the bound (those in use stay: at most one per worker).
+  // Under mutex_, holding no slot's `making` that trim could pick: the least recently used
+  // references no case holds now, dropped until what is kept fits the bound (those in use stay:
+  // at most one per worker).
   void trim() {
     while (held_ > maxBytes_) {
       Slot* oldest = nullptr;
@@ -344,7 +348,7 @@ void runCase(const SuiteCase& c, const Reference& ref, const ReferenceRecord& re
   entry.files = files;
   entry.coverage = compare::coverageNote(pair);
   if (borrowCoverage) entry.coverage += "; the renderer's image has no A channel: the reference's coverage was used";
-  entry.metrics = comparison.metrics;
+  entry.metrics = std::make_shared<const compare::Metrics>(comparison.metrics);
   if (comparison.flip) entry.flip = *comparison.flip;
   entry.histogram = compare::errorHistogram(pair, compare::Mask::Interior);
   entry.gates = gates;
@@ -481,8 +485,10 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
     for (std::size_t i : done)
       if (!reuse[i])
         for (const std::string& f : caseFiles(*finished[i])) written.insert(f);
+    entries.reserve(done.size());
     for (std::size_t i : done) {
-      CaseResult entry = *finished[i];
+      // The final results take the records (a large suite's would not fit twice); a checkpoint copies.
+      CaseResult entry = complete ? std::move(*finished[i]) : *finished[i];
       if (entry.status != CaseStatus::Error) {
         if (!reuse[i]) entry.digests.clear();
         for (const std::string& f : caseFiles(entry))
@@ -509,7 +515,8 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
     return r;
   };
   // Checkpoints: results.json of the cases done so far, at most every second and taking at most
-  // a tenth of the run (each file is hashed once, as it stands when first named).
+  // a fortieth of the run, so that a run's time stays linear in its cases (each file is hashed
+  // once, as it stands when first named).
   FileDigests sofar(out);
   auto nextCheckpoint = std::chrono::steady_clock::now() + std::chrono::seconds(1);
   SuiteProgress progress{0, cases.size(), 0, 0, 0, ""};
@@ -591,7 +598,7 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
       options.checkpoint(assemble(done, sofar, false));
       const auto now = std::chrono::steady_clock::now();
       nextCheckpoint =
-          now + std::max<std::chrono::steady_clock::duration>(std::chrono::seconds(1), 10 * (now - writing));
+          now + std::max<std::chrono::steady_clock::duration>(std::chrono::seconds(1), 40 * (now - writing));
     }
   };
   std::atomic<std::size_t> nextGroup{0};
@@ -617,7 +624,9 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
 
   std::vector<std::size_t> all(cases.size());
   std::iota(all.begin(), all.end(), std::size_t(0));
+  sofar = FileDigests(out);  // the checkpoints' digests: done with
   FileDigests after(out);
+  returnFreedMemory(true);  // before the outputs of the run are written
   return assemble(all, after, true);
 }
 

@@ -157,7 +157,7 @@ CaseResult readCase(const JsonNode& n) {
   if (const auto e = n.find("external")) c.external = readExternal(*e);
   if (const auto f = n.find("files")) c.files = readOutputs(*f);
   if (const auto m = n.find("metrics")) {
-    c.metrics = compare::readMetrics(*m);
+    c.metrics = std::make_shared<const compare::Metrics>(compare::readMetrics(*m));
     c.coverage = n.at("coverage").string();
     c.gates = compare::readGateResults(n.at("gates"));
   }

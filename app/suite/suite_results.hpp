@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -91,7 +92,9 @@ struct CaseResult {
   // The comparison: present when the case was compared.
   std::optional<CaseOutputs> files;
   std::string coverage;
-  std::optional<compare::Metrics> metrics;
+  // Shared and immutable once computed: a case's record is copied for each checkpoint, and the
+  // metrics are three quarters of its size (4.9 KB inline).
+  std::shared_ptr<const compare::Metrics> metrics;
   std::optional<compare::FlipSettings> flip;
   std::optional<compare::ErrorHistogram> histogram;  // of the interior
   std::vector<compare::GateResult> gates;

@@ -479,3 +479,35 @@ TEST(Suite, JobsGiveTheResultsOfOneJob) {
 }
 
 }  // namespace
+
+namespace {
+
+// --reference-memory bounds the references kept for later cases: with no room, each is dropped
+// as soon as no case uses it and read back from the cache when the next case needs it. The
+// results are those of an unbounded run; only where the references came from differs.
+TEST(Suite, BoundedReferenceMemoryReadsReferencesBackWithTheSameResults) {
+  const fs::path dir = scratch("reference-memory");
+  const fs::path suite = writeSmallSuite(dir);
+  const Result unbounded = valo("suite " + suite.string() + " -o " + (dir / "unbounded").string() + " -q");
+  ASSERT_EQ(unbounded.code, 0) << unbounded.out;
+  const Result bounded =
+      valo("suite " + suite.string() + " -o " + (dir / "bounded").string() + " -q --reference-memory 1");
+  ASSERT_EQ(bounded.code, 0) << bounded.out;
+  const nlohmann::json a = readJson(dir / "unbounded" / "results.json"), b = readJson(dir / "bounded" / "results.json");
+  EXPECT_EQ(comparable(a), comparable(b));
+  // The exact sphere's reference serves every exact case: kept in the unbounded run, read back
+  // from the cache by each exact case after the first in the bounded one.
+  const auto& refs = a["summary"]["references"];
+  const auto& boundedRefs = b["summary"]["references"];
+  EXPECT_EQ(refs["run"], 3) << refs;
+  EXPECT_EQ(refs["cache"], 0) << refs;
+  EXPECT_EQ(boundedRefs["rendered"], refs["rendered"]) << boundedRefs;
+  EXPECT_EQ(boundedRefs["cache"], 3) << boundedRefs;
+  EXPECT_EQ(boundedRefs["run"], 0) << boundedRefs;
+  EXPECT_EQ(validateOutputs(dir / "bounded")["testcases"], 8);
+  const Result bad = valo("suite " + suite.string() + " -o " + (dir / "bad").string() + " --reference-memory lots");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--reference-memory"), std::string::npos) << bad.out;
+}
+
+}  // namespace
