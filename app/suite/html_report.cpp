@@ -39,7 +39,7 @@ json valueAt(const json& object, const char* key) {
 // One row of the case table: what the summary, filters and sorting of the whole suite need.
 const std::vector<std::string> kColumns{
     "id",    "status", "scene",   "technique", "lighting",  "backend", "interpolation", "tessellation",
-    "width", "height", "against", "ms",        "reference", "change",  "failed",        "images"};
+    "width", "height", "against", "ms",        "reference", "change",  "failed"};
 
 json row(const json& c) {
   json failed = json::array(), change;
@@ -53,13 +53,12 @@ json row(const json& c) {
   const json none;
   const json& realtime = c.contains("realtime") ? c["realtime"] : none;
   const json& reference = c.contains("reference") ? c["reference"] : none;
-  const bool images = c.contains("files") && !realtime.is_null() && !reference.is_null();
   return json::array(
       {c.at("id"), c.at("status"), c.at("scene"), c.at("technique"), c.at("lighting"), c.at("backend"),
        c.at("interpolation"), c.at("tessellation"), c.at("width"), c.at("height"), c.at("against"),
        realtime.is_null() ? json() : shown(realtime.at("ms")),
        !reference.is_null() ? reference.at("source") : json(c.value("incremental", false) ? "unchanged" : ""), change,
-       failed, images});
+       failed});
 }
 
 // A case's metrics of one mask: [pixels, ssim, flip mean, then kStats of each of kChannels], or
@@ -113,9 +112,11 @@ void writeReport(const SuiteResults& results, const fs::path& output, bool selfC
     written.insert(file);
   };
   const auto addImage = [&](const json& record, const char* key) {
-    json& images = page["images"];
-    if (const auto path = record.find(key); path != record.end() && !images.contains(path->get<std::string>()))
-      if (auto url = web::pngDataUrl(output / path->get<std::string>())) images[path->get<std::string>()] = *url;
+    const auto path = record.find(key);
+    if (path == record.end()) return;
+    const std::string file = *path;
+    if (json& images = page["images"]; !images.contains(file))
+      if (auto url = web::pngDataUrl(output / file)) images[file] = *url;
   };
   // The metrics pieces grow as text, a case at a time: as documents they would take ten times
   // the memory (they are most of a large suite's report).

@@ -55,13 +55,11 @@ std::string caseKey(const Suite& suite, const SuiteCase& c) {
 }
 
 // Gives the heap's free memory back to the system when the process has grown by 32 MiB since the
-// last time. glibc keeps what a reference render freed (Embree's BVH of a mesh scene, the
-// tessellations) and, as the heap fragments, grows with the references rendered: on a 1,008-case
-// suite the heap held 216 MB with at most 61 MB in use (heaptrack), and a 5,040-case suite peaked
-// at 1.37 GB against 0.19 GB with its references cached. A trim costs tens of milliseconds (after
-// every render it doubled the run's time); reading the resident size costs microseconds. Measured
-// on the 1,008-case suite: 250 MB at peak instead of 360 MB, 2% slower.
-// `always`: now, whatever the growth (the run's renders are done).
+// last time, or `always` (the run's renders are done). glibc keeps what a reference render freed
+// (Embree's BVH of a mesh scene, the tessellations) and, as the heap fragments, grows with the
+// references rendered: a cold 5,040-case suite peaked at 1.37 GB against 0.19 GB with its
+// references cached. A trim costs tens of milliseconds (after every render it doubled the run's
+// time); reading the resident size costs microseconds (docs/performance.md, "Suites at scale").
 void returnFreedMemory(bool always = false) {
 #ifdef __GLIBC__
   static std::mutex mutex;

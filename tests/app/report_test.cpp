@@ -109,7 +109,6 @@ TEST(Report, EveryRowAndPieceHoldsWhatResultsJsonSaysOfItsCase) {
     EXPECT_EQ(row[column["failed"]], failed) << c["id"];
     EXPECT_EQ(failed.empty(), c["status"] == "pass") << c["id"];
     failedTerms += int(failed.size());
-    EXPECT_EQ(row[column["images"]], true);
     // The images the page links, relative to report/.
     for (const std::string& png : {c["reference"]["png"].get<std::string>(), c["realtime"]["png"].get<std::string>(),
                                    c["files"]["heatmap"].get<std::string>(), c["files"]["signed"].get<std::string>()})
