@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/suite/ci_output.hpp"
 #include "app/suite/run_suite.hpp"
 #include "scene/enum_names.hpp"
 
@@ -69,9 +70,15 @@ E named(const scene::EnumNames<E, N>& names, const std::string& name) {
 std::filesystem::path defaultDataDir(const std::string& option);
 
 // Runs a suite file and writes its outputs (valo suite, valo demo); returns the exit code.
-// `command` names the subcommand in what it prints; `selfContainedReport` is --self-contained.
+// How a run's outputs are written besides results.json: --self-contained, --ci.
+struct SuiteOutputOptions {
+  bool selfContainedReport = false;
+  suite::CiSystem ci = suite::CiSystem::None;
+};
+
+// `command` names the subcommand in what it prints.
 int runSuiteFile(const std::string& file, suite::RunOptions options, const GlobalOptions& globals,
-                 const char* command = "suite", bool selfContainedReport = false);
+                 const char* command = "suite", const SuiteOutputOptions& outputs = {});
 // valo suite's progress: a line per case, or a bar on a terminal.
 std::function<void(const suite::SuiteProgress&)> suiteProgress();
 

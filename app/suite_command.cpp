@@ -1,6 +1,7 @@
 // valo suite SUITE.json -o OUTDIR [--shard K/N] [--baseline OLD/results.json] [--regress M:TOL]...
-//            [--cache DIR] [--incremental] [--explain] [--jobs N] [--self-contained]
-// valo merge OUTDIR... -o OUTDIR [--self-contained]
+//            [--cache DIR] [--incremental] [--explain] [--jobs N] [--reference-memory SIZE]
+//            [--self-contained] [--ci auto|github|gitlab|none]
+// valo merge OUTDIR... -o OUTDIR [--self-contained] [--ci auto|github|gitlab|none]
 #include <unistd.h>
 
 #include <cstdio>
@@ -46,10 +47,19 @@ void printOutcome(const char* command, const suite::SuiteResults& results, const
   fmt::print("valo {}: report {}\n", command, (out / "report" / "index.html").string());
 }
 
-void addSelfContained(CLI::App& sub, bool& flag) {
-  sub.add_flag("--self-contained", flag,
+void addOutputOptions(CLI::App& sub, bool& selfContained, std::string& ci) {
+  sub.add_flag("--self-contained", selfContained,
                "The report as one file with every image inlined (for small suites; default: images and data "
                "beside it)");
+  sub.add_option("--ci", ci,
+                 "What to show in the CI system: github (annotations, step summary), gitlab (Code Quality "
+                 "report), none; auto: from GITHUB_ACTIONS or GITLAB_CI")
+      ->check(CLI::IsMember({"auto", "github", "gitlab", "none"}))
+      ->capture_default_str();
+}
+
+SuiteOutputOptions outputOptions(bool selfContained, const std::string& ci) {
+  return {selfContained, suite::ciSystem(ci, suite::processEnvironment())};
 }
 
 }  // namespace
@@ -65,21 +75,24 @@ std::function<void(const suite::SuiteProgress&)> suiteProgress() {
 }
 
 int runSuiteFile(const std::string& file, suite::RunOptions options, const GlobalOptions& globals, const char* command,
-                 bool selfContainedReport) {
+                 const SuiteOutputOptions& outputs) {
   const suite::Suite s = suite::loadSuite(file, scene::DataPath::fromEnvironment(globals.dataPath));
   // A run killed midway leaves results.json of its finished cases (complete: false).
   options.checkpoint = [&options](const suite::SuiteResults& partial) {
     suite::writeCheckpoint(partial, options.output);
   };
   const suite::SuiteResults results = suite::runSuite(s, options);
-  suite::writeSuiteOutputs(results, options.output, selfContainedReport);
+  suite::writeSuiteOutputs(results, options.output, outputs.selfContainedReport);
   printOutcome(command, results, options.output);
+  suite::SceneLines lines;
+  for (const auto& scene : s.scenes) lines[scene->name] = scene->line;
+  suite::writeCiOutput(outputs.ci, results, lines, options.output, suite::processEnvironment());
   return suite::exitCodeOf(results);
 }
 
 Command addSuite(CLI::App& app, const GlobalOptions& globals) {
   struct Options {
-    std::string file, output, shard = "1/1", baseline, cache, referenceMemory = "1G";
+    std::string file, output, shard = "1/1", baseline, cache, referenceMemory = "1G", ci = "auto";
     std::vector<std::string> regress;
     bool incremental = false, quiet = false, allowNew = false, explain = false, selfContained = false;
     int jobs = 1;
@@ -108,8 +121,9 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
                   "recently used are read back from the cache")
       ->capture_default_str();
   sub->add_flag("--explain", o->explain, "Print each external renderer's command line before it runs");
-  addSelfContained(*sub, o->selfContained);
+  addOutputOptions(*sub, o->selfContained, o->ci);
   return {sub, [o, &globals] {
+            const SuiteOutputOptions outputs = outputOptions(o->selfContained, o->ci);
             suite::RunOptions options;
             options.output = o->output;
             options.cache = o->cache;
@@ -139,26 +153,29 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
             options.maxTriangles = globals.maxTriangles;
             if (!o->quiet) options.progress = suiteProgress();
             if (o->explain) options.explain = [](const std::string& line) { fmt::print("  $ {}\n", line); };
-            return runSuiteFile(o->file, options, globals, "suite", o->selfContained);
+            return runSuiteFile(o->file, options, globals, "suite", outputs);
           }};
 }
 
 Command addMerge(CLI::App& app, const GlobalOptions&) {
   struct Options {
     std::vector<std::string> inputs;
-    std::string output;
+    std::string output, ci = "auto";
     bool selfContained = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("merge", "Merge shard outputs into one results.json, junit.xml and report");
   sub->add_option("inputs", o->inputs, "Shard output folders")->required();
   sub->add_option("-o,--output", o->output, "Output folder")->required();
-  addSelfContained(*sub, o->selfContained);
+  addOutputOptions(*sub, o->selfContained, o->ci);
   return {sub, [o] {
+            const SuiteOutputOptions outputs = outputOptions(o->selfContained, o->ci);
             std::vector<std::filesystem::path> inputs(o->inputs.begin(), o->inputs.end());
             const suite::SuiteResults results = suite::mergeShards(inputs, o->output);
-            suite::writeSuiteOutputs(results, o->output, o->selfContained);
+            suite::writeSuiteOutputs(results, o->output, outputs.selfContainedReport);
             printOutcome("merge", results, o->output);
+            // The suite file is not read again: the annotations name it without a line.
+            suite::writeCiOutput(outputs.ci, results, {}, o->output, suite::processEnvironment());
             return suite::exitCodeOf(results);
           }};
 }

@@ -11,6 +11,7 @@ add_custom_target(valo_code_version
 
 add_library(valo_suite
   baseline.cpp
+  ci_output.cpp
   content_hash.cpp
   external_renderer.cpp
   html_report.cpp

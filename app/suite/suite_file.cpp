@@ -245,6 +245,7 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
       sceneNode.fail(fmt::format("a second scene named '{}' (give one a different \"name\")", s->name));
     s->scene = scene::loadScene(*resolved, dataPath);
     s->contentHash = sceneContentHash(*resolved, s->scene);
+    s->line = entry.document().lineOf({{"scenes", 0}, {"", e}});
     suite.scenes.push_back(s);
 
     for (const realtime::Shading technique : m.techniques)

@@ -24,6 +24,7 @@ struct SuiteScene {
   std::filesystem::path file;  // resolved
   scene::Scene scene;
   std::string contentHash;  // the scene file and every mesh it names (content_hash.hpp)
+  int line = 0;             // where its entry starts in the suite file (for CI annotations)
 };
 
 // A renderer valo did not write, declared under the suite's "renderers" and used as a backend

@@ -27,10 +27,11 @@ jobs:
           key: valo-references-${{ github.run_id }}-${{ matrix.shard }}
           restore-keys: valo-references-
       - name: Run the shard
-        # A failed gate (exit 1) must not stop the merge; bad input (exit 2) must.
+        # A failed gate (exit 1) must not stop the merge; bad input (exit 2) must. The merge job
+        # annotates the pull request (--ci auto there), the shards not (--ci none).
         run: |
           status=0
-          "$VALO" suite "$SUITE" -o "out/shard-${{ matrix.shard }}" --shard auto --cache valo-cache -q || status=$?
+          "$VALO" suite "$SUITE" -o "out/shard-${{ matrix.shard }}" --shard auto --cache valo-cache -q --ci none || status=$?
           test "$status" -le 1
       - uses: actions/upload-artifact@v4
         with:
@@ -49,9 +50,10 @@ jobs:
         with:
           path: out
       - name: Merge the shards
+        # Annotations of the failing cases and a summary of the run in $GITHUB_STEP_SUMMARY
+        # (docs/gating.md).
         run: |
           "$VALO" merge out/shard-* -o out/all
-          cat out/all/summary.md >> "${GITHUB_STEP_SUMMARY:-/dev/null}"
       - uses: actions/upload-artifact@v4
         if: always()
         with:

@@ -238,8 +238,8 @@ TEST(ExternalRenderer, TheExampleSuitePassesAndTheBuggedRendererFailsByName) {
   EXPECT_EQ(readJson(dir / "good/results.json")["summary"]["passed"], 10);
 
   std::string suite = readText(fs::path(VALO_SOURCE_DIR) / "examples/suite.json");
-  for (std::size_t at; (at = suite.find("\"../data/")) != std::string::npos;)
-    suite.replace(at, 9, "\"" + std::string(VALO_DATA_DIR) + "/");
+  const std::string data = std::string("\"") + VALO_DATA_DIR + "/";
+  for (std::size_t at; (at = suite.find("\"../data/")) != std::string::npos;) suite.replace(at, 9, data);
   const std::string args = R"("{lighting}"])";
   ASSERT_NE(suite.find(args), std::string::npos);
   suite.replace(suite.find(args), args.size(), R"("{lighting}", "--bug=unnormalized-normal"])");

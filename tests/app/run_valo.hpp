@@ -27,9 +27,12 @@ inline Result run(const std::string& command) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
-// valo with `args`, stdout and stderr together.
+// valo with `args`, stdout and stderr together, and `environment` (NAME=VALUE ...). Without the
+// CI systems' own variables: a test run under GitHub Actions or GitLab CI must not print their
+// annotations or write into the job's step summary (docs/gating.md) unless it sets them itself.
 inline Result valo(const std::string& args, const std::string& environment = "") {
-  return run(environment + " VALO_DATA_PATH=" + VALO_SHARED_MESHES + " " + VALO_EXECUTABLE + " " + args + " 2>&1");
+  return run("env -u GITHUB_ACTIONS -u GITHUB_STEP_SUMMARY -u GITLAB_CI " + environment +
+             " VALO_DATA_PATH=" + VALO_SHARED_MESHES + " " + VALO_EXECUTABLE + " " + args + " 2>&1");
 }
 
 // The DOM of a page opened from disk in Debian's headless Chromium once its scripts and timers
