@@ -183,7 +183,10 @@ class References {
     const fs::path cached = cache_ / (key + ".exr");
     ReferenceSource source = ReferenceSource::Cache;
     std::string discarded;
-    if (fs::exists(cached)) {
+    // Looked for once: another run may rename its entry into place at any moment, and a second
+    // look that found it after a first that did not would take an image never read.
+    const bool found = fs::exists(cached);
+    if (found) {
       // An entry that cannot be read, or was written for another key (a copied or truncated
       // file), is not trusted: it is rendered again and the record says why.
       try {
@@ -196,8 +199,9 @@ class References {
         discarded = e.what();
       }
     }
-    if (fs::exists(cached) && discarded.empty()) touchCacheEntry(cached);  // its last use, for valo cache prune
-    if (!fs::exists(cached) || !discarded.empty()) {
+    if (found && discarded.empty()) {
+      touchCacheEntry(cached);  // its last use, for valo cache prune
+    } else {
       source = ReferenceSource::Rendered;
       reference::ReferenceOptions options;
       options.surface = c.against;
