@@ -18,6 +18,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using valo::test::readText;
 using valo::test::Result;
 using valo::test::valo;
 
@@ -39,11 +40,6 @@ std::string q(const fs::path& p) {
 nlohmann::json readJson(const fs::path& file) {
   std::ifstream in(file);
   return nlohmann::json::parse(in);
-}
-
-std::string readText(const fs::path& file) {
-  std::ifstream in(file);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 // A renderer in Python: records its argv, then has valo raster draw the case (so a correct
