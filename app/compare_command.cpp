@@ -76,7 +76,7 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
                 sub->count("--gate") == 0 ? std::vector<compare::GateTerm>{} : compare::parseGate(o->gate);
             compare::CompareOptions options;
             options.thresholds = o->thresholds;
-            for (double t : compare::overThresholds(gate)) options.thresholds.push_back(t);
+            compare::requestFor(gate, options);
             options.flipOptions.pixelsPerDegree = o->ppd;
             options.flipOptions.mode = named(compare::kFlipModeNames, o->flipMode);
             if (!o->flipExposures.empty()) options.flipOptions.exposures = parseExposures(o->flipExposures);

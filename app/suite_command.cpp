@@ -37,12 +37,14 @@ void parseShard(const std::string& text, int& k, int& n) {
 void printOutcome(const char* command, const suite::SuiteResults& results, const std::filesystem::path& out) {
   const suite::Summary& s = results.summary;
   fmt::print(
-      "valo {}: {} cases, {} passed, {} failed, {} could not run; references {} rendered, {} cached, {} reused\n",
-      command, s.cases, s.passed, s.failed, s.errors, s.references.rendered, s.references.cache, s.references.run);
+      "valo {}: {} cases, {} passed, {} failed, {} could not run{}; references {} rendered, {} cached, {} reused\n",
+      command, s.cases, s.passed, s.failed, s.errors, s.warned ? fmt::format(", {} with warnings", s.warned) : "",
+      s.references.rendered, s.references.cache, s.references.run);
   for (const suite::CaseResult& c : results.cases) {
     const char* status = nameOf(suite::kCaseStatusNames, c.status);
     if (c.status == suite::CaseStatus::Error) fmt::print("  {} {}: {}\n", status, c.id, c.error);
     for (const std::string& f : c.failures) fmt::print("  {} {}: {}\n", status, c.id, f);
+    for (const std::string& w : c.warnings) fmt::print("  warn {}: {}\n", c.id, w);
   }
   fmt::print("valo {}: report {}\n", command, (out / "report" / "index.html").string());
 }

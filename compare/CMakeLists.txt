@@ -6,7 +6,9 @@ add_library(valo_compare
   gate.cpp
   heatmap.cpp
   image_pair.cpp
+  local_error.cpp
   metrics.cpp
+  position_deviation.cpp
   ssim.cpp)
 add_library(valo::compare ALIAS valo_compare)
 target_include_directories(valo_compare PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

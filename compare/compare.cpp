@@ -21,6 +21,17 @@ nlohmann::json inputJson(const ComparedImage& image, bool coverage) {
 
 }  // namespace
 
+void requestFor(const std::vector<GateTerm>& terms, CompareOptions& options) {
+  const auto add = [](auto& list, const auto& item) {
+    if (std::find(list.begin(), list.end(), item) == list.end()) list.push_back(item);
+  };
+  for (const GateTerm& t : terms) {
+    if (t.metric == GateMetric::Over) add(options.thresholds, t.threshold);
+    if (t.metric == GateMetric::Local) add(options.local, LocalRequest{t.mask, t.channel, t.size});
+    if (t.metric == GateMetric::Shift) add(options.shifts, ShiftRequest{t.size, t.threshold});
+  }
+}
+
 Comparison compareImages(const ImagePair& pair, const CompareOptions& options) {
   Comparison c;
   c.width = pair.width(), c.height = pair.height();
@@ -42,6 +53,12 @@ Comparison compareImages(const ImagePair& pair, const CompareOptions& options) {
     m.nonfinitePixels = m.channels[kPooled].nonfinitePixels;
     m.ssim = ssim[int(mask)];
   }
+  for (const LocalRequest& l : options.local)
+    c.metrics[int(l.mask)].channels[l.channel].local.push_back(localError(pair, l));
+  for (const ShiftRequest& s : options.shifts) {
+    const std::array<ShiftCount, 4> counts = positionDeviation(pair, s.radius, s.threshold);
+    for (int m = 0; m < 4; ++m) c.metrics[m].shift.push_back(counts[m]);
+  }
   if (options.flip) {
     c.flip = flip(pair, options.flipOptions);
     std::array<FlipStats, 4> f{};
@@ -49,6 +66,7 @@ Comparison compareImages(const ImagePair& pair, const CompareOptions& options) {
     std::array<bool, 4> nan{};
     for (std::size_t p = 0; p < pair.pixels(); ++p) {
       const float e = c.flip->error[p];
+      if (pair.masks()[p] == Mask::Ignored) continue;
       for (const int m : {int(pair.masks()[p]), int(Mask::All)}) {
         sum[m] += e;
         nan[m] = nan[m] || std::isnan(e);

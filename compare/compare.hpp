@@ -17,12 +17,24 @@ namespace valo::compare {
 
 inline constexpr const char* kCompareSchema = "valo.compare/1";
 
+struct ShiftRequest {
+  int radius = 0;
+  double threshold = 0;
+  friend bool operator==(const ShiftRequest&, const ShiftRequest&) = default;
+};
+
 struct CompareOptions {
   std::vector<double> thresholds = {0.01};  // over(T) thresholds (the gate's are added)
+  std::vector<LocalRequest> local;          // local(N) windows, computed only where asked
+  std::vector<ShiftRequest> shifts;         // shift(R,T) tolerances, for every mask
   bool ssim = true;                         // SSIM on luminance
   bool flip = true;                         // LDR- or HDR-FLIP
   FlipOptions flipOptions;
 };
+
+// Adds to `options` what the terms read that is computed on request: over(T) thresholds, local(N)
+// windows and shift(R,T) tolerances.
+void requestFor(const std::vector<GateTerm>& terms, CompareOptions& options);
 
 struct Comparison {
   int width = 0, height = 0;

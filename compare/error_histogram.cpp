@@ -11,7 +11,7 @@ ErrorHistogram errorHistogram(const ImagePair& pair, Mask mask) {
   h.counts.assign(std::size_t(bins), 0);
   const Mask* masks = pair.masks();
   for (std::size_t p = 0; p < pair.pixels(); ++p) {
-    if (mask != Mask::All && masks[p] != mask) continue;
+    if (masks[p] == Mask::Ignored || (mask != Mask::All && masks[p] != mask)) continue;
     float d = 0;
     bool finite = true;
     for (Channel c : {Channel::R, Channel::G, Channel::B}) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "compare/image_pair.hpp"
+#include "compare/local_error.hpp"
 
 namespace valo::compare {
 
@@ -44,6 +45,7 @@ struct ErrorStats {
   double smape = 0;   // mean 2|Δ| / (|ref| + |test|), 0 where both are 0
   std::array<float, kPercentiles.size()> percentiles{};
   std::vector<OverCount> over;
+  std::vector<LocalError> local;  // the local(N) windows a gate asked for (compare.hpp)
 };
 
 // Statistics for each mask of kMasks (indexed by the Mask value) and each stat channel.

@@ -52,21 +52,84 @@ std::string notANumber(std::string_view text) {
   throw scene::InputError(fmt::format("gate term '{}': {}", term, message));
 }
 
-GateTerm parseTerm(const std::string& text) {
-  GateTerm term;
-  term.text = text;
-  // The operator: the first of < <= > >= (two-character ones first).
-  const auto at = text.find_first_of("<>");
-  if (at == std::string::npos) fail(text, "no comparison (expected one of <, <=, >, >=)");
-  const bool equal = at + 1 < text.size() && text[at + 1] == '=';
-  term.op =
-      text[at] == '<' ? (equal ? GateOp::LessEqual : GateOp::Less) : (equal ? GateOp::GreaterEqual : GateOp::Greater);
-  const std::string lhs = trim(std::string_view(text).substr(0, at));
-  const std::string rhs = trim(std::string_view(text).substr(at + (equal ? 2 : 1)));
-  const auto bound = parseNumber(rhs);
-  if (!bound) fail(text, notANumber(rhs));
-  term.bound = *bound;
+// The operators of a term outside parentheses: where each is and which it is.
+std::vector<std::pair<std::size_t, GateOp>> operatorsOf(const std::string& text) {
+  std::vector<std::pair<std::size_t, GateOp>> ops;
+  int depth = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    depth += c == '(' ? 1 : c == ')' ? -1 : 0;
+    if (depth != 0 || (c != '<' && c != '>')) continue;
+    const bool equal = i + 1 < text.size() && text[i + 1] == '=';
+    ops.emplace_back(
+        i, c == '<' ? (equal ? GateOp::LessEqual : GateOp::Less) : (equal ? GateOp::GreaterEqual : GateOp::Greater));
+    if (equal) ++i;
+  }
+  return ops;
+}
 
+constexpr bool upward(GateOp op) { return op == GateOp::Less || op == GateOp::LessEqual; }
+constexpr GateOp mirrored(GateOp op) {
+  return op == GateOp::Less        ? GateOp::Greater
+         : op == GateOp::LessEqual ? GateOp::GreaterEqual
+         : op == GateOp::Greater   ? GateOp::Less
+                                   : GateOp::LessEqual;
+}
+constexpr int width(GateOp op) { return op == GateOp::Less || op == GateOp::Greater ? 1 : 2; }
+
+double boundOf(const std::string& text, std::string_view side) {
+  const std::string number = trim(side);
+  const auto bound = parseNumber(number);
+  if (!bound) fail(text, notANumber(number));
+  return *bound;
+}
+
+bool holds(double v, GateOp op, double b) {
+  return op == GateOp::Less ? v < b : op == GateOp::LessEqual ? v <= b : op == GateOp::Greater ? v > b : v >= b;
+}
+
+// The arguments of NAME(A[,B]) as numbers, or nullopt when `part` is not a call of NAME.
+std::optional<std::vector<std::optional<double>>> callOf(std::string_view part, std::string_view name) {
+  if (part.size() < name.size() + 2 || part.substr(0, name.size()) != name || part[name.size()] != '(' ||
+      part.back() != ')')
+    return std::nullopt;
+  std::vector<std::optional<double>> args;
+  std::string_view inner = part.substr(name.size() + 1, part.size() - name.size() - 2);
+  for (std::size_t begin = 0; begin <= inner.size();) {
+    const std::size_t end = std::min(inner.find(',', begin), inner.size());
+    args.push_back(parseNumber(trim(inner.substr(begin, end - begin))));
+    begin = end + 1;
+  }
+  return args;
+}
+
+GateTerm parseTerm(const std::string& written) {
+  GateTerm term;
+  term.text = written;
+  std::string text = written;
+  if (text.rfind("warn:", 0) == 0) term.warn = true, text = trim(std::string_view(text).substr(5));
+  const auto ops = operatorsOf(text);
+  if (ops.empty()) fail(written, "no comparison (expected one of <, <=, >, >=)");
+  if (ops.size() > 2) fail(written, "at most two comparisons: LOW < metric < HIGH");
+  std::string lhs;
+  if (ops.size() == 1) {
+    const auto [at, op] = ops[0];
+    term.op = op;
+    term.bound = boundOf(written, std::string_view(text).substr(at + width(op)));
+    lhs = trim(std::string_view(text).substr(0, at));
+  } else {
+    // LOW OP metric OP HIGH: both comparisons as conditions on the value.
+    const auto [at0, op0] = ops[0];
+    const auto [at1, op1] = ops[1];
+    if (upward(op0) != upward(op1))
+      fail(written, "a range's comparisons point the same way (LOW < metric < HIGH, or HIGH > metric > LOW)");
+    const GateOp leftOp = mirrored(op0);
+    const double left = boundOf(written, std::string_view(text).substr(0, at0));
+    const double right = boundOf(written, std::string_view(text).substr(at1 + width(op1)));
+    lhs = trim(std::string_view(text).substr(at0 + width(op0), at1 - at0 - width(op0)));
+    term.op = op1, term.bound = right;
+    term.tighterOp = leftOp, term.tighterBound = left;
+  }
   // The path: dot-separated names; a '(' … ')' argument may hold dots (over(0.01)).
   std::vector<std::string> parts;
   std::string part;
@@ -82,51 +145,81 @@ GateTerm parseTerm(const std::string& text) {
     }
   }
   parts.push_back(part);
-  if (depth != 0) fail(text, "unbalanced parentheses");
+  if (depth != 0) fail(written, "unbalanced parentheses");
   std::size_t i = 0;
   if (i < parts.size())
     if (const auto mask = scene::valueOf(kMaskNames, parts[i])) term.mask = *mask, ++i;
   std::optional<int> channel;
   if (i < parts.size() && (channel = channelOf(parts[i]))) ++i;
-  if (i >= parts.size() || parts[i].empty()) fail(text, "no metric named");
+  if (i >= parts.size() || parts[i].empty()) fail(written, "no metric named");
   std::string name = parts[i++];
-  if (name.rfind("over(", 0) == 0 && name.back() == ')') {
-    const auto t = parseNumber(std::string_view(name).substr(5, name.size() - 6));
-    if (!t || *t < 0) fail(text, fmt::format("over(T) needs a finite threshold T ≥ 0 (got '{}')", name));
-    term.overThreshold = *t;
+  // The metrics that take arguments: over(T), local(N), shift(R,T).
+  const auto integral = [](const std::optional<double>& v, int low, int high) {
+    return v && *v == std::floor(*v) && *v >= low && *v <= high;
+  };
+  if (const auto args = callOf(name, "over")) {
+    if (args->size() != 1 || !(*args)[0] || *(*args)[0] < 0)
+      fail(written, fmt::format("over(T) needs a finite threshold T ≥ 0 (got '{}')", name));
+    term.threshold = *(*args)[0];
     name = "over";
-  } else if (name == "over") {
-    fail(text, "over needs a threshold: over(T)");
+  } else if (const auto window = callOf(name, "local")) {
+    if (window->size() != 1 || !integral((*window)[0], 1, kMaxLocalSize))
+      fail(written, fmt::format("local(N) needs a window size N from 1 to {} (got '{}')", kMaxLocalSize, name));
+    term.size = int(*(*window)[0]);
+    name = "local";
+  } else if (const auto shift = callOf(name, "shift")) {
+    if (shift->size() != 2 || !integral((*shift)[0], 0, kMaxShiftRadius) || !(*shift)[1] || *(*shift)[1] < 0)
+      fail(written, fmt::format("shift(R,T) needs a radius R from 0 to {} pixels and a finite threshold T ≥ 0 "
+                                "(got '{}')",
+                                kMaxShiftRadius, name));
+    term.size = int(*(*shift)[0]);
+    term.threshold = *(*shift)[1];
+    name = "shift";
+  } else if (name == "over" || name == "local" || name == "shift") {
+    fail(written, fmt::format("{} needs its arguments: {}", name,
+                              name == "over"    ? "over(T)"
+                              : name == "local" ? "local(N)"
+                                                : "shift(R,T)"));
   }
   const auto metric = scene::valueOf(kGateMetricNames, name);
   if (!metric)
-    fail(text, fmt::format("unknown metric '{}' (known: {}; masks: {}; channels: {})", name,
-                           fmt::join(scene::allNames(kGateMetricNames), ", "),
-                           fmt::join(scene::allNames(kMaskNames), ", "), fmt::join(channelNames(), ", ")));
+    fail(written, fmt::format("unknown metric '{}' (known: {}; masks: {}; channels: {})", name,
+                              fmt::join(scene::allNames(kGateMetricNames), ", "),
+                              fmt::join(scene::allNames(kMaskNames), ", "), fmt::join(channelNames(), ", ")));
   term.metric = *metric;
   if (!perChannel(term.metric) && channel)
-    fail(text, fmt::format("{} is computed on the image, not per channel", name));
+    fail(written, fmt::format("{} is computed on the image, not per channel", name));
   term.channel = channel.value_or(kPooled);
   using S = GateStatistic;
-  const std::vector<S> statistics = term.metric == GateMetric::Over   ? std::vector<S>{S::Fraction, S::Count}
-                                    : term.metric == GateMetric::Flip ? std::vector<S>{S::Mean, S::Max}
-                                    : term.metric == GateMetric::Ssim ? std::vector<S>{S::Mean}
-                                                                      : std::vector<S>{};
+  const std::vector<S> statistics =
+      term.metric == GateMetric::Over || term.metric == GateMetric::Shift   ? std::vector<S>{S::Fraction, S::Count}
+      : term.metric == GateMetric::Flip                                     ? std::vector<S>{S::Mean, S::Max}
+      : term.metric == GateMetric::Ssim || term.metric == GateMetric::Local ? std::vector<S>{S::Mean}
+                                                                            : std::vector<S>{};
   if (i < parts.size()) {
     const auto statistic = scene::valueOf(kGateStatisticNames, parts[i]);
     if (!statistic || std::find(statistics.begin(), statistics.end(), *statistic) == statistics.end()) {
       std::vector<std::string> known;
       for (S st : statistics) known.emplace_back(scene::nameOf(kGateStatisticNames, st));
-      fail(text, statistics.empty()
-                     ? fmt::format("{} has no statistic '{}'", name, parts[i])
-                     : fmt::format("unknown statistic '{}' of {} (known: {})", parts[i], name, fmt::join(known, ", ")));
+      fail(written, statistics.empty() ? fmt::format("{} has no statistic '{}'", name, parts[i])
+                                       : fmt::format("unknown statistic '{}' of {} (known: {})", parts[i], name,
+                                                     fmt::join(known, ", ")));
     }
     term.statistic = *statistic;
     ++i;
   } else if (!statistics.empty()) {
     term.statistic = statistics.front();
   }
-  if (i < parts.size()) fail(text, fmt::format("unexpected '{}' after the metric", parts[i]));
+  if (i < parts.size()) fail(written, fmt::format("unexpected '{}' after the metric", parts[i]));
+  if (term.tighterOp) {
+    // The budget is the bound on the worse side: above for an error, below for PSNR and SSIM.
+    if (upward(term.op) != !higherIsBetter(term.metric)) {
+      std::swap(term.op, *term.tighterOp);
+      std::swap(term.bound, term.tighterBound);
+    }
+    if (!holds(term.tighterBound, term.op, term.bound) || term.tighterBound == term.bound)
+      fail(written, fmt::format("the range from {} to {} holds no value", term.tighterBound, term.bound));
+  }
   return term;
 }
 
@@ -134,9 +227,11 @@ GateTerm parseTerm(const std::string& text) {
 
 std::vector<GateTerm> parseGate(std::string_view expression) {
   std::vector<GateTerm> terms;
-  std::size_t begin = 0;
-  while (begin <= expression.size()) {
-    const std::size_t end = std::min(expression.find(',', begin), expression.size());
+  int depth = 0;
+  for (std::size_t begin = 0, end = 0; end <= expression.size(); ++end) {
+    const char c = end < expression.size() ? expression[end] : ',';
+    depth += c == '(' ? 1 : c == ')' ? -1 : 0;
+    if (c != ',' || (depth > 0 && end < expression.size())) continue;
     const std::string text = trim(expression.substr(begin, end - begin));
     if (text.empty()) throw scene::InputError(fmt::format("gate '{}': empty term", expression));
     terms.push_back(parseTerm(text));
@@ -148,7 +243,7 @@ std::vector<GateTerm> parseGate(std::string_view expression) {
 std::vector<double> overThresholds(const std::vector<GateTerm>& terms) {
   std::vector<double> t;
   for (const GateTerm& term : terms)
-    if (term.metric == GateMetric::Over) t.push_back(term.overThreshold);
+    if (term.metric == GateMetric::Over) t.push_back(term.threshold);
   return t;
 }
 
@@ -182,8 +277,17 @@ std::optional<double> gateValue(const GateTerm& term, const Metrics& metrics) {
       return double(e.nonfinite);
     case GateMetric::Over:
       for (const OverCount& o : e.over)
-        if (o.threshold == term.overThreshold)
+        if (o.threshold == term.threshold)
           return term.statistic == GateStatistic::Count ? double(o.pixels) : o.fraction;
+      return std::nullopt;
+    case GateMetric::Local:
+      for (const LocalError& l : e.local)
+        if (l.size == term.size) return l.mean;
+      return std::nullopt;
+    case GateMetric::Shift:
+      for (const ShiftCount& c : m.shift)
+        if (c.radius == term.size && c.threshold == term.threshold)
+          return term.statistic == GateStatistic::Count ? double(c.pixels) : c.fraction;
       return std::nullopt;
     case GateMetric::Ssim:
       return m.ssim.mean;
@@ -197,32 +301,43 @@ std::optional<double> gateValue(const GateTerm& term, const Metrics& metrics) {
 std::vector<GateResult> evaluateGate(const std::vector<GateTerm>& terms, const Metrics& metrics) {
   std::vector<GateResult> results;
   for (const GateTerm& term : terms) {
-    GateResult r{term.text, gateValue(term, metrics), false, ""};
-    // Non-finite pixel values in the term's mask fail every term on it.
+    GateResult& r = results.emplace_back();
+    r.term = term.text;
+    r.value = gateValue(term, metrics);
+    r.warn = term.warn;
+    // Non-finite pixel values in the term's mask fail every term on it, warn: ones too.
     const std::size_t nonfinite = metrics[int(term.mask)].nonfinitePixels;
+    bool decided = true;  // the value could be compared
     if (!r.value) {
-      r.reason = "no such value in the comparison";
+      r.reason = "no such value in the comparison", decided = false;
     } else if (std::isnan(*r.value)) {
-      r.reason = "value is NaN";
+      r.reason = "value is NaN", decided = false;
     } else if (nonfinite > 0 && term.metric != GateMetric::Nonfinite) {
-      r.reason = fmt::format("{} pixels of mask {} hold NaN or Inf", nonfinite, maskName(term.mask));
+      r.reason = fmt::format("{} pixels of mask {} hold NaN or Inf", nonfinite, maskName(term.mask)), decided = false;
+    } else if (const double v = *r.value; !holds(v, term.op, term.bound)) {
+      r.reason = fmt::format("{:.6g} is not {} {:.6g}", v, scene::nameOf(kGateOpNames, term.op), term.bound);
+    } else if (term.tighterOp && !holds(v, *term.tighterOp, term.tighterBound)) {
+      r.outcome = GateOutcome::UnexpectedPass;
+      r.reason = fmt::format("{:.6g} is not {} {:.6g}: better than the range expects, so it can be tightened", v,
+                             scene::nameOf(kGateOpNames, *term.tighterOp), term.tighterBound);
     } else {
-      const double v = *r.value, b = term.bound;
-      r.pass = term.op == GateOp::Less        ? v < b
-               : term.op == GateOp::LessEqual ? v <= b
-               : term.op == GateOp::Greater   ? v > b
-                                              : v >= b;
-      if (!r.pass) r.reason = fmt::format("{:.6g} is not {} {:.6g}", v, scene::nameOf(kGateOpNames, term.op), b);
+      r.outcome = GateOutcome::Pass;
     }
-    results.push_back(std::move(r));
+    r.pass = r.outcome == GateOutcome::Pass || (term.warn && decided);
   }
   return results;
 }
 
 nlohmann::json toJson(const std::vector<GateResult>& results) {
   nlohmann::json gates = nlohmann::json::array();
-  for (const GateResult& r : results)
-    gates.push_back({{"term", r.term}, {"value", jsonNumber(r.value)}, {"pass", r.pass}, {"reason", r.reason}});
+  for (const GateResult& r : results) {
+    gates.push_back({{"term", r.term},
+                     {"value", jsonNumber(r.value)},
+                     {"pass", r.pass},
+                     {"outcome", scene::nameOf(kGateOutcomeNames, r.outcome)},
+                     {"reason", r.reason}});
+    if (r.warn) gates.back()["warn"] = true;
+  }
   return gates;
 }
 
@@ -234,6 +349,9 @@ std::vector<GateResult> readGateResults(const scene::JsonNode& node) {
     r.term = g.at("term").string();
     r.value = readOptionalNumber(g.at("value"));
     r.pass = g.at("pass").boolean();
+    r.outcome = r.pass ? GateOutcome::Pass : GateOutcome::Fail;  // results written before outcomes
+    if (const auto outcome = g.find("outcome")) r.outcome = outcome->choice(kGateOutcomeNames);
+    if (const auto warn = g.find("warn")) r.warn = warn->boolean();
     if (const auto reason = g.find("reason")) r.reason = reason->string();
     results.push_back(std::move(r));
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <stdexcept>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -130,6 +131,13 @@ ImagePair::ImagePair(const ComparedImage& reference, const ComparedImage& test)
   };
   tbb::parallel_for(0, height_, scene::atIsa(scene::kernelIsa(), scanRow));
   finite_ = std::all_of(rowFinite.begin(), rowFinite.end(), [](char f) { return f != 0; });
+}
+
+void ImagePair::ignore(const std::vector<std::uint8_t>& ignored) {
+  if (ignored.size() != pixels())
+    throw std::invalid_argument(fmt::format("ImagePair::ignore: {} bytes for {} pixels", ignored.size(), pixels()));
+  for (std::size_t p = 0; p < pixels(); ++p)
+    if (ignored[p] && masks_[p] != Mask::Ignored) masks_[p] = Mask::Ignored, ++ignoredPixels_;
 }
 
 }  // namespace valo::compare

@@ -20,8 +20,10 @@
 namespace valo::compare {
 
 // Which pixels a metric covers (docs/compare.md, "Masks"). Interior: covered in both images;
-// silhouette: covered in exactly one; background: in neither. `All` is their union.
-enum class Mask : std::uint8_t { Interior, Silhouette, Background, All };
+// silhouette: covered in exactly one; background: in neither. `All` is their union. `Ignored`
+// labels a pixel of a region the user left out (ImagePair::ignore): it is in no mask, All
+// included, and forEachMaskRun skips it.
+enum class Mask : std::uint8_t { Interior, Silhouette, Background, All, Ignored };
 inline constexpr std::array<Mask, 4> kMasks = {Mask::All, Mask::Interior, Mask::Silhouette, Mask::Background};
 inline constexpr scene::EnumNames<Mask, 4> kMaskNames{{{Mask::All, "all"},
                                                        {Mask::Interior, "interior"},
@@ -58,7 +60,7 @@ void forEachMaskRun(const Mask* row, int n, Run run) {
     }
     if (x1 + 8 > n)
       while (x1 < n && row[x1] == mask) ++x1;
-    run(x0, x1, mask);
+    if (mask != Mask::Ignored) run(x0, x1, mask);
     x0 = x1;
   }
 }
@@ -98,8 +100,11 @@ class ImagePair {
     VALO_DCHECK(int(c) < kChannels, "a compared channel is R, G, B or Y");
     return planes_.data() + (std::size_t(test) * kChannels + int(c)) * stride_;
   }
-  // Mask of each pixel: Interior, Silhouette or Background.
+  // Mask of each pixel: Interior, Silhouette, Background, or Ignored.
   const Mask* masks() const { return masks_.data(); }
+  // Leaves out of every mask the pixels where `ignored` is non-zero (one byte a pixel).
+  void ignore(const std::vector<std::uint8_t>& ignored);
+  std::size_t ignoredPixels() const { return ignoredPixels_; }
   // Whether the reference covers pixel p (A > 0; everywhere without a coverage channel).
   bool referenceCovers(std::size_t p) const { return referenceCovers_[p] != 0; }
   // Whether each image had a coverage channel A (an image without one counts as covered).
@@ -120,6 +125,7 @@ class ImagePair {
   std::array<bool, 2> coverage_{};
   bool display_ = false;
   bool finite_ = true;
+  std::size_t ignoredPixels_ = 0;
 };
 
 }  // namespace valo::compare

@@ -28,6 +28,11 @@ nlohmann::json toJson(const ErrorStats& e) {
                       {"p99", jsonNumber(e.percentiles[2])},
                       {"p999", jsonNumber(e.percentiles[3])},
                       {"over", over}};
+  if (!e.local.empty()) {
+    j["local"] = nlohmann::json::array();
+    for (const LocalError& l : e.local)
+      j["local"].push_back({{"size", l.size}, {"mean", jsonNumber(l.mean)}, {"at", {l.x, l.y}}});
+  }
   if (e.maxX >= 0) {
     j["max_pixel"] = {e.maxX, e.maxY};
     j["max_channel"] = e.maxChannel;
@@ -61,6 +66,15 @@ ErrorStats readErrorStats(const scene::JsonNode& n) {
     c.fraction = o.at("fraction").number();
     e.over.push_back(c);
   }
+  if (const auto local = n.find("local"))
+    for (std::size_t i = 0, count = local->expectArray(); i < count; ++i) {
+      const scene::JsonNode l = (*local)[i];
+      const scene::JsonNode at = l.at("at");
+      if (at.expectArray() != 2) at.fail("must be [x, y]");
+      e.local.push_back({int(l.at("size").integer(1, std::numeric_limits<int>::max())), readNumber(l.at("mean")),
+                         int(at[0].integer(-1, std::numeric_limits<int>::max())),
+                         int(at[1].integer(-1, std::numeric_limits<int>::max()))});
+    }
   if (const auto pixel = n.find("max_pixel")) {
     if (pixel->expectArray() != 2) pixel->fail("must be [x, y]");
     e.maxX = (*pixel)[0].integer(0, std::numeric_limits<int>::max());
@@ -85,6 +99,12 @@ nlohmann::json toJson(const Metrics& metrics) {
     if (m.flip) {
       entry["flip"] = {{"mean", jsonNumber(m.flip->mean)}, {"max", jsonNumber(m.flip->max)}};
       if (m.flip->maxX >= 0) entry["flip"]["max_pixel"] = {m.flip->maxX, m.flip->maxY};
+    }
+    if (!m.shift.empty()) {
+      entry["shift"] = nlohmann::json::array();
+      for (const ShiftCount& c : m.shift)
+        entry["shift"].push_back(
+            {{"radius", c.radius}, {"threshold", c.threshold}, {"count", c.pixels}, {"fraction", c.fraction}});
     }
     j[maskName(mask)] = entry;
   }
@@ -115,6 +135,12 @@ Metrics readMetrics(const scene::JsonNode& node) {
       }
       m.flip = f;
     }
+    if (const auto shift = n.find("shift"))
+      for (std::size_t i = 0, count = shift->expectArray(); i < count; ++i) {
+        const scene::JsonNode c = (*shift)[i];
+        m.shift.push_back({int(c.at("radius").integer(0, std::numeric_limits<int>::max())), c.at("threshold").number(),
+                           c.at("count").count(), c.at("fraction").number()});
+      }
   }
   return metrics;
 }

@@ -13,6 +13,7 @@
 #include "compare/error_histogram.hpp"
 #include "compare/error_stats.hpp"
 #include "compare/flip.hpp"
+#include "compare/position_deviation.hpp"
 #include "compare/ssim.hpp"
 #include "scene/json_reader.hpp"
 
@@ -29,6 +30,7 @@ struct MaskMetrics {
   std::array<ErrorStats, kStatChannels> channels{};
   SsimMean ssim;
   std::optional<FlipStats> flip;  // when FLIP was computed
+  std::vector<ShiftCount> shift;  // the shift(R,T) tolerances a gate asked for (compare.hpp)
 };
 
 // Indexed by the Mask value.

@@ -29,7 +29,7 @@ target_link_libraries(valo_scene_tests PRIVATE valo::scene valo::options GTest::
 gtest_discover_tests(valo_scene_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(valo_app_tests app/cli_test.cpp app/bad_input_test.cpp app/bench_test.cpp app/cache_test.cpp app/distributed_examples_test.cpp app/external_renderer_test.cpp app/shard_environment_test.cpp app/figures_test.cpp app/stress_test.cpp app/stress_numbers_test.cpp
-  app/ci_output_test.cpp app/report_test.cpp app/suite_test.cpp)
+  app/ci_output_test.cpp app/gating_test.cpp app/report_test.cpp app/suite_test.cpp)
 target_compile_definitions(valo_app_tests PRIVATE ${VALO_TEST_DEFINITIONS} VALO_EXECUTABLE="$<TARGET_FILE:valo>"
                            VALO_MINIMAL_RENDERER="$<TARGET_FILE:minimal-renderer>"
                            VALO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -75,9 +75,10 @@ add_executable(valo_compare_tests
   compare/gate_test.cpp
   compare/heatmap_test.cpp
   compare/metrics_test.cpp
-  compare/ssim_test.cpp)
+  compare/ssim_test.cpp
+  compare/tolerance_test.cpp)
 target_compile_definitions(valo_compare_tests PRIVATE ${VALO_TEST_DEFINITIONS} VALO_SHARED_FLIP="${PROJECT_SOURCE_DIR}/../shared/flip")
-target_link_libraries(valo_compare_tests PRIVATE valo::compare valo::scene valo::options OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(valo_compare_tests PRIVATE valo::compare valo::scene valo::options OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json GTest::gtest_main fmt::fmt)
 gtest_discover_tests(valo_compare_tests DISCOVERY_TIMEOUT 60)
 
 # The library facade and the GoogleTest matchers (library/).

@@ -15,6 +15,7 @@ add_library(valo_suite
   content_hash.cpp
   external_renderer.cpp
   html_report.cpp
+  ignore_region.cpp
   junit.cpp
   merge.cpp
   process.cpp

@@ -32,7 +32,7 @@ RegressTerm parseRegress(const std::string& text) {
     throw scene::InputError(
         fmt::format("--regress '{}': {}", text, at == std::string::npos ? reason : reason.substr(at + 3)));
   }
-  t.higherIsBetter = t.metric.metric == compare::GateMetric::Psnr || t.metric.metric == compare::GateMetric::Ssim;
+  t.higherIsBetter = compare::higherIsBetter(t.metric.metric);
   return t;
 }
 

@@ -74,16 +74,31 @@ std::string githubEscapeProperty(const std::string& text) {
   return out;
 }
 
+// A warning annotation for each case with warnings (GitHub shows ten a step, as errors).
+std::string githubWarnings(const SuiteResults& results, const SceneLines& lines, const std::string& file) {
+  std::string out;
+  std::size_t shown = 0;
+  for (const CaseResult& c : results.cases) {
+    if (c.warnings.empty() || ++shown > kGitHubAnnotations) continue;
+    const int line = lineOf(lines, c);
+    out += fmt::format("::warning file={}{},title={}::{}\n", file, line ? fmt::format(",line={}", line) : "",
+                       githubEscapeProperty(fmt::format("valo warn {}", c.id)),
+                       githubEscapeData(joined(c.warnings, "\n")));
+  }
+  return out;
+}
+
 std::string githubAnnotations(const SuiteResults& results, const SceneLines& lines) {
   std::vector<const CaseResult*> failing;
   for (const CaseResult& c : results.cases)
     if (c.status != CaseStatus::Pass) failing.push_back(&c);
   const Summary& s = results.summary;
   const std::string file = githubEscapeProperty(results.suite.file);
+  const std::string warnings = githubWarnings(results, lines, file);
   if (failing.empty())
-    return fmt::format("::notice file={},title={}::{}\n", file,
-                       githubEscapeProperty(fmt::format("valo suite {}: passed", results.suite.name)),
-                       githubEscapeData(fmt::format("{} cases passed", s.cases)));
+    return warnings + fmt::format("::notice file={},title={}::{}\n", file,
+                                  githubEscapeProperty(fmt::format("valo suite {}: passed", results.suite.name)),
+                                  githubEscapeData(fmt::format("{} cases passed", s.cases)));
   // The last annotation counts the cases that have none of their own.
   const std::size_t shown = failing.size() <= kGitHubAnnotations ? failing.size() : kGitHubAnnotations - 1;
   std::string out;
@@ -101,7 +116,7 @@ std::string githubAnnotations(const SuiteResults& results, const SceneLines& lin
                            "{} more cases failed or could not run ({} failed, {} could not run of {}): see the "
                            "step summary and the report",
                            failing.size() - shown, s.failed, s.errors, s.cases)));
-  return out;
+  return out + warnings;
 }
 
 std::string githubStepSummary(const SuiteResults& results, const std::string& report) {
@@ -110,6 +125,7 @@ std::string githubStepSummary(const SuiteResults& results, const std::string& re
       fmt::format("## valo suite `{}`: {}\n\n", results.suite.name, s.failed + s.errors == 0 ? "passed" : "**FAILED**");
   md += fmt::format("{} cases: {} passed, {} failed, {} could not run. Report: `{}` (in the job's artifact).\n\n",
                     s.cases, s.passed, s.failed, s.errors, report);
+  if (s.warned) md += fmt::format("{} cases have warnings (warn: gate terms that did not pass).\n\n", s.warned);
   if (s.failed + s.errors == 0) return md;
 
   // Failures by each part of the matrix, the parts with most first (as the report's summary).
@@ -168,22 +184,28 @@ std::string githubStepSummary(const SuiteResults& results, const std::string& re
 
 nlohmann::json gitlabCodeQuality(const SuiteResults& results, const SceneLines& lines) {
   nlohmann::json issues = nlohmann::json::array();
+  const auto issue = [&](const CaseResult& c, const std::string& term, const std::string& what, const char* check,
+                         const char* severity) {
+    issues.push_back(
+        {{"description", fmt::format("valo {}: {}", c.id, what)},
+         {"check_name", check},
+         // Stable across runs for one case and term, so GitLab tracks it from one
+         // merge request's pipeline to the next.
+         {"fingerprint", ContentHash().add("valo.codequality/1").add(c.id).add(term).hex()},
+         {"severity", severity},
+         {"location", {{"path", results.suite.file}, {"lines", {{"begin", std::max(1, lineOf(lines, c))}}}}}});
+  };
   for (const CaseResult& c : results.cases) {
+    for (const std::string& w : c.warnings) issue(c, "warn " + w.substr(0, w.find(" (value")), w, "valo.warn", "minor");
     if (c.status == CaseStatus::Pass) continue;
     // One issue per failed term (the failures list them in the same order), or the error.
     const std::vector<std::string> what = whatFailed(c);
     const std::vector<std::string> terms =
         c.status == CaseStatus::Error ? std::vector<std::string>{"error"} : failedTerms(c);
     for (std::size_t k = 0; k < what.size(); ++k) {
-      const std::string term = k < terms.size() ? terms[k] : what[k];
-      issues.push_back(
-          {{"description", fmt::format("valo {}: {}", c.id, what[k])},
-           {"check_name", c.status == CaseStatus::Error ? "valo.error" : "valo.gate"},
-           // Stable across runs for one case and term, so GitLab tracks it from one
-           // merge request's pipeline to the next.
-           {"fingerprint", ContentHash().add("valo.codequality/1").add(c.id).add(term).hex()},
-           {"severity", c.status == CaseStatus::Error ? "critical" : "major"},
-           {"location", {{"path", results.suite.file}, {"lines", {{"begin", std::max(1, lineOf(lines, c))}}}}}});
+      const bool error = c.status == CaseStatus::Error;
+      issue(c, k < terms.size() ? terms[k] : what[k], what[k], error ? "valo.error" : "valo.gate",
+            error ? "critical" : "major");
     }
   }
   return issues;

@@ -46,6 +46,11 @@ std::string junitXml(const SuiteResults& results) {
                                  c.files ? c.files->strip : "")
                          .c_str());
     }
+    // JUnit has no warnings: they go to the case's output, which CI systems show beside it.
+    if (!c.warnings.empty())
+      tc.append_child("system-out")
+          .append_child(pugi::node_pcdata)
+          .set_value(fmt::format("warning: {}\n", fmt::join(c.warnings, "\nwarning: ")).c_str());
   }
   std::ostringstream out;
   doc.save(out, "  ");

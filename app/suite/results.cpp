@@ -43,6 +43,7 @@ Summary summarize(const std::vector<CaseResult>& cases) {
   s.cases = cases.size();
   for (const CaseResult& c : cases) {
     (c.status == CaseStatus::Pass ? s.passed : c.status == CaseStatus::Fail ? s.failed : s.errors)++;
+    s.warned += !c.warnings.empty();
     if (c.incremental) {
       ++s.unchanged;
     } else if (c.reference) {

@@ -45,12 +45,13 @@ std::string referenceName(const SuiteCase& c) {
 }
 
 // What decides whether a case's result can be reused unchanged (--incremental).
-std::string caseKey(const Suite& suite, const SuiteCase& c) {
+std::string caseKey(const Suite& suite, const SuiteCase& c, const std::string& today) {
   const RealtimeConfig& r = c.realtime;
   ContentHash h;
   h.add("valo.case/1").add(kCode).add(c.id).add(c.gate).add(suite.frames).add(referenceKey(c));
   h.add(realtime::shadingName(r.technique)).add(r.backend).add(realtime::interpolationName(r.interpolation));
   h.add(r.shaderLighting ? r.shaderLighting->contentHash : "");
+  if (!c.scene->ignore.empty()) h.add(ignoreKey(c.scene->ignore, today));
   return h.hex();
 }
 
@@ -324,19 +325,26 @@ compare::ComparedImage withCoverageOf(const compare::ComparedImage& test, const 
 }
 
 // Compares and gates one case, writes its maps and metrics, and fills in the comparison.
+// `regress` adds what the --regress terms read (an over(T) threshold, a local(N) window ...);
+// the scene's ignore regions in force `today` are left out of every metric.
 void runCase(const SuiteCase& c, const Reference& ref, const ReferenceRecord& refInfo, const RealtimeFrame& rt,
-             const fs::path& output, CaseResult& entry) {
+             const std::vector<RegressTerm>& regress, const std::string& today, const fs::path& output,
+             CaseResult& entry) {
   const std::vector<compare::GateTerm> terms =
       c.gate.empty() ? std::vector<compare::GateTerm>{} : compare::parseGate(c.gate);
   compare::CompareOptions options;
-  for (double t : compare::overThresholds(terms)) options.thresholds.push_back(t);
+  compare::requestFor(terms, options);
+  for (const RegressTerm& t : regress) compare::requestFor({t.metric}, options);
   const compare::ComparedImage a{ref.image, compare::Encoding::Linear, refInfo.name};
   const bool borrowCoverage = rt.external && rt.image.image.channel("A") < 0;
   const compare::ComparedImage b = borrowCoverage ? withCoverageOf(rt.image, ref.image) : rt.image;
   if (entry.external) entry.external->coverageFromReference = borrowCoverage;
-  const compare::ImagePair pair(a, b);
+  compare::ImagePair pair(a, b);
+  if (const auto ignored = ignoredPixels(c.scene->ignore, pair.width(), pair.height(), today); !ignored.empty())
+    pair.ignore(ignored);
   const compare::Comparison comparison = compare::compareImages(pair, options);
-  const std::vector<compare::GateResult> gates = compare::evaluateGate(terms, comparison.metrics);
+  std::vector<compare::GateResult> gates = compare::evaluateGate(terms, comparison.metrics);
+  for (compare::GateResult& g : expiredIgnores(c.scene->ignore, today)) gates.push_back(std::move(g));
 
   const std::string stem = "cases/" + c.id;
   const CaseOutputs files{stem + ".heatmap.png", stem + ".signed.png", stem + ".strip.png", stem + ".json"};
@@ -349,6 +357,8 @@ void runCase(const SuiteCase& c, const Reference& ref, const ReferenceRecord& re
 
   entry.files = files;
   entry.coverage = compare::coverageNote(pair);
+  if (pair.ignoredPixels())
+    entry.coverage += fmt::format("; {} pixels ignored (the scene's ignore regions)", pair.ignoredPixels());
   if (borrowCoverage) entry.coverage += "; the renderer's image has no A channel: the reference's coverage was used";
   entry.metrics = std::make_shared<const compare::Metrics>(comparison.metrics);
   if (comparison.flip) entry.flip = *comparison.flip;
@@ -379,10 +389,14 @@ CaseResult caseHeader(const SuiteCase& c, const std::string& key) {
 // A case's status from its gates and regressions ("error" is set where it is thrown).
 void settle(CaseResult& entry) {
   entry.failures.clear();
-  for (const compare::GateResult& g : entry.gates)
-    if (!g.pass)
-      entry.failures.push_back(
-          fmt::format("{} (value {})", g.term, g.value ? fmt::format("{:.6g}", *g.value) : "missing"));
+  entry.warnings.clear();
+  for (const compare::GateResult& g : entry.gates) {
+    const std::string what =
+        fmt::format("{} (value {}{})", g.term, g.value ? fmt::format("{:.6g}", *g.value) : "missing",
+                    g.outcome == compare::GateOutcome::UnexpectedPass ? ", an unexpected pass: tighten the range" : "");
+    if (!g.pass) entry.failures.push_back(what);
+    if (g.warning()) entry.warnings.push_back(what);
+  }
   if (entry.regressions)
     for (const RegressionResult& r : *entry.regressions)
       if (!r.pass) entry.failures.push_back(fmt::format("regression {}: {}", r.term, r.reason));
@@ -416,6 +430,7 @@ std::string referenceKey(const SuiteCase& c) {
 SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const fs::path& out = options.output;
+  const std::string today = options.today.empty() ? todayUtc() : options.today;
   const fs::path cache = options.cache.empty() ? out / "cache" : options.cache;
   for (const char* dir : {"references", "realtime", "cases"}) fs::create_directories(out / dir);
   fs::create_directories(cache);
@@ -464,7 +479,7 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
   FileDigests before(out);
   // Every case's key, this shard's or not: results.json records their digest for valo merge.
   std::vector<std::string> allKeys;
-  for (const SuiteCase& c : suite.cases) allKeys.push_back(caseKey(suite, c));
+  for (const SuiteCase& c : suite.cases) allKeys.push_back(caseKey(suite, c, today));
   for (const SuiteCase* c : cases) {
     keys.push_back(allKeys[c->index]);
     refKeys.push_back(referenceKey(*c));
@@ -551,7 +566,7 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
         const auto [ref, refInfo] = references.get(c, refKeys[i]);
         entry.reference = refInfo;
         entry.realtime = frame->info;
-        runCase(c, *ref, refInfo, *frame, out, entry);
+        runCase(c, *ref, refInfo, *frame, options.regress, today, out, entry);
         references.release(refKeys[i]);
         entry.status = CaseStatus::Pass;  // settled below
       } catch (const std::exception& e) {

@@ -30,7 +30,8 @@ struct RunOptions {
   std::filesystem::path baselineFile;  // "": no baseline
   bool allowNew = false;               // a baseline of another suite (or with none of this run's cases) is not an error
   std::vector<RegressTerm> regress;
-  int jobs = 1;  // --jobs: groups of cases (those sharing a realtime frame) run at once
+  std::string today;  // YYYY-MM-DD the ignore regions' expiry is judged on; "": today (UTC)
+  int jobs = 1;       // --jobs: groups of cases (those sharing a realtime frame) run at once
   // References kept in memory for the later cases that need them, at most this many bytes; beyond
   // it, the least recently used are read back from the cache when needed (--reference-memory).
   std::size_t maxReferenceBytes = std::size_t(1) << 30;

@@ -219,7 +219,7 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
   for (std::size_t e = 0; e < n; ++e) {
     const JsonNode entry = entries[e];
     entry.expectObject({"scene", "name", "techniques", "lighting", "backends", "interpolations", "tessellations",
-                        "sizes", "against", "gates", "shader_lighting"});
+                        "sizes", "against", "gates", "shader_lighting", "ignore"});
     Matrix m = defaults;
     const auto gates = m.gates;
     m.gates.clear();
@@ -246,6 +246,8 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
     s->scene = scene::loadScene(*resolved, dataPath);
     s->contentHash = sceneContentHash(*resolved, s->scene);
     s->line = entry.document().lineOf({{"scenes", 0}, {"", e}});
+    if (auto v = entry.find("ignore"))
+      s->ignore = readIgnoreRegions(*v, s->scene.camera.width, s->scene.camera.height, file.parent_path());
     suite.scenes.push_back(s);
 
     for (const realtime::Shading technique : m.techniques)

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "app/suite/ignore_region.hpp"
 #include "realtime/raster_options.hpp"
 #include "reference/reference.hpp"
 #include "scene/data_path.hpp"
@@ -23,8 +24,9 @@ struct SuiteScene {
   std::string name;            // the entry's "name", or the scene file's stem
   std::filesystem::path file;  // resolved
   scene::Scene scene;
-  std::string contentHash;  // the scene file and every mesh it names (content_hash.hpp)
-  int line = 0;             // where its entry starts in the suite file (for CI annotations)
+  std::string contentHash;           // the scene file and every mesh it names (content_hash.hpp)
+  int line = 0;                      // where its entry starts in the suite file (for CI annotations)
+  std::vector<IgnoreRegion> ignore;  // the entry's "ignore": left out of every metric
 };
 
 // A renderer valo did not write, declared under the suite's "renderers" and used as a backend

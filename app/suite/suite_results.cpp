@@ -171,6 +171,7 @@ CaseResult readCase(const JsonNode& n) {
   }
   if (c.status != CaseStatus::Error) {
     c.failures = readStrings(n.at("failures"));
+    if (const auto w = n.find("warnings")) c.warnings = readStrings(*w);
     c.digests = readStringMap(n.at("digests"));
   }
   return c;
@@ -216,6 +217,7 @@ nlohmann::json toJson(const CaseResult& c) {
   }
   if (c.status != CaseStatus::Error) {
     j["failures"] = c.failures;
+    if (!c.warnings.empty()) j["warnings"] = c.warnings;
     j["digests"] = c.digests;
   }
   return j;
@@ -255,6 +257,7 @@ nlohmann::json headerJson(const SuiteResults& r) {
         {"failed", s.failed},
         {"errors", s.errors},
         {"unchanged", s.unchanged},
+        {"warned", s.warned},
         {"references",
          {{"rendered", s.references.rendered},
           {"cache", s.references.cache},
@@ -315,6 +318,7 @@ SuiteResults readResults(const std::filesystem::path& file) {
   r.summary.failed = s.at("failed").count();
   r.summary.errors = s.at("errors").count();
   r.summary.unchanged = s.at("unchanged").count();
+  if (const auto w = s.find("warned")) r.summary.warned = w->count();
   const JsonNode refs = s.at("references");
   r.summary.references = {refs.at("rendered").count(), refs.at("cache").count(), refs.at("run").count(),
                           refs.at("cache_discarded").count()};

@@ -102,6 +102,7 @@ struct CaseResult {
   std::optional<std::vector<RegressionResult>> regressions;
   std::string baselineStatus;
   std::vector<std::string> failures;           // status Fail: each failed gate and regression
+  std::vector<std::string> warnings;           // each warn: term that did not pass (any status)
   std::map<std::string, std::string> digests;  // file → XXH3-128 (results.hpp, FileDigests)
 };
 
@@ -128,6 +129,7 @@ struct BaselineInfo {
 
 struct Summary {
   std::size_t cases = 0, passed = 0, failed = 0, errors = 0, unchanged = 0;
+  std::size_t warned = 0;  // cases with a warning, of any status
   struct {
     std::size_t rendered = 0, cache = 0, run = 0, cacheDiscarded = 0;
   } references;

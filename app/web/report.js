@@ -333,13 +333,21 @@ async function showCase(i) {
   if (c.error) info.push(`error: ${c.error}`);  // a renderer's stderr keeps its lines (white-space: pre-wrap)
   document.getElementById('detail-info').textContent = info.join(' · ');
 
+  // A term's result: pass; fail or an unexpected pass (a range's better end), with why; or, for a
+  // warn: term, the same as a warning that does not fail the case.
+  const gateCell = g => {
+    const outcome = g.outcome || (g.pass ? 'pass' : 'fail');
+    if (outcome === 'pass') return el('td', {class: 'pass'}, 'pass');
+    const text = `${outcome === 'fail' ? 'fail' : 'unexpected pass'} ${g.reason || ''}`;
+    return g.warn && g.pass ? el('td', {class: 'warn'}, `warning: ${text}`) : el('td', {class: 'fail'}, text);
+  };
   const gates = document.getElementById('gates');
   gates.replaceChildren(el('tr'));
   gates.firstChild.append(el('th', {class: 'id'}, 'term'), el('th', {}, 'value'), el('th', {}, 'baseline'), el('th', {}, 'result'));
   for (const g of [...(c.gates || []), ...(c.regressions || [])]) {
     const tr = el('tr');
     tr.append(el('td', {class: 'id'}, g.term), el('td', {}, fmt(g.value)), el('td', {}, g.baseline === undefined ? '' : fmt(g.baseline)),
-              el('td', {class: g.pass ? 'pass' : 'fail'}, g.pass ? 'pass' : `fail ${g.reason || ''}`));
+              gateCell(g));
     gates.append(tr);
   }
   showHistogram(c);

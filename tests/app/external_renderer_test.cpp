@@ -191,9 +191,7 @@ TEST(ExternalRenderer, EveryFailureModeIsAnErrorOrAFailedGateWithItsReason) {
   const auto& failures = nan["failures"];
   EXPECT_NE(std::find(failures.begin(), failures.end(), "interior.max<1e-3 (value inf)"), failures.end()) << failures;
   // results.json against its schema, junit.xml parsed (tests/app/validate_results.py).
-  const Result v = valo::test::run(std::string("/usr/bin/python3 ") + VALO_SOURCE_DIR +
-                                   "/tests/app/validate_results.py " + VALO_SOURCE_DIR + "/docs/results.schema.json " +
-                                   q(out / "results.json") + " " + q(out / "junit.xml") + " 2>&1");
+  const Result v = valo::test::validateResults(out);
   EXPECT_EQ(v.code, 0) << v.out;
   const std::string junit = readText(out / "junit.xml");
   EXPECT_NE(junit.find("shader compile failed: line 7"), std::string::npos) << junit;

@@ -43,6 +43,20 @@ inline Result valo(const std::string& args, const std::string& environment = "")
              " VALO_DATA_PATH=" + VALO_SHARED_MESHES + " " + VALO_EXECUTABLE + " " + args + " 2>&1");
 }
 
+// tests/app/validate_results.py on OUT/results.json (against docs/results.schema.json) and
+// OUT/junit.xml: exit 0 and a JSON summary of what it read, or the schema's complaint.
+// `junit` false: results.json alone (a checkpoint has no junit.xml yet).
+inline Result validateResults(const std::filesystem::path& out, bool junit = true) {
+  const auto quoted = [](const std::filesystem::path& p) {
+    std::string q = "'";
+    for (char ch : p.string()) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    return q + "'";
+  };
+  return run(std::string("/usr/bin/python3 ") + VALO_SOURCE_DIR + "/tests/app/validate_results.py " + VALO_SOURCE_DIR +
+             "/docs/results.schema.json " + quoted(out / "results.json") + " " +
+             (junit ? quoted(out / "junit.xml") : std::string("-")) + " 2>&1");
+}
+
 // The DOM of a page opened from disk in Debian's headless Chromium once its scripts and timers
 // have run (virtual time), with the flags a sandboxed, offline machine needs. Chromium's log,
 // which holds the page's console messages, goes to `log`.

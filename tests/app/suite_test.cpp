@@ -56,9 +56,7 @@ nlohmann::json readJson(const fs::path& file) {
 
 // The checks of tests/app/validate_results.py: {"testcases", "failures", ...}, or a failure.
 nlohmann::json validateOutputs(const fs::path& out) {
-  const Result r = valo::test::run(std::string("/usr/bin/python3 ") + VALO_SOURCE_DIR +
-                                   "/tests/app/validate_results.py " + VALO_SOURCE_DIR + "/docs/results.schema.json " +
-                                   (out / "results.json").string() + " " + (out / "junit.xml").string() + " 2>&1");
+  const Result r = valo::test::validateResults(out);
   EXPECT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out, nullptr, false);
   EXPECT_FALSE(j.is_discarded()) << r.out;
@@ -437,9 +435,7 @@ TEST(Suite, ARunKilledMidwayLeavesValidResultsOfItsFinishedCases) {
   EXPECT_GT(done, 0u);
   EXPECT_LT(done, 72u);
   EXPECT_EQ(partial["summary"]["cases"], done);
-  const Result schema =
-      valo::test::run(std::string("/usr/bin/python3 ") + VALO_SOURCE_DIR + "/tests/app/validate_results.py " +
-                      VALO_SOURCE_DIR + "/docs/results.schema.json " + (out / "results.json").string() + " - 2>&1");
+  const Result schema = valo::test::validateResults(out, false);
   EXPECT_EQ(schema.code, 0) << schema.out;
   // Every finished case's files are as its digests say.
   for (const auto& c : partial["cases"])

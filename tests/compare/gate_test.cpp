@@ -34,7 +34,7 @@ TEST(Gate, ParsesTheIssuesExample) {
   EXPECT_EQ(terms[2].statistic, GateStatistic::Mean);
   EXPECT_EQ(terms[3].metric, GateMetric::Over);
   EXPECT_EQ(terms[3].statistic, GateStatistic::Fraction);
-  EXPECT_EQ(terms[3].overThreshold, 0.01);
+  EXPECT_EQ(terms[3].threshold, 0.01);
   EXPECT_EQ(overThresholds(terms), std::vector<double>{0.01});
 }
 

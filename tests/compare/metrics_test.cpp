@@ -36,6 +36,9 @@ TEST(MetricsJson, ReadsBackEveryValueAGateOrRegressionCanName) {
   const ImagePair pair = noisyPair();
   CompareOptions options;
   options.thresholds = {0.01, 0.025, 1e-7};
+  for (Mask mask : kMasks)
+    for (int channel = 0; channel < kStatChannels; ++channel) options.local.push_back({mask, channel, 3});
+  options.shifts = {{1, 0.02}};
   const Comparison c = compareImages(pair, options);
   const Metrics back = throughJson(c.metrics);
   // Serialized again, the read-back metrics are the same document (every member, NaN and Inf).
@@ -49,6 +52,10 @@ TEST(MetricsJson, ReadsBackEveryValueAGateOrRegressionCanName) {
         std::string term = mask + ".";
         if (metric == "over")
           term += std::string(channel) + ".over(0.025).count";
+        else if (metric == "local")
+          term += std::string(channel) + ".local(3)";
+        else if (metric == "shift")
+          term += "shift(1,0.02).count";
         else if (metric == "ssim" || metric == "flip")
           term += metric;
         else

@@ -1,0 +1,176 @@
+// The gating features of docs/gating.md through valo suite, as a team uses them: warn: terms
+// that report without failing, ranged terms whose unexpected pass fails, local and shift terms,
+// and ignore regions (rectangles and masks) that leave their pixels out until they expire. The
+// pixel counts are checked against the images valo wrote, read back with OpenImageIO.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <OpenImageIO/imagebuf.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/app/run_valo.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using valo::test::Result;
+using valo::test::valo;
+
+const std::string kData = VALO_DATA_DIR;
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = valo::test::scratchPath("gating-" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+nlohmann::json readJson(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+// The thesis' sphere, Phong-shaded at 160x120, judged against the exact sphere: one case.
+// `entry` adds keys to the scene entry.
+fs::path writeSuite(const fs::path& dir, const std::string& gate, const std::string& entry = "") {
+  const fs::path file = dir / "gating.json";
+  std::ofstream(file) << R"({"name": "gating", "frames": 1,
+    "defaults": {"techniques": ["phong"], "against": ["exact"], "sizes": ["160x120"], "tessellations": [16],
+                 "gates": {"exact": ")"
+                      << gate << R"("}},
+    "scenes": [{"scene": ")"
+                      << kData << "/scenes/thesis-sphere.json\"" << entry << "}]}";
+  return file;
+}
+
+const char* kCase = "thesis-sphere.phong.phong.soft.t16.160x120.vs-exact";
+
+TEST(Gating, AWarnTermReportsWithoutFailingTheCase) {
+  const fs::path dir = scratch("warn");
+  const fs::path out = dir / "out";
+  const Result r = valo("suite " + writeSuite(dir, "interior.rmse<0.2,warn:interior.max<1e-9").string() + " -o " +
+                        out.string() + " --ci github");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json results = readJson(out / "results.json");
+  const nlohmann::json& c = results["cases"][0];
+  EXPECT_EQ(c["status"], "pass");
+  ASSERT_EQ(c["warnings"].size(), 1u) << c.dump(1);
+  EXPECT_EQ(c["warnings"][0].get<std::string>().rfind("warn:interior.max<1e-9 (value ", 0), 0u) << c["warnings"];
+  EXPECT_EQ(c["gates"][1]["outcome"], "fail");
+  EXPECT_EQ(c["gates"][1]["warn"], true);
+  EXPECT_EQ(c["gates"][1]["pass"], true);
+  EXPECT_EQ(results["summary"]["warned"], 1);
+  EXPECT_NE(r.out.find(std::string("warn ") + kCase + ": warn:interior.max<1e-9"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 with warnings"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(std::string("::warning file=") + (dir / "gating.json").string()), std::string::npos) << r.out;
+  EXPECT_NE(valo::test::readText(out / "junit.xml").find("<system-out>warning: warn:interior.max&lt;1e-9"),
+            std::string::npos);
+  const Result valid = valo::test::validateResults(out);
+  EXPECT_EQ(valid.code, 0) << valid.out;
+}
+
+TEST(Gating, AnUnexpectedPassFailsTheCaseAndSaysToTighten) {
+  const fs::path dir = scratch("range");
+  const fs::path out = dir / "out";
+  // The Phong sphere's interior is far closer to the exact sphere than 0.5 in rmse.
+  const Result r = valo("suite " + writeSuite(dir, "0.5<interior.rmse<0.9").string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("an unexpected pass: tighten the range"), std::string::npos) << r.out;
+  const nlohmann::json c = readJson(out / "results.json")["cases"][0];
+  EXPECT_EQ(c["status"], "fail");
+  EXPECT_EQ(c["gates"][0]["outcome"], "unexpected-pass");
+  EXPECT_LT(c["gates"][0]["value"].get<double>(), 0.5);
+}
+
+TEST(Gating, LocalAndShiftTermsAreComputedAndRecorded) {
+  const fs::path dir = scratch("terms");
+  const fs::path out = dir / "out";
+  const Result r = valo("suite " + writeSuite(dir, "local(8)<1,silhouette.shift(1,0.05).fraction<=1").string() +
+                        " -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json c = readJson(out / "results.json")["cases"][0];
+  const nlohmann::json& local = c["metrics"]["all"]["rgb"]["local"][0];
+  EXPECT_EQ(local["size"], 8);
+  EXPECT_EQ(c["gates"][0]["value"], local["mean"]);
+  const nlohmann::json& shift = c["metrics"]["silhouette"]["shift"][0];
+  EXPECT_EQ(shift["radius"], 1);
+  EXPECT_EQ(c["gates"][1]["value"], shift["fraction"]);
+  EXPECT_LE(shift["count"].get<std::size_t>(), c["metrics"]["silhouette"]["pixels"].get<std::size_t>());
+  const Result valid = valo::test::validateResults(out);
+  EXPECT_EQ(valid.code, 0) << valid.out;
+}
+
+// Pixels of the written images with x ≥ 80 that both cover (A > 0): the right half's interior.
+std::size_t rightHalfInterior(const fs::path& out, const nlohmann::json& c) {
+  OIIO::ImageBuf ref((out / c["reference"]["exr"].get<std::string>()).string());
+  OIIO::ImageBuf test((out / c["realtime"]["exr"].get<std::string>()).string());
+  std::size_t n = 0;
+  for (int y = 0; y < 120; ++y)
+    for (int x = 80; x < 160; ++x) n += ref.getchannel(x, y, 0, 3) > 0 && test.getchannel(x, y, 0, 3) > 0;
+  return n;
+}
+
+TEST(Gating, AnIgnoreRegionLeavesItsPixelsOutUntilItExpires) {
+  const fs::path dir = scratch("ignore");
+  // The left half of the scene's 640x480 image as a rectangle, and as a 16x12 mask image.
+  const Result made =
+      valo::test::run("oiiotool --create 16x12 1 --fill:color=1 8x12+0+0 -o " + (dir / "left.png").string() + " 2>&1");
+  ASSERT_EQ(made.code, 0) << made.out;
+  const std::string gate = "interior.rmse<0.2";
+  for (const std::string region : {R"("rect": [0, 0, 320, 480])", R"("mask": "left.png")"}) {
+    const fs::path out = dir / "out";
+    const Result r = valo(
+        "suite " +
+        writeSuite(dir, gate,
+                   R"(, "ignore": [{)" + region + R"(, "note": "left half under review", "expires": "2999-12-31"}])")
+            .string() +
+        " -o " + out.string());
+    ASSERT_EQ(r.code, 0) << region << "\n" << r.out;
+    const nlohmann::json c = readJson(out / "results.json")["cases"][0];
+    const nlohmann::json& m = c["metrics"];
+    EXPECT_EQ(m["all"]["pixels"], 160 * 120 / 2) << region;
+    EXPECT_EQ(m["interior"]["pixels"].get<std::size_t>() + m["silhouette"]["pixels"].get<std::size_t>() +
+                  m["background"]["pixels"].get<std::size_t>(),
+              9600u);
+    EXPECT_EQ(m["interior"]["pixels"].get<std::size_t>(), rightHalfInterior(out, c)) << region;
+    EXPECT_NE(c["coverage"].get<std::string>().find("9600 pixels ignored"), std::string::npos) << c["coverage"];
+  }
+  // Expired yesterday or long ago: compared again, and the case fails naming the ignore.
+  const fs::path out = dir / "expired";
+  const Result r =
+      valo("suite " +
+           writeSuite(
+               dir, gate,
+               R"(, "ignore": [{"rect": [0, 0, 320, 480], "note": "left half under review", "expires": "2020-01-01"}])")
+               .string() +
+           " -o " + out.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("ignore rect [0, 0, 320, 480] until 2020-01-01"), std::string::npos) << r.out;
+  const nlohmann::json c = readJson(out / "results.json")["cases"][0];
+  EXPECT_EQ(c["metrics"]["all"]["pixels"], 160 * 120);
+  EXPECT_NE(c["gates"].back()["reason"].get<std::string>().find("expired (\"left half under review\")"),
+            std::string::npos)
+      << c["gates"];
+}
+
+TEST(Gating, AnIgnoreWithoutANoteOrAValidDateIsRefusedNamingIt) {
+  const fs::path dir = scratch("ignore-bad");
+  const std::pair<std::string, std::string> bad[] = {
+      {R"({"rect": [0, 0, 10, 10], "expires": "2999-01-01"})", "scenes[0].ignore[0]"},
+      {R"({"rect": [0, 0, 10, 10], "note": " ", "expires": "2999-01-01"})", "must say why"},
+      {R"({"rect": [0, 0, 10, 10], "note": "n", "expires": "2027-02-30"})", "expected a date YYYY-MM-DD"},
+      {R"({"rect": [600, 0, 100, 10], "note": "n", "expires": "2999-01-01"})", "reaches outside the 640x480"},
+      {R"({"note": "n", "expires": "2999-01-01"})", "needs one of"},
+      {R"({"mask": "missing.png", "note": "n", "expires": "2999-01-01"})", "cannot read the mask"},
+  };
+  for (const auto& [region, message] : bad) {
+    const Result r = valo("suite " + writeSuite(dir, "rmse<1", R"(, "ignore": [)" + region + "]").string() + " -o " +
+                          (dir / "out").string());
+    EXPECT_EQ(r.code, 2) << region << "\n" << r.out;
+    EXPECT_NE(r.out.find(message), std::string::npos) << region << "\n" << r.out;
+  }
+}
+
+}  // namespace
