@@ -1,5 +1,5 @@
 // valo suite SUITE.json -o OUTDIR [--shard K/N] [--baseline OLD/results.json] [--regress M:TOL]...
-//            [--cache DIR] [--incremental] [--explain] [--jobs N] [--reference-memory SIZE]
+//            [--cache DIR] [--incremental] [--explain] [--jobs N] [--retries N] [--reference-memory SIZE]
 //            [--self-contained] [--ci auto|github|gitlab|none]
 // valo merge OUTDIR... -o OUTDIR [--self-contained] [--ci auto|github|gitlab|none]
 #include <unistd.h>
@@ -37,9 +37,10 @@ void parseShard(const std::string& text, int& k, int& n) {
 void printOutcome(const char* command, const suite::SuiteResults& results, const std::filesystem::path& out) {
   const suite::Summary& s = results.summary;
   fmt::print(
-      "valo {}: {} cases, {} passed, {} failed, {} could not run{}; references {} rendered, {} cached, {} reused\n",
-      command, s.cases, s.passed, s.failed, s.errors, s.warned ? fmt::format(", {} with warnings", s.warned) : "",
-      s.references.rendered, s.references.cache, s.references.run);
+      "valo {}: {} cases, {} passed{}, {} failed, {} could not run{}; references {} rendered, {} cached, {} reused\n",
+      command, s.cases, s.passed, s.flaky ? fmt::format(" ({} flaky)", s.flaky) : "", s.failed, s.errors,
+      s.warned ? fmt::format(", {} with warnings", s.warned) : "", s.references.rendered, s.references.cache,
+      s.references.run);
   for (const suite::CaseResult& c : results.cases) {
     const char* status = nameOf(suite::kCaseStatusNames, c.status);
     if (c.status == suite::CaseStatus::Error) fmt::print("  {} {}: {}\n", status, c.id, c.error);
@@ -98,6 +99,7 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
     std::vector<std::string> regress;
     bool incremental = false, quiet = false, allowNew = false, explain = false, selfContained = false;
     int jobs = 1;
+    int retries = 0;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("suite", "Run a suite of cases: render, compare, gate, report");
@@ -117,6 +119,11 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--jobs", o->jobs,
                   "Cases run at once (each frame's cases together; the renderers thread on their own too)")
       ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  sub->add_option("--retries", o->retries,
+                  "Run a frame whose cases failed or could not run again, up to N more times: a case that passes "
+                  "in one attempt and not in another is flaky (reported, not failing)")
+      ->check(CLI::Range(0, 10))
       ->capture_default_str();
   sub->add_option("--reference-memory", o->referenceMemory,
                   "References kept in memory for later cases, at most this much (K, M, G); beyond it the least "
@@ -140,6 +147,7 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
             }
             options.incremental = o->incremental;
             options.jobs = o->jobs;
+            options.retries = o->retries;
             const auto referenceBytes = suite::parseSize(o->referenceMemory);
             if (!referenceBytes)
               throw scene::InputError(fmt::format("--reference-memory: expected a size such as 512M or 2G (got \"{}\")",

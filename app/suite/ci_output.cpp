@@ -91,7 +91,7 @@ std::string githubWarnings(const SuiteResults& results, const SceneLines& lines,
 std::string githubAnnotations(const SuiteResults& results, const SceneLines& lines) {
   std::vector<const CaseResult*> failing;
   for (const CaseResult& c : results.cases)
-    if (c.status != CaseStatus::Pass) failing.push_back(&c);
+    if (failsRun(c.status)) failing.push_back(&c);
   const Summary& s = results.summary;
   const std::string file = githubEscapeProperty(results.suite.file);
   const std::string warnings = githubWarnings(results, lines, file);
@@ -167,7 +167,7 @@ std::string githubStepSummary(const SuiteResults& results, const std::string& re
   md += "| case | what failed |\n|---|---|\n";
   std::size_t listed = 0, failing = 0;
   for (const CaseResult& c : results.cases) {
-    if (c.status == CaseStatus::Pass) continue;
+    if (!failsRun(c.status)) continue;
     if (++failing > kStepSummaryCases) continue;
     ++listed;
     std::vector<std::string> what = whatFailed(c);
@@ -197,7 +197,7 @@ nlohmann::json gitlabCodeQuality(const SuiteResults& results, const SceneLines& 
   };
   for (const CaseResult& c : results.cases) {
     for (const std::string& w : c.warnings) issue(c, "warn " + w.substr(0, w.find(" (value")), w, "valo.warn", "minor");
-    if (c.status == CaseStatus::Pass) continue;
+    if (!failsRun(c.status)) continue;
     // One issue per failed term (the failures list them in the same order), or the error.
     const std::vector<std::string> what = whatFailed(c);
     const std::vector<std::string> terms =

@@ -45,6 +45,17 @@ std::string junitXml(const SuiteResults& results) {
           .set_value(fmt::format("{}\ngate: {}\nfiles: {}\n", fmt::join(c.failures, "\n"), c.gate,
                                  c.files ? c.files->strip : "")
                          .c_str());
+    } else if (c.status == CaseStatus::Flaky) {
+      // Maven Surefire's rerun elements, which Jenkins and GitLab show as flaky: one for each
+      // attempt that did not pass, in a test case that passed.
+      for (const CaseResult::Attempt& a : c.attempts) {
+        if (a.status == CaseStatus::Pass) continue;
+        const bool error = a.status == CaseStatus::Error;
+        const std::string message = error ? a.error : fmt::format("{}", fmt::join(a.failures, "; "));
+        pugi::xml_node f = tc.append_child(error ? "flakyError" : "flakyFailure");
+        f.append_attribute("message") = message.c_str();
+        f.append_attribute("type") = error ? "error" : "gate";
+      }
     }
     // JUnit has no warnings: they go to the case's output, which CI systems show beside it.
     if (!c.warnings.empty())

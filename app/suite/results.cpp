@@ -42,7 +42,8 @@ Summary summarize(const std::vector<CaseResult>& cases) {
   Summary s;
   s.cases = cases.size();
   for (const CaseResult& c : cases) {
-    (c.status == CaseStatus::Pass ? s.passed : c.status == CaseStatus::Fail ? s.failed : s.errors)++;
+    (c.status == CaseStatus::Fail ? s.failed : c.status == CaseStatus::Error ? s.errors : s.passed)++;
+    s.flaky += c.status == CaseStatus::Flaky;
     s.warned += !c.warnings.empty();
     if (c.incremental) {
       ++s.unchanged;

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "app/frame_options.hpp"
 #include "app/realtime_backend.hpp"
@@ -618,13 +619,59 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
           now + std::max<std::chrono::steady_clock::duration>(std::chrono::seconds(1), 40 * (now - writing));
     }
   };
+  // A group run until each of its cases passes or --retries is spent. Every attempt renders the
+  // frame again and judges every case of the group on it, so that a case's files and metrics
+  // are always of one frame: the last attempt's. A case that passed in one attempt and failed or
+  // could not run in another is flaky; one that never passed keeps its last status. A crash or
+  // a timeout is never a pass.
+  const auto runRetried = [&](std::size_t first, std::size_t last, std::optional<RealtimeFrame>& frame) {
+    std::vector<CaseResult> entries;
+    std::vector<std::vector<CaseResult::Attempt>> attempts(last - first);
+    for (int attempt = 0;; ++attempt) {
+      entries.clear();
+      for (std::size_t i = first; i < last; ++i) entries.push_back(runOne(i, frame));
+      bool again = false;
+      for (std::size_t k = 0; k < entries.size(); ++k) {
+        if (entries[k].incremental) continue;
+        attempts[k].push_back({entries[k].status, entries[k].failures, entries[k].error});
+        again = again || entries[k].status != CaseStatus::Pass;
+      }
+      if (!again || attempt == options.retries) break;
+      frame.reset();
+      for (std::size_t i = first; i < last; ++i)
+        if (!reuse[i]) references.expect(refKeys[i]);  // each attempt releases them once more
+    }
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+      CaseResult& entry = entries[k];
+      const std::vector<CaseResult::Attempt>& runs = attempts[k];
+      if (runs.size() < 2) continue;
+      const auto passed = [](const CaseResult::Attempt& a) { return a.status == CaseStatus::Pass; };
+      const auto bad = std::find_if_not(runs.begin(), runs.end(), passed);
+      if (std::any_of(runs.begin(), runs.end(), passed) && bad != runs.end()) {
+        std::vector<std::string> statuses;
+        for (const CaseResult::Attempt& a : runs) statuses.emplace_back(nameOf(kCaseStatusNames, a.status));
+        entry.status = CaseStatus::Flaky;
+        entry.warnings.push_back(fmt::format(
+            "flaky: {} in {} attempts; attempt {}: {}", fmt::join(statuses, ", "), runs.size(), bad - runs.begin() + 1,
+            bad->status == CaseStatus::Error ? bad->error : fmt::format("{}", fmt::join(bad->failures, "; "))));
+      }
+      entry.attempts = std::move(attempts[k]);
+    }
+    return entries;
+  };
   std::atomic<std::size_t> nextGroup{0};
   std::exception_ptr failure;  // what no case could catch (a full disk): the run stops with it
   const auto work = [&] {
     try {
       std::optional<RealtimeFrame> frame;
       for (std::size_t g; (g = nextGroup++) < groups.size();) {
-        for (std::size_t i = groups[g].first; i < groups[g].second; ++i) record(i, runOne(i, frame));
+        const auto [first, last] = groups[g];
+        if (options.retries == 0) {
+          for (std::size_t i = first; i < last; ++i) record(i, runOne(i, frame));
+        } else {
+          std::vector<CaseResult> entries = runRetried(first, last, frame);
+          for (std::size_t i = first; i < last; ++i) record(i, std::move(entries[i - first]));
+        }
         frame.reset();
       }
     } catch (...) {

@@ -32,6 +32,9 @@ struct RunOptions {
   std::vector<RegressTerm> regress;
   std::string today;  // YYYY-MM-DD the ignore regions' expiry is judged on; "": today (UTC)
   int jobs = 1;       // --jobs: groups of cases (those sharing a realtime frame) run at once
+  // --retries: a group with a case that failed or could not run is run again, its frame rendered
+  // again, up to this many more times; a case that then passes is flaky.
+  int retries = 0;
   // References kept in memory for the later cases that need them, at most this many bytes; beyond
   // it, the least recently used are read back from the cache when needed (--reference-memory).
   std::size_t maxReferenceBytes = std::size_t(1) << 30;

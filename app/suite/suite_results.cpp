@@ -169,6 +169,14 @@ CaseResult readCase(const JsonNode& n) {
       c.regressions->push_back(readRegression((*regressions)[i]));
     c.baselineStatus = n.at("baseline_status").string();
   }
+  if (const auto attempts = n.find("attempts"))
+    for (std::size_t i = 0, count = attempts->expectArray(); i < count; ++i) {
+      const JsonNode a = (*attempts)[i];
+      CaseResult::Attempt& attempt = c.attempts.emplace_back();
+      attempt.status = a.at("status").choice(kCaseStatusNames);
+      if (const auto f = a.find("failures")) attempt.failures = readStrings(*f);
+      if (const auto e = a.find("error")) attempt.error = e->string();
+    }
   if (c.status != CaseStatus::Error) {
     c.failures = readStrings(n.at("failures"));
     if (const auto w = n.find("warnings")) c.warnings = readStrings(*w);
@@ -215,6 +223,14 @@ nlohmann::json toJson(const CaseResult& c) {
     for (const RegressionResult& r : *c.regressions) j["regressions"].push_back(toJson(r));
     j["baseline_status"] = c.baselineStatus;
   }
+  for (const CaseResult::Attempt& a : c.attempts) {
+    nlohmann::json& attempt =
+        j["attempts"].emplace_back(nlohmann::json{{"status", nameOf(kCaseStatusNames, a.status)}});
+    if (a.status == CaseStatus::Error)
+      attempt["error"] = a.error;
+    else
+      attempt["failures"] = a.failures;
+  }
   if (c.status != CaseStatus::Error) {
     j["failures"] = c.failures;
     if (!c.warnings.empty()) j["warnings"] = c.warnings;
@@ -258,6 +274,7 @@ nlohmann::json headerJson(const SuiteResults& r) {
         {"errors", s.errors},
         {"unchanged", s.unchanged},
         {"warned", s.warned},
+        {"flaky", s.flaky},
         {"references",
          {{"rendered", s.references.rendered},
           {"cache", s.references.cache},
@@ -319,6 +336,7 @@ SuiteResults readResults(const std::filesystem::path& file) {
   r.summary.errors = s.at("errors").count();
   r.summary.unchanged = s.at("unchanged").count();
   if (const auto w = s.find("warned")) r.summary.warned = w->count();
+  if (const auto f = s.find("flaky")) r.summary.flaky = f->count();
   const JsonNode refs = s.at("references");
   r.summary.references = {refs.at("rendered").count(), refs.at("cache").count(), refs.at("run").count(),
                           refs.at("cache_discarded").count()};

@@ -21,9 +21,14 @@ namespace valo::suite {
 
 inline constexpr const char* kResultsSchema = "valo.results/1";
 
-enum class CaseStatus : std::uint8_t { Pass, Fail, Error };
-inline constexpr scene::EnumNames<CaseStatus, 3> kCaseStatusNames{
-    {{CaseStatus::Pass, "pass"}, {CaseStatus::Fail, "fail"}, {CaseStatus::Error, "error"}}};
+// Flaky: it failed or could not run, then passed when --retries ran it again (CaseResult::attempts).
+enum class CaseStatus : std::uint8_t { Pass, Fail, Error, Flaky };
+inline constexpr scene::EnumNames<CaseStatus, 4> kCaseStatusNames{{{CaseStatus::Pass, "pass"},
+                                                                   {CaseStatus::Fail, "fail"},
+                                                                   {CaseStatus::Error, "error"},
+                                                                   {CaseStatus::Flaky, "flaky"}}};
+// A status that fails the run: flaky cases are reported, not failing.
+constexpr bool failsRun(CaseStatus s) { return s == CaseStatus::Fail || s == CaseStatus::Error; }
 
 // Where a case's reference came from.
 enum class ReferenceSource : std::uint8_t { Rendered, Cache, Run };
@@ -101,8 +106,15 @@ struct CaseResult {
   // Against a baseline: the regressions checked and the case's status there ("new" when absent).
   std::optional<std::vector<RegressionResult>> regressions;
   std::string baselineStatus;
-  std::vector<std::string> failures;           // status Fail: each failed gate and regression
-  std::vector<std::string> warnings;           // each warn: term that did not pass (any status)
+  std::vector<std::string> failures;  // status Fail: each failed gate and regression
+  std::vector<std::string> warnings;  // each warn: term that did not pass, or why it is flaky
+  // Each run of the case when --retries ran it more than once, the last one last.
+  struct Attempt {
+    CaseStatus status = CaseStatus::Error;
+    std::vector<std::string> failures;
+    std::string error;
+  };
+  std::vector<Attempt> attempts;
   std::map<std::string, std::string> digests;  // file → XXH3-128 (results.hpp, FileDigests)
 };
 
@@ -130,6 +142,7 @@ struct BaselineInfo {
 struct Summary {
   std::size_t cases = 0, passed = 0, failed = 0, errors = 0, unchanged = 0;
   std::size_t warned = 0;  // cases with a warning, of any status
+  std::size_t flaky = 0;   // passed only when run again (--retries): also counted in `passed`
   struct {
     std::size_t rendered = 0, cache = 0, run = 0, cacheDiscarded = 0;
   } references;

@@ -35,7 +35,7 @@ std::string summaryMarkdown(const SuiteResults& results) {
   if (results.baseline) md += fmt::format("Baseline: `{}`.\n\n", results.baseline->file);
   bool header = false;
   for (const CaseResult& c : results.cases) {
-    if (c.status == CaseStatus::Pass) continue;
+    if (!failsRun(c.status)) continue;
     if (!header) md += "## Failures\n\n| case | what failed |\n|---|---|\n", header = true;
     std::string what = c.status == CaseStatus::Error ? "error: " + c.error : "";
     if (c.status == CaseStatus::Fail)

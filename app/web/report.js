@@ -102,7 +102,8 @@ for (const name of [...dimensions, 'term']) {
 
 function matches(c) {
   const status = document.getElementById('status').value;
-  if (status === 'failed' ? c.status === 'pass' : status !== 'all' && c.status !== status) return false;
+  const failed = c.status === 'fail' || c.status === 'error';  // flaky cases are reported, not failing
+  if (status === 'failed' ? !failed : status !== 'all' && c.status !== status) return false;
   for (const name of dimensions)
     if (filters[name].value && c[name] !== filters[name].value) return false;
   if (filters.term.value && !c.failed.includes(filters.term.value)) return false;
@@ -330,7 +331,9 @@ async function showCase(i) {
     info.push(`external renderer ${e.renderer}: ${end} after ${e.seconds.toFixed(2)} s`);
     if (e.coverage_from_reference) info.push('its image has no A channel: the reference\'s coverage was used');
   }
-  if (c.error) info.push(`error: ${c.error}`);  // a renderer's stderr keeps its lines (white-space: pre-wrap)
+  if (c.error) info.push(`error: ${c.error}`);
+  if (c.attempts) info.push(`attempts: ${c.attempts.map((t) => t.status).join(', ')}`);
+  for (const w of c.warnings || []) info.push(`warning: ${w}`);  // a renderer's stderr keeps its lines (white-space: pre-wrap)
   document.getElementById('detail-info').textContent = info.join(' · ');
 
   // A term's result: pass; fail or an unexpected pass (a range's better end), with why; or, for a
@@ -456,7 +459,7 @@ try {
   await renderTable();
   plotTime();
   plotTessellation();
-  const first = Math.max(0, cases.findIndex((c) => c.status !== 'pass'));
+  const first = Math.max(0, cases.findIndex((c) => c.status === 'fail' || c.status === 'error'));
   if (cases.length) await showCase(first);
   else showHistogram(null);
   document.documentElement.dataset.charts = JSON.stringify(paintedPixels());
