@@ -47,6 +47,15 @@ void printOutcome(const char* command, const suite::SuiteResults& results, const
     for (const std::string& f : c.failures) fmt::print("  {} {}: {}\n", status, c.id, f);
     for (const std::string& w : c.warnings) fmt::print("  warn {}: {}\n", c.id, w);
   }
+  for (const suite::MismatchResult& m : results.mismatches) {
+    if (m.status == suite::MismatchStatus::Pass) continue;
+    std::string why = m.error;
+    for (const compare::GateResult& g : m.gates)
+      if (!g.pass) why += fmt::format("{}{}: {}", why.empty() ? "" : "; ", g.term, g.reason);
+    fmt::print("  {} {}: {} and {} must differ: {}\n", m.status == suite::MismatchStatus::Fail ? "fail" : "error",
+               m.check.id, m.check.a, m.check.b, why);
+  }
+  if (s.mismatches) fmt::print("valo {}: {} mismatch tests, {} failed\n", command, s.mismatches, s.mismatchesFailed);
   fmt::print("valo {}: report {}\n", command, (out / "report" / "index.html").string());
 }
 

@@ -18,6 +18,7 @@ add_library(valo_suite
   ignore_region.cpp
   junit.cpp
   merge.cpp
+  mismatch.cpp
   process.cpp
   reference_cache.cpp
   results.cpp

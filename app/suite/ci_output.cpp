@@ -95,7 +95,13 @@ std::string githubAnnotations(const SuiteResults& results, const SceneLines& lin
   const Summary& s = results.summary;
   const std::string file = githubEscapeProperty(results.suite.file);
   const std::string warnings = githubWarnings(results, lines, file);
-  if (failing.empty())
+  std::string mismatches;  // each failed mismatch test, beside the cases
+  for (const MismatchResult& m : results.mismatches)
+    if (m.status != MismatchStatus::Pass)
+      mismatches += fmt::format(
+          "::error file={},title={}::{}\n", file, githubEscapeProperty(fmt::format("valo must-differ {}", m.check.id)),
+          githubEscapeData(fmt::format("{} and {} must differ by {}", m.check.a, m.check.b, m.check.gate)));
+  if (failing.empty() && mismatches.empty())
     return warnings + fmt::format("::notice file={},title={}::{}\n", file,
                                   githubEscapeProperty(fmt::format("valo suite {}: passed", results.suite.name)),
                                   githubEscapeData(fmt::format("{} cases passed", s.cases)));
@@ -116,16 +122,19 @@ std::string githubAnnotations(const SuiteResults& results, const SceneLines& lin
                            "{} more cases failed or could not run ({} failed, {} could not run of {}): see the "
                            "step summary and the report",
                            failing.size() - shown, s.failed, s.errors, s.cases)));
-  return out + warnings;
+  return out + mismatches + warnings;
 }
 
 std::string githubStepSummary(const SuiteResults& results, const std::string& report) {
   const Summary& s = results.summary;
-  std::string md =
-      fmt::format("## valo suite `{}`: {}\n\n", results.suite.name, s.failed + s.errors == 0 ? "passed" : "**FAILED**");
+  std::string md = fmt::format("## valo suite `{}`: {}\n\n", results.suite.name,
+                               s.failed + s.errors + s.mismatchesFailed == 0 ? "passed" : "**FAILED**");
   md += fmt::format("{} cases: {} passed, {} failed, {} could not run. Report: `{}` (in the job's artifact).\n\n",
                     s.cases, s.passed, s.failed, s.errors, report);
-  if (s.warned) md += fmt::format("{} cases have warnings (warn: gate terms that did not pass).\n\n", s.warned);
+  if (s.warned) md += fmt::format("{} cases have warnings (warn: terms, or flaky).\n\n", s.warned);
+  if (s.mismatchesFailed)
+    md += fmt::format("{} of {} mismatch tests failed (see the summary.md of the run).\n\n", s.mismatchesFailed,
+                      s.mismatches);
   if (s.failed + s.errors == 0) return md;
 
   // Failures by each part of the matrix, the parts with most first (as the report's summary).

@@ -21,10 +21,12 @@ std::string junitXml(const SuiteResults& results) {
   pugi::xml_node suites = doc.append_child("testsuites");
   suites.append_attribute("name") = "valo";
   pugi::xml_node ts = suites.append_child("testsuite");
+  std::size_t mismatchErrors = 0;
+  for (const MismatchResult& m : results.mismatches) mismatchErrors += m.status == MismatchStatus::Error;
   for (pugi::xml_node n : {suites, ts}) {
-    n.append_attribute("tests") = summary.cases;
-    n.append_attribute("failures") = summary.failed;
-    n.append_attribute("errors") = summary.errors;
+    n.append_attribute("tests") = summary.cases + summary.mismatches;
+    n.append_attribute("failures") = summary.failed + summary.mismatchesFailed - mismatchErrors;
+    n.append_attribute("errors") = summary.errors + mismatchErrors;
     n.append_attribute("time") = fmt::format("{:.3f}", seconds).c_str();
   }
   ts.prepend_attribute("name") = suite.c_str();
@@ -62,6 +64,24 @@ std::string junitXml(const SuiteResults& results) {
       tc.append_child("system-out")
           .append_child(pugi::node_pcdata)
           .set_value(fmt::format("warning: {}\n", fmt::join(c.warnings, "\nwarning: ")).c_str());
+  }
+  // Each mismatch test as a test case of its own.
+  for (const MismatchResult& m : results.mismatches) {
+    pugi::xml_node tc = ts.append_child("testcase");
+    tc.append_attribute("classname") = fmt::format("valo.{}.must-differ", suite).c_str();
+    tc.append_attribute("name") = m.check.id.c_str();
+    tc.append_attribute("time") = "0";
+    if (m.status == MismatchStatus::Error) {
+      tc.append_child("error").append_attribute("message") = m.error.c_str();
+    } else if (m.status == MismatchStatus::Fail) {
+      std::vector<std::string> failed;
+      for (const compare::GateResult& g : m.gates)
+        if (!g.pass) failed.push_back(fmt::format("{}: {}", g.term, g.reason));
+      pugi::xml_node f = tc.append_child("failure");
+      f.append_attribute("message") =
+          fmt::format("{} and {} do not differ enough: {}", m.check.a, m.check.b, fmt::join(failed, "; ")).c_str();
+      f.append_attribute("type") = "mismatch";
+    }
   }
   std::ostringstream out;
   doc.save(out, "  ");

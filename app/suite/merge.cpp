@@ -111,7 +111,11 @@ SuiteResults mergeShards(const std::vector<fs::path>& inputs, const fs::path& ou
   merged->cases = std::move(cases);
   merged->shards = std::move(shards);
   merged->seconds = seconds;
-  merged->summary = summarize(merged->cases);
+  // Every mismatch test, now that every shard's frames are here.
+  std::set<std::string> frames;
+  for (const MismatchCheck& c : merged->suite.mismatchChecks) frames.insert({c.a, c.b});
+  merged->mismatches = checkMismatches(merged->suite.mismatchChecks, output, frames);
+  merged->summary = summarize(merged->cases, merged->mismatches);
   return *merged;
 }
 

@@ -38,8 +38,10 @@ std::optional<std::string> FileDigests::mismatch(const CaseResult& c) {
   return std::nullopt;
 }
 
-Summary summarize(const std::vector<CaseResult>& cases) {
+Summary summarize(const std::vector<CaseResult>& cases, const std::vector<MismatchResult>& mismatches) {
   Summary s;
+  s.mismatches = mismatches.size();
+  for (const MismatchResult& m : mismatches) s.mismatchesFailed += m.status != MismatchStatus::Pass;
   s.cases = cases.size();
   for (const CaseResult& c : cases) {
     (c.status == CaseStatus::Fail ? s.failed : c.status == CaseStatus::Error ? s.errors : s.passed)++;
@@ -70,6 +72,9 @@ void writeCheckpoint(const SuiteResults& results, const std::filesystem::path& o
   writeResultsFile(results, output / "results.json");
 }
 
-int exitCodeOf(const SuiteResults& results) { return results.summary.failed + results.summary.errors == 0 ? 0 : 1; }
+int exitCodeOf(const SuiteResults& results) {
+  const Summary& s = results.summary;
+  return s.failed + s.errors + s.mismatchesFailed == 0 ? 0 : 1;
+}
 
 }  // namespace valo::suite

@@ -34,8 +34,9 @@ class FileDigests {
   std::map<std::string, std::string> digests_;
 };
 
-// Counts of the cases by status and of the references by where they came from.
-Summary summarize(const std::vector<CaseResult>& cases);
+// Counts of the cases by status, of the references by where they came from, and of the
+// mismatch tests.
+Summary summarize(const std::vector<CaseResult>& cases, const std::vector<MismatchResult>& mismatches = {});
 
 // results.json, junit.xml, summary.md and the report (html_report.hpp) into `output` (each
 // atomically).
@@ -44,7 +45,7 @@ void writeSuiteOutputs(const SuiteResults& results, const std::filesystem::path&
 // results.json alone, for a checkpoint of a run still going (RunOptions::checkpoint).
 void writeCheckpoint(const SuiteResults& results, const std::filesystem::path& output);
 
-// 0 when every case passed, 1 when any failed or could not be run.
+// 0 when every case and mismatch test passed, 1 when any failed or could not be run.
 int exitCodeOf(const SuiteResults& results);
 
 }  // namespace valo::suite

@@ -517,7 +517,8 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
     // What every shard of this suite must agree on to be merged: the content of each scene and
     // the key of every case, this shard's or not (a shard run after a scene file changed differs).
     SuiteResults r;
-    r.suite = {suite.name, suite.file.string(), suite.contentHash, suite.cases.size(), suite.frames, {}, ""};
+    r.suite = {suite.name, suite.file.string(), suite.contentHash, suite.cases.size(), suite.frames, {},
+               "",         suite.mismatches};
     for (const auto& s : suite.scenes) r.suite.scenes[s->name] = s->contentHash;
     ContentHash caseKeys;
     for (const std::string& key : allKeys) caseKeys.add(key);
@@ -529,7 +530,13 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
     r.baseline = baselineInfo;
     r.complete = complete;
     r.cases = std::move(entries);
-    r.summary = summarize(r.cases);
+    if (complete) {
+      // The mismatch tests whose two frames this run rendered (a shard's others are judged by valo merge).
+      std::set<std::string> frames;
+      for (const SuiteCase* c : cases) frames.insert(c->realtimeId);
+      r.mismatches = checkMismatches(suite.mismatches, out, frames);
+    }
+    r.summary = summarize(r.cases, r.mismatches);
     return r;
   };
   // Checkpoints: results.json of the cases done so far, at most every second and taking at most

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <fstream>
 #include <set>
+#include <span>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -184,6 +185,60 @@ void readMatrix(const JsonNode& node, Matrix& m, const std::vector<std::string>&
   }
 }
 
+// The parts of the matrix a frame is made of, by name; a mismatch test varies one of them.
+constexpr std::array<const char*, 5> kFrameParts = {"technique", "lighting", "backend", "interpolation",
+                                                    "tessellation"};
+
+std::array<std::string, 5> frameParts(const RealtimeConfig& r) {
+  return {realtime::shadingName(r.technique), scene::lightingModelName(r.lighting), r.backend,
+          realtime::interpolationName(r.interpolation), std::to_string(r.tessellation)};
+}
+
+// A scene entry's "must_differ": for each pair of its frames that differ in `vary` alone, from
+// the first value of `between` to the second, a check that their images differ as `gate` says.
+std::vector<MismatchCheck> readMismatches(const JsonNode& node, std::span<const SuiteCase> cases) {
+  std::vector<MismatchCheck> checks;
+  for (std::size_t i = 0, n = node.expectArray(); i < n; ++i) {
+    const JsonNode spec = node[i];
+    spec.expectObject({"vary", "between", "gate"});
+    const std::string vary = spec.at("vary").choice(std::vector<std::string>(kFrameParts.begin(), kFrameParts.end()));
+    const std::size_t part = std::size_t(std::find(kFrameParts.begin(), kFrameParts.end(), vary) - kFrameParts.begin());
+    const JsonNode between = spec.at("between");
+    if (between.expectArray() != 2) between.fail("must be two values: [FROM, TO]");
+    std::array<std::string, 2> values;
+    for (int k = 0; k < 2; ++k)
+      values[k] = between[k].json().is_number() ? std::to_string(between[k].integer(0, 1 << 16)) : between[k].string();
+    if (values[0] == values[1]) between.fail("must be two different values");
+    const JsonNode gate = spec.at("gate");
+    try {
+      compare::parseGate(gate.string());
+    } catch (const scene::InputError& e) {
+      gate.fail(e.what());
+    }
+    // Each frame once, by the rest of its configuration.
+    std::map<std::string, std::array<std::string, 2>> pairs;  // rest → frame ids with values[0], values[1]
+    std::set<std::string> seen;
+    for (const SuiteCase& c : cases) {
+      if (!seen.insert(c.realtimeId).second) continue;
+      std::array<std::string, 5> parts = frameParts(c.realtime);
+      const std::string value = parts[part];
+      parts[part].clear();
+      const std::string rest = fmt::format("{}|{}x{}|{}", fmt::join(parts, "|"), c.realtime.width, c.realtime.height,
+                                           c.realtime.shaderLighting ? c.realtime.shaderLighting->file.string() : "");
+      for (int k = 0; k < 2; ++k)
+        if (value == values[k]) pairs[rest][k] = c.realtimeId;
+    }
+    const std::size_t before = checks.size();
+    for (const auto& [rest, ids] : pairs)
+      if (!ids[0].empty() && !ids[1].empty())
+        checks.push_back({fmt::format("{}.differs-in-{}-{}", ids[0], vary, values[1]), ids[0], ids[1], gate.string()});
+    if (checks.size() == before)
+      spec.fail(fmt::format("no two frames of this scene differ only in their {}, from {} to {}", vary, values[0],
+                            values[1]));
+  }
+  return checks;
+}
+
 // The most specific gate for a case: TECHNIQUE.AGAINST, then AGAINST, then "*".
 std::string gateFor(const Matrix& m, const std::string& technique, const std::string& against) {
   for (const std::string& key : {technique + "." + against, against, std::string("*")})
@@ -219,7 +274,7 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
   for (std::size_t e = 0; e < n; ++e) {
     const JsonNode entry = entries[e];
     entry.expectObject({"scene", "name", "techniques", "lighting", "backends", "interpolations", "tessellations",
-                        "sizes", "against", "gates", "shader_lighting", "ignore"});
+                        "sizes", "against", "gates", "shader_lighting", "ignore", "must_differ"});
     Matrix m = defaults;
     const auto gates = m.gates;
     m.gates.clear();
@@ -246,6 +301,7 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
     s->scene = scene::loadScene(*resolved, dataPath);
     s->contentHash = sceneContentHash(*resolved, s->scene);
     s->line = entry.document().lineOf({{"scenes", 0}, {"", e}});
+    const std::size_t firstCase = suite.cases.size();
     if (auto v = entry.find("ignore"))
       s->ignore = readIgnoreRegions(*v, s->scene.camera.width, s->scene.camera.height, file.parent_path());
     suite.scenes.push_back(s);
@@ -288,6 +344,10 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
                 }
               }
         }
+    if (auto v = entry.find("must_differ")) {
+      const std::span<const SuiteCase> ofEntry(suite.cases.data() + firstCase, suite.cases.size() - firstCase);
+      for (MismatchCheck& check : readMismatches(*v, ofEntry)) suite.mismatches.push_back(std::move(check));
+    }
   }
   return suite;
 }

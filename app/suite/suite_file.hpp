@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/suite/ignore_region.hpp"
+#include "app/suite/mismatch.hpp"
 #include "realtime/raster_options.hpp"
 #include "reference/reference.hpp"
 #include "scene/data_path.hpp"
@@ -84,6 +85,7 @@ struct Suite {
   std::vector<std::shared_ptr<const SuiteScene>> scenes;
   std::map<std::string, std::shared_ptr<const ExternalRenderer>> renderers;
   std::vector<SuiteCase> cases;
+  std::vector<MismatchCheck> mismatches;  // the scene entries' "must_differ", expanded
 };
 
 // Throws scene::InputError naming the suite file, line and key (or the scene file and its

@@ -256,7 +256,8 @@ nlohmann::json headerJson(const SuiteResults& r) {
         {"cases", r.suite.cases},
         {"frames", r.suite.frames},
         {"scenes", r.suite.scenes},
-        {"case_keys", r.suite.caseKeys}}},
+        {"case_keys", r.suite.caseKeys},
+        {"mismatch_checks", nlohmann::json::array()}}},
       {"valo", {{"version", r.valo.version}, {"code", r.valo.code}, {"reference_code", r.valo.referenceCode}}},
       {"shards", nlohmann::json::array()},
       {"cache", r.cache},
@@ -281,6 +282,13 @@ nlohmann::json headerJson(const SuiteResults& r) {
           {"run", s.references.run},
           {"cache_discarded", s.references.cacheDiscarded}}}}}};
   for (const Shard& shard : r.shards) j["shards"].push_back({{"index", shard.index}, {"count", shard.count}});
+  for (const MismatchCheck& c : r.suite.mismatchChecks) j["suite"]["mismatch_checks"].push_back(toJson(c));
+  if (!r.mismatches.empty()) {
+    j["mismatches"] = nlohmann::json::array();
+    for (const MismatchResult& m : r.mismatches) j["mismatches"].push_back(toJson(m));
+    j["summary"]["mismatches"] = s.mismatches;
+    j["summary"]["mismatches_failed"] = s.mismatchesFailed;
+  }
   return j;
 }
 
@@ -315,6 +323,12 @@ SuiteResults readResults(const std::filesystem::path& file) {
   r.suite.frames = suite.at("frames").integer(1, kMaxInt);
   r.suite.scenes = readStringMap(suite.at("scenes"));
   r.suite.caseKeys = suite.at("case_keys").string();
+  if (const auto checks = suite.find("mismatch_checks"))
+    for (std::size_t i = 0, n = checks->expectArray(); i < n; ++i)
+      r.suite.mismatchChecks.push_back(readMismatchCheck((*checks)[i]));
+  if (const auto mismatches = root.find("mismatches"))
+    for (std::size_t i = 0, n = mismatches->expectArray(); i < n; ++i)
+      r.mismatches.push_back(readMismatchResult((*mismatches)[i]));
   const JsonNode valo = root.at("valo");
   r.valo = {valo.at("version").string(), valo.at("code").string(), valo.at("reference_code").string()};
   const JsonNode shards = root.at("shards");
@@ -337,6 +351,8 @@ SuiteResults readResults(const std::filesystem::path& file) {
   r.summary.unchanged = s.at("unchanged").count();
   if (const auto w = s.find("warned")) r.summary.warned = w->count();
   if (const auto f = s.find("flaky")) r.summary.flaky = f->count();
+  if (const auto m = s.find("mismatches")) r.summary.mismatches = m->count();
+  if (const auto m = s.find("mismatches_failed")) r.summary.mismatchesFailed = m->count();
   const JsonNode refs = s.at("references");
   r.summary.references = {refs.at("rendered").count(), refs.at("cache").count(), refs.at("run").count(),
                           refs.at("cache_discarded").count()};

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/suite/mismatch.hpp"
 #include "compare/gate.hpp"
 #include "compare/metrics.hpp"
 #include "scene/enum_names.hpp"
@@ -124,6 +125,7 @@ struct SuiteInfo {
   int frames = 1;
   std::map<std::string, std::string> scenes;  // name → content hash
   std::string caseKeys;                       // digest of every case's key
+  std::vector<MismatchCheck> mismatchChecks;  // the suite's mismatch tests (valo merge judges them all)
 };
 
 struct BuildInfo {
@@ -141,8 +143,9 @@ struct BaselineInfo {
 
 struct Summary {
   std::size_t cases = 0, passed = 0, failed = 0, errors = 0, unchanged = 0;
-  std::size_t warned = 0;  // cases with a warning, of any status
-  std::size_t flaky = 0;   // passed only when run again (--retries): also counted in `passed`
+  std::size_t warned = 0;                            // cases with a warning, of any status
+  std::size_t flaky = 0;                             // passed only when run again (--retries): also counted in `passed`
+  std::size_t mismatches = 0, mismatchesFailed = 0;  // mismatch tests judged, and failed or not judgeable
   struct {
     std::size_t rendered = 0, cache = 0, run = 0, cacheDiscarded = 0;
   } references;
@@ -156,6 +159,7 @@ struct SuiteResults {
   double seconds = 0;
   std::optional<BaselineInfo> baseline;
   std::vector<CaseResult> cases;
+  std::vector<MismatchResult> mismatches;  // the checks whose frames this run has (all, merged)
   Summary summary;
   bool complete = true;  // false: a checkpoint of a run still going (or killed), its finished cases only
 };

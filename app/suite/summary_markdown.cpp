@@ -22,8 +22,8 @@ std::optional<double> flipMean(const CaseResult& c) {
 
 std::string summaryMarkdown(const SuiteResults& results) {
   const Summary& s = results.summary;
-  std::string md =
-      fmt::format("# valo suite `{}`: {}\n\n", results.suite.name, s.failed + s.errors == 0 ? "passed" : "FAILED");
+  std::string md = fmt::format("# valo suite `{}`: {}\n\n", results.suite.name,
+                               s.failed + s.errors + s.mismatchesFailed == 0 ? "passed" : "FAILED");
   md += fmt::format(
       "{} cases: **{} passed**, **{} failed**, {} could not run; {} unchanged since the last run "
       "(--incremental). References: {} rendered, {} from the cache, {} reused within the run{}.\n\n",
@@ -50,6 +50,16 @@ std::string summaryMarkdown(const SuiteResults& results) {
                       number(interior(c, &compare::ErrorStats::rmse)), number(interior(c, &compare::ErrorStats::max)),
                       c.metrics ? std::to_string((*c.metrics)[int(compare::Mask::Silhouette)].pixels) : "–",
                       number(flipMean(c)), c.realtime ? fmt::format("{:.2f}", c.realtime->ms) : "–");
+  if (!results.mismatches.empty()) {
+    md += "\n## Mismatch tests\n\n| frame | must differ from | gate | result |\n|---|---|---|---|\n";
+    for (const MismatchResult& m : results.mismatches) {
+      std::string result = m.status == MismatchStatus::Error ? "error: " + m.error : "";
+      for (const compare::GateResult& g : m.gates)
+        result += fmt::format("{}{} {}", result.empty() ? "" : "<br>", g.pass ? "pass" : "**FAIL**",
+                              g.pass ? fmt::format("{:.6g}", g.value.value_or(0)) : g.reason);
+      md += fmt::format("| `{}` | `{}` | `{}` | {} |\n", m.check.b, m.check.a, m.check.gate, result);
+    }
+  }
   return md;
 }
 
