@@ -1,6 +1,7 @@
 add_library(valo_reference
   agreement.cpp
   analytic_intersect.cpp
+  coverage_ambiguity.cpp
   embree_scene.cpp
   reference.cpp)
 add_library(valo::reference ALIAS valo_reference)

@@ -41,6 +41,7 @@ gtest_discover_tests(valo_app_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(valo_reference_tests
   reference/analytic_intersect_test.cpp
+  reference/coverage_ambiguity_test.cpp
   reference/triangle_intersect_test.cpp
   reference/reference_test.cpp
   reference/visibility_oracle_test.cpp)

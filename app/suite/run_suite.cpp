@@ -29,6 +29,7 @@
 #include "compare/error_histogram.hpp"
 #include "compare/heatmap.hpp"
 #include "realtime/rasterizer.hpp"
+#include "reference/coverage_ambiguity.hpp"
 #include "scene/atomic_file.hpp"
 #include "scene/error.hpp"
 #include "scene/image_io.hpp"
@@ -53,7 +54,20 @@ std::string caseKey(const Suite& suite, const SuiteCase& c, const std::string& t
   h.add(realtime::shadingName(r.technique)).add(r.backend).add(realtime::interpolationName(r.interpolation));
   h.add(r.shaderLighting ? r.shaderLighting->contentHash : "");
   if (!c.scene->ignore.empty()) h.add(ignoreKey(c.scene->ignore, today));
+  if (c.subpixelBits) h.add("subpixel_bits").add(c.subpixelBits);
   return h.hex();
+}
+
+// What a case's reference is ray-cast from, and how.
+scene::Scene referenceScene(const SuiteCase& c) {
+  return scene::sceneForFrame(c.scene->scene, 0, 0, c.realtime.lighting);
+}
+reference::ReferenceOptions referenceOptions(const SuiteCase& c) {
+  reference::ReferenceOptions options;
+  options.surface = c.against;
+  options.width = c.realtime.width, options.height = c.realtime.height;
+  options.segments = c.againstSame ? c.realtime.tessellation : 0;
+  return options;
 }
 
 // Gives the heap's free memory back to the system when the process has grown by 32 MiB since the
@@ -205,12 +219,7 @@ class References {
       touchCacheEntry(cached);  // its last use, for valo cache prune
     } else {
       source = ReferenceSource::Rendered;
-      reference::ReferenceOptions options;
-      options.surface = c.against;
-      options.width = c.realtime.width, options.height = c.realtime.height;
-      options.segments = c.againstSame ? c.realtime.tessellation : 0;
-      const reference::ReferenceResult r =
-          reference::renderReference(scene::sceneForFrame(c.scene->scene, 0, 0, c.realtime.lighting), options);
+      const reference::ReferenceResult r = reference::renderReference(referenceScene(c), referenceOptions(c));
       ref->image = r.image;
       returnFreedMemory();
       ref->image.metadata["valo:frame_ms"] = fmt::format("{}", r.stats.frameMs);
@@ -343,6 +352,16 @@ void runCase(const SuiteCase& c, const Reference& ref, const ReferenceRecord& re
   compare::ImagePair pair(a, b);
   if (const auto ignored = ignoredPixels(c.scene->ignore, pair.width(), pair.height(), today); !ignored.empty())
     pair.ignore(ignored);
+  const std::size_t userIgnored = pair.ignoredPixels();
+  if (c.subpixelBits) {
+    // The silhouette pixels whose centres lie within the rasterizer's precision of the
+    // reference's coverage edge, found by probing the reference's geometry around them.
+    std::vector<std::uint8_t> silhouette(pair.pixels());
+    for (std::size_t p = 0; p < pair.pixels(); ++p) silhouette[p] = pair.masks()[p] == compare::Mask::Silhouette;
+    const reference::Reference geometry(referenceScene(c), referenceOptions(c));
+    pair.ignore(reference::ambiguousCoverage(geometry, pair.width(), pair.height(), silhouette,
+                                             std::ldexp(1.0, -c.subpixelBits)));
+  }
   const compare::Comparison comparison = compare::compareImages(pair, options);
   std::vector<compare::GateResult> gates = compare::evaluateGate(terms, comparison.metrics);
   for (compare::GateResult& g : expiredIgnores(c.scene->ignore, today)) gates.push_back(std::move(g));
@@ -358,8 +377,10 @@ void runCase(const SuiteCase& c, const Reference& ref, const ReferenceRecord& re
 
   entry.files = files;
   entry.coverage = compare::coverageNote(pair);
-  if (pair.ignoredPixels())
-    entry.coverage += fmt::format("; {} pixels ignored (the scene's ignore regions)", pair.ignoredPixels());
+  if (userIgnored) entry.coverage += fmt::format("; {} pixels ignored (the scene's ignore regions)", userIgnored);
+  if (c.subpixelBits)
+    entry.coverage += fmt::format("; {} silhouette pixels within 2^-{} px of the reference's coverage edge left out",
+                                  pair.ignoredPixels() - userIgnored, c.subpixelBits);
   if (borrowCoverage) entry.coverage += "; the renderer's image has no A channel: the reference's coverage was used";
   entry.metrics = std::make_shared<const compare::Metrics>(comparison.metrics);
   if (comparison.flip) entry.flip = *comparison.flip;

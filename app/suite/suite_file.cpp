@@ -34,6 +34,7 @@ struct Matrix {
   std::vector<std::string> against = {"exact", "same"};
   std::map<std::string, std::string> gates;  // key: "*", "exact", "same", "TECHNIQUE.AGAINST"
   std::shared_ptr<const ShaderFile> shaderLighting;
+  int subpixelBits = 0;
 };
 
 std::vector<std::string> choices(const JsonNode& node, const std::vector<std::string>& options) {
@@ -134,6 +135,7 @@ std::shared_ptr<const ShaderFile> readShader(const JsonNode& node, const std::fi
 void readMatrix(const JsonNode& node, Matrix& m, const std::vector<std::string>& backends,
                 const std::filesystem::path& suiteDir) {
   if (auto v = node.find("shader_lighting")) m.shaderLighting = readShader(*v, suiteDir);
+  if (auto v = node.find("subpixel_bits")) m.subpixelBits = v->integer(1, 16);
   std::vector<std::string> lighting = {"scene"};
   for (const std::string& model : scene::allNames(scene::kLightingModelNames)) lighting.push_back(model);
   if (auto v = node.find("techniques")) m.techniques = choices(*v, realtime::kTechniqueNames);
@@ -263,7 +265,7 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
   Matrix defaults;
   if (auto v = root.find("defaults")) {
     v->expectObject({"techniques", "lighting", "backends", "interpolations", "tessellations", "sizes", "against",
-                     "gates", "shader_lighting"});
+                     "gates", "shader_lighting", "subpixel_bits"});
     readMatrix(*v, defaults, backends, file.parent_path());
   }
 
@@ -274,7 +276,7 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
   for (std::size_t e = 0; e < n; ++e) {
     const JsonNode entry = entries[e];
     entry.expectObject({"scene", "name", "techniques", "lighting", "backends", "interpolations", "tessellations",
-                        "sizes", "against", "gates", "shader_lighting", "ignore", "must_differ"});
+                        "sizes", "against", "gates", "shader_lighting", "subpixel_bits", "ignore", "must_differ"});
     Matrix m = defaults;
     const auto gates = m.gates;
     m.gates.clear();
@@ -336,6 +338,7 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
                   c.againstSame = against == "same";
                   c.against = c.againstSame ? app::techniqueSurface(r.technique) : reference::Surface::Exact;
                   c.gate = gateFor(m, realtime::shadingName(technique), against);
+                  c.subpixelBits = m.subpixelBits;
                   c.id = fmt::format("{}.vs-{}", c.realtimeId, against);
                   if (!ids.insert(c.id).second)
                     entry.fail(fmt::format("case '{}' appears twice (a value repeated in the matrix?)", c.id));

@@ -75,6 +75,9 @@ struct SuiteCase {
   bool againstSame = false;  // judged against the ray-cast of its own technique, else exact
   reference::Surface against = reference::Surface::Exact;
   std::string gate;  // "" when no gate applies
+  // > 0: the silhouette pixels within 2^-subpixelBits px of the reference's coverage edge are
+  // left out, as a rasterizer of that sub-pixel precision may cover them or not ("subpixel_bits").
+  int subpixelBits = 0;
 };
 
 struct Suite {

@@ -6,6 +6,7 @@
 // against the images valo wrote, read back with OpenImageIO.
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -349,6 +350,45 @@ TEST(Gating, AMismatchTestWithoutAPairOrWithABadKeyIsRefused) {
     EXPECT_EQ(r.code, 2) << spec << "\n" << r.out;
     EXPECT_NE(r.out.find(message), std::string::npos) << spec << "\n" << r.out;
   }
+}
+
+TEST(Gating, ACoverageAmbiguityMaskExcusesOnlyWhatTheRasterizersPrecisionAllows) {
+  // Flat shading of the sphere at 64 segments, judged against the ray-cast of the same mesh and
+  // against the exact sphere. The soft rasterizer snaps vertices to 1/256 px, so an edge moves by
+  // at most 2^-9·√2 px: each silhouette pixel of the same-mesh case lies within 2^-8 px of the
+  // ray-cast edge, and few within 2^-16. The exact sphere's silhouette differs by the
+  // tessellation, far more than either.
+  const fs::path dir = scratch("ambiguity");
+  const auto run = [&](const std::string& extra, const std::string& name) {
+    const fs::path file = dir / (name + ".json");
+    std::ofstream(file) << R"({"name": "ambiguity", "frames": 1,
+      "defaults": {"techniques": ["flat"], "sizes": ["1280x960"], "tessellations": [64])"
+                        << extra << R"(},
+      "scenes": [{"scene": ")"
+                        << kData << R"(/scenes/thesis-sphere.json"}]})";
+    const Result r = valo("suite " + file.string() + " -o " + (dir / name).string());
+    EXPECT_EQ(r.code, 0) << r.out;
+    std::map<std::string, nlohmann::json> byAgainst;
+    const nlohmann::json results = readJson(dir / name / "results.json");
+    for (const auto& c : results["cases"]) byAgainst[c["against"]] = c;
+    return byAgainst;
+  };
+  auto plain = run("", "plain");
+  auto bits8 = run(R"(, "subpixel_bits": 8)", "bits8");
+  auto bits16 = run(R"(, "subpixel_bits": 16)", "bits16");
+  const auto silhouette = [](const nlohmann::json& c) {
+    return c.at("metrics").at("silhouette").at("pixels").get<std::size_t>();
+  };
+  ASSERT_GT(silhouette(plain["same"]), 0u) << "the same-mesh case needs a silhouette to excuse";
+  EXPECT_EQ(silhouette(bits8["same"]), 0u) << bits8["same"]["coverage"];
+  EXPECT_NE(bits8["same"]["coverage"].get<std::string>().find(std::to_string(silhouette(plain["same"])) +
+                                                              " silhouette pixels within 2^-8 px"),
+            std::string::npos)
+      << bits8["same"]["coverage"];
+  EXPECT_GT(silhouette(bits16["same"]), 0u) << "2^-16 px is finer than the rasterizer's snapping";
+  EXPECT_GT(silhouette(bits8["exact"]), silhouette(plain["exact"]) * 9 / 10)
+      << "the tessellation's silhouette stays judged";
+  EXPECT_EQ(bits8["same"]["metrics"]["interior"]["pixels"], plain["same"]["metrics"]["interior"]["pixels"]);
 }
 
 }  // namespace
