@@ -59,6 +59,9 @@ struct RasterStats {
   std::size_t clipped = 0;        // crossing the near plane or the guard band
   std::size_t drawn = 0;          // set up and binned
   std::size_t tilesTouched = 0, tiles = 0;
+  // What drew it: "valo soft (x86-64-v4)", or GL's version and renderer strings
+  // ("4.5 (Core Profile) Mesa 22.3.6 / llvmpipe (LLVM 15.0.6, 256 bits)").
+  std::string device;
   std::vector<std::string> explain;
 };
 

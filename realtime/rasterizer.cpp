@@ -794,6 +794,7 @@ RasterResult Rasterizer::render(scene::Image reuse) const {
   const auto frameStart = Clock::now();
   RasterResult result;
   RasterStats& stats = result.stats;
+  stats.device = fmt::format("valo soft ({})", scene::nameOf(scene::kIsaNames, m.isa));
   const std::vector<std::string> channels = scene::frameChannels(m.options.aov);
   result.image = reuse.width() == m.width && reuse.height() == m.height && reuse.channels() == channels
                      ? std::move(reuse)

@@ -13,6 +13,7 @@ add_library(valo_suite
   baseline.cpp
   ci_output.cpp
   content_hash.cpp
+  expectation.cpp
   external_renderer.cpp
   html_report.cpp
   ignore_region.cpp

@@ -10,9 +10,6 @@
 #include "scene/image_io.hpp"
 
 namespace valo::suite {
-namespace {
-
-// A YYYY-MM-DD date that exists (2027-02-30 does not).
 bool validDate(const std::string& text) {
   if (text.size() != 10 || text[4] != '-' || text[7] != '-') return false;
   for (std::size_t i : {0, 1, 2, 3, 5, 6, 8, 9})
@@ -22,8 +19,6 @@ bool validDate(const std::string& text) {
                                          std::chrono::day(unsigned(std::stoi(text.substr(8, 2))))};
   return date.ok();
 }
-
-}  // namespace
 
 std::string IgnoreRegion::describe() const {
   if (rect) return fmt::format("rect [{}, {}, {}, {}]", (*rect)[0], (*rect)[1], (*rect)[2], (*rect)[3]);

@@ -39,6 +39,8 @@ std::vector<IgnoreRegion> readIgnoreRegions(const scene::JsonNode& node, int wid
 
 // Today's date in UTC, YYYY-MM-DD (ISO 8601 strings compare as dates).
 std::string todayUtc();
+// A YYYY-MM-DD date that exists (2027-02-30 does not).
+bool validDate(const std::string& text);
 
 inline bool expired(const IgnoreRegion& region, const std::string& today) { return today > region.expires; }
 

@@ -47,6 +47,9 @@ std::string junitXml(const SuiteResults& results) {
           .set_value(fmt::format("{}\ngate: {}\nfiles: {}\n", fmt::join(c.failures, "\n"), c.gate,
                                  c.files ? c.files->strip : "")
                          .c_str());
+    } else if (c.status == CaseStatus::KnownFail) {
+      // An expected failure is reported as skipped, as pytest reports xfail.
+      tc.append_child("skipped").append_attribute("message") = fmt::format("{}", fmt::join(c.warnings, "; ")).c_str();
     } else if (c.status == CaseStatus::Flaky) {
       // Maven Surefire's rerun elements, which Jenkins and GitLab show as flaky: one for each
       // attempt that did not pass, in a test case that passed.

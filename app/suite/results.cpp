@@ -44,7 +44,10 @@ Summary summarize(const std::vector<CaseResult>& cases, const std::vector<Mismat
   for (const MismatchResult& m : mismatches) s.mismatchesFailed += m.status != MismatchStatus::Pass;
   s.cases = cases.size();
   for (const CaseResult& c : cases) {
-    (c.status == CaseStatus::Fail ? s.failed : c.status == CaseStatus::Error ? s.errors : s.passed)++;
+    (c.status == CaseStatus::Fail        ? s.failed
+     : c.status == CaseStatus::Error     ? s.errors
+     : c.status == CaseStatus::KnownFail ? s.knownFailures
+                                         : s.passed)++;
     s.flaky += c.status == CaseStatus::Flaky;
     s.warned += !c.warnings.empty();
     if (c.incremental) {

@@ -55,6 +55,8 @@ std::string caseKey(const Suite& suite, const SuiteCase& c, const std::string& t
   h.add(r.shaderLighting ? r.shaderLighting->contentHash : "");
   if (!c.scene->ignore.empty()) h.add(ignoreKey(c.scene->ignore, today));
   if (c.subpixelBits) h.add("subpixel_bits").add(c.subpixelBits);
+  // Any expectation may match any case (its conditions read the driver, known once it ran).
+  for (const Expectation& e : suite.expectations) h.add(e.text).add(e.note).add(e.expires).add(today > e.expires);
   return h.hex();
 }
 
@@ -280,7 +282,7 @@ RealtimeFrame renderWithExternal(const SuiteCase& c, const fs::path& output, con
     });
     if (ext != "png") scene::writePng(e.image.image, output / png);
     const double ms = e.run.seconds * 1e3;
-    f.info = {f.id, ms, {{"process", ms}}, 1, e.triangles, e.triangles, file, png};
+    f.info = {f.id, ms, {{"process", ms}}, 1, e.triangles, e.triangles, file, png, "external " + c.realtime.backend};
     f.image = std::move(e.image);
     f.external = std::move(e.run);
   } catch (const ExternalFailure& e) {
@@ -314,7 +316,8 @@ RealtimeFrame renderRealtime(const SuiteCase& c, int frames, const fs::path& out
   const std::string exr = "realtime/" + f.id + ".exr", png = "realtime/" + f.id + ".png";
   scene::writeExr(f.image.image, output / exr);
   scene::writePng(f.image.image, output / png);
-  f.info = {f.id, times.median("frame"), times.medians(), frames, result.stats.triangles, result.stats.drawn, exr, png};
+  f.info = {f.id, times.median("frame"), times.medians(), frames, result.stats.triangles, result.stats.drawn, exr,
+            png,  result.stats.device};
   return f;
 }
 
@@ -625,7 +628,10 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
       groups.back().second = i + 1;
   std::vector<std::size_t> order;  // indices into `cases`, in the order they finished
   std::mutex recording;
+  const std::string platform = platformName();
   const auto record = [&](std::size_t i, CaseResult entry) {
+    // A kept case was settled by the same expectations: they are in its key.
+    if (!entry.incremental) applyExpectations(suite.expectations, platform, today, entry);
     const std::lock_guard lock(recording);
     ++progress.done;
     progress.failed += entry.status == CaseStatus::Fail;

@@ -253,13 +253,14 @@ std::string gateFor(const Matrix& m, const std::string& technique, const std::st
 Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPath) {
   const auto doc = scene::JsonDocument::load(file);
   const JsonNode root = doc->root();
-  root.expectObject({"name", "description", "frames", "renderers", "defaults", "scenes"});
+  root.expectObject({"name", "description", "frames", "renderers", "defaults", "scenes", "expectations"});
   Suite suite;
   suite.file = file;
   suite.name = root.has("name") ? root.at("name").string() : file.stem().string();
   suite.contentHash = ContentHash().addFile(file).hex();
   if (auto v = root.find("frames")) suite.frames = v->integer(1, 1000);
   if (auto v = root.find("renderers")) suite.renderers = readRenderers(*v, file.parent_path());
+  if (auto v = root.find("expectations")) suite.expectations = readExpectations(*v);
   std::vector<std::string> backends = scene::allNames(app::kBackendNames);
   for (const auto& [name, renderer] : suite.renderers) backends.push_back(name);
   Matrix defaults;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "app/suite/expectation.hpp"
 #include "app/suite/ignore_region.hpp"
 #include "app/suite/mismatch.hpp"
 #include "realtime/raster_options.hpp"
@@ -89,6 +90,7 @@ struct Suite {
   std::map<std::string, std::shared_ptr<const ExternalRenderer>> renderers;
   std::vector<SuiteCase> cases;
   std::vector<MismatchCheck> mismatches;  // the scene entries' "must_differ", expanded
+  std::vector<Expectation> expectations;  // "expectations": cases known to fail, and where
 };
 
 // Throws scene::InputError naming the suite file, line and key (or the scene file and its

@@ -60,7 +60,8 @@ nlohmann::json toJson(const RealtimeRecord& r) {
           {"triangles", r.triangles},
           {"drawn", r.drawn},
           {"exr", r.exr},
-          {"png", r.png}};
+          {"png", r.png},
+          {"driver", r.driver}};
 }
 
 nlohmann::json toJson(const ExternalRun& r) {
@@ -100,6 +101,7 @@ RealtimeRecord readRealtime(const JsonNode& n) {
   r.drawn = n.at("drawn").count();
   r.exr = n.at("exr").string();
   r.png = n.at("png").string();
+  if (const auto d = n.find("driver")) r.driver = d->string();
   return r;
 }
 
@@ -276,6 +278,7 @@ nlohmann::json headerJson(const SuiteResults& r) {
         {"unchanged", s.unchanged},
         {"warned", s.warned},
         {"flaky", s.flaky},
+        {"known_failures", s.knownFailures},
         {"references",
          {{"rendered", s.references.rendered},
           {"cache", s.references.cache},
@@ -351,6 +354,7 @@ SuiteResults readResults(const std::filesystem::path& file) {
   r.summary.unchanged = s.at("unchanged").count();
   if (const auto w = s.find("warned")) r.summary.warned = w->count();
   if (const auto f = s.find("flaky")) r.summary.flaky = f->count();
+  if (const auto k = s.find("known_failures")) r.summary.knownFailures = k->count();
   if (const auto m = s.find("mismatches")) r.summary.mismatches = m->count();
   if (const auto m = s.find("mismatches_failed")) r.summary.mismatchesFailed = m->count();
   const JsonNode refs = s.at("references");

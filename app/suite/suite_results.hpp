@@ -22,12 +22,14 @@ namespace valo::suite {
 
 inline constexpr const char* kResultsSchema = "valo.results/1";
 
-// Flaky: it failed or could not run, then passed when --retries ran it again (CaseResult::attempts).
-enum class CaseStatus : std::uint8_t { Pass, Fail, Error, Flaky };
-inline constexpr scene::EnumNames<CaseStatus, 4> kCaseStatusNames{{{CaseStatus::Pass, "pass"},
+// Flaky: it passed in one --retries attempt and not in another (CaseResult::attempts).
+// KnownFail: it failed as an expectation of the suite says it does (expectation.hpp).
+enum class CaseStatus : std::uint8_t { Pass, Fail, Error, Flaky, KnownFail };
+inline constexpr scene::EnumNames<CaseStatus, 5> kCaseStatusNames{{{CaseStatus::Pass, "pass"},
                                                                    {CaseStatus::Fail, "fail"},
                                                                    {CaseStatus::Error, "error"},
-                                                                   {CaseStatus::Flaky, "flaky"}}};
+                                                                   {CaseStatus::Flaky, "flaky"},
+                                                                   {CaseStatus::KnownFail, "known-fail"}}};
 // A status that fails the run: flaky cases are reported, not failing.
 constexpr bool failsRun(CaseStatus s) { return s == CaseStatus::Fail || s == CaseStatus::Error; }
 
@@ -53,6 +55,7 @@ struct RealtimeRecord {
   int frames = 0;
   std::uint64_t triangles = 0, drawn = 0;
   std::string exr, png;
+  std::string driver;  // what drew it (RasterStats::device), "external NAME" for a suite renderer
 };
 
 // How an external renderer's run went (docs/external-renderers.md), error or not.
@@ -143,8 +146,9 @@ struct BaselineInfo {
 
 struct Summary {
   std::size_t cases = 0, passed = 0, failed = 0, errors = 0, unchanged = 0;
-  std::size_t warned = 0;                            // cases with a warning, of any status
-  std::size_t flaky = 0;                             // passed only when run again (--retries): also counted in `passed`
+  std::size_t warned = 0;         // cases with a warning, of any status
+  std::size_t flaky = 0;          // passed in one --retries attempt, not in another: also counted in `passed`
+  std::size_t knownFailures = 0;  // failed as an expectation says: not in `passed`
   std::size_t mismatches = 0, mismatchesFailed = 0;  // mismatch tests judged, and failed or not judgeable
   struct {
     std::size_t rendered = 0, cache = 0, run = 0, cacheDiscarded = 0;

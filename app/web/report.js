@@ -67,7 +67,7 @@ function imageUrl(path) {
 // ---- header ----------------------------------------------------------------------------------
 {
   const s = results.summary;
-  const ok = s.failed + s.errors === 0;
+  const ok = s.failed + s.errors + (s.mismatches_failed || 0) === 0;
   document.getElementById('title').textContent = `valo suite “${results.suite.name}”`;
   const counts = document.getElementById('counts');
   counts.append(el('span', {class: ok ? 'pass' : 'fail'}, ok ? 'passed' : 'FAILED'));
@@ -76,6 +76,9 @@ function imageUrl(path) {
                 `${s.references.cache} from the cache, ${s.references.run} reused within the run` +
                 (s.references.cache_discarded ? `; ${s.references.cache_discarded} unreadable or mismatched cache ` +
                                                 `entries were discarded and rendered again.` : '.'));
+  const more = [s.flaky && `${s.flaky} of the passed flaky`, s.known_failures && `${s.known_failures} known failures`,
+                s.warned && `${s.warned} with warnings`, s.mismatches && `mismatch tests: ${s.mismatches_failed} of ${s.mismatches} failed`];
+  if (more.some(Boolean)) counts.append(` ${more.filter(Boolean).join('; ')}.`);
   if (results.baseline) counts.append(` Baseline: ${results.baseline.file}.`);
   if (results.complete === false) counts.append(' The run has not finished: these are the cases done so far.');
   const shards = results.shards.map((x) => `${x.index}/${x.count}`).join(', ');

@@ -258,6 +258,7 @@ RasterResult GlRasterizer::render() const {
   const Impl& m = *impl_;
   const auto frameStart = Clock::now();
   RasterResult result;
+  result.stats.device = m.context.description();
   glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
   glViewport(0, 0, m.width, m.height);
   glEnable(GL_DEPTH_TEST);
