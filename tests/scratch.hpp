@@ -34,4 +34,12 @@ inline std::filesystem::path scratchPath(const std::string& name) {
   return scratchRoot() / name;
 }
 
+// An empty folder named `name` in the scratch folder (a test's own: emptied if it was there).
+inline std::filesystem::path scratchFolder(const std::string& name) {
+  const std::filesystem::path dir = scratchPath(name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 }  // namespace valo::test

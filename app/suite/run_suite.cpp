@@ -337,6 +337,18 @@ compare::ComparedImage withCoverageOf(const compare::ComparedImage& test, const 
   return out;
 }
 
+// Leaves out the silhouette pixels whose centres lie within the rasterizer's precision
+// (c.subpixelBits) of the reference's coverage edge, found by probing the reference's geometry
+// around them (reference/coverage_ambiguity.hpp).
+void leaveOutAmbiguousSilhouette(const SuiteCase& c, compare::ImagePair& pair) {
+  std::vector<std::uint8_t> silhouette(pair.pixels());
+  for (std::size_t p = 0; p < pair.pixels(); ++p) silhouette[p] = pair.masks()[p] == compare::Mask::Silhouette;
+  if (std::find(silhouette.begin(), silhouette.end(), 1) == silhouette.end()) return;  // no BVH to build
+  const reference::Reference geometry(referenceScene(c), referenceOptions(c));
+  pair.ignore(reference::ambiguousCoverage(geometry, pair.width(), pair.height(), silhouette,
+                                           std::ldexp(1.0, -c.subpixelBits)));
+}
+
 // Compares and gates one case, writes its maps and metrics, and fills in the comparison.
 // `regress` adds what the --regress terms read (an over(T) threshold, a local(N) window ...);
 // the scene's ignore regions in force `today` are left out of every metric.
@@ -356,15 +368,7 @@ void runCase(const SuiteCase& c, const Reference& ref, const ReferenceRecord& re
   if (const auto ignored = ignoredPixels(c.scene->ignore, pair.width(), pair.height(), today); !ignored.empty())
     pair.ignore(ignored);
   const std::size_t userIgnored = pair.ignoredPixels();
-  if (c.subpixelBits) {
-    // The silhouette pixels whose centres lie within the rasterizer's precision of the
-    // reference's coverage edge, found by probing the reference's geometry around them.
-    std::vector<std::uint8_t> silhouette(pair.pixels());
-    for (std::size_t p = 0; p < pair.pixels(); ++p) silhouette[p] = pair.masks()[p] == compare::Mask::Silhouette;
-    const reference::Reference geometry(referenceScene(c), referenceOptions(c));
-    pair.ignore(reference::ambiguousCoverage(geometry, pair.width(), pair.height(), silhouette,
-                                             std::ldexp(1.0, -c.subpixelBits)));
-  }
+  if (c.subpixelBits) leaveOutAmbiguousSilhouette(c, pair);
   const compare::Comparison comparison = compare::compareImages(pair, options);
   std::vector<compare::GateResult> gates = compare::evaluateGate(terms, comparison.metrics);
   for (compare::GateResult& g : expiredIgnores(c.scene->ignore, today)) gates.push_back(std::move(g));

@@ -14,6 +14,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using valo::test::readJson;
 using valo::test::Result;
 using valo::test::valo;
 
@@ -32,11 +33,6 @@ fs::path writeSuite(const fs::path& dir) {
     "scenes": [{"scene": ")" << VALO_DATA_DIR
                                     << R"(/scenes/thesis-sphere.json"}]})";
   return dir / "suite.json";
-}
-
-nlohmann::json readJson(const fs::path& file) {
-  std::ifstream in(file);
-  return nlohmann::json::parse(in);
 }
 
 std::vector<fs::path> entries(const fs::path& cache) {

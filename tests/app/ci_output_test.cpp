@@ -26,12 +26,7 @@ using valo::test::readText;
 using valo::test::Result;
 using valo::test::valo;
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = valo::test::scratchPath("ci-" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch(const std::string& name) { return valo::test::scratchFolder("ci-" + name); }
 
 json readJson(const fs::path& file) { return json::parse(readText(file)); }
 

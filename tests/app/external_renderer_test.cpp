@@ -18,6 +18,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using valo::test::readJson;
 using valo::test::readText;
 using valo::test::Result;
 using valo::test::valo;
@@ -35,11 +36,6 @@ std::string q(const fs::path& p) {
   std::string out = "'";
   for (char ch : p.string()) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
   return out + "'";
-}
-
-nlohmann::json readJson(const fs::path& file) {
-  std::ifstream in(file);
-  return nlohmann::json::parse(in);
 }
 
 // A renderer in Python: records its argv, then has valo raster draw the case (so a correct

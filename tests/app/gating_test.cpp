@@ -21,22 +21,13 @@
 namespace {
 
 namespace fs = std::filesystem;
+using valo::test::readJson;
 using valo::test::Result;
 using valo::test::valo;
 
 const std::string kData = VALO_DATA_DIR;
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = valo::test::scratchPath("gating-" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-nlohmann::json readJson(const fs::path& file) {
-  std::ifstream in(file);
-  return nlohmann::json::parse(in);
-}
+fs::path scratch(const std::string& name) { return valo::test::scratchFolder("gating-" + name); }
 
 // The thesis' sphere, Phong-shaded at 160x120, judged against the exact sphere: one case.
 // `entry` adds keys to the scene entry.

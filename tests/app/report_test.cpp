@@ -21,12 +21,7 @@ using valo::test::readText;
 using valo::test::Result;
 using valo::test::valo;
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = valo::test::scratchPath("report-" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch(const std::string& name) { return valo::test::scratchFolder("report-" + name); }
 
 // The thesis' sphere under flat and Phong shading at `tessellations`, judged against both
 // references at `size`; the exact gate is strict enough that the coarse cases fail.

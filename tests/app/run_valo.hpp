@@ -10,6 +10,8 @@
 #include <iterator>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "tests/scratch.hpp"
 
 namespace valo::test {
@@ -33,6 +35,12 @@ inline Result run(const std::string& command) {
 inline std::string readText(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// A JSON file valo wrote, parsed.
+inline nlohmann::json readJson(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
 }
 
 // valo with `args`, stdout and stderr together, and `environment` (NAME=VALUE ...). Without the

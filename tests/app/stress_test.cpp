@@ -13,13 +13,9 @@
 namespace {
 
 namespace fs = std::filesystem;
+using valo::test::readJson;
 
 fs::path scratch(const std::string& name) { return valo::test::scratchPath("stress-" + name); }
-
-nlohmann::json readJson(const fs::path& file) {
-  std::ifstream in(file);
-  return nlohmann::json::parse(in);
-}
 
 // Every frame rendered, NaN-free and within its case's bounds (the exit code says the same; this
 // checks the report's numbers against the report's bounds independently).

@@ -20,18 +20,14 @@
 namespace {
 
 namespace fs = std::filesystem;
+using valo::test::readJson;
 using valo::test::Result;
 using valo::test::valo;
 
 const std::string kData = VALO_DATA_DIR;
 
 // A folder of its own per test (ctest runs tests in parallel processes).
-fs::path scratch(const std::string& name) {
-  const fs::path dir = valo::test::scratchPath("suite-" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch(const std::string& name) { return valo::test::scratchFolder("suite-" + name); }
 
 // Flat and Phong shading of the thesis' sphere at two tessellations, judged against the exact
 // sphere and against the ray-cast of the same technique: 8 cases, 5 references.
@@ -47,11 +43,6 @@ fs::path writeSmallSuite(const fs::path& dir, const std::string& extraScene = ""
   "scenes": [{"scene": ")"
                       << kData << R"(/scenes/thesis-sphere.json"})" << extraScene << "]\n}\n";
   return file;
-}
-
-nlohmann::json readJson(const fs::path& file) {
-  std::ifstream in(file);
-  return nlohmann::json::parse(in);
 }
 
 // The checks of tests/app/validate_results.py: {"testcases", "failures", ...}, or a failure.

@@ -179,7 +179,7 @@ TEST(SceneFile, AWholeNumberWrittenWithADecimalPointIsAnInteger) {
   const std::string text = j.dump();
   ASSERT_NE(text.find("\"width\":64.0"), std::string::npos) << text;
   EXPECT_EQ(parseScene(text, "scenes/x.json", kDataPath).camera.width, 64) << text;
-  expectError([](json& j) { j["camera"]["width"] = 64.5; }, "camera.width: must be an integer (got 64.5)", "\"width\"");
+  expectError([](json& s) { s["camera"]["width"] = 64.5; }, "camera.width: must be an integer (got 64.5)", "\"width\"");
 }
 
 TEST(SceneFile, ImageSizeOutOfRange) {
