@@ -18,6 +18,7 @@ add_subdirectory(studies)
 
 add_executable(valo
   main.cpp
+  baseline_command.cpp
   bench_command.cpp
   cache_command.cpp
   cli.cpp

@@ -79,7 +79,8 @@ int run(int argc, char** argv) {
   std::vector<Command> commands = {addSceneInfo(app, globals), addReference(app, globals), addRaster(app, globals),
                                    addCompare(app, globals),   addSuite(app, globals),     addMerge(app, globals),
                                    addFigures(app, globals),   addBench(app, globals),     addStress(app, globals),
-                                   addExport(app, globals),    addCache(app, globals),     addDemo(app, globals)};
+                                   addExport(app, globals),    addCache(app, globals),     addBaseline(app, globals),
+                                   addDemo(app, globals)};
 
   try {
     app.parse(argc, argv);

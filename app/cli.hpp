@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/suite/baseline_store.hpp"
 #include "app/suite/ci_output.hpp"
 #include "app/suite/run_suite.hpp"
 #include "scene/enum_names.hpp"
@@ -46,6 +47,7 @@ Command addBench(CLI::App& app, const GlobalOptions& globals);
 Command addStress(CLI::App& app, const GlobalOptions& globals);
 Command addExport(CLI::App& app, const GlobalOptions& globals);
 Command addCache(CLI::App& app, const GlobalOptions& globals);
+Command addBaseline(CLI::App& app, const GlobalOptions& globals);
 
 int run(int argc, char** argv);
 
@@ -74,6 +76,8 @@ std::filesystem::path defaultDataDir(const std::string& option);
 struct SuiteOutputOptions {
   bool selfContainedReport = false;
   suite::CiSystem ci = suite::CiSystem::None;
+  // --baseline-update: approve into the --baseline store what the run found new (or changed).
+  std::optional<suite::ApproveOptions::Select> baselineUpdate;
 };
 
 // `command` names the subcommand in what it prints.

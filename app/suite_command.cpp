@@ -71,7 +71,7 @@ void addOutputOptions(CLI::App& sub, bool& selfContained, std::string& ci) {
 }
 
 SuiteOutputOptions outputOptions(bool selfContained, const std::string& ci) {
-  return {selfContained, suite::ciSystem(ci, suite::processEnvironment())};
+  return {selfContained, suite::ciSystem(ci, suite::processEnvironment()), std::nullopt};
 }
 
 }  // namespace
@@ -99,6 +99,15 @@ int runSuiteFile(const std::string& file, suite::RunOptions options, const Globa
   suite::SceneLines lines;
   for (const auto& scene : s.scenes) lines[scene->name] = scene->line;
   suite::writeCiOutput(outputs.ci, results, lines, options.output, suite::processEnvironment());
+  if (outputs.baselineUpdate) {
+    suite::ApproveOptions approve;
+    approve.select = *outputs.baselineUpdate;
+    approve.today = suite::todayUtc();
+    const suite::ApproveResult r = suite::approve(results, options.baselineFile, approve);
+    if (r.cases)
+      fmt::print("valo {}: approved {} cases into the baseline store {}\n", command, r.cases,
+                 options.baselineFile.string());
+  }
   return suite::exitCodeOf(results);
 }
 
@@ -106,6 +115,7 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
   struct Options {
     std::string file, output, shard = "1/1", baseline, cache, referenceMemory = "1G", ci = "auto";
     std::vector<std::string> regress;
+    std::string baselineUpdate;
     bool incremental = false, quiet = false, allowNew = false, explain = false, selfContained = false;
     int jobs = 1;
     int retries = 0;
@@ -122,6 +132,10 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--regress", o->regress,
                   "METRIC:TOLERANCE that may not get worse than the baseline, e.g. interior.rmse:5%");
   sub->add_flag("--allow-new", o->allowNew, "Accept a baseline of another suite (its cases are judged as new)");
+  sub->add_option("--baseline-update", o->baselineUpdate,
+                  "After the run, approve into the --baseline store the cases new to it (missing), or those new or "
+                  "regressed (changed)")
+      ->check(CLI::IsMember({"missing", "changed"}));
   sub->add_option("--cache", o->cache, "Reference cache folder (default: OUTDIR/cache)");
   sub->add_flag("--incremental", o->incremental, "Keep the results of cases whose inputs and code are unchanged");
   sub->add_flag("-q,--quiet", o->quiet, "No line per case");
@@ -141,7 +155,7 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
   sub->add_flag("--explain", o->explain, "Print each external renderer's command line before it runs");
   addOutputOptions(*sub, o->selfContained, o->ci);
   return {sub, [o, &globals] {
-            const SuiteOutputOptions outputs = outputOptions(o->selfContained, o->ci);
+            SuiteOutputOptions outputs = outputOptions(o->selfContained, o->ci);
             suite::RunOptions options;
             options.output = o->output;
             options.cache = o->cache;
@@ -163,6 +177,15 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
                                                   o->referenceMemory));
             options.maxReferenceBytes = *referenceBytes;
             options.baselineFile = o->baseline;
+            if (!o->baselineUpdate.empty()) {
+              if (o->baseline.empty()) throw scene::InputError("--baseline-update needs --baseline STORE (a folder)");
+              if (std::filesystem::exists(o->baseline) && !std::filesystem::is_directory(o->baseline))
+                throw scene::InputError(
+                    fmt::format("--baseline-update: --baseline {} is a results file, not a store folder", o->baseline));
+              std::filesystem::create_directories(o->baseline);  // the first run makes the store
+              outputs.baselineUpdate = o->baselineUpdate == "missing" ? suite::ApproveOptions::Select::Missing
+                                                                      : suite::ApproveOptions::Select::Changed;
+            }
             options.allowNew = o->allowNew;
             if (!o->regress.empty() && o->baseline.empty()) throw scene::InputError("--regress needs --baseline");
             for (const std::string& r : o->regress) options.regress.push_back(suite::parseRegress(r));
@@ -171,7 +194,7 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
             options.maxPixels = globals.maxPixels;
             options.maxTriangles = globals.maxTriangles;
             if (!o->quiet) options.progress = suiteProgress();
-            if (o->explain) options.explain = [](const std::string& line) { fmt::print("  $ {}\n", line); };
+            if (o->explain) options.explain = [](const std::string& line) { fmt::print("  {}\n", line); };
             return runSuiteFile(o->file, options, globals, "suite", outputs);
           }};
 }

@@ -11,6 +11,7 @@ add_custom_target(valo_code_version
 
 add_library(valo_suite
   baseline.cpp
+  baseline_store.cpp
   ci_output.cpp
   content_hash.cpp
   expectation.cpp

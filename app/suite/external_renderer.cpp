@@ -65,8 +65,8 @@ ExternalFrame renderExternal(const SuiteCase& c, const fs::path& dir, std::size_
   for (const scene::Object& object : c.scene->scene.objects)
     frame.triangles += std::uint64_t(scene::objectTriangles(object, r.tessellation));
   if (explain)
-    explain(
-        fmt::format("{}: (cd {} && {})", c.realtimeId, shellQuoted({(root / "work").string()}), shellQuoted(run.argv)));
+    explain(fmt::format("$ {}: (cd {} && {})", c.realtimeId, shellQuoted({(root / "work").string()}),
+                        shellQuoted(run.argv)));
 
   const std::string who = fmt::format("renderer '{}'", renderer.name);
   ProcessResult result;

@@ -20,6 +20,7 @@
 
 #include "app/frame_options.hpp"
 #include "app/realtime_backend.hpp"
+#include "app/suite/baseline_store.hpp"
 #include "app/suite/code_version.hpp"
 #include "app/suite/content_hash.hpp"
 #include "app/suite/external_renderer.hpp"
@@ -58,6 +59,14 @@ std::string caseKey(const Suite& suite, const SuiteCase& c, const std::string& t
   // Any expectation may match any case (its conditions read the driver, known once it ran).
   for (const Expectation& e : suite.expectations) h.add(e.text).add(e.note).add(e.expires).add(today > e.expires);
   return h.hex();
+}
+
+// The digest of an image's values (not its file, whose metadata holds timings).
+std::string pixelDigest(const scene::Image& image) {
+  const auto& pixels = image.pixels();
+  return ContentHash()
+      .add(std::string_view(reinterpret_cast<const char*>(pixels.data()), pixels.size() * sizeof(float)))
+      .hex();
 }
 
 // What a case's reference is ray-cast from, and how.
@@ -282,7 +291,16 @@ RealtimeFrame renderWithExternal(const SuiteCase& c, const fs::path& output, con
     });
     if (ext != "png") scene::writePng(e.image.image, output / png);
     const double ms = e.run.seconds * 1e3;
-    f.info = {f.id, ms, {{"process", ms}}, 1, e.triangles, e.triangles, file, png, "external " + c.realtime.backend};
+    f.info = {f.id,
+              ms,
+              {{"process", ms}},
+              1,
+              e.triangles,
+              e.triangles,
+              file,
+              png,
+              "external " + c.realtime.backend,
+              pixelDigest(e.image.image)};
     f.image = std::move(e.image);
     f.external = std::move(e.run);
   } catch (const ExternalFailure& e) {
@@ -316,8 +334,9 @@ RealtimeFrame renderRealtime(const SuiteCase& c, int frames, const fs::path& out
   const std::string exr = "realtime/" + f.id + ".exr", png = "realtime/" + f.id + ".png";
   scene::writeExr(f.image.image, output / exr);
   scene::writePng(f.image.image, output / png);
-  f.info = {f.id, times.median("frame"), times.medians(), frames, result.stats.triangles, result.stats.drawn, exr,
-            png,  result.stats.device};
+  f.info = {
+      f.id, times.median("frame"), times.medians(),           frames, result.stats.triangles, result.stats.drawn, exr,
+      png,  result.stats.device,   pixelDigest(f.image.image)};
   return f;
 }
 
@@ -415,6 +434,33 @@ CaseResult caseHeader(const SuiteCase& c, const std::string& key) {
   return e;
 }
 
+// A case judged against a baseline store: its regressions against the first of its approved
+// records they all pass against (else the first), and a failure where its frame is one the
+// store rejected.
+// Returns the store's file it was judged against ("" when new).
+std::string judgeAgainstStore(BaselineStore& store, const std::vector<RegressTerm>& regress,
+                              const std::string& platform, CaseResult& entry) {
+  const BaselineStore::Found found = store.find(entry.id, platform, entry.realtime->driver);
+  entry.regressions = checkRegressions(regress, *entry.metrics, nullptr);
+  entry.baselineStatus = "new";
+  for (std::size_t k = 0; k < found.positives.size(); ++k) {
+    std::vector<RegressionResult> against = checkRegressions(regress, *entry.metrics, &found.positives[k]);
+    const bool passes = std::all_of(against.begin(), against.end(), [](const RegressionResult& r) { return r.pass; });
+    if (k == 0 || passes) {
+      entry.regressions = std::move(against);
+      entry.baselineStatus = nameOf(kCaseStatusNames, found.positives[k].status);
+    }
+    if (passes) break;
+  }
+  if (const auto bad = store.rejected(entry.id, platform, entry.realtime->driver, entry.realtime->pixels)) {
+    RegressionResult r;
+    r.term = "rejected";
+    r.reason = fmt::format("the frame has the pixels of a result rejected on {} (\"{}\")", bad->date, bad->note);
+    entry.regressions->push_back(std::move(r));
+  }
+  return found.file.string();
+}
+
 // A case's status from its gates and regressions ("error" is set where it is thrown).
 void settle(CaseResult& entry) {
   entry.failures.clear();
@@ -460,6 +506,7 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const fs::path& out = options.output;
   const std::string today = options.today.empty() ? todayUtc() : options.today;
+  const std::string platform = platformName();
   const fs::path cache = options.cache.empty() ? out / "cache" : options.cache;
   for (const char* dir : {"references", "realtime", "cases"}) fs::create_directories(out / dir);
   fs::create_directories(cache);
@@ -485,7 +532,12 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
   std::map<std::string, CaseResult> previous, baseline;
   if (options.incremental && fs::exists(out / "results.json")) previous = casesById(readResults(out / "results.json"));
   std::optional<BaselineInfo> baselineInfo;
-  if (!options.baselineFile.empty()) {
+  std::optional<BaselineStore> store;
+  if (!options.baselineFile.empty() && fs::is_directory(options.baselineFile)) {
+    store.emplace(options.baselineFile);
+    baselineInfo = BaselineInfo{options.baselineFile.string(), suite.name, {}};
+    for (const RegressTerm& t : options.regress) baselineInfo->regress.push_back(t.text);
+  } else if (!options.baselineFile.empty()) {
     const SuiteResults b = readResults(options.baselineFile);
     baseline = casesById(b);
     // A baseline of another suite would judge every case "new" and so pass it: only on request.
@@ -551,7 +603,7 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
     ContentHash caseKeys;
     for (const std::string& key : allKeys) caseKeys.add(key);
     r.suite.caseKeys = caseKeys.hex();
-    r.valo = {VALO_VERSION, kCode, kReferenceCode};
+    r.valo = {VALO_VERSION, kCode, kReferenceCode, platformName()};
     r.shards = {{options.shard, options.shards}};
     r.cache = cache.string();
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -613,7 +665,12 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
     }
     entry.regressions.reset();
     entry.baselineStatus.clear();
-    if (baselineInfo && entry.metrics) {
+    if (store && entry.metrics && entry.realtime) {
+      const std::string file = judgeAgainstStore(*store, options.regress, platform, entry);
+      if (options.explain)
+        options.explain(fmt::format("baseline {}: {} (platform {}, driver \"{}\")", c.id,
+                                    file.empty() ? "new to the store" : file, platform, entry.realtime->driver));
+    } else if (baselineInfo && entry.metrics) {
       const auto b = baseline.find(c.id);
       entry.regressions = checkRegressions(options.regress, *entry.metrics, b == baseline.end() ? nullptr : &b->second);
       entry.baselineStatus = b == baseline.end() ? "new" : nameOf(kCaseStatusNames, b->second.status);
@@ -632,7 +689,6 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
       groups.back().second = i + 1;
   std::vector<std::size_t> order;  // indices into `cases`, in the order they finished
   std::mutex recording;
-  const std::string platform = platformName();
   const auto record = [&](std::size_t i, CaseResult entry) {
     // A kept case was settled by the same expectations: they are in its key.
     if (!entry.incremental) applyExpectations(suite.expectations, platform, today, entry);

@@ -27,7 +27,7 @@ struct RunOptions {
   std::filesystem::path cache;         // "": OUTPUT/cache
   int shard = 1, shards = 1;           // --shard K/N: the cases whose index is K−1 modulo N
   bool incremental = false;            // reuse a case of OUTPUT/results.json whose key is unchanged
-  std::filesystem::path baselineFile;  // "": no baseline
+  std::filesystem::path baselineFile;  // "": no baseline; a folder: a baseline store (baseline_store.hpp)
   bool allowNew = false;               // a baseline of another suite (or with none of this run's cases) is not an error
   std::vector<RegressTerm> regress;
   std::string today;  // YYYY-MM-DD the ignore regions' expiry is judged on; "": today (UTC)

@@ -61,7 +61,8 @@ nlohmann::json toJson(const RealtimeRecord& r) {
           {"drawn", r.drawn},
           {"exr", r.exr},
           {"png", r.png},
-          {"driver", r.driver}};
+          {"driver", r.driver},
+          {"pixels", r.pixels}};
 }
 
 nlohmann::json toJson(const ExternalRun& r) {
@@ -102,6 +103,7 @@ RealtimeRecord readRealtime(const JsonNode& n) {
   r.exr = n.at("exr").string();
   r.png = n.at("png").string();
   if (const auto d = n.find("driver")) r.driver = d->string();
+  if (const auto p = n.find("pixels")) r.pixels = p->string();
   return r;
 }
 
@@ -249,41 +251,44 @@ nlohmann::json toJson(const SuiteResults& r) {
 
 nlohmann::json headerJson(const SuiteResults& r) {
   const Summary& s = r.summary;
-  nlohmann::json j = {
-      {"schema", kResultsSchema},
-      {"suite",
-       {{"name", r.suite.name},
-        {"file", r.suite.file},
-        {"hash", r.suite.hash},
-        {"cases", r.suite.cases},
-        {"frames", r.suite.frames},
-        {"scenes", r.suite.scenes},
-        {"case_keys", r.suite.caseKeys},
-        {"mismatch_checks", nlohmann::json::array()}}},
-      {"valo", {{"version", r.valo.version}, {"code", r.valo.code}, {"reference_code", r.valo.referenceCode}}},
-      {"shards", nlohmann::json::array()},
-      {"cache", r.cache},
-      {"seconds", r.seconds},
-      {"complete", r.complete},
-      {"baseline",
-       r.baseline
-           ? nlohmann::json{{"file", r.baseline->file}, {"suite", r.baseline->suite}, {"regress", r.baseline->regress}}
-           : nlohmann::json()},
-      {"cases", nlohmann::json::array()},
-      {"summary",
-       {{"cases", s.cases},
-        {"passed", s.passed},
-        {"failed", s.failed},
-        {"errors", s.errors},
-        {"unchanged", s.unchanged},
-        {"warned", s.warned},
-        {"flaky", s.flaky},
-        {"known_failures", s.knownFailures},
-        {"references",
-         {{"rendered", s.references.rendered},
-          {"cache", s.references.cache},
-          {"run", s.references.run},
-          {"cache_discarded", s.references.cacheDiscarded}}}}}};
+  nlohmann::json j = {{"schema", kResultsSchema},
+                      {"suite",
+                       {{"name", r.suite.name},
+                        {"file", r.suite.file},
+                        {"hash", r.suite.hash},
+                        {"cases", r.suite.cases},
+                        {"frames", r.suite.frames},
+                        {"scenes", r.suite.scenes},
+                        {"case_keys", r.suite.caseKeys},
+                        {"mismatch_checks", nlohmann::json::array()}}},
+                      {"valo",
+                       {{"version", r.valo.version},
+                        {"code", r.valo.code},
+                        {"reference_code", r.valo.referenceCode},
+                        {"platform", r.valo.platform}}},
+                      {"shards", nlohmann::json::array()},
+                      {"cache", r.cache},
+                      {"seconds", r.seconds},
+                      {"complete", r.complete},
+                      {"baseline", r.baseline ? nlohmann::json{{"file", r.baseline->file},
+                                                               {"suite", r.baseline->suite},
+                                                               {"regress", r.baseline->regress}}
+                                              : nlohmann::json()},
+                      {"cases", nlohmann::json::array()},
+                      {"summary",
+                       {{"cases", s.cases},
+                        {"passed", s.passed},
+                        {"failed", s.failed},
+                        {"errors", s.errors},
+                        {"unchanged", s.unchanged},
+                        {"warned", s.warned},
+                        {"flaky", s.flaky},
+                        {"known_failures", s.knownFailures},
+                        {"references",
+                         {{"rendered", s.references.rendered},
+                          {"cache", s.references.cache},
+                          {"run", s.references.run},
+                          {"cache_discarded", s.references.cacheDiscarded}}}}}};
   for (const Shard& shard : r.shards) j["shards"].push_back({{"index", shard.index}, {"count", shard.count}});
   for (const MismatchCheck& c : r.suite.mismatchChecks) j["suite"]["mismatch_checks"].push_back(toJson(c));
   if (!r.mismatches.empty()) {
@@ -333,7 +338,8 @@ SuiteResults readResults(const std::filesystem::path& file) {
     for (std::size_t i = 0, n = mismatches->expectArray(); i < n; ++i)
       r.mismatches.push_back(readMismatchResult((*mismatches)[i]));
   const JsonNode valo = root.at("valo");
-  r.valo = {valo.at("version").string(), valo.at("code").string(), valo.at("reference_code").string()};
+  r.valo = {valo.at("version").string(), valo.at("code").string(), valo.at("reference_code").string(), ""};
+  if (const auto p = valo.find("platform")) r.valo.platform = p->string();
   const JsonNode shards = root.at("shards");
   for (std::size_t i = 0, n = shards.expectArray(); i < n; ++i) {
     const int count = shards[i].at("count").integer(1, kMaxInt);

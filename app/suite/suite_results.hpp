@@ -56,6 +56,7 @@ struct RealtimeRecord {
   std::uint64_t triangles = 0, drawn = 0;
   std::string exr, png;
   std::string driver;  // what drew it (RasterStats::device), "external NAME" for a suite renderer
+  std::string pixels;  // XXH3-128 of the frame's pixel values, which a rejected result is known by
 };
 
 // How an external renderer's run went (docs/external-renderers.md), error or not.
@@ -133,6 +134,7 @@ struct SuiteInfo {
 
 struct BuildInfo {
   std::string version, code, referenceCode;
+  std::string platform;  // where it ran: "linux-x86_64" (expectation.hpp, platformName)
 };
 
 struct Shard {
