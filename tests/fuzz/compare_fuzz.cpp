@@ -1,8 +1,9 @@
 // libFuzzer target: an image pair made of the input's bytes taken as raw floats (so NaN, ±Inf,
 // subnormals and values near float's limits in colour and in coverage all occur), compared with
 // every metric, HDR-FLIP included, and gated. Besides not crashing, what must hold is checked:
-// a mask holding a non-finite pixel fails every gate on it, and FLIP is in [0, 1] wherever both
-// images are finite (overflow in the tone curve once made it NaN and the mean ~0).
+// a mask holding a non-finite pixel fails every gate on it, FLIP is in [0, 1] wherever both
+// images are finite (overflow in the tone curve once made it NaN and the mean ~0), shift(R,T)
+// counts a fraction of its mask and local(N) is never negative.
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -37,7 +38,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto test = imageFrom(data, size, w, h, "test");
   try {
     const valo::compare::ImagePair pair(ref, test);
-    const valo::compare::Comparison c = valo::compare::compareImages(pair, {});
+    valo::compare::CompareOptions options;
+    options.local = {{valo::compare::Mask::All, valo::compare::kPooled, 3}};
+    options.shifts = {{1, 0.01}};
+    const valo::compare::Comparison c = valo::compare::compareImages(pair, options);
+    // The tolerance models: a fraction of the mask, a window's mean error that is never negative.
+    for (const valo::compare::MaskMetrics& m : c.metrics)
+      for (const valo::compare::ShiftCount& s : m.shift)
+        if (!(s.fraction >= 0 && s.fraction <= 1) || s.pixels > m.pixels) std::abort();
+    if (!(c.metrics[int(valo::compare::Mask::All)].channels[valo::compare::kPooled].local.at(0).mean >= 0))
+      std::abort();
     for (std::size_t p = 0; p < pair.pixels(); ++p) {
       bool finite = true;
       for (int i = 0; i < 2; ++i)
