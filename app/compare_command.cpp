@@ -146,7 +146,11 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
                          m.flip ? value(m.flip->mean) : "-");
             }
             for (const compare::GateResult& r : results)
-              fmt::print("  gate {}: {}{}\n", r.term, r.pass ? "pass" : "FAIL", r.pass ? "" : " (" + r.reason + ")");
+              fmt::print("  gate {}: {}{}\n", r.term,
+                         r.warning() ? "warning"
+                         : r.pass    ? "pass"
+                                     : "FAIL",
+                         r.reason.empty() ? "" : fmt::format(" ({})", r.reason));
             return pass ? int(kOk) : int(kGateFailed);
           }};
 }
