@@ -1,6 +1,6 @@
 // valo compare REF TEST [--heatmap F] [--signed F] [--strip F] [--json F] [--gate EXPR]
 //              [--mask M] [--flip-exposures START:STOP] [--flip auto|ldr|hdr] [--ppd N]
-//              [--threshold T]... [--colormap NAME] [--scale linear|log] [--heatmap-max V]
+//              [--threshold T]... [--colormap NAME] [--scale linear|log] [--heatmap-max V] [--frame F]...
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -42,6 +42,7 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
     std::string colormap = "magma", scale = "linear";
     double ppd = compare::FlipOptions{}.pixelsPerDegree, heatmapMax = 0;
     std::vector<double> thresholds = {0.01};
+    std::vector<std::string> frames;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("compare", "Compare a test image against a reference: metrics, heatmaps, gates");
@@ -50,6 +51,8 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--heatmap", o->heatmap, "Write the |error| heatmap PNG, with its colour bar");
   sub->add_option("--signed", o->signedMap, "Write the signed luminance error PNG (blue: test darker, red: brighter)");
   sub->add_option("--strip", o->strip, "Write reference | test | heatmap side by side (PNG)");
+  sub->add_option("--frame", o->frames,
+                  "Another frame of a stochastic renderer, beside TEST, for bias(α) gate terms (repeatable)");
   sub->add_option("--json", o->json, "Write every metric of every mask as JSON (schema valo.compare/1)");
   sub->add_option("--gate", o->gate, "Pass/fail terms, e.g. interior.max<2e-4,flip.mean<0.05 (exit 1 on failure)");
   sub->add_option("--mask", o->mask, "The mask the summary and maps show")
@@ -96,6 +99,17 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
             derived("--heatmap", o->heatmap, compare::mapPixels(pair.width(), pair.height()));
             derived("--signed", o->signedMap, compare::mapPixels(pair.width(), pair.height()));
             derived("--strip", o->strip, compare::stripPixels(pair.width(), pair.height()));
+            // A stochastic renderer's frames: the bias(α) tests, while the files' pixels are here.
+            std::vector<compare::BiasStats> bias;
+            if (!options.biasAlphas.empty()) {
+              if (o->frames.empty())
+                throw scene::InputError(
+                    "--gate: a bias(α) term needs the renderer's other frames: --frame FILE "
+                    "(at least one beside TEST)");
+              std::vector<compare::ComparedImage> frames = {test};
+              for (const std::string& f : o->frames) frames.push_back(compare::loadComparedImage(f, globals.maxPixels));
+              for (double alpha : options.biasAlphas) bias.push_back(compare::biasTest(ref, frames, alpha));
+            }
             // The pair holds what is compared; the files' pixels are not needed again (their
             // memory goes to the maps below).
             scene::Image::Pixels().swap(ref.image.pixels());
@@ -118,7 +132,8 @@ Command addCompare(CLI::App& app, const GlobalOptions& globals) {
               if (!o->signedMap.empty())
                 scene::writePng(compare::signedMap(pair, heat), o->signedMap, scene::PngValues::Display);
             });
-            const compare::Comparison comparison = compare::compareImages(pair, options);
+            compare::Comparison comparison = compare::compareImages(pair, options);
+            comparison.metrics[int(compare::Mask::All)].bias = std::move(bias);
             maps.wait();
             const std::vector<compare::GateResult> results = compare::evaluateGate(gate, comparison.metrics);
             const bool pass = std::all_of(results.begin(), results.end(), [](const auto& r) { return r.pass; });

@@ -1,4 +1,5 @@
 add_library(valo_compare
+  bias_test.cpp
   compare.cpp
   error_histogram.cpp
   error_stats.cpp

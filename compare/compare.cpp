@@ -29,6 +29,7 @@ void requestFor(const std::vector<GateTerm>& terms, CompareOptions& options) {
     if (t.metric == GateMetric::Over) add(options.thresholds, t.threshold);
     if (t.metric == GateMetric::Local) add(options.local, LocalRequest{t.mask, t.channel, t.size});
     if (t.metric == GateMetric::Shift) add(options.shifts, ShiftRequest{t.size, t.threshold});
+    if (t.metric == GateMetric::Bias) add(options.biasAlphas, t.threshold);
   }
 }
 

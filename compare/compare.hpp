@@ -27,6 +27,7 @@ struct CompareOptions {
   std::vector<double> thresholds = {0.01};  // over(T) thresholds (the gate's are added)
   std::vector<LocalRequest> local;          // local(N) windows, computed only where asked
   std::vector<ShiftRequest> shifts;         // shift(R,T) tolerances, for every mask
+  std::vector<double> biasAlphas;           // bias(α) tests: run by the caller, which has the frames (bias_test.hpp)
   bool ssim = true;                         // SSIM on luminance
   bool flip = true;                         // LDR- or HDR-FLIP
   FlipOptions flipOptions;

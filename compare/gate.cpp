@@ -175,11 +175,17 @@ GateTerm parseTerm(const std::string& written) {
     term.size = int(*(*shift)[0]);
     term.threshold = *(*shift)[1];
     name = "shift";
-  } else if (name == "over" || name == "local" || name == "shift") {
+  } else if (const auto bias = callOf(name, "bias")) {
+    if (bias->size() != 1 || !(*bias)[0] || !(*(*bias)[0] > 0 && *(*bias)[0] < 1))
+      fail(written, fmt::format("bias(α) needs a significance α between 0 and 1, e.g. bias(0.01) (got '{}')", name));
+    term.threshold = *(*bias)[0];
+    name = "bias";
+  } else if (name == "over" || name == "local" || name == "shift" || name == "bias") {
     fail(written, fmt::format("{} needs its arguments: {}", name,
                               name == "over"    ? "over(T)"
                               : name == "local" ? "local(N)"
-                                                : "shift(R,T)"));
+                              : name == "shift" ? "shift(R,T)"
+                                                : "bias(α)"));
   }
   const auto metric = scene::valueOf(kGateMetricNames, name);
   if (!metric)
@@ -193,6 +199,7 @@ GateTerm parseTerm(const std::string& written) {
   using S = GateStatistic;
   const std::vector<S> statistics =
       term.metric == GateMetric::Over || term.metric == GateMetric::Shift   ? std::vector<S>{S::Fraction, S::Count}
+      : term.metric == GateMetric::Bias                                     ? std::vector<S>{S::Count, S::Fraction}
       : term.metric == GateMetric::Flip                                     ? std::vector<S>{S::Mean, S::Max}
       : term.metric == GateMetric::Ssim || term.metric == GateMetric::Local ? std::vector<S>{S::Mean}
                                                                             : std::vector<S>{};
@@ -283,6 +290,10 @@ std::optional<double> gateValue(const GateTerm& term, const Metrics& metrics) {
     case GateMetric::Local:
       for (const LocalError& l : e.local)
         if (l.size == term.size) return l.mean;
+      return std::nullopt;
+    case GateMetric::Bias:
+      for (const BiasStats& b : m.bias)
+        if (b.alpha == term.threshold) return term.statistic == GateStatistic::Fraction ? b.fraction : double(b.pixels);
       return std::nullopt;
     case GateMetric::Shift:
       for (const ShiftCount& c : m.shift)

@@ -37,18 +37,18 @@ inline constexpr scene::EnumNames<GateOp, 4> kGateOpNames{
 // clang-format off
 enum class GateMetric : std::uint8_t {
   Mae, Mse, Rmse, Max, Psnr, Relmse, Smape, P50, P95, P99, P999, Nonfinite, Over, Local,  // per channel
-  Ssim, Flip, Shift,                                                                      // of the image
+  Ssim, Flip, Shift, Bias,                                                                // of the image
 };
-inline constexpr scene::EnumNames<GateMetric, 17> kGateMetricNames{{
+inline constexpr scene::EnumNames<GateMetric, 18> kGateMetricNames{{
     {GateMetric::Mae, "mae"},            {GateMetric::Mse, "mse"},            {GateMetric::Rmse, "rmse"},
     {GateMetric::Max, "max"},            {GateMetric::Psnr, "psnr"},          {GateMetric::Relmse, "relmse"},
     {GateMetric::Smape, "smape"},        {GateMetric::P50, "p50"},            {GateMetric::P95, "p95"},
     {GateMetric::P99, "p99"},            {GateMetric::P999, "p999"},          {GateMetric::Nonfinite, "nonfinite"},
     {GateMetric::Over, "over"},          {GateMetric::Local, "local"},        {GateMetric::Ssim, "ssim"},
-    {GateMetric::Flip, "flip"},          {GateMetric::Shift, "shift"}}};
+    {GateMetric::Flip, "flip"},          {GateMetric::Shift, "shift"},        {GateMetric::Bias, "bias"}}};
 // clang-format on
 constexpr bool perChannel(GateMetric m) {
-  return m != GateMetric::Ssim && m != GateMetric::Flip && m != GateMetric::Shift;
+  return m != GateMetric::Ssim && m != GateMetric::Flip && m != GateMetric::Shift && m != GateMetric::Bias;
 }
 // PSNR and SSIM grow as images agree; every other metric shrinks.
 constexpr bool higherIsBetter(GateMetric m) { return m == GateMetric::Psnr || m == GateMetric::Ssim; }
@@ -56,7 +56,8 @@ constexpr bool higherIsBetter(GateMetric m) { return m == GateMetric::Psnr || m 
 // The largest local(N) window and shift(R, T) radius a term may ask for.
 inline constexpr int kMaxLocalSize = 1024, kMaxShiftRadius = 8;
 
-// over, shift: fraction | count; flip: mean | max; ssim, local: mean; the others have none.
+// over, shift: fraction | count; bias: count | fraction; flip: mean | max; ssim, local: mean;
+// the others have none.
 enum class GateStatistic : std::uint8_t { None, Count, Fraction, Mean, Max };
 inline constexpr scene::EnumNames<GateStatistic, 5> kGateStatisticNames{{{GateStatistic::None, ""},
                                                                          {GateStatistic::Count, "count"},
@@ -71,7 +72,7 @@ struct GateTerm {
   int channel = kPooled;  // a stat channel (error_stats.hpp); ssim, flip and shift have none
   GateMetric metric = GateMetric::Max;
   GateStatistic statistic = GateStatistic::None;
-  double threshold = 0;      // over(T), shift(R,T)
+  double threshold = 0;      // over(T), shift(R,T); bias(α)
   int size = 0;              // local(N), shift(R,T)
   GateOp op = GateOp::Less;  // the budget: the value must satisfy `value op bound`
   double bound = 0;

@@ -100,6 +100,19 @@ nlohmann::json toJson(const Metrics& metrics) {
       entry["flip"] = {{"mean", jsonNumber(m.flip->mean)}, {"max", jsonNumber(m.flip->max)}};
       if (m.flip->maxX >= 0) entry["flip"]["max_pixel"] = {m.flip->maxX, m.flip->maxY};
     }
+    if (!m.bias.empty()) {
+      entry["bias"] = nlohmann::json::array();
+      for (const BiasStats& b : m.bias)
+        entry["bias"].push_back({{"alpha", b.alpha},
+                                 {"frames", b.frames},
+                                 {"threshold", b.threshold},
+                                 {"tests", b.tests},
+                                 {"rejected", b.rejected},
+                                 {"count", b.pixels},
+                                 {"fraction", b.fraction},
+                                 {"min_p", b.minP},
+                                 {"min_pixel", {b.minX, b.minY}}});
+    }
     if (!m.shift.empty()) {
       entry["shift"] = nlohmann::json::array();
       for (const ShiftCount& c : m.shift)
@@ -135,6 +148,24 @@ Metrics readMetrics(const scene::JsonNode& node) {
       }
       m.flip = f;
     }
+    if (const auto bias = n.find("bias"))
+      for (std::size_t i = 0, count = bias->expectArray(); i < count; ++i) {
+        const scene::JsonNode b = (*bias)[i];
+        BiasStats s;
+        s.alpha = b.at("alpha").number();
+        s.frames = b.at("frames").integer(2, std::numeric_limits<int>::max());
+        s.threshold = b.at("threshold").number();
+        s.tests = b.at("tests").count();
+        s.rejected = b.at("rejected").count();
+        s.pixels = b.at("count").count();
+        s.fraction = b.at("fraction").number();
+        s.minP = b.at("min_p").number();
+        const scene::JsonNode at = b.at("min_pixel");
+        if (at.expectArray() != 2) at.fail("must be [x, y]");
+        s.minX = at[0].integer(-1, std::numeric_limits<int>::max());
+        s.minY = at[1].integer(-1, std::numeric_limits<int>::max());
+        m.bias.push_back(s);
+      }
     if (const auto shift = n.find("shift"))
       for (std::size_t i = 0, count = shift->expectArray(); i < count; ++i) {
         const scene::JsonNode c = (*shift)[i];

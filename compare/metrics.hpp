@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "compare/bias_test.hpp"
 #include "compare/error_histogram.hpp"
 #include "compare/error_stats.hpp"
 #include "compare/flip.hpp"
@@ -31,6 +32,7 @@ struct MaskMetrics {
   SsimMean ssim;
   std::optional<FlipStats> flip;  // when FLIP was computed
   std::vector<ShiftCount> shift;  // the shift(R,T) tolerances a gate asked for (compare.hpp)
+  std::vector<BiasStats> bias;    // all only: the bias(α) tests over several frames (compare.hpp)
 };
 
 // Indexed by the Mask value.

@@ -78,6 +78,7 @@ add_executable(valo_compare_tests
   compare/heatmap_test.cpp
   compare/metrics_test.cpp
   compare/ssim_test.cpp
+  compare/stochastic_test.cpp
   compare/tolerance_test.cpp)
 target_compile_definitions(valo_compare_tests PRIVATE ${VALO_TEST_DEFINITIONS} VALO_SHARED_FLIP="${PROJECT_SOURCE_DIR}/../shared/flip")
 target_link_libraries(valo_compare_tests PRIVATE valo::compare valo::scene valo::options OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json GTest::gtest_main fmt::fmt)

@@ -1,15 +1,18 @@
 // The gate terms and regions of docs/gating.md through valo suite, as a team uses them: warn:
 // terms that report without failing, ranged terms whose unexpected pass fails, local and shift
 // terms, ignore regions (rectangles and masks) that leave their pixels out until they expire,
-// and the coverage-ambiguity mask. The pixel counts are checked against the images valo wrote,
-// read back with OpenImageIO.
+// the coverage-ambiguity mask, and bias(α) over a stochastic renderer's frames through valo
+// compare. The pixel counts are checked against the images valo wrote, read back with
+// OpenImageIO.
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <string>
 #include <vector>
 
 #include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -204,6 +207,50 @@ TEST(Gating, ACoverageAmbiguityMaskExcusesOnlyWhatTheRasterizersPrecisionAllows)
   EXPECT_GT(silhouette(bits8["exact"]), silhouette(plain["exact"]) * 9 / 10)
       << "the tessellation's silhouette stays judged";
   EXPECT_EQ(bits8["same"]["metrics"]["interior"]["pixels"], plain["same"]["metrics"]["interior"]["pixels"]);
+}
+
+// A 32 × 32 RGB float EXR of `mean` plus Gaussian noise of σ `sigma` from `rng`.
+void writeNoisy(const fs::path& file, float mean, float sigma, std::mt19937& rng) {
+  std::normal_distribution<float> noise(0.0f, sigma);
+  std::vector<float> pixels(32 * 32 * 3);
+  for (float& v : pixels) v = mean + (sigma > 0 ? noise(rng) : 0.0f);
+  const auto out = OIIO::ImageOutput::create(file.string());
+  ASSERT_TRUE(out);
+  ASSERT_TRUE(out->open(file.string(), OIIO::ImageSpec(32, 32, 3, OIIO::TypeDesc::FLOAT)));
+  ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()));
+  out->close();
+}
+
+TEST(Gating, ABiasTermJudgesAStochasticRenderersFramesByTheirOwnNoise) {
+  // 16 frames of Gaussian noise (σ 0.05) around 0.5, from one generator so that they are
+  // independent: against 0.5 they are unbiased; against 0.6 each channel's t is about
+  // 0.1 / (0.05 / 4) = 8, and nearly every pixel rejects.
+  const fs::path dir = scratch("bias");
+  std::mt19937 rng(7);
+  std::string frames;
+  for (int k = 0; k < 16; ++k) {
+    writeNoisy(dir / ("frame" + std::to_string(k) + ".exr"), 0.5f, 0.05f, rng);
+    if (k) frames += " --frame " + (dir / ("frame" + std::to_string(k) + ".exr")).string();
+  }
+  for (const float value : {0.5f, 0.6f}) {
+    const fs::path ref = dir / (value == 0.5f ? "ref-unbiased.exr" : "ref-biased.exr");
+    writeNoisy(ref, value, 0, rng);
+    const Result r = valo("compare " + ref.string() + " " + (dir / "frame0.exr").string() + frames +
+                          " --gate 'bias(0.01).count<=0' --json " + (dir / "m.json").string());
+    const bool unbiased = value == 0.5f;
+    EXPECT_EQ(r.code, unbiased ? 0 : 1) << value << "\n" << r.out;
+    const nlohmann::json bias = readJson(dir / "m.json")["metrics"]["all"]["bias"][0];
+    EXPECT_EQ(bias["frames"], 16);
+    EXPECT_EQ(bias["tests"], 3 * 32 * 32);
+    if (!unbiased) {
+      EXPECT_GT(bias["count"].get<int>(), 32 * 32 * 9 / 10) << bias.dump();
+    }
+  }
+  // Without the other frames there is nothing to measure the noise by.
+  const Result alone = valo("compare " + (dir / "ref-unbiased.exr").string() + " " + (dir / "frame0.exr").string() +
+                            " --gate 'bias(0.01).count<=0'");
+  EXPECT_EQ(alone.code, 2) << alone.out;
+  EXPECT_NE(alone.out.find("--frame FILE"), std::string::npos) << alone.out;
 }
 
 }  // namespace

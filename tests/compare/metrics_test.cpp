@@ -39,7 +39,8 @@ TEST(MetricsJson, ReadsBackEveryValueAGateOrRegressionCanName) {
   for (Mask mask : kMasks)
     for (int channel = 0; channel < kStatChannels; ++channel) options.local.push_back({mask, channel, 3});
   options.shifts = {{1, 0.02}};
-  const Comparison c = compareImages(pair, options);
+  Comparison c = compareImages(pair, options);
+  c.metrics[int(Mask::All)].bias.push_back({4, 0.01, 8.4e-4, 12, 2, 1, 0.25, 3e-9, 1, 0});
   const Metrics back = throughJson(c.metrics);
   // Serialized again, the read-back metrics are the same document (every member, NaN and Inf).
   const nlohmann::json written = toJson(c.metrics), again = toJson(back);
@@ -56,12 +57,19 @@ TEST(MetricsJson, ReadsBackEveryValueAGateOrRegressionCanName) {
           term += std::string(channel) + ".local(3)";
         else if (metric == "shift")
           term += "shift(1,0.02).count";
+        else if (metric == "bias")
+          term += "bias(0.01).fraction";
         else if (metric == "ssim" || metric == "flip")
           term += metric;
         else
           term += std::string(channel) + "." + metric;
         const GateTerm t = parseGate(term + "<1").front();
         const auto a = gateValue(t, c.metrics), b = gateValue(t, back);
+        if (metric == "bias" && mask != "all") {  // computed over the whole image only
+          EXPECT_FALSE(a || b) << term;
+          ++terms;
+          continue;
+        }
         ASSERT_TRUE(a && b) << term;
         EXPECT_TRUE(*a == *b || (std::isnan(*a) && std::isnan(*b))) << term << ": " << *a << " vs " << *b;
         ++terms;
