@@ -1,8 +1,8 @@
 #pragma once
 // Which pixels a conforming rasterizer may legally cover or leave uncovered: those whose centre
 // lies within its sub-pixel precision of an edge of the geometry's coverage. OpenGL and Vulkan
-// snap vertices to a grid of 2^-bits pixels (GL 4.6 §14.5, SUBPIXEL_BITS ≥ 4; Vulkan 1.3
-// §28.7, subPixelPrecisionBits ≥ 4) and break ties on an edge by rules of their own, so a
+// snap vertices to a grid of 2^-bits pixels (GL 4.6's SUBPIXEL_BITS and Vulkan's limit
+// subPixelPrecisionBits, each at least 4) and break ties on an edge by rules of their own, so a
 // pixel centre that close to an edge may fall on either side. The reference decides coverage at
 // the exact geometry, so it can say which pixels those are; a suite leaves them out of the
 // silhouette it judges (docs/gating.md, "Coverage ambiguity").
