@@ -1,5 +1,6 @@
 #include "compare/metrics.hpp"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -8,6 +9,13 @@
 
 namespace valo::compare {
 namespace {
+
+// A pixel [x, y], each at least `lowest` (-1 where an empty mask has no such pixel).
+std::array<int, 2> readPixel(const scene::JsonNode& node, int lowest) {
+  if (node.expectArray() != 2) node.fail("must be [x, y]");
+  return {node[0].integer(lowest, std::numeric_limits<int>::max()),
+          node[1].integer(lowest, std::numeric_limits<int>::max())};
+}
 
 // The statistics of one channel; pixels and nonfinitePixels are the mask's (MaskMetrics).
 nlohmann::json toJson(const ErrorStats& e) {
@@ -69,16 +77,12 @@ ErrorStats readErrorStats(const scene::JsonNode& n) {
   if (const auto local = n.find("local"))
     for (std::size_t i = 0, count = local->expectArray(); i < count; ++i) {
       const scene::JsonNode l = (*local)[i];
-      const scene::JsonNode at = l.at("at");
-      if (at.expectArray() != 2) at.fail("must be [x, y]");
-      e.local.push_back({int(l.at("size").integer(1, std::numeric_limits<int>::max())), readNumber(l.at("mean")),
-                         int(at[0].integer(-1, std::numeric_limits<int>::max())),
-                         int(at[1].integer(-1, std::numeric_limits<int>::max()))});
+      const auto [x, y] = readPixel(l.at("at"), -1);
+      e.local.push_back({l.at("size").integer(1, std::numeric_limits<int>::max()), readNumber(l.at("mean")), x, y});
     }
   if (const auto pixel = n.find("max_pixel")) {
-    if (pixel->expectArray() != 2) pixel->fail("must be [x, y]");
-    e.maxX = (*pixel)[0].integer(0, std::numeric_limits<int>::max());
-    e.maxY = (*pixel)[1].integer(0, std::numeric_limits<int>::max());
+    const auto [x, y] = readPixel(*pixel, 0);
+    e.maxX = x, e.maxY = y;
     e.maxChannel = n.at("max_channel").integer(0, kStatChannels - 1);
     e.maxRef = float(readNumber(n.at("max_ref")));
     e.maxTest = float(readNumber(n.at("max_test")));
@@ -142,9 +146,8 @@ Metrics readMetrics(const scene::JsonNode& node) {
       f.mean = readNumber(flip->at("mean"));
       f.max = readNumber(flip->at("max"));
       if (const auto pixel = flip->find("max_pixel")) {
-        if (pixel->expectArray() != 2) pixel->fail("must be [x, y]");
-        f.maxX = (*pixel)[0].integer(0, std::numeric_limits<int>::max());
-        f.maxY = (*pixel)[1].integer(0, std::numeric_limits<int>::max());
+        const auto [x, y] = readPixel(*pixel, 0);
+        f.maxX = x, f.maxY = y;
       }
       m.flip = f;
     }
@@ -160,10 +163,8 @@ Metrics readMetrics(const scene::JsonNode& node) {
         s.pixels = b.at("count").count();
         s.fraction = b.at("fraction").number();
         s.minP = b.at("min_p").number();
-        const scene::JsonNode at = b.at("min_pixel");
-        if (at.expectArray() != 2) at.fail("must be [x, y]");
-        s.minX = at[0].integer(-1, std::numeric_limits<int>::max());
-        s.minY = at[1].integer(-1, std::numeric_limits<int>::max());
+        const auto [x, y] = readPixel(b.at("min_pixel"), -1);
+        s.minX = x, s.minY = y;
         m.bias.push_back(s);
       }
     if (const auto shift = n.find("shift"))
