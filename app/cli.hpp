@@ -11,6 +11,7 @@
 
 #include "app/suite/baseline_store.hpp"
 #include "app/suite/ci_output.hpp"
+#include "app/suite/html_report.hpp"
 #include "app/suite/run_suite.hpp"
 #include "scene/enum_names.hpp"
 
@@ -74,7 +75,7 @@ std::filesystem::path defaultDataDir(const std::string& option);
 // Runs a suite file and writes its outputs (valo suite, valo demo); returns the exit code.
 // How a run's outputs are written besides results.json: --self-contained, --ci.
 struct SuiteOutputOptions {
-  bool selfContainedReport = false;
+  suite::ReportOptions report;
   suite::CiSystem ci = suite::CiSystem::None;
   // --baseline-update: approve into the --baseline store what the run found new (or changed).
   std::optional<suite::ApproveOptions::Select> baselineUpdate;

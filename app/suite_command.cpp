@@ -59,19 +59,34 @@ void printOutcome(const char* command, const suite::SuiteResults& results, const
   fmt::print("valo {}: report {}\n", command, (out / "report" / "index.html").string());
 }
 
-void addOutputOptions(CLI::App& sub, bool& selfContained, std::string& ci) {
-  sub.add_flag("--self-contained", selfContained,
+// The options of what a run writes besides results.json, as the command line gives them.
+struct OutputFlags {
+  bool selfContained = false;
+  std::string pixels = "failed", ci = "auto";
+};
+
+void addOutputOptions(CLI::App& sub, OutputFlags& flags) {
+  sub.add_flag("--self-contained", flags.selfContained,
                "The report as one file with every image inlined (for small suites; default: images and data "
                "beside it)");
-  sub.add_option("--ci", ci,
+  sub.add_option("--report-pixels", flags.pixels,
+                 "Cases whose float values the report holds, for the diff viewer's values, exposure and next "
+                 "largest error: failed (those that did not pass, the first 100), all, none")
+      ->check(CLI::IsMember({"failed", "all", "none"}))
+      ->capture_default_str();
+  sub.add_option("--ci", flags.ci,
                  "What to show in the CI system: github (annotations, step summary), gitlab (Code Quality "
                  "report), none; auto: from GITHUB_ACTIONS or GITLAB_CI")
       ->check(CLI::IsMember({"auto", "github", "gitlab", "none"}))
       ->capture_default_str();
 }
 
-SuiteOutputOptions outputOptions(bool selfContained, const std::string& ci) {
-  return {selfContained, suite::ciSystem(ci, suite::processEnvironment()), std::nullopt};
+SuiteOutputOptions outputOptions(const OutputFlags& flags) {
+  SuiteOutputOptions o;
+  o.report.selfContained = flags.selfContained;
+  o.report.pixels = *scene::valueOf(suite::kReportPixelsNames, flags.pixels);  // checked by CLI11
+  o.ci = suite::ciSystem(flags.ci, suite::processEnvironment());
+  return o;
 }
 
 }  // namespace
@@ -94,7 +109,7 @@ int runSuiteFile(const std::string& file, suite::RunOptions options, const Globa
     suite::writeCheckpoint(partial, options.output);
   };
   const suite::SuiteResults results = suite::runSuite(s, options);
-  suite::writeSuiteOutputs(results, options.output, outputs.selfContainedReport);
+  suite::writeSuiteOutputs(results, options.output, outputs.report);
   printOutcome(command, results, options.output);
   suite::SceneLines lines;
   for (const auto& scene : s.scenes) lines[scene->name] = scene->line;
@@ -113,10 +128,11 @@ int runSuiteFile(const std::string& file, suite::RunOptions options, const Globa
 
 Command addSuite(CLI::App& app, const GlobalOptions& globals) {
   struct Options {
-    std::string file, output, shard = "1/1", baseline, cache, referenceMemory = "1G", ci = "auto";
+    std::string file, output, shard = "1/1", baseline, cache, referenceMemory = "1G";
     std::vector<std::string> regress;
     std::string baselineUpdate;
-    bool incremental = false, quiet = false, allowNew = false, explain = false, selfContained = false;
+    bool incremental = false, quiet = false, allowNew = false, explain = false;
+    OutputFlags out;
     int jobs = 1;
     int retries = 0;
   };
@@ -153,9 +169,9 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
                   "recently used are read back from the cache")
       ->capture_default_str();
   sub->add_flag("--explain", o->explain, "Print each external renderer's command line before it runs");
-  addOutputOptions(*sub, o->selfContained, o->ci);
+  addOutputOptions(*sub, o->out);
   return {sub, [o, &globals] {
-            SuiteOutputOptions outputs = outputOptions(o->selfContained, o->ci);
+            SuiteOutputOptions outputs = outputOptions(o->out);
             suite::RunOptions options;
             options.output = o->output;
             options.cache = o->cache;
@@ -202,19 +218,19 @@ Command addSuite(CLI::App& app, const GlobalOptions& globals) {
 Command addMerge(CLI::App& app, const GlobalOptions&) {
   struct Options {
     std::vector<std::string> inputs;
-    std::string output, ci = "auto";
-    bool selfContained = false;
+    std::string output;
+    OutputFlags out;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("merge", "Merge shard outputs into one results.json, junit.xml and report");
   sub->add_option("inputs", o->inputs, "Shard output folders")->required();
   sub->add_option("-o,--output", o->output, "Output folder")->required();
-  addOutputOptions(*sub, o->selfContained, o->ci);
+  addOutputOptions(*sub, o->out);
   return {sub, [o] {
-            const SuiteOutputOptions outputs = outputOptions(o->selfContained, o->ci);
+            const SuiteOutputOptions outputs = outputOptions(o->out);
             std::vector<std::filesystem::path> inputs(o->inputs.begin(), o->inputs.end());
             const suite::SuiteResults results = suite::mergeShards(inputs, o->output);
-            suite::writeSuiteOutputs(results, o->output, outputs.selfContainedReport);
+            suite::writeSuiteOutputs(results, o->output, outputs.report);
             printOutcome("merge", results, o->output);
             // The suite file is not read again: the annotations name it without a line.
             suite::writeCiOutput(outputs.ci, results, {}, o->output, suite::processEnvironment());

@@ -38,5 +38,5 @@ pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 find_package(pugixml CONFIG REQUIRED)
 target_link_libraries(valo_suite
   PUBLIC valo::scene valo::reference valo::realtime valo::compare nlohmann_json::nlohmann_json CLI11::CLI11
-  PRIVATE valo::backend valo::export valo::web valo::options PkgConfig::XXHASH pugixml::pugixml fmt::fmt)
+  PRIVATE valo::backend valo::export valo::web valo::options PkgConfig::XXHASH pugixml::pugixml fmt::fmt ZLIB::ZLIB)
 

@@ -1,15 +1,21 @@
 #include "app/suite/html_report.hpp"
 
 #include <array>
+#include <bit>
 #include <cstdlib>
+#include <cstring>
+#include <optional>
 #include <set>
 #include <string>
 #include <utility>
 
 #include <fmt/format.h>
+#include <zlib.h>
 
 #include "app/web/web_page.hpp"
+#include "compare/image_pair.hpp"
 #include "scene/atomic_file.hpp"
+#include "scene/image_io.hpp"
 
 namespace valo::suite {
 namespace fs = std::filesystem;
@@ -83,9 +89,58 @@ json detail(const json& c) {
   return d;
 }
 
+// Whether a case gets a pixels piece (ReportPixels), given how many already have one.
+bool wantsPixels(const CaseResult& c, ReportPixels policy, std::size_t given) {
+  if (policy == ReportPixels::None || !c.files || !c.reference || !c.realtime) return false;
+  if (std::size_t(c.width) * std::size_t(c.height) > kReportPixelLimit) return false;
+  return policy == ReportPixels::All || (c.status != CaseStatus::Pass && given < kReportPixelCases);
+}
+
+// The pixels piece of a case (diff_viewer.js, decodePixels): the reference's and the frame's
+// linear RGB as the comparison read them (float32, little-endian, rows from the top), then a
+// label a pixel from CaseOutputs::ignored (0 judged, 1 in an ignore region, 2 ambiguous), in one
+// zlib stream in base64. nullopt where the images are no longer there.
+std::optional<std::string> pixelsPiece(const CaseResult& c, const fs::path& output) {
+  static_assert(std::endian::native == std::endian::little, "the page reads the floats as little-endian");
+  try {
+    const auto [a, b] = compare::loadComparedImages(output / c.reference->exr, output / c.realtime->exr);
+    const compare::ImagePair pair(a, b);
+    const std::size_t n = pair.pixels();
+    std::string bytes(25 * n, '\0');
+    for (int image = 0; image < 2; ++image) {
+      std::vector<float> rgb(3 * n);
+      for (int k = 0; k < 3; ++k) {
+        const float* plane = pair.plane(image == 1, compare::Channel(k));
+        for (std::size_t p = 0; p < n; ++p) rgb[3 * p + std::size_t(k)] = plane[p];
+      }
+      std::memcpy(bytes.data() + 12 * n * std::size_t(image), rgb.data(), 12 * n);
+    }
+    if (!c.files->ignored.empty()) {
+      const scene::Image ignored = scene::readImage(output / c.files->ignored).image;
+      if (std::size_t(ignored.width()) * std::size_t(ignored.height()) != n) return std::nullopt;
+      for (int y = 0; y < ignored.height(); ++y)
+        for (int x = 0; x < ignored.width(); ++x)
+          bytes[24 * n + std::size_t(y) * std::size_t(ignored.width()) + std::size_t(x)] =
+              ignored.at(x, y, 2) > 0.5f   ? 1
+              : ignored.at(x, y, 0) > 0.5f ? 2
+                                           : 0;
+    }
+    uLongf size = compressBound(uLong(bytes.size()));
+    std::string packed(size, '\0');
+    if (compress2(reinterpret_cast<Bytef*>(packed.data()), &size, reinterpret_cast<const Bytef*>(bytes.data()),
+                  uLong(bytes.size()), Z_BEST_SPEED) != Z_OK)
+      return std::nullopt;
+    packed.resize(size);
+    return json{{"width", pair.width()}, {"height", pair.height()}, {"data", web::base64(packed)}}.dump();
+  } catch (const std::exception&) {
+    return std::nullopt;  // the page shows the PNGs and says it holds no values of the case
+  }
+}
+
 }  // namespace
 
-void writeReport(const SuiteResults& results, const fs::path& output, bool selfContained) {
+void writeReport(const SuiteResults& results, const fs::path& output, const ReportOptions& options) {
+  const bool selfContained = options.selfContained;
   const fs::path dir = output / "report", data = dir / "data";
   json page = {{"results", headerJson(results)},
                {"columns", kColumns},
@@ -120,6 +175,7 @@ void writeReport(const SuiteResults& results, const fs::path& output, bool selfC
   };
   // The metrics pieces grow as text, a case at a time: as documents they would take ten times
   // the memory (they are most of a large suite's report).
+  page["pixels"] = json::array();  // the cases with a pixels piece
   const std::size_t n = results.cases.size();
   std::map<std::string, std::string> metrics;
   for (const char* mask : kMasks) metrics[mask].reserve(n * 450 + 2);  // about what a case takes
@@ -135,8 +191,14 @@ void writeReport(const SuiteResults& results, const fs::path& output, bool selfC
     if (selfContained) {
       for (const char* r : {"reference", "realtime"})
         if (c.contains(r)) addImage(c[r], "png");
-      if (c.contains("files")) addImage(c["files"], "heatmap"), addImage(c["files"], "signed");
+      if (c.contains("files"))
+        for (const char* key : {"heatmap", "signed", "ignored"}) addImage(c["files"], key);
     }
+    if (wantsPixels(results.cases[i], options.pixels, page["pixels"].size()))
+      if (const auto pixels = pixelsPiece(results.cases[i], output)) {
+        emit(fmt::format("pixels-{}", i), *pixels);
+        page["pixels"].push_back(i);
+      }
     block.push_back(detail(c));
     if (block.size() == kReportBlock || i + 1 == n)
       emit(fmt::format("cases-{}", i / kReportBlock), std::exchange(block, json::array()).dump());

@@ -62,11 +62,11 @@ Summary summarize(const std::vector<CaseResult>& cases, const std::vector<Mismat
   return s;
 }
 
-void writeSuiteOutputs(const SuiteResults& results, const std::filesystem::path& output, bool selfContainedReport) {
+void writeSuiteOutputs(const SuiteResults& results, const std::filesystem::path& output, const ReportOptions& report) {
   std::filesystem::create_directories(output / "report");
   scene::writeTextAtomically(output / "junit.xml", junitXml(results));
   scene::writeTextAtomically(output / "summary.md", summaryMarkdown(results));
-  writeReport(results, output, selfContainedReport);
+  writeReport(results, output, report);
   // Last: an interrupted run leaves the previous results.json, which --incremental trusts.
   writeResultsFile(results, output / "results.json");
 }

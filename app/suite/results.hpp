@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "app/suite/html_report.hpp"
 #include "app/suite/suite_results.hpp"
 
 namespace valo::suite {
@@ -40,7 +41,7 @@ Summary summarize(const std::vector<CaseResult>& cases, const std::vector<Mismat
 
 // results.json, junit.xml, summary.md and the report (html_report.hpp) into `output` (each
 // atomically).
-void writeSuiteOutputs(const SuiteResults& results, const std::filesystem::path& output, bool selfContainedReport);
+void writeSuiteOutputs(const SuiteResults& results, const std::filesystem::path& output, const ReportOptions& report);
 
 // results.json alone, for a checkpoint of a run still going (RunOptions::checkpoint).
 void writeCheckpoint(const SuiteResults& results, const std::filesystem::path& output);

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -356,16 +357,32 @@ compare::ComparedImage withCoverageOf(const compare::ComparedImage& test, const 
   return out;
 }
 
-// Leaves out the silhouette pixels whose centres lie within the rasterizer's precision
-// (c.subpixelBits) of the reference's coverage edge, found by probing the reference's geometry
-// around them (reference/coverage_ambiguity.hpp).
-void leaveOutAmbiguousSilhouette(const SuiteCase& c, compare::ImagePair& pair) {
+// The silhouette pixels whose centres lie within the rasterizer's precision (c.subpixelBits) of
+// the reference's coverage edge, found by probing the reference's geometry around them
+// (reference/coverage_ambiguity.hpp): 1 for each, or empty where there is no silhouette.
+std::vector<std::uint8_t> ambiguousSilhouette(const SuiteCase& c, const compare::ImagePair& pair) {
   std::vector<std::uint8_t> silhouette(pair.pixels());
   for (std::size_t p = 0; p < pair.pixels(); ++p) silhouette[p] = pair.masks()[p] == compare::Mask::Silhouette;
-  if (std::find(silhouette.begin(), silhouette.end(), 1) == silhouette.end()) return;  // no BVH to build
+  if (std::find(silhouette.begin(), silhouette.end(), 1) == silhouette.end()) return {};  // no BVH to build
   const reference::Reference geometry(referenceScene(c), referenceOptions(c));
-  pair.ignore(reference::ambiguousCoverage(geometry, pair.width(), pair.height(), silhouette,
-                                           std::ldexp(1.0, -c.subpixelBits)));
+  return reference::ambiguousCoverage(geometry, pair.width(), pair.height(), silhouette,
+                                      std::ldexp(1.0, -c.subpixelBits));
+}
+
+// The pixels left out, as CaseOutputs::ignored draws them: purple in an ignore region, orange
+// where coverage is ambiguous.
+scene::Image ignoredOverlay(int width, int height, const std::vector<std::uint8_t>& user,
+                            const std::vector<std::uint8_t>& ambiguous) {
+  scene::Image out(width, height, {"R", "G", "B"});
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const std::size_t p = std::size_t(y) * std::size_t(width) + std::size_t(x);
+      const bool inRegion = !user.empty() && user[p], isAmbiguous = !ambiguous.empty() && ambiguous[p];
+      if (!inRegion && !isAmbiguous) continue;
+      const std::array<float, 3> colour = inRegion ? std::array{130.f, 80.f, 223.f} : std::array{255.f, 140.f, 0.f};
+      for (int k = 0; k < 3; ++k) out.at(x, y, k) = colour[std::size_t(k)] / 255;
+    }
+  return out;
 }
 
 // Compares and gates one case, writes its maps and metrics, and fills in the comparison.
@@ -384,16 +401,23 @@ void runCase(const SuiteCase& c, const Reference& ref, const ReferenceRecord& re
   const compare::ComparedImage b = borrowCoverage ? withCoverageOf(rt.image, ref.image) : rt.image;
   if (entry.external) entry.external->coverageFromReference = borrowCoverage;
   compare::ImagePair pair(a, b);
-  if (const auto ignored = ignoredPixels(c.scene->ignore, pair.width(), pair.height(), today); !ignored.empty())
-    pair.ignore(ignored);
+  const std::vector<std::uint8_t> inRegions = ignoredPixels(c.scene->ignore, pair.width(), pair.height(), today);
+  if (!inRegions.empty()) pair.ignore(inRegions);
   const std::size_t userIgnored = pair.ignoredPixels();
-  if (c.subpixelBits) leaveOutAmbiguousSilhouette(c, pair);
+  const std::vector<std::uint8_t> ambiguous =
+      c.subpixelBits ? ambiguousSilhouette(c, pair) : std::vector<std::uint8_t>{};
+  if (!ambiguous.empty()) pair.ignore(ambiguous);
   const compare::Comparison comparison = compare::compareImages(pair, options);
   std::vector<compare::GateResult> gates = compare::evaluateGate(terms, comparison.metrics);
   for (compare::GateResult& g : expiredIgnores(c.scene->ignore, today)) gates.push_back(std::move(g));
 
   const std::string stem = "cases/" + c.id;
-  const CaseOutputs files{stem + ".heatmap.png", stem + ".signed.png", stem + ".strip.png", stem + ".json"};
+  CaseOutputs files{stem + ".heatmap.png", stem + ".signed.png", stem + ".strip.png", stem + ".json", ""};
+  if (pair.ignoredPixels()) {
+    files.ignored = stem + ".ignored.png";
+    scene::writePng(ignoredOverlay(pair.width(), pair.height(), inRegions, ambiguous), output / files.ignored,
+                    scene::PngValues::Display);
+  }
   const compare::HeatmapOptions heat;
   const scene::Image map = compare::heatmap(pair, heat);
   scene::writePng(map, output / files.heatmap, scene::PngValues::Display);
@@ -443,14 +467,20 @@ std::string judgeAgainstStore(BaselineStore& store, const std::vector<RegressTer
   const BaselineStore::Found found = store.find(entry.id, platform, entry.realtime->driver);
   entry.regressions = checkRegressions(regress, *entry.metrics, nullptr);
   entry.baselineStatus = "new";
-  for (std::size_t k = 0; k < found.positives.size(); ++k) {
-    std::vector<RegressionResult> against = checkRegressions(regress, *entry.metrics, &found.positives[k]);
-    const bool passes = std::all_of(against.begin(), against.end(), [](const RegressionResult& r) { return r.pass; });
-    if (k == 0 || passes) {
-      entry.regressions = std::move(against);
-      entry.baselineStatus = nameOf(kCaseStatusNames, found.positives[k].status);
+  entry.baselines.clear();
+  bool passed = false;
+  for (const CaseResult& positive : found.positives) {
+    CaseResult::BaselineRecord& b = entry.baselines.emplace_back();
+    b.file = found.file.string();
+    b.driver = positive.realtime ? positive.realtime->driver : "";
+    b.samePixels = positive.realtime && positive.realtime->pixels == entry.realtime->pixels;
+    b.regressions = checkRegressions(regress, *entry.metrics, &positive);
+    b.pass = std::all_of(b.regressions.begin(), b.regressions.end(), [](const RegressionResult& r) { return r.pass; });
+    if (entry.baselines.size() == 1 || (b.pass && !passed)) {
+      entry.regressions = b.regressions;
+      entry.baselineStatus = nameOf(kCaseStatusNames, positive.status);
     }
-    if (passes) break;
+    passed = passed || b.pass;
   }
   if (const auto bad = store.rejected(entry.id, platform, entry.realtime->driver, entry.realtime->pixels)) {
     RegressionResult r;
@@ -665,6 +695,7 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
     }
     entry.regressions.reset();
     entry.baselineStatus.clear();
+    entry.baselines.clear();
     if (store && entry.metrics && entry.realtime) {
       const std::string file = judgeAgainstStore(*store, options.regress, platform, entry);
       if (options.explain)

@@ -108,11 +108,16 @@ RealtimeRecord readRealtime(const JsonNode& n) {
 }
 
 nlohmann::json toJson(const CaseOutputs& f) {
-  return {{"heatmap", f.heatmap}, {"signed", f.signedMap}, {"strip", f.strip}, {"metrics", f.metrics}};
+  nlohmann::json j = {{"heatmap", f.heatmap}, {"signed", f.signedMap}, {"strip", f.strip}, {"metrics", f.metrics}};
+  if (!f.ignored.empty()) j["ignored"] = f.ignored;
+  return j;
 }
 
 CaseOutputs readOutputs(const JsonNode& n) {
-  return {n.at("heatmap").string(), n.at("signed").string(), n.at("strip").string(), n.at("metrics").string()};
+  CaseOutputs f{n.at("heatmap").string(), n.at("signed").string(), n.at("strip").string(), n.at("metrics").string(),
+                ""};
+  if (const auto i = n.find("ignored")) f.ignored = i->string();
+  return f;
 }
 
 nlohmann::json toJson(const RegressionResult& r) {
@@ -173,6 +178,18 @@ CaseResult readCase(const JsonNode& n) {
       c.regressions->push_back(readRegression((*regressions)[i]));
     c.baselineStatus = n.at("baseline_status").string();
   }
+  if (const auto baselines = n.find("baselines"))
+    for (std::size_t i = 0, count = baselines->expectArray(); i < count; ++i) {
+      const JsonNode b = (*baselines)[i];
+      CaseResult::BaselineRecord& record = c.baselines.emplace_back();
+      record.file = b.at("file").string();
+      record.driver = b.at("driver").string();
+      record.samePixels = b.at("same_pixels").boolean();
+      record.pass = b.at("pass").boolean();
+      const JsonNode regressions = b.at("regressions");
+      for (std::size_t k = 0, terms = regressions.expectArray(); k < terms; ++k)
+        record.regressions.push_back(readRegression(regressions[k]));
+    }
   if (const auto attempts = n.find("attempts"))
     for (std::size_t i = 0, count = attempts->expectArray(); i < count; ++i) {
       const JsonNode a = (*attempts)[i];
@@ -226,6 +243,12 @@ nlohmann::json toJson(const CaseResult& c) {
     j["regressions"] = nlohmann::json::array();
     for (const RegressionResult& r : *c.regressions) j["regressions"].push_back(toJson(r));
     j["baseline_status"] = c.baselineStatus;
+  }
+  for (const CaseResult::BaselineRecord& b : c.baselines) {
+    nlohmann::json& record = j["baselines"].emplace_back(
+        nlohmann::json{{"file", b.file}, {"driver", b.driver}, {"same_pixels", b.samePixels}, {"pass", b.pass}});
+    for (const RegressionResult& r : b.regressions) record["regressions"].push_back(toJson(r));
+    if (b.regressions.empty()) record["regressions"] = nlohmann::json::array();
   }
   for (const CaseResult::Attempt& a : c.attempts) {
     nlohmann::json& attempt =

@@ -74,6 +74,10 @@ struct ExternalRun {
 // The maps and metrics a compared case wrote, relative to the output folder.
 struct CaseOutputs {
   std::string heatmap, signedMap, strip, metrics;
+  // The pixels left out of every metric, where there are any: an RGB PNG, black where judged,
+  // purple (130, 80, 223) in a scene's ignore region, orange (255, 140, 0) where coverage is
+  // ambiguous (the report's overlay, html_report.hpp).
+  std::string ignored;
 };
 
 // One --regress term checked against the baseline's value of the same case.
@@ -111,6 +115,14 @@ struct CaseResult {
   // Against a baseline: the regressions checked and the case's status there ("new" when absent).
   std::optional<std::vector<RegressionResult>> regressions;
   std::string baselineStatus;
+  // Against a baseline store: each approved record of the case, in the order they were tried,
+  // with the regressions against it (the report's history of the case). Empty without a store.
+  struct BaselineRecord {
+    std::string file, driver;
+    bool samePixels = false, pass = false;
+    std::vector<RegressionResult> regressions;
+  };
+  std::vector<BaselineRecord> baselines;
   std::vector<std::string> failures;  // status Fail: each failed gate and regression
   std::vector<std::string> warnings;  // each warn: term that did not pass, or why it is flaky
   // Each run of the case when --retries ran it more than once, the last one last.

@@ -9,7 +9,8 @@ endif()
 set(_generated ${CMAKE_CURRENT_BINARY_DIR}/generated)
 valo_embed_text(${_generated}/web_assets.hpp valo::web::assets
   ${CMAKE_CURRENT_SOURCE_DIR}/page.html ${CMAKE_CURRENT_SOURCE_DIR}/page.css ${CMAKE_CURRENT_SOURCE_DIR}/common.js
-  ${CMAKE_CURRENT_SOURCE_DIR}/report.html ${CMAKE_CURRENT_SOURCE_DIR}/report.css ${CMAKE_CURRENT_SOURCE_DIR}/report.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/report.html ${CMAKE_CURRENT_SOURCE_DIR}/report.css ${CMAKE_CURRENT_SOURCE_DIR}/diff_viewer.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/report.js
   ${CMAKE_CURRENT_SOURCE_DIR}/bench.html ${CMAKE_CURRENT_SOURCE_DIR}/bench.js
   ${_chartjs})
 

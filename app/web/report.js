@@ -242,12 +242,8 @@ for (const e of [...Object.values(filters), ...['mask', 'channel', 'status'].map
   e.addEventListener('change', () => { page = 0; rerender(); });
 document.getElementById('search').addEventListener('input', () => { page = 0; rerender(); });
 
-// ---- one case: images, pixel probe, gates ----------------------------------------------------
-const views = {toggle: document.getElementById('view-toggle'), heatmap: document.getElementById('view-heatmap'),
-               signed: document.getElementById('view-signed')};
-const shown = {};   // 'reference' | 'test' -> the Image of the case on show
-const pixels = {};  // 'reference' | 'test' -> its ImageData, where the page may read it
-let showingTest = false;
+// ---- one case: the diff viewer, the gates, the baselines ------------------------------------
+const viewer = new DiffViewer();
 
 function loadImage(path) {
   return new Promise((resolve, reject) => {
@@ -258,64 +254,47 @@ function loadImage(path) {
   });
 }
 
-// The pixels of an image, or null where the browser does not let the page read them: images
-// beside a page opened from disk (file://) count as another origin.
-function imageData(img) {
-  const canvas = document.createElement('canvas');
-  canvas.width = img.width, canvas.height = img.height;
-  const g = canvas.getContext('2d', {willReadFrequently: true});
-  g.drawImage(img, 0, 0);
-  try {
-    return g.getImageData(0, 0, img.width, img.height);
-  } catch (e) {
-    if (e.name === 'SecurityError') return null;
-    throw e;
-  }
-}
+const withPixels = new Set(data.pixels || []);  // the cases whose float values the report holds
 
-function paint(canvas, img) {
-  canvas.width = img.width, canvas.height = img.height;
-  canvas.getContext('2d').drawImage(img, 0, 0);
-}
-
-// The first image shows the reference; while the pointer is over it, the realtime image (a
-// hover flip); a click swaps which one is shown at rest.
-let hovering = false;
-function drawToggle() {
-  const test = showingTest !== hovering;
-  const which = test ? 'test' : 'reference';
-  if (shown[which]) paint(views.toggle, shown[which]);
-  document.getElementById('toggle-label').textContent =
-      `${test ? 'realtime' : 'reference'} (hover: ${test ? 'reference' : 'realtime'}; click: swap)`;
-}
-
-const srgbToLinear = (v) => { v /= 255; return v <= 0.04045 ? v / 12.92 : Math.pow((v + 0.055) / 1.055, 2.4); };
-
-function probe(event) {
-  const canvas = event.currentTarget;
-  const x = Math.floor(event.offsetX * canvas.width / canvas.clientWidth);
-  const y = Math.floor(event.offsetY * canvas.height / canvas.clientHeight);
-  const ref = pixels.reference, test = pixels.test;
-  const text = document.getElementById('probe');
-  if (!ref || !test) {
-    text.textContent = shown.reference ? 'Pixel values: a browser does not let a page opened from disk read the ' +
-        'pixels of the images beside it. Serve the output folder (python3 -m http.server -d OUTDIR, then open ' +
-        '/report/), or write the report with --self-contained.' : '';
+// The case's record against each baseline it was judged against: each approved record of a
+// baseline store (its multiple positives, the one that passed first), or the baseline file.
+function showHistory(c) {
+  const table = document.getElementById('history');
+  const note = document.getElementById('history-note');
+  table.replaceChildren();
+  const entries = c.baselines || (c.regressions ? [{file: results.baseline && results.baseline.file,
+                                                    regressions: c.regressions, pass: c.regressions.every((r) => r.pass)}] : []);
+  if (!entries.length) {
+    note.textContent = 'The run had no baseline.';
     return;
   }
-  if (x < 0 || y < 0 || x >= ref.width || y >= ref.height) return;
-  const i = 4 * (y * ref.width + x);
-  const rgb = (d) => [0, 1, 2].map((k) => srgbToLinear(d.data[i + k]).toFixed(4)).join(' ');
-  const srgb = (d) => [0, 1, 2].map((k) => d.data[i + k]).join(' ');
-  text.textContent =
-      `pixel (${x}, ${y})   reference ${rgb(ref)}   realtime ${rgb(test)}   (linear, from the 8-bit PNGs)\n` +
-      `                 sRGB      ${srgb(ref)}            ${srgb(test)}      exact values: the EXRs`;
+  note.textContent = c.baseline_status === 'new' ? 'The case is new to the baseline.' :
+      'Each approved record of the case, in the order they were tried; the values are the regression terms\' metrics.';
+  const terms = [...new Set(entries.flatMap((e) => e.regressions.map((r) => r.term)))];
+  const head = el('tr');
+  head.append(el('th', {class: 'id'}, 'baseline'), el('th', {}, 'driver'), el('th', {}, 'same pixels'),
+              ...terms.map((t) => el('th', {}, t)), el('th', {}, 'result'));
+  table.append(head);
+  const current = new Map();
+  entries.forEach((e, k) => {
+    const tr = el('tr');
+    tr.append(el('td', {class: 'id'}, `${e.file || ''}${entries.length > 1 ? ` #${k + 1}` : ''}`), el('td', {}, e.driver || ''),
+              el('td', {}, e.same_pixels === undefined ? '' : e.same_pixels ? 'yes' : 'no'));
+    for (const t of terms) {
+      const r = e.regressions.find((x) => x.term === t);
+      if (r) current.set(t, r.value);
+      const change = r && num(r.change);
+      tr.append(el('td', {class: r && !r.pass ? 'fail' : ''},
+                   r ? `${fmt(r.baseline)}${change === null ? '' : ` (${change > 0 ? '+' : ''}${(100 * change).toFixed(1)}%)`}` : ''));
+    }
+    tr.append(el('td', {class: e.pass ? 'pass' : 'fail'}, e.pass ? 'pass' : 'fail'));
+    table.append(tr);
+  });
+  const tr = el('tr');
+  tr.append(el('td', {class: 'id'}, 'this run'), el('td', {}, c.realtime ? c.realtime.driver || '' : ''), el('td', {}, ''),
+            ...terms.map((t) => el('td', {}, fmt(current.get(t)))), el('td', {class: c.status}, c.status));
+  table.append(tr);
 }
-
-for (const canvas of Object.values(views)) canvas.addEventListener('mousemove', probe);
-views.toggle.addEventListener('click', () => { showingTest = !showingTest; drawToggle(); });
-views.toggle.addEventListener('mouseenter', () => { hovering = true; drawToggle(); });
-views.toggle.addEventListener('mouseleave', () => { hovering = false; drawToggle(); });
 
 async function showCase(i) {
   selected = i;
@@ -357,16 +336,14 @@ async function showCase(i) {
     gates.append(tr);
   }
   showHistogram(c);
+  showHistory(c);
   rerender();
   if (!c.reference || !c.realtime || !c.files) return;
-  const [ref, test, heat, signed] = await Promise.all(
-      [c.reference.png, c.realtime.png, c.files.heatmap, c.files.signed].map(loadImage));
-  shown.reference = ref, shown.test = test;
-  pixels.reference = imageData(ref);
-  pixels.test = imageData(test);
-  paint(views.heatmap, heat);
-  paint(views.signed, signed);
-  drawToggle();
+  const paths = [c.reference.png, c.realtime.png, c.files.heatmap, c.files.signed, c.files.ignored];
+  const [reference, test, heatmap, signed, ignored] =
+      await Promise.all(paths.map((p) => (p ? loadImage(p) : Promise.resolve(null))));
+  const values = withPixels.has(i) ? await decodePixels(await piece(`pixels-${i}`)) : null;
+  viewer.show({reference, test, heatmap, signed, ignored}, values);
   document.documentElement.dataset.shown = c.id;
 }
 

@@ -9,7 +9,13 @@
 namespace valo::web {
 namespace {
 
-// RFC 4648 base64, for data: URLs.
+void replace(std::string& text, std::string_view marker, std::string_view with) {
+  const auto at = text.find(marker);
+  if (at != std::string::npos) text.replace(at, marker.size(), with);
+}
+
+}  // namespace
+
 std::string base64(std::string_view bytes) {
   static constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
@@ -31,13 +37,6 @@ std::string base64(std::string_view bytes) {
   return out;
 }
 
-void replace(std::string& text, std::string_view marker, std::string_view with) {
-  const auto at = text.find(marker);
-  if (at != std::string::npos) text.replace(at, marker.size(), with);
-}
-
-}  // namespace
-
 std::string page(Page which, const nlohmann::json& data) {
   std::string payload = data.dump();
   // Inside <script>, "</" could end the element; "<\/" is the same JSON string.
@@ -46,7 +45,9 @@ std::string page(Page which, const nlohmann::json& data) {
   // The shell (page.html) around the page's body; last marker first: each one searched for lies
   // before everything inserted so far.
   std::string html = assets::page_html;
-  replace(html, "/*VALO_JS*/", std::string(assets::common_js) + (report ? assets::report_js : assets::bench_js));
+  replace(html, "/*VALO_JS*/",
+          std::string(assets::common_js) +
+              (report ? std::string(assets::diff_viewer_js) + assets::report_js : assets::bench_js));
   replace(html, "/*VALO_DATA*/", payload);
   replace(html, "/*VALO_CHARTJS*/", assets::chart_umd_js);
   replace(html, "/*VALO_BODY*/", report ? assets::report_html : assets::bench_html);

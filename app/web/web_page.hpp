@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -14,6 +15,9 @@ enum class Page { SuiteReport, Bench };
 
 // The page with `data` available to its script as JSON (the element #valo-data).
 std::string page(Page which, const nlohmann::json& data);
+
+// RFC 4648 base64.
+std::string base64(std::string_view bytes);
 
 // "data:image/png;base64,..." of a PNG file; nullopt when it cannot be read.
 std::optional<std::string> pngDataUrl(const std::filesystem::path& file);
