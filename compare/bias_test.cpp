@@ -1,5 +1,6 @@
 #include "compare/bias_test.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -52,10 +53,13 @@ double studentTwoSided(double t, double dof) {
   return regularizedBeta(dof / 2, 0.5, dof / (dof + t * t));
 }
 
-BiasStats biasTest(const ComparedImage& reference, const std::vector<ComparedImage>& frames, double alpha) {
+BiasStats biasTest(const ComparedImage& reference, const std::vector<ComparedImage>& frames, double alpha,
+                   const std::vector<std::uint8_t>& leftOut) {
   if (frames.size() < 2) throw scene::InputError("the bias test needs at least 2 frames");
   const int w = reference.image.width(), h = reference.image.height();
   const std::size_t n = std::size_t(w) * h;
+  const auto tested = [&](std::size_t p) { return leftOut.empty() || !leftOut[p]; };
+  const std::size_t judged = leftOut.empty() ? n : std::size_t(std::count(leftOut.begin(), leftOut.end(), 0));
   // Per pixel and channel: the reference's value and the frames' running mean and sum of squared
   // deviations (Welford), in double.
   std::vector<double> ref(3 * n), mean(3 * n, 0.0), m2(3 * n, 0.0);
@@ -78,10 +82,11 @@ BiasStats biasTest(const ComparedImage& reference, const std::vector<ComparedIma
   BiasStats s;
   s.frames = int(frames.size());
   s.alpha = alpha;
-  s.tests = 3 * n;
+  s.tests = 3 * judged;
   s.threshold = -std::expm1(std::log1p(-alpha) / double(s.tests));
   const double dof = double(frames.size() - 1);
   for (std::size_t p = 0; p < n; ++p) {
+    if (!tested(p)) continue;
     bool rejected = false;
     for (int c = 0; c < 3; ++c) {
       const std::size_t i = std::size_t(c) * n + p;
@@ -96,7 +101,8 @@ BiasStats biasTest(const ComparedImage& reference, const std::vector<ComparedIma
     }
     s.pixels += rejected;
   }
-  s.fraction = n ? double(s.pixels) / double(n) : 0.0;
+  // No pixel tested is no evidence either way: NaN, which no gate passes.
+  s.fraction = judged ? double(s.pixels) / double(judged) : std::numeric_limits<double>::quiet_NaN();
   return s;
 }
 

@@ -11,6 +11,7 @@
 // probability α at most, whatever the image's size.
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "compare/image_pair.hpp"
@@ -36,7 +37,9 @@ double studentTwoSided(double t, double dof);
 // `frames` (at least 2) against `reference`, each taken as ImagePair takes an image (linear
 // colour, display images decoded). A pixel whose frames all equal the reference passes; a
 // constant other value, or a non-finite one, rejects with p = 0. Throws scene::InputError for
-// a frame whose size or channels do not match.
-BiasStats biasTest(const ComparedImage& reference, const std::vector<ComparedImage>& frames, double alpha);
+// a frame whose size or channels do not match. The pixels where `leftOut` (one byte a pixel, or
+// empty) is non-zero are not tested: neither counted in the tests nor in the fraction.
+BiasStats biasTest(const ComparedImage& reference, const std::vector<ComparedImage>& frames, double alpha,
+                   const std::vector<std::uint8_t>& leftOut = {});
 
 }  // namespace valo::compare

@@ -42,8 +42,7 @@ ExternalFrame renderExternal(const SuiteCase& c, const fs::path& dir, std::size_
   const fs::path root = fs::absolute(dir);
   const exporter::ExportedFiles files =
       exporter::exportScene(c.scene->scene, root, {r.tessellation, r.width, r.height, r.lighting});
-  const fs::path output = root / ("output." + renderer.output);
-  const std::map<std::string, std::string> values = {
+  std::map<std::string, std::string> values = {
       {"scene", fs::absolute(c.scene->file).string()},
       {"gltf", files.gltf.string()},
       {"camera", files.camera.string()},
@@ -53,54 +52,72 @@ ExternalFrame renderExternal(const SuiteCase& c, const fs::path& dir, std::size_
       {"lighting", scene::lightingModelName(r.lighting)},
       {"interpolation", realtime::interpolationName(r.interpolation)},
       {"tessellation", std::to_string(r.tessellation)},
-      {"output", output.string()},
       {"case", c.realtimeId},
   };
 
   ExternalFrame frame;
   ExternalRun& run = frame.run;
   run.renderer = renderer.name;
-  run.argv.push_back(renderer.command[0]);
-  for (std::size_t i = 1; i < renderer.command.size(); ++i) run.argv.push_back(fill(renderer.command[i], values));
+  run.samples = renderer.samples;
   for (const scene::Object& object : c.scene->scene.objects)
     frame.triangles += std::uint64_t(scene::objectTriangles(object, r.tessellation));
-  if (explain)
-    explain(fmt::format("$ {}: (cd {} && {})", c.realtimeId, shellQuoted({(root / "work").string()}),
-                        shellQuoted(run.argv)));
+  double seconds = 0;
+  for (int sample = 0; sample < renderer.samples; ++sample) {
+    const fs::path output = root / (renderer.samples > 1 ? fmt::format("output-{}.{}", sample, renderer.output)
+                                                         : "output." + renderer.output);
+    values["output"] = output.string();
+    values["sample"] = std::to_string(sample);
+    run.argv = {renderer.command[0]};
+    for (std::size_t i = 1; i < renderer.command.size(); ++i) run.argv.push_back(fill(renderer.command[i], values));
+    if (explain)
+      explain(fmt::format("$ {}: (cd {} && {})", c.realtimeId, shellQuoted({(root / "work").string()}),
+                          shellQuoted(run.argv)));
 
-  const std::string who = fmt::format("renderer '{}'", renderer.name);
-  ProcessResult result;
-  try {
-    result = runProcess(
-        {run.argv, root / "work", renderer.env, renderer.timeoutSeconds, root / "stdout.txt", root / "stderr.txt"});
-  } catch (const std::exception& e) {
-    throw ExternalFailure(fmt::format("{}: {}", who, e.what()), run);
+    const std::string who =
+        renderer.samples > 1 ? fmt::format("renderer '{}' (sample {} of {})", renderer.name, sample, renderer.samples)
+                             : fmt::format("renderer '{}'", renderer.name);
+    ProcessResult result;
+    try {
+      result = runProcess(
+          {run.argv, root / "work", renderer.env, renderer.timeoutSeconds, root / "stdout.txt", root / "stderr.txt"});
+    } catch (const std::exception& e) {
+      throw ExternalFailure(fmt::format("{}: {}", who, e.what()), run);
+    }
+    run.exitCode = result.exitCode;
+    run.signal = result.signal;
+    run.timedOut = result.timedOut;
+    run.seconds = seconds += result.seconds;
+    run.stderrTail = fileTail(root / "stderr.txt");
+    const auto fail = [&](const std::string& why) {
+      throw ExternalFailure(run.stderrTail.empty()
+                                ? fmt::format("{} {}", who, why)
+                                : fmt::format("{} {}; its stderr ends:\n{}", who, why, run.stderrTail),
+                            run);
+    };
+    if (run.timedOut || run.exitCode != 0) fail(describeEnd(run, renderer.timeoutSeconds));
+    if (!fs::exists(output)) fail(fmt::format("exited with status 0 but wrote nothing to {}", output.string()));
+    compare::ComparedImage image;
+    try {
+      image = compare::loadComparedImage(output, maxPixels);
+    } catch (const scene::InputError& e) {
+      fail(fmt::format("wrote an image valo cannot use: {}", e.what()));
+    }
+    if (image.image.width() != r.width || image.image.height() != r.height)
+      fail(fmt::format("wrote a {}x{} image; the case is {}x{}", image.image.width(), image.image.height(), r.width,
+                       r.height));
+    for (const char* channel : {"R", "G", "B"})
+      if (image.image.channel(channel) < 0)
+        fail(fmt::format("wrote {} without a {} channel (valo compares R, G, B and takes A as coverage)",
+                         output.filename().string(), channel));
+    image.label = renderer.samples > 1 ? fmt::format("{} ({}, sample {})", c.realtimeId, renderer.name, sample)
+                                       : fmt::format("{} ({})", c.realtimeId, renderer.name);
+    if (sample == 0) {
+      frame.image = std::move(image);
+      frame.file = output;
+    } else {
+      frame.samples.push_back(std::move(image));
+    }
   }
-  run.exitCode = result.exitCode;
-  run.signal = result.signal;
-  run.timedOut = result.timedOut;
-  run.seconds = result.seconds;
-  run.stderrTail = fileTail(root / "stderr.txt");
-  const auto fail = [&](const std::string& why) {
-    throw ExternalFailure(run.stderrTail.empty() ? fmt::format("{} {}", who, why)
-                                                 : fmt::format("{} {}; its stderr ends:\n{}", who, why, run.stderrTail),
-                          run);
-  };
-  if (run.timedOut || run.exitCode != 0) fail(describeEnd(run, renderer.timeoutSeconds));
-  if (!fs::exists(output)) fail(fmt::format("exited with status 0 but wrote nothing to {}", output.string()));
-  try {
-    frame.image = compare::loadComparedImage(output, maxPixels);
-  } catch (const scene::InputError& e) {
-    fail(fmt::format("wrote an image valo cannot use: {}", e.what()));
-  }
-  const scene::Image& image = frame.image.image;
-  if (image.width() != r.width || image.height() != r.height)
-    fail(fmt::format("wrote a {}x{} image; the case is {}x{}", image.width(), image.height(), r.width, r.height));
-  for (const char* channel : {"R", "G", "B"})
-    if (image.channel(channel) < 0)
-      fail(fmt::format("wrote {} without a {} channel (valo compares R, G, B and takes A as coverage)",
-                       output.filename().string(), channel));
-  frame.image.label = fmt::format("{} ({})", c.realtimeId, renderer.name);
   return frame;
 }
 

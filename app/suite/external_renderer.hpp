@@ -9,6 +9,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "app/suite/suite_file.hpp"
 #include "app/suite/suite_results.hpp"
@@ -17,9 +18,11 @@
 namespace valo::suite {
 
 struct ExternalFrame {
-  compare::ComparedImage image;
-  ExternalRun run;
-  std::uint64_t triangles = 0;  // what the exported scene holds
+  compare::ComparedImage image;                 // the first frame ({sample} 0): the case's
+  std::filesystem::path file;                   // where the renderer wrote it
+  std::vector<compare::ComparedImage> samples;  // the renderer's other frames ({sample} 1 ..)
+  ExternalRun run;                              // of all the runs: their seconds summed
+  std::uint64_t triangles = 0;                  // what the exported scene holds
 };
 
 class ExternalFailure : public std::runtime_error {
@@ -32,7 +35,9 @@ class ExternalFailure : public std::runtime_error {
 };
 
 // Renders case `c` (its realtime configuration: c.realtime.external is set) in `dir`, which is
-// emptied first. `explain`, when set, is told each command line before it runs.
+// emptied first: once, or once for each of the renderer's samples, each run told its {sample}
+// and writing its own {output}. A failure of any run fails the case. `explain`, when set, is
+// told each command line before it runs.
 ExternalFrame renderExternal(const SuiteCase& c, const std::filesystem::path& dir, std::size_t maxPixels,
                              const std::function<void(const std::string&)>& explain);
 

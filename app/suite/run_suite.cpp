@@ -277,25 +277,25 @@ struct RealtimeFrame {
   RealtimeRecord info;
   std::optional<ExternalRun> external;
   std::string failure;  // why it could not be rendered ("" when it was): every case of the frame is an error
+  std::vector<compare::ComparedImage> samples;  // a stochastic renderer's other frames (bias(α) terms)
 };
 
-// An external renderer's frame: its run's wall time is the frame time; its file is kept as it was
-// written (realtime/ID.exr or .png), beside a PNG for the report.
+// An external renderer's frame: its run's wall time is the frame time (the mean of its samples');
+// its file is kept as it was written (realtime/ID.exr or .png), beside a PNG for the report.
 RealtimeFrame renderWithExternal(const SuiteCase& c, const fs::path& output, const RunOptions& options) {
-  RealtimeFrame f{c.realtimeId, {}, {}, {}, ""};
+  RealtimeFrame f{c.realtimeId, {}, {}, {}, "", {}};
   try {
     ExternalFrame e = renderExternal(c, output / "external" / f.id, options.maxPixels, options.explain);
     const std::string ext = c.realtime.external->output;
     const std::string file = "realtime/" + f.id + "." + ext, png = "realtime/" + f.id + ".png";
-    scene::writeAtomically(output / file, [&](const fs::path& tmp) {
-      fs::copy_file(output / "external" / f.id / ("output." + ext), tmp, fs::copy_options::overwrite_existing);
-    });
+    scene::writeAtomically(
+        output / file, [&](const fs::path& tmp) { fs::copy_file(e.file, tmp, fs::copy_options::overwrite_existing); });
     if (ext != "png") scene::writePng(e.image.image, output / png);
-    const double ms = e.run.seconds * 1e3;
+    const double ms = e.run.seconds * 1e3 / e.run.samples;
     f.info = {f.id,
               ms,
               {{"process", ms}},
-              1,
+              e.run.samples,
               e.triangles,
               e.triangles,
               file,
@@ -303,6 +303,7 @@ RealtimeFrame renderWithExternal(const SuiteCase& c, const fs::path& output, con
               "external " + c.realtime.backend,
               pixelDigest(e.image.image)};
     f.image = std::move(e.image);
+    f.samples = std::move(e.samples);
     f.external = std::move(e.run);
   } catch (const ExternalFailure& e) {
     f.failure = e.what();
@@ -331,7 +332,7 @@ RealtimeFrame renderRealtime(const SuiteCase& c, int frames, const fs::path& out
     result = frame(std::move(result.image));
     times.add(result.stats);
   }
-  RealtimeFrame f{c.realtimeId, {std::move(result.image), compare::Encoding::Linear, c.realtimeId}, {}, {}, ""};
+  RealtimeFrame f{c.realtimeId, {std::move(result.image), compare::Encoding::Linear, c.realtimeId}, {}, {}, "", {}};
   const std::string exr = "realtime/" + f.id + ".exr", png = "realtime/" + f.id + ".png";
   scene::writeExr(f.image.image, output / exr);
   scene::writePng(f.image.image, output / png);
@@ -407,7 +408,17 @@ void runCase(const SuiteCase& c, const Reference& ref, const ReferenceRecord& re
   const std::vector<std::uint8_t> ambiguous =
       c.subpixelBits ? ambiguousSilhouette(c, pair) : std::vector<std::uint8_t>{};
   if (!ambiguous.empty()) pair.ignore(ambiguous);
-  const compare::Comparison comparison = compare::compareImages(pair, options);
+  compare::Comparison comparison = compare::compareImages(pair, options);
+  if (!options.biasAlphas.empty()) {
+    // The renderer's frames against the reference (suite_file.cpp checked it draws several),
+    // leaving out what every metric leaves out.
+    std::vector<std::uint8_t> leftOut(pair.pixels(), 0);
+    for (std::size_t p = 0; p < pair.pixels(); ++p) leftOut[p] = pair.masks()[p] == compare::Mask::Ignored;
+    std::vector<compare::ComparedImage> frames = {b};
+    frames.insert(frames.end(), rt.samples.begin(), rt.samples.end());
+    for (double alpha : options.biasAlphas)
+      comparison.metrics[int(compare::Mask::All)].bias.push_back(compare::biasTest(a, frames, alpha, leftOut));
+  }
   std::vector<compare::GateResult> gates = compare::evaluateGate(terms, comparison.metrics);
   for (compare::GateResult& g : expiredIgnores(c.scene->ignore, today)) gates.push_back(std::move(g));
 
@@ -676,7 +687,7 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
             if (c.realtime.backend == "gl") gl.lock();
             frame = renderRealtime(c, suite.frames, out, options);
           } catch (const std::exception& e) {  // e.g. no OpenGL: every case of the frame says why
-            frame = RealtimeFrame{c.realtimeId, {}, {}, {}, e.what()};
+            frame = RealtimeFrame{c.realtimeId, {}, {}, {}, e.what(), {}};
           }
         }
         entry.external = frame->external;

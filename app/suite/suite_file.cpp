@@ -12,6 +12,7 @@
 #include "app/frame_options.hpp"
 #include "app/realtime_backend.hpp"
 #include "app/suite/content_hash.hpp"
+#include "compare/compare.hpp"
 #include "compare/gate.hpp"
 #include "scene/error.hpp"
 #include "scene/json_reader.hpp"
@@ -86,7 +87,7 @@ std::map<std::string, std::shared_ptr<const ExternalRenderer>> readRenderers(con
     if (!fileSafe(name))
       r.fail("a renderer's name must be letters, digits, '-', '_' and '.' (not leading): it names files");
     if (scene::valueOf(app::kBackendNames, name)) r.fail(fmt::format("'{}' is valo's own backend's name", name));
-    r.expectObject({"command", "timeout_s", "techniques", "env", "output", "description"});
+    r.expectObject({"command", "timeout_s", "techniques", "env", "output", "samples", "description"});
     auto e = std::make_shared<ExternalRenderer>();
     e->name = name;
     const JsonNode command = r.at("command");
@@ -116,6 +117,13 @@ std::map<std::string, std::shared_ptr<const ExternalRenderer>> readRenderers(con
       }
     }
     if (auto v = r.find("output")) e->output = v->choice({"exr", "png"});
+    if (auto v = r.find("samples")) {
+      e->samples = v->integer(1, 1000);
+      const bool told = std::any_of(e->command.begin() + 1, e->command.end(),
+                                    [](const std::string& arg) { return arg.find("{sample}") != std::string::npos; });
+      if (e->samples > 1 && !told)
+        v->fail("needs {sample} in the command: each run must be told which of the frames it draws (its seed)");
+    }
     renderers[name] = e;
   }
   return renderers;
@@ -130,6 +138,19 @@ std::shared_ptr<const ShaderFile> readShader(const JsonNode& node, const std::fi
   shader->text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   shader->contentHash = ContentHash().add(shader->text).hex();
   return shader;
+}
+
+// A bias(α) term compares a renderer's frames with the reference: the case's backend must be a
+// renderer that draws two or more ("samples").
+void checkFramesFor(const SuiteCase& c, const JsonNode& entry) {
+  if (c.gate.empty()) return;
+  compare::CompareOptions needs;
+  compare::requestFor(compare::parseGate(c.gate), needs);
+  if (needs.biasAlphas.empty() || (c.realtime.external && c.realtime.external->samples >= 2)) return;
+  entry.fail(
+      fmt::format("case '{}': the gate \"{}\" has a bias(α) term, which needs the frames of a renderer with "
+                  "\"samples\" of 2 or more; backend '{}' draws one frame",
+                  c.id, c.gate, c.realtime.backend));
 }
 
 void readMatrix(const JsonNode& node, Matrix& m, const std::vector<std::string>& backends,
@@ -339,6 +360,7 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
                   c.againstSame = against == "same";
                   c.against = c.againstSame ? app::techniqueSurface(r.technique) : reference::Surface::Exact;
                   c.gate = gateFor(m, realtime::shadingName(technique), against);
+                  checkFramesFor(c, entry);
                   c.subpixelBits = m.subpixelBits;
                   c.id = fmt::format("{}.vs-{}", c.realtimeId, against);
                   if (!ids.insert(c.id).second)

@@ -41,6 +41,9 @@ struct ExternalRenderer {
   std::vector<realtime::Shading> techniques;  // those it implements (every case of another is not made)
   std::map<std::string, std::string> env;     // over valo's environment
   std::string output = "exr";                 // what {output} names: exr or png
+  // Frames drawn per case, each by its own run told {sample} = 0 .. samples - 1: a stochastic
+  // renderer's independent frames, for the bias(α) gate terms. The first is the case's frame.
+  int samples = 1;
 };
 
 // A user's GLSL lighting function for the gl backend's cases (suite key "shader_lighting").
@@ -52,7 +55,7 @@ struct ShaderFile {
 // The placeholders a renderer's command may hold.
 inline const std::vector<std::string> kPlaceholders = {"scene",        "gltf",      "camera",   "width",
                                                        "height",       "technique", "lighting", "interpolation",
-                                                       "tessellation", "output",    "case"};
+                                                       "tessellation", "output",    "case",     "sample"};
 
 // What a case renders on the realtime side. Cases that differ only in what they are judged
 // against share one realtime frame.

@@ -68,6 +68,7 @@ nlohmann::json toJson(const RealtimeRecord& r) {
 nlohmann::json toJson(const ExternalRun& r) {
   nlohmann::json j = {{"renderer", r.renderer},
                       {"argv", r.argv},
+                      {"samples", r.samples},
                       {"exit_code", r.exitCode ? nlohmann::json(*r.exitCode) : nlohmann::json()},
                       {"signal", r.signal},
                       {"timed_out", r.timedOut},
@@ -82,6 +83,7 @@ ExternalRun readExternal(const JsonNode& n) {
   r.renderer = n.at("renderer").string();
   const JsonNode argv = n.at("argv");
   for (std::size_t i = 0, count = argv.expectArray(); i < count; ++i) r.argv.push_back(argv[i].string());
+  if (const auto s = n.find("samples")) r.samples = s->integer(1, 1000);
   if (const JsonNode code = n.at("exit_code"); !code.json().is_null()) r.exitCode = code.integer(0, 255);
   r.signal = n.at("signal").integer(0, 1024);
   r.timedOut = n.at("timed_out").boolean();

@@ -62,11 +62,12 @@ struct RealtimeRecord {
 // How an external renderer's run went (docs/external-renderers.md), error or not.
 struct ExternalRun {
   std::string renderer;
-  std::vector<std::string> argv;  // as run, placeholders filled in
+  std::vector<std::string> argv;  // as run, placeholders filled in (of the last run)
+  int samples = 1;                // runs meant, one a frame (ExternalRenderer::samples)
   std::optional<int> exitCode;    // nullopt: it was killed (timed out or by a signal)
   int signal = 0;
   bool timedOut = false;
-  double seconds = 0;
+  double seconds = 0;                  // of all the runs
   std::string stderrTail;              // the end of what it wrote to stderr
   bool coverageFromReference = false;  // its image had no A: the reference's coverage was used
 };

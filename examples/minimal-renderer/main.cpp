@@ -5,16 +5,22 @@
 // (docs/external-renderers.md, "What an engine must follow").
 //
 //   minimal-renderer SCENE.gltf CAMERA.json OUT.exr [phong|blinn-phong] [--bug=NAME]
+//                    [--noise=SIGMA --seed=N]
 //
+// --noise=SIGMA adds zero-mean Gaussian noise of standard deviation SIGMA to every value, drawn
+// from a generator seeded with --seed: one frame of a stochastic renderer (a path tracer's, a
+// TAA frame's), which valo's bias(α) gate judges over frames of different seeds.
 // --bug=unnormalized-normal skips the renormalization of the interpolated normal, and
 // --bug=unnormalized-half builds Blinn's half vector from unnormalized L and V: the realistic
 // mistakes valo's `same` gate must catch (examples/suite.json).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -62,6 +68,8 @@ dvec3 column(const std::vector<double>& m, int c) { return {m[4 * c], m[4 * c + 
 
 struct Options {
   bool blinn = false, unnormalizedNormal = false, unnormalizedHalf = false;
+  double noise = 0;
+  unsigned long long seed = 0;
 };
 
 dvec3 shade(const Options& o, const Material& m, const std::vector<Light>& lights, const dvec3& ambient, const dvec3& p,
@@ -108,11 +116,18 @@ int main(int argc, char** argv) {
       o.unnormalizedNormal = true;
     else if (a == "--bug=unnormalized-half")
       o.unnormalizedHalf = true;
+    else if (a.rfind("--noise=", 0) == 0)
+      o.noise = std::strtod(a.c_str() + 8, nullptr);
+    else if (a.rfind("--seed=", 0) == 0)
+      o.seed = std::strtoull(a.c_str() + 7, nullptr, 10);
     else
       args.push_back(a);
   }
   if (args.size() < 3 || args.size() > 4)
-    return fail("usage: minimal-renderer SCENE.gltf CAMERA.json OUT.exr [phong|blinn-phong] [--bug=NAME]");
+    return fail(
+        "usage: minimal-renderer SCENE.gltf CAMERA.json OUT.exr [phong|blinn-phong] [--bug=NAME] "
+        "[--noise=SIGMA --seed=N]");
+  if (!(o.noise >= 0)) return fail("--noise must be a standard deviation of 0 or more");
 
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
@@ -215,6 +230,13 @@ int main(int argc, char** argv) {
           }
       }
     }
+
+  if (o.noise > 0) {
+    std::mt19937_64 random(o.seed);
+    std::normal_distribution<double> noise(0, o.noise);
+    for (std::size_t p = 0; p < std::size_t(width) * height; ++p)
+      for (int c = 0; c < 3; ++c) image[4 * p + c] += float(noise(random));
+  }
 
   const auto out = OIIO::ImageOutput::create(args[2]);
   const OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::FLOAT);

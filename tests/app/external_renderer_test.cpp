@@ -201,7 +201,9 @@ TEST(ExternalRenderer, ASuiteWithABadRendererIsBadInputNamingTheKey) {
       {"own name", {R"({"soft": {"command": ["x"]}})", "'soft' is valo's own backend's name"}},
       {"no command", {R"({"r": {"command": []}})", "must list the program"}},
       {"timeout", {R"({"r": {"command": ["x"], "timeout_s": 0}})", "timeout_s"}},
-      {"unknown key", {R"({"r": {"command": ["x"], "shell": true}})", "shell"}}};
+      {"unknown key", {R"({"r": {"command": ["x"], "shell": true}})", "shell"}},
+      {"samples untold", {R"({"r": {"command": ["x", "{output}"], "samples": 4}})", "needs {sample} in the command"}},
+      {"samples range", {R"({"r": {"command": ["x", "{sample}"], "samples": 0}})", "samples"}}};
   for (const auto& [what, c] : cases) {
     const Result r = valo("suite " + q(writeSuite(dir, c.first, R"(["soft"])")) + " -o " + q(dir / "out"));
     EXPECT_EQ(r.code, 2) << what << ": " << r.out;

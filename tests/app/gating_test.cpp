@@ -2,8 +2,9 @@
 // terms that report without failing, ranged terms whose unexpected pass fails, local and shift
 // terms, ignore regions (rectangles and masks) that leave their pixels out until they expire,
 // the coverage-ambiguity mask, and bias(α) over a stochastic renderer's frames through valo
-// compare. The pixel counts are checked against the images valo wrote, read back with
-// OpenImageIO.
+// compare and through a suite's renderer of several samples. The pixel counts are checked against the images valo
+// wrote, read back with OpenImageIO.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -251,6 +252,91 @@ TEST(Gating, ABiasTermJudgesAStochasticRenderersFramesByTheirOwnNoise) {
                             " --gate 'bias(0.01).count<=0'");
   EXPECT_EQ(alone.code, 2) << alone.out;
   EXPECT_NE(alone.out.find("--frame FILE"), std::string::npos) << alone.out;
+}
+
+// A suite renderer of 8 samples: examples/minimal-renderer with zero-mean noise (σ 0.01) seeded
+// by {sample}, judged against the ray-cast of the same tessellated surface, which it matches to
+// 1e-4 without the noise: unbiased by construction. The same renderer with its normal left
+// unnormalized is off by up to about 0.05 inside the sphere, t ≈ 0.05 / (0.01 / √8) ≈ 14, and
+// fails. An ignore region of known size leaves its pixels untested.
+fs::path writeStochasticSuite(const fs::path& dir, int samples, const std::string& gate, const std::string& entry) {
+  const fs::path file = dir / "stochastic.json";
+  const std::string command = std::string(R"(")") + VALO_MINIMAL_RENDERER +
+                              R"(", "{gltf}", "{camera}", "{output}", "{lighting}", "--noise=0.01", "--seed={sample}")";
+  std::ofstream(file) << R"({"name": "stochastic", "frames": 1,
+    "renderers": {"noisy": {"command": [)"
+                      << command << R"(], "samples": )" << samples << R"(, "techniques": ["phong"]},
+                  "noisy-bug": {"command": [)"
+                      << command << R"(, "--bug=unnormalized-normal"], "samples": )" << samples
+                      << R"(, "techniques": ["phong"]}},
+    "defaults": {"backends": ["noisy", "noisy-bug"], "techniques": ["phong"], "sizes": ["64x48"],
+                 "against": ["same"], "tessellations": [16], "gates": {"same": ")"
+                      << gate << R"("}},
+    "scenes": [{"scene": ")"
+                      << kData << "/scenes/thesis-sphere.json\"" << entry << "}]}";
+  return file;
+}
+
+TEST(Gating, ABiasTermGatesASuiteRenderersSamples) {
+  const fs::path dir = scratch("bias-suite");
+  const fs::path out = dir / "out";
+  const std::string ignore =
+      R"(, "ignore": [{"rect": [0, 0, 10, 48], "size": "64x48", "note": "left edge", "expires": "2999-12-31"}])";
+  const Result r =
+      valo("suite " + writeStochasticSuite(dir, 8, "bias(0.01)<=0", ignore).string() + " -o " + out.string() + " -q");
+  ASSERT_EQ(r.code, 1) << r.out;
+  const nlohmann::json results = readJson(out / "results.json");
+  ASSERT_EQ(results["cases"].size(), 2u);
+  for (const nlohmann::json& c : results["cases"]) {
+    const bool bugged = c["backend"] == "noisy-bug";
+    EXPECT_EQ(c["status"], bugged ? "fail" : "pass") << c.dump(1);
+    EXPECT_EQ(c["external"]["samples"], 8);
+    EXPECT_EQ(c["realtime"]["frames"], 8);
+    const nlohmann::json& argv = c["external"]["argv"];
+    EXPECT_NE(std::find(argv.begin(), argv.end(), "--seed=7"), argv.end()) << argv << ": the last run's";
+    const nlohmann::json& bias = c["metrics"]["all"]["bias"][0];
+    EXPECT_EQ(bias["frames"], 8);
+    EXPECT_EQ(bias["tests"], 3 * (64 - 10) * 48) << "the ignore region is not tested";
+    if (bugged) {
+      EXPECT_GT(bias["count"].get<int>(), 0);
+      EXPECT_GE(bias["min_pixel"][0].get<int>(), 10) << "a rejection in the ignore region";
+    }
+  }
+  const Result valid = valo::test::validateResults(out);
+  EXPECT_EQ(valid.code, 0) << valid.out;
+}
+
+TEST(Gating, ABiasTermNeedsARendererOfSeveralSamples) {
+  const fs::path dir = scratch("bias-one");
+  // The soft backend draws one frame; so does a renderer of one sample.
+  const Result soft = valo("suite " + writeSuite(dir, "bias(0.01)<=0").string() + " -o " + (dir / "a").string());
+  EXPECT_EQ(soft.code, 2) << soft.out;
+  EXPECT_NE(soft.out.find("backend 'soft' draws one frame"), std::string::npos) << soft.out;
+  const Result one =
+      valo("suite " + writeStochasticSuite(dir, 1, "bias(0.01)<=0", "").string() + " -o " + (dir / "b").string());
+  EXPECT_EQ(one.code, 2) << one.out;
+  EXPECT_NE(one.out.find("\"samples\" of 2 or more"), std::string::npos) << one.out;
+}
+
+// Each sample is a run of its own: the third of four failing makes the case an error naming it.
+TEST(Gating, ASampleThatFailsMakesTheCaseAnError) {
+  const fs::path dir = scratch("bias-failing-sample");
+  const fs::path file = dir / "failing.json";
+  std::ofstream(file) << R"({"name": "failing", "frames": 1,
+    "renderers": {"flaky": {"command": ["/bin/sh", "-c", "[ {sample} -lt 2 ] && exec )"
+                      << VALO_MINIMAL_RENDERER
+                      << R"( {gltf} {camera} {output} --noise=0.01 --seed={sample}"], "samples": 4}},
+    "defaults": {"backends": ["flaky"], "techniques": ["phong"], "sizes": ["64x48"], "against": ["same"],
+                 "tessellations": [16], "gates": {"same": "bias(0.01)<=0"}},
+    "scenes": [{"scene": ")"
+                      << kData << "/scenes/thesis-sphere.json\"}]}";
+  const Result r = valo("suite " + file.string() + " -o " + (dir / "out").string() + " -q");
+  ASSERT_EQ(r.code, 1) << r.out;
+  const nlohmann::json c = readJson(dir / "out" / "results.json")["cases"][0];
+  EXPECT_EQ(c["status"], "error");
+  EXPECT_NE(c["error"].get<std::string>().find("renderer 'flaky' (sample 2 of 4) exited with status 1"),
+            std::string::npos)
+      << c["error"];
 }
 
 }  // namespace

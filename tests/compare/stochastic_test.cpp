@@ -74,6 +74,18 @@ TEST(BiasTest, UnbiasedNoisePassesAndABiasedBlockIsFound) {
   EXPECT_GE(biased.minX, 40);
   EXPECT_LT(biased.minX, 48);
   EXPECT_NEAR(biased.fraction, 64.0 / (w * h), 1e-15);
+  // The block left out (an ignore region): not tested, and not in the fraction's denominator.
+  std::vector<std::uint8_t> leftOut(std::size_t(w) * h, 0);
+  for (int y = 8; y < 16; ++y)
+    for (int x = 40; x < 48; ++x) leftOut[std::size_t(y) * w + std::size_t(x)] = 1;
+  const BiasStats without = biasTest(reference, frames(0.1f), 0.01, leftOut);
+  EXPECT_EQ(without.tests, 3u * (w * h - 64u));
+  EXPECT_EQ(without.rejected, 0u) << "min p " << without.minP << " at " << without.minX << "," << without.minY;
+  EXPECT_GT(without.threshold, biased.threshold) << "Šidák's correction over fewer tests";
+  // Nothing tested is no evidence: a fraction no gate passes.
+  const BiasStats none = biasTest(reference, frames(0.1f), 0.01, std::vector<std::uint8_t>(std::size_t(w) * h, 1));
+  EXPECT_EQ(none.tests, 0u);
+  EXPECT_TRUE(std::isnan(none.fraction));
 }
 
 TEST(BiasTest, ConstantAndNonFiniteFrames) {
