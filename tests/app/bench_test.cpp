@@ -2,7 +2,6 @@
 // recomputed here by brute force from the points it reports, and its page in headless Chromium.
 #include <filesystem>
 #include <fstream>
-#include <regex>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -69,9 +68,9 @@ TEST(Bench, SweepReportsEveryPointWithAParetoFrontierAndCheapestAnswersThatCheck
   const std::string& dom = page.out;
   const std::string html = dom.substr(0, dom.find("<head>"));
   EXPECT_NE(html.find("data-errors=\"0\""), std::string::npos) << html;
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(html, m, std::regex(R"re(data-charts="([^"]*)")re"))) << html;
-  const auto painted = nlohmann::json::parse(std::regex_replace(m[1].str(), std::regex("&quot;"), "\""));
+  const std::string charts = valo::test::htmlAttribute(html, "data-charts");
+  ASSERT_FALSE(charts.empty()) << html;
+  const auto painted = nlohmann::json::parse(charts);
   for (const char* chart : {"pareto", "error", "time"}) EXPECT_GT(painted.value(chart, 0), 1000) << chart;
 }
 

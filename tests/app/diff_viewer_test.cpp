@@ -102,18 +102,6 @@ std::string exercise(const fs::path& dir, const fs::path& out, const json& expec
   return dom.out.substr(0, dom.out.find("<head>"));
 }
 
-// An attribute of the dumped <html> element, HTML-unescaped enough for JSON.
-std::string attribute(const std::string& html, const std::string& name) {
-  const std::string open = name + "=\"";
-  const auto at = html.find(open);
-  if (at == std::string::npos) return "";
-  std::string v = html.substr(at + open.size(), html.find('"', at + open.size()) - at - open.size());
-  for (const auto& [from, to] :
-       std::vector<std::pair<std::string, std::string>>{{"&quot;", "\""}, {"&lt;", "<"}, {"&gt;", ">"}, {"&amp;", "&"}})
-    for (std::size_t p = 0; (p = v.find(from, p)) != std::string::npos; p += to.size()) v.replace(p, from.size(), to);
-  return v;
-}
-
 TEST(DiffViewer, EachControlShowsWhatTheFilesHold) {
   const fs::path dir = valo::test::scratchFolder("diff-viewer");
   const fs::path out = dir / "out";
@@ -188,7 +176,7 @@ TEST(DiffViewer, EachControlShowsWhatTheFilesHold) {
 
   const std::string html = exercise(dir, out, expected);
   EXPECT_NE(html.find("data-errors=\"0\""), std::string::npos) << html;
-  const std::string text = attribute(html, "data-checks");
+  const std::string text = valo::test::htmlAttribute(html, "data-checks");
   ASSERT_FALSE(text.empty()) << "the exercise did not finish: " << html;
   const json checks = json::parse(text);
   EXPECT_GE(checks.size(), 30u) << checks.dump(1);

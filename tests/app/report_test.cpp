@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -191,8 +190,9 @@ TEST(Report, ChromiumPagesAndGroupsASuiteOfMoreCasesThanAPageHolds) {
   EXPECT_EQ(rows, 100u) << "one page of the table";
   // The summary counts the failed cases of each gate term as results.json does.
   for (const auto& [term, n] : failing) {
-    const std::string cell = "<td class=\"id\">" + std::regex_replace(term, std::regex("<"), "&lt;") + "</td><td>" +
-                             std::to_string(n) + "</td>";
+    std::string escaped;
+    for (char ch : term) escaped += ch == '<' ? std::string("&lt;") : std::string(1, ch);
+    const std::string cell = "<td class=\"id\">" + escaped + "</td><td>" + std::to_string(n) + "</td>";
     EXPECT_NE(page.find(cell), std::string::npos) << term << " failed in " << n << " cases";
   }
   const std::string technique = "<td class=\"id\">flat</td><td>120</td>";

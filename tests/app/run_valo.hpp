@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -63,6 +64,21 @@ inline Result validateResults(const std::filesystem::path& out, bool junit = tru
   return run(std::string("/usr/bin/python3 ") + VALO_SOURCE_DIR + "/tests/app/validate_results.py " + VALO_SOURCE_DIR +
              "/docs/results.schema.json " + quoted(out / "results.json") + " " +
              (junit ? quoted(out / "junit.xml") : std::string("-")) + " 2>&1");
+}
+
+// An attribute of the first element in `html` that has it ("" when none), with the entities a
+// DOM dump writes in attribute values decoded: the JSON the pages record on <html>.
+inline std::string htmlAttribute(const std::string& html, const std::string& name) {
+  const std::string open = " " + name + "=\"";
+  const auto at = html.find(open);
+  if (at == std::string::npos) return "";
+  const auto begin = at + open.size();
+  std::string v = html.substr(begin, html.find('"', begin) - begin);
+  for (const auto& [from, to] :
+       {std::pair<const char*, const char*>{"&quot;", "\""}, {"&lt;", "<"}, {"&gt;", ">"}, {"&amp;", "&"}})
+    for (std::size_t p = 0; (p = v.find(from, p)) != std::string::npos; p += std::string(to).size())
+      v.replace(p, std::string(from).size(), to);
+  return v;
 }
 
 // The DOM of a page opened from disk in Debian's headless Chromium once its scripts and timers

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <thread>
 #include <vector>
 
@@ -377,12 +376,10 @@ TEST(Suite, ReportLoadsInHeadlessChromiumWithoutErrorsAndDrawsItsPlots) {
       valo::test::chromiumDom(dir / "out" / "report" / "index.html", dir / "profile", dir / "console.txt");
   ASSERT_EQ(page.code, 0) << page.out;
   const std::string& dom = page.out;
-  std::smatch m;
   const std::string html = dom.substr(0, dom.find("<head>"));
-  ASSERT_TRUE(std::regex_search(html, m, std::regex(R"re(data-errors="(\d+)")re"))) << html;
-  EXPECT_EQ(m[1], "0") << html;
-  ASSERT_TRUE(std::regex_search(html, m, std::regex(R"re(data-charts="([^"]*)")re"))) << html;
-  const std::string charts = std::regex_replace(m[1].str(), std::regex("&quot;"), "\"");
+  EXPECT_EQ(valo::test::htmlAttribute(html, "data-errors"), "0") << html;
+  const std::string charts = valo::test::htmlAttribute(html, "data-charts");
+  ASSERT_FALSE(charts.empty()) << html;
   const auto painted = nlohmann::json::parse(charts);
   for (const char* chart : {"time", "tessellation", "histogram"}) {
     ASSERT_TRUE(painted.contains(chart)) << charts;

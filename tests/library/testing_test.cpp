@@ -1,9 +1,10 @@
 // valo::testing's matchers and the facade's gate, on images whose answer is known by construction:
 // a flat grey frame and the same frame with one pixel's red raised by exactly 0.25 (representable
 // in float), so the largest difference is 0.25 and every other metric's value follows from it.
+#include <algorithm>
 #include <filesystem>
-#include <regex>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -48,14 +49,23 @@ TEST(Testing, AFailingMatcherNamesEachFailingTermWithItsValueAndWritesItsImages)
   EXPECT_NE(text.find("all.max<0.1: 0.25 is not < 0.1"), std::string::npos) << text;
   EXPECT_NE(text.find("all.r.max<0.2: 0.25 is not < 0.2"), std::string::npos) << text;
   EXPECT_EQ(text.find("all.max>0.2"), std::string::npos) << "a passing term is not a failure: " << text;
-  std::smatch paths;
-  ASSERT_TRUE(std::regex_search(text, paths, std::regex("images: (\\S+), (\\S+), (\\S+)$"))) << text;
-  for (int i = 1; i <= 3; ++i) {
-    const fs::path file = paths[i].str();
+  // The message ends "images: A, B, C".
+  const auto list = text.rfind("images: ");
+  ASSERT_NE(list, std::string::npos) << text;
+  const std::size_t last = text.find_last_not_of(" \n") + 1;
+  std::vector<std::string> paths;
+  for (std::size_t at = list + 8; at < last;) {
+    const std::size_t end = std::min(text.find(", ", at), last);
+    paths.push_back(text.substr(at, end - at));
+    at = end + 2;
+  }
+  ASSERT_EQ(paths.size(), 3u) << text;
+  for (int i = 0; i < 3; ++i) {
+    const fs::path file = paths[std::size_t(i)];
     EXPECT_EQ(file.parent_path().parent_path(), artifacts) << file;
     EXPECT_TRUE(fs::is_regular_file(file) && fs::file_size(file) > 0) << file;
   }
-  EXPECT_EQ(fs::path(paths[3].str()).filename(), "heatmap.png");
+  EXPECT_EQ(fs::path(paths[2]).filename(), "heatmap.png");
 }
 
 TEST(Testing, ImagesOfAnotherSizeFailSayingWhy) {
