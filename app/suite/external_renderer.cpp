@@ -14,15 +14,13 @@ namespace {
 std::string fill(const std::string& arg, const std::map<std::string, std::string>& values) {
   std::string out;
   std::size_t i = 0;
-  while (i < arg.size()) {
-    const std::size_t open = arg.find('{', i), close = open == std::string::npos ? open : arg.find('}', open);
-    if (close == std::string::npos) break;
-    const auto v = values.find(arg.substr(open + 1, close - open - 1));
-    out += arg.substr(i, open - i);
-    out += v == values.end() ? arg.substr(open, close - open + 1) : v->second;
-    i = close + 1;
+  for (const Braced& b : bracedIn(arg)) {
+    const auto v = values.find(b.name);
+    out += arg.substr(i, b.open - i);
+    out += v == values.end() ? arg.substr(b.open, b.close - b.open + 1) : v->second;
+    i = b.close + 1;
   }
-  return out + arg.substr(std::min(i, arg.size()));
+  return out + arg.substr(i);
 }
 
 std::string describeEnd(const ExternalRun& run, double timeout) {

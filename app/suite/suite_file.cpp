@@ -64,11 +64,8 @@ bool fileSafe(const std::string& name) {
 
 // Every "{name}" in a command argument must be a placeholder valo fills in.
 void checkPlaceholders(const JsonNode& arg) {
-  const std::string text = arg.string();
-  for (std::size_t open = text.find('{'); open != std::string::npos; open = text.find('{', open + 1)) {
-    const std::size_t close = text.find('}', open);
-    if (close == std::string::npos) break;
-    const std::string name = text.substr(open + 1, close - open - 1);
+  for (const Braced& b : bracedIn(arg.string())) {
+    const std::string& name = b.name;
     const bool identifier = !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char ch) {
       return std::islower(ch) || ch == '_';
     });
@@ -270,6 +267,17 @@ std::string gateFor(const Matrix& m, const std::string& technique, const std::st
 }
 
 }  // namespace
+
+std::vector<Braced> bracedIn(const std::string& arg) {
+  std::vector<Braced> out;
+  for (std::size_t open = arg.find('{'); open != std::string::npos; open = arg.find('{', open + 1)) {
+    const std::size_t close = arg.find('}', open);
+    if (close == std::string::npos) break;
+    out.push_back({open, close, arg.substr(open + 1, close - open - 1)});
+    open = close;
+  }
+  return out;
+}
 
 Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPath) {
   const auto doc = scene::JsonDocument::load(file);

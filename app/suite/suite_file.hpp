@@ -52,6 +52,13 @@ struct ShaderFile {
   std::string text, contentHash;
 };
 
+// Each "{...}" of a command argument, in order: where its '{' and '}' are, and the name between.
+struct Braced {
+  std::size_t open = 0, close = 0;
+  std::string name;
+};
+std::vector<Braced> bracedIn(const std::string& arg);
+
 // The placeholders a renderer's command may hold.
 inline const std::vector<std::string> kPlaceholders = {"scene",        "gltf",      "camera",   "width",
                                                        "height",       "technique", "lighting", "interpolation",
