@@ -109,7 +109,7 @@ void returnFreedMemory(bool always = false) {
 }
 
 struct Reference {
-  scene::Image image;
+  compare::ComparedImage image;  // linear, labelled with the reference's name
   ReferenceRecord info;
 };
 
@@ -178,8 +178,8 @@ class References {
   };
 
   static std::size_t bytes(const Reference& r) {
-    return std::size_t(r.image.width()) * std::size_t(r.image.height()) * std::size_t(r.image.channelCount()) *
-           sizeof(float);
+    return std::size_t(r.image.image.width()) * std::size_t(r.image.image.height()) *
+           std::size_t(r.image.image.channelCount()) * sizeof(float);
   }
 
   // Under mutex_, with the slot's `making` held.
@@ -208,6 +208,7 @@ class References {
   std::shared_ptr<const Reference> make(const SuiteCase& c, const std::string& key, bool published) const {
     auto ref = std::make_shared<Reference>();
     const std::string name = referenceName(c);
+    ref->image.label = name;
     const fs::path cached = cache_ / (key + ".exr");
     ReferenceSource source = ReferenceSource::Cache;
     std::string discarded;
@@ -218,11 +219,11 @@ class References {
       // An entry that cannot be read, or was written for another key (a copied or truncated
       // file), is not trusted: it is rendered again and the record says why.
       try {
-        ref->image = scene::readImage(cached).image;
-        const auto stored = ref->image.metadata.find("valo:key");
-        if (stored == ref->image.metadata.end() || stored->second != key)
-          discarded =
-              fmt::format("stored key {} differs", stored == ref->image.metadata.end() ? "(none)" : stored->second);
+        ref->image.image = scene::readImage(cached).image;
+        const auto stored = ref->image.image.metadata.find("valo:key");
+        if (stored == ref->image.image.metadata.end() || stored->second != key)
+          discarded = fmt::format("stored key {} differs",
+                                  stored == ref->image.image.metadata.end() ? "(none)" : stored->second);
       } catch (const std::exception& e) {
         discarded = e.what();
       }
@@ -231,16 +232,16 @@ class References {
       touchCacheEntry(cached);  // its last use, for valo cache prune
     } else {
       source = ReferenceSource::Rendered;
-      const reference::ReferenceResult r = reference::renderReference(referenceScene(c), referenceOptions(c));
-      ref->image = r.image;
+      reference::ReferenceResult r = reference::renderReference(referenceScene(c), referenceOptions(c));
+      ref->image.image = std::move(r.image);
       returnFreedMemory();
-      ref->image.metadata["valo:frame_ms"] = fmt::format("{}", r.stats.frameMs);
-      ref->image.metadata["valo:key"] = key;
-      scene::writeExr(ref->image, cached);
+      ref->image.image.metadata["valo:frame_ms"] = fmt::format("{}", r.stats.frameMs);
+      ref->image.image.metadata["valo:key"] = key;
+      scene::writeExr(ref->image.image, cached);
     }
     const auto meta = [&](const char* k) {
-      auto m = ref->image.metadata.find(k);
-      return m == ref->image.metadata.end() ? std::string() : m->second;
+      auto m = ref->image.image.metadata.find(k);
+      return m == ref->image.image.metadata.end() ? std::string() : m->second;
     };
     const std::string exr = "references/" + name + ".exr", png = "references/" + name + ".png";
     // The cache's file is the output's: copied, not encoded again.
@@ -248,7 +249,7 @@ class References {
       scene::writeAtomically(output_ / exr, [&](const fs::path& tmp) {
         fs::copy_file(cached, tmp, fs::copy_options::overwrite_existing);
       });
-      scene::writePng(ref->image, output_ / png);
+      scene::writePng(ref->image.image, output_ / png);
     }
     ref->info = {key,
                  name,
@@ -345,7 +346,7 @@ RealtimeFrame renderRealtime(const SuiteCase& c, int frames, const fs::path& out
 // The test image with the reference's coverage channel, for a renderer whose image has none
 // (the report says so: ExternalRun::coverageFromReference).
 compare::ComparedImage withCoverageOf(const compare::ComparedImage& test, const scene::Image& reference) {
-  compare::ComparedImage out = test;
+  compare::ComparedImage out{{}, test.encoding, test.label};
   std::vector<std::string> channels = test.image.channels();
   channels.push_back("A");
   out.image = scene::Image(test.image.width(), test.image.height(), channels);
@@ -389,17 +390,18 @@ scene::Image ignoredOverlay(int width, int height, const std::vector<std::uint8_
 // Compares and gates one case, writes its maps and metrics, and fills in the comparison.
 // `regress` adds what the --regress terms read (an over(T) threshold, a local(N) window ...);
 // the scene's ignore regions in force `today` are left out of every metric.
-void runCase(const SuiteCase& c, const Reference& ref, const ReferenceRecord& refInfo, const RealtimeFrame& rt,
-             const std::vector<RegressTerm>& regress, const std::string& today, const fs::path& output,
-             CaseResult& entry) {
+void runCase(const SuiteCase& c, const Reference& ref, const RealtimeFrame& rt, const std::vector<RegressTerm>& regress,
+             const std::string& today, const fs::path& output, CaseResult& entry) {
   const std::vector<compare::GateTerm> terms =
       c.gate.empty() ? std::vector<compare::GateTerm>{} : compare::parseGate(c.gate);
   compare::CompareOptions options;
   compare::requestFor(terms, options);
   for (const RegressTerm& t : regress) compare::requestFor({t.metric}, options);
-  const compare::ComparedImage a{ref.image, compare::Encoding::Linear, refInfo.name};
+  const compare::ComparedImage& a = ref.image;
   const bool borrowCoverage = rt.external && rt.image.image.channel("A") < 0;
-  const compare::ComparedImage b = borrowCoverage ? withCoverageOf(rt.image, ref.image) : rt.image;
+  std::optional<compare::ComparedImage> covered;
+  if (borrowCoverage) covered = withCoverageOf(rt.image, ref.image.image);
+  const compare::ComparedImage& b = covered ? *covered : rt.image;
   if (entry.external) entry.external->coverageFromReference = borrowCoverage;
   compare::ImagePair pair(a, b);
   const std::vector<std::uint8_t> inRegions = ignoredPixels(c.scene->ignore, pair.width(), pair.height(), today);
@@ -695,7 +697,7 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
         const auto [ref, refInfo] = references.get(c, refKeys[i]);
         entry.reference = refInfo;
         entry.realtime = frame->info;
-        runCase(c, *ref, refInfo, *frame, options.regress, today, out, entry);
+        runCase(c, *ref, *frame, options.regress, today, out, entry);
         references.release(refKeys[i]);
         entry.status = CaseStatus::Pass;  // settled below
       } catch (const std::exception& e) {

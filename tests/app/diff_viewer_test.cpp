@@ -189,7 +189,8 @@ TEST(DiffViewer, TheOverlayOfAmbiguousCoverageHoldsThePixelsLeftOut) {
   const Result run =
       valo("suite " + writeSuite(dir, R"(, "subpixel_bits": 4)").string() + " -o " + out.string() + " -q");
   ASSERT_NE(run.code, 2) << run.out;
-  for (const json& c : readJsonFile(out / "results.json")["cases"]) {
+  const json results = readJsonFile(out / "results.json");
+  for (const json& c : results["cases"]) {
     const std::string coverage = c["coverage"];
     const auto at = coverage.find(" silhouette pixels within 2^-4 px");
     ASSERT_NE(at, std::string::npos) << coverage;
