@@ -338,7 +338,12 @@ async function showCase(i) {
   showHistogram(c);
   showHistory(c);
   rerender();
-  if (!c.reference || !c.realtime || !c.files) return;
+  // A case that was not compared has no images: the viewer is hidden, not left on another case's.
+  const viewerPanel = document.getElementById('viewer');
+  viewerPanel.hidden = !c.reference || !c.realtime || !c.files;
+  document.getElementById('probe').textContent = viewerPanel.hidden ? 'This case has no images to show.'
+                                                                  : 'Move the pointer over an image for the pixel values.';
+  if (viewerPanel.hidden) return;
   const paths = [c.reference.png, c.realtime.png, c.files.heatmap, c.files.signed, c.files.ignored];
   const [reference, test, heatmap, signed, ignored] =
       await Promise.all(paths.map((p) => (p ? loadImage(p) : Promise.resolve(null))));

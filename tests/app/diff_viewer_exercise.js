@@ -154,6 +154,7 @@ const checks = {};
   const row = [...document.querySelectorAll('#table tr.case')].find((tr) => tr.children[1].textContent === e.passedCase);
   row.click();
   await shownCase(e.passedCase);
+  check('the viewer shown for a compared case', !$('viewer').hidden, 'hidden');
   check('without values: exposure and next error off', !state().values && $('exposure').disabled && $('next-error').disabled,
         JSON.stringify(state()));
   html.dataset.checks = JSON.stringify(checks);
