@@ -41,7 +41,7 @@ struct RasterOptions {
   bool specialize = true;     // compile-time lighting kernels for the scene's features
   bool countWrites = false;   // count, per pixel, the triangles that cover its centre (crack tests)
   // GL backend: GLSL that replaces valo's lighting function (`--shader-lighting`; what it must
-  // define: realtime/gl/shaders/lighting_interface.glsl), and the file name its compile errors
+  // define: realtime/shaders/lighting_interface.glsl), and the file name its compile errors
   // are reported against. Empty: valo's own lighting.glsl.
   std::string shaderLighting, shaderLightingName;
 };

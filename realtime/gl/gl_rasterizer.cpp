@@ -11,10 +11,9 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "realtime/gl/gl_context.hpp"
-#include "realtime/gl/shader_log.hpp"
-#include "realtime/gl/shaders.hpp"
 #include "realtime/reversed_depth.hpp"
-#include "scene/error.hpp"
+#include "realtime/shader_log.hpp"
+#include "realtime/shader_program.hpp"
 #include "scene/frame_channels.hpp"
 #include "scene/lighting_kernel.hpp"
 
@@ -23,16 +22,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// A compile error of valo's own shaders is a bug (runtime_error); with a user's lighting function,
-// it is theirs: bad input naming their file.
-[[noreturn]] void shaderError(const std::string& what, const std::string& log, const std::string& userFile,
-                              const std::string& stageFile) {
-  if (userFile.empty()) throw std::runtime_error(what + ":\n" + log);
-  throw scene::InputError(fmt::format("{}: {} with valo's GL shaders (docs/external-renderers.md, \"User GLSL\"):\n{}",
-                                      userFile, what, shaderLogByFile(log, userFile, stageFile)));
-}
-
-GLuint compile(GLenum stage, const std::string& source, const std::string& userFile) {
+GLuint compile(GLenum stage, const std::string& source, bool user, const std::string& userFile) {
   const GLuint shader = glCreateShader(stage);
   const char* text = source.c_str();
   glShaderSource(shader, 1, &text, nullptr);
@@ -46,8 +36,8 @@ GLuint compile(GLenum stage, const std::string& source, const std::string& userF
     glGetShaderInfoLog(shader, length, nullptr, log.data());
     glDeleteShader(shader);
     const bool vertex = stage == GL_VERTEX_SHADER;
-    shaderError(fmt::format("the {} shader does not compile", vertex ? "vertex" : "fragment"), log, userFile,
-                vertex ? "raster.vert" : "raster.frag");
+    throwShaderError(fmt::format("the {} shader does not compile", vertex ? "vertex" : "fragment"), log, user, userFile,
+                     vertex ? "raster.vert" : "raster.frag");
   }
   return shader;
 }
@@ -60,8 +50,6 @@ struct Buffers {
   scene::Visibility visibility;
   scene::MaterialT<float> material;
 };
-
-constexpr int kAovTargets = 4;
 
 }  // namespace
 
@@ -96,28 +84,10 @@ GlRasterizer::Impl::~Impl() {
 }
 
 void GlRasterizer::Impl::buildProgram() {
-  std::size_t directional = 0, point = 0;
-  for (const scene::Light& l : scene.lights)
-    (std::holds_alternative<scene::DirectionalLight>(l) ? directional : point)++;
-  static constexpr const char* shadingDefine[] = {"SHADING_FLAT", "SHADING_GOURAUD", "SHADING_PHONG", "SHADING_UNLIT",
-                                                  "SHADING_WIREFRAME"};
-  // The scene's features become defines: the GLSL counterpart of the C++ kernel instantiation.
-  std::string header = fmt::format(
-      "#version {}0 core\n#define {} 1\n#define INTERP {}\n#define SPECULAR {}\n#define AMBIENT {}\n#define "
-      "NUM_DIRECTIONAL {}\n"
-      "#define NUM_POINT {}\n#define AOV {}\n{}",
-      context.version(), shadingDefine[int(options.shading)],
-      options.interpolation == Interpolation::Perspective ? "smooth" : "noperspective", int(features.specular),
-      int(features.ambient), directional, point, int(options.aov),
-      scene.lightingModel == scene::LightingModel::Phong ? "#define MODEL_PHONG 1\n" : "");
-  if (context.version() < 40) header += "#extension GL_ARB_separate_shader_objects : enable\n";
-  const bool user = !options.shaderLighting.empty();
+  const ShaderSources sources = shaderSources(scene, options, features, context.version() * 10);
   const std::string& userFile = options.shaderLightingName;
-  const std::string prefix = user ? fmt::format("{}#line {}\n{}#line 1\n{}\n#line {}\n", header, kInterfaceLine,
-                                                shaders::lighting_interface_glsl, options.shaderLighting, kStageLine)
-                                  : header + shaders::lighting_interface_glsl + shaders::lighting_glsl;
-  const GLuint vs = compile(GL_VERTEX_SHADER, prefix + shaders::raster_vert, user ? userFile : "");
-  const GLuint fs = compile(GL_FRAGMENT_SHADER, prefix + shaders::raster_frag, user ? userFile : "");
+  const GLuint vs = compile(GL_VERTEX_SHADER, sources.vertex, sources.user, userFile);
+  const GLuint fs = compile(GL_FRAGMENT_SHADER, sources.fragment, sources.user, userFile);
   program = glCreateProgram();
   glAttachShader(program, vs);
   glAttachShader(program, fs);
@@ -131,60 +101,34 @@ void GlRasterizer::Impl::buildProgram() {
     glGetProgramiv(program, GL_INFO_LOG_LENGTH, &length);
     std::string log(std::size_t(std::max(length, 1)), '\0');
     glGetProgramInfoLog(program, length, nullptr, log.data());
-    shaderError("the shader program does not link", log, user ? userFile : "", "raster.vert/raster.frag");
+    throwShaderError("the shader program does not link", log, sources.user, userFile, "raster.vert/raster.frag");
   }
 }
 
 void GlRasterizer::Impl::upload() {
-  const bool unindexed = options.shading == Shading::Flat || options.shading == Shading::Wireframe;
   for (const scene::Object& object : scene.objects) {
-    const scene::Mesh mesh = scene::objectMesh(object, options.segments);
+    const VertexStream stream = vertexStream(scene::objectMesh(object, options.segments), options.shading);
     Buffers b;
     b.visibility = object.visibility;
     b.material = object.material.cast<float>();
+    b.indexed = !stream.indices.empty();
+    b.count = GLsizei(stream.drawCount());
     glGenVertexArrays(1, &b.vao);
     glBindVertexArray(b.vao);
     glGenBuffers(1, &b.vbo);
     glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
-    std::vector<float> data;
-    if (!unindexed) {
-      data.reserve(mesh.vertexCount() * 6);
-      for (std::size_t v = 0; v < mesh.vertexCount(); ++v)
-        data.insert(data.end(), {mesh.positions[v].x, mesh.positions[v].y, mesh.positions[v].z, mesh.normals[v].x,
-                                 mesh.normals[v].y, mesh.normals[v].z});
-      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
-      for (GLuint a = 0; a < 2; ++a) {
-        glEnableVertexAttribArray(a);
-        glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
-                              reinterpret_cast<void*>(a * 3 * sizeof(float)));
-      }
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(stream.vertices.size() * sizeof(float)), stream.vertices.data(),
+                 GL_STATIC_DRAW);
+    const GLsizei stride = GLsizei(stream.attributes * 3 * sizeof(float));
+    for (GLuint a = 0; a < GLuint(stream.attributes); ++a) {
+      glEnableVertexAttribArray(a);
+      glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(a * 3 * sizeof(float)));
+    }
+    if (b.indexed) {
       glGenBuffers(1, &b.ibo);
       glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.ibo);
-      glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.triangles.size() * sizeof(glm::uvec3)),
-                   mesh.triangles.data(), GL_STATIC_DRAW);
-      b.count = GLsizei(mesh.triangles.size() * 3);
-    } else {
-      // Three vertices per triangle carrying the face normal and centroid (computed in float,
-      // as the software rasterizer does) and their barycentric corner.
-      data.reserve(mesh.triangleCount() * 36);
-      for (const glm::uvec3& t : mesh.triangles) {
-        const glm::vec3 a = mesh.positions[t.x], b2 = mesh.positions[t.y], c = mesh.positions[t.z];
-        const glm::vec3 n = glm::cross(b2 - a, c - a), centroid = (a + b2 + c) / 3.0f;
-        for (int k = 0; k < 3; ++k) {
-          const glm::vec3& p = mesh.positions[t[k]];
-          const glm::vec3 normal = options.shading == Shading::Flat ? n : mesh.normals[t[k]];
-          data.insert(data.end(), {p.x, p.y, p.z, normal.x, normal.y, normal.z, centroid.x, centroid.y, centroid.z,
-                                   float(k == 0), float(k == 1), float(k == 2)});
-        }
-      }
-      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
-      for (GLuint a = 0; a < 4; ++a) {
-        glEnableVertexAttribArray(a);
-        glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, 12 * sizeof(float),
-                              reinterpret_cast<void*>(a * 3 * sizeof(float)));
-      }
-      b.indexed = false;
-      b.count = GLsizei(mesh.triangleCount() * 3);
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(stream.indices.size() * sizeof(std::uint32_t)),
+                   stream.indices.data(), GL_STATIC_DRAW);
     }
     objects.push_back(b);
   }
@@ -268,11 +212,9 @@ RasterResult GlRasterizer::render() const {
   glFrontFace(GL_CCW);
   glDisable(GL_BLEND);
   glDisable(GL_DITHER);
-  const float clear[4] = {float(m.scene.background.x), float(m.scene.background.y), float(m.scene.background.z), 0.0f};
-  glClearBufferfv(GL_COLOR, 0, clear);
-  const float none[4] = {0, 0, 0, 0}, noObject[4] = {-1, 0, 0, 0};
-  if (m.options.aov)
-    for (int i = 0; i < kAovTargets; ++i) glClearBufferfv(GL_COLOR, 1 + i, i == 1 ? noObject : none);
+  const int targets = colourTargets(m.options.aov);
+  for (int target = 0; target < targets; ++target)
+    glClearBufferfv(GL_COLOR, target, targetClear(m.scene, target).data());
   const float far = 0.0f;
   glClearBufferfv(GL_DEPTH, 0, &far);
 
@@ -316,15 +258,7 @@ RasterResult GlRasterizer::render() const {
   const auto readStart = Clock::now();
   result.image = scene::Image(m.width, m.height, scene::frameChannels(m.options.aov));
   std::vector<float> rgba(std::size_t(m.width) * m.height * 4);
-  const int targets = m.options.aov ? 1 + kAovTargets : 1;
-  // Where each target's four values go among the image channels (-1: dropped): the fragment
-  // shader's outputs by location (shaders/raster.frag).
-  using C = scene::FrameChannel;
-  const int layout[5][4] = {{offset(C::R), offset(C::G), offset(C::B), offset(C::A)},
-                            {offset(C::Z), offset(C::NX), offset(C::NY), offset(C::NZ)},
-                            {offset(C::Id), offset(C::AmbientR), offset(C::AmbientG), offset(C::AmbientB)},
-                            {offset(C::DiffuseR), offset(C::DiffuseG), offset(C::DiffuseB), -1},
-                            {offset(C::SpecularR), offset(C::SpecularG), offset(C::SpecularB), -1}};
+  const auto layout = targetChannels();
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   for (int target = 0; target < targets; ++target) {
     glReadBuffer(GLenum(GL_COLOR_ATTACHMENT0 + target));

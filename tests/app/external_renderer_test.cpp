@@ -251,7 +251,7 @@ TEST(ExternalRenderer, TheExampleSuitePassesAndTheBuggedRendererFailsByName) {
 #ifdef VALO_HAS_GL
 namespace {
 
-const fs::path kValoLighting = fs::path(VALO_SOURCE_DIR) / "realtime/gl/shaders/lighting.glsl";
+const fs::path kValoLighting = fs::path(VALO_SOURCE_DIR) / "realtime/shaders/lighting.glsl";
 const fs::path kBuggyLighting = fs::path(VALO_SOURCE_DIR) / "examples/shader-lighting/unnormalized-half.glsl";
 
 // valo's own lighting.glsl passed as the user's file draws the very image the backend draws

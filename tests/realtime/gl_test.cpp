@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "realtime/gl/gl_rasterizer.hpp"
-#include "realtime/gl/shader_log.hpp"
+#include "realtime/shader_log.hpp"
 #include "reference/reference.hpp"
 #include "scene/scene_file.hpp"
 #include "tests/realtime/raycast_agreement.hpp"
@@ -94,9 +94,9 @@ namespace {
 // The shader log of a program with a user's lighting function: each driver's format, each part
 // of the program, and lines that are not a location, named as docs/external-renderers.md says.
 TEST(ShaderLog, EachDriversLinesAreNamedByTheirFile) {
-  using valo::realtime::gl::kInterfaceLine;
-  using valo::realtime::gl::kStageLine;
-  using valo::realtime::gl::shaderLogByFile;
+  using valo::realtime::kInterfaceLine;
+  using valo::realtime::kStageLine;
+  using valo::realtime::shaderLogByFile;
   const std::string mesa = "1:17(5): error: `x' undeclared\n0:" + std::to_string(kStageLine + 48) +
                            "(12): error: no function with name 'shade'\n0:" + std::to_string(kInterfaceLine + 2) +
                            "(1): warning: unused\nplain text\n";
@@ -108,6 +108,13 @@ TEST(ShaderLog, EachDriversLinesAreNamedByTheirFile) {
   const std::string nvidia = "0(17) : error C1008: undefined variable \"x\"\n" + std::string(1, '\0');
   EXPECT_EQ(shaderLogByFile(nvidia, "mine.glsl", "raster.vert"),
             "  mine.glsl:17: error C1008: undefined variable \"x\"\n");
+  // glslang, as shaderc reports it for the Vulkan backend (the source named "0").
+  const std::string glslang = "0:17: error: 'x' : undeclared identifier\n0:" + std::to_string(kStageLine + 3) +
+                              ": error: '' : compilation terminated\n1 error generated.\n";
+  EXPECT_EQ(shaderLogByFile(glslang, "mine.glsl", "raster.frag"),
+            "  mine.glsl:17: error: 'x' : undeclared identifier\n"
+            "  raster.frag:4: error: '' : compilation terminated\n"
+            "  1 error generated.\n");
 }
 
 }  // namespace

@@ -1,10 +1,5 @@
-// Per-pixel stage of `valo raster --backend gl`: colour and coverage in location 0; with AOV,
+// Per-pixel stage of `valo raster --backend gl|vulkan`: colour and coverage in location 0; with AOV,
 // (Z, N) in 1, (id, ambient) in 2, diffuse in 3, specular in 4.
-
-uniform vec3 uEye;
-uniform vec3 uBackground;
-uniform float uObjectId;
-uniform bool uTwoSided;  // a back face (gl_FrontFacing false) is lit with its normal flipped
 
 smooth in float vViewDepth;
 INTERP in vec3 vNormal;

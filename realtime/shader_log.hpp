@@ -1,16 +1,19 @@
 #pragma once
-// A GL driver's compile log for a program holding a user's lighting function
-// (`--shader-lighting`), its lines named by the file they are in. The program is assembled with
-// #line so that the parts are told apart by line number.
+// A compile log for a program holding a user's lighting function (`--shader-lighting`), from a GL
+// driver or from glslang (Vulkan), its lines named by the file they are in. The program is
+// assembled with #line (realtime/shader_program.hpp) so that the parts are told apart by line.
 #include <cctype>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <utility>
 
 #include <fmt/format.h>
 
-namespace valo::realtime::gl {
+#include "scene/error.hpp"
+
+namespace valo::realtime {
 
 // Where each part of a program with a user's lighting function starts (GLSL 3.30, 3.4
 // "Preprocessor", #line): the user's file at line 1, valo's stage code at kStageLine, the interface
@@ -18,15 +21,17 @@ namespace valo::realtime::gl {
 // reports as 0 for semantic errors.
 inline constexpr int kStageLine = 100001, kInterfaceLine = 200001;
 
-// A driver's log with each line named by its file: Mesa writes "0:17(5): error: ...", NVIDIA
-// "0(17) : error C1008: ..."; either becomes "my_lighting.glsl:17: error: ...", or
+// A log with each line named by its file: Mesa writes "0:17(5): error: ...", NVIDIA
+// "0(17) : error C1008: ...", glslang (through shaderc) "0:17: error: ..."; each becomes
+// "my_lighting.glsl:17: error: ...", or
 // "raster.frag:40: ..." for valo's stage code that calls it. Other lines are kept as they are.
 inline std::string shaderLogByFile(const std::string& log, const std::string& userFile, const std::string& stageFile) {
   std::istringstream in(log);
   std::string out, line;
   while (std::getline(in, line)) {
     if (line.find_first_not_of(std::string_view(" \t\r\0", 4)) == std::string::npos) continue;
-    // SOURCE, then ':' LINE '(' COLUMN ')' ':' (Mesa) or '(' LINE ')' ' : ' (NVIDIA).
+    // SOURCE, then ':' LINE '(' COLUMN ')' ':' (Mesa), ':' LINE ':' (glslang) or '(' LINE ')' ' : '
+    // (NVIDIA).
     std::size_t i = line.find_first_not_of(' ');
     const auto digits = [&] {
       const std::size_t from = i;
@@ -39,8 +44,12 @@ inline std::string shaderLogByFile(const std::string& log, const std::string& us
     if (source && i < line.size() && line[i] == ':') {  // Mesa
       ++i;
       at = digits();
-      if (i < line.size() && line[i] == '(') rest = line.find("):", i);
-      if (rest != std::string::npos) rest += 2;
+      if (i < line.size() && line[i] == '(') {
+        rest = line.find("):", i);
+        if (rest != std::string::npos) rest += 2;
+      } else if (i < line.size() && line[i] == ':') {  // glslang
+        rest = i + 1;
+      }
     } else if (source && i < line.size() && line[i] == '(') {  // NVIDIA
       ++i;
       at = digits();
@@ -61,4 +70,13 @@ inline std::string shaderLogByFile(const std::string& log, const std::string& us
   return out;
 }
 
-}  // namespace valo::realtime::gl
+// A compile or link error: with valo's own shaders, a bug (std::runtime_error); with a user's
+// lighting function, bad input naming their file (exit 2).
+[[noreturn]] inline void throwShaderError(const std::string& what, const std::string& log, bool user,
+                                          const std::string& userFile, const std::string& stageFile) {
+  if (!user) throw std::runtime_error(what + ":\n" + log);
+  throw scene::InputError(fmt::format("{}: {} with valo's shaders (docs/external-renderers.md, \"User GLSL\"):\n{}",
+                                      userFile, what, shaderLogByFile(log, userFile, stageFile)));
+}
+
+}  // namespace valo::realtime

@@ -1,4 +1,4 @@
-// Vertex stage of `valo raster --backend gl`. The host defines one of SHADING_FLAT,
+// Vertex stage of `valo raster --backend gl|vulkan`. The host defines one of SHADING_FLAT,
 // SHADING_GOURAUD, SHADING_PHONG, SHADING_UNLIT, SHADING_WIREFRAME, and INTERP (smooth or
 // noperspective). Flat and wireframe draw unindexed triangles: location 1 then holds the face
 // normal, 2 the centroid, 3 the vertex's barycentric corner.
@@ -9,11 +9,6 @@ layout(location = 1) in vec3 aNormal;
 layout(location = 2) in vec3 aCentroid;
 layout(location = 3) in vec3 aCorner;
 #endif
-
-uniform mat4 uClipFromWorld;
-uniform vec2 uDepth;  // reversed depth: z_clip = A + B w (realtime/reversed_depth.hpp)
-uniform vec3 uEye;
-uniform bool uTwoSided;  // back faces lit with the normal flipped: Gouraud and flat light both sides
 
 smooth out float vViewDepth;  // w_clip, interpolated perspective-correctly: the view depth
 INTERP out vec3 vNormal;
