@@ -1,10 +1,13 @@
-# The realtime backends by name (soft, gl), for the suite and the studies.
+# The realtime backends by name (soft, gl, vulkan), for the suite and the studies.
 add_library(valo_backend realtime_backend.cpp)
 add_library(valo::backend ALIAS valo_backend)
 target_include_directories(valo_backend PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(valo_backend PUBLIC valo::realtime valo::reference PRIVATE valo::options fmt::fmt)
 if(VALO_GL)
   target_link_libraries(valo_backend PRIVATE valo::realtime_gl)
+endif()
+if(VALO_VULKAN)
+  target_link_libraries(valo_backend PRIVATE valo::realtime_vulkan)
 endif()
 
 if(NOT VALO_BUILD_APP)

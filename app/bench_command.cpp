@@ -48,7 +48,7 @@ Command addBench(CLI::App& app, const GlobalOptions& globals) {
       ->check(oneOf(scene::kLightingModelNames))
       ->delimiter(',')
       ->capture_default_str();
-  sub->add_option("--backends", o->backends, "soft,gl")
+  sub->add_option("--backends", o->backends, "soft,gl,vulkan")
       ->check(oneOf(kBackendNames))
       ->delimiter(',')
       ->capture_default_str();

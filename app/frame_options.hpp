@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "app/realtime_backend.hpp"
 #include "realtime/raster_options.hpp"
 #include "scene/atomic_file.hpp"
 #include "scene/error.hpp"
@@ -72,12 +73,12 @@ struct VisibilityOverride {
 };
 
 // A user's GLSL lighting function (`--shader-lighting`, suite key "shader_lighting"), read whole;
-// only the gl backend runs it.
+// the gl and vulkan backends run it.
 inline void readShaderLighting(const std::filesystem::path& file, const std::string& backend, const std::string& what,
                                realtime::RasterOptions& options) {
-  if (backend != "gl")
-    throw scene::InputError(
-        fmt::format("{} {}: only the gl backend runs GLSL (the backend is {})", what, file.string(), backend));
+  if (!runsGlsl(backend))
+    throw scene::InputError(fmt::format("{} {}: only the gl and vulkan backends run GLSL (the backend is {})", what,
+                                        file.string(), backend));
   std::ifstream in(file, std::ios::binary);
   if (!in || std::filesystem::is_directory(file))
     throw scene::InputError(fmt::format("{} {}: cannot read the file", what, file.string()));

@@ -1,4 +1,4 @@
-// valo raster SCENE -o out.exr --shading flat|gouraud|phong|unlit|wireframe [--backend soft|gl]
+// valo raster SCENE -o out.exr --shading flat|gouraud|phong|unlit|wireframe [--backend soft|gl|vulkan]
 //             [--lighting phong|blinn-phong] [--tessellation N] [--interpolation perspective|screen]
 //             [--size WxH] [--aov] [--png F] [--explain] [--repeat N --stats F] [--threads N]
 //             [--shader-lighting FILE.glsl]
@@ -30,9 +30,9 @@ Command addRaster(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--shading", o->shading, "flat | gouraud | phong | unlit | wireframe")
       ->check(oneOf(realtime::kShadingNames))
       ->required();
-  sub->add_option("--backend", o->backend, "soft | gl")->check(oneOf(kBackendNames))->capture_default_str();
+  sub->add_option("--backend", o->backend, "soft | gl | vulkan")->check(oneOf(kBackendNames))->capture_default_str();
   sub->add_option("--shader-lighting", o->shaderLighting,
-                  "GLSL file that replaces valo's lighting function in the gl backend (docs/external-renderers.md)");
+                  "GLSL file that replaces valo's lighting function in the gl and vulkan backends (docs/external-renderers.md)");
   sub->add_option("--lighting", o->lighting, "phong | blinn-phong (overrides the scene)")
       ->check(oneOf(scene::kLightingModelNames));
   sub->add_option("--tessellation", o->tessellation, "Segments around each analytic shape")

@@ -11,15 +11,21 @@
 #ifdef VALO_HAS_GL
 #include "realtime/gl/gl_rasterizer.hpp"
 #endif
+#ifdef VALO_HAS_VULKAN
+#include "realtime/vulkan/vulkan_rasterizer.hpp"
+#endif
 
 namespace valo::app {
 
 std::vector<std::string> builtBackends() {
+  std::vector<std::string> built = {scene::nameOf(kBackendNames, Backend::Soft)};
 #ifdef VALO_HAS_GL
-  return scene::allNames(kBackendNames);
-#else
-  return {scene::nameOf(kBackendNames, Backend::Soft)};
+  built.push_back(scene::nameOf(kBackendNames, Backend::Gl));
 #endif
+#ifdef VALO_HAS_VULKAN
+  built.push_back(scene::nameOf(kBackendNames, Backend::Vulkan));
+#endif
+  return built;
 }
 
 FrameRenderer makeRenderer(const scene::Scene& scene, const realtime::RasterOptions& options,
@@ -36,6 +42,16 @@ FrameRenderer makeRenderer(const scene::Scene& scene, const realtime::RasterOpti
 #else
       throw scene::InputError(
           "backend gl: this valo was built without the OpenGL backend (install libepoxy-dev and rebuild)");
+#endif
+    }
+    case Backend::Vulkan: {
+#ifdef VALO_HAS_VULKAN
+      auto vulkan = std::make_shared<realtime::vulkan::VulkanRasterizer>(scene, options);
+      return [vulkan](scene::Image) { return vulkan->render(); };
+#else
+      throw scene::InputError(
+          "backend vulkan: this valo was built without the Vulkan backend (install libvulkan-dev, glslang-dev "
+          "and spirv-tools and rebuild)");
 #endif
     }
     case Backend::Soft:

@@ -19,7 +19,7 @@ Command addStress(CLI::App& app, const GlobalOptions& /*globals*/) {
   o->stress.backends = builtBackends();
   CLI::App* sub = app.add_subcommand("stress", "Run the numerical-stability catalogue");
   sub->add_option("-o,--output", o->output, "Output folder")->required();
-  sub->add_option("--backends", o->stress.backends, "soft,gl")
+  sub->add_option("--backends", o->stress.backends, "soft,gl,vulkan")
       ->check(oneOf(kBackendNames))
       ->delimiter(',')
       ->capture_default_str();

@@ -1,7 +1,7 @@
 # `cmake --install BUILD --prefix P`: valo's libraries, their headers under P/include/valo/<module>/
 # (and the facade's as <valo/...>), and the CMake package P/lib/cmake/valo, so that another project's
 # find_package(valo 0.2 CONFIG REQUIRED) gives it valo::scene, valo::reference, valo::realtime,
-# valo::realtime_gl (when built), valo::compare, valo::testing (when GoogleTest was found) and
+# valo::realtime_gl and valo::realtime_vulkan (when built), valo::compare, valo::testing (when GoogleTest was found) and
 # valo::valo (docs/library.md).
 include(CMakePackageConfigHelpers)
 
@@ -12,6 +12,10 @@ set(_valo_targets valo_options valo_scene valo_reference valo_realtime valo_comp
 if(VALO_GL)
   set_target_properties(valo_realtime_gl PROPERTIES EXPORT_NAME realtime_gl)
   list(APPEND _valo_targets valo_realtime_gl)
+endif()
+if(VALO_VULKAN)
+  set_target_properties(valo_realtime_vulkan PROPERTIES EXPORT_NAME realtime_vulkan)
+  list(APPEND _valo_targets valo_realtime_vulkan)
 endif()
 set(VALO_HAS_TESTING OFF)
 if(TARGET valo_testing)

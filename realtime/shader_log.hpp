@@ -3,6 +3,7 @@
 // driver or from glslang (Vulkan), its lines named by the file they are in. The program is
 // assembled with #line (realtime/shader_program.hpp) so that the parts are told apart by line.
 #include <cctype>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -22,7 +23,7 @@ namespace valo::realtime {
 inline constexpr int kStageLine = 100001, kInterfaceLine = 200001;
 
 // A log with each line named by its file: Mesa writes "0:17(5): error: ...", NVIDIA
-// "0(17) : error C1008: ...", glslang (through shaderc) "0:17: error: ..."; each becomes
+// "0(17) : error C1008: ...", glslang "ERROR: 0:17: 'x' : ..."; each becomes
 // "my_lighting.glsl:17: error: ...", or
 // "raster.frag:40: ..." for valo's stage code that calls it. Other lines are kept as they are.
 inline std::string shaderLogByFile(const std::string& log, const std::string& userFile, const std::string& stageFile) {
@@ -33,6 +34,13 @@ inline std::string shaderLogByFile(const std::string& log, const std::string& us
     // SOURCE, then ':' LINE '(' COLUMN ')' ':' (Mesa), ':' LINE ':' (glslang) or '(' LINE ')' ' : '
     // (NVIDIA).
     std::size_t i = line.find_first_not_of(' ');
+    // glslang puts the severity first: "ERROR: 0:17: ..." reads as "...:17: error: ...".
+    std::string severity;
+    for (const char* s : {"ERROR: ", "WARNING: "})
+      if (line.compare(i, std::strlen(s), s) == 0) {
+        severity = s[0] == 'E' ? "error: " : "warning: ";
+        i += std::strlen(s);
+      }
     const auto digits = [&] {
       const std::size_t from = i;
       while (i < line.size() && std::isdigit(static_cast<unsigned char>(line[i]))) ++i;
@@ -65,7 +73,7 @@ inline std::string shaderLogByFile(const std::string& log, const std::string& us
                                 : at >= kStageLine ? std::pair{stageFile, at - kStageLine + 1}
                                                    : std::pair{userFile, at};
     const std::size_t text = line.find_first_not_of(' ', rest);
-    out += fmt::format("  {}:{}: {}\n", file, number, text == std::string::npos ? "" : line.substr(text));
+    out += fmt::format("  {}:{}: {}{}\n", file, number, severity, text == std::string::npos ? "" : line.substr(text));
   }
   return out;
 }

@@ -684,9 +684,10 @@ SuiteResults runSuite(const Suite& suite, const RunOptions& options) {
         if (!frame || frame->id != c.realtimeId) {
           frame.reset();
           try {
-            // valo's GL backend draws one frame at a time: one context, whatever --jobs says.
+            // The GL and Vulkan backends draw one frame at a time, whatever --jobs says: one GL
+            // context, and drivers (llvmpipe, lavapipe) that use every core themselves.
             std::unique_lock gl(glMutex, std::defer_lock);
-            if (c.realtime.backend == "gl") gl.lock();
+            if (app::runsGlsl(c.realtime.backend)) gl.lock();
             frame = renderRealtime(c, suite.frames, out, options);
           } catch (const std::exception& e) {  // e.g. no OpenGL: every case of the frame says why
             frame = RealtimeFrame{c.realtimeId, {}, {}, {}, e.what(), {}};

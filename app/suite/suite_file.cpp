@@ -311,8 +311,9 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
     const auto gates = m.gates;
     m.gates.clear();
     readMatrix(entry, m, backends, file.parent_path());
-    if (entry.has("shader_lighting") && std::find(m.backends.begin(), m.backends.end(), "gl") == m.backends.end())
-      entry.at("shader_lighting").fail("has a shader_lighting but no gl case to run it (add \"gl\" to its backends)");
+    if (entry.has("shader_lighting") && std::none_of(m.backends.begin(), m.backends.end(), app::runsGlsl))
+      entry.at("shader_lighting")
+          .fail("has a shader_lighting but no gl or vulkan case to run it (add \"gl\" or \"vulkan\" to its backends)");
     for (const auto& [key, expression] : gates) m.gates.try_emplace(key, expression);  // the entry's win
 
     const JsonNode sceneNode = entry.at("scene");
@@ -354,7 +355,7 @@ Suite loadSuite(const std::filesystem::path& file, const scene::DataPath& dataPa
                 r.lighting = scene::valueOf(scene::kLightingModelNames, lighting).value_or(s->scene.lightingModel);
                 r.backend = backend;
                 if (external != suite.renderers.end()) r.external = external->second;
-                if (backend == "gl") r.shaderLighting = m.shaderLighting;
+                if (app::runsGlsl(backend)) r.shaderLighting = m.shaderLighting;
                 r.interpolation = interpolation;
                 r.tessellation = tessellation;
                 r.width = s->scene.camera.width, r.height = s->scene.camera.height;

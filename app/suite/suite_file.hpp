@@ -46,7 +46,7 @@ struct ExternalRenderer {
   int samples = 1;
 };
 
-// A user's GLSL lighting function for the gl backend's cases (suite key "shader_lighting").
+// A user's GLSL lighting function for the gl and vulkan backends' cases (suite key "shader_lighting").
 struct ShaderFile {
   std::filesystem::path file;  // resolved
   std::string text, contentHash;
@@ -69,9 +69,9 @@ inline const std::vector<std::string> kPlaceholders = {"scene",        "gltf",  
 struct RealtimeConfig {
   realtime::Shading technique = realtime::Shading::Phong;
   scene::LightingModel lighting = scene::LightingModel::Phong;
-  std::string backend = "soft";                      // soft | gl | a renderer of the suite
+  std::string backend = "soft";                      // soft | gl | vulkan | a renderer of the suite
   std::shared_ptr<const ExternalRenderer> external;  // set when `backend` is a suite renderer
-  std::shared_ptr<const ShaderFile> shaderLighting;  // gl cases of a scene with "shader_lighting"
+  std::shared_ptr<const ShaderFile> shaderLighting;  // gl and vulkan cases of a scene with "shader_lighting"
   realtime::Interpolation interpolation = realtime::Interpolation::Perspective;
   int tessellation = 0;       // segments; 0: each object's own
   int width = 0, height = 0;  // resolved: never 0

@@ -108,13 +108,13 @@ TEST(ShaderLog, EachDriversLinesAreNamedByTheirFile) {
   const std::string nvidia = "0(17) : error C1008: undefined variable \"x\"\n" + std::string(1, '\0');
   EXPECT_EQ(shaderLogByFile(nvidia, "mine.glsl", "raster.vert"),
             "  mine.glsl:17: error C1008: undefined variable \"x\"\n");
-  // glslang, as shaderc reports it for the Vulkan backend (the source named "0").
-  const std::string glslang = "0:17: error: 'x' : undeclared identifier\n0:" + std::to_string(kStageLine + 3) +
-                              ": error: '' : compilation terminated\n1 error generated.\n";
+  // glslang, for the Vulkan backend (the source named "0").
+  const std::string glslang = "ERROR: 0:17: 'x' : undeclared identifier\nWARNING: 0:" +
+                              std::to_string(kStageLine + 3) + ": '' : unused\nERROR: 1 compilation errors.\n";
   EXPECT_EQ(shaderLogByFile(glslang, "mine.glsl", "raster.frag"),
             "  mine.glsl:17: error: 'x' : undeclared identifier\n"
-            "  raster.frag:4: error: '' : compilation terminated\n"
-            "  1 error generated.\n");
+            "  raster.frag:4: warning: '' : unused\n"
+            "  ERROR: 1 compilation errors.\n");
 }
 
 }  // namespace
