@@ -119,6 +119,24 @@ TEST(Cli, GlBackendWithAnImpossibleEglPlatformExitsTwoAndSaysWhy) {
 }
 #endif
 
+#ifdef VALO_HAS_VULKAN
+TEST(Cli, VulkanBackendWithAnImpossibleDeviceExitsTwoAndSaysWhy) {
+  const std::string raster = "raster " + kData + "/scenes/thesis-sphere.json -o " + scratch("vk.exr").string() +
+                             " --shading phong --backend vulkan";
+  for (const char* device : {"VALO_VULKAN_DEVICE=99", "VALO_VULKAN_DEVICE=first"}) {
+    const Result r = valo(raster, device);
+    EXPECT_EQ(r.code, 2) << device << ": " << r.out;
+    EXPECT_EQ(r.out.rfind("valo: no Vulkan device: VALO_VULKAN_DEVICE=", 0), 0u) << r.out;
+    EXPECT_NE(r.out.find("0 llvmpipe"), std::string::npos) << "the devices there are: " << r.out;
+  }
+  const Result ok = valo(raster + " --explain", "VALO_VULKAN_DEVICE=0");
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  EXPECT_NE(ok.out.find("Vulkan: llvmpipe"), std::string::npos) << ok.out;
+  EXPECT_NE(ok.out.find("(validation on)"), std::string::npos) << ok.out;
+  EXPECT_NE(ok.out.find("timestamp queries"), std::string::npos) << ok.out;
+}
+#endif
+
 TEST(Cli, CompareWritesMetricsMapsAndGates) {
   const fs::path dir = scratch("compare");
   fs::remove_all(dir);

@@ -248,8 +248,20 @@ TEST(ExternalRenderer, TheExampleSuitePassesAndTheBuggedRendererFailsByName) {
 
 }  // namespace
 
-#ifdef VALO_HAS_GL
+#if defined(VALO_HAS_GL) || defined(VALO_HAS_VULKAN)
 namespace {
+
+// The backends built here that compile GLSL.
+std::vector<std::string> glslBackends() {
+  std::vector<std::string> backends;
+#ifdef VALO_HAS_GL
+  backends.push_back("gl");
+#endif
+#ifdef VALO_HAS_VULKAN
+  backends.push_back("vulkan");
+#endif
+  return backends;
+}
 
 const fs::path kValoLighting = fs::path(VALO_SOURCE_DIR) / "realtime/shaders/lighting.glsl";
 const fs::path kBuggyLighting = fs::path(VALO_SOURCE_DIR) / "examples/shader-lighting/unnormalized-half.glsl";
@@ -257,17 +269,19 @@ const fs::path kBuggyLighting = fs::path(VALO_SOURCE_DIR) / "examples/shader-lig
 // valo's own lighting.glsl passed as the user's file draws the very image the backend draws
 // without it (so the hook replaces the function and nothing else), and the buggy one does not.
 TEST(ShaderLighting, ValosOwnFunctionAsTheUsersDrawsTheSameImage) {
-  const fs::path dir = scratch("glsl-same");
-  const std::string scene = std::string(VALO_DATA_DIR) + "/scenes/multi-object.json";
-  const std::string base = "raster " + scene + " --backend gl --shading phong --size 160x120 -o ";
-  ASSERT_EQ(valo(base + q(dir / "own.exr")).code, 0);
-  const Result user = valo(base + q(dir / "user.exr") + " --shader-lighting " + q(kValoLighting));
-  ASSERT_EQ(user.code, 0) << user.out;
-  const Result same = valo("compare " + q(dir / "own.exr") + " " + q(dir / "user.exr") + " --gate 'all.max<=0'");
-  EXPECT_EQ(same.code, 0) << same.out;
-  ASSERT_EQ(valo(base + q(dir / "bug.exr") + " --shader-lighting " + q(kBuggyLighting)).code, 0);
-  const Result differs = valo("compare " + q(dir / "own.exr") + " " + q(dir / "bug.exr") + " --gate 'all.max<=0'");
-  EXPECT_EQ(differs.code, 1) << "multi-object.json is Blinn-Phong: the bug must show\n" << differs.out;
+  for (const std::string& backend : glslBackends()) {
+    const fs::path dir = scratch("glsl-same-" + backend);
+    const std::string scene = std::string(VALO_DATA_DIR) + "/scenes/multi-object.json";
+    const std::string base = "raster " + scene + " --backend " + backend + " --shading phong --size 160x120 -o ";
+    ASSERT_EQ(valo(base + q(dir / "own.exr")).code, 0) << backend;
+    const Result user = valo(base + q(dir / "user.exr") + " --shader-lighting " + q(kValoLighting));
+    ASSERT_EQ(user.code, 0) << backend << ": " << user.out;
+    const Result same = valo("compare " + q(dir / "own.exr") + " " + q(dir / "user.exr") + " --gate 'all.max<=0'");
+    EXPECT_EQ(same.code, 0) << backend << ": " << same.out;
+    ASSERT_EQ(valo(base + q(dir / "bug.exr") + " --shader-lighting " + q(kBuggyLighting)).code, 0) << backend;
+    const Result differs = valo("compare " + q(dir / "own.exr") + " " + q(dir / "bug.exr") + " --gate 'all.max<=0'");
+    EXPECT_EQ(differs.code, 1) << backend << ": multi-object.json is Blinn-Phong: the bug must show\n" << differs.out;
+  }
 }
 
 TEST(ShaderLighting, ACompileErrorExitsTwoWithTheLogOnTheUsersLines) {
@@ -278,23 +292,30 @@ TEST(ShaderLighting, ACompileErrorExitsTwoWithTheLogOnTheUsersLines) {
                                              "  t.diffuse = uKd * undeclaredThing;\n"
                                              "  return t;\n"
                                              "}\n";
-  const Result r = valo("raster " + std::string(VALO_DATA_DIR) + "/scenes/thesis-sphere.json --backend gl " +
-                        "--shading phong -o " + q(dir / "x.exr") + " --shader-lighting " + q(dir / "my_lighting.glsl"));
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("my_lighting.glsl:4: error:"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("undeclaredThing"), std::string::npos) << r.out;
-  EXPECT_FALSE(fs::exists(dir / "x.exr"));
+  // Each driver or compiler words the error its own way; all name the user's line.
+  for (const std::string& backend : glslBackends()) {
+    const Result r =
+        valo("raster " + std::string(VALO_DATA_DIR) + "/scenes/thesis-sphere.json --backend " + backend +
+             " --shading phong -o " + q(dir / "x.exr") + " --shader-lighting " + q(dir / "my_lighting.glsl"));
+    EXPECT_EQ(r.code, 2) << backend << ": " << r.out;
+    EXPECT_NE(r.out.find("my_lighting.glsl:4: error:"), std::string::npos) << backend << ": " << r.out;
+    EXPECT_NE(r.out.find("undeclaredThing"), std::string::npos) << backend << ": " << r.out;
+    EXPECT_FALSE(fs::exists(dir / "x.exr")) << backend;
+  }
   const Result soft = valo("raster " + std::string(VALO_DATA_DIR) + "/scenes/thesis-sphere.json --shading phong -o " +
                            q(dir / "x.exr") + " --shader-lighting " + q(dir / "my_lighting.glsl"));
   EXPECT_EQ(soft.code, 2) << soft.out;
-  EXPECT_NE(soft.out.find("only the gl backend runs GLSL"), std::string::npos) << soft.out;
+  EXPECT_NE(soft.out.find("only the gl and vulkan backends run GLSL"), std::string::npos) << soft.out;
 }
 
-// The suite key: the correct function passes the `same` gate, the buggy one fails it by name.
+// The suite key: the correct function passes the `same` gate, the buggy one fails it by name, on
+// every backend that runs GLSL.
 TEST(ShaderLighting, ASuitesBuggyShaderFailsItsGateAndTheCorrectOnePasses) {
   const fs::path dir = scratch("glsl-suite");
+  const std::vector<std::string> backends = glslBackends();
   std::ofstream(dir / "suite.json") << R"({"name": "glsl", "frames": 1,
-    "defaults": {"techniques": ["phong", "gouraud"], "backends": ["gl"], "sizes": ["96x72"], "against": ["same"],
+    "defaults": {"techniques": ["phong", "gouraud"], "backends": )"
+                                    << nlohmann::json(backends).dump() << R"(, "sizes": ["96x72"], "against": ["same"],
                  "gates": {"same": "interior.p999<1e-4"}},
     "scenes": [{"scene": ")" << VALO_DATA_DIR
                                     << R"(/scenes/multi-object.json", "name": "valos", "shader_lighting": ")"
@@ -305,15 +326,19 @@ TEST(ShaderLighting, ASuitesBuggyShaderFailsItsGateAndTheCorrectOnePasses) {
   const Result r = valo("suite " + q(dir / "suite.json") + " -o " + q(dir / "out"));
   EXPECT_EQ(r.code, 1) << r.out;
   const nlohmann::json results = readJson(dir / "out/results.json");
-  ASSERT_EQ(results["cases"].size(), 4u) << r.out;
+  ASSERT_EQ(results["cases"].size(), 4 * backends.size()) << r.out;
   for (const auto& c : results["cases"]) {
     const std::string id = c["id"];
-    EXPECT_NE(id.find(".gl.glsl-"), std::string::npos) << id;
+    EXPECT_TRUE(std::any_of(backends.begin(), backends.end(),
+                            [&](const std::string& b) { return id.find("." + b + ".glsl-") != std::string::npos; }))
+        << id;
     EXPECT_EQ(c["status"], id.starts_with("buggy") ? "fail" : "pass") << id << ": " << c.dump(2);
   }
   const std::string junit = readText(dir / "out/junit.xml");
-  EXPECT_NE(junit.find("name=\"buggy.phong.blinn-phong.gl.glsl-unnormalized-half.96x72.vs-same\""), std::string::npos)
-      << junit;
+  for (const std::string& b : backends)
+    EXPECT_NE(junit.find("name=\"buggy.phong.blinn-phong." + b + ".glsl-unnormalized-half.96x72.vs-same\""),
+              std::string::npos)
+        << junit;
   EXPECT_NE(junit.find("<failure message=\"interior.p999&lt;1e-4"), std::string::npos) << junit;
 }
 

@@ -367,6 +367,32 @@ TEST(Suite, GlBackendCasesAreJudgedLikeSoftOnesAndOneThatCannotRunIsAnErrorNotAP
 }
 #endif
 
+#ifdef VALO_HAS_VULKAN
+TEST(Suite, VulkanBackendCasesAreJudgedLikeSoftOnesAndOneThatCannotRunIsAnErrorNotAPass) {
+  const fs::path dir = scratch("vulkan");
+  const fs::path file = dir / "vulkan.json";
+  std::ofstream(file) << R"({"name": "vulkan", "frames": 1,
+    "defaults": {"techniques": ["phong", "gouraud"], "backends": ["soft", "vulkan"], "against": ["same"],
+                 "sizes": ["160x120"], "tessellations": [16], "gates": {"same": "interior.p999<1e-4"}},
+    "scenes": [{"scene": ")"
+                      << kData << R"(/scenes/thesis-sphere.json"}]})";
+  const Result r = valo("suite " + file.string() + " -o " + (dir / "ok").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json results = readJson(dir / "ok" / "results.json");
+  EXPECT_EQ(results["summary"]["references"]["run"], 2) << "one reference a technique, shared by both backends";
+  for (const auto& c : results["cases"]) EXPECT_EQ(c["status"], "pass") << c.dump(2);
+  // No such device: the Vulkan cases cannot run; they are errors in every output, and the run fails.
+  const Result broken = valo("suite " + file.string() + " -o " + (dir / "broken").string(), "VALO_VULKAN_DEVICE=99");
+  EXPECT_EQ(broken.code, 1) << broken.out;
+  EXPECT_NE(broken.out.find("error thesis-sphere.phong.phong.vulkan.t16.160x120.vs-same: no Vulkan device"),
+            std::string::npos)
+      << broken.out;
+  const nlohmann::json checked = validateOutputs(dir / "broken");
+  EXPECT_EQ(checked["errors"], 2);
+  EXPECT_EQ(checked["testcases"], 4);
+}
+#endif
+
 TEST(Suite, ReportLoadsInHeadlessChromiumWithoutErrorsAndDrawsItsPlots) {
   const fs::path dir = scratch("report");
   ASSERT_EQ(valo("suite " + writeSmallSuite(dir).string() + " -o " + (dir / "out").string() + " -q").code, 0);
