@@ -31,8 +31,9 @@ Command addRaster(CLI::App& app, const GlobalOptions& globals) {
       ->check(oneOf(realtime::kShadingNames))
       ->required();
   sub->add_option("--backend", o->backend, "soft | gl | vulkan")->check(oneOf(kBackendNames))->capture_default_str();
-  sub->add_option("--shader-lighting", o->shaderLighting,
-                  "GLSL file that replaces valo's lighting function in the gl and vulkan backends (docs/external-renderers.md)");
+  sub->add_option(
+      "--shader-lighting", o->shaderLighting,
+      "GLSL file that replaces valo's lighting function in the gl and vulkan backends (docs/external-renderers.md)");
   sub->add_option("--lighting", o->lighting, "phong | blinn-phong (overrides the scene)")
       ->check(oneOf(scene::kLightingModelNames));
   sub->add_option("--tessellation", o->tessellation, "Segments around each analytic shape")

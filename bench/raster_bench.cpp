@@ -8,11 +8,16 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "realtime/rasterizer.hpp"
 #ifdef VALO_HAS_GL
 #include "realtime/gl/gl_rasterizer.hpp"
+#endif
+#ifdef VALO_HAS_VULKAN
+#include "realtime/vulkan/vulkan_rasterizer.hpp"
 #endif
 
 namespace {
@@ -48,42 +53,62 @@ BENCHMARK(BM_Phong) VALO_SIZES;
 BENCHMARK(BM_Gouraud) VALO_SIZES;
 BENCHMARK(BM_Flat) VALO_SIZES;
 
-#ifdef VALO_HAS_GL
-// The software rasterizer against the OpenGL backend (Mesa's llvmpipe without a GPU) on the
-// identical scene, in the same run: the medians of each and their ratios (below 1: the software
-// rasterizer is faster), against the GL frame with its readback and against its draws alone.
-void BM_SoftOverGl(benchmark::State& state) {
+// Every backend built here on the identical scene, in the same run: the software rasterizer, the
+// OpenGL backend (Mesa's llvmpipe without a GPU) and the Vulkan backend (lavapipe). Each round
+// draws a block of frames of one backend, then of the next: interleaving single frames makes each
+// slower. Reported: each backend's median frame with its readback (NAME_ms), its draws alone
+// (NAME_draw_ms: to glFinish, or to the fence), and soft's ratio to each (below 1: soft is faster).
+void BM_Backends(benchmark::State& state) {
   realtime::RasterOptions options;
   options.shading = realtime::Shading::Phong;
   const scene::Scene s = sphereScene(int(state.range(0)));
+  struct Backend {
+    std::string name;
+    std::function<realtime::RasterResult()> frame;
+    std::vector<double> ms, drawMs;
+  };
+  std::vector<Backend> backends;
   const realtime::Rasterizer soft(s, options);
+  realtime::RasterResult softFrame;
+  backends.push_back({"soft",
+                      [&] {
+                        softFrame = soft.render(std::move(softFrame.image));
+                        return realtime::RasterResult{{}, softFrame.stats, {}};
+                      },
+                      {},
+                      {}});
+#ifdef VALO_HAS_GL
   const realtime::gl::GlRasterizer gl(s, options);
-  gl.render();  // the first frame compiles the driver's shaders
-  std::vector<double> softMs, glMs, glDrawMs;
-  realtime::RasterResult r;
-  for (auto _ : state) {
-    auto t0 = std::chrono::steady_clock::now();
-    r = soft.render(std::move(r.image));
-    auto t1 = std::chrono::steady_clock::now();
-    const realtime::RasterResult g = gl.render();
-    auto t2 = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(g.image.pixels().data());
-    softMs.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-    glMs.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
-    glDrawMs.push_back(g.stats.rasterMs);
-  }
+  backends.push_back({"gl", [&] { return gl.render(); }, {}, {}});
+#endif
+#ifdef VALO_HAS_VULKAN
+  const realtime::vulkan::VulkanRasterizer vulkan(s, options);
+  backends.push_back({"vulkan", [&] { return vulkan.render(); }, {}, {}});
+#endif
+  for (Backend& b : backends) b.frame();  // the first frame compiles the drivers' shaders
+  constexpr int kBlock = 5;
+  for (auto _ : state)
+    for (Backend& b : backends)
+      for (int k = 0; k < kBlock; ++k) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const realtime::RasterResult r = b.frame();
+        const auto t1 = std::chrono::steady_clock::now();
+        benchmark::DoNotOptimize(r.image.pixels().data());
+        b.ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        b.drawMs.push_back(b.name == "soft" ? b.ms.back() : r.stats.rasterMs);
+      }
   const auto median = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
   };
-  state.counters["soft_ms"] = median(softMs);
-  state.counters["gl_ms"] = median(glMs);
-  state.counters["gl_draw_ms"] = median(glDrawMs);  // draws to glFinish, without the readback
-  state.counters["soft/gl"] = median(softMs) / median(glMs);
-  state.counters["soft/gl_draw"] = median(softMs) / median(glDrawMs);
+  for (const Backend& b : backends) {
+    state.counters[b.name + "_ms"] = median(b.ms);
+    if (b.name == "soft") continue;
+    state.counters[b.name + "_draw_ms"] = median(b.drawMs);
+    state.counters["soft/" + b.name] = median(backends.front().ms) / median(b.ms);
+  }
 }
-BENCHMARK(BM_SoftOverGl)->Arg(100)->Arg(317)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(20);
-#endif
+BENCHMARK(BM_Backends)->Arg(100)->Arg(317)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(4);
 
 }  // namespace
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package valo's build, tests and benchmarks need (Mesa's EGL and
-# llvmpipe included, so the OpenGL backend runs without a GPU; Chromium and python3-jsonschema for
+# llvmpipe included, so the OpenGL backend runs without a GPU; Vulkan's loader, lavapipe, the
+# validation layers and glslang for the Vulkan backend; Chromium and python3-jsonschema for
 # the report and results tests; clang and libFuzzer for the fuzz targets, clang-format for the layout check), then the report's Chart.js from the npm registry
 # (package.json, package-lock.json) into node_modules/, which the build embeds.
 # Idempotent: packages already present are left alone. Works as root or through sudo.
@@ -12,6 +13,7 @@ packages=(
   libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev libassimp-dev zlib1g-dev
   libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
+  libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-dev spirv-tools
   fonts-dejavu-core libxxhash-dev libpugixml-dev libtinygltf-dev
   chromium python3 python3-jsonschema python3-yaml
   clang-14 libclang-rt-14-dev clang-format-14

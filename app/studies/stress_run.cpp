@@ -186,7 +186,7 @@ class Runner {
           reference::AgreementOptions ao;
           ao.budget = b.realtime;
           if (backend != scene::nameOf(app::kBackendNames, app::Backend::Soft))  // a driver's snapping
-            ao.edgeDistance = 2.0 / 256, ao.snappedInterpolation = true;   // tests/realtime/gl_test.cpp
+            ao.edgeDistance = 2.0 / 256, ao.snappedInterpolation = true;         // tests/realtime/gl_test.cpp
           const reference::Agreement a = reference::measureAgreement(ray, rayImage, frame.image, ao);
           r.nonFinite = a.nonFinite, r.maxError = a.maxError, r.maxX = a.maxX, r.maxY = a.maxY;
           r.meanError = a.meanError, r.interior = a.interior, r.overBound = a.overBudget, r.atEdges = a.atEdges;

@@ -10,3 +10,7 @@ target_link_libraries(valo_realtime_vulkan
   PUBLIC valo::realtime
   PRIVATE valo::options glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits fmt::fmt ${CMAKE_DL_LIBS})
 target_compile_definitions(valo_realtime_vulkan PUBLIC VALO_HAS_VULKAN=1)
+# glslang is built without RTTI (its default, and Debian's): UBSan's vptr checks of its classes
+# would need typeinfo it does not have. (Not -fno-rtti: this file's inline vtables of valo's own
+# classes, such as scene::InputError's, would then lack theirs.)
+set_source_files_properties(spirv_compiler.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=vptr")

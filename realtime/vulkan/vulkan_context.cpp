@@ -34,8 +34,8 @@ bool validationWanted(bool& required) {
 }
 
 VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
-                                         VkDebugUtilsMessageTypeFlagsEXT, const VkDebugUtilsMessengerCallbackDataEXT* data,
-                                         void* user) {
+                                         VkDebugUtilsMessageTypeFlagsEXT,
+                                         const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
   if (severity < VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT) return VK_FALSE;
   auto* messages = static_cast<ValidationMessages*>(user);
   const std::lock_guard lock(messages->mutex);
@@ -66,9 +66,10 @@ VulkanContext::VulkanContext() : messages_(std::make_unique<ValidationMessages>(
     });
     if (validate && !present) {
       if (required)
-        throw VulkanUnavailable(fmt::format("no Vulkan device: VALO_VULKAN_VALIDATION=1 but {} is not installed "
-                                            "(Debian: vulkan-validationlayers)",
-                                            kValidationLayer));
+        throw VulkanUnavailable(
+            fmt::format("no Vulkan device: VALO_VULKAN_VALIDATION=1 but {} is not installed "
+                        "(Debian: vulkan-validationlayers)",
+                        kValidationLayer));
       validate = false;
     }
     const std::uint32_t loaderVersion = context_->enumerateInstanceVersion();
@@ -80,9 +81,9 @@ VulkanContext::VulkanContext() : messages_(std::make_unique<ValidationMessages>(
     if (validate) layerNames.push_back(kValidationLayer), extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
     using Severity = vk::DebugUtilsMessageSeverityFlagBitsEXT;
     using Type = vk::DebugUtilsMessageTypeFlagBitsEXT;
-    const vk::DebugUtilsMessengerCreateInfoEXT messengerInfo(
-        {}, Severity::eWarning | Severity::eError, Type::eGeneral | Type::eValidation | Type::ePerformance, &onMessage,
-        messages_.get());
+    const vk::DebugUtilsMessengerCreateInfoEXT messengerInfo({}, Severity::eWarning | Severity::eError,
+                                                             Type::eGeneral | Type::eValidation | Type::ePerformance,
+                                                             &onMessage, messages_.get());
     // Chained to the instance's creation too, so that its own messages are caught.
     const vk::InstanceCreateInfo instanceInfo({}, &app, layerNames, extensions, validate ? &messengerInfo : nullptr);
     instance_ = vk::raii::Instance(*context_, instanceInfo);
@@ -100,9 +101,10 @@ VulkanContext::VulkanContext() : messages_(std::make_unique<ValidationMessages>(
       const std::string_view text(env);
       const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), chosen);
       if (error != std::errc() || end != text.data() + text.size() || chosen >= devices.size())
-        throw VulkanUnavailable(fmt::format("no Vulkan device: VALO_VULKAN_DEVICE=\"{}\" is not one of the loader's {} "
-                                            "device(s): {}",
-                                            env, devices.size(), listed));
+        throw VulkanUnavailable(
+            fmt::format("no Vulkan device: VALO_VULKAN_DEVICE=\"{}\" is not one of the loader's {} "
+                        "device(s): {}",
+                        env, devices.size(), listed));
     }
     physical_ = std::move(devices[chosen]);
     const vk::PhysicalDeviceProperties properties = physical_.getProperties();
@@ -128,10 +130,10 @@ VulkanContext::VulkanContext() : messages_(std::make_unique<ValidationMessages>(
     if (properties.apiVersion >= VK_API_VERSION_1_2) {
       const auto chain = physical_.getProperties2<vk::PhysicalDeviceProperties2, vk::PhysicalDeviceDriverProperties>();
       const auto& d = chain.get<vk::PhysicalDeviceDriverProperties>();
-      driver = fmt::format(", {} ({})", d.driverInfo.data(), d.driverName.data());
+      driver = fmt::format(" / {} {}", d.driverName.data(), d.driverInfo.data());
     }
     description_ =
-        fmt::format("{}{}, Vulkan {}", properties.deviceName.data(), driver, versionName(properties.apiVersion));
+        fmt::format("{}{} / Vulkan {}", properties.deviceName.data(), driver, versionName(properties.apiVersion));
   } catch (const vk::SystemError& e) {
     throw VulkanUnavailable(fmt::format("no Vulkan device: {}", e.what()));
   }

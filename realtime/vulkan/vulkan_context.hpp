@@ -42,7 +42,7 @@ class VulkanContext {
   // A memory type among `bits` with `required`, one that also has `preferred` where there is one.
   std::uint32_t memoryType(std::uint32_t bits, vk::MemoryPropertyFlags required,
                            vk::MemoryPropertyFlags preferred = {}) const;
-  // "llvmpipe (LLVM 15.0.6, 256 bits), Mesa 22.3.6 (llvmpipe), Vulkan 1.3.230"
+  // "llvmpipe (LLVM 15.0.6, 256 bits) / llvmpipe Mesa 22.3.6 (LLVM 15.0.6) / Vulkan 1.3.230"
   const std::string& description() const { return description_; }
   bool validating() const { return static_cast<bool>(*messenger_); }
   // Throws std::runtime_error with the validation messages since the last call: any message is a

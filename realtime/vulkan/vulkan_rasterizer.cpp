@@ -53,15 +53,15 @@ struct Target {
 Target makeTarget(const VulkanContext& c, int width, int height, vk::Format format, vk::ImageUsageFlags usage,
                   vk::ImageAspectFlags aspect) {
   Target t;
-  t.image = vk::raii::Image(c.device(), vk::ImageCreateInfo({}, vk::ImageType::e2D, format,
-                                                            vk::Extent3D(std::uint32_t(width), std::uint32_t(height), 1),
-                                                            1, 1, vk::SampleCountFlagBits::e1, vk::ImageTiling::eOptimal,
-                                                            usage, vk::SharingMode::eExclusive, {},
-                                                            vk::ImageLayout::eUndefined));
+  t.image =
+      vk::raii::Image(c.device(), vk::ImageCreateInfo({}, vk::ImageType::e2D, format,
+                                                      vk::Extent3D(std::uint32_t(width), std::uint32_t(height), 1), 1,
+                                                      1, vk::SampleCountFlagBits::e1, vk::ImageTiling::eOptimal, usage,
+                                                      vk::SharingMode::eExclusive, {}, vk::ImageLayout::eUndefined));
   const vk::MemoryRequirements needs = t.image.getMemoryRequirements();
   t.memory = vk::raii::DeviceMemory(
-      c.device(), vk::MemoryAllocateInfo(needs.size, c.memoryType(needs.memoryTypeBits,
-                                                                  vk::MemoryPropertyFlagBits::eDeviceLocal)));
+      c.device(),
+      vk::MemoryAllocateInfo(needs.size, c.memoryType(needs.memoryTypeBits, vk::MemoryPropertyFlagBits::eDeviceLocal)));
   t.image.bindMemory(*t.memory, 0);
   t.view = vk::raii::ImageView(c.device(), vk::ImageViewCreateInfo({}, *t.image, vk::ImageViewType::e2D, format, {},
                                                                    vk::ImageSubresourceRange(aspect, 0, 1, 0, 1)));
@@ -101,7 +101,6 @@ std::vector<std::byte> frameUniforms(const scene::Scene& s) {
   for (const auto& l : lights.point) block.put(l.position);
   for (const auto& l : lights.point) block.put(l.intensity);
   for (const auto& l : lights.point) block.put(l.attenuation);
-  if (block.bytes().empty()) block.put(glm::vec3(0.0f));
   return block.bytes();
 }
 
@@ -208,7 +207,9 @@ void VulkanRasterizer::Impl::upload() {
         makeBuffer(context, bytes, vk::BufferUsageFlagBits::eTransferSrc, M::eHostVisible | M::eHostCoherent);
     if (data) std::memcpy(staging.mapped, data, bytes);
     Buffer b = makeBuffer(context, bytes, usage | vk::BufferUsageFlagBits::eTransferDst, M::eDeviceLocal);
-    submitOnce([&](const vk::raii::CommandBuffer& c) { c.copyBuffer(*staging.buffer, *b.buffer, vk::BufferCopy(0, 0, bytes)); });
+    submitOnce([&](const vk::raii::CommandBuffer& c) {
+      c.copyBuffer(*staging.buffer, *b.buffer, vk::BufferCopy(0, 0, bytes));
+    });
     return b;
   };
   vertices = toDevice(vertexData.empty() ? nullptr : vertexData.data(), vertexData.size() * sizeof(float),
@@ -234,8 +235,8 @@ void VulkanRasterizer::Impl::makeTargets() {
                                   vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent,
                                   vk::MemoryPropertyFlagBits::eHostCached));
   }
-  depth = makeTarget(context, width, height, kDepthFormat, Usage::eDepthStencilAttachment,
-                     vk::ImageAspectFlagBits::eDepth);
+  depth =
+      makeTarget(context, width, height, kDepthFormat, Usage::eDepthStencilAttachment, vk::ImageAspectFlagBits::eDepth);
 
   std::vector<vk::AttachmentDescription> attachments(
       std::size_t(targetCount),
@@ -257,10 +258,10 @@ void VulkanRasterizer::Impl::makeTargets() {
   // The previous frame's copies out of the targets come before this frame's writes into them, and
   // this frame's writes before its copies.
   const std::array dependencies = {
-      vk::SubpassDependency(VK_SUBPASS_EXTERNAL, 0, Stage::eTransfer,
-                            Stage::eColorAttachmentOutput | Stage::eEarlyFragmentTests | Stage::eLateFragmentTests, {},
-                            Access::eColorAttachmentWrite | Access::eDepthStencilAttachmentWrite |
-                                Access::eDepthStencilAttachmentRead),
+      vk::SubpassDependency(
+          VK_SUBPASS_EXTERNAL, 0, Stage::eTransfer,
+          Stage::eColorAttachmentOutput | Stage::eEarlyFragmentTests | Stage::eLateFragmentTests, {},
+          Access::eColorAttachmentWrite | Access::eDepthStencilAttachmentWrite | Access::eDepthStencilAttachmentRead),
       vk::SubpassDependency(0, VK_SUBPASS_EXTERNAL, Stage::eColorAttachmentOutput, Stage::eTransfer,
                             Access::eColorAttachmentWrite, Access::eTransferRead)};
   renderPass = vk::raii::RenderPass(context.device(), vk::RenderPassCreateInfo({}, attachments, subpass, dependencies));
@@ -287,10 +288,10 @@ void VulkanRasterizer::Impl::makePipelines() {
   std::memcpy(uniforms.mapped, block.data(), block.size());
   const vk::DescriptorPoolSize poolSize(vk::DescriptorType::eUniformBuffer, 1);
   descriptorPool = vk::raii::DescriptorPool(
-      context.device(), vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, poolSize));
-  descriptors = std::move(vk::raii::DescriptorSets(context.device(),
-                                                   vk::DescriptorSetAllocateInfo(*descriptorPool, layouts))
-                              .front());
+      context.device(),
+      vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, poolSize));
+  descriptors = std::move(
+      vk::raii::DescriptorSets(context.device(), vk::DescriptorSetAllocateInfo(*descriptorPool, layouts)).front());
   const vk::DescriptorBufferInfo bufferInfo(*uniforms.buffer, 0, VK_WHOLE_SIZE);
   context.device().updateDescriptorSets(
       vk::WriteDescriptorSet(*descriptors, 0, 0, vk::DescriptorType::eUniformBuffer, {}, bufferInfo), {});
@@ -325,8 +326,8 @@ void VulkanRasterizer::Impl::makePipelines() {
     // The y-flipped viewport (docs/realtime.md, "The Vulkan backend") keeps GL's counter-clockwise
     // front faces: Vulkan 1.3, 28.7.1, computes the orientation in framebuffer coordinates.
     const vk::PipelineRasterizationStateCreateInfo raster({}, VK_FALSE, VK_FALSE, vk::PolygonMode::eFill,
-                                                          cullFlags(d.cull), vk::FrontFace::eCounterClockwise,
-                                                          VK_FALSE, 0.0f, 0.0f, 0.0f, 1.0f);
+                                                          cullFlags(d.cull), vk::FrontFace::eCounterClockwise, VK_FALSE,
+                                                          0.0f, 0.0f, 0.0f, 1.0f);
     const vk::GraphicsPipelineCreateInfo info({}, stages, &vertexInput, &assembly, nullptr, &viewport, &raster,
                                               &multisample, &depthState, &blendState, &dynamicState, *pipelineLayout,
                                               *renderPass, 0);
@@ -336,9 +337,10 @@ void VulkanRasterizer::Impl::makePipelines() {
 
 // The frame's commands, recorded once: every frame submits them as they are.
 void VulkanRasterizer::Impl::record() {
-  commands = std::move(vk::raii::CommandBuffers(context.device(), vk::CommandBufferAllocateInfo(
-                                                                      *commandPool, vk::CommandBufferLevel::ePrimary, 1))
-                           .front());
+  commands =
+      std::move(vk::raii::CommandBuffers(
+                    context.device(), vk::CommandBufferAllocateInfo(*commandPool, vk::CommandBufferLevel::ePrimary, 1))
+                    .front());
   const bool timed = context.timestampBits() > 0;
   if (timed)
     timestamps = vk::raii::QueryPool(context.device(), vk::QueryPoolCreateInfo({}, vk::QueryType::eTimestamp, 2));
@@ -362,9 +364,8 @@ void VulkanRasterizer::Impl::record() {
   for (const Draw& d : draws) {
     if (d.count == 0) continue;
     commands.bindPipeline(vk::PipelineBindPoint::eGraphics, *pipelines[std::size_t(d.cull)]);
-    commands.pushConstants<ObjectConstants>(*pipelineLayout,
-                                            vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment, 0,
-                                            d.constants);
+    commands.pushConstants<ObjectConstants>(
+        *pipelineLayout, vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment, 0, d.constants);
     if (indexed)
       commands.drawIndexed(d.count, 1, d.firstIndex, d.firstVertex, 0);
     else
@@ -423,9 +424,9 @@ RasterResult VulkanRasterizer::render() const {
     throw std::runtime_error("Vulkan: waiting for the frame failed");
   result.stats.rasterMs = std::chrono::duration<double, std::milli>(Clock::now() - frameStart).count();
   if (*m.timestamps) {
-    const auto [status, ticks] = m.timestamps.getResults<std::uint64_t>(
-        0, 2, 2 * sizeof(std::uint64_t), sizeof(std::uint64_t),
-        vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
+    const auto [status, ticks] =
+        m.timestamps.getResults<std::uint64_t>(0, 2, 2 * sizeof(std::uint64_t), sizeof(std::uint64_t),
+                                               vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
     const std::uint64_t mask =
         m.context.timestampBits() >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << m.context.timestampBits()) - 1;
     if (status == vk::Result::eSuccess)
@@ -448,7 +449,8 @@ RasterResult VulkanRasterizer::render() const {
       for (std::size_t p = 0; p < pixels; ++p)
         for (int c = 0; c < 4; ++c)
           if (layout[std::size_t(t)][std::size_t(c)] >= 0)
-            out[p * std::size_t(channels) + std::size_t(layout[std::size_t(t)][std::size_t(c)])] = src[p * 4 + std::size_t(c)];
+            out[p * std::size_t(channels) + std::size_t(layout[std::size_t(t)][std::size_t(c)])] =
+                src[p * 4 + std::size_t(c)];
     }
   }
   result.stats.shadeMs = std::chrono::duration<double, std::milli>(Clock::now() - readStart).count();

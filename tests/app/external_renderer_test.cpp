@@ -329,9 +329,9 @@ TEST(ShaderLighting, ASuitesBuggyShaderFailsItsGateAndTheCorrectOnePasses) {
   ASSERT_EQ(results["cases"].size(), 4 * backends.size()) << r.out;
   for (const auto& c : results["cases"]) {
     const std::string id = c["id"];
-    EXPECT_TRUE(std::any_of(backends.begin(), backends.end(),
-                            [&](const std::string& b) { return id.find("." + b + ".glsl-") != std::string::npos; }))
-        << id;
+    EXPECT_TRUE(std::any_of(backends.begin(), backends.end(), [&](const std::string& b) {
+      return id.find("." + b + ".glsl-") != std::string::npos;
+    })) << id;
     EXPECT_EQ(c["status"], id.starts_with("buggy") ? "fail" : "pass") << id << ": " << c.dump(2);
   }
   const std::string junit = readText(dir / "out/junit.xml");

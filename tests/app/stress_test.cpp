@@ -51,11 +51,14 @@ void expectCaseHolds(const nlohmann::json& c, const std::set<std::string>& backe
 }
 
 std::set<std::string> builtBackends() {
+  std::set<std::string> built = {"soft"};
 #ifdef VALO_HAS_GL
-  return {"soft", "gl"};
-#else
-  return {"soft"};
+  built.insert("gl");
 #endif
+#ifdef VALO_HAS_VULKAN
+  built.insert("vulkan");
+#endif
+  return built;
 }
 
 TEST(Stress, EveryCaseOfTheIssueIsReportedAndKeepsItsBounds) {

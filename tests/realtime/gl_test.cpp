@@ -109,8 +109,8 @@ TEST(ShaderLog, EachDriversLinesAreNamedByTheirFile) {
   EXPECT_EQ(shaderLogByFile(nvidia, "mine.glsl", "raster.vert"),
             "  mine.glsl:17: error C1008: undefined variable \"x\"\n");
   // glslang, for the Vulkan backend (the source named "0").
-  const std::string glslang = "ERROR: 0:17: 'x' : undeclared identifier\nWARNING: 0:" +
-                              std::to_string(kStageLine + 3) + ": '' : unused\nERROR: 1 compilation errors.\n";
+  const std::string glslang = "ERROR: 0:17: 'x' : undeclared identifier\nWARNING: 0:" + std::to_string(kStageLine + 3) +
+                              ": '' : unused\nERROR: 1 compilation errors.\n";
   EXPECT_EQ(shaderLogByFile(glslang, "mine.glsl", "raster.frag"),
             "  mine.glsl:17: error: 'x' : undeclared identifier\n"
             "  raster.frag:4: warning: '' : unused\n"
