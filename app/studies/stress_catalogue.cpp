@@ -233,8 +233,16 @@ void grazingCases(std::vector<StressCase>& cases) {
         object("floor", scene::Plane{{0, 0, 0}, {0, 1, 0}, {1e7, 1e7}}, material({0.7, 0.7, 0.7}, 0.3, 20));
     floor.tessellation = scene::PlaneTessellation{16};
     s.objects = {floor};
-    add(cases, make("grazing", "view-to-horizon",
-                    "a floor from under the camera to the far plane: N.V from 1 down to 1e-7", s));
+    StressCase& c = add(cases, make("grazing", "view-to-horizon",
+                                    "a floor from under the camera to the far plane: N.V from 1 down to 1e-7", s));
+    // The far plane clips the floor 2.5e-8 rad below the horizon: row 60's centres lie 1.4e-5 px
+    // from that edge. A driver's snapped clip vertex moves it by up to 1/512 px, across which the
+    // floor's distance runs from 1e4 to 4e6, and a driver extrapolates the perspective weights of a
+    // centre its snapped triangle covers (valo's rasterizer clamps them, docs/stress.md): that
+    // row (lavapipe covers it, Gouraud 0.17 off; llvmpipe does not) may take any colour of the
+    // floor's, at most k_a I_a + k_d + k_s = 1.05 from the reference's.
+    c.bounds.driverOutliers = 160;
+    c.bounds.outlierMax = 1.05;
   }
 }
 

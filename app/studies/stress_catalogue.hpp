@@ -25,6 +25,10 @@ struct StressBounds {
   // `outlierMax`: the physically possible range of the value.
   std::size_t outliers = 0;
   double outlierMax = 0;
+  // Where a row of centres lies closer to an edge than a driver snaps vertices (1/256 px), the GL
+  // and Vulkan backends' values there are the surface's wherever the snapped edge puts them: that
+  // many more of their pixels may exceed `realtime`, within `outlierMax`.
+  std::size_t driverOutliers = 0;
   // DESIGN's equation gates both terms on N.L > 0, and Phong's specular does not vanish as N.L
   // goes to 0: where float cannot decide the sign of N.L (a light in the surface's plane), the
   // specular term switches on or off. Adds the exact reference's largest specular term to

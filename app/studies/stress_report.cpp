@@ -44,7 +44,8 @@ nlohmann::json toJson(const StressBounds& b) {
                       {"float_evaluation", b.floatEvaluation},
                       {"invariance", b.invariance}};
   if (b.peakMiB > 0) j["peak_mib"] = b.peakMiB;
-  if (b.outliers > 0) j["outliers"] = b.outliers, j["outlier_max"] = b.outlierMax;
+  if (b.outliers > 0 || b.driverOutliers > 0) j["outliers"] = b.outliers, j["outlier_max"] = b.outlierMax;
+  if (b.driverOutliers > 0) j["driver_outliers"] = b.driverOutliers;
   return j;
 }
 

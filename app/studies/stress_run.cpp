@@ -152,15 +152,15 @@ class Runner {
     }
 
     // Within the bound, or at most b.outliers values over it and within b.outlierMax.
-    const auto within = [&](double max, std::size_t over, double bound) {
-      return max <= bound || (over <= b.outliers && max <= b.outlierMax);
+    const auto within = [&](double max, std::size_t over, double bound, std::size_t outliers) {
+      return max <= bound || (over <= outliers && max <= b.outlierMax);
     };
     const FloatSamples f = evaluateInFloat(c.scene, exact, frames.exact, b.floatEvaluation);
     const FloatEvaluation& fe = out.floatEvaluation = f.evaluation;
     if (std::isfinite(f.minNdotL)) out.minNdotL = f.minNdotL;
     if (std::isfinite(f.minNdotV)) out.minNdotV = f.minNdotV;
     check(fe.nonFinite == 0, fmt::format("float evaluation: {} NaN/Inf", fe.nonFinite));
-    check(within(fe.maxError, fe.overBound, b.floatEvaluation),
+    check(within(fe.maxError, fe.overBound, b.floatEvaluation, b.outliers),
           fmt::format("float evaluation: max error {:.3g} > {:.3g} ({} samples over)", fe.maxError, b.floatEvaluation,
                       fe.overBound));
 
@@ -185,14 +185,15 @@ class Runner {
           out.triangles = std::max(out.triangles, frame.stats.triangles);
           reference::AgreementOptions ao;
           ao.budget = b.realtime;
-          if (backend != scene::nameOf(app::kBackendNames, app::Backend::Soft))  // a driver's snapping
-            ao.edgeDistance = 2.0 / 256, ao.snappedInterpolation = true;         // tests/realtime/gl_test.cpp
+          const bool driver = backend != scene::nameOf(app::kBackendNames, app::Backend::Soft);
+          if (driver)  // a driver's snapping: tests/realtime/gl_test.cpp
+            ao.edgeDistance = 2.0 / 256, ao.snappedInterpolation = true;
           const reference::Agreement a = reference::measureAgreement(ray, rayImage, frame.image, ao);
           r.nonFinite = a.nonFinite, r.maxError = a.maxError, r.maxX = a.maxX, r.maxY = a.maxY;
           r.meanError = a.meanError, r.interior = a.interior, r.overBound = a.overBudget, r.atEdges = a.atEdges;
           r.coverageDiffers = a.coverageDiffers, r.unexplainedCoverage = a.unexplainedCoverage;
           check(a.nonFinite == 0, fmt::format("{}: {} NaN/Inf", id, a.nonFinite));
-          check(within(a.maxError, a.overBudget, b.realtime),
+          check(within(a.maxError, a.overBudget, b.realtime, b.outliers + (driver ? b.driverOutliers : 0)),
                 fmt::format("{}: max error {:.3g} at {},{} > {:.3g} ({} pixels over)", id, a.maxError, a.maxX, a.maxY,
                             b.realtime, a.overBudget));
           check(a.unexplainedCoverage <= b.unexplainedCoverage,

@@ -33,7 +33,9 @@ void expectCaseHolds(const nlohmann::json& c, const std::set<std::string>& backe
     EXPECT_GT(r["interior"].get<int>(), 100) << name << ": too few pixels compared";
     const double bound = c["bounds"]["realtime"], error = r["max_error"];
     if (error > bound) {
-      EXPECT_LE(r["over_bound"].get<int>(), c["bounds"]["outliers"].get<int>()) << name;
+      // A driver's frames (gl, vulkan) may have driver_outliers more (stress_catalogue.hpp).
+      const int driverOutliers = r["backend"] != "soft" ? c["bounds"].value("driver_outliers", 0) : 0;
+      EXPECT_LE(r["over_bound"].get<int>(), c["bounds"]["outliers"].get<int>() + driverOutliers) << name;
       EXPECT_LE(error, c["bounds"]["outlier_max"].get<double>()) << name;
     }
   }
