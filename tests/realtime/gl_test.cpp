@@ -7,14 +7,17 @@
 #include "realtime/shader_log.hpp"
 #include "reference/reference.hpp"
 #include "scene/scene_file.hpp"
+#include "tests/realtime/driver_backend_checks.hpp"
 #include "tests/realtime/raycast_agreement.hpp"
-#include "tests/realtime/visibility_agreement.hpp"
-#include "tests/realtime/visibility_scenes.hpp"
 
 namespace valo::realtime {
 namespace {
 
 namespace fs = std::filesystem;
+
+RasterResult drawGl(const scene::Scene& s, const RasterOptions& options) {
+  return gl::GlRasterizer(s, options).render();
+}
 
 class GlMatchesRayCast : public ::testing::TestWithParam<std::tuple<std::string, Shading>> {};
 
@@ -38,52 +41,16 @@ TEST_P(GlMatchesRayCast, AndAgreesWithSoft) {
   expectMatchesRayCast(s, shading, gl, what + " (gl against soft)", 2.0 / 256, true, &soft);
 }
 
-// The visibility contract (scene/visibility.hpp) through glCullFace and gl_FrontFacing: the same
-// objects as the ray-cast of each technique under every cull mode, two-sided or not, and the
-// realtime bounds on values under the default culling.
-TEST(GlBackend, VisibilityContractMatchesTheRayCast) {
-  for (const scene::CullMode cull : {scene::CullMode::Back, scene::CullMode::Front, scene::CullMode::None})
-    for (const bool twoSided : {false, true})
-      for (const test::VisibilityScene& v : test::visibilityScenes(cull, twoSided))
-        for (const Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
-          const std::string what = fmt::format("{} {} cull {}{}", v.name, shadingName(shading),
-                                               scene::cullModeName(cull), twoSided ? " two-sided" : "");
-          RasterOptions options;
-          options.shading = shading;
-          options.aov = true;
-          const scene::Image gl = gl::GlRasterizer(v.scene, options).render().image;
-          if (cull == scene::CullMode::Back) expectMatchesRayCast(v.scene, shading, gl, what, 2.0 / 256, true);
-          reference::ReferenceOptions ray;
-          ray.surface = surfaceOf(shading), ray.aov = true;
-          EXPECT_EQ(test::unexplainedIdDifferences(reference::renderReference(v.scene, ray).image, gl, what), 0u)
-              << what;
-        }
-}
+// The visibility contract through glCullFace and gl_FrontFacing.
+TEST(GlBackend, VisibilityContractMatchesTheRayCast) { test::expectVisibilityContract(drawGl); }
 
 INSTANTIATE_TEST_SUITE_P(DataScenes, GlMatchesRayCast,
                          ::testing::Combine(::testing::ValuesIn(kDataScenes),
                                             ::testing::Values(Shading::Flat, Shading::Gouraud, Shading::Phong)),
                          sceneAndShadingName);
 
-TEST(GlBackend, EveryTechniqueAndInterpolationRenders) {
-  const scene::Scene s = scene::loadScene(fs::path(VALO_DATA_DIR) / "scenes" / "multi-object.json", scene::DataPath());
-  for (Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::Unlit, Shading::Wireframe})
-    for (Interpolation interpolation : {Interpolation::Perspective, Interpolation::Screen}) {
-      RasterOptions options;
-      options.shading = shading;
-      options.interpolation = interpolation;
-      options.aov = true;
-      options.width = 160, options.height = 90;
-      const RasterResult r = gl::GlRasterizer(s, options).render();
-      std::size_t covered = 0;
-      for (int y = 0; y < 90; ++y)
-        for (int x = 0; x < 160; ++x) covered += r.image.at(x, y, 3) > 0;
-      EXPECT_GT(covered, 1000u) << shadingName(shading);
-      EXPECT_EQ(r.image.channelCount(), 18);
-      // Row 0 is the top: the floor (object 0) fills the bottom row, the sky the top one.
-      EXPECT_EQ(r.image.at(80, 89, r.image.channel("id")), 0.0f) << shadingName(shading);
-      EXPECT_EQ(r.image.at(80, 0, 3), 0.0f) << shadingName(shading);
-    }
+TEST(GlBackend, EveryTechniqueAndInterpolationRendersTopRowFirst) {
+  test::expectEveryTechniqueRendersTopRowFirst(drawGl);
 }
 
 }  // namespace

@@ -12,9 +12,8 @@
 #include "realtime/vulkan/vulkan_rasterizer.hpp"
 #include "reference/reference.hpp"
 #include "scene/scene_file.hpp"
+#include "tests/realtime/driver_backend_checks.hpp"
 #include "tests/realtime/raycast_agreement.hpp"
-#include "tests/realtime/visibility_agreement.hpp"
-#include "tests/realtime/visibility_scenes.hpp"
 #ifdef VALO_HAS_GL
 #include "realtime/gl/gl_rasterizer.hpp"
 #endif
@@ -24,8 +23,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-scene::Image drawVulkan(const scene::Scene& s, const RasterOptions& options) {
-  return vulkan::VulkanRasterizer(s, options).render().image;
+RasterResult drawVulkan(const scene::Scene& s, const RasterOptions& options) {
+  return vulkan::VulkanRasterizer(s, options).render();
 }
 
 class VulkanMatchesRayCast : public ::testing::TestWithParam<std::tuple<std::string, Shading>> {};
@@ -36,7 +35,7 @@ TEST_P(VulkanMatchesRayCast, AndAgreesWithGl) {
   const scene::Scene s = scene::loadScene(file, scene::DataPath({VALO_SHARED_MESHES}));
   RasterOptions options;
   options.shading = shading;
-  const scene::Image vk = drawVulkan(s, options);
+  const scene::Image vk = drawVulkan(s, options).image;
   const std::string what = file.filename().string() + " " + shadingName(shading);
   // The GL backend's bounds (tests/realtime/gl_test.cpp): a driver snaps vertices transformed in
   // float, so edges may move by 2/256 px, and interpolates from its snapped vertices.
@@ -58,29 +57,18 @@ INSTANTIATE_TEST_SUITE_P(DataScenes, VulkanMatchesRayCast,
                                             ::testing::Values(Shading::Flat, Shading::Gouraud, Shading::Phong)),
                          sceneAndShadingName);
 
-// The visibility contract (scene/visibility.hpp) through the pipelines' cull modes and
-// gl_FrontFacing under the y-flipped viewport: the same objects as the ray-cast of each technique
-// under every cull mode, two-sided or not.
-TEST(VulkanBackend, VisibilityContractMatchesTheRayCast) {
-  for (const scene::CullMode cull : {scene::CullMode::Back, scene::CullMode::Front, scene::CullMode::None})
-    for (const bool twoSided : {false, true})
-      for (const test::VisibilityScene& v : test::visibilityScenes(cull, twoSided))
-        for (const Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
-          const std::string what = fmt::format("{} {} cull {}{}", v.name, shadingName(shading),
-                                               scene::cullModeName(cull), twoSided ? " two-sided" : "");
-          RasterOptions options;
-          options.shading = shading;
-          options.aov = true;
-          const scene::Image vk = drawVulkan(v.scene, options);
-          if (cull == scene::CullMode::Back) expectMatchesRayCast(v.scene, shading, vk, what, 2.0 / 256, true);
-          reference::ReferenceOptions ray;
-          ray.surface = surfaceOf(shading), ray.aov = true;
-          EXPECT_EQ(test::unexplainedIdDifferences(reference::renderReference(v.scene, ray).image, vk, what), 0u)
-              << what;
-        }
-}
+// The visibility contract through the pipelines' cull modes and gl_FrontFacing under the
+// y-flipped viewport.
+TEST(VulkanBackend, VisibilityContractMatchesTheRayCast) { test::expectVisibilityContract(drawVulkan); }
 
 TEST(VulkanBackend, EveryTechniqueAndInterpolationRendersTopRowFirst) {
+  test::expectEveryTechniqueRendersTopRowFirst(drawVulkan);
+}
+
+#ifdef VALO_HAS_GL
+// Every technique and interpolation, unlit and wireframe included, draws GL's pixels on the same
+// machine, to the float rounding of two compilers of one GLSL (and edges a snapped vertex moves).
+TEST(VulkanBackend, EveryTechniqueAndInterpolationDrawsGlsPixels) {
   const scene::Scene s = scene::loadScene(fs::path(VALO_DATA_DIR) / "scenes" / "multi-object.json", scene::DataPath());
   for (Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::Unlit, Shading::Wireframe})
     for (Interpolation interpolation : {Interpolation::Perspective, Interpolation::Screen}) {
@@ -89,27 +77,16 @@ TEST(VulkanBackend, EveryTechniqueAndInterpolationRendersTopRowFirst) {
       options.interpolation = interpolation;
       options.aov = true;
       options.width = 160, options.height = 90;
-      const RasterResult r = vulkan::VulkanRasterizer(s, options).render();
-      std::size_t covered = 0;
-      for (int y = 0; y < 90; ++y)
-        for (int x = 0; x < 160; ++x) covered += r.image.at(x, y, 3) > 0;
-      EXPECT_GT(covered, 1000u) << shadingName(shading);
-      EXPECT_EQ(r.image.channelCount(), 18);
-      // Row 0 is the top: the floor (object 0) fills the bottom row, the sky the top one.
-      EXPECT_EQ(r.image.at(80, 89, r.image.channel("id")), 0.0f) << shadingName(shading);
-      EXPECT_EQ(r.image.at(80, 0, 3), 0.0f) << shadingName(shading);
-      EXPECT_EQ(r.image.at(80, 0, r.image.channel("id")), -1.0f) << shadingName(shading);
-      EXPECT_GT(r.stats.frameMs, 0.0);
-#ifdef VALO_HAS_GL
-      // The same pixels as GL's, to the float rounding of two compilers of one GLSL.
-      const scene::Image gl = gl::GlRasterizer(s, options).render().image;
+      const scene::Image vk = drawVulkan(s, options).image, gl = gl::GlRasterizer(s, options).render().image;
+      ASSERT_EQ(vk.pixels().size(), gl.pixels().size());
       std::size_t differ = 0;
       for (std::size_t i = 0; i < gl.pixels().size(); ++i)
-        differ += !(std::abs(gl.pixels()[i] - r.image.pixels()[i]) <= 1e-4f * std::max(1.0f, std::abs(gl.pixels()[i])));
-      EXPECT_LT(differ, gl.pixels().size() / 100) << shadingName(shading) << " " << interpolationName(interpolation);
-#endif
+        differ += !(std::abs(gl.pixels()[i] - vk.pixels()[i]) <= 1e-4f * std::max(1.0f, std::abs(gl.pixels()[i])));
+      EXPECT_LT(differ, gl.pixels().size() / 100)
+          << shadingName(shading) << " " << interpolationName(interpolation) << ": values that differ from GL's";
     }
 }
+#endif
 
 // The tests' validation is real: the layer is on, and a misuse of the API it reports becomes an
 // error instead of passing unseen.
