@@ -86,7 +86,13 @@ VulkanContext::VulkanContext() : messages_(std::make_unique<ValidationMessages>(
                                                              &onMessage, messages_.get());
     // Chained to the instance's creation too, so that its own messages are caught.
     const vk::InstanceCreateInfo instanceInfo({}, &app, layerNames, extensions, validate ? &messengerInfo : nullptr);
-    instance_ = vk::raii::Instance(*context_, instanceInfo);
+    try {
+      instance_ = vk::raii::Instance(*context_, instanceInfo);
+    } catch (const vk::IncompatibleDriverError&) {
+      throw VulkanUnavailable(
+          "no Vulkan device: the loader finds no driver (VK_ERROR_INCOMPATIBLE_DRIVER; Debian: mesa-vulkan-drivers "
+          "for lavapipe, or a GPU's driver)");
+    }
     if (validate) messenger_ = vk::raii::DebugUtilsMessengerEXT(instance_, messengerInfo);
 
     vk::raii::PhysicalDevices devices(instance_);

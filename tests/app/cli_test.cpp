@@ -129,6 +129,9 @@ TEST(Cli, VulkanBackendWithAnImpossibleDeviceExitsTwoAndSaysWhy) {
     EXPECT_EQ(r.out.rfind("valo: no Vulkan device: VALO_VULKAN_DEVICE=", 0), 0u) << r.out;
     EXPECT_NE(r.out.find("0 llvmpipe"), std::string::npos) << "the devices there are: " << r.out;
   }
+  const Result none = valo(raster, "VK_ICD_FILENAMES=/nonexistent/icd.json");
+  EXPECT_EQ(none.code, 2) << none.out;
+  EXPECT_EQ(none.out.rfind("valo: no Vulkan device: the loader finds no driver", 0), 0u) << none.out;
   const Result ok = valo(raster + " --explain", "VALO_VULKAN_DEVICE=0");
   EXPECT_EQ(ok.code, 0) << ok.out;
   EXPECT_NE(ok.out.find("Vulkan: llvmpipe"), std::string::npos) << ok.out;
