@@ -1,6 +1,7 @@
 // The software rasterizer's performance targets (docs/realtime.md): 1920x1080, RGBA32F colour and
-// 32-bit depth, one directional light, Blinn-Phong, a UV sphere filling about a third of the frame
-// at 10k, 100k and 1M triangles, for each technique.
+// 32-bit depth, one directional light (or, for Phong and BM_Backends, a point light: the second
+// argument, 0 or 1), Blinn-Phong, a UV sphere filling about a third of the frame at 10k, 100k and
+// 1M triangles, for each technique.
 // Run: build/release/bench/valo_raster_bench --benchmark_repetitions=3 --benchmark_min_time=20x
 #include <benchmark/benchmark.h>
 
@@ -8,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -25,12 +27,14 @@ namespace {
 using namespace valo;
 
 // A unit sphere covering about a third of the frame.
-scene::Scene sphereScene(int segments) { return bench::sphereScene(segments, 4.3); }
+scene::Scene sphereScene(int segments, std::int64_t point = 0) {
+  return bench::sphereScene(segments, 4.3, point ? bench::BenchLight::Point : bench::BenchLight::Directional);
+}
 
 void frame(benchmark::State& state, realtime::Shading shading) {
   realtime::RasterOptions options;
   options.shading = shading;
-  const realtime::Rasterizer raster(sphereScene(int(state.range(0))), options);
+  const realtime::Rasterizer raster(sphereScene(int(state.range(0)), state.range(1)), options);
   realtime::RasterResult r = raster.render();
   for (auto _ : state) {
     r = raster.render(std::move(r.image));
@@ -47,9 +51,10 @@ void BM_Phong(benchmark::State& state) { frame(state, realtime::Shading::Phong);
 void BM_Gouraud(benchmark::State& state) { frame(state, realtime::Shading::Gouraud); }
 void BM_Flat(benchmark::State& state) { frame(state, realtime::Shading::Flat); }
 
-// Segments for about 10k, 100k and 1M triangles (2 s (s/2 - 1)).
-#define VALO_SIZES ->Arg(100)->Arg(317)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0)
-BENCHMARK(BM_Phong) VALO_SIZES;
+// Segments for about 10k, 100k and 1M triangles (2 s (s/2 - 1)), and the light.
+#define VALO_UNITS ->Unit(benchmark::kMillisecond)->UseRealTime()
+#define VALO_SIZES ->ArgsProduct({{100, 317, 1000}, {0}}) VALO_UNITS->MinTime(1.0)
+BENCHMARK(BM_Phong)->ArgsProduct({{100, 317, 1000}, {0, 1}}) VALO_UNITS->MinTime(1.0);
 BENCHMARK(BM_Gouraud) VALO_SIZES;
 BENCHMARK(BM_Flat) VALO_SIZES;
 
@@ -61,7 +66,7 @@ BENCHMARK(BM_Flat) VALO_SIZES;
 void BM_Backends(benchmark::State& state) {
   realtime::RasterOptions options;
   options.shading = realtime::Shading::Phong;
-  const scene::Scene s = sphereScene(int(state.range(0)));
+  const scene::Scene s = sphereScene(int(state.range(0)), state.range(1));
   struct Backend {
     std::string name;
     std::function<realtime::RasterResult()> frame;
@@ -108,7 +113,7 @@ void BM_Backends(benchmark::State& state) {
     state.counters["soft/" + b.name] = median(backends.front().ms) / median(b.ms);
   }
 }
-BENCHMARK(BM_Backends)->Arg(100)->Arg(317)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(4);
+BENCHMARK(BM_Backends)->ArgsProduct({{100, 317, 1000}, {0, 1}}) VALO_UNITS->Iterations(4);
 
 }  // namespace
 
