@@ -23,7 +23,7 @@ Command addBench(CLI::App& app, const GlobalOptions& globals) {
     std::string scene, output, size;
     int frames = 5;
     std::vector<int> tessellations = {8, 16, 32, 64, 128, 256, 512, 1024};
-    std::vector<std::string> techniques = scene::allNames(realtime::kTechniqueNames);
+    std::vector<std::string> techniques = {"flat", "gouraud", "phong"};
     std::vector<std::string> lighting = scene::allNames(scene::kLightingModelNames), backends;
     std::vector<double> targets = {3e-2, 1e-2, 3e-3, 1e-3};
   };

@@ -64,6 +64,7 @@ FrameRenderer makeRenderer(const scene::Scene& scene, const realtime::RasterOpti
 reference::Surface techniqueSurface(realtime::Shading shading) {
   return shading == realtime::Shading::Flat      ? reference::Surface::Flat
          : shading == realtime::Shading::Gouraud ? reference::Surface::Gouraud
+         : shading == realtime::Shading::Scene   ? reference::Surface::Scene
                                                  : reference::Surface::Phong;
 }
 

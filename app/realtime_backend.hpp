@@ -32,7 +32,7 @@ using FrameRenderer = std::function<realtime::RasterResult(scene::Image reuse)>;
 FrameRenderer makeRenderer(const scene::Scene& scene, const realtime::RasterOptions& options,
                            const std::string& backend);
 
-// The reference's ray-cast of a shading technique (flat, gouraud; phong for the others).
+// The reference's ray-cast of a shading technique (flat, gouraud, scene; phong for the others).
 reference::Surface techniqueSurface(realtime::Shading shading);
 
 }  // namespace valo::app

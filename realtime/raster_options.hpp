@@ -8,27 +8,39 @@
 
 #include "scene/enum_names.hpp"
 #include "scene/lighting.hpp"
+#include "scene/technique.hpp"
 
 namespace valo::realtime {
 
-enum class Shading { Flat, Gouraud, Phong, Unlit, Wireframe };
+// Scene: each object with its own `"shading"` (scene/technique.hpp), the thesis' hybrid.
+enum class Shading { Flat, Gouraud, Phong, Unlit, Wireframe, Scene };
 enum class Interpolation {
   Perspective,  // GL's `smooth` (GL 4.6 eq. 14.9)
   Screen,       // GL's `noperspective`: the thesis' scanline interpolation, linear in the image
 };
 
-inline constexpr scene::EnumNames<Shading, 5> kShadingNames{{{Shading::Flat, "flat"},
+inline constexpr scene::EnumNames<Shading, 6> kShadingNames{{{Shading::Flat, "flat"},
                                                              {Shading::Gouraud, "gouraud"},
                                                              {Shading::Phong, "phong"},
                                                              {Shading::Unlit, "unlit"},
-                                                             {Shading::Wireframe, "wireframe"}}};
-// The lit techniques the thesis compares, which suites and studies sweep.
-inline constexpr scene::EnumNames<Shading, 3> kTechniqueNames{
-    {{Shading::Flat, "flat"}, {Shading::Gouraud, "gouraud"}, {Shading::Phong, "phong"}}};
+                                                             {Shading::Wireframe, "wireframe"},
+                                                             {Shading::Scene, "scene"}}};
+// The lit techniques the thesis compares, which suites and studies sweep: the three, and each
+// object with its own.
+inline constexpr scene::EnumNames<Shading, 4> kTechniqueNames{
+    {{Shading::Flat, "flat"}, {Shading::Gouraud, "gouraud"}, {Shading::Phong, "phong"}, {Shading::Scene, "scene"}}};
 inline constexpr scene::EnumNames<Interpolation, 2> kInterpolationNames{
     {{Interpolation::Perspective, "perspective"}, {Interpolation::Screen, "screen"}}};
 inline const char* shadingName(Shading s) { return scene::nameOf(kShadingNames, s); }
 inline const char* interpolationName(Interpolation i) { return scene::nameOf(kInterpolationNames, i); }
+
+// The technique an object is drawn with: its own under Shading::Scene, the frame's otherwise.
+constexpr Shading objectShading(Shading frame, scene::Technique own) {
+  if (frame != Shading::Scene) return frame;
+  return own == scene::Technique::Flat      ? Shading::Flat
+         : own == scene::Technique::Gouraud ? Shading::Gouraud
+                                            : Shading::Phong;
+}
 
 struct RasterOptions {
   Shading shading = Shading::Phong;

@@ -101,6 +101,7 @@ struct SetupTriangle {
 
 struct ObjectDraw {
   scene::Mesh mesh;  // world space
+  Shading shading;   // its technique (objectShading)
   scene::Visibility visibility;
   scene::MaterialT<float> material;
   LaneMaterial lane{material};
@@ -241,6 +242,7 @@ Vec3x wireframeColour(const SpanWeights& weights, const Vec3x& beta, F32x betaSu
 struct Rasterizer::Impl {
   scene::Scene scene;
   RasterOptions options;
+  Shading shading;  // the kernels drawn with: options.shading, or the objects' one technique
   int width, height, tilesX, tilesY;
   scene::LightingFeatures features;
   scene::PreparedLights<float> lights;
@@ -306,8 +308,16 @@ Rasterizer::Rasterizer(const scene::Scene& s, const RasterOptions& options) : im
       m.objects[i].material = object.material.cast<float>();
       m.objects[i].lane = LaneMaterial(m.objects[i].material);
       m.objects[i].kd = glm::vec3(object.material.kd);
+      m.objects[i].shading = objectShading(options.shading, object.shading);
     });
   });
+  // A frame whose objects share one technique is drawn with that technique's kernels; the
+  // Scene kernels choose per triangle.
+  m.shading = options.shading;
+  if (m.shading == Shading::Scene && !m.objects.empty() &&
+      std::all_of(m.objects.begin(), m.objects.end(),
+                  [&](const ObjectDraw& o) { return o.shading == m.objects.front().shading; }))
+    m.shading = m.objects.front().shading;
 }
 
 Rasterizer::~Rasterizer() = default;
@@ -329,8 +339,8 @@ void Rasterizer::Impl::vertexStage() const {
     });
     scene::dispatchLighting(features, [&](auto kernel) {
       using Kernel = decltype(kernel);
-      if (options.shading == Shading::Flat) o.faceTerms.resize(mesh.triangleCount());  // lit by setup: lightFaces
-      if (options.shading != Shading::Gouraud) return;
+      if (o.shading == Shading::Flat) o.faceTerms.resize(mesh.triangleCount());  // lit by setup: lightFaces
+      if (o.shading != Shading::Gouraud) return;
       // kLanes vertices at a time, with the per-pixel stage's lane kernel (scene/lighting_lanes.hpp);
       // with two-sided lighting where back faces are drawn, also with the normal flipped.
       const bool back = o.visibility.twoSided && o.visibility.cull != scene::CullMode::Back;
@@ -538,7 +548,7 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
     else
       emitTriangle(o, v, nullptr, object, triangle, chunk);
   }
-  if (options.shading == Shading::Flat)
+  if (o.shading == Shading::Flat)
     scene::dispatchLighting(features, [&](auto kernel) { lightFaces<decltype(kernel)>(o, chunk); });
   // Now that chunk.bary no longer grows.
   for (std::size_t i = 0; i < chunk.clippedIndex.size(); ++i)
@@ -672,6 +682,10 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
   // screen space. Otherwise V is the pixel's view ray reversed: the perspective-correct position
   // lies on that ray (the reference takes V from it too), and the passes need not interpolate it.
   constexpr bool kPosition = !Perspective || Kernel::lightSet == scene::LightSet::Mixed;
+  // Shading::Scene: each pass takes its object's technique; the lanes lit per pixel (Phong) and
+  // those whose interpolated colour waits for weightSum (Gouraud) are kept apart.
+  constexpr bool kMixed = S == Shading::Scene;
+  I32x phongLanes{}, gouraudLanes{};
   Vec3x colour = splat(background), normal{};
   TermsX terms;
   F32x viewDepth{}, object = F32x{} - 1.0f;
@@ -690,6 +704,7 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
     const I32x mine = __builtin_convertvector(wide, I32x);
     const auto& t = *reinterpret_cast<const SetupTriangle*>(triangle[first]);
     const ObjectDraw& o = objects[t.object];
+    const Shading technique = kMixed ? o.shading : S;  // a constant but in Scene's kernels
     const glm::uvec3 tri = o.mesh.triangles[t.triangle];
     const SpanWeights weights(t, x, y);
     // Perspective-correct weights (GL 4.6 eq. 14.9): lambda_i / w_i, normalized (by weightSum,
@@ -712,13 +727,14 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
     if (flip) n = -n;
     TermsX tt;
     Vec3x c;
-    if constexpr (S == Shading::Phong) {  // lit by lightSpan, once per object
+    if (technique == Shading::Phong) {  // lit by lightSpan, once per object
       if constexpr (kPosition)
         position = select(mine, interpolate(o.mesh.positions[tri.x], o.mesh.positions[tri.y], o.mesh.positions[tri.z]),
                           position);
       interpolated = select(mine, n, interpolated);
       objectIndex = mine ? std::int32_t(t.object) : objectIndex;
-    } else if constexpr (S == Shading::Gouraud) {
+      if constexpr (kMixed) phongLanes |= mine;
+    } else if (technique == Shading::Gouraud) {
       // The vertices' colours interpolated, as GL interpolates a vertex shader's one output; the
       // terms apart only for the AOVs.
       const std::vector<glm::vec3>& colours = flip ? o.vertexBackColour : o.vertexColour;
@@ -729,39 +745,47 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
         tt = {interpolate(a.ambient, b.ambient, d.ambient), interpolate(a.diffuse, b.diffuse, d.diffuse),
               interpolate(a.specular, b.specular, d.specular)};
       }
-    } else if constexpr (S == Shading::Flat) {
+      if constexpr (kMixed) gouraudLanes |= mine;
+    } else if (technique == Shading::Flat) {
       const Terms& f = o.faceTerms[t.triangle];
       tt = {splat(f.ambient), splat(f.diffuse), splat(f.specular)};
       c = tt.ambient + tt.diffuse + tt.specular;
-    } else if constexpr (S == Shading::Unlit) {
+    } else if (technique == Shading::Unlit) {
       c = splat(o.kd);  // the thesis' figure 3
     } else {
       c = wireframeColour<Perspective>(weights, beta, qs, o.kd, background);
     }
-    if constexpr (S != Shading::Phong) colour = select(mine, c, colour);
+    if (technique != Shading::Phong) colour = select(mine, c, colour);
     if (options.aov) {
       Vec3x shadingNormal = normalize(n);
-      if constexpr (S == Shading::Flat) {
+      if (technique == Shading::Flat) {
         const glm::vec3 a = o.mesh.positions[tri.x];
         const glm::vec3 face = glm::cross(o.mesh.positions[tri.y] - a, o.mesh.positions[tri.z] - a);
         shadingNormal = splat(glm::length(face) > 0 ? glm::normalize(flip ? -face : face) : glm::vec3(0));
       }
       normal = select(mine, shadingNormal, normal);
-      if constexpr (S != Shading::Phong) terms = select(mine, tt, terms);
+      if (technique != Shading::Phong) terms = select(mine, tt, terms);
       const Vec3x w = weights.weighted(l);
       viewDepth = mine ? 1.0f / (w.x + w.y + w.z) : viewDepth;
       object = mine ? broadcast(float(t.object)) : object;
     }
   }
-  if constexpr (S == Shading::Phong && kPosition) position = position / weightSum;  // N is normalized below
+  if constexpr ((S == Shading::Phong || kMixed) && kPosition) position = position / weightSum;  // N: below
   if constexpr (S == Shading::Gouraud) {
     colour = colour / weightSum;
     if (options.aov) terms = {terms.ambient / weightSum, terms.diffuse / weightSum, terms.specular / weightSum};
+  } else if constexpr (kMixed) {
+    colour = select(gouraudLanes, colour / weightSum, colour);
+    if (options.aov)
+      terms = select(gouraudLanes,
+                     TermsX{terms.ambient / weightSum, terms.diffuse / weightSum, terms.specular / weightSum}, terms);
   }
   const I32x covered = __builtin_convertvector(triangle != 0, I32x);
   const F32x alpha = covered ? F32x{} + 1.0f : F32x{};
   if constexpr (S == Shading::Phong)
     lightSpan<kPosition, Kernel>(x, y, covered, objectIndex, position, interpolated, colour, terms);
+  else if constexpr (kMixed)
+    lightSpan<kPosition, Kernel>(x, y, phongLanes, objectIndex, position, interpolated, colour, terms);
   writeSpan(count, options.aov, out, stride, colour, alpha, normal, viewDepth, object, terms);
 }
 
@@ -854,10 +878,14 @@ RasterResult Rasterizer::render(scene::Image reuse) const {
         run([&](int tile, double& r, double& s) { m.drawTile<S, false, Kernel>(tile, result.image, writes, r, s); });
     };
     using Unused = scene::LightingKernel<scene::LightingModel::Phong, true, true, scene::LightSet::Mixed>;
-    switch (m.options.shading) {
+    switch (m.shading) {
       case Shading::Phong:
         scene::dispatchLighting(
             m.features, [&](auto kernel) { withShading(std::integral_constant<Shading, Shading::Phong>{}, kernel); });
+        break;
+      case Shading::Scene:
+        scene::dispatchLighting(
+            m.features, [&](auto kernel) { withShading(std::integral_constant<Shading, Shading::Scene>{}, kernel); });
         break;
       case Shading::Gouraud:
         withShading(std::integral_constant<Shading, Shading::Gouraud>{}, Unused{});
@@ -881,16 +909,19 @@ RasterResult Rasterizer::render(scene::Image reuse) const {
   });
   stats.frameMs = msSince(frameStart);
 
-  stats.explain =
-      m.options.shading == Shading::Phong || m.options.shading == Shading::Gouraud || m.options.shading == Shading::Flat
-          ? m.features.explain()
-          : std::vector<std::string>{"no lighting: " + std::string(shadingName(m.options.shading))};
+  stats.explain = m.shading == Shading::Unlit || m.shading == Shading::Wireframe
+                      ? std::vector<std::string>{"no lighting: " + std::string(shadingName(m.shading))}
+                      : m.features.explain();
   stats.explain.push_back(
-      fmt::format("shading: {}, {} interpolation", shadingName(m.options.shading),
+      fmt::format("shading: {}, {} interpolation", shadingName(m.shading),
                   m.options.interpolation == Interpolation::Perspective ? "perspective-correct" : "screen-linear"));
-  if (m.options.shading == Shading::Flat || m.options.shading == Shading::Gouraud)
-    stats.explain.push_back(fmt::format("{}: lighting done in the geometry stage; pixels only interpolate",
-                                        shadingName(m.options.shading)));
+  if (m.options.shading == Shading::Scene)
+    for (std::size_t i = 0; i < m.objects.size(); ++i)
+      stats.explain.push_back(
+          fmt::format("object '{}': {}", m.scene.objects[i].name, shadingName(m.objects[i].shading)));
+  if (m.shading == Shading::Flat || m.shading == Shading::Gouraud)
+    stats.explain.push_back(
+        fmt::format("{}: lighting done in the geometry stage; pixels only interpolate", shadingName(m.shading)));
   stats.explain.push_back(
       fmt::format("triangles: {} submitted, {} back-face culled, {} outside the view or empty, {} clipped, {} drawn",
                   stats.triangles, stats.backCulled, stats.frustumCulled, stats.clipped, stats.drawn));

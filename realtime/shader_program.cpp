@@ -4,12 +4,14 @@
 
 #include "realtime/shader_log.hpp"
 #include "realtime/shaders.hpp"
+#include "scene/check.hpp"
 #include "scene/frame_channels.hpp"
 
 namespace valo::realtime {
 
-ShaderSources shaderSources(const scene::Scene& frameScene, const RasterOptions& options,
+ShaderSources shaderSources(const scene::Scene& frameScene, const RasterOptions& options, Shading shading,
                             const scene::LightingFeatures& features, int version) {
+  VALO_DCHECK(shading != Shading::Scene, "a program draws one technique: the object's (objectShading)");
   std::size_t directional = 0, point = 0;
   for (const scene::Light& l : frameScene.lights)
     (std::holds_alternative<scene::DirectionalLight>(l) ? directional : point)++;
@@ -18,7 +20,7 @@ ShaderSources shaderSources(const scene::Scene& frameScene, const RasterOptions&
   std::string header = fmt::format(
       "#version {} core\n#define {} 1\n#define INTERP {}\n#define SPECULAR {}\n#define AMBIENT {}\n"
       "#define NUM_DIRECTIONAL {}\n#define NUM_POINT {}\n#define AOV {}\n{}",
-      version, shadingDefine[int(options.shading)],
+      version, shadingDefine[int(shading)],
       options.interpolation == Interpolation::Perspective ? "smooth" : "noperspective", int(features.specular),
       int(features.ambient), directional, point, int(options.aov),
       frameScene.lightingModel == scene::LightingModel::Phong ? "#define MODEL_PHONG 1\n" : "");

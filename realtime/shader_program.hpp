@@ -17,12 +17,12 @@ namespace valo::realtime {
 // The two stages' sources: a header of defines (the GLSL counterpart of the C++ kernel
 // instantiation), lighting_interface.glsl, the lighting function (valo's lighting.glsl or the
 // user's --shader-lighting, placed with #line as realtime/shader_log.hpp expects) and the stage.
-// `version`: the GLSL version, 330 or 450.
+// `shading`: the technique drawn (an object's, never Scene); `version`: the GLSL version, 330 or 450.
 struct ShaderSources {
   std::string vertex, fragment;
   bool user = false;  // the lighting function is the user's
 };
-ShaderSources shaderSources(const scene::Scene& frameScene, const RasterOptions& options,
+ShaderSources shaderSources(const scene::Scene& frameScene, const RasterOptions& options, Shading shading,
                             const scene::LightingFeatures& features, int version);
 
 // One object's vertices as raster.vert reads them. Indexed (Gouraud, Phong, unlit): position and

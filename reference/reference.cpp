@@ -49,7 +49,8 @@ struct PixelRect {
 // One object as the reference sees it.
 struct ObjectData {
   const scene::Object* object = nullptr;
-  bool analytic = false;  // exact surface of a sphere, plane or torus
+  Surface surface = Surface::Exact;  // the options', or under Surface::Scene the object's own
+  bool analytic = false;             // exact surface of a sphere, plane or torus
   // Analytic: the world <-> object transforms (the ray is intersected in object space).
   glm::dmat4 objectFromWorld{1};
   glm::dmat3 normalWorldFromObject{1};
@@ -208,10 +209,11 @@ struct Reference::Impl {
   template <typename HitOf>
   std::uint32_t meshSurfaces(const HitOf& hitOf, std::uint32_t mesh, SampleLanes& s) const;
   void analyticSurfaces(SampleLanes& s) const;
-  // Whether meshSurfaces leaves the lighting to light(): exact and phong light every hit.
-  bool lightsPerPixel() const { return options.surface == Surface::Exact || options.surface == Surface::Phong; }
+  // The lanes of `s.hit` whose lighting meshSurfaces leaves to light(): exact and phong surfaces
+  // are lit per hit.
+  std::uint32_t litPerPixel(const SampleLanes& s) const;
   template <typename Kernel>
-  void light(SampleLanes& s) const;
+  void light(SampleLanes& s, std::uint32_t lanes) const;
   // The frame in kTile x kTile tiles, row by row: tile i's pixels [x0, x1) x [y0, y1).
   int tileCount() const { return (width + kTile - 1) / kTile * ((height + kTile - 1) / kTile); }
   PixelRect tileRect(int tile) const;
@@ -243,7 +245,8 @@ Reference::Reference(const scene::Scene& s, const ReferenceOptions& options) : i
     const scene::Object& obj = m.scene.objects[i];
     ObjectData& o = m.objects[i];
     o.object = &obj;
-    o.analytic = options.surface == Surface::Exact && !std::holds_alternative<scene::MeshShape>(obj.shape);
+    o.surface = options.surface != Surface::Scene ? options.surface : objectSurface(obj.shading);
+    o.analytic = o.surface == Surface::Exact && !std::holds_alternative<scene::MeshShape>(obj.shape);
     if (o.analytic) {
       const glm::dmat4 worldFromObject = obj.transform.worldFromObject();
       o.objectFromWorld = glm::inverse(worldFromObject);
@@ -264,7 +267,7 @@ Reference::Reference(const scene::Scene& s, const ReferenceOptions& options) : i
       // m.scene outlives it
       geometries.push_back(AnalyticGeometry{PlacedShape(obj.shape, o.objectFromWorld, obj.visibility.cull), o.bounds});
     } else {
-      o.mesh = scene::objectMesh(obj, options.surface == Surface::Exact ? 0 : options.segments);
+      o.mesh = scene::objectMesh(obj, o.surface == Surface::Exact ? 0 : options.segments);
       o.bounds = o.mesh.bounds();
       buildAdjacency(o);
       o.seenFromOutside = o.mesh.closed && m.beyondNear(o.mesh) &&
@@ -288,12 +291,12 @@ Reference::~Reference() = default;
 
 template <typename Kernel>
 void Reference::Impl::precomputeTerms(Kernel) {
-  if (options.surface != Surface::Flat && options.surface != Surface::Gouraud) return;
   const glm::dvec3 eye = scene.camera.position;
   for (ObjectData& o : objects) {
+    if (o.surface != Surface::Flat && o.surface != Surface::Gouraud) continue;
     const scene::Material& mat = o.object->material;
     const scene::Mesh& mesh = o.mesh;
-    if (options.surface == Surface::Flat) {
+    if (o.surface == Surface::Flat) {
       o.faceTerms.resize(mesh.triangleCount());
       arena->execute([&] {
         tbb::parallel_for(std::size_t(0), mesh.triangleCount(), [&](std::size_t t) {
@@ -395,7 +398,7 @@ void Reference::Impl::shade(const HitOf& hitOf, int count, SampleLanes& s) const
     s.triangle[k] = 0;
   }
   if (s.analytic != 0) analyticSurfaces(s);
-  if (lightsPerPixel() && s.hit != 0) light<Kernel>(s);
+  if (const std::uint32_t lanes = litPerPixel(s); lanes != 0) light<Kernel>(s, lanes);
 }
 
 template <typename HitOf>
@@ -404,7 +407,7 @@ std::uint32_t Reference::Impl::meshSurfaces(const HitOf& hitOf, std::uint32_t me
   // of its triangle goes through refineHit's search of the neighbours, one lane at a time.
   const glm::dvec3 eye = scene.camera.position;
   DVec3L A{}, B{}, C{}, NA{}, NB{}, NC{};  // corners and their normals; lanes not in `mesh` stay 0
-  std::uint32_t leakable = 0, twoSided = 0;
+  std::uint32_t leakable = 0, twoSided = 0, flat = 0, gouraud = 0;  // lanes by property of their object
   const auto gather = [&](int k, const scene::Mesh& m, std::uint32_t triangle) {
     const glm::uvec3 tri = m.triangles[triangle];
     s.triangle[k] = triangle;
@@ -417,6 +420,8 @@ std::uint32_t Reference::Impl::meshSurfaces(const HitOf& hitOf, std::uint32_t me
     s.object[k] = h.triangleObject;
     leakable |= unsigned(objects[h.triangleObject].seenFromOutside) << k;
     twoSided |= unsigned(objects[h.triangleObject].object->visibility.twoSided) << k;
+    flat |= unsigned(objects[h.triangleObject].surface == Surface::Flat) << k;
+    gouraud |= unsigned(objects[h.triangleObject].surface == Surface::Gouraud) << k;
     gather(k, objects[h.triangleObject].mesh, h.triangle);
   }
   TriangleHitLanes hit = intersectTriangleLanes(eye, s.D, A, B, C);
@@ -454,20 +459,20 @@ std::uint32_t Reference::Impl::meshSurfaces(const HitOf& hitOf, std::uint32_t me
   s.t = lanes ? hit.t : s.t;
   s.P = select<double>(lanes, scene::splat(eye) + s.D * hit.t, s.P);
   s.barycentric = select<double>(lanes, b, s.barycentric);
-  if (options.surface == Surface::Flat) {
+  flat &= mesh, gouraud &= mesh;
+  // Phong, gouraud, and meshes under exact: the interpolated normal, renormalized (lit by light()
+  // but for gouraud, whose normal is only the AOV's).
+  if (flat != mesh) s.N = select<double>(lanes, normalize((NA * b.x + NB * b.y) + NC * b.z), s.N);
+  if (flat != 0) {
     const DLanes length = scene::sqrtLanes(dot(faceNormal, faceNormal));  // glm::length
-    s.N = select<double>(lanes & (length > 0), normalize(faceNormal), s.N);
-  } else {
-    // Phong, and meshes under exact: the interpolated normal, renormalized (lit by light()).
-    s.N = select<double>(lanes, normalize((NA * b.x + NB * b.y) + NC * b.z), s.N);
+    s.N = select<double>(scene::maskOfBits<double>(flat) & (length > 0), normalize(faceNormal), s.N);
   }
   if (flip != 0) s.N = select<double>(scene::maskOfBits<double>(flip), -s.N, s.N);
-  for (std::uint32_t rest = options.surface == Surface::Flat || options.surface == Surface::Gouraud ? mesh : 0;
-       rest != 0; rest &= rest - 1) {
+  for (std::uint32_t rest = flat | gouraud; rest != 0; rest &= rest - 1) {
     const int k = std::countr_zero(rest);
     const ObjectData& o = objects[s.object[k]];
     LightingTerms<double> t = o.faceTerms.empty() ? LightingTerms<double>{} : o.faceTerms[s.triangle[k]];
-    if (options.surface == Surface::Gouraud) {
+    if (o.surface == Surface::Gouraud) {
       // The barycentrics of a ray hit are perspective-correct by construction.
       const glm::uvec3 tri = o.mesh.triangles[s.triangle[k]];
       const std::vector<LightingTerms<double>>& terms = (flip >> k) & 1u ? o.vertexBackTerms : o.vertexTerms;
@@ -508,12 +513,23 @@ void Reference::Impl::analyticSurfaces(SampleLanes& s) const {
   }
 }
 
+std::uint32_t Reference::Impl::litPerPixel(const SampleLanes& s) const {
+  if (options.surface != Surface::Scene)
+    return options.surface == Surface::Exact || options.surface == Surface::Phong ? s.hit : 0;
+  std::uint32_t lit = 0;
+  for (std::uint32_t rest = s.hit; rest != 0; rest &= rest - 1) {
+    const int k = std::countr_zero(rest);
+    lit |= unsigned(objects[s.object[k]].surface == Surface::Phong) << k;
+  }
+  return lit;
+}
+
 template <typename Kernel>
-void Reference::Impl::light(SampleLanes& s) const {
+void Reference::Impl::light(SampleLanes& s, std::uint32_t lit) const {
   // scene/lighting_lanes.hpp, one pass per object among the lanes, its material broadcast. Lanes
   // without a hit are lit with N = 0, which lights nothing, and their result is not kept.
   const DVec3L V = -scene::normalize(s.D);  // towards the eye
-  for (std::uint32_t pending = s.hit; pending != 0;) {
+  for (std::uint32_t pending = lit; pending != 0;) {
     const std::uint32_t lanes = lanesOfObject(s.object, pending);
     pending &= ~lanes;
     const scene::TermsL<double> t =
@@ -644,6 +660,9 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
 
   stats.explain = features.explain();
   stats.explain.push_back(fmt::format("surface: {}", surfaceName(options.surface)));
+  if (options.surface == Surface::Scene)
+    for (const ObjectData& o : objects)
+      stats.explain.push_back(fmt::format("object '{}': {}", o.object->name, surfaceName(o.surface)));
   stats.explain.push_back("instruction set: " + scene::isaDescription(isa));
   stats.explain.push_back(fmt::format("screen bounds: x {}..{}, y {}..{}: {} of {} pixels cast ({:.1f}%)", rect.x0,
                                       rect.x1, rect.y0, rect.y1, rect.area(), std::size_t(width) * height,

@@ -21,11 +21,21 @@ enum class Surface {
   Flat,     // the tessellated mesh, lit once per triangle at its centroid with the face normal
   Gouraud,  // the tessellated mesh, lit at its vertices, colours interpolated (perspective-correct)
   Phong,    // the tessellated mesh, lit per pixel with the interpolated, renormalized normal
+  Scene,    // each object as flat, gouraud or phong by its own `"shading"` (scene/technique.hpp)
 };
 
-inline constexpr scene::EnumNames<Surface, 4> kSurfaceNames{
-    {{Surface::Exact, "exact"}, {Surface::Flat, "flat"}, {Surface::Gouraud, "gouraud"}, {Surface::Phong, "phong"}}};
+inline constexpr scene::EnumNames<Surface, 5> kSurfaceNames{{{Surface::Exact, "exact"},
+                                                             {Surface::Flat, "flat"},
+                                                             {Surface::Gouraud, "gouraud"},
+                                                             {Surface::Phong, "phong"},
+                                                             {Surface::Scene, "scene"}}};
 inline const char* surfaceName(Surface s) { return scene::nameOf(kSurfaceNames, s); }
+// The surface an object's own technique is ray-cast as under Surface::Scene.
+constexpr Surface objectSurface(scene::Technique t) {
+  return t == scene::Technique::Flat      ? Surface::Flat
+         : t == scene::Technique::Gouraud ? Surface::Gouraud
+                                          : Surface::Phong;
+}
 
 struct ReferenceOptions {
   Surface surface = Surface::Exact;

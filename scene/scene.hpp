@@ -11,6 +11,7 @@
 #include "scene/camera.hpp"
 #include "scene/lighting.hpp"
 #include "scene/shape.hpp"
+#include "scene/technique.hpp"
 #include "scene/tessellation.hpp"
 #include "scene/transform.hpp"
 #include "scene/visibility.hpp"
@@ -22,8 +23,9 @@ struct Object {
   Shape shape;
   Transform transform;
   Material material;
-  Tessellation tessellation;  // how the rasterizer draws an analytic shape
-  Visibility visibility;      // the scene file's `cull` and `two_sided`, the object's over the scene's
+  Tessellation tessellation;              // how the rasterizer draws an analytic shape
+  Visibility visibility;                  // the scene file's `cull` and `two_sided`, the object's over the scene's
+  Technique shading = kDefaultTechnique;  // the scene file's `shading` (scene/technique.hpp)
 };
 
 struct Scene {

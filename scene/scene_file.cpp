@@ -93,7 +93,7 @@ class SceneReader {
   }
 
   Object object(const JsonNode& n, const Visibility& sceneVisibility) {
-    n.expectObject({"name", "shape", "transform", "material", "tessellation", "cull", "two_sided"});
+    n.expectObject({"name", "shape", "transform", "material", "tessellation", "cull", "two_sided", "shading"});
     Object o;
     o.name = n.at("name").string();
     if (o.name.empty()) n.at("name").fail("must not be empty");
@@ -103,6 +103,7 @@ class SceneReader {
     o.tessellation = defaultTessellation(o.shape);
     if (auto t = n.find("tessellation")) o.tessellation = tessellation(*t, o.shape);
     o.visibility = visibility(n, sceneVisibility);
+    if (auto v = n.find("shading")) o.shading = v->choice(kObjectShadingNames);
     return o;
   }
 

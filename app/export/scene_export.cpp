@@ -100,7 +100,8 @@ tinygltf::Material material(const scene::Object& object) {
                            {"ks", vec(m.ks)},
                            {"shininess", m.shininess},
                            {"cull", scene::cullModeName(object.visibility.cull)},
-                           {"two_sided", object.visibility.twoSided}});
+                           {"two_sided", object.visibility.twoSided},
+                           {"shading", scene::nameOf(scene::kObjectShadingNames, object.shading)}});
   return out;
 }
 

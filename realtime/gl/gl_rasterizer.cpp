@@ -1,5 +1,6 @@
 #include "realtime/gl/gl_rasterizer.hpp"
 
+#include <array>
 #include <chrono>
 #include <cstring>
 #include <stdexcept>
@@ -47,6 +48,7 @@ struct Buffers {
   GLuint vao = 0, vbo = 0, ibo = 0;
   GLsizei count = 0;  // indices (indexed) or vertices (unindexed)
   bool indexed = true;
+  Shading shading;  // its technique: which program draws it
   scene::Visibility visibility;
   scene::MaterialT<float> material;
 };
@@ -58,14 +60,16 @@ struct GlRasterizer::Impl {
   scene::Scene scene;
   RasterOptions options;
   int width = 0, height = 0;
-  GLuint program = 0, fbo = 0, colour = 0, depth = 0, query = 0;
+  // One program per technique the objects are drawn with (indexed by Shading; 0 where none is).
+  std::array<GLuint, kShadingNames.size()> programs{};
+  GLuint fbo = 0, colour = 0, depth = 0, query = 0;
   GLuint aov[kAovTargets] = {};
   std::vector<Buffers> objects;
   scene::LightingFeatures features;
 
-  void buildProgram();
+  GLuint buildProgram(Shading shading) const;
   void upload();
-  void setUniforms() const;
+  void setUniforms(GLuint program) const;
   ~Impl();
 };
 
@@ -80,15 +84,15 @@ GlRasterizer::Impl::~Impl() {
   glDeleteRenderbuffers(1, &depth);
   glDeleteFramebuffers(1, &fbo);
   glDeleteQueries(1, &query);
-  glDeleteProgram(program);
+  for (GLuint program : programs) glDeleteProgram(program);
 }
 
-void GlRasterizer::Impl::buildProgram() {
-  const ShaderSources sources = shaderSources(scene, options, features, context.version() * 10);
+GLuint GlRasterizer::Impl::buildProgram(Shading shading) const {
+  const ShaderSources sources = shaderSources(scene, options, shading, features, context.version() * 10);
   const std::string& userFile = options.shaderLightingName;
   const GLuint vs = compile(GL_VERTEX_SHADER, sources.vertex, sources.user, userFile);
   const GLuint fs = compile(GL_FRAGMENT_SHADER, sources.fragment, sources.user, userFile);
-  program = glCreateProgram();
+  const GLuint program = glCreateProgram();
   glAttachShader(program, vs);
   glAttachShader(program, fs);
   glLinkProgram(program);
@@ -101,14 +105,18 @@ void GlRasterizer::Impl::buildProgram() {
     glGetProgramiv(program, GL_INFO_LOG_LENGTH, &length);
     std::string log(std::size_t(std::max(length, 1)), '\0');
     glGetProgramInfoLog(program, length, nullptr, log.data());
+    glDeleteProgram(program);
     throwShaderError("the shader program does not link", log, sources.user, userFile, "raster.vert/raster.frag");
   }
+  return program;
 }
 
 void GlRasterizer::Impl::upload() {
   for (const scene::Object& object : scene.objects) {
-    const VertexStream stream = vertexStream(scene::objectMesh(object, options.segments), options.shading);
     Buffers b;
+    b.shading = objectShading(options.shading, object.shading);
+    if (!programs[std::size_t(b.shading)]) programs[std::size_t(b.shading)] = buildProgram(b.shading);
+    const VertexStream stream = vertexStream(scene::objectMesh(object, options.segments), b.shading);
     b.visibility = object.visibility;
     b.material = object.material.cast<float>();
     b.indexed = !stream.indices.empty();
@@ -135,7 +143,7 @@ void GlRasterizer::Impl::upload() {
   glBindVertexArray(0);
 }
 
-void GlRasterizer::Impl::setUniforms() const {
+void GlRasterizer::Impl::setUniforms(GLuint program) const {
   const auto loc = [&](const char* name) { return glGetUniformLocation(program, name); };
   const glm::mat4 clipFromWorld(scene.camera.clipFromWorld());
   glUniformMatrix4fv(loc("uClipFromWorld"), 1, GL_FALSE, glm::value_ptr(clipFromWorld));
@@ -165,7 +173,6 @@ GlRasterizer::GlRasterizer(const scene::Scene& s, const RasterOptions& options) 
   m.width = m.scene.camera.width;
   m.height = m.scene.camera.height;
   m.features = scene::LightingFeatures::select(m.scene, options.specialize);
-  m.buildProgram();
   m.upload();
 
   // The framebuffer: RGBA32F colour (+ AOV targets) and 32-bit float depth.
@@ -218,12 +225,14 @@ RasterResult GlRasterizer::render() const {
   const float far = 0.0f;
   glClearBufferfv(GL_DEPTH, 0, &far);
 
-  glUseProgram(m.program);
-  m.setUniforms();
+  for (GLuint program : m.programs)
+    if (program) glUseProgram(program), m.setUniforms(program);
   const auto drawStart = Clock::now();
   glBeginQuery(GL_TIME_ELAPSED, m.query);
   for (std::size_t i = 0; i < m.objects.size(); ++i) {
     const Buffers& b = m.objects[i];
+    const GLuint program = m.programs[std::size_t(b.shading)];
+    glUseProgram(program);
     // The object's visibility (scene/visibility.hpp): the culled side, and two-sided lighting
     // in the shaders by gl_FrontFacing.
     if (b.visibility.cull == scene::CullMode::None) {
@@ -232,12 +241,12 @@ RasterResult GlRasterizer::render() const {
       glEnable(GL_CULL_FACE);
       glCullFace(b.visibility.cull == scene::CullMode::Back ? GL_BACK : GL_FRONT);
     }
-    glUniform1i(glGetUniformLocation(m.program, "uTwoSided"), b.visibility.twoSided ? 1 : 0);
-    glUniform3fv(glGetUniformLocation(m.program, "uKa"), 1, glm::value_ptr(b.material.ka));
-    glUniform3fv(glGetUniformLocation(m.program, "uKd"), 1, glm::value_ptr(b.material.kd));
-    glUniform3fv(glGetUniformLocation(m.program, "uKs"), 1, glm::value_ptr(b.material.ks));
-    glUniform1f(glGetUniformLocation(m.program, "uShininess"), b.material.shininess);
-    glUniform1f(glGetUniformLocation(m.program, "uObjectId"), float(i));
+    glUniform1i(glGetUniformLocation(program, "uTwoSided"), b.visibility.twoSided ? 1 : 0);
+    glUniform3fv(glGetUniformLocation(program, "uKa"), 1, glm::value_ptr(b.material.ka));
+    glUniform3fv(glGetUniformLocation(program, "uKd"), 1, glm::value_ptr(b.material.kd));
+    glUniform3fv(glGetUniformLocation(program, "uKs"), 1, glm::value_ptr(b.material.ks));
+    glUniform1f(glGetUniformLocation(program, "uShininess"), b.material.shininess);
+    glUniform1f(glGetUniformLocation(program, "uObjectId"), float(i));
     glBindVertexArray(b.vao);
     if (b.indexed)
       glDrawElements(GL_TRIANGLES, b.count, GL_UNSIGNED_INT, nullptr);

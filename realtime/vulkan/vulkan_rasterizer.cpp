@@ -5,6 +5,7 @@
 #include <cstring>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -117,10 +118,13 @@ struct ObjectConstants {
 };
 static_assert(sizeof(ObjectConstants) == 56, "the Object block's std140 layout");
 
-// One object's draw: where its vertices and indices start in the shared buffers.
+// One object's draw: its technique, and where its vertices (bytes) and indices start in the shared
+// buffers. Its stream is indexed or not by its technique (realtime/shader_program.hpp).
 struct Draw {
+  Shading shading = Shading::Phong;
   std::uint32_t count = 0, firstIndex = 0;
-  std::int32_t firstVertex = 0;
+  vk::DeviceSize vertexOffset = 0;
+  bool indexed = true;
   scene::CullMode cull = scene::CullMode::Back;
   ObjectConstants constants{};
 };
@@ -139,7 +143,6 @@ struct VulkanRasterizer::Impl {
   RasterOptions options;
   scene::LightingFeatures features;
   int width = 0, height = 0, targetCount = 1;
-  bool indexed = true;
   std::size_t triangles = 0;
 
   std::vector<Target> targets;
@@ -152,7 +155,9 @@ struct VulkanRasterizer::Impl {
   vk::raii::PipelineLayout pipelineLayout{nullptr};
   vk::raii::DescriptorPool descriptorPool{nullptr};
   vk::raii::DescriptorSet descriptors{nullptr};
-  std::array<vk::raii::Pipeline, 3> pipelines{nullptr, nullptr, nullptr};  // by scene::CullMode
+  // By technique and scene::CullMode: one per pair the draws use.
+  std::vector<vk::raii::Pipeline> pipelines;
+  static std::size_t pipelineOf(const Draw& d) { return std::size_t(d.shading) * 3 + std::size_t(d.cull); }
   vk::raii::QueryPool timestamps{nullptr};
   vk::raii::CommandPool commandPool{nullptr};
   vk::raii::CommandBuffer commands{nullptr};
@@ -186,12 +191,13 @@ void VulkanRasterizer::Impl::upload() {
   std::vector<std::uint32_t> indexData;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const scene::Object& object = scene.objects[i];
-    const VertexStream stream = vertexStream(scene::objectMesh(object, options.segments), options.shading);
-    indexed = !stream.indices.empty();
     Draw d;
+    d.shading = objectShading(options.shading, object.shading);
+    const VertexStream stream = vertexStream(scene::objectMesh(object, options.segments), d.shading);
+    d.indexed = !stream.indices.empty();
     d.count = std::uint32_t(stream.drawCount());
     d.firstIndex = std::uint32_t(indexData.size());
-    d.firstVertex = std::int32_t(vertexData.size() / std::size_t(stream.attributes * 3));
+    d.vertexOffset = vertexData.size() * sizeof(float);
     d.cull = object.visibility.cull;
     const scene::MaterialT<float> m = object.material.cast<float>();
     d.constants = {m.ka, 0.0f, m.kd, 0.0f, m.ks, m.shininess, float(i), object.visibility.twoSided ? 1u : 0u};
@@ -214,7 +220,7 @@ void VulkanRasterizer::Impl::upload() {
   };
   vertices = toDevice(vertexData.empty() ? nullptr : vertexData.data(), vertexData.size() * sizeof(float),
                       vk::BufferUsageFlagBits::eVertexBuffer);
-  if (indexed)
+  if (!indexData.empty())
     indices = toDevice(indexData.empty() ? nullptr : indexData.data(), indexData.size() * sizeof(std::uint32_t),
                        vk::BufferUsageFlagBits::eIndexBuffer);
 }
@@ -296,18 +302,6 @@ void VulkanRasterizer::Impl::makePipelines() {
   context.device().updateDescriptorSets(
       vk::WriteDescriptorSet(*descriptors, 0, 0, vk::DescriptorType::eUniformBuffer, {}, bufferInfo), {});
 
-  const SpirvProgram spirv = compileSpirv(shaderSources(scene, options, features, 450), options.shaderLightingName);
-  const vk::raii::ShaderModule vertexModule(context.device(), vk::ShaderModuleCreateInfo({}, spirv.vertex));
-  const vk::raii::ShaderModule fragmentModule(context.device(), vk::ShaderModuleCreateInfo({}, spirv.fragment));
-  const std::array stages = {vk::PipelineShaderStageCreateInfo({}, Stage::eVertex, *vertexModule, "main"),
-                             vk::PipelineShaderStageCreateInfo({}, Stage::eFragment, *fragmentModule, "main")};
-
-  const std::uint32_t attributes = indexed ? 2 : 4;
-  const vk::VertexInputBindingDescription vertexBinding(0, attributes * 3 * sizeof(float));
-  std::vector<vk::VertexInputAttributeDescription> vertexAttributes;
-  for (std::uint32_t a = 0; a < attributes; ++a)
-    vertexAttributes.emplace_back(a, 0, vk::Format::eR32G32B32Sfloat, a * 3 * sizeof(float));
-  const vk::PipelineVertexInputStateCreateInfo vertexInput({}, vertexBinding, vertexAttributes);
   const vk::PipelineInputAssemblyStateCreateInfo assembly({}, vk::PrimitiveTopology::eTriangleList);
   const vk::PipelineViewportStateCreateInfo viewport({}, 1, nullptr, 1, nullptr);
   const vk::PipelineMultisampleStateCreateInfo multisample({}, vk::SampleCountFlagBits::e1);
@@ -320,9 +314,25 @@ void VulkanRasterizer::Impl::makePipelines() {
   const vk::PipelineColorBlendStateCreateInfo blendState({}, VK_FALSE, vk::LogicOp::eCopy, blend);
   const std::array dynamic = {vk::DynamicState::eViewport, vk::DynamicState::eScissor};
   const vk::PipelineDynamicStateCreateInfo dynamicState({}, dynamic);
+  // The program of each technique the draws use, compiled once.
+  std::array<std::optional<SpirvProgram>, kShadingNames.size()> programs;
+  for (std::size_t p = 0; p < kShadingNames.size() * 3; ++p) pipelines.emplace_back(nullptr);
   for (const Draw& d : draws) {
-    vk::raii::Pipeline& pipeline = pipelines[std::size_t(d.cull)];
+    vk::raii::Pipeline& pipeline = pipelines[pipelineOf(d)];
     if (*pipeline) continue;
+    std::optional<SpirvProgram>& spirv = programs[std::size_t(d.shading)];
+    if (!spirv)
+      spirv = compileSpirv(shaderSources(scene, options, d.shading, features, 450), options.shaderLightingName);
+    const vk::raii::ShaderModule vertexModule(context.device(), vk::ShaderModuleCreateInfo({}, spirv->vertex));
+    const vk::raii::ShaderModule fragmentModule(context.device(), vk::ShaderModuleCreateInfo({}, spirv->fragment));
+    const std::array stages = {vk::PipelineShaderStageCreateInfo({}, Stage::eVertex, *vertexModule, "main"),
+                               vk::PipelineShaderStageCreateInfo({}, Stage::eFragment, *fragmentModule, "main")};
+    const std::uint32_t attributes = d.indexed ? 2 : 4;
+    const vk::VertexInputBindingDescription vertexBinding(0, attributes * 3 * sizeof(float));
+    std::vector<vk::VertexInputAttributeDescription> vertexAttributes;
+    for (std::uint32_t a = 0; a < attributes; ++a)
+      vertexAttributes.emplace_back(a, 0, vk::Format::eR32G32B32Sfloat, a * 3 * sizeof(float));
+    const vk::PipelineVertexInputStateCreateInfo vertexInput({}, vertexBinding, vertexAttributes);
     // The y-flipped viewport (docs/realtime.md, "The Vulkan backend") keeps GL's counter-clockwise
     // front faces: Vulkan 1.3, 28.7.1, computes the orientation in framebuffer coordinates.
     const vk::PipelineRasterizationStateCreateInfo raster({}, VK_FALSE, VK_FALSE, vk::PolygonMode::eFill,
@@ -359,17 +369,17 @@ void VulkanRasterizer::Impl::record() {
   commands.setViewport(0, vk::Viewport(0.0f, float(height), float(width), -float(height), 0.0f, 1.0f));
   commands.setScissor(0, area);
   commands.bindDescriptorSets(vk::PipelineBindPoint::eGraphics, *pipelineLayout, 0, *descriptors, {});
-  commands.bindVertexBuffers(0, *vertices.buffer, vk::DeviceSize(0));
-  if (indexed) commands.bindIndexBuffer(*indices.buffer, 0, vk::IndexType::eUint32);
+  if (*indices.buffer) commands.bindIndexBuffer(*indices.buffer, 0, vk::IndexType::eUint32);
   for (const Draw& d : draws) {
     if (d.count == 0) continue;
-    commands.bindPipeline(vk::PipelineBindPoint::eGraphics, *pipelines[std::size_t(d.cull)]);
+    commands.bindPipeline(vk::PipelineBindPoint::eGraphics, *pipelines[pipelineOf(d)]);
+    commands.bindVertexBuffers(0, *vertices.buffer, d.vertexOffset);
     commands.pushConstants<ObjectConstants>(
         *pipelineLayout, vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment, 0, d.constants);
-    if (indexed)
-      commands.drawIndexed(d.count, 1, d.firstIndex, d.firstVertex, 0);
+    if (d.indexed)
+      commands.drawIndexed(d.count, 1, d.firstIndex, 0, 0);
     else
-      commands.draw(d.count, 1, std::uint32_t(d.firstVertex), 0);
+      commands.draw(d.count, 1, 0, 0);
   }
   commands.endRenderPass();
   if (timed) commands.writeTimestamp(vk::PipelineStageFlagBits::eBottomOfPipe, *timestamps, 1);

@@ -55,7 +55,8 @@ TEST_P(DeterministicFrames, ReferenceIsBitIdenticalAcrossRunsAndThreadCounts) {
 
 TEST_P(DeterministicFrames, RasterizerIsBitIdenticalAcrossRunsAndThreadCounts) {
   const scene::Scene s = dataScene(GetParam());
-  for (const Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::Unlit, Shading::Wireframe}) {
+  for (const Shading shading :
+       {Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::Unlit, Shading::Wireframe, Shading::Scene}) {
     std::vector<std::string> runs;
     for (const int threads : {1, 2, 2}) {
       RasterOptions o;

@@ -8,6 +8,7 @@
 #include "reference/reference.hpp"
 #include "scene/scene_file.hpp"
 #include "tests/realtime/driver_backend_checks.hpp"
+#include "tests/realtime/hybrid_checks.hpp"
 #include "tests/realtime/raycast_agreement.hpp"
 
 namespace valo::realtime {
@@ -44,9 +45,16 @@ TEST_P(GlMatchesRayCast, AndAgreesWithSoft) {
 // The visibility contract through glCullFace and gl_FrontFacing.
 TEST(GlBackend, VisibilityContractMatchesTheRayCast) { test::expectVisibilityContract(drawGl); }
 
+TEST(GlHybrid, EachObjectIsDrawnWithItsTechnique) {
+  test::expectEachObjectDrawnWithItsTechnique(drawGl, "gl", 2.0 / 256, true);
+}
+
 INSTANTIATE_TEST_SUITE_P(DataScenes, GlMatchesRayCast,
                          ::testing::Combine(::testing::ValuesIn(kDataScenes),
                                             ::testing::Values(Shading::Flat, Shading::Gouraud, Shading::Phong)),
+                         sceneAndShadingName);
+INSTANTIATE_TEST_SUITE_P(Hybrid, GlMatchesRayCast,
+                         ::testing::Combine(::testing::Values("thesis-hybrid.json"), ::testing::Values(Shading::Scene)),
                          sceneAndShadingName);
 
 TEST(GlBackend, EveryTechniqueAndInterpolationRendersTopRowFirst) {

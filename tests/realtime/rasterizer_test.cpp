@@ -10,6 +10,7 @@
 #include "realtime/rasterizer.hpp"
 #include "reference/reference.hpp"
 #include "scene/scene_file.hpp"
+#include "tests/realtime/hybrid_checks.hpp"
 #include "tests/realtime/raycast_agreement.hpp"
 
 namespace valo::realtime {
@@ -153,6 +154,13 @@ INSTANTIATE_TEST_SUITE_P(DataScenes, MatchesRayCast,
                          ::testing::Combine(::testing::ValuesIn(kDataScenes),
                                             ::testing::Values(Shading::Flat, Shading::Gouraud, Shading::Phong)),
                          sceneAndShadingName);
+INSTANTIATE_TEST_SUITE_P(Hybrid, MatchesRayCast,
+                         ::testing::Combine(::testing::Values("thesis-hybrid.json"), ::testing::Values(Shading::Scene)),
+                         sceneAndShadingName);
+
+TEST(Hybrid, EachObjectIsDrawnWithItsTechnique) {
+  test::expectEachObjectDrawnWithItsTechnique(rasterize, "soft", 1.0 / 256, false);
+}
 
 TEST(Interpolation, ScreenLinearIsTheThesisScanlineFormula) {
   // One triangle of a plane seen at a grazing angle, Gouraud-shaded under a point light so the

@@ -15,6 +15,7 @@ namespace valo::realtime {
 inline reference::Surface surfaceOf(Shading shading) {
   return shading == Shading::Flat      ? reference::Surface::Flat
          : shading == Shading::Gouraud ? reference::Surface::Gouraud
+         : shading == Shading::Scene   ? reference::Surface::Scene
                                        : reference::Surface::Phong;
 }
 
@@ -49,7 +50,8 @@ inline const std::string kDataScenes[] = {"thesis-sphere.json",
                                           "thesis-sphere-rot12.json",
                                           "multi-object.json",
                                           "meshes.json",
-                                          "mixed.json"};
+                                          "mixed.json",
+                                          "thesis-hybrid.json"};
 
 inline std::string sceneAndShadingName(const ::testing::TestParamInfo<std::tuple<std::string, Shading>>& param) {
   std::string name = std::get<0>(param.param);

@@ -13,6 +13,7 @@
 #include "reference/reference.hpp"
 #include "scene/scene_file.hpp"
 #include "tests/realtime/driver_backend_checks.hpp"
+#include "tests/realtime/hybrid_checks.hpp"
 #include "tests/realtime/raycast_agreement.hpp"
 #ifdef VALO_HAS_GL
 #include "realtime/gl/gl_rasterizer.hpp"
@@ -56,6 +57,13 @@ INSTANTIATE_TEST_SUITE_P(DataScenes, VulkanMatchesRayCast,
                          ::testing::Combine(::testing::ValuesIn(kDataScenes),
                                             ::testing::Values(Shading::Flat, Shading::Gouraud, Shading::Phong)),
                          sceneAndShadingName);
+INSTANTIATE_TEST_SUITE_P(Hybrid, VulkanMatchesRayCast,
+                         ::testing::Combine(::testing::Values("thesis-hybrid.json"), ::testing::Values(Shading::Scene)),
+                         sceneAndShadingName);
+
+TEST(VulkanHybrid, EachObjectIsDrawnWithItsTechnique) {
+  test::expectEachObjectDrawnWithItsTechnique(drawVulkan, "vulkan", 2.0 / 256, true);
+}
 
 // The visibility contract through the pipelines' cull modes and gl_FrontFacing under the
 // y-flipped viewport.

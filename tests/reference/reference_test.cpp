@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "reference/reference.hpp"
+#include "tests/hybrid_scene.hpp"
 #include "tests/reference/brute_force_caster.hpp"
 
 namespace valo::reference {
@@ -289,6 +290,36 @@ TEST(Specialization, EveryKernelMatchesTheGeneralOne) {
         }
       EXPECT_LE(worst, 1e-15) << "scene variant " << i << ", " << surfaceName(surface);
     }
+}
+
+// --surface scene: each object ray-cast as its own "shading", bit for bit what the surface of
+// that technique gives it, with every channel (the lighting terms, N, Z, id).
+TEST(SceneSurface, EachObjectIsRayCastAsItsTechnique) {
+  const scene::Scene s = test::hybridScene();
+  ReferenceOptions options;
+  options.aov = true;
+  options.surface = Surface::Scene;
+  const scene::Image mixed = renderReference(s, options).image;
+  const int id = mixed.channel("id");
+  std::size_t checked[3] = {};
+  for (const Surface surface : {Surface::Flat, Surface::Gouraud, Surface::Phong}) {
+    options.surface = surface;
+    const scene::Image single = renderReference(s, options).image;
+    std::size_t differ = 0;
+    for (int y = 0; y < mixed.height(); ++y)
+      for (int x = 0; x < mixed.width(); ++x) {
+        const float object = mixed.at(x, y, id);
+        if (object < 0 || objectSurface(s.objects[std::size_t(object)].shading) != surface) continue;
+        ++checked[int(surface) - 1];
+        for (int c = 0; c < mixed.channelCount(); ++c)
+          if (mixed.at(x, y, c) != single.at(x, y, c) && ++differ <= 3)
+            ADD_FAILURE() << "pixel " << x << "," << y << " channel " << mixed.channels()[std::size_t(c)] << ": "
+                          << mixed.at(x, y, c) << " under scene, " << single.at(x, y, c) << " under "
+                          << surfaceName(surface);
+      }
+    EXPECT_EQ(differ, 0u) << surfaceName(surface);
+  }
+  for (const std::size_t n : checked) EXPECT_GT(n, 5000u) << "pixels of each technique's object";
 }
 
 TEST(ScreenBounds, PixelsOutsideTheGeometryAreNotCast) {
