@@ -1,9 +1,12 @@
 #include "app/studies/thesis_figures.hpp"
 
+#include "app/studies/timing_verdict.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
@@ -23,6 +26,9 @@ namespace fs = std::filesystem;
 namespace {
 
 using realtime::Shading;
+
+// Frames per technique in a cost claim's alternated runs.
+constexpr int kTimingRounds = 15;
 
 scene::Image exact(const scene::Scene& s, bool aov = false) {
   reference::ReferenceOptions o;
@@ -144,6 +150,7 @@ Claim meshVisibility(const scene::Scene& matte, const scene::Image& reference,
               "flat's mean luminance step across triangle edges is at least 3x the exact image's there, "
               "and its error changes at least 3x as much across an edge as between neighbours on one triangle",
           .holds = stepRatio >= 3 && concentration >= 3,
+          .verdict = std::nullopt,
           .numbers = {{"pixel_pairs_across_edges", across},
                       {"pixel_pairs_within_triangles", within},
                       {"mean_luminance_step_across_edges", stepJson},
@@ -165,6 +172,7 @@ Claim gouraudForMatte(double matteGouraud, double mattePhong, double shinyGourau
           "on the matte sphere Gouraud's interior RMSE is within 2x of Phong's; with the highlight it is "
           "more than 2x Phong's and more than twice the matte ratio",
       .holds = matte <= 2 && shiny > 2 && shiny > 2 * matte,
+      .verdict = std::nullopt,
       .numbers = {
           {"matte", {{"gouraud_rmse", matteGouraud}, {"phong_rmse", mattePhong}, {"gouraud_over_phong", matte}}},
           {"specular", {{"gouraud_rmse", shinyGouraud}, {"phong_rmse", shinyPhong}, {"gouraud_over_phong", shiny}}}}};
@@ -258,6 +266,7 @@ Claim highlightUnderRotation(const scene::Scene& shiny, const scene::Image& shin
               "over one segment's turn, the spread (max − min) of Gouraud's highlight area is at "
               "least 3x Phong's, and Gouraud's image drifts at least 3x as much (RMSE against 0°)",
           .holds = gouraudSpread >= 3 * phongSpread && gouraudDrift >= 3 * phongDrift,
+          .verdict = std::nullopt,
           .numbers = {{"exact_highlight_area_px", exactArea},
                       {"highlight_threshold", threshold},
                       {"gouraud_area_spread_over_exact_area", gouraudSpread},
@@ -316,7 +325,78 @@ Claim blinnExponentFit(const scene::Scene& shiny) {
               "the best-matching Blinn-Phong exponent is at least twice Phong's and matches better than "
               "Phong's own exponent (the known relation: n_blinn ≈ 4 n_phong)",
           .holds = holds,
+          .verdict = std::nullopt,
           .numbers = {{"known_ratio", 4}, {"fits", fits}}};
+}
+
+// RMSE (R, G, B pooled) against `reference` over the pixels where both images (with AOVs) see
+// object `k`, and so do their 4-neighbours: one object's error, away from its silhouette.
+double objectRmse(const scene::Image& reference, const scene::Image& test, int k) {
+  const int id = reference.channel("id"), w = reference.width(), h = reference.height();
+  const auto sees = [&](int x, int y) { return reference.at(x, y, id) == float(k) && test.at(x, y, id) == float(k); };
+  double sum = 0;
+  std::size_t n = 0;
+  for (int y = 1; y + 1 < h; ++y)
+    for (int x = 1; x + 1 < w; ++x) {
+      if (!sees(x, y) || !sees(x - 1, y) || !sees(x + 1, y) || !sees(x, y - 1) || !sees(x, y + 1)) continue;
+      for (int c = 0; c < 3; ++c) sum += std::pow(double(test.at(x, y, c)) - double(reference.at(x, y, c)), 2), ++n;
+    }
+  return n ? std::sqrt(sum / double(n)) : std::numeric_limits<double>::quiet_NaN();
+}
+
+nlohmann::json intervalJson(const RatioInterval& r) { return {{"median_ratio", r.ratio}, {"ci95", {r.low, r.high}}}; }
+
+// Claim 5: the hybrid the thesis proposes (Gouraud for the matte objects, Phong for the specular
+// ones; thesis-hybrid.json's per-object "shading") keeps Phong's accuracy where it matters and
+// costs less than Phong everywhere. Its error per object against all-Phong's and all-Gouraud's,
+// and its frame time against theirs from alternated runs (medians, bootstrap 95 % intervals).
+Claim hybridShading(const scene::Scene& s, int rounds) {
+  const scene::Image reference = exact(s, true);
+  const std::vector<std::pair<std::string, Shading>> techniques = {
+      {"gouraud", Shading::Gouraud}, {"phong", Shading::Phong}, {"hybrid", Shading::Scene}};
+  std::vector<std::unique_ptr<realtime::Rasterizer>> rasterizers;
+  std::vector<std::function<double()>> runs;
+  nlohmann::json error;
+  std::map<std::string, std::vector<double>> objectError;
+  for (const auto& [name, shading] : techniques) {
+    const scene::Image image = raster(s, shading, true);
+    error[name]["interior_rmse"] = interiorRmse(reference, image);
+    for (std::size_t k = 0; k < s.objects.size(); ++k) {
+      objectError[name].push_back(objectRmse(reference, image, int(k)));
+      error[name]["object_rmse"][s.objects[k].name] = objectError[name].back();
+    }
+    realtime::RasterOptions o;
+    o.shading = shading;
+    rasterizers.push_back(std::make_unique<realtime::Rasterizer>(s, o));
+    runs.push_back([r = rasterizers.back().get()] { return r->render().stats.frameMs; });
+  }
+  runs.front()();  // the first frame of a process pays for its page faults
+  const std::vector<std::vector<double>> times = alternatedTimes(runs, rounds);
+  nlohmann::json frame;
+  for (std::size_t t = 0; t < techniques.size(); ++t) frame[techniques[t].first + "_median_ms"] = median(times[t]);
+  const RatioInterval overPhong = medianRatio(times[2], times[1]), overGouraud = medianRatio(times[2], times[0]);
+  // The per-object criterion: Phong's pixels on each specular object, within 2x of Phong's error
+  // on each matte one (the Gouraud-for-matte criterion, claim 2).
+  bool accurate = true;
+  for (std::size_t k = 0; k < s.objects.size(); ++k) {
+    const double hybrid = objectError["hybrid"][k], phong = objectError["phong"][k];
+    accurate = accurate && (s.objects[k].shading == scene::Technique::Phong ? hybrid == phong : hybrid <= 2 * phong);
+  }
+  return {
+      .claim = "the hybrid (Gouraud for matte objects, Phong for specular ones) keeps Phong's accuracy at less cost",
+      .criterion =
+          "on each specular object the hybrid's error is all-Phong's, on each matte one within 2x of it; "
+          "its frame time over all-Phong's: median ratio of alternated runs, bootstrap 95 % interval below 1",
+      .holds = accurate,
+      .verdict = accurate ? costsLess(overPhong) : Verdict::Contradicts,
+      .numbers = {{"scene", s.file.filename().string()},
+                  {"backend", "soft"},
+                  {"rounds", rounds},
+                  {"error_against_exact", error},
+                  {"frame", frame},
+                  {"hybrid_over_phong", intervalJson(overPhong)},
+                  {"costs_less_than_phong", scene::nameOf(kVerdictNames, costsLess(overPhong))},
+                  {"hybrid_over_gouraud", intervalJson(overGouraud)}}};
 }
 
 std::string markdown(const ThesisFigures& r) {
@@ -328,8 +408,9 @@ std::string markdown(const ThesisFigures& r) {
                       f.interiorRmse, f.flipMean);
   md += "\n## The claims, measured\n\n";
   for (const Claim& c : r.claims)
-    md += fmt::format("- **{}**: {}. Criterion: {}.\n  Numbers: `{}`\n", c.claim, c.holds ? "holds" : "DOES NOT HOLD",
-                      c.criterion, c.numbers.dump());
+    md += fmt::format("- **{}**: {}{}. Criterion: {}.\n  Numbers: `{}`\n", c.claim,
+                      scene::nameOf(kVerdictNames, c.verdictOf()), c.holds ? "" : " (DOES NOT HOLD)", c.criterion,
+                      c.numbers.dump());
   return md;
 }
 
@@ -351,7 +432,11 @@ nlohmann::json toJson(const ThesisFigures& r) {
                        {"silhouette_pixels", f.silhouettePixels},
                        {"flip_mean", compare::jsonNumber(f.flipMean)}});
   for (const Claim& c : r.claims)
-    claims.push_back({{"claim", c.claim}, {"criterion", c.criterion}, {"holds", c.holds}, {"numbers", c.numbers}});
+    claims.push_back({{"claim", c.claim},
+                      {"criterion", c.criterion},
+                      {"holds", c.holds},
+                      {"verdict", scene::nameOf(kVerdictNames, c.verdictOf())},
+                      {"numbers", c.numbers}});
   return {{"schema", "valo.figures/1"}, {"figures", figures}, {"claims", claims}};
 }
 
@@ -379,6 +464,8 @@ ThesisFigures thesisFigures(const fs::path& dataDir, const scene::DataPath& data
   result.claims.push_back(gouraudForMatte(matteGouraud, mattePhong, shinyGouraud, shinyPhong));
   result.claims.push_back(highlightUnderRotation(shiny, shinyExact, figure));
   result.claims.push_back(blinnExponentFit(shiny));
+  result.claims.push_back(
+      hybridShading(scene::loadScene(dataDir / "scenes" / "thesis-hybrid.json", dataPath), kTimingRounds));
 
   scene::writeTextAtomically(out / "figures.json", toJson(result).dump(2) + "\n");
   scene::writeTextAtomically(out / "figures.md", markdown(result));

@@ -9,11 +9,13 @@
 //   - Blinn-Phong needs a different exponent than Phong for the same highlight (n_B ≈ 4 n_P).
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "app/studies/timing_verdict.hpp"
 #include "scene/data_path.hpp"
 
 namespace valo::studies {
@@ -28,11 +30,16 @@ struct Figure {
 };
 
 // One of the thesis' claims, with the criterion it is judged by and the numbers measured (a JSON
-// object of the claim's own shape, for readers only).
+// object of the claim's own shape, for readers only). `holds`: the criterion on errors, which sets
+// the exit code. A cost claim also has a verdict from timings (timing_verdict.hpp), which is
+// reported and never fails the run: machines differ, and a busy one cannot tell.
 struct Claim {
   std::string claim, criterion;
   bool holds = false;
+  std::optional<Verdict> verdict;  // a cost claim's; otherwise that of `holds`
   nlohmann::json numbers;
+
+  Verdict verdictOf() const { return verdict.value_or(holds ? Verdict::Supports : Verdict::Contradicts); }
 };
 
 struct ThesisFigures {

@@ -65,6 +65,23 @@ void expectGouraudClaimMeasuredAgain(const nlohmann::json& claim, const fs::path
       << "matte ratio " << matte << ", specular ratio " << shiny;
 }
 
+// The hybrid's claim: its specular object's error is all-Phong's (the same pixels), its matte
+// object's all-Gouraud's and within 2x of all-Phong's, and its verdict the one its interval
+// allows (app/studies/timing_verdict.hpp); the timing itself is not asserted.
+void expectHybridVerdictFollowsItsNumbers(const nlohmann::json& claim) {
+  const auto& error = claim["numbers"]["error_against_exact"];
+  const double specular = error["hybrid"]["object_rmse"]["specular"], matte = error["hybrid"]["object_rmse"]["matte"];
+  EXPECT_EQ(specular, error["phong"]["object_rmse"]["specular"].get<double>());
+  EXPECT_EQ(matte, error["gouraud"]["object_rmse"]["matte"].get<double>()) << "the matte sphere is drawn with Gouraud";
+  EXPECT_LE(matte, 2 * error["phong"]["object_rmse"]["matte"].get<double>());
+  const auto& interval = claim["numbers"]["hybrid_over_phong"];
+  const double low = interval["ci95"][0], high = interval["ci95"][1], ratio = interval["median_ratio"];
+  EXPECT_LE(low, ratio);
+  EXPECT_GE(high, ratio);
+  const std::string verdict = high < 1 ? "supports" : low > 1 ? "contradicts" : "not distinguishable";
+  EXPECT_EQ(claim["verdict"], verdict) << claim.dump(1);
+}
+
 TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
   const fs::path out = valo::test::scratchPath("figures");
   fs::remove_all(out);
@@ -79,7 +96,7 @@ TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
     EXPECT_TRUE(fs::exists(out / f["strip"].get<std::string>())) << f;
   }
   EXPECT_EQ(numbers, (std::set<int>{1, 3, 7, 9, 10, 12}));
-  ASSERT_EQ(j["claims"].size(), 4u);
+  ASSERT_EQ(j["claims"].size(), 5u);
   for (const auto& c : j["claims"]) {
     EXPECT_TRUE(c["holds"].get<bool>()) << c.dump(1);
     EXPECT_FALSE(c["numbers"].empty()) << c["claim"];
@@ -91,6 +108,7 @@ TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
   EXPECT_TRUE(fs::exists(out / "figures.md"));
   ASSERT_EQ(j["claims"][1]["claim"], "Gouraud shading suffices for matte surfaces");
   expectGouraudClaimMeasuredAgain(j["claims"][1], out);
+  expectHybridVerdictFollowsItsNumbers(j["claims"][4]);
 }
 
 }  // namespace
