@@ -242,7 +242,8 @@ Vec3x wireframeColour(const SpanWeights& weights, const Vec3x& beta, F32x betaSu
 struct Rasterizer::Impl {
   scene::Scene scene;
   RasterOptions options;
-  Shading shading;  // the kernels drawn with: options.shading, or the objects' one technique
+  Shading shading;          // the kernels drawn with: options.shading, or the objects' one technique
+  bool renormalize = true;  // Phong's interpolated normal (scene/variants.hpp)
   int width, height, tilesX, tilesY;
   scene::LightingFeatures features;
   scene::PreparedLights<float> lights;
@@ -295,6 +296,7 @@ Rasterizer::Rasterizer(const scene::Scene& s, const RasterOptions& options) : im
   m.tilesX = (m.width + kTile - 1) / kTile;
   m.tilesY = (m.height + kTile - 1) / kTile;
   m.features = scene::LightingFeatures::select(m.scene, options.specialize);
+  m.renormalize = m.scene.variants.phongNormal == scene::PhongNormal::Renormalized;
   m.lights = scene::PreparedLights<float>::of(m.scene);
   m.rays = m.scene.camera.primaryRays();
   m.arena =
@@ -395,21 +397,26 @@ void Rasterizer::Impl::lightFaces(const ObjectDraw& o, const Chunk& chunk) const
         triangles[n++] = st.triangle;
       }
     }
-    Vec3x a, b, c;
+    Vec3x a, b, c, na;
     for (int l = 0; l < kLanes; ++l) {
       const glm::uvec3 tri = mesh.triangles[triangles[std::min(l, n - 1)]];
       for (int k = 0; k < 3; ++k)
         component(a, k)[l] = mesh.positions[tri.x][k], component(b, k)[l] = mesh.positions[tri.y][k],
-                     component(c, k)[l] = mesh.positions[tri.z][k];
+                     component(c, k)[l] = mesh.positions[tri.z][k], component(na, k)[l] = mesh.normals[tri.x][k];
     }
-    // glm's cross, length and normalize, lane by lane.
-    const Vec3x e1 = b - a, e2 = c - a;
-    const Vec3x cross{e1.y * e2.z - e2.y * e1.z, e1.z * e2.x - e2.z * e1.x, e1.x * e2.y - e2.x * e1.y};
-    const F32x length = scene::sqrtLanes(dot(cross, cross));
-    Vec3x N = select(length > 0.0f, cross * (1.0f / length), Vec3x{});
+    Vec3x N, P;
+    if (scene.variants.flatNormal == scene::FlatNormal::Provoking) {
+      N = na, P = a;  // the first vertex's lighting, as GL's `flat` passes it on
+    } else {
+      // glm's cross, length and normalize, lane by lane.
+      const Vec3x e1 = b - a, e2 = c - a;
+      const Vec3x cross{e1.y * e2.z - e2.y * e1.z, e1.z * e2.x - e2.z * e1.x, e1.x * e2.y - e2.x * e1.y};
+      const F32x length = scene::sqrtLanes(dot(cross, cross));
+      N = select(length > 0.0f, cross * (1.0f / length), Vec3x{});
+      P = (a + b + c) / (F32x{} + 3.0f);
+    }
     N = select(flip, -N, N);
-    const Vec3x centroid = (a + b + c) / (F32x{} + 3.0f);
-    const TermsX t = shadeLanes<Kernel>(lights, o.lane, centroid, N, normalize(eye - centroid));
+    const TermsX t = shadeLanes<Kernel>(lights, o.lane, P, N, normalize(eye - P));
     for (int l = 0; l < n; ++l)
       o.faceTerms[triangles[l]] = {{t.ambient.x[l], t.ambient.y[l], t.ambient.z[l]},
                                    {t.diffuse.x[l], t.diffuse.y[l], t.diffuse.z[l]},
@@ -757,8 +764,11 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
     }
     if (technique != Shading::Phong) colour = select(mine, c, colour);
     if (options.aov) {
-      Vec3x shadingNormal = normalize(n);
-      if (technique == Shading::Flat) {
+      // The normal the pixel is lit with.
+      Vec3x shadingNormal = technique == Shading::Phong && !renormalize ? n / qs : normalize(n);
+      if (technique == Shading::Flat && scene.variants.flatNormal == scene::FlatNormal::Provoking) {
+        shadingNormal = splat(flip ? -o.mesh.normals[tri.x] : o.mesh.normals[tri.x]);
+      } else if (technique == Shading::Flat) {
         const glm::vec3 a = o.mesh.positions[tri.x];
         const glm::vec3 face = glm::cross(o.mesh.positions[tri.y] - a, o.mesh.positions[tri.z] - a);
         shadingNormal = splat(glm::length(face) > 0 ? glm::normalize(flip ? -face : face) : glm::vec3(0));
@@ -770,7 +780,10 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
       object = mine ? broadcast(float(t.object)) : object;
     }
   }
-  if constexpr ((S == Shading::Phong || kMixed) && kPosition) position = position / weightSum;  // N: below
+  if constexpr ((S == Shading::Phong || kMixed) && kPosition) position = position / weightSum;
+  // N: renormalized in lightSpan, or the thesis' N_I as it is.
+  if constexpr (S == Shading::Phong || kMixed)
+    if (!renormalize) interpolated = interpolated / weightSum;
   if constexpr (S == Shading::Gouraud) {
     colour = colour / weightSum;
     if (options.aov) terms = {terms.ambient / weightSum, terms.diffuse / weightSum, terms.specular / weightSum};
@@ -792,7 +805,7 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
 template <bool kPosition, typename Kernel>
 void Rasterizer::Impl::lightSpan(int x, int y, const I32x& covered, const I32x& objectIndex, const Vec3x& position,
                                  const Vec3x& interpolated, Vec3x& colour, TermsX& terms) const {
-  const Vec3x N = normalize(interpolated);
+  const Vec3x N = renormalize ? normalize(interpolated) : interpolated;
   Vec3x V;
   if constexpr (kPosition) {
     V = normalize(splat(glm::vec3(scene.camera.position)) - position);

@@ -19,10 +19,11 @@ ShaderSources shaderSources(const scene::Scene& frameScene, const RasterOptions&
                                                   "SHADING_WIREFRAME"};
   std::string header = fmt::format(
       "#version {} core\n#define {} 1\n#define INTERP {}\n#define SPECULAR {}\n#define AMBIENT {}\n"
-      "#define NUM_DIRECTIONAL {}\n#define NUM_POINT {}\n#define AOV {}\n{}",
+      "#define NUM_DIRECTIONAL {}\n#define NUM_POINT {}\n#define AOV {}\n#define RENORMALIZE {}\n{}",
       version, shadingDefine[int(shading)],
       options.interpolation == Interpolation::Perspective ? "smooth" : "noperspective", int(features.specular),
       int(features.ambient), directional, point, int(options.aov),
+      int(frameScene.variants.phongNormal == scene::PhongNormal::Renormalized),
       frameScene.lightingModel == scene::LightingModel::Phong ? "#define MODEL_PHONG 1\n" : "");
   if (version < 400) header += "#extension GL_ARB_separate_shader_objects : enable\n";
   ShaderSources s;
@@ -35,7 +36,7 @@ ShaderSources shaderSources(const scene::Scene& frameScene, const RasterOptions&
   return s;
 }
 
-VertexStream vertexStream(const scene::Mesh& mesh, Shading shading) {
+VertexStream vertexStream(const scene::Mesh& mesh, Shading shading, scene::FlatNormal flatNormal) {
   VertexStream s;
   if (shading != Shading::Flat && shading != Shading::Wireframe) {
     s.vertices.reserve(mesh.vertexCount() * 6);
@@ -50,7 +51,9 @@ VertexStream vertexStream(const scene::Mesh& mesh, Shading shading) {
   s.vertices.reserve(mesh.triangleCount() * 36);
   for (const glm::uvec3& t : mesh.triangles) {
     const glm::vec3 a = mesh.positions[t.x], b = mesh.positions[t.y], c = mesh.positions[t.z];
-    const glm::vec3 n = glm::cross(b - a, c - a), centroid = (a + b + c) / 3.0f;
+    const bool provoking = flatNormal == scene::FlatNormal::Provoking;
+    const glm::vec3 n = provoking ? mesh.normals[t.x] : glm::cross(b - a, c - a);
+    const glm::vec3 centroid = provoking ? a : (a + b + c) / 3.0f;  // where the triangle is lit
     for (int k = 0; k < 3; ++k) {
       const glm::vec3& p = mesh.positions[t[k]];
       const glm::vec3 normal = shading == Shading::Flat ? n : mesh.normals[t[k]];

@@ -28,7 +28,8 @@ ShaderSources shaderSources(const scene::Scene& frameScene, const RasterOptions&
 // One object's vertices as raster.vert reads them. Indexed (Gouraud, Phong, unlit): position and
 // normal per vertex. Flat and wireframe: three vertices per triangle, each with its position, the
 // face normal (flat) or vertex normal (wireframe), the triangle's centroid (computed in float, as
-// the software rasterizer does) and its barycentric corner.
+// the software rasterizer does) and its barycentric corner; flat's provoking-vertex variant puts
+// the first vertex's normal and position where the face normal and centroid are.
 struct VertexStream {
   std::vector<float> vertices;
   std::vector<std::uint32_t> indices;  // empty: unindexed
@@ -36,7 +37,7 @@ struct VertexStream {
   std::size_t vertexCount() const { return vertices.size() / std::size_t(attributes * 3); }
   std::size_t drawCount() const { return indices.empty() ? vertexCount() : indices.size(); }
 };
-VertexStream vertexStream(const scene::Mesh& mesh, Shading shading);
+VertexStream vertexStream(const scene::Mesh& mesh, Shading shading, scene::FlatNormal flatNormal);
 
 // The fragment shader's colour targets (shaders/raster.frag): location 0, and with AOV 1 to 4.
 inline constexpr int kAovTargets = 4;

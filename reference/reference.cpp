@@ -212,6 +212,8 @@ struct Reference::Impl {
   // The lanes of `s.hit` whose lighting meshSurfaces leaves to light(): exact and phong surfaces
   // are lit per hit.
   std::uint32_t litPerPixel(const SampleLanes& s) const;
+  // The lanes of `candidates` (mesh hits) on a phong surface under the thesis' unrenormalized normal.
+  std::uint32_t interpolatedLanes(const SampleLanes& s, std::uint32_t candidates) const;
   template <typename Kernel>
   void light(SampleLanes& s, std::uint32_t lanes) const;
   // The frame in kTile x kTile tiles, row by row: tile i's pixels [x0, x1) x [y0, y1).
@@ -302,12 +304,17 @@ void Reference::Impl::precomputeTerms(Kernel) {
         tbb::parallel_for(std::size_t(0), mesh.triangleCount(), [&](std::size_t t) {
           const auto tri = static_cast<std::uint32_t>(t);
           const glm::dvec3 a = corner(mesh, tri, 0), b = corner(mesh, tri, 1), c = corner(mesh, tri, 2);
-          const glm::dvec3 centroid = (a + b + c) / 3.0;
           const glm::dvec3 n = glm::cross(b - a, c - a);
-          glm::dvec3 N = glm::length(n) > 0 ? glm::normalize(n) : glm::dvec3(0);
+          // valo's flat: the face normal at the centroid; the thesis' variant: the first vertex's
+          // normal at that vertex (scene/variants.hpp).
+          const bool provoking = scene.variants.flatNormal == scene::FlatNormal::Provoking;
+          const glm::dvec3 P = provoking ? a : (a + b + c) / 3.0;
+          glm::dvec3 N = provoking            ? glm::normalize(glm::dvec3(mesh.normals[mesh.triangles[t].x]))
+                         : glm::length(n) > 0 ? glm::normalize(n)
+                                              : glm::dvec3(0);
           // A triangle faces the eye from one side only: d . n has one sign over its plane.
           if (o.object->visibility.twoSided && glm::dot(a - eye, n) > 0) N = -N;
-          o.faceTerms[t] = Kernel::shade(lights, mat, centroid, N, glm::normalize(eye - centroid));
+          o.faceTerms[t] = Kernel::shade(lights, mat, P, N, glm::normalize(eye - P));
         });
       });
     } else {
@@ -461,9 +468,17 @@ std::uint32_t Reference::Impl::meshSurfaces(const HitOf& hitOf, std::uint32_t me
   s.barycentric = select<double>(lanes, b, s.barycentric);
   flat &= mesh, gouraud &= mesh;
   // Phong, gouraud, and meshes under exact: the interpolated normal, renormalized (lit by light()
-  // but for gouraud, whose normal is only the AOV's).
-  if (flat != mesh) s.N = select<double>(lanes, normalize((NA * b.x + NB * b.y) + NC * b.z), s.N);
-  if (flat != 0) {
+  // but for gouraud, whose normal is only the AOV's), or under the thesis' phong_normal variant
+  // the phong surface's as it is.
+  if (flat != mesh) {
+    const DVec3L interpolated = (NA * b.x + NB * b.y) + NC * b.z;
+    s.N = select<double>(lanes, normalize(interpolated), s.N);
+    if (const std::uint32_t phong = interpolatedLanes(s, mesh & ~flat & ~gouraud); phong != 0)
+      s.N = select<double>(scene::maskOfBits<double>(phong), interpolated, s.N);
+  }
+  if (flat != 0 && scene.variants.flatNormal == scene::FlatNormal::Provoking) {
+    s.N = select<double>(scene::maskOfBits<double>(flat), normalize(NA), s.N);  // the normal it is lit with
+  } else if (flat != 0) {
     const DLanes length = scene::sqrtLanes(dot(faceNormal, faceNormal));  // glm::length
     s.N = select<double>(scene::maskOfBits<double>(flat) & (length > 0), normalize(faceNormal), s.N);
   }
@@ -511,6 +526,16 @@ void Reference::Impl::analyticSurfaces(SampleLanes& s) const {
     s.P = scene::select<double>(mask, P, s.P);
     s.N = scene::select<double>(mask, N, s.N);
   }
+}
+
+std::uint32_t Reference::Impl::interpolatedLanes(const SampleLanes& s, std::uint32_t candidates) const {
+  if (scene.variants.phongNormal != scene::PhongNormal::Interpolated) return 0;
+  std::uint32_t lanes = 0;
+  for (std::uint32_t rest = candidates; rest != 0; rest &= rest - 1) {
+    const int k = std::countr_zero(rest);
+    lanes |= unsigned(objects[s.object[k]].surface == Surface::Phong) << k;
+  }
+  return lanes;
 }
 
 std::uint32_t Reference::Impl::litPerPixel(const SampleLanes& s) const {

@@ -11,6 +11,7 @@
 #include "scene/error.hpp"
 
 #include "scene/unit_vector.hpp"
+#include "scene/vertex_normals.hpp"
 
 namespace valo::scene {
 
@@ -54,6 +55,12 @@ Mesh objectMesh(const Object& object, int segments) {
   const glm::dmat3 normalFromObject = object.transform.normalWorldFromObject();
   for (glm::vec3& p : mesh.positions) p = glm::vec3(worldFromObject * glm::dvec4(glm::dvec3(p) + center, 1.0));
   for (glm::vec3& n : mesh.normals) n = glm::vec3(unitVector(normalFromObject * glm::dvec3(n)));
+  if (object.vertexNormals == VertexNormals::FaceAverage) {
+    // Of the faces as drawn (world space). An analytic shape is smooth: no edge of its
+    // tessellation is a crease. A mesh keeps its own creases.
+    const auto* shape = std::get_if<MeshShape>(&object.shape);
+    mesh = faceAverageNormals(mesh, shape ? shape->options.creaseAngleDeg : 180);
+  }
   return mesh;
 }
 

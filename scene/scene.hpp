@@ -14,6 +14,7 @@
 #include "scene/technique.hpp"
 #include "scene/tessellation.hpp"
 #include "scene/transform.hpp"
+#include "scene/variants.hpp"
 #include "scene/visibility.hpp"
 
 namespace valo::scene {
@@ -26,6 +27,7 @@ struct Object {
   Tessellation tessellation;              // how the rasterizer draws an analytic shape
   Visibility visibility;                  // the scene file's `cull` and `two_sided`, the object's over the scene's
   Technique shading = kDefaultTechnique;  // the scene file's `shading` (scene/technique.hpp)
+  VertexNormals vertexNormals = VertexNormals::Own;  // the scene's variants.vertex_normals
 };
 
 struct Scene {
@@ -36,6 +38,7 @@ struct Scene {
   glm::dvec3 background{0, 0, 0};  // colour where no surface is hit (A = 0)
   std::vector<Light> lights;
   std::vector<Object> objects;
+  Variants variants;  // the thesis' literal definitions (scene/variants.hpp); objects hold vertexNormals
 };
 
 // The world-space triangles the rasterizer draws for one object: its shape tessellated (or its

@@ -20,8 +20,8 @@ class SceneReader {
       : dataPath_(dataPath), sceneDir_(std::move(sceneDir)) {}
 
   Scene read(const JsonNode& root) {
-    root.expectObject(
-        {"description", "camera", "lighting_model", "ambient", "background", "cull", "two_sided", "lights", "objects"});
+    root.expectObject({"description", "camera", "lighting_model", "ambient", "background", "cull", "two_sided",
+                       "lights", "objects", "variants"});
     Scene s;
     const Visibility sceneVisibility = visibility(root, Visibility{});
     if (auto d = root.find("description")) d->string();
@@ -29,12 +29,14 @@ class SceneReader {
     if (auto m = root.find("lighting_model")) s.lightingModel = m->choice(kLightingModelNames);
     if (auto a = root.find("ambient")) s.ambient = a->vec3AtLeast(0);
     if (auto b = root.find("background")) s.background = b->vec3AtLeast(0);
+    if (auto v = root.find("variants")) s.variants = variants(*v);
     if (auto lights = root.find("lights"))
       for (std::size_t i = 0, n = lights->expectArray(); i < n; ++i) s.lights.push_back(light((*lights)[i]));
     const JsonNode objects = root.at("objects");
     std::set<std::string> names;
     for (std::size_t i = 0, n = objects.expectArray(); i < n; ++i) {
       s.objects.push_back(object(objects[i], sceneVisibility));
+      s.objects.back().vertexNormals = s.variants.vertexNormals;
       if (!names.insert(s.objects.back().name).second)
         objects[i].at("name").fail(fmt::format("duplicate object name \"{}\"", s.objects.back().name));
     }
@@ -107,14 +109,32 @@ class SceneReader {
     return o;
   }
 
+  static Variants variants(const JsonNode& n) {
+    n.expectObject({"flat_normal", "vertex_normals", "phong_normal"});
+    Variants v;
+    if (auto f = n.find("flat_normal")) v.flatNormal = f->choice(kFlatNormalNames);
+    if (auto f = n.find("vertex_normals")) v.vertexNormals = f->choice(kVertexNormalsNames);
+    if (auto f = n.find("phong_normal")) v.phongNormal = f->choice(kPhongNormalNames);
+    return v;
+  }
+
+  // Per-channel coefficients (valo's form), or with `colour` the thesis' I·c: scalar
+  // coefficients, each times the object's colour (the highlight then takes the colour too).
   static Material material(const JsonNode& n) {
-    n.expectObject({"kd", "ks", "ka", "shininess"});
+    n.expectObject({"kd", "ks", "ka", "shininess", "colour"});
     Material m;
-    m.kd = n.at("kd").vec3AtLeast(0);
+    const auto colour = n.find("colour");
+    const glm::dvec3 c = colour ? colour->vec3AtLeast(0) : glm::dvec3(1);
+    const auto coefficient = [&](const JsonNode& k) {
+      if (!colour) return k.vec3AtLeast(0);
+      if (!k.json().is_number()) k.fail("must be a number with \"colour\" (the thesis' I·c form)");
+      return k.numberAtLeast(0) * c;
+    };
+    m.kd = coefficient(n.at("kd"));
     m.ka = m.kd;  // the thesis' form k_d I_a
     m.ks = glm::dvec3(0);
-    if (auto ks = n.find("ks")) m.ks = ks->vec3AtLeast(0);
-    if (auto ka = n.find("ka")) m.ka = ka->vec3AtLeast(0);
+    if (auto ks = n.find("ks")) m.ks = coefficient(*ks);
+    if (auto ka = n.find("ka")) m.ka = coefficient(*ka);
     if (auto s = n.find("shininess")) m.shininess = s->numberAbove(0);
     return m;
   }

@@ -6,6 +6,8 @@
 #include <numbers>
 #include <numeric>
 
+#include "scene/weld.hpp"
+
 namespace valo::scene {
 namespace {
 
@@ -38,7 +40,7 @@ struct EdgeUse {
 }  // namespace
 
 Mesh smoothNormals(const std::vector<glm::vec3>& positions, const std::vector<glm::uvec3>& triangles,
-                   double creaseAngleDeg) {
+                   double creaseAngleDeg, Weighting weighting) {
   const std::size_t faces = triangles.size();
   std::vector<glm::dvec3> faceNormal(faces);
   std::vector<double> cornerAngle(faces * 3);
@@ -90,7 +92,7 @@ Mesh smoothNormals(const std::vector<glm::vec3>& positions, const std::vector<gl
   std::vector<glm::dvec3> groupSum(faces * 3, glm::dvec3(0));
   std::vector<glm::dvec3> positionSum(positions.size(), glm::dvec3(0));
   for (std::uint32_t c = 0; c < faces * 3; ++c) {
-    const glm::dvec3 weighted = cornerAngle[c] * faceNormal[c / 3];
+    const glm::dvec3 weighted = (weighting == Weighting::Angle ? cornerAngle[c] : 1.0) * faceNormal[c / 3];
     groupSum[corners.find(c)] += weighted;
     positionSum[triangles[c / 3][c % 3]] += weighted;
   }
@@ -114,6 +116,18 @@ Mesh smoothNormals(const std::vector<glm::vec3>& positions, const std::vector<gl
     mesh.triangles[c / 3][c % 3] = vertex;
   }
   return mesh;
+}
+
+Mesh faceAverageNormals(const Mesh& mesh, double creaseAngleDeg) {
+  const Welding w = weldPositions(mesh.positions);
+  std::vector<glm::vec3> welded(w.count);
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) welded[w.idOf[v]] = mesh.positions[v];
+  std::vector<glm::uvec3> triangles(mesh.triangles.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) triangles[t][k] = w.idOf[mesh.triangles[t][k]];
+  Mesh out = smoothNormals(welded, triangles, creaseAngleDeg, Weighting::Uniform);
+  out.closed = mesh.closed;
+  return out;
 }
 
 }  // namespace valo::scene

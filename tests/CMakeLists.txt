@@ -25,7 +25,8 @@ add_executable(valo_scene_tests
   scene/mesh_import_test.cpp
   scene/mesh_topology_test.cpp
   scene/scene_file_test.cpp
-  scene/tessellation_test.cpp)
+  scene/tessellation_test.cpp
+  scene/vertex_normals_test.cpp)
 target_compile_definitions(valo_scene_tests PRIVATE ${VALO_TEST_DEFINITIONS})
 # OpenImageIO directly: the EXR reader is tested against its reader.
 target_include_directories(valo_scene_tests PRIVATE ${PROJECT_SOURCE_DIR})

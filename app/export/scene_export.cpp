@@ -211,6 +211,9 @@ tinygltf::Model buildModel(const scene::Scene& s, int segments, const glm::dvec3
   out.extras = valoExtras({{"lighting_model", scene::lightingModelName(s.lightingModel)},
                            {"ambient", vec(s.ambient)},
                            {"background", vec(s.background)},
+                           {"variants",
+                            {{"flat_normal", scene::nameOf(scene::kFlatNormalNames, s.variants.flatNormal)},
+                             {"phong_normal", scene::nameOf(scene::kPhongNormalNames, s.variants.phongNormal)}}},
                            {"space", "render"},
                            {"origin", vec(origin)},
                            {"source", s.file.string()}});

@@ -399,6 +399,40 @@ Claim hybridShading(const scene::Scene& s, int rounds) {
                   {"hybrid_over_gouraud", intervalJson(overGouraud)}}};
 }
 
+// Each of the thesis' definitions on the specular sphere, against the exact one, for the
+// techniques it changes.
+std::vector<DefinitionCost> definitionCosts(const scene::Scene& shiny, const scene::Image& shinyExact) {
+  struct Departure {
+    const char *variant, *value;
+    scene::Variants variants;
+    std::vector<Shading> techniques;
+  };
+  using scene::FlatNormal, scene::VertexNormals, scene::PhongNormal;
+  const Departure departures[] = {{"flat_normal",
+                                   "provoking-vertex",
+                                   {FlatNormal::Provoking, VertexNormals::Own, PhongNormal::Renormalized},
+                                   {Shading::Flat}},
+                                  {"vertex_normals",
+                                   "face-average",
+                                   {FlatNormal::Face, VertexNormals::FaceAverage, PhongNormal::Renormalized},
+                                   {Shading::Gouraud, Shading::Phong}},
+                                  {"phong_normal",
+                                   "interpolated",
+                                   {FlatNormal::Face, VertexNormals::Own, PhongNormal::Interpolated},
+                                   {Shading::Phong}}};
+  std::vector<DefinitionCost> costs;
+  for (const Departure& d : departures) {
+    scene::Scene thesis = shiny;
+    thesis.variants = d.variants;
+    for (scene::Object& o : thesis.objects) o.vertexNormals = d.variants.vertexNormals;
+    for (const Shading technique : d.techniques)
+      costs.push_back({d.variant, d.value, realtime::shadingName(technique),
+                       interiorRmse(shinyExact, raster(shiny, technique)),
+                       interiorRmse(shinyExact, raster(thesis, technique))});
+  }
+  return costs;
+}
+
 std::string markdown(const ThesisFigures& r) {
   std::string md =
       "# The thesis' figures, regenerated\n\n| fig. | what | image | beside exact | interior RMSE | FLIP mean "
@@ -406,6 +440,12 @@ std::string markdown(const ThesisFigures& r) {
   for (const Figure& f : r.figures)
     md += fmt::format("| {} | {} | [png]({}) | [strip]({}) | {:.3g} | {:.4f} |\n", f.number, f.title, f.image, f.strip,
                       f.interiorRmse, f.flipMean);
+  md +=
+      "\n## The thesis' definitions, and what each costs against the exact sphere\n\n| variant | technique | "
+      "valo's RMSE | the thesis' RMSE | ratio |\n|---|---|---|---|---|\n";
+  for (const DefinitionCost& d : r.definitions)
+    md += fmt::format("| `{}: {}` | {} | {:.4g} | {:.4g} | {:.2f} |\n", d.variant, d.value, d.technique, d.valoRmse,
+                      d.thesisRmse, d.thesisRmse / d.valoRmse);
   md += "\n## The claims, measured\n\n";
   for (const Claim& c : r.claims)
     md += fmt::format("- **{}**: {}{}. Criterion: {}.\n  Numbers: `{}`\n", c.claim,
@@ -437,7 +477,14 @@ nlohmann::json toJson(const ThesisFigures& r) {
                       {"holds", c.holds},
                       {"verdict", scene::nameOf(kVerdictNames, c.verdictOf())},
                       {"numbers", c.numbers}});
-  return {{"schema", "valo.figures/1"}, {"figures", figures}, {"claims", claims}};
+  nlohmann::json definitions = nlohmann::json::array();
+  for (const DefinitionCost& d : r.definitions)
+    definitions.push_back({{"variant", d.variant},
+                           {"value", d.value},
+                           {"technique", d.technique},
+                           {"valo_interior_rmse", compare::jsonNumber(d.valoRmse)},
+                           {"thesis_interior_rmse", compare::jsonNumber(d.thesisRmse)}});
+  return {{"schema", "valo.figures/1"}, {"figures", figures}, {"claims", claims}, {"definitions", definitions}};
 }
 
 ThesisFigures thesisFigures(const fs::path& dataDir, const scene::DataPath& dataPath, const fs::path& out) {
@@ -464,6 +511,7 @@ ThesisFigures thesisFigures(const fs::path& dataDir, const scene::DataPath& data
   result.claims.push_back(gouraudForMatte(matteGouraud, mattePhong, shinyGouraud, shinyPhong));
   result.claims.push_back(highlightUnderRotation(shiny, shinyExact, figure));
   result.claims.push_back(blinnExponentFit(shiny));
+  result.definitions = definitionCosts(shiny, shinyExact);
   result.claims.push_back(
       hybridShading(scene::loadScene(dataDir / "scenes" / "thesis-hybrid.json", dataPath), kTimingRounds));
 

@@ -42,9 +42,17 @@ struct Claim {
   Verdict verdictOf() const { return verdict.value_or(holds ? Verdict::Supports : Verdict::Contradicts); }
 };
 
+// What one of the thesis' literal definitions (scene/variants.hpp) costs one technique: its
+// interior RMSE against the exact surface with valo's definition and with the thesis'.
+struct DefinitionCost {
+  std::string variant, value, technique;
+  double valoRmse = 0, thesisRmse = 0;
+};
+
 struct ThesisFigures {
   std::vector<Figure> figures;
   std::vector<Claim> claims;
+  std::vector<DefinitionCost> definitions;
 
   bool allHold() const;
 };

@@ -116,7 +116,8 @@ void GlRasterizer::Impl::upload() {
     Buffers b;
     b.shading = objectShading(options.shading, object.shading);
     if (!programs[std::size_t(b.shading)]) programs[std::size_t(b.shading)] = buildProgram(b.shading);
-    const VertexStream stream = vertexStream(scene::objectMesh(object, options.segments), b.shading);
+    const VertexStream stream =
+        vertexStream(scene::objectMesh(object, options.segments), b.shading, scene.variants.flatNormal);
     b.visibility = object.visibility;
     b.material = object.material.cast<float>();
     b.indexed = !stream.indices.empty();

@@ -34,10 +34,15 @@ layout(location = 4) out vec4 oSpecular;
 void main() {
   Terms t = Terms(vec3(0.0), vec3(0.0), vec3(0.0));
   bool flip = uTwoSided && !gl_FrontFacing;
-  vec3 N = flip ? -normalize(vNormal) : normalize(vNormal);
+#if defined(SHADING_PHONG) && !RENORMALIZE
+  vec3 n = vNormal;  // the thesis' N_I, as it is (scene/variants.hpp)
+#else
+  vec3 n = normalize(vNormal);
+#endif
+  vec3 N = flip ? -n : n;
   vec3 colour;
 #if defined(SHADING_PHONG)
-  // The interpolated normal, renormalized; V towards the interpolated position.
+  // The interpolated normal (renormalized unless RENORMALIZE is 0); V towards the interpolated position.
   t = shade(vPosition, N, normalize(uEye - vPosition));
   colour = t.ambient + t.diffuse + t.specular;
 #elif defined(SHADING_GOURAUD) || defined(SHADING_FLAT)

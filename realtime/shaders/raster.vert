@@ -1,7 +1,8 @@
 // Vertex stage of `valo raster --backend gl|vulkan`. The host defines one of SHADING_FLAT,
 // SHADING_GOURAUD, SHADING_PHONG, SHADING_UNLIT, SHADING_WIREFRAME, and INTERP (smooth or
-// noperspective). Flat and wireframe draw unindexed triangles: location 1 then holds the face
-// normal, 2 the centroid, 3 the vertex's barycentric corner.
+// noperspective), and RENORMALIZE (Phong's normal). Flat and wireframe draw unindexed triangles:
+// location 1 then holds the face normal, 2 the centroid, 3 the vertex's barycentric corner; under
+// the provoking-vertex variant of flat, the first vertex's normal and position instead.
 
 layout(location = 0) in vec3 aPosition;
 layout(location = 1) in vec3 aNormal;
@@ -51,7 +52,8 @@ void main() {
   vBackDiffuse = t.diffuse;
   vBackSpecular = t.specular;
 #elif defined(SHADING_FLAT)
-  // Once per triangle, at its centroid, with the face normal; every corner computes the same.
+  // Once per triangle, at its centroid with the face normal (or at its first vertex with that
+  // vertex's normal: the stream says which); every corner computes the same.
   vec3 N = length(aNormal) > 0.0 ? normalize(aNormal) : vec3(0.0);
   Terms t = shade(aCentroid, N, normalize(uEye - aCentroid));
   vAmbient = t.ambient;

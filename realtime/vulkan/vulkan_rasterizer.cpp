@@ -193,7 +193,8 @@ void VulkanRasterizer::Impl::upload() {
     const scene::Object& object = scene.objects[i];
     Draw d;
     d.shading = objectShading(options.shading, object.shading);
-    const VertexStream stream = vertexStream(scene::objectMesh(object, options.segments), d.shading);
+    const VertexStream stream =
+        vertexStream(scene::objectMesh(object, options.segments), d.shading, scene.variants.flatNormal);
     d.indexed = !stream.indices.empty();
     d.count = std::uint32_t(stream.drawCount());
     d.firstIndex = std::uint32_t(indexData.size());

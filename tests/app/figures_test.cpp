@@ -3,6 +3,7 @@
 // not from valo). The numbers behind the Gouraud-for-matte claim are measured again here, apart
 // from valo's compare: the same frames from `valo reference` and `valo raster`, read with
 // OpenImageIO, their interior RMSE summed in long double by this test.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -82,6 +83,24 @@ void expectHybridVerdictFollowsItsNumbers(const nlohmann::json& claim) {
   EXPECT_EQ(claim["verdict"], verdict) << claim.dump(1);
 }
 
+// The cost of the thesis' unrenormalized Phong normal, measured again from `valo raster` of a
+// scene file with the variant and `valo reference` of the exact sphere.
+void expectDefinitionCostMeasuredAgain(const nlohmann::json& definitions, const fs::path& dir) {
+  const auto row = std::find_if(definitions.begin(), definitions.end(),
+                                [](const auto& d) { return d["variant"] == "phong_normal"; });
+  ASSERT_NE(row, definitions.end());
+  std::ifstream in(std::string(VALO_DATA_DIR) + "/scenes/thesis-sphere.json");
+  nlohmann::json scene = nlohmann::json::parse(in);
+  scene["variants"] = {{"phong_normal", "interpolated"}};
+  const fs::path file = dir / "thesis-sphere-interpolated.json", ref = dir / "specular.exact.exr",
+                 frame = dir / "interpolated.phong.exr";
+  std::ofstream(file) << scene.dump();
+  ASSERT_EQ(valo::test::valo("raster " + file.string() + " --shading phong -o " + frame.string()).code, 0);
+  const double ours = interiorRmse(ref, frame);
+  EXPECT_NEAR((*row)["thesis_interior_rmse"].get<double>(), ours, 1e-9 * ours);
+  EXPECT_GT(ours, 2 * (*row)["valo_interior_rmse"].get<double>()) << "N_I darkens the triangles' insides";
+}
+
 TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
   const fs::path out = valo::test::scratchPath("figures");
   fs::remove_all(out);
@@ -109,6 +128,8 @@ TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
   ASSERT_EQ(j["claims"][1]["claim"], "Gouraud shading suffices for matte surfaces");
   expectGouraudClaimMeasuredAgain(j["claims"][1], out);
   expectHybridVerdictFollowsItsNumbers(j["claims"][4]);
+  EXPECT_EQ(j["definitions"].size(), 4u);
+  expectDefinitionCostMeasuredAgain(j["definitions"], out);  // after the Gouraud claim wrote specular.exact.exr
 }
 
 }  // namespace

@@ -158,6 +158,25 @@ INSTANTIATE_TEST_SUITE_P(Hybrid, MatchesRayCast,
                          ::testing::Combine(::testing::Values("thesis-hybrid.json"), ::testing::Values(Shading::Scene)),
                          sceneAndShadingName);
 
+class VariantMatchesRayCast : public ::testing::TestWithParam<std::tuple<int, Shading>> {};
+
+TEST_P(VariantMatchesRayCast, OnTheSphereAndTheMeshes) {
+  const ThesisVariant& v = kThesisVariants[std::get<0>(GetParam())];
+  const Shading shading = std::get<1>(GetParam());
+  for (const std::string& file : kVariantScenes) {
+    const scene::Scene s = withVariants(
+        scene::loadScene(fs::path(VALO_DATA_DIR) / "scenes" / file, scene::DataPath({VALO_SHARED_MESHES})), v.variants);
+    RasterOptions options;
+    options.shading = shading;
+    expectMatchesRayCast(s, shading, rasterize(s, options).image, file + " " + v.name + " " + shadingName(shading));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(ThesisVariants, VariantMatchesRayCast,
+                         ::testing::Combine(::testing::Range(0, 3),
+                                            ::testing::Values(Shading::Flat, Shading::Gouraud, Shading::Phong)),
+                         variantAndShadingName);
+
 TEST(Hybrid, EachObjectIsDrawnWithItsTechnique) {
   test::expectEachObjectDrawnWithItsTechnique(rasterize, "soft", 1.0 / 256, false);
 }

@@ -53,6 +53,28 @@ inline const std::string kDataScenes[] = {"thesis-sphere.json",
                                           "mixed.json",
                                           "thesis-hybrid.json"};
 
+// The thesis' literal definitions (scene/variants.hpp), one at a time, and the scenes each is
+// checked on: the specular sphere, and the meshes (the cube's hard edges, the bunny's open base).
+struct ThesisVariant {
+  const char* name;
+  scene::Variants variants;
+};
+inline const ThesisVariant kThesisVariants[] = {
+    {"provoking", {scene::FlatNormal::Provoking, scene::VertexNormals::Own, scene::PhongNormal::Renormalized}},
+    {"faceaverage", {scene::FlatNormal::Face, scene::VertexNormals::FaceAverage, scene::PhongNormal::Renormalized}},
+    {"interpolated", {scene::FlatNormal::Face, scene::VertexNormals::Own, scene::PhongNormal::Interpolated}}};
+inline const std::string kVariantScenes[] = {"thesis-sphere.json", "meshes.json"};
+
+inline scene::Scene withVariants(scene::Scene s, const scene::Variants& v) {
+  s.variants = v;
+  for (scene::Object& o : s.objects) o.vertexNormals = v.vertexNormals;
+  return s;
+}
+
+inline std::string variantAndShadingName(const ::testing::TestParamInfo<std::tuple<int, Shading>>& param) {
+  return std::string(kThesisVariants[std::get<0>(param.param)].name) + "_" + shadingName(std::get<1>(param.param));
+}
+
 inline std::string sceneAndShadingName(const ::testing::TestParamInfo<std::tuple<std::string, Shading>>& param) {
   std::string name = std::get<0>(param.param);
   name = name.substr(0, name.find('.'));

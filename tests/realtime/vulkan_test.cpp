@@ -57,6 +57,27 @@ INSTANTIATE_TEST_SUITE_P(DataScenes, VulkanMatchesRayCast,
                          ::testing::Combine(::testing::ValuesIn(kDataScenes),
                                             ::testing::Values(Shading::Flat, Shading::Gouraud, Shading::Phong)),
                          sceneAndShadingName);
+// The thesis' literal definitions through the pipeline, to the driver bounds of the data scenes.
+class VulkanVariantMatchesRayCast : public ::testing::TestWithParam<std::tuple<int, Shading>> {};
+
+TEST_P(VulkanVariantMatchesRayCast, OnTheSphereAndTheMeshes) {
+  const ThesisVariant& v = kThesisVariants[std::get<0>(GetParam())];
+  const Shading shading = std::get<1>(GetParam());
+  for (const std::string& file : kVariantScenes) {
+    const scene::Scene s = withVariants(
+        scene::loadScene(fs::path(VALO_DATA_DIR) / "scenes" / file, scene::DataPath({VALO_SHARED_MESHES})), v.variants);
+    RasterOptions options;
+    options.shading = shading;
+    expectMatchesRayCast(s, shading, drawVulkan(s, options).image, file + " " + v.name + " " + shadingName(shading),
+                         2.0 / 256, true);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(ThesisVariants, VulkanVariantMatchesRayCast,
+                         ::testing::Combine(::testing::Range(0, 3),
+                                            ::testing::Values(Shading::Flat, Shading::Gouraud, Shading::Phong)),
+                         variantAndShadingName);
+
 INSTANTIATE_TEST_SUITE_P(Hybrid, VulkanMatchesRayCast,
                          ::testing::Combine(::testing::Values("thesis-hybrid.json"), ::testing::Values(Shading::Scene)),
                          sceneAndShadingName);

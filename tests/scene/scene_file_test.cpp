@@ -95,7 +95,47 @@ TEST(SceneFile, MalformedJsonGivesLineAndColumn) {
 
 TEST(SceneFile, UnknownKey) {
   expectError([](json& j) { j["objects"][0]["material"]["kd2"] = 1; },
-              "objects[0].material.kd2: unknown key (expected one of: kd, ks, ka, shininess)", "\"kd2\"");
+              "objects[0].material.kd2: unknown key (expected one of: kd, ks, ka, shininess, colour)", "\"kd2\"");
+}
+
+TEST(SceneFile, ThesisVariantsShadingAndColourForm) {
+  json j = baseScene();
+  j["variants"] = {
+      {"flat_normal", "provoking-vertex"}, {"vertex_normals", "face-average"}, {"phong_normal", "interpolated"}};
+  j["objects"][0]["shading"] = "gouraud";
+  j["objects"][0]["material"] = {{"colour", {0.5, 0.25, 1}}, {"kd", 0.8}, {"ks", 0.4}, {"ka", 0.2}};
+  const Scene s = parseScene(j.dump(2), "scenes/x.json", kDataPath);
+  EXPECT_EQ(s.variants.flatNormal, FlatNormal::Provoking);
+  EXPECT_EQ(s.variants.phongNormal, PhongNormal::Interpolated);
+  EXPECT_EQ(s.objects[0].vertexNormals, VertexNormals::FaceAverage) << "the scene's variant reaches every object";
+  EXPECT_EQ(s.objects[0].shading, Technique::Gouraud);
+  // The thesis' I·c: each scalar coefficient times the colour, the highlight's included.
+  EXPECT_EQ(s.objects[0].material.kd, glm::dvec3(0.4, 0.2, 0.8));
+  EXPECT_EQ(s.objects[0].material.ks, glm::dvec3(0.2, 0.1, 0.4));
+  EXPECT_EQ(s.objects[0].material.ka, glm::dvec3(0.1, 0.05, 0.2));
+  const Scene plain = parseScene(baseScene().dump(2), "scenes/x.json", kDataPath);
+  EXPECT_EQ(plain.variants, Variants{}) << "valo's definitions by default";
+  EXPECT_EQ(plain.objects[0].shading, Technique::Phong);
+}
+
+TEST(SceneFile, BadVariantShadingOrColourFormNamesTheKey) {
+  expectError(
+      [](json& j) {
+        j["variants"] = {{"phong_normal", "unit"}};
+      },
+      "variants.phong_normal: must be one of renormalized, interpolated (got \"unit\")", "\"phong_normal\"");
+  expectError(
+      [](json& j) {
+        j["variants"] = {{"flat", "face"}};
+      },
+      "variants.flat: unknown key (expected one of: flat_normal, vertex_normals, phong_normal)", "\"flat\"");
+  expectError([](json& j) { j["objects"][0]["shading"] = "unlit"; },
+              "objects[0].shading: must be one of flat, gouraud, phong (got \"unlit\")", "\"shading\"");
+  expectError(
+      [](json& j) {
+        j["objects"][0]["material"]["colour"] = {1, 1, 1};
+      },
+      "objects[0].material.kd: must be a number with \"colour\" (the thesis' I·c form)", "\"kd\"");
 }
 
 TEST(SceneFile, WrongType) {
