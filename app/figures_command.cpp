@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "app/cli.hpp"
+#include "app/realtime_backend.hpp"
 #include "app/studies/thesis_figures.hpp"
 #include "scene/error.hpp"
 
@@ -19,17 +20,26 @@ std::filesystem::path defaultDataDir(const std::string& option) {
 Command addFigures(CLI::App& app, const GlobalOptions& globals) {
   struct Options {
     std::string output, data;
+    studies::FiguresOptions figures;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub =
       app.add_subcommand("figures", "Regenerate the thesis' figures with error maps, and measure its claims");
   sub->add_option("-o,--output", o->output, "Output folder")->required();
   sub->add_option("--data", o->data, "The data folder (default: ./data, else the source tree's)");
+  sub->add_option("--backend", o->figures.backend, "What draws the realtime images: soft | gl | vulkan")
+      ->check(oneOf(kBackendNames))
+      ->capture_default_str();
+  sub->add_option("--rounds", o->figures.rounds, "Frames per technique in each cost claim's alternated runs")
+      ->check(CLI::Range(3, 1000))
+      ->capture_default_str();
   return {sub, [o, &globals] {
             const auto data = defaultDataDir(o->data);
             const studies::ThesisFigures r =
-                studies::thesisFigures(data, scene::DataPath::fromEnvironment(globals.dataPath), o->output);
-            for (const studies::Claim& c : r.claims) fmt::print("  {:<5} {}\n", c.holds ? "holds" : "FAILS", c.claim);
+                studies::thesisFigures(data, scene::DataPath::fromEnvironment(globals.dataPath), o->output, o->figures);
+            for (const studies::Claim& c : r.claims)
+              fmt::print("  {:<5} {:<19} {}\n", c.holds ? "holds" : "FAILS",
+                         scene::nameOf(studies::kVerdictNames, c.verdictOf()), c.claim);
             fmt::print("valo figures: {} figures and the numbers in {}\n", r.figures.size(),
                        (std::filesystem::path(o->output) / "figures.md").string());
             return r.allHold() ? int(kOk) : int(kGateFailed);

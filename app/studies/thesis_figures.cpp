@@ -1,5 +1,8 @@
 #include "app/studies/thesis_figures.hpp"
 
+#include "app/realtime_backend.hpp"
+#include "app/studies/thesis_costs.hpp"
+#include "app/studies/timed_frame.hpp"
 #include "app/studies/timing_verdict.hpp"
 
 #include <algorithm>
@@ -27,21 +30,27 @@ namespace {
 
 using realtime::Shading;
 
-// Frames per technique in a cost claim's alternated runs.
-constexpr int kTimingRounds = 15;
-
 scene::Image exact(const scene::Scene& s, bool aov = false) {
   reference::ReferenceOptions o;
   o.aov = aov;
   return reference::renderReference(s, o).image;
 }
 
-scene::Image raster(const scene::Scene& s, Shading shading, bool aov = false) {
-  realtime::RasterOptions o;
-  o.shading = shading;
-  o.aov = aov;
-  return realtime::rasterize(s, o).image;
-}
+// One frame of the backend the figures are drawn with.
+class Raster {
+ public:
+  explicit Raster(std::string backend) : backend_(std::move(backend)) {}
+  scene::Image operator()(const scene::Scene& s, Shading shading, bool aov = false) const {
+    realtime::RasterOptions o;
+    o.shading = shading;
+    o.aov = aov;
+    return app::makeRenderer(s, o, backend_)(scene::Image()).image;
+  }
+  const std::string& backend() const { return backend_; }
+
+ private:
+  std::string backend_;
+};
 
 scene::Scene rotated(scene::Scene s, double degrees) {
   for (scene::Object& o : s.objects) o.transform.rotateDeg.y = degrees;
@@ -227,7 +236,8 @@ class FigureWriter {
 // Claim 3 (fig. 10): over a turn of one segment (18° for the sphere's 20), Gouraud's highlight
 // changes shape and Phong's does not. The exact image does not change (a sphere); the highlight
 // area of each technique and its image's RMSE against its own image at 0° are measured.
-Claim highlightUnderRotation(const scene::Scene& shiny, const scene::Image& shinyExact, const FigureWriter& figure) {
+Claim highlightUnderRotation(const scene::Scene& shiny, const scene::Image& shinyExact, const FigureWriter& figure,
+                             const Raster& raster) {
   const int segments = 20;
   const double period = 360.0 / segments;
   const scene::Image exactAov = exact(shiny, true);
@@ -350,11 +360,10 @@ nlohmann::json intervalJson(const RatioInterval& r) { return {{"median_ratio", r
 // ones; thesis-hybrid.json's per-object "shading") keeps Phong's accuracy where it matters and
 // costs less than Phong everywhere. Its error per object against all-Phong's and all-Gouraud's,
 // and its frame time against theirs from alternated runs (medians, bootstrap 95 % intervals).
-Claim hybridShading(const scene::Scene& s, int rounds) {
+Claim hybridShading(const scene::Scene& s, const Raster& raster, int rounds) {
   const scene::Image reference = exact(s, true);
   const std::vector<std::pair<std::string, Shading>> techniques = {
       {"gouraud", Shading::Gouraud}, {"phong", Shading::Phong}, {"hybrid", Shading::Scene}};
-  std::vector<std::unique_ptr<realtime::Rasterizer>> rasterizers;
   std::vector<std::function<double()>> runs;
   nlohmann::json error;
   std::map<std::string, std::vector<double>> objectError;
@@ -367,10 +376,8 @@ Claim hybridShading(const scene::Scene& s, int rounds) {
     }
     realtime::RasterOptions o;
     o.shading = shading;
-    rasterizers.push_back(std::make_unique<realtime::Rasterizer>(s, o));
-    runs.push_back([r = rasterizers.back().get()] { return r->render().stats.frameMs; });
+    runs.push_back(timedFrame(s, o, raster.backend()).run);
   }
-  runs.front()();  // the first frame of a process pays for its page faults
   const std::vector<std::vector<double>> times = alternatedTimes(runs, rounds);
   nlohmann::json frame;
   for (std::size_t t = 0; t < techniques.size(); ++t) frame[techniques[t].first + "_median_ms"] = median(times[t]);
@@ -390,7 +397,7 @@ Claim hybridShading(const scene::Scene& s, int rounds) {
       .holds = accurate,
       .verdict = accurate ? costsLess(overPhong) : Verdict::Contradicts,
       .numbers = {{"scene", s.file.filename().string()},
-                  {"backend", "soft"},
+                  {"backend", raster.backend()},
                   {"rounds", rounds},
                   {"error_against_exact", error},
                   {"frame", frame},
@@ -401,7 +408,8 @@ Claim hybridShading(const scene::Scene& s, int rounds) {
 
 // Each of the thesis' definitions on the specular sphere, against the exact one, for the
 // techniques it changes.
-std::vector<DefinitionCost> definitionCosts(const scene::Scene& shiny, const scene::Image& shinyExact) {
+std::vector<DefinitionCost> definitionCosts(const scene::Scene& shiny, const scene::Image& shinyExact,
+                                            const Raster& raster) {
   struct Departure {
     const char *variant, *value;
     scene::Variants variants;
@@ -487,7 +495,9 @@ nlohmann::json toJson(const ThesisFigures& r) {
   return {{"schema", "valo.figures/1"}, {"figures", figures}, {"claims", claims}, {"definitions", definitions}};
 }
 
-ThesisFigures thesisFigures(const fs::path& dataDir, const scene::DataPath& dataPath, const fs::path& out) {
+ThesisFigures thesisFigures(const fs::path& dataDir, const scene::DataPath& dataPath, const fs::path& out,
+                            const FiguresOptions& options) {
+  const Raster raster(options.backend);
   const scene::Scene shiny = scene::loadScene(dataDir / "scenes" / "thesis-sphere.json", dataPath);
   const scene::Scene matte = scene::loadScene(dataDir / "scenes" / "thesis-sphere-matte.json", dataPath);
   fs::create_directories(out);
@@ -509,11 +519,12 @@ ThesisFigures thesisFigures(const fs::path& dataDir, const scene::DataPath& data
 
   result.claims.push_back(meshVisibility(matte, matteExact, matteImages));
   result.claims.push_back(gouraudForMatte(matteGouraud, mattePhong, shinyGouraud, shinyPhong));
-  result.claims.push_back(highlightUnderRotation(shiny, shinyExact, figure));
+  result.claims.push_back(highlightUnderRotation(shiny, shinyExact, figure, raster));
   result.claims.push_back(blinnExponentFit(shiny));
-  result.definitions = definitionCosts(shiny, shinyExact);
+  result.definitions = definitionCosts(shiny, shinyExact, raster);
+  for (Claim& c : thesisCosts(shiny, {options.backend, options.rounds})) result.claims.push_back(std::move(c));
   result.claims.push_back(
-      hybridShading(scene::loadScene(dataDir / "scenes" / "thesis-hybrid.json", dataPath), kTimingRounds));
+      hybridShading(scene::loadScene(dataDir / "scenes" / "thesis-hybrid.json", dataPath), raster, options.rounds));
 
   scene::writeTextAtomically(out / "figures.json", toJson(result).dump(2) + "\n");
   scene::writeTextAtomically(out / "figures.md", markdown(result));

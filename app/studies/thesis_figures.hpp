@@ -9,13 +9,12 @@
 //   - Blinn-Phong needs a different exponent than Phong for the same highlight (n_B ≈ 4 n_P).
 #include <cstddef>
 #include <filesystem>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
-#include "app/studies/timing_verdict.hpp"
+#include "app/studies/claim.hpp"
 #include "scene/data_path.hpp"
 
 namespace valo::studies {
@@ -27,19 +26,6 @@ struct Figure {
   std::string title, image, strip;
   double interiorRmse = 0, interiorMax = 0, flipMean = 0;
   std::size_t silhouettePixels = 0;
-};
-
-// One of the thesis' claims, with the criterion it is judged by and the numbers measured (a JSON
-// object of the claim's own shape, for readers only). `holds`: the criterion on errors, which sets
-// the exit code. A cost claim also has a verdict from timings (timing_verdict.hpp), which is
-// reported and never fails the run: machines differ, and a busy one cannot tell.
-struct Claim {
-  std::string claim, criterion;
-  bool holds = false;
-  std::optional<Verdict> verdict;  // a cost claim's; otherwise that of `holds`
-  nlohmann::json numbers;
-
-  Verdict verdictOf() const { return verdict.value_or(holds ? Verdict::Supports : Verdict::Contradicts); }
 };
 
 // What one of the thesis' literal definitions (scene/variants.hpp) costs one technique: its
@@ -60,8 +46,13 @@ struct ThesisFigures {
 // figures.json (schema "valo.figures/1").
 nlohmann::json toJson(const ThesisFigures& result);
 
+struct FiguresOptions {
+  std::string backend = "soft";  // what draws every realtime image (app/realtime_backend.hpp)
+  int rounds = 15;               // frames per technique in a cost claim's alternated runs
+};
+
 // Writes the figures (PNG), figures.json and figures.md into `output`.
 ThesisFigures thesisFigures(const std::filesystem::path& dataDir, const scene::DataPath& dataPath,
-                            const std::filesystem::path& output);
+                            const std::filesystem::path& output, const FiguresOptions& options = {});
 
 }  // namespace valo::studies

@@ -33,6 +33,15 @@ RatioInterval medianRatio(const std::vector<double>& a, const std::vector<double
   return r;
 }
 
+RatioInterval medianInterval(const std::vector<double>& a, int resamples, std::uint64_t seed) {
+  // The ratio of a's median to the median of a sample of ones: a's median, by the same resampling.
+  return medianRatio(a, std::vector<double>(1, 1.0), resamples, seed);
+}
+
+Verdict withinBudget(const RatioInterval& median, double budgetMs) {
+  return costsLess({median.ratio / budgetMs, median.low / budgetMs, median.high / budgetMs});
+}
+
 Verdict costsLess(const RatioInterval& r) {
   if (r.high < 1) return Verdict::Supports;
   if (r.low > 1) return Verdict::Contradicts;

@@ -32,6 +32,13 @@ RatioInterval medianRatio(const std::vector<double>& a, const std::vector<double
 // contradicted when it lies above, not distinguishable when it holds 1.
 Verdict costsLess(const RatioInterval& r);
 
+// One sample's median and its bootstrap 95 % percentile interval (RatioInterval's fields: the
+// ratio is the median itself).
+RatioInterval medianInterval(const std::vector<double>& a, int resamples = 4000, std::uint64_t seed = 1);
+
+// The claim "it takes at most `budgetMs`": supported when the whole interval lies below, and so on.
+Verdict withinBudget(const RatioInterval& median, double budgetMs);
+
 // Each of `runs` (one returns one frame's time) `rounds` times, in alternation: round k runs them
 // in order, starting from the k-th, so that none always follows the same one or runs first while
 // the machine warms. Returns each run's times.

@@ -83,6 +83,35 @@ void expectHybridVerdictFollowsItsNumbers(const nlohmann::json& claim) {
   EXPECT_EQ(claim["verdict"], verdict) << claim.dump(1);
 }
 
+// "A costs less than B" from an interval of A / B; "within the budget" from an interval of the
+// median frame time.
+std::string verdictOf(const nlohmann::json& interval, double one) {
+  const double low = interval["ci95"][0], high = interval["ci95"][1];
+  return high < one ? "supports" : low > one ? "contradicts" : "not distinguishable";
+}
+
+// The cost claims' verdicts are those their reported intervals allow (the decision, not the
+// timings, is what a test can check), and their rows cover what the claims say they measure.
+void expectCostVerdictsFollowTheirIntervals(const nlohmann::json& blinn, const nlohmann::json& perVertex,
+                                            const nlohmann::json& budget) {
+  EXPECT_EQ(blinn["verdict"], verdictOf(blinn["numbers"]["blinn_over_phong"], 1)) << blinn.dump(1);
+  const auto& rows = perVertex["numbers"]["rows"];
+  ASSERT_EQ(rows.size(), 6u);
+  for (const auto& row : rows) EXPECT_EQ(row["verdict"], verdictOf(row["gouraud_over_phong"], 1)) << row;
+  EXPECT_EQ(perVertex["verdict"], rows[0]["verdict"]) << "the thesis' scale decides";
+  EXPECT_EQ(rows[0]["triangles"], 360) << "the thesis' sphere: 20 segments, 10 rings";
+  EXPECT_LT(rows[0]["triangles"].get<int>(), rows[2]["triangles"].get<int>());
+  EXPECT_LT(rows[0]["covered_pixels"].get<int>(), rows[3]["covered_pixels"].get<int>()) << "1080p covers more";
+  bool all = true, any = false;
+  for (const auto& row : budget["numbers"]["rows"]) {
+    const std::string v = verdictOf(row["frame_ms"], 1000.0 / 30);
+    EXPECT_EQ(row["verdict"], v) << row;
+    all &= v == "supports", any |= v == "contradicts";
+  }
+  EXPECT_EQ(budget["numbers"]["rows"].size(), 6u);
+  EXPECT_EQ(budget["verdict"], any ? "contradicts" : all ? "supports" : "not distinguishable");
+}
+
 // The cost of the thesis' unrenormalized Phong normal, measured again from `valo raster` of a
 // scene file with the variant and `valo reference` of the exact sphere.
 void expectDefinitionCostMeasuredAgain(const nlohmann::json& definitions, const fs::path& dir) {
@@ -115,7 +144,7 @@ TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
     EXPECT_TRUE(fs::exists(out / f["strip"].get<std::string>())) << f;
   }
   EXPECT_EQ(numbers, (std::set<int>{1, 3, 7, 9, 10, 12}));
-  ASSERT_EQ(j["claims"].size(), 5u);
+  ASSERT_EQ(j["claims"].size(), 8u);
   for (const auto& c : j["claims"]) {
     EXPECT_TRUE(c["holds"].get<bool>()) << c.dump(1);
     EXPECT_FALSE(c["numbers"].empty()) << c["claim"];
@@ -127,9 +156,50 @@ TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
   EXPECT_TRUE(fs::exists(out / "figures.md"));
   ASSERT_EQ(j["claims"][1]["claim"], "Gouraud shading suffices for matte surfaces");
   expectGouraudClaimMeasuredAgain(j["claims"][1], out);
-  expectHybridVerdictFollowsItsNumbers(j["claims"][4]);
+  const auto claim = [&](const std::string& start) {
+    for (const auto& c : j["claims"])
+      if (c["claim"].get<std::string>().rfind(start, 0) == 0) return c;
+    ADD_FAILURE() << "no claim \"" << start << "...\"";
+    return nlohmann::json::object();
+  };
+  expectHybridVerdictFollowsItsNumbers(claim("the hybrid"));
+  expectCostVerdictsFollowTheirIntervals(claim("Blinn-Phong costs less"), claim("lighting per vertex"),
+                                         claim("every technique draws"));
   EXPECT_EQ(j["definitions"].size(), 4u);
   expectDefinitionCostMeasuredAgain(j["definitions"], out);  // after the Gouraud claim wrote specular.exact.exr
+}
+
+// Every claim on errors holds with the images drawn by a driver backend too (to the bounds that
+// hold it to the reference), and each cost claim is timed on it.
+void expectEveryClaimHoldsOn(const std::string& backend) {
+  const fs::path out = valo::test::scratchPath("figures-" + backend);
+  fs::remove_all(out);
+  const valo::test::Result r = valo::test::valo("figures --data " + std::string(VALO_DATA_DIR) + " --backend " +
+                                                backend + " --rounds 5 -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(out / "figures.json");
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["claims"].size(), 8u);
+  for (const auto& c : j["claims"]) {
+    EXPECT_TRUE(c["holds"].get<bool>()) << backend << ": " << c.dump(1);
+    if (c["numbers"].contains("backend")) {
+      EXPECT_EQ(c["numbers"]["backend"], backend) << c["claim"];
+    }
+  }
+}
+
+#ifdef VALO_HAS_GL
+TEST(Figures, EveryClaimHoldsDrawnByTheGlBackend) { expectEveryClaimHoldsOn("gl"); }
+#endif
+#ifdef VALO_HAS_VULKAN
+TEST(Figures, EveryClaimHoldsDrawnByTheVulkanBackend) { expectEveryClaimHoldsOn("vulkan"); }
+#endif
+
+TEST(Figures, AnUnknownBackendIsABadInput) {
+  const valo::test::Result r =
+      valo::test::valo("figures --backend metal -o " + valo::test::scratchPath("figures-metal").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--backend"), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -1,0 +1,145 @@
+#include "app/studies/thesis_costs.hpp"
+
+#include <array>
+#include <functional>
+
+#include <fmt/format.h>
+
+#include "app/studies/timed_frame.hpp"
+#include "scene/frame_channels.hpp"
+
+namespace valo::studies {
+namespace {
+
+using realtime::Shading;
+
+// 30 frames per second.
+constexpr double kBudgetMs = 1000.0 / 30;
+
+scene::Scene sized(scene::Scene s, int width, int height) {
+  s.camera.width = width, s.camera.height = height;
+  return s;
+}
+
+nlohmann::json intervalJson(const RatioInterval& r) { return {{"median", r.ratio}, {"ci95", {r.low, r.high}}}; }
+
+std::size_t coveredPixels(const scene::Image& image) {
+  const int a = image.channel(scene::channelName(scene::FrameChannel::A));
+  std::size_t n = 0;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) n += image.at(x, y, a) > 0;
+  return n;
+}
+
+// Blinn's claim: the half vector costs less per pixel than the reflection vector. Phong shading
+// of the specular sphere at 1080p under each model; the per-pixel stage timed.
+Claim blinnCost(const scene::Scene& shiny, const CostOptions& c) {
+  const scene::Scene s = sized(shiny, 1920, 1080);
+  std::vector<std::function<double()>> runs;
+  std::vector<TimedFrame> frames;
+  for (const scene::LightingModel model : {scene::LightingModel::Phong, scene::LightingModel::BlinnPhong}) {
+    realtime::RasterOptions o;
+    o.shading = Shading::Phong;
+    o.lighting = model;
+    frames.push_back(timedFrame(s, o, c.backend, true));
+    runs.push_back(frames.back().run);
+  }
+  const auto times = alternatedTimes(runs, c.rounds);
+  const RatioInterval r = medianRatio(times[1], times[0]);
+  return {.claim = "Blinn-Phong costs less per pixel than Phong",
+          .criterion =
+              "Phong-shaded sphere at 1920x1080: Blinn-Phong's per-pixel time over Phong's, median ratio of "
+              "alternated runs with its bootstrap 95 % interval below 1",
+          .holds = true,
+          .verdict = costsLess(r),
+          .numbers = {{"backend", c.backend},
+                      {"timed", c.backend == "soft" ? "shade stage" : "the draws (app/studies/timed_frame.hpp)"},
+                      {"phong_ms", intervalJson(medianInterval(times[0]))},
+                      {"blinn_phong_ms", intervalJson(medianInterval(times[1]))},
+                      {"blinn_over_phong", {{"median_ratio", r.ratio}, {"ci95", {r.low, r.high}}}}}};
+}
+
+// The thesis' claim that lighting per vertex costs less than lighting per pixel: Gouraud's frame
+// over Phong's as the sphere's triangles and covered pixels grow. Its verdict is the thesis'
+// scale's; the rows show where it changes.
+Claim perVertexCost(const scene::Scene& shiny, const CostOptions& c) {
+  nlohmann::json rows = nlohmann::json::array();
+  Verdict atThesisScale = Verdict::NotDistinguishable;
+  for (const auto& [width, height] : {std::pair{shiny.camera.width, shiny.camera.height}, std::pair{1920, 1080}})
+    for (const int segments : {0, 80, 320}) {
+      const scene::Scene s = sized(shiny, width, height);
+      std::vector<TimedFrame> frames;
+      std::vector<std::function<double()>> runs;
+      for (const Shading technique : {Shading::Gouraud, Shading::Phong}) {
+        realtime::RasterOptions o;
+        o.shading = technique;
+        o.segments = segments;  // 0: the scene's own
+        frames.push_back(timedFrame(s, o, c.backend, false));
+        runs.push_back(frames.back().run);
+      }
+      const realtime::RasterResult one = frames[1].render(scene::Image());
+      const auto times = alternatedTimes(runs, c.rounds);
+      const RatioInterval r = medianRatio(times[0], times[1]);
+      if (segments == 0 && width == shiny.camera.width) atThesisScale = costsLess(r);
+      rows.push_back({{"size", fmt::format("{}x{}", width, height)},
+                      {"triangles", one.stats.triangles},
+                      {"covered_pixels", coveredPixels(one.image)},
+                      {"gouraud_ms", intervalJson(medianInterval(times[0]))},
+                      {"phong_ms", intervalJson(medianInterval(times[1]))},
+                      {"gouraud_over_phong", {{"median_ratio", r.ratio}, {"ci95", {r.low, r.high}}}},
+                      {"verdict", scene::nameOf(kVerdictNames, costsLess(r))}});
+    }
+  return {.claim = "lighting per vertex (Gouraud) costs less than per pixel (Phong)",
+          .criterion =
+              "Gouraud's frame time over Phong's, median ratio of alternated runs with its bootstrap 95 % "
+              "interval below 1, at the thesis' scale (its size and tessellation); the rows give it as "
+              "triangles and covered pixels grow",
+          .holds = true,
+          .verdict = atThesisScale,
+          .numbers = {{"backend", c.backend}, {"rows", rows}}};
+}
+
+// Whether each technique draws the sphere within 33 ms (30 fps), at the thesis' scale and at 1080p.
+Claim realtimeBudget(const scene::Scene& shiny, const CostOptions& c) {
+  nlohmann::json rows = nlohmann::json::array();
+  bool any = false, all = true;
+  for (const auto& [width, height] : {std::pair{shiny.camera.width, shiny.camera.height}, std::pair{1920, 1080}}) {
+    const scene::Scene s = sized(shiny, width, height);
+    std::vector<TimedFrame> frames;
+    std::vector<std::function<double()>> runs;
+    for (const Shading technique : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+      realtime::RasterOptions o;
+      o.shading = technique;
+      frames.push_back(timedFrame(s, o, c.backend, false));
+      runs.push_back(frames.back().run);
+    }
+    const auto times = alternatedTimes(runs, c.rounds);
+    for (std::size_t t = 0; t < 3; ++t) {
+      const RatioInterval m = medianInterval(times[t]);
+      const Verdict v = withinBudget(m, kBudgetMs);
+      any |= v == Verdict::Contradicts, all &= v == Verdict::Supports;
+      rows.push_back(
+          {{"size", fmt::format("{}x{}", width, height)},
+           {"technique", realtime::shadingName(std::array{Shading::Flat, Shading::Gouraud, Shading::Phong}[t])},
+           {"frame_ms", intervalJson(m)},
+           {"verdict", scene::nameOf(kVerdictNames, v)}});
+    }
+  }
+  return {.claim = "every technique draws a frame within 33 ms (30 fps)",
+          .criterion =
+              "the median frame time's bootstrap 95 % interval below 33.3 ms for flat, Gouraud and Phong, at "
+              "the thesis' scale and at 1920x1080",
+          .holds = true,
+          .verdict = any   ? Verdict::Contradicts
+                     : all ? Verdict::Supports
+                           : Verdict::NotDistinguishable,
+          .numbers = {{"backend", c.backend}, {"budget_ms", kBudgetMs}, {"rows", rows}}};
+}
+
+}  // namespace
+
+std::vector<Claim> thesisCosts(const scene::Scene& shiny, const CostOptions& options) {
+  return {blinnCost(shiny, options), perVertexCost(shiny, options), realtimeBudget(shiny, options)};
+}
+
+}  // namespace valo::studies
