@@ -1,6 +1,7 @@
 #include "app/studies/thesis_figures.hpp"
 
 #include "app/realtime_backend.hpp"
+#include "app/studies/highlight_shape.hpp"
 #include "app/studies/thesis_costs.hpp"
 #include "app/studies/timed_frame.hpp"
 #include "app/studies/timing_verdict.hpp"
@@ -243,6 +244,13 @@ Claim highlightUnderRotation(const scene::Scene& shiny, const scene::Image& shin
   const scene::Image exactAov = exact(shiny, true);
   const double threshold = 0.5 * peakSpecular(exactAov);
   const double exactArea = double(highlightArea(exactAov, threshold));
+  // Each highlight's shape above half its own peak: Gouraud's peak is lower than the exact one's,
+  // and above the exact half-peak it may have no area at all.
+  const auto shapeOf = [&](const scene::Image& image) {
+    return highlightShape(luminance(image, Channel::SpecularR), image.width(), 0.5 * peakSpecular(image));
+  };
+  const HighlightShape exactShape = shapeOf(exactAov);
+  std::map<std::string, std::vector<double>> offsets, eccentricities, orientations;
   nlohmann::json rows = nlohmann::json::array();
   std::map<std::string, std::vector<double>> areas, drift;
   std::map<std::string, scene::Image> first;
@@ -255,9 +263,19 @@ Claim highlightUnderRotation(const scene::Scene& shiny, const scene::Image& shin
       areas[name].push_back(double(highlightArea(image, threshold)));
       if (k == 0) first[name] = image;
       drift[name].push_back(interiorRmse(first[name], image));
+      const HighlightShape shape = shapeOf(image);
+      offsets[name].push_back(std::hypot(shape.x - exactShape.x, shape.y - exactShape.y));
+      eccentricities[name].push_back(shape.eccentricity);
+      orientations[name].push_back(shape.orientationDeg);
       row[name] = {{"highlight_area_px", areas[name].back()},
                    {"rmse_against_0deg", drift[name].back()},
-                   {"rmse_against_exact", interiorRmse(shinyExact, image)}};
+                   {"rmse_against_exact", interiorRmse(shinyExact, image)},
+                   {"own_half_peak_highlight",
+                    {{"area_px", shape.area},
+                     {"centroid_offset_px", offsets[name].back()},
+                     {"orientation_deg", shape.orientationDeg},
+                     {"eccentricity", shape.eccentricity},
+                     {"peak_over_exact_peak", peakSpecular(image) / peakSpecular(exactAov)}}}};
       if (name == std::string("gouraud") && (k == 0 || k == 2 || k == 4))
         figure(10, fmt::format("gouraud-rot{:02}", int(std::lround(degrees))),
                fmt::format("Gouraud shading with specular, turned {:.0f} degrees", degrees), exact(s), image);
@@ -269,15 +287,36 @@ Claim highlightUnderRotation(const scene::Scene& shiny, const scene::Image& shin
     return (*hi - *lo) / exactArea;
   };
   const double gouraudSpread = spread(areas["gouraud"]), phongSpread = spread(areas["phong"]);
+  const auto maxOf = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+  const auto spreadOf = [](const std::vector<double>& v) {
+    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+    return *hi - *lo;
+  };
+  const double gouraudMoves = spreadOf(offsets["gouraud"]), phongMoves = spreadOf(offsets["phong"]);
   const double gouraudDrift = *std::max_element(drift["gouraud"].begin(), drift["gouraud"].end());
   const double phongDrift = *std::max_element(drift["phong"].begin(), drift["phong"].end());
   return {.claim = "Gouraud's highlight changes shape as the sphere rotates, Phong's does not",
           .criterion =
               "over one segment's turn, the spread (max − min) of Gouraud's highlight area is at "
-              "least 3x Phong's, and Gouraud's image drifts at least 3x as much (RMSE against 0°)",
-          .holds = gouraudSpread >= 3 * phongSpread && gouraudDrift >= 3 * phongDrift,
+              "least 3x Phong's, Gouraud's image drifts at least 3x as much (RMSE against 0°), and its "
+              "highlight (above half its own peak) moves at least 3x as far: the spread of its centroid's "
+              "offset from the exact highlight's",
+          .holds = gouraudSpread >= 3 * phongSpread && gouraudDrift >= 3 * phongDrift && gouraudMoves >= 3 * phongMoves,
           .verdict = std::nullopt,
           .numbers = {{"exact_highlight_area_px", exactArea},
+                      {"exact_highlight",
+                       {{"area_px", exactShape.area},
+                        {"centroid", {exactShape.x, exactShape.y}},
+                        {"orientation_deg", exactShape.orientationDeg},
+                        {"eccentricity", exactShape.eccentricity}}},
+                      {"gouraud_max_centroid_offset_px", maxOf(offsets["gouraud"])},
+                      {"phong_max_centroid_offset_px", maxOf(offsets["phong"])},
+                      {"gouraud_centroid_offset_spread_px", gouraudMoves},
+                      {"phong_centroid_offset_spread_px", phongMoves},
+                      {"gouraud_orientation_spread_deg", spreadOf(orientations["gouraud"])},
+                      {"phong_orientation_spread_deg", spreadOf(orientations["phong"])},
+                      {"gouraud_eccentricity_spread", spreadOf(eccentricities["gouraud"])},
+                      {"phong_eccentricity_spread", spreadOf(eccentricities["phong"])},
                       {"highlight_threshold", threshold},
                       {"gouraud_area_spread_over_exact_area", gouraudSpread},
                       {"phong_area_spread_over_exact_area", phongSpread},
