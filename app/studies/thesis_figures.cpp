@@ -2,6 +2,7 @@
 
 #include "app/realtime_backend.hpp"
 #include "app/studies/highlight_shape.hpp"
+#include "app/studies/outline_deviation.hpp"
 #include "app/studies/thesis_costs.hpp"
 #include "app/studies/timed_frame.hpp"
 #include "app/studies/timing_verdict.hpp"
@@ -395,6 +396,32 @@ double objectRmse(const scene::Image& reference, const scene::Image& test, int k
 
 nlohmann::json intervalJson(const RatioInterval& r) { return {{"median_ratio", r.ratio}, {"ci95", {r.low, r.high}}}; }
 
+std::vector<std::uint8_t> coverage(const scene::Image& image) {
+  std::vector<std::uint8_t> mask(std::size_t(image.width()) * image.height());
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) mask[std::size_t(y) * image.width() + x] = covered(image, x, y);
+  return mask;
+}
+
+// Claim (fig. 12): under Phong shading the mesh can no longer be seen, but for its outline. Inside,
+// Phong's luminance step across triangle edges against the exact image's there (claim 1's
+// measurement, `steps`); at the silhouette, the Hausdorff distance between the pixels the exact
+// sphere and the tessellated one cover.
+Claim phongOutline(const scene::Image& shinyExact, const scene::Image& shinyPhong, const nlohmann::json& steps) {
+  const OutlineDeviation outline = outlineDeviation(coverage(shinyExact), coverage(shinyPhong), shinyExact.width());
+  const double stepRatio = steps["phong"].get<double>() / steps["exact"].get<double>();
+  return {.claim = "under Phong shading the mesh is no longer seen inside the outline, but the outline stays polygonal",
+          .criterion =
+              "Phong's mean luminance step across triangle edges is within 1.5x the exact image's (matte "
+              "sphere, claim 1), and its outline lies at least 1 px (Hausdorff distance) from the exact "
+              "sphere's",
+          .holds = stepRatio <= 1.5 && outline.hausdorffPx >= 1,
+          .verdict = std::nullopt,
+          .numbers = {{"phong_step_over_exact_step", stepRatio},
+                      {"outline_hausdorff_px", outline.hausdorffPx},
+                      {"outline_pixels_differing", outline.differing}}};
+}
+
 // Claim 5: the hybrid the thesis proposes (Gouraud for the matte objects, Phong for the specular
 // ones; thesis-hybrid.json's per-object "shading") keeps Phong's accuracy where it matters and
 // costs less than Phong everywhere. Its error per object against all-Phong's and all-Gouraud's,
@@ -559,6 +586,8 @@ ThesisFigures thesisFigures(const fs::path& dataDir, const scene::DataPath& data
   result.claims.push_back(meshVisibility(matte, matteExact, matteImages));
   result.claims.push_back(gouraudForMatte(matteGouraud, mattePhong, shinyGouraud, shinyPhong));
   result.claims.push_back(highlightUnderRotation(shiny, shinyExact, figure, raster));
+  result.claims.push_back(phongOutline(shinyExact, raster(shiny, Shading::Phong),
+                                       result.claims[0].numbers["mean_luminance_step_across_edges"]));
   result.claims.push_back(blinnExponentFit(shiny));
   result.definitions = definitionCosts(shiny, shinyExact, raster);
   for (Claim& c : thesisCosts(shiny, {options.backend, options.rounds})) result.claims.push_back(std::move(c));

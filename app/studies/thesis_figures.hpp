@@ -5,8 +5,11 @@
 // with its error map, and the thesis' qualitative claims measured:
 //   - flat shading shows the mesh: luminance steps across triangle edges, error at the edges;
 //   - Gouraud suffices for matte surfaces, not for highlights;
-//   - Gouraud's highlight changes shape as the sphere turns, Phong's does not;
-//   - Blinn-Phong needs a different exponent than Phong for the same highlight (n_B ≈ 4 n_P).
+//   - Gouraud's highlight changes shape as the sphere turns, Phong's does not (its moments);
+//   - under Phong shading the mesh is seen only in its polygonal outline;
+//   - Blinn-Phong needs a different exponent than Phong for the same highlight (n_B ≈ 4 n_P);
+//   - the cost claims (thesis_costs.hpp) and the hybrid, as verdicts from timings;
+// and what each of the thesis' literal definitions (scene/variants.hpp) costs against exact.
 #include <cstddef>
 #include <filesystem>
 #include <string>

@@ -144,24 +144,28 @@ TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
     EXPECT_TRUE(fs::exists(out / f["strip"].get<std::string>())) << f;
   }
   EXPECT_EQ(numbers, (std::set<int>{1, 3, 7, 9, 10, 12}));
-  ASSERT_EQ(j["claims"].size(), 8u);
+  ASSERT_EQ(j["claims"].size(), 9u);
   for (const auto& c : j["claims"]) {
     EXPECT_TRUE(c["holds"].get<bool>()) << c.dump(1);
     EXPECT_FALSE(c["numbers"].empty()) << c["claim"];
   }
-  for (const auto& fit : j["claims"][3]["numbers"]["fits"]) {
-    EXPECT_GT(fit["ratio"].get<double>(), 3.0) << fit;
-    EXPECT_LT(fit["ratio"].get<double>(), 5.0) << fit;
-  }
-  EXPECT_TRUE(fs::exists(out / "figures.md"));
-  ASSERT_EQ(j["claims"][1]["claim"], "Gouraud shading suffices for matte surfaces");
-  expectGouraudClaimMeasuredAgain(j["claims"][1], out);
   const auto claim = [&](const std::string& start) {
     for (const auto& c : j["claims"])
       if (c["claim"].get<std::string>().rfind(start, 0) == 0) return c;
     ADD_FAILURE() << "no claim \"" << start << "...\"";
     return nlohmann::json::object();
   };
+  for (const auto& fit : claim("Blinn-Phong needs")["numbers"]["fits"]) {
+    EXPECT_GT(fit["ratio"].get<double>(), 3.0) << fit;
+    EXPECT_LT(fit["ratio"].get<double>(), 5.0) << fit;
+  }
+  EXPECT_TRUE(fs::exists(out / "figures.md"));
+  ASSERT_EQ(j["claims"][1]["claim"], "Gouraud shading suffices for matte surfaces");
+  expectGouraudClaimMeasuredAgain(j["claims"][1], out);
+  // The thesis' sphere at 640x480 is some 185 px across its radius: 20 segments leave an outline
+  // whose flats lie pixels inside the circle (the sagitta R (1 - cos(pi / 20)) = 2.3 px at the
+  // equator), as the constructed polygons of tests/app/outline_deviation_test.cpp do.
+  EXPECT_GE(claim("under Phong shading")["numbers"]["outline_hausdorff_px"].get<double>(), 1.5);
   expectHybridVerdictFollowsItsNumbers(claim("the hybrid"));
   expectCostVerdictsFollowTheirIntervals(claim("Blinn-Phong costs less"), claim("lighting per vertex"),
                                          claim("every technique draws"));
@@ -179,7 +183,7 @@ void expectEveryClaimHoldsOn(const std::string& backend) {
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream in(out / "figures.json");
   const auto j = nlohmann::json::parse(in);
-  ASSERT_EQ(j["claims"].size(), 8u);
+  ASSERT_EQ(j["claims"].size(), 9u);
   for (const auto& c : j["claims"]) {
     EXPECT_TRUE(c["holds"].get<bool>()) << backend << ": " << c.dump(1);
     if (c["numbers"].contains("backend")) {
