@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "app/cli.hpp"
+#include "app/frame_options.hpp"
 #include "app/realtime_backend.hpp"
 #include "app/studies/thesis_figures.hpp"
 #include "scene/error.hpp"
@@ -21,6 +22,7 @@ Command addFigures(CLI::App& app, const GlobalOptions& globals) {
   struct Options {
     std::string output, data;
     studies::FiguresOptions figures;
+    std::string size;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub =
@@ -30,11 +32,16 @@ Command addFigures(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--backend", o->figures.backend, "What draws the realtime images: soft | gl | vulkan")
       ->check(oneOf(kBackendNames))
       ->capture_default_str();
+  sub->add_option("--tessellation", o->figures.tessellation, "Segments of every analytic shape (default: the scenes')")
+      ->check(CLI::Range(3, 65536));
+  sub->add_option("--size", o->size, "Image size WxH of every figure and claim (the field of view is kept)");
   sub->add_option("--rounds", o->figures.rounds, "Frames per technique in each cost claim's alternated runs")
       ->check(CLI::Range(3, 1000))
       ->capture_default_str();
   return {sub, [o, &globals] {
             const auto data = defaultDataDir(o->data);
+            const ImageSize size = parseSize(o->size);
+            o->figures.width = size.width, o->figures.height = size.height;
             const studies::ThesisFigures r =
                 studies::thesisFigures(data, scene::DataPath::fromEnvironment(globals.dataPath), o->output, o->figures);
             for (const studies::Claim& c : r.claims)

@@ -1,12 +1,5 @@
 #include "app/studies/thesis_figures.hpp"
 
-#include "app/realtime_backend.hpp"
-#include "app/studies/highlight_shape.hpp"
-#include "app/studies/outline_deviation.hpp"
-#include "app/studies/thesis_costs.hpp"
-#include "app/studies/timed_frame.hpp"
-#include "app/studies/timing_verdict.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -16,6 +9,12 @@
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
+#include "app/realtime_backend.hpp"
+#include "app/studies/highlight_shape.hpp"
+#include "app/studies/outline_deviation.hpp"
+#include "app/studies/thesis_costs.hpp"
+#include "app/studies/timed_frame.hpp"
+#include "app/studies/timing_verdict.hpp"
 #include "compare/compare.hpp"
 #include "compare/heatmap.hpp"
 #include "compare/metrics.hpp"
@@ -25,6 +24,7 @@
 #include "scene/frame_channels.hpp"
 #include "scene/image_io.hpp"
 #include "scene/scene_file.hpp"
+#include "scene/tessellation.hpp"
 
 namespace valo::studies {
 namespace fs = std::filesystem;
@@ -240,7 +240,9 @@ class FigureWriter {
 // area of each technique and its image's RMSE against its own image at 0° are measured.
 Claim highlightUnderRotation(const scene::Scene& shiny, const scene::Image& shinyExact, const FigureWriter& figure,
                              const Raster& raster) {
-  const int segments = 20;
+  // One segment's turn: the sphere's pattern of vertices repeats after it.
+  const auto* uv = std::get_if<scene::UvSphereTessellation>(&shiny.objects[0].tessellation);
+  const int segments = uv ? uv->segments : 20;
   const double period = 360.0 / segments;
   const scene::Image exactAov = exact(shiny, true);
   const double threshold = 0.5 * peakSpecular(exactAov);
@@ -413,9 +415,9 @@ Claim phongOutline(const scene::Image& shinyExact, const scene::Image& shinyPhon
   return {.claim = "under Phong shading the mesh is no longer seen inside the outline, but the outline stays polygonal",
           .criterion =
               "Phong's mean luminance step across triangle edges is within 1.5x the exact image's (matte "
-              "sphere, claim 1), and its outline lies at least 1 px (Hausdorff distance) from the exact "
-              "sphere's",
-          .holds = stepRatio <= 1.5 && outline.hausdorffPx >= 1,
+              "sphere, claim 1), and its outline lies at least 2 px (Hausdorff distance) from the exact "
+              "sphere's: one pixel is what any two coverages of one outline may differ by",
+          .holds = stepRatio <= 1.5 && outline.hausdorffPx >= 2,
           .verdict = std::nullopt,
           .numbers = {{"phong_step_over_exact_step", stepRatio},
                       {"outline_hausdorff_px", outline.hausdorffPx},
@@ -564,8 +566,16 @@ nlohmann::json toJson(const ThesisFigures& r) {
 ThesisFigures thesisFigures(const fs::path& dataDir, const scene::DataPath& dataPath, const fs::path& out,
                             const FiguresOptions& options) {
   const Raster raster(options.backend);
-  const scene::Scene shiny = scene::loadScene(dataDir / "scenes" / "thesis-sphere.json", dataPath);
-  const scene::Scene matte = scene::loadScene(dataDir / "scenes" / "thesis-sphere-matte.json", dataPath);
+  // A data scene at the options' size and tessellation.
+  const auto load = [&](const char* name) {
+    scene::Scene s = scene::loadScene(dataDir / "scenes" / name, dataPath);
+    if (options.width > 0) s.camera.width = options.width, s.camera.height = options.height;
+    for (scene::Object& o : s.objects)
+      if (options.tessellation > 0 && !std::holds_alternative<scene::MeshShape>(o.shape))
+        o.tessellation = scene::tessellationForSegments(o.shape, options.tessellation);
+    return s;
+  };
+  const scene::Scene shiny = load("thesis-sphere.json"), matte = load("thesis-sphere-matte.json");
   fs::create_directories(out);
   ThesisFigures result;
   const FigureWriter figure(out, result.figures);
@@ -591,8 +601,7 @@ ThesisFigures thesisFigures(const fs::path& dataDir, const scene::DataPath& data
   result.claims.push_back(blinnExponentFit(shiny));
   result.definitions = definitionCosts(shiny, shinyExact, raster);
   for (Claim& c : thesisCosts(shiny, {options.backend, options.rounds})) result.claims.push_back(std::move(c));
-  result.claims.push_back(
-      hybridShading(scene::loadScene(dataDir / "scenes" / "thesis-hybrid.json", dataPath), raster, options.rounds));
+  result.claims.push_back(hybridShading(load("thesis-hybrid.json"), raster, options.rounds));
 
   scene::writeTextAtomically(out / "figures.json", toJson(result).dump(2) + "\n");
   scene::writeTextAtomically(out / "figures.md", markdown(result));

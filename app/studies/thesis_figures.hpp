@@ -52,6 +52,8 @@ nlohmann::json toJson(const ThesisFigures& result);
 struct FiguresOptions {
   std::string backend = "soft";  // what draws every realtime image (app/realtime_backend.hpp)
   int rounds = 15;               // frames per technique in a cost claim's alternated runs
+  int tessellation = 0;          // > 0: every analytic shape with this many segments (`--tessellation`)
+  int width = 0, height = 0;     // > 0: every image this size, the field of view kept (`--size`)
 };
 
 // Writes the figures (PNG), figures.json and figures.md into `output`.

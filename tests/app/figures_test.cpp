@@ -165,7 +165,7 @@ TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
   // The thesis' sphere at 640x480 is some 185 px across its radius: 20 segments leave an outline
   // whose flats lie pixels inside the circle (the sagitta R (1 - cos(pi / 20)) = 2.3 px at the
   // equator), as the constructed polygons of tests/app/outline_deviation_test.cpp do.
-  EXPECT_GE(claim("under Phong shading")["numbers"]["outline_hausdorff_px"].get<double>(), 1.5);
+  EXPECT_GE(claim("under Phong shading")["numbers"]["outline_hausdorff_px"].get<double>(), 2);
   expectHybridVerdictFollowsItsNumbers(claim("the hybrid"));
   expectCostVerdictsFollowTheirIntervals(claim("Blinn-Phong costs less"), claim("lighting per vertex"),
                                          claim("every technique draws"));
@@ -198,6 +198,32 @@ TEST(Figures, EveryClaimHoldsDrawnByTheGlBackend) { expectEveryClaimHoldsOn("gl"
 #ifdef VALO_HAS_VULKAN
 TEST(Figures, EveryClaimHoldsDrawnByTheVulkanBackend) { expectEveryClaimHoldsOn("vulkan"); }
 #endif
+
+// --tessellation and --size reach every figure and claim: the images are that size, the thesis'
+// scale's row has 64 segments' triangles, and at 64 segments the outline is no longer polygonal
+// beyond a pixel, so that claim fails (exit 1) while its numbers say why.
+TEST(Figures, TessellationAndSizeReachEveryClaim) {
+  const fs::path out = valo::test::scratchPath("figures-64");
+  fs::remove_all(out);
+  const valo::test::Result r = valo::test::valo("figures --data " + std::string(VALO_DATA_DIR) +
+                                                " --tessellation 64 --size 320x240 --rounds 3 -o " + out.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  std::ifstream in(out / "figures.json");
+  const auto j = nlohmann::json::parse(in);
+  for (const auto& c : j["claims"]) {
+    const std::string name = c["claim"];
+    if (name.rfind("under Phong shading", 0) == 0) {
+      EXPECT_FALSE(c["holds"].get<bool>()) << c.dump(1);
+      EXPECT_LT(c["numbers"]["outline_hausdorff_px"].get<double>(), 2);
+    }
+    if (name.rfind("lighting per vertex", 0) == 0) {
+      EXPECT_EQ(c["numbers"]["rows"][0]["triangles"], 2 * 64 * 32 - 2 * 64) << "a 64 x 32 UV sphere";
+    }
+  }
+  const OIIO::ImageBuf png((out / "fig12-phong.png").string());
+  EXPECT_EQ(png.spec().width, 320);
+  EXPECT_EQ(png.spec().height, 240);
+}
 
 TEST(Figures, AnUnknownBackendIsABadInput) {
   const valo::test::Result r =
