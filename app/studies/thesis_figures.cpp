@@ -235,6 +235,37 @@ class FigureWriter {
   std::vector<Figure>& figures_;
 };
 
+// One image above the other (same width and channels).
+scene::Image stacked(const scene::Image& top, const scene::Image& bottom) {
+  scene::Image out(top.width(), top.height() + bottom.height(), top.channels());
+  std::copy(top.pixels().begin(), top.pixels().end(), out.pixels().begin());
+  std::copy(bottom.pixels().begin(), bottom.pixels().end(), out.pixels().begin() + std::ptrdiff_t(top.pixels().size()));
+  return out;
+}
+
+// Figure 10 as the thesis composes it: the sphere three times side by side, turned 0, 1/3 and 2/3
+// of a segment, Gouraud-shaded above and Phong-shaded below; beside the exact spheres, stacked
+// the same way. The camera is three times as wide, its vertical field of view kept.
+void rotationComposite(const scene::Scene& shiny, double period, const FigureWriter& figure, const Raster& raster) {
+  scene::Scene s = shiny;
+  s.camera.width *= 3;
+  s.objects.clear();
+  const scene::Bounds b = scene::objectMesh(shiny.objects[0]).bounds();
+  const double spacing = 1.2 * (b.max.x - b.min.x);  // a fifth of a diameter between neighbours
+  for (int k = 0; k < 3; ++k) {
+    scene::Object o = shiny.objects[0];
+    o.name += fmt::format("-rot{}", k);
+    o.transform.translate.x += (k - 1) * spacing;
+    o.transform.rotateDeg.y = period * k / 3;
+    s.objects.push_back(o);
+  }
+  const scene::Image e = exact(s);
+  figure(10, "composite",
+         fmt::format("Gouraud (above) and Phong (below), the sphere turned 0, {:.0f} and {:.0f} degrees", period / 3,
+                     2 * period / 3),
+         stacked(e, e), stacked(raster(s, Shading::Gouraud), raster(s, Shading::Phong)));
+}
+
 // Claim 3 (fig. 10): over a turn of one segment (18° for the sphere's 20), Gouraud's highlight
 // changes shape and Phong's does not. The exact image does not change (a sphere); the highlight
 // area of each technique and its image's RMSE against its own image at 0° are measured.
@@ -285,6 +316,7 @@ Claim highlightUnderRotation(const scene::Scene& shiny, const scene::Image& shin
     }
     rows.push_back(row);
   }
+  rotationComposite(shiny, period, figure, raster);
   const auto spread = [&](const std::vector<double>& v) {
     const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
     return (*hi - *lo) / exactArea;

@@ -144,6 +144,7 @@ TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
     EXPECT_TRUE(fs::exists(out / f["strip"].get<std::string>())) << f;
   }
   EXPECT_EQ(numbers, (std::set<int>{1, 3, 7, 9, 10, 12}));
+  EXPECT_TRUE(fs::exists(out / "fig10-composite.png")) << "figure 10 as the thesis composes it";
   ASSERT_EQ(j["claims"].size(), 9u);
   for (const auto& c : j["claims"]) {
     EXPECT_TRUE(c["holds"].get<bool>()) << c.dump(1);
