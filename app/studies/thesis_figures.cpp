@@ -12,6 +12,7 @@
 #include "app/realtime_backend.hpp"
 #include "app/studies/highlight_shape.hpp"
 #include "app/studies/outline_deviation.hpp"
+#include "app/studies/slope_change.hpp"
 #include "app/studies/thesis_costs.hpp"
 #include "app/studies/timed_frame.hpp"
 #include "app/studies/timing_verdict.hpp"
@@ -171,6 +172,38 @@ Claim meshVisibility(const scene::Scene& matte, const scene::Image& reference,
                       {"error_step_across_over_within", concentration},
                       {"flat_mean_abs_error_next_to_edges", edgeMean},
                       {"flat_mean_abs_error_far_from_edges", farMean}}};
+}
+
+// Claim (figs. 9 and 12): Gouraud shading shows Mach bands at the triangle edges; Phong shading
+// weakens them. Mach bands are seen where the luminance's gradient, not its value, is discontinuous
+// (Ratliff, "Mach Bands", 1965; Lotto, Williams and Purves, PNAS 96(9), 1999): Gouraud's colour
+// is continuous across an edge but its slope is not. Along rows and columns, over four pixels
+// a, b | c, d with an edge between b and c (a, b on one triangle, c, d on another), the change of
+// slope (app/studies/slope_change.hpp); the same over four pixels on one triangle as the baseline.
+Claim machBands(const scene::Scene& matte, const scene::Image& reference,
+                const std::map<std::string, scene::Image>& images) {
+  std::vector<std::int64_t> region = triangleIds(matte);
+  for (std::size_t p = 0; p < region.size(); ++p)
+    if (!covered(reference, int(p % std::size_t(reference.width())), int(p / std::size_t(reference.width()))))
+      region[p] = -1;
+  std::map<std::string, SlopeChange> change = {{"exact", slopeChange(luminance(reference), region, reference.width())}};
+  for (const auto& [name, image] : images) change[name] = slopeChange(luminance(image), region, reference.width());
+  nlohmann::json json;
+  for (const auto& [name, c] : change)
+    json[name] = {{"slope_change_across_edges", c.across}, {"slope_change_within_triangles", c.within}};
+  const auto ratio = [&](const char* name) { return change[name].across / change["exact"].across; };
+  return {.claim = "Gouraud shading shows Mach bands at the triangle edges, Phong shading weakens them",
+          .criterion =
+              "the mean change of luminance slope across triangle edges (matte sphere) is at least 3x the "
+              "exact image's there under Gouraud shading, and less under Phong shading than under Gouraud",
+          .holds = ratio("gouraud") >= 3 && ratio("phong") < ratio("gouraud"),
+          .verdict = std::nullopt,
+          .numbers = {{"quadruples_across_edges", change["exact"].acrossCount},
+                      {"quadruples_within_triangles", change["exact"].withinCount},
+                      {"gouraud_over_exact_across_edges", ratio("gouraud")},
+                      {"phong_over_exact_across_edges", ratio("phong")},
+                      {"flat_over_exact_across_edges", ratio("flat")},
+                      {"slope_change", json}}};
 }
 
 // Claim 2 (figs. 9 and 10): Gouraud suffices for matte surfaces. Gouraud's interior RMSE against
@@ -626,6 +659,7 @@ ThesisFigures thesisFigures(const fs::path& dataDir, const scene::DataPath& data
   const double shinyGouraud = interiorRmse(shinyExact, raster(shiny, Shading::Gouraud));
 
   result.claims.push_back(meshVisibility(matte, matteExact, matteImages));
+  result.claims.push_back(machBands(matte, matteExact, matteImages));
   result.claims.push_back(gouraudForMatte(matteGouraud, mattePhong, shinyGouraud, shinyPhong));
   result.claims.push_back(highlightUnderRotation(shiny, shinyExact, figure, raster));
   result.claims.push_back(phongOutline(shinyExact, raster(shiny, Shading::Phong),

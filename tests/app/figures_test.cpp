@@ -145,7 +145,7 @@ TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
   }
   EXPECT_EQ(numbers, (std::set<int>{1, 3, 7, 9, 10, 12}));
   EXPECT_TRUE(fs::exists(out / "fig10-composite.png")) << "figure 10 as the thesis composes it";
-  ASSERT_EQ(j["claims"].size(), 9u);
+  ASSERT_EQ(j["claims"].size(), 10u);
   for (const auto& c : j["claims"]) {
     EXPECT_TRUE(c["holds"].get<bool>()) << c.dump(1);
     EXPECT_FALSE(c["numbers"].empty()) << c["claim"];
@@ -161,8 +161,8 @@ TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
     EXPECT_LT(fit["ratio"].get<double>(), 5.0) << fit;
   }
   EXPECT_TRUE(fs::exists(out / "figures.md"));
-  ASSERT_EQ(j["claims"][1]["claim"], "Gouraud shading suffices for matte surfaces");
-  expectGouraudClaimMeasuredAgain(j["claims"][1], out);
+  ASSERT_EQ(j["claims"][2]["claim"], "Gouraud shading suffices for matte surfaces");
+  expectGouraudClaimMeasuredAgain(j["claims"][2], out);
   // The thesis' sphere at 640x480 is some 185 px across its radius: 20 segments leave an outline
   // whose flats lie pixels inside the circle (the sagitta R (1 - cos(pi / 20)) = 2.3 px at the
   // equator), as the constructed polygons of tests/app/outline_deviation_test.cpp do.
@@ -184,7 +184,7 @@ void expectEveryClaimHoldsOn(const std::string& backend) {
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream in(out / "figures.json");
   const auto j = nlohmann::json::parse(in);
-  ASSERT_EQ(j["claims"].size(), 9u);
+  ASSERT_EQ(j["claims"].size(), 10u);
   for (const auto& c : j["claims"]) {
     EXPECT_TRUE(c["holds"].get<bool>()) << backend << ": " << c.dump(1);
     if (c["numbers"].contains("backend")) {
