@@ -587,7 +587,7 @@ std::string markdown(const ThesisFigures& r) {
   for (const DefinitionCost& d : r.definitions)
     md += fmt::format("| `{}: {}` | {} | {:.4g} | {:.4g} | {:.2f} |\n", d.variant, d.value, d.technique, d.valoRmse,
                       d.thesisRmse, d.thesisRmse / d.valoRmse);
-  md += "\n## The claims, measured\n\n";
+  md += fmt::format("\n## The claims, measured\n\nEach number below is reproduced by `{}`.\n\n", r.command);
   for (const Claim& c : r.claims)
     md += fmt::format("- **{}**: {}{}. Criterion: {}.\n  Numbers: `{}`\n", c.claim,
                       scene::nameOf(kVerdictNames, c.verdictOf()), c.holds ? "" : " (DOES NOT HOLD)", c.criterion,
@@ -617,6 +617,7 @@ nlohmann::json toJson(const ThesisFigures& r) {
                       {"criterion", c.criterion},
                       {"holds", c.holds},
                       {"verdict", scene::nameOf(kVerdictNames, c.verdictOf())},
+                      {"command", r.command},
                       {"numbers", c.numbers}});
   nlohmann::json definitions = nlohmann::json::array();
   for (const DefinitionCost& d : r.definitions)
@@ -625,7 +626,11 @@ nlohmann::json toJson(const ThesisFigures& r) {
                            {"technique", d.technique},
                            {"valo_interior_rmse", compare::jsonNumber(d.valoRmse)},
                            {"thesis_interior_rmse", compare::jsonNumber(d.thesisRmse)}});
-  return {{"schema", "valo.figures/1"}, {"figures", figures}, {"claims", claims}, {"definitions", definitions}};
+  return {{"schema", "valo.figures/1"},
+          {"command", r.command},
+          {"figures", figures},
+          {"claims", claims},
+          {"definitions", definitions}};
 }
 
 ThesisFigures thesisFigures(const fs::path& dataDir, const scene::DataPath& dataPath, const fs::path& out,
@@ -643,6 +648,9 @@ ThesisFigures thesisFigures(const fs::path& dataDir, const scene::DataPath& data
   const scene::Scene shiny = load("thesis-sphere.json"), matte = load("thesis-sphere-matte.json");
   fs::create_directories(out);
   ThesisFigures result;
+  result.command = fmt::format("valo figures -o OUT --backend {} --rounds {}", options.backend, options.rounds);
+  if (options.tessellation > 0) result.command += fmt::format(" --tessellation {}", options.tessellation);
+  if (options.width > 0) result.command += fmt::format(" --size {}x{}", options.width, options.height);
   const FigureWriter figure(out, result.figures);
 
   const scene::Image shinyExact = exact(shiny), matteExact = exact(matte);

@@ -42,6 +42,7 @@ struct ThesisFigures {
   std::vector<Figure> figures;
   std::vector<Claim> claims;
   std::vector<DefinitionCost> definitions;
+  std::string command;  // the `valo figures` command line that reproduces every number
 
   bool allHold() const;
 };

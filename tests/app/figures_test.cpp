@@ -149,6 +149,7 @@ TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
   for (const auto& c : j["claims"]) {
     EXPECT_TRUE(c["holds"].get<bool>()) << c.dump(1);
     EXPECT_FALSE(c["numbers"].empty()) << c["claim"];
+    EXPECT_EQ(c["command"], "valo figures -o OUT --backend soft --rounds 15") << c["claim"];
   }
   const auto claim = [&](const std::string& start) {
     for (const auto& c : j["claims"])
