@@ -36,6 +36,10 @@ std::vector<Rgb> colormap(std::string_view name, int samples) {
 void drawText(Image& image, int x, int y, std::string_view text, int size, Rgb colour, TextAlign align) {
   if (!std::filesystem::exists(kFont))
     throw std::runtime_error(fmt::format("cannot draw text: {} is missing (Debian package fonts-dejavu-core)", kFont));
+  // Text wholly outside the image draws nothing; OpenImageIO 2.4's render_text asserts on it.
+  const OIIO::ROI box = OIIO::ImageBufAlgo::text_size(text, size, kFont);
+  const int w = box.defined() ? box.width() : size * int(text.size());
+  if (x + w < 0 || x - w >= image.width() || y + 2 * size < 0 || y - size >= image.height()) return;
   OIIO::ImageSpec spec(image.width(), image.height(), image.channelCount(), OIIO::TypeDesc::FLOAT);
   OIIO::ImageBuf buffer(spec, image.pixels().data());  // draws in place
   std::vector<float> c(std::size_t(image.channelCount()), 1.0f);

@@ -16,6 +16,7 @@ add_executable(valo_scene_tests
   scene/camera_test.cpp
   scene/data_path_test.cpp
   scene/exr_reader_test.cpp
+  scene/image_draw_test.cpp
   scene/image_io_test.cpp
   scene/isa_test.cpp
   scene/json_reader_test.cpp

@@ -2,7 +2,7 @@
 # sweep (valo bench) and the numerical-stability catalogue (valo stress).
 add_library(valo_studies stress_catalogue.cpp stress_report.cpp stress_run.cpp sweep_report.cpp thesis_figures.cpp
   time_error_sweep.cpp timing_verdict.cpp thesis_costs.cpp timed_frame.cpp highlight_shape.cpp
-  outline_deviation.cpp slope_change.cpp)
+  outline_deviation.cpp slope_change.cpp vector_diagram.cpp)
 add_library(valo::studies ALIAS valo_studies)
 target_include_directories(valo_studies PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(valo_studies

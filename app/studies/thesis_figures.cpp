@@ -16,6 +16,7 @@
 #include "app/studies/thesis_costs.hpp"
 #include "app/studies/timed_frame.hpp"
 #include "app/studies/timing_verdict.hpp"
+#include "app/studies/vector_diagram.hpp"
 #include "compare/compare.hpp"
 #include "compare/heatmap.hpp"
 #include "compare/metrics.hpp"
@@ -626,11 +627,8 @@ nlohmann::json toJson(const ThesisFigures& r) {
                            {"technique", d.technique},
                            {"valo_interior_rmse", compare::jsonNumber(d.valoRmse)},
                            {"thesis_interior_rmse", compare::jsonNumber(d.thesisRmse)}});
-  return {{"schema", "valo.figures/1"},
-          {"command", r.command},
-          {"figures", figures},
-          {"claims", claims},
-          {"definitions", definitions}};
+  return {{"schema", "valo.figures/1"}, {"command", r.command},       {"figures", figures},
+          {"claims", claims},           {"definitions", definitions}, {"vectors", r.vectors}};
 }
 
 ThesisFigures thesisFigures(const fs::path& dataDir, const scene::DataPath& dataPath, const fs::path& out,
@@ -674,6 +672,9 @@ ThesisFigures thesisFigures(const fs::path& dataDir, const scene::DataPath& data
                                        result.claims[0].numbers["mean_luminance_step_across_edges"]));
   result.claims.push_back(blinnExponentFit(shiny));
   result.definitions = definitionCosts(shiny, shinyExact, raster);
+  const LightingVectors vectors = lightingVectors(shiny);
+  drawLightingVectors(shiny, vectors, out / "vectors.png");
+  result.vectors = toJson(vectors);
   for (Claim& c : thesisCosts(shiny, {options.backend, options.rounds})) result.claims.push_back(std::move(c));
   result.claims.push_back(hybridShading(load("thesis-hybrid.json"), raster, options.rounds));
 

@@ -42,7 +42,8 @@ struct ThesisFigures {
   std::vector<Figure> figures;
   std::vector<Claim> claims;
   std::vector<DefinitionCost> definitions;
-  std::string command;  // the `valo figures` command line that reproduces every number
+  std::string command;     // the `valo figures` command line that reproduces every number
+  nlohmann::json vectors;  // the lighting vectors drawn in vectors.png (vector_diagram.hpp)
 
   bool allHold() const;
 };

@@ -11,6 +11,7 @@
 #include <set>
 
 #include <OpenImageIO/imagebuf.h>
+#include <glm/glm.hpp>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -130,6 +131,20 @@ void expectDefinitionCostMeasuredAgain(const nlohmann::json& definitions, const 
   EXPECT_GT(ours, 2 * (*row)["valo_interior_rmse"].get<double>()) << "N_I darkens the triangles' insides";
 }
 
+// The lighting-vector diagram's vectors, probed on the thesis' unit sphere at the origin: N is the
+// closed-form normal P / |P|, every vector is unit, R mirrors L about N and H bisects L and V.
+void expectLightingVectorsAreTheSpheres(const nlohmann::json& v) {
+  const auto vec = [&](const char* k) { return glm::dvec3(v[k][0], v[k][1], v[k][2]); };
+  const glm::dvec3 P = vec("position"), N = vec("N"), L = vec("L"), V = vec("V"), R = vec("R"), H = vec("H");
+  EXPECT_NEAR(glm::length(P), 1, 1e-9) << "on the unit sphere";
+  EXPECT_LT(glm::length(N - P / glm::length(P)), 1e-9) << "the sphere's closed-form normal";
+  for (const glm::dvec3& u : {N, L, V, R, H}) EXPECT_NEAR(glm::length(u), 1, 1e-12);
+  EXPECT_NEAR(glm::dot(R, N), glm::dot(L, N), 1e-12);
+  EXPECT_LT(glm::length(glm::cross(glm::cross(L, N), glm::cross(R, N))), 1e-9) << "R in the plane of L and N";
+  EXPECT_NEAR(glm::dot(H, L), glm::dot(H, V), 1e-12) << "H bisects L and V";
+  EXPECT_NEAR(glm::dot(N, V), 0.5, 0.15 + 1e-9) << "half turned from the eye";
+}
+
 TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
   const fs::path out = valo::test::scratchPath("figures");
   fs::remove_all(out);
@@ -145,6 +160,8 @@ TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
   }
   EXPECT_EQ(numbers, (std::set<int>{1, 3, 7, 9, 10, 12}));
   EXPECT_TRUE(fs::exists(out / "fig10-composite.png")) << "figure 10 as the thesis composes it";
+  EXPECT_TRUE(fs::exists(out / "vectors.png"));
+  expectLightingVectorsAreTheSpheres(j["vectors"]);
   ASSERT_EQ(j["claims"].size(), 10u);
   for (const auto& c : j["claims"]) {
     EXPECT_TRUE(c["holds"].get<bool>()) << c.dump(1);
