@@ -161,15 +161,7 @@ INSTANTIATE_TEST_SUITE_P(Hybrid, MatchesRayCast,
 class VariantMatchesRayCast : public ::testing::TestWithParam<std::tuple<int, Shading>> {};
 
 TEST_P(VariantMatchesRayCast, OnTheSphereAndTheMeshes) {
-  const ThesisVariant& v = kThesisVariants[std::get<0>(GetParam())];
-  const Shading shading = std::get<1>(GetParam());
-  for (const std::string& file : kVariantScenes) {
-    const scene::Scene s = withVariants(
-        scene::loadScene(fs::path(VALO_DATA_DIR) / "scenes" / file, scene::DataPath({VALO_SHARED_MESHES})), v.variants);
-    RasterOptions options;
-    options.shading = shading;
-    expectMatchesRayCast(s, shading, rasterize(s, options).image, file + " " + v.name + " " + shadingName(shading));
-  }
+  expectVariantMatchesRayCast(rasterize, std::get<0>(GetParam()), std::get<1>(GetParam()));
 }
 
 INSTANTIATE_TEST_SUITE_P(ThesisVariants, VariantMatchesRayCast,

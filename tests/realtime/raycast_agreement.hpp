@@ -3,12 +3,14 @@
 // issues define it: on pixels covered in both, away from edges that snapping may move, max
 // |difference| <= 2e-4 and mean <= 2e-6, no NaN or Inf; every other difference within 1/256 px of
 // an edge. Shared by the software and OpenGL backends' tests.
+#include <filesystem>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "realtime/raster_options.hpp"
 #include "reference/agreement.hpp"
+#include "scene/scene_file.hpp"
 
 namespace valo::realtime {
 
@@ -69,6 +71,23 @@ inline scene::Scene withVariants(scene::Scene s, const scene::Variants& v) {
   s.variants = v;
   for (scene::Object& o : s.objects) o.vertexNormals = v.vertexNormals;
   return s;
+}
+
+// Each of kVariantScenes with kThesisVariants[variant], drawn by `draw` (a function of the scene
+// and the options), against the ray-cast of the same technique under the same variant.
+template <typename Draw>
+void expectVariantMatchesRayCast(const Draw& draw, int variant, Shading shading, double edgeDistance = 1.0 / 256,
+                                 bool snappedInterpolation = false) {
+  const ThesisVariant& v = kThesisVariants[variant];
+  for (const std::string& file : kVariantScenes) {
+    const scene::Scene s = withVariants(
+        scene::loadScene(std::filesystem::path(VALO_DATA_DIR) / "scenes" / file, scene::DataPath({VALO_SHARED_MESHES})),
+        v.variants);
+    RasterOptions options;
+    options.shading = shading;
+    expectMatchesRayCast(s, shading, draw(s, options).image, file + " " + v.name + " " + shadingName(shading),
+                         edgeDistance, snappedInterpolation);
+  }
 }
 
 inline std::string variantAndShadingName(const ::testing::TestParamInfo<std::tuple<int, Shading>>& param) {

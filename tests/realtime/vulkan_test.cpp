@@ -61,16 +61,7 @@ INSTANTIATE_TEST_SUITE_P(DataScenes, VulkanMatchesRayCast,
 class VulkanVariantMatchesRayCast : public ::testing::TestWithParam<std::tuple<int, Shading>> {};
 
 TEST_P(VulkanVariantMatchesRayCast, OnTheSphereAndTheMeshes) {
-  const ThesisVariant& v = kThesisVariants[std::get<0>(GetParam())];
-  const Shading shading = std::get<1>(GetParam());
-  for (const std::string& file : kVariantScenes) {
-    const scene::Scene s = withVariants(
-        scene::loadScene(fs::path(VALO_DATA_DIR) / "scenes" / file, scene::DataPath({VALO_SHARED_MESHES})), v.variants);
-    RasterOptions options;
-    options.shading = shading;
-    expectMatchesRayCast(s, shading, drawVulkan(s, options).image, file + " " + v.name + " " + shadingName(shading),
-                         2.0 / 256, true);
-  }
+  expectVariantMatchesRayCast(drawVulkan, std::get<0>(GetParam()), std::get<1>(GetParam()), 2.0 / 256, true);
 }
 
 INSTANTIATE_TEST_SUITE_P(ThesisVariants, VulkanVariantMatchesRayCast,
