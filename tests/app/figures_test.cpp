@@ -174,7 +174,8 @@ TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
     ADD_FAILURE() << "no claim \"" << start << "...\"";
     return nlohmann::json::object();
   };
-  for (const auto& fit : claim("Blinn-Phong needs")["numbers"]["fits"]) {
+  const nlohmann::json blinnFit = claim("Blinn-Phong needs");  // kept: the loop below reads into it
+  for (const auto& fit : blinnFit["numbers"]["fits"]) {
     EXPECT_GT(fit["ratio"].get<double>(), 3.0) << fit;
     EXPECT_LT(fit["ratio"].get<double>(), 5.0) << fit;
   }
