@@ -1,4 +1,4 @@
-// valo figures -o OUTDIR [--data DIR]: the thesis' figures and its claims, measured
+// valo figures -o OUTDIR [--data DIR] [--scene FILE]: the thesis' figures and its claims, measured
 // (app/studies/thesis_figures.hpp). Exit 1 when a claim does not hold.
 #include <filesystem>
 
@@ -32,6 +32,9 @@ Command addFigures(CLI::App& app, const GlobalOptions& globals) {
   sub->add_option("--backend", o->figures.backend, "What draws the realtime images: soft | gl | vulkan")
       ->check(oneOf(kBackendNames))
       ->capture_default_str();
+  sub->add_option("--scene", o->figures.scene,
+                  "Measure every claim on this scene instead of the thesis' spheres (docs/figures.md)")
+      ->check(CLI::ExistingFile);
   sub->add_option("--tessellation", o->figures.tessellation, "Segments of every analytic shape (default: the scenes')")
       ->check(CLI::Range(3, 65536));
   sub->add_option("--size", o->size, "Image size WxH of every figure and claim (the field of view is kept)");

@@ -1,5 +1,6 @@
 #include "app/studies/thesis_costs.hpp"
 
+#include <algorithm>
 #include <array>
 #include <functional>
 
@@ -64,9 +65,13 @@ Claim blinnCost(const scene::Scene& shiny, const CostOptions& c) {
 // scale's; the rows show where it changes.
 Claim perVertexCost(const scene::Scene& shiny, const CostOptions& c) {
   nlohmann::json rows = nlohmann::json::array();
+  // Finer tessellations where the scene has analytic shapes; a mesh is drawn as it is.
+  const bool analytic = std::any_of(shiny.objects.begin(), shiny.objects.end(), [](const scene::Object& o) {
+    return !std::holds_alternative<scene::MeshShape>(o.shape);
+  });
   Verdict atThesisScale = Verdict::NotDistinguishable;
   for (const auto& [width, height] : {std::pair{shiny.camera.width, shiny.camera.height}, std::pair{1920, 1080}})
-    for (const int segments : {0, 80, 320}) {
+    for (const int segments : analytic ? std::vector<int>{0, 80, 320} : std::vector<int>{0}) {
       const scene::Scene s = sized(shiny, width, height);
       std::vector<TimedFrame> frames;
       std::vector<std::function<double()>> runs;

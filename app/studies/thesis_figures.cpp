@@ -10,6 +10,7 @@
 #include <tbb/parallel_for.h>
 
 #include "app/realtime_backend.hpp"
+#include "app/studies/claim_scenes.hpp"
 #include "app/studies/highlight_shape.hpp"
 #include "app/studies/outline_deviation.hpp"
 #include "app/studies/slope_change.hpp"
@@ -57,7 +58,7 @@ class Raster {
 };
 
 scene::Scene rotated(scene::Scene s, double degrees) {
-  for (scene::Object& o : s.objects) o.transform.rotateDeg.y = degrees;
+  for (scene::Object& o : s.objects) o.transform.rotateDeg.y += degrees;
   return s;
 }
 
@@ -89,8 +90,9 @@ double interiorRmse(const scene::Image& reference, const scene::Image& test) {
   return compare::compareImages(pair, o).stats(compare::Mask::Interior).rmse;
 }
 
-// The triangle of the rasterized mesh seen at each pixel centre (−1: background), from the
-// reference's ray-cast of the flat surface, which intersects exactly that mesh.
+// The triangle of the rasterized meshes seen at each pixel centre (object index above bit 32,
+// triangle below; −1: background), from the reference's ray-cast of the flat surface, which
+// intersects exactly those meshes.
 std::vector<std::int64_t> triangleIds(const scene::Scene& s) {
   reference::ReferenceOptions o;
   o.surface = reference::Surface::Flat;
@@ -99,7 +101,8 @@ std::vector<std::int64_t> triangleIds(const scene::Scene& s) {
   std::vector<std::int64_t> ids(std::size_t(w) * h, -1);
   tbb::parallel_for(0, h, [&](int y) {
     for (int x = 0; x < w; ++x)
-      if (const auto hit = ref.probe(x + 0.5, y + 0.5)) ids[std::size_t(y) * w + x] = hit->triangle;
+      if (const auto hit = ref.probe(x + 0.5, y + 0.5))
+        ids[std::size_t(y) * w + x] = std::int64_t(hit->object) << 32 | hit->triangle;
   });
   return ids;
 }
@@ -223,17 +226,24 @@ Claim gouraudForMatte(double matteGouraud, double mattePhong, double shinyGourau
           {"specular", {{"gouraud_rmse", shinyGouraud}, {"phong_rmse", shinyPhong}, {"gouraud_over_phong", shiny}}}}};
 }
 
-// The highlight of an image: pixels whose specular luminance is above half the exact
-// highlight's peak; its area in pixels.
-std::size_t highlightArea(const scene::Image& image, double threshold) {
-  const std::vector<double> specular = luminance(image, Channel::SpecularR);
+// The specular luminance of one object's pixels in an image with AOVs (0 elsewhere): the
+// highlight claims follow one object's highlight, not the brightest pixels of several.
+std::vector<double> objectSpecular(const scene::Image& image, int object) {
+  std::vector<double> specular = luminance(image, Channel::SpecularR);
+  const int id = image.channel("id");
+  for (std::size_t p = 0; p < specular.size(); ++p)
+    if (image.at(int(p % std::size_t(image.width())), int(p / std::size_t(image.width())), id) != float(object))
+      specular[p] = 0;
+  return specular;
+}
+
+// The highlight of an image: pixels whose specular luminance is above a threshold; its area in
+// pixels.
+std::size_t highlightArea(const std::vector<double>& specular, double threshold) {
   return std::size_t(std::count_if(specular.begin(), specular.end(), [&](double v) { return v > threshold; }));
 }
 
-double peakSpecular(const scene::Image& image) {
-  const std::vector<double> specular = luminance(image, Channel::SpecularR);
-  return *std::max_element(specular.begin(), specular.end());
-}
+double peak(const std::vector<double>& specular) { return *std::max_element(specular.begin(), specular.end()); }
 
 // Writes each figure (the image and its strip against the reference) into one folder and keeps
 // its record.
@@ -277,107 +287,128 @@ scene::Image stacked(const scene::Image& top, const scene::Image& bottom) {
   return out;
 }
 
-// Figure 10 as the thesis composes it: the sphere three times side by side, turned 0, 1/3 and 2/3
-// of a segment, Gouraud-shaded above and Phong-shaded below; beside the exact spheres, stacked
-// the same way. The camera is three times as wide, its vertical field of view kept.
-void rotationComposite(const scene::Scene& shiny, double period, const FigureWriter& figure, const Raster& raster) {
-  scene::Scene s = shiny;
-  s.camera.width *= 3;
-  s.objects.clear();
-  const scene::Bounds b = scene::objectMesh(shiny.objects[0]).bounds();
-  const double spacing = 1.2 * (b.max.x - b.min.x);  // a fifth of a diameter between neighbours
-  for (int k = 0; k < 3; ++k) {
-    scene::Object o = shiny.objects[0];
-    o.name += fmt::format("-rot{}", k);
-    o.transform.translate.x += (k - 1) * spacing;
-    o.transform.rotateDeg.y = period * k / 3;
-    s.objects.push_back(o);
-  }
+// Figure 10 as the thesis composes it: the scene three times side by side, turned 0, 1/3 and 2/3
+// of the rotation claim's turn, Gouraud-shaded above and Phong-shaded below; beside the exact
+// images, stacked the same way.
+void rotationComposite(const scene::Scene& shiny, double turnDeg, const FigureWriter& figure, const Raster& raster) {
+  const scene::Scene s =
+      sideBySide(shiny, 3, [&](scene::Object& o, int k) { o.transform.rotateDeg.y += turnDeg * k / 3; });
   const scene::Image e = exact(s);
   figure(10, "composite",
-         fmt::format("Gouraud (above) and Phong (below), the sphere turned 0, {:.0f} and {:.0f} degrees", period / 3,
-                     2 * period / 3),
+         fmt::format("Gouraud (above) and Phong (below), turned 0, {:.3g} and {:.3g} degrees", turnDeg / 3,
+                     2 * turnDeg / 3),
          stacked(e, e), stacked(raster(s, Shading::Gouraud), raster(s, Shading::Phong)));
 }
 
-// Claim 3 (fig. 10): over a turn of one segment (18° for the sphere's 20), Gouraud's highlight
-// changes shape and Phong's does not. The exact image does not change (a sphere); the highlight
-// area of each technique and its image's RMSE against its own image at 0° are measured.
-Claim highlightUnderRotation(const scene::Scene& shiny, const scene::Image& shinyExact, const FigureWriter& figure,
-                             const Raster& raster) {
-  // One segment's turn: the sphere's pattern of vertices repeats after it.
-  const auto* uv = std::get_if<scene::UvSphereTessellation>(&shiny.objects[0].tessellation);
-  const int segments = uv ? uv->segments : 20;
-  const double period = 360.0 / segments;
-  const scene::Image exactAov = exact(shiny, true);
-  const double threshold = 0.5 * peakSpecular(exactAov);
-  const double exactArea = double(highlightArea(exactAov, threshold));
+// How much a technique's error changed between the first turn and another: the RMSE (R, G, B
+// pooled) of (t_k − x_k) − (t_0 − x_0), t the technique's image and x the exact one, over the
+// pixels all four cover with their 4-neighbours. Where the turn maps the shape onto itself (a
+// sphere: x_k = x_0) it is the image's drift against its own first one.
+double errorChange(const scene::Image& x0, const scene::Image& t0, const scene::Image& xk, const scene::Image& tk) {
+  const auto inside = [&](int x, int y) {
+    return covered(x0, x, y) && covered(t0, x, y) && covered(xk, x, y) && covered(tk, x, y);
+  };
+  double sum = 0;
+  std::size_t n = 0;
+  for (int y = 1; y + 1 < x0.height(); ++y)
+    for (int x = 1; x + 1 < x0.width(); ++x) {
+      if (!inside(x, y) || !inside(x - 1, y) || !inside(x + 1, y) || !inside(x, y - 1) || !inside(x, y + 1)) continue;
+      for (int c = 0; c < 3; ++c) {
+        const double d = (double(tk.at(x, y, c)) - xk.at(x, y, c)) - (double(t0.at(x, y, c)) - x0.at(x, y, c));
+        sum += d * d, ++n;
+      }
+    }
+  return n ? std::sqrt(sum / double(n)) : std::numeric_limits<double>::quiet_NaN();
+}
+
+// Claim 3 (fig. 10): over a turn of about one triangle's width (claim_scenes.hpp; for the thesis'
+// sphere one segment, 18°), Gouraud's highlight changes shape and Phong's does not; the highlight
+// followed is the brightest object's, every object turning about its own y axis. Each is
+// measured against the exact image at the same turn (which, for a sphere, does not change): its
+// highlight's area less the exact one's, its highlight's centroid offset from the exact one's, and
+// how much its error image changes from the first turn (errorChange).
+Claim highlightUnderRotation(const scene::Scene& shiny, const FigureWriter& figure, const Raster& raster) {
+  // The object whose highlight is followed: the one with the brightest exact specular pixel.
+  const scene::Image start = exact(shiny, true);
+  const std::vector<double> startSpecular = luminance(start, Channel::SpecularR);
+  const auto brightest =
+      std::size_t(std::max_element(startSpecular.begin(), startSpecular.end()) - startSpecular.begin());
+  const int object = int(start.at(int(brightest % std::size_t(start.width())),
+                                  int(brightest / std::size_t(start.width())), start.channel("id")));
+  const double turnDeg = rotationTurnDeg(shiny.objects.at(std::size_t(object)));
   // Each highlight's shape above half its own peak: Gouraud's peak is lower than the exact one's,
   // and above the exact half-peak it may have no area at all.
-  const auto shapeOf = [&](const scene::Image& image) {
-    return highlightShape(luminance(image, Channel::SpecularR), image.width(), 0.5 * peakSpecular(image));
+  const auto shapeOf = [&](const std::vector<double>& specular, int width) {
+    return highlightShape(specular, width, 0.5 * peak(specular));
   };
-  const HighlightShape exactShape = shapeOf(exactAov);
-  std::map<std::string, std::vector<double>> offsets, eccentricities, orientations;
+  std::map<std::string, std::vector<double>> offsets, eccentricities, orientations, areas, drift;
+  std::vector<double> exactAreas;
   nlohmann::json rows = nlohmann::json::array();
-  std::map<std::string, std::vector<double>> areas, drift;
   std::map<std::string, scene::Image> first;
+  scene::Image firstExact;
   for (int k = 0; k <= 5; ++k) {
-    const double degrees = period * k / 6;
+    const double degrees = turnDeg * k / 6;
     const scene::Scene s = rotated(shiny, degrees);
-    nlohmann::json row = {{"rotation_deg", degrees}};
+    const scene::Image exactAov = exact(s, true);
+    if (k == 0) firstExact = exactAov;
+    const std::vector<double> exactSpecular = objectSpecular(exactAov, object);
+    const double threshold = 0.5 * peak(exactSpecular);
+    exactAreas.push_back(double(highlightArea(exactSpecular, threshold)));
+    const HighlightShape exactShape = shapeOf(exactSpecular, exactAov.width());
+    nlohmann::json row = {{"rotation_deg", degrees},
+                          {"exact_highlight",
+                           {{"area_px", exactShape.area},
+                            {"centroid", {exactShape.x, exactShape.y}},
+                            {"orientation_deg", exactShape.orientationDeg},
+                            {"eccentricity", exactShape.eccentricity}}}};
     for (const auto& [name, shading] : {std::pair{"gouraud", Shading::Gouraud}, std::pair{"phong", Shading::Phong}}) {
       const scene::Image image = raster(s, shading, true);
-      areas[name].push_back(double(highlightArea(image, threshold)));
+      const std::vector<double> specular = objectSpecular(image, object);
+      areas[name].push_back(double(highlightArea(specular, threshold)) - exactAreas.back());
       if (k == 0) first[name] = image;
-      drift[name].push_back(interiorRmse(first[name], image));
-      const HighlightShape shape = shapeOf(image);
+      drift[name].push_back(errorChange(firstExact, first[name], exactAov, image));
+      const HighlightShape shape = shapeOf(specular, image.width());
       offsets[name].push_back(std::hypot(shape.x - exactShape.x, shape.y - exactShape.y));
       eccentricities[name].push_back(shape.eccentricity);
       orientations[name].push_back(shape.orientationDeg);
-      row[name] = {{"highlight_area_px", areas[name].back()},
-                   {"rmse_against_0deg", drift[name].back()},
-                   {"rmse_against_exact", interiorRmse(shinyExact, image)},
+      row[name] = {{"highlight_area_less_exact_px", areas[name].back()},
+                   {"error_change_against_first_turn", drift[name].back()},
+                   {"rmse_against_exact", interiorRmse(exactAov, image)},
                    {"own_half_peak_highlight",
                     {{"area_px", shape.area},
                      {"centroid_offset_px", offsets[name].back()},
                      {"orientation_deg", shape.orientationDeg},
                      {"eccentricity", shape.eccentricity},
-                     {"peak_over_exact_peak", peakSpecular(image) / peakSpecular(exactAov)}}}};
+                     {"peak_over_exact_peak", peak(specular) / peak(exactSpecular)}}}};
       if (name == std::string("gouraud") && (k == 0 || k == 2 || k == 4))
-        figure(10, fmt::format("gouraud-rot{:02}", int(std::lround(degrees))),
-               fmt::format("Gouraud shading with specular, turned {:.0f} degrees", degrees), exact(s), image);
+        figure(10, fmt::format("gouraud-rot{}", k / 2),
+               fmt::format("Gouraud shading with specular, turned {:.3g} degrees", degrees), exactAov, image);
     }
     rows.push_back(row);
   }
-  rotationComposite(shiny, period, figure, raster);
-  const auto spread = [&](const std::vector<double>& v) {
-    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-    return (*hi - *lo) / exactArea;
-  };
-  const double gouraudSpread = spread(areas["gouraud"]), phongSpread = spread(areas["phong"]);
-  const auto maxOf = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+  rotationComposite(shiny, turnDeg, figure, raster);
   const auto spreadOf = [](const std::vector<double>& v) {
     const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
     return *hi - *lo;
   };
+  const auto maxOf = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+  const double exactArea = std::max(1.0, median(exactAreas));
+  const double gouraudSpread = spreadOf(areas["gouraud"]) / exactArea,
+               phongSpread = spreadOf(areas["phong"]) / exactArea;
   const double gouraudMoves = spreadOf(offsets["gouraud"]), phongMoves = spreadOf(offsets["phong"]);
-  const double gouraudDrift = *std::max_element(drift["gouraud"].begin(), drift["gouraud"].end());
-  const double phongDrift = *std::max_element(drift["phong"].begin(), drift["phong"].end());
-  return {.claim = "Gouraud's highlight changes shape as the sphere rotates, Phong's does not",
+  const double gouraudDrift = maxOf(drift["gouraud"]), phongDrift = maxOf(drift["phong"]);
+  return {.claim = "Gouraud's highlight changes shape as the object rotates, Phong's does not",
           .criterion =
-              "over one segment's turn, the spread (max − min) of Gouraud's highlight area is at "
-              "least 3x Phong's, Gouraud's image drifts at least 3x as much (RMSE against 0°), and its "
+              "over a turn of one triangle's width, each against the exact image at the same turn: the "
+              "spread (max − min) of Gouraud's highlight area less the exact one's is at least 3x Phong's, "
+              "Gouraud's error image changes at least 3x as much (RMSE against the first turn's), and its "
               "highlight (above half its own peak) moves at least 3x as far: the spread of its centroid's "
               "offset from the exact highlight's",
           .holds = gouraudSpread >= 3 * phongSpread && gouraudDrift >= 3 * phongDrift && gouraudMoves >= 3 * phongMoves,
           .verdict = std::nullopt,
-          .numbers = {{"exact_highlight_area_px", exactArea},
-                      {"exact_highlight",
-                       {{"area_px", exactShape.area},
-                        {"centroid", {exactShape.x, exactShape.y}},
-                        {"orientation_deg", exactShape.orientationDeg},
-                        {"eccentricity", exactShape.eccentricity}}},
+          .numbers = {{"object", shiny.objects[std::size_t(object)].name},
+                      {"turn_deg", turnDeg},
+                      {"exact_highlight_area_px", exactArea},
                       {"gouraud_max_centroid_offset_px", maxOf(offsets["gouraud"])},
                       {"phong_max_centroid_offset_px", maxOf(offsets["phong"])},
                       {"gouraud_centroid_offset_spread_px", gouraudMoves},
@@ -386,11 +417,10 @@ Claim highlightUnderRotation(const scene::Scene& shiny, const scene::Image& shin
                       {"phong_orientation_spread_deg", spreadOf(orientations["phong"])},
                       {"gouraud_eccentricity_spread", spreadOf(eccentricities["gouraud"])},
                       {"phong_eccentricity_spread", spreadOf(eccentricities["phong"])},
-                      {"highlight_threshold", threshold},
                       {"gouraud_area_spread_over_exact_area", gouraudSpread},
                       {"phong_area_spread_over_exact_area", phongSpread},
-                      {"gouraud_max_rmse_against_0deg", gouraudDrift},
-                      {"phong_max_rmse_against_0deg", phongDrift},
+                      {"gouraud_max_error_change", gouraudDrift},
+                      {"phong_max_error_change", phongDrift},
                       {"rotations", rows}}};
 }
 
@@ -401,7 +431,7 @@ Claim blinnExponentFit(const scene::Scene& shiny) {
   bool holds = true;
   for (double phongExponent : {10.0, 30.0, 100.0}) {
     scene::Scene s = shiny;
-    s.objects[0].material.shininess = phongExponent;
+    for (scene::Object& o : s.objects) o.material.shininess = phongExponent;
     s.lightingModel = scene::LightingModel::Phong;
     const scene::Image target = exact(s, true);
     int spec[3];
@@ -409,7 +439,7 @@ Claim blinnExponentFit(const scene::Scene& shiny) {
     const auto cost = [&](double logN) {
       scene::Scene blinn = s;
       blinn.lightingModel = scene::LightingModel::BlinnPhong;
-      blinn.objects[0].material.shininess = std::exp(logN);
+      for (scene::Object& o : blinn.objects) o.material.shininess = std::exp(logN);
       const scene::Image image = exact(blinn, true);
       double sum = 0;
       std::size_t n = 0;
@@ -475,10 +505,16 @@ std::vector<std::uint8_t> coverage(const scene::Image& image) {
 // Phong's luminance step across triangle edges against the exact image's there (claim 1's
 // measurement, `steps`); at the silhouette, the Hausdorff distance between the pixels the exact
 // sphere and the tessellated one cover.
-Claim phongOutline(const scene::Image& shinyExact, const scene::Image& shinyPhong, const nlohmann::json& steps) {
+// A scene of meshes alone has no outline but its polygonal one: the exact surface of a mesh is
+// the mesh (reference.hpp, Surface::Exact), so the claim does not apply.
+Claim phongOutline(const scene::Scene& shiny, const scene::Image& shinyExact, const scene::Image& shinyPhong,
+                   const nlohmann::json& steps) {
   const OutlineDeviation outline = outlineDeviation(coverage(shinyExact), coverage(shinyPhong), shinyExact.width());
   const double stepRatio = steps["phong"].get<double>() / steps["exact"].get<double>();
-  return {.claim = "under Phong shading the mesh is no longer seen inside the outline, but the outline stays polygonal",
+  const bool applies = std::any_of(shiny.objects.begin(), shiny.objects.end(), [](const scene::Object& o) {
+    return !std::holds_alternative<scene::MeshShape>(o.shape);
+  });
+  Claim c{.claim = "under Phong shading the mesh is no longer seen inside the outline, but the outline stays polygonal",
           .criterion =
               "Phong's mean luminance step across triangle edges is within 1.5x the exact image's (matte "
               "sphere, claim 1), and its outline lies at least 2 px (Hausdorff distance) from the exact "
@@ -488,6 +524,11 @@ Claim phongOutline(const scene::Image& shinyExact, const scene::Image& shinyPhon
           .numbers = {{"phong_step_over_exact_step", stepRatio},
                       {"outline_hausdorff_px", outline.hausdorffPx},
                       {"outline_pixels_differing", outline.differing}}};
+  if (!applies) {
+    c.holds = true, c.verdict = Verdict::NotApplicable;
+    c.numbers["not_applicable"] = "the scene has no analytic shape: a mesh's exact outline is its polygonal one";
+  }
+  return c;
 }
 
 // Claim 5: the hybrid the thesis proposes (Gouraud for the matte objects, Phong for the specular
@@ -596,6 +637,33 @@ std::string markdown(const ThesisFigures& r) {
   return md;
 }
 
+// The claims' scenes at the options' size and tessellation: the thesis' spheres from data/, or
+// those derived from the options' scene (claim_scenes.hpp).
+ClaimScenes claimScenes(const fs::path& dataDir, const scene::DataPath& dataPath, const FiguresOptions& options) {
+  const auto load = [&](const fs::path& file) {
+    scene::Scene s = scene::loadScene(file, dataPath);
+    if (options.width > 0) s.camera.width = options.width, s.camera.height = options.height;
+    for (scene::Object& o : s.objects)
+      if (options.tessellation > 0 && !std::holds_alternative<scene::MeshShape>(o.shape))
+        o.tessellation = scene::tessellationForSegments(o.shape, options.tessellation);
+    return s;
+  };
+  if (!options.scene.empty()) {
+    ClaimScenes c = deriveClaimScenes(load(options.scene));
+    c.derivation["scene"] = options.scene.string();
+    return c;
+  }
+  const fs::path scenes = dataDir / "scenes";
+  ClaimScenes c{.specular = load(scenes / "thesis-sphere.json"),
+                .matte = load(scenes / "thesis-sphere-matte.json"),
+                .hybrid = load(scenes / "thesis-hybrid.json"),
+                .derivation = {{"scene", "data/scenes/thesis-sphere.json"},
+                               {"specular", "data/scenes/thesis-sphere.json"},
+                               {"matte", "data/scenes/thesis-sphere-matte.json"},
+                               {"hybrid", "data/scenes/thesis-hybrid.json"}}};
+  return c;
+}
+
 }  // namespace
 
 bool ThesisFigures::allHold() const {
@@ -627,33 +695,28 @@ nlohmann::json toJson(const ThesisFigures& r) {
                            {"technique", d.technique},
                            {"valo_interior_rmse", compare::jsonNumber(d.valoRmse)},
                            {"thesis_interior_rmse", compare::jsonNumber(d.thesisRmse)}});
-  return {{"schema", "valo.figures/1"}, {"command", r.command},       {"figures", figures},
-          {"claims", claims},           {"definitions", definitions}, {"vectors", r.vectors}};
+  return {{"schema", "valo.figures/1"}, {"command", r.command}, {"figures", figures}, {"claims", claims},
+          {"definitions", definitions}, {"vectors", r.vectors}, {"scenes", r.scenes}, {"triangles", r.triangles}};
 }
 
 ThesisFigures thesisFigures(const fs::path& dataDir, const scene::DataPath& dataPath, const fs::path& out,
                             const FiguresOptions& options) {
   const Raster raster(options.backend);
-  // A data scene at the options' size and tessellation.
-  const auto load = [&](const char* name) {
-    scene::Scene s = scene::loadScene(dataDir / "scenes" / name, dataPath);
-    if (options.width > 0) s.camera.width = options.width, s.camera.height = options.height;
-    for (scene::Object& o : s.objects)
-      if (options.tessellation > 0 && !std::holds_alternative<scene::MeshShape>(o.shape))
-        o.tessellation = scene::tessellationForSegments(o.shape, options.tessellation);
-    return s;
-  };
-  const scene::Scene shiny = load("thesis-sphere.json"), matte = load("thesis-sphere-matte.json");
+  const ClaimScenes scenes = claimScenes(dataDir, dataPath, options);
+  const scene::Scene &shiny = scenes.specular, &matte = scenes.matte;
   fs::create_directories(out);
   ThesisFigures result;
   result.command = fmt::format("valo figures -o OUT --backend {} --rounds {}", options.backend, options.rounds);
+  if (!options.scene.empty()) result.command += fmt::format(" --scene {}", options.scene.string());
   if (options.tessellation > 0) result.command += fmt::format(" --tessellation {}", options.tessellation);
   if (options.width > 0) result.command += fmt::format(" --size {}x{}", options.width, options.height);
+  result.scenes = scenes.derivation;
+  for (const scene::Object& o : shiny.objects) result.triangles += std::size_t(scene::objectTriangles(o));
   const FigureWriter figure(out, result.figures);
 
   const scene::Image shinyExact = exact(shiny), matteExact = exact(matte);
-  figure(1, "wireframe", "The sphere as triangles", shinyExact, raster(shiny, Shading::Wireframe));
-  figure(3, "unlit", "The sphere unlit: one colour, no shape", shinyExact, raster(shiny, Shading::Unlit));
+  figure(1, "wireframe", "The surface as triangles", shinyExact, raster(shiny, Shading::Wireframe));
+  figure(3, "unlit", "Unlit: one colour, no shape", shinyExact, raster(shiny, Shading::Unlit));
   std::map<std::string, scene::Image> matteImages = {{"flat", raster(matte, Shading::Flat)},
                                                      {"gouraud", raster(matte, Shading::Gouraud)},
                                                      {"phong", raster(matte, Shading::Phong)}};
@@ -667,16 +730,20 @@ ThesisFigures thesisFigures(const fs::path& dataDir, const scene::DataPath& data
   result.claims.push_back(meshVisibility(matte, matteExact, matteImages));
   result.claims.push_back(machBands(matte, matteExact, matteImages));
   result.claims.push_back(gouraudForMatte(matteGouraud, mattePhong, shinyGouraud, shinyPhong));
-  result.claims.push_back(highlightUnderRotation(shiny, shinyExact, figure, raster));
-  result.claims.push_back(phongOutline(shinyExact, raster(shiny, Shading::Phong),
+  result.claims.push_back(highlightUnderRotation(shiny, figure, raster));
+  result.claims.push_back(phongOutline(shiny, shinyExact, raster(shiny, Shading::Phong),
                                        result.claims[0].numbers["mean_luminance_step_across_edges"]));
   result.claims.push_back(blinnExponentFit(shiny));
   result.definitions = definitionCosts(shiny, shinyExact, raster);
-  const LightingVectors vectors = lightingVectors(shiny);
-  drawLightingVectors(shiny, vectors, out / "vectors.png");
-  result.vectors = toJson(vectors);
+  try {
+    const LightingVectors vectors = lightingVectors(shiny);
+    drawLightingVectors(shiny, vectors, out / "vectors.png");
+    result.vectors = toJson(vectors);
+  } catch (const std::invalid_argument& e) {
+    result.vectors = {{"not_drawn", e.what()}};
+  }
   for (Claim& c : thesisCosts(shiny, {options.backend, options.rounds})) result.claims.push_back(std::move(c));
-  result.claims.push_back(hybridShading(load("thesis-hybrid.json"), raster, options.rounds));
+  result.claims.push_back(hybridShading(scenes.hybrid, raster, options.rounds));
 
   scene::writeTextAtomically(out / "figures.json", toJson(result).dump(2) + "\n");
   scene::writeTextAtomically(out / "figures.md", markdown(result));

@@ -42,8 +42,10 @@ struct ThesisFigures {
   std::vector<Figure> figures;
   std::vector<Claim> claims;
   std::vector<DefinitionCost> definitions;
-  std::string command;     // the `valo figures` command line that reproduces every number
-  nlohmann::json vectors;  // the lighting vectors drawn in vectors.png (vector_diagram.hpp)
+  std::string command;        // the `valo figures` command line that reproduces every number
+  nlohmann::json vectors;     // the lighting vectors drawn in vectors.png (vector_diagram.hpp)
+  nlohmann::json scenes;      // what the claims were measured on, and how it was derived
+  std::size_t triangles = 0;  // of the specular scene the claims are measured on
 
   bool allHold() const;
 };
@@ -56,6 +58,7 @@ struct FiguresOptions {
   int rounds = 15;               // frames per technique in a cost claim's alternated runs
   int tessellation = 0;          // > 0: every analytic shape with this many segments (`--tessellation`)
   int width = 0, height = 0;     // > 0: every image this size, the field of view kept (`--size`)
+  std::filesystem::path scene;   // non-empty: every claim on this scene (`--scene`; claim_scenes.hpp)
 };
 
 // Writes the figures (PNG), figures.json and figures.md into `output`.

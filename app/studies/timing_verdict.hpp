@@ -11,10 +11,12 @@
 
 namespace valo::studies {
 
-enum class Verdict { Supports, Contradicts, NotDistinguishable };
-inline constexpr scene::EnumNames<Verdict, 3> kVerdictNames{{{Verdict::Supports, "supports"},
+// NotApplicable: a claim the scene cannot test (app/studies/claim.hpp), never a timing's verdict.
+enum class Verdict { Supports, Contradicts, NotDistinguishable, NotApplicable };
+inline constexpr scene::EnumNames<Verdict, 4> kVerdictNames{{{Verdict::Supports, "supports"},
                                                              {Verdict::Contradicts, "contradicts"},
-                                                             {Verdict::NotDistinguishable, "not distinguishable"}}};
+                                                             {Verdict::NotDistinguishable, "not distinguishable"},
+                                                             {Verdict::NotApplicable, "not applicable"}}};
 
 struct RatioInterval {
   double ratio = 0;          // median(a) / median(b)

@@ -46,11 +46,12 @@ double interiorRmse(const fs::path& reference, const fs::path& test) {
 }
 
 // The claim "Gouraud shading suffices for matte surfaces": its four RMSEs against this test's,
-// and its verdict against its criterion applied to them.
-void expectGouraudClaimMeasuredAgain(const nlohmann::json& claim, const fs::path& dir) {
+// from the matte and the specular scene files, and its verdict against its criterion applied to
+// them.
+void expectGouraudClaimMeasuredAgain(const nlohmann::json& claim, const fs::path& dir, const std::string& matte,
+                                     const std::string& specular) {
   std::map<std::string, double> rmse;
-  for (const auto& [key, scene] : {std::pair{"matte", "thesis-sphere-matte"}, std::pair{"specular", "thesis-sphere"}}) {
-    const std::string file = std::string(VALO_DATA_DIR) + "/scenes/" + scene + ".json";
+  for (const auto& [key, file] : {std::pair{"matte", matte}, std::pair{"specular", specular}}) {
     const fs::path ref = dir / (std::string(key) + ".exact.exr");
     ASSERT_EQ(valo::test::valo("reference " + file + " -o " + ref.string()).code, 0);
     for (const char* shading : {"gouraud", "phong"}) {
@@ -61,10 +62,10 @@ void expectGouraudClaimMeasuredAgain(const nlohmann::json& claim, const fs::path
       rmse[std::string(key) + "." + shading] = ours;
     }
   }
-  const double matte = rmse["matte.gouraud"] / rmse["matte.phong"];
+  const double matteRatio = rmse["matte.gouraud"] / rmse["matte.phong"];
   const double shiny = rmse["specular.gouraud"] / rmse["specular.phong"];
-  EXPECT_EQ(claim["holds"].get<bool>(), matte <= 2 && shiny > 2 && shiny > 2 * matte)
-      << "matte ratio " << matte << ", specular ratio " << shiny;
+  EXPECT_EQ(claim["holds"].get<bool>(), matteRatio <= 2 && shiny > 2 && shiny > 2 * matteRatio)
+      << "matte ratio " << matteRatio << ", specular ratio " << shiny;
 }
 
 // The hybrid's claim: its specular object's error is all-Phong's (the same pixels), its matte
@@ -181,7 +182,8 @@ TEST(Figures, RegeneratesTheFiguresAndEveryClaimHoldsWithItsNumbers) {
   }
   EXPECT_TRUE(fs::exists(out / "figures.md"));
   ASSERT_EQ(j["claims"][2]["claim"], "Gouraud shading suffices for matte surfaces");
-  expectGouraudClaimMeasuredAgain(j["claims"][2], out);
+  expectGouraudClaimMeasuredAgain(j["claims"][2], out, std::string(VALO_DATA_DIR) + "/scenes/thesis-sphere-matte.json",
+                                  std::string(VALO_DATA_DIR) + "/scenes/thesis-sphere.json");
   // The thesis' sphere at 640x480 is some 185 px across its radius: 20 segments leave an outline
   // whose flats lie pixels inside the circle (the sagitta R (1 - cos(pi / 20)) = 2.3 px at the
   // equator), as the constructed polygons of tests/app/outline_deviation_test.cpp do.
@@ -243,6 +245,48 @@ TEST(Figures, TessellationAndSizeReachEveryClaim) {
   const OIIO::ImageBuf png((out / "fig12-phong.png").string());
   EXPECT_EQ(png.spec().width, 320);
   EXPECT_EQ(png.spec().height, 240);
+}
+
+// `--scene`: every claim on a scene of meshes (data/scenes/meshes.json at 320x180). The matte
+// scene it derives is the scene with every k_s = 0 (written here as a scene file and measured again
+// through `valo reference` and `valo raster`); its hybrid is the objects beside their matte twins;
+// the outline claim does not apply to meshes; the exit code is whether every claim holds.
+TEST(Figures, EveryClaimOnAnyScene) {
+  const fs::path out = valo::test::scratchPath("figures-scene");
+  fs::remove_all(out);
+  fs::create_directories(out);
+  std::ifstream in(std::string(VALO_DATA_DIR) + "/scenes/meshes.json");
+  nlohmann::json scene = nlohmann::json::parse(in);
+  scene["camera"]["width"] = 320, scene["camera"]["height"] = 180;
+  const fs::path specular = out / "meshes.json", matte = out / "meshes-matte.json";
+  std::ofstream(specular) << scene.dump();
+  for (auto& o : scene["objects"]) o["material"]["ks"] = {0, 0, 0};
+  std::ofstream(matte) << scene.dump();
+  const valo::test::Result r =
+      valo::test::valo("figures --scene " + specular.string() + " --rounds 3 -o " + (out / "figures").string());
+  ASSERT_TRUE(r.code == 0 || r.code == 1) << r.out;
+  std::ifstream result(out / "figures" / "figures.json");
+  const auto j = nlohmann::json::parse(result);
+  EXPECT_EQ(j["scenes"]["scene"], specular.string());
+  ASSERT_EQ(j["claims"].size(), 10u);
+  bool all = true;
+  for (const auto& c : j["claims"]) {
+    all &= c["holds"].get<bool>();
+    EXPECT_NE(c["command"].get<std::string>().find("--scene " + specular.string()), std::string::npos);
+    if (c["claim"].get<std::string>().rfind("under Phong shading", 0) == 0) {
+      EXPECT_EQ(c["verdict"], "not applicable") << c.dump(1);
+    }
+    if (c["claim"].get<std::string>().rfind("the hybrid", 0) == 0) {
+      const auto& objects = c["numbers"]["error_against_exact"]["hybrid"]["object_rmse"];
+      EXPECT_EQ(objects.size(), 6u) << "three meshes beside their matte twins: " << objects;
+      // The Phong twin's pixels are all-Phong's, the matte twin's all-Gouraud's.
+      EXPECT_EQ(objects["bunny-0"], c["numbers"]["error_against_exact"]["phong"]["object_rmse"]["bunny-0"]);
+      EXPECT_EQ(objects["bunny-1"], c["numbers"]["error_against_exact"]["gouraud"]["object_rmse"]["bunny-1"]);
+    }
+  }
+  EXPECT_EQ(r.code, all ? 0 : 1) << r.out;
+  ASSERT_EQ(j["claims"][2]["claim"], "Gouraud shading suffices for matte surfaces");
+  expectGouraudClaimMeasuredAgain(j["claims"][2], out, matte.string(), specular.string());
 }
 
 TEST(Figures, AnUnknownBackendIsABadInput) {
