@@ -1,5 +1,6 @@
 #pragma once
 // One of the thesis' claims as `valo figures` measures it (docs/figures.md).
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -14,13 +15,26 @@ namespace valo::studies {
 // the exit code (a claim on cost alone always holds). A cost claim also has a verdict from timings
 // (timing_verdict.hpp), which is reported and never fails the run: machines differ, and a busy one
 // cannot tell.
+// The one number of a claim's that its criterion bounds: what `valo figures --sweep` plots.
+struct ClaimMeasure {
+  std::string pointer;  // a JSON pointer (RFC 6901) into the claim's numbers
+  double bound = 0;     // the criterion's threshold on it (a ratio's 1: "costs less")
+};
+
 struct Claim {
   std::string claim, criterion;
   bool holds = false;
   std::optional<Verdict> verdict;  // a cost claim's; otherwise that of `holds`
   nlohmann::json numbers;
+  ClaimMeasure measure;
 
   Verdict verdictOf() const { return verdict.value_or(holds ? Verdict::Supports : Verdict::Contradicts); }
+  // The measure's value; NaN where the numbers hold none there (an object no pixel sees).
+  double measured() const {
+    const nlohmann::json::json_pointer at(measure.pointer);
+    return numbers.contains(at) && numbers.at(at).is_number() ? numbers.at(at).get<double>()
+                                                              : std::numeric_limits<double>::quiet_NaN();
+  }
 };
 
 }  // namespace valo::studies

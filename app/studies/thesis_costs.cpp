@@ -57,7 +57,8 @@ Claim blinnCost(const scene::Scene& shiny, const CostOptions& c) {
                       {"timed", c.backend == "soft" ? "shade stage" : "the draws (app/studies/timed_frame.hpp)"},
                       {"phong_ms", intervalJson(medianInterval(times[0]))},
                       {"blinn_phong_ms", intervalJson(medianInterval(times[1]))},
-                      {"blinn_over_phong", {{"median_ratio", r.ratio}, {"ci95", {r.low, r.high}}}}}};
+                      {"blinn_over_phong", {{"median_ratio", r.ratio}, {"ci95", {r.low, r.high}}}}},
+          .measure = {"/blinn_over_phong/median_ratio", 1}};
 }
 
 // The thesis' claim that lighting per vertex costs less than lighting per pixel: Gouraud's frame
@@ -101,7 +102,8 @@ Claim perVertexCost(const scene::Scene& shiny, const CostOptions& c) {
               "triangles and covered pixels grow",
           .holds = true,
           .verdict = atThesisScale,
-          .numbers = {{"backend", c.backend}, {"rows", rows}}};
+          .numbers = {{"backend", c.backend}, {"rows", rows}},
+          .measure = {"/rows/0/gouraud_over_phong/median_ratio", 1}};
 }
 
 // Whether each technique draws the sphere within 33 ms (30 fps), at the thesis' scale and at 1080p.
@@ -138,7 +140,8 @@ Claim realtimeBudget(const scene::Scene& shiny, const CostOptions& c) {
           .verdict = any   ? Verdict::Contradicts
                      : all ? Verdict::Supports
                            : Verdict::NotDistinguishable,
-          .numbers = {{"backend", c.backend}, {"budget_ms", kBudgetMs}, {"rows", rows}}};
+          .numbers = {{"backend", c.backend}, {"budget_ms", kBudgetMs}, {"rows", rows}},
+          .measure = {"/rows/2/frame_ms/median", kBudgetMs}};
 }
 
 }  // namespace

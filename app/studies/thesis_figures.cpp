@@ -175,7 +175,8 @@ Claim meshVisibility(const scene::Scene& matte, const scene::Image& reference,
                       {"flat_error_step_within_triangles", errorStepWithin},
                       {"error_step_across_over_within", concentration},
                       {"flat_mean_abs_error_next_to_edges", edgeMean},
-                      {"flat_mean_abs_error_far_from_edges", farMean}}};
+                      {"flat_mean_abs_error_far_from_edges", farMean}},
+          .measure = {"/flat_step_over_exact_step", 3}};
 }
 
 // Claim (figs. 9 and 12): Gouraud shading shows Mach bands at the triangle edges; Phong shading
@@ -207,23 +208,25 @@ Claim machBands(const scene::Scene& matte, const scene::Image& reference,
                       {"gouraud_over_exact_across_edges", ratio("gouraud")},
                       {"phong_over_exact_across_edges", ratio("phong")},
                       {"flat_over_exact_across_edges", ratio("flat")},
-                      {"slope_change", json}}};
+                      {"slope_change", json}},
+          .measure = {"/gouraud_over_exact_across_edges", 3}};
 }
 
 // Claim 2 (figs. 9 and 10): Gouraud suffices for matte surfaces. Gouraud's interior RMSE against
 // exact over Phong's, on the matte sphere and on the sphere with its highlight.
 Claim gouraudForMatte(double matteGouraud, double mattePhong, double shinyGouraud, double shinyPhong) {
   const double matte = matteGouraud / mattePhong, shiny = shinyGouraud / shinyPhong;
-  return {
-      .claim = "Gouraud shading suffices for matte surfaces",
-      .criterion =
-          "on the matte sphere Gouraud's interior RMSE is within 2x of Phong's; with the highlight it is "
-          "more than 2x Phong's and more than twice the matte ratio",
-      .holds = matte <= 2 && shiny > 2 && shiny > 2 * matte,
-      .verdict = std::nullopt,
-      .numbers = {
-          {"matte", {{"gouraud_rmse", matteGouraud}, {"phong_rmse", mattePhong}, {"gouraud_over_phong", matte}}},
-          {"specular", {{"gouraud_rmse", shinyGouraud}, {"phong_rmse", shinyPhong}, {"gouraud_over_phong", shiny}}}}};
+  return {.claim = "Gouraud shading suffices for matte surfaces",
+          .criterion =
+              "on the matte sphere Gouraud's interior RMSE is within 2x of Phong's; with the highlight it is "
+              "more than 2x Phong's and more than twice the matte ratio",
+          .holds = matte <= 2 && shiny > 2 && shiny > 2 * matte,
+          .verdict = std::nullopt,
+          .numbers = {{"matte",
+                       {{"gouraud_rmse", matteGouraud}, {"phong_rmse", mattePhong}, {"gouraud_over_phong", matte}}},
+                      {"specular",
+                       {{"gouraud_rmse", shinyGouraud}, {"phong_rmse", shinyPhong}, {"gouraud_over_phong", shiny}}}},
+          .measure = {"/specular/gouraud_over_phong", 2}};
 }
 
 // The specular luminance of one object's pixels in an image with AOVs (0 elsewhere): the
@@ -412,6 +415,7 @@ Claim highlightUnderRotation(const scene::Scene& shiny, const FigureWriter& figu
                       {"gouraud_max_centroid_offset_px", maxOf(offsets["gouraud"])},
                       {"phong_max_centroid_offset_px", maxOf(offsets["phong"])},
                       {"gouraud_centroid_offset_spread_px", gouraudMoves},
+                      {"gouraud_over_phong_centroid_spread", gouraudMoves / phongMoves},
                       {"phong_centroid_offset_spread_px", phongMoves},
                       {"gouraud_orientation_spread_deg", spreadOf(orientations["gouraud"])},
                       {"phong_orientation_spread_deg", spreadOf(orientations["phong"])},
@@ -421,7 +425,8 @@ Claim highlightUnderRotation(const scene::Scene& shiny, const FigureWriter& figu
                       {"phong_area_spread_over_exact_area", phongSpread},
                       {"gouraud_max_error_change", gouraudDrift},
                       {"phong_max_error_change", phongDrift},
-                      {"rotations", rows}}};
+                      {"rotations", rows}},
+          .measure = {"/gouraud_over_phong_centroid_spread", 3}};
 }
 
 // Claim 4: the Blinn-Phong exponent whose highlight best matches Phong's, fitted on the exact
@@ -474,7 +479,8 @@ Claim blinnExponentFit(const scene::Scene& shiny) {
               "Phong's own exponent (the known relation: n_blinn ≈ 4 n_phong)",
           .holds = holds,
           .verdict = std::nullopt,
-          .numbers = {{"known_ratio", 4}, {"fits", fits}}};
+          .numbers = {{"known_ratio", 4}, {"fits", fits}},
+          .measure = {"/fits/1/ratio", 2}};
 }
 
 // RMSE (R, G, B pooled) against `reference` over the pixels where both images (with AOVs) see
@@ -523,7 +529,8 @@ Claim phongOutline(const scene::Scene& shiny, const scene::Image& shinyExact, co
           .verdict = std::nullopt,
           .numbers = {{"phong_step_over_exact_step", stepRatio},
                       {"outline_hausdorff_px", outline.hausdorffPx},
-                      {"outline_pixels_differing", outline.differing}}};
+                      {"outline_pixels_differing", outline.differing}},
+          .measure = {"/outline_hausdorff_px", 2}};
   if (!applies) {
     c.holds = true, c.verdict = Verdict::NotApplicable;
     c.numbers["not_applicable"] = "the scene has no analytic shape: a mesh's exact outline is its polygonal one";
@@ -578,7 +585,8 @@ Claim hybridShading(const scene::Scene& s, const Raster& raster, int rounds) {
                   {"frame", frame},
                   {"hybrid_over_phong", intervalJson(overPhong)},
                   {"costs_less_than_phong", scene::nameOf(kVerdictNames, costsLess(overPhong))},
-                  {"hybrid_over_gouraud", intervalJson(overGouraud)}}};
+                  {"hybrid_over_gouraud", intervalJson(overGouraud)}},
+      .measure = {"/hybrid_over_phong/median_ratio", 1}};
 }
 
 // Each of the thesis' definitions on the specular sphere, against the exact one, for the
@@ -682,12 +690,15 @@ nlohmann::json toJson(const ThesisFigures& r) {
                        {"silhouette_pixels", f.silhouettePixels},
                        {"flip_mean", compare::jsonNumber(f.flipMean)}});
   for (const Claim& c : r.claims)
-    claims.push_back({{"claim", c.claim},
-                      {"criterion", c.criterion},
-                      {"holds", c.holds},
-                      {"verdict", scene::nameOf(kVerdictNames, c.verdictOf())},
-                      {"command", r.command},
-                      {"numbers", c.numbers}});
+    claims.push_back(
+        {{"claim", c.claim},
+         {"criterion", c.criterion},
+         {"holds", c.holds},
+         {"verdict", scene::nameOf(kVerdictNames, c.verdictOf())},
+         {"command", r.command},
+         {"measure",
+          {{"pointer", c.measure.pointer}, {"value", compare::jsonNumber(c.measured())}, {"bound", c.measure.bound}}},
+         {"numbers", c.numbers}});
   nlohmann::json definitions = nlohmann::json::array();
   for (const DefinitionCost& d : r.definitions)
     definitions.push_back({{"variant", d.variant},

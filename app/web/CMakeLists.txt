@@ -1,4 +1,4 @@
-# The HTML pages valo writes (suite report, bench page): their templates, styles and scripts, and
+# The HTML pages valo writes (suite report, bench page, figures sweep): their templates, styles and scripts, and
 # Chart.js from npm (package.json; installed by scripts/install-deps.sh), embedded at configure
 # time so a page needs nothing beside valo and opens from disk with no network.
 include(${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake)
@@ -12,6 +12,7 @@ valo_embed_text(${_generated}/web_assets.hpp valo::web::assets
   ${CMAKE_CURRENT_SOURCE_DIR}/report.html ${CMAKE_CURRENT_SOURCE_DIR}/report.css ${CMAKE_CURRENT_SOURCE_DIR}/diff_viewer.js
   ${CMAKE_CURRENT_SOURCE_DIR}/report.js
   ${CMAKE_CURRENT_SOURCE_DIR}/bench.html ${CMAKE_CURRENT_SOURCE_DIR}/bench.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/sweep.html ${CMAKE_CURRENT_SOURCE_DIR}/sweep.js
   ${_chartjs})
 
 add_library(valo_web web_page.cpp)

@@ -41,18 +41,22 @@ std::string page(Page which, const nlohmann::json& data) {
   std::string payload = data.dump();
   // Inside <script>, "</" could end the element; "<\/" is the same JSON string.
   for (std::size_t at = 0; (at = payload.find("</", at)) != std::string::npos; at += 3) payload.replace(at, 2, "<\\/");
-  const bool report = which == Page::SuiteReport;
+  struct Parts {
+    std::string js, body, css, title;
+  };
+  const Parts parts = which == Page::SuiteReport ? Parts{std::string(assets::diff_viewer_js) + assets::report_js,
+                                                         assets::report_html, assets::report_css, "valo report"}
+                      : which == Page::Bench     ? Parts{assets::bench_js, assets::bench_html, "", "valo bench"}
+                                             : Parts{assets::sweep_js, assets::sweep_html, "", "valo figures sweep"};
   // The shell (page.html) around the page's body; last marker first: each one searched for lies
   // before everything inserted so far.
   std::string html = assets::page_html;
-  replace(html, "/*VALO_JS*/",
-          std::string(assets::common_js) +
-              (report ? std::string(assets::diff_viewer_js) + assets::report_js : assets::bench_js));
+  replace(html, "/*VALO_JS*/", std::string(assets::common_js) + parts.js);
   replace(html, "/*VALO_DATA*/", payload);
   replace(html, "/*VALO_CHARTJS*/", assets::chart_umd_js);
-  replace(html, "/*VALO_BODY*/", report ? assets::report_html : assets::bench_html);
-  replace(html, "/*VALO_CSS*/", std::string(assets::page_css) + (report ? assets::report_css : ""));
-  replace(html, "/*VALO_TITLE*/", report ? "valo report" : "valo bench");
+  replace(html, "/*VALO_BODY*/", parts.body);
+  replace(html, "/*VALO_CSS*/", std::string(assets::page_css) + parts.css);
+  replace(html, "/*VALO_TITLE*/", parts.title);
   return html;
 }
 

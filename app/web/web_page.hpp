@@ -11,7 +11,7 @@
 
 namespace valo::web {
 
-enum class Page { SuiteReport, Bench };
+enum class Page { SuiteReport, Bench, FiguresSweep };
 
 // The page with `data` available to its script as JSON (the element #valo-data).
 std::string page(Page which, const nlohmann::json& data);

@@ -289,6 +289,64 @@ TEST(Figures, EveryClaimOnAnyScene) {
   expectGouraudClaimMeasuredAgain(j["claims"][2], out, matte.string(), specular.string());
 }
 
+// --sweep: each claim's measure at every tessellation, against the UV sphere's closed-form
+// triangle count 2 n (n / 2) − 2 n; each point the number its own run's figures.json holds at the
+// claim's measure; flat's edge steps shrink as the mesh gets finer (each triangle's normal nearer
+// its neighbours'); and the page plots every claim.
+TEST(Figures, SweepPlotsEveryClaimAgainstTriangles) {
+  const fs::path out = valo::test::scratchPath("figures-sweep");
+  fs::remove_all(out);
+  const valo::test::Result r = valo::test::valo("figures --data " + std::string(VALO_DATA_DIR) +
+                                                " --sweep 16,8 --size 200x150 --rounds 3 -o " + out.string());
+  ASSERT_TRUE(r.code == 0 || r.code == 1) << r.out;
+  std::ifstream in(out / "sweep.json");
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["claims"].size(), 10u);
+  for (const auto& c : j["claims"]) {
+    ASSERT_EQ(c["points"].size(), 2u) << c["claim"];
+    for (const auto& p : c["points"]) {
+      const int n = p["tessellation"];
+      EXPECT_EQ(p["triangles"], 2 * n * (n / 2) - 2 * n) << "sorted: 8 first";
+      std::ifstream run(out / p["folder"].get<std::string>() / "figures.json");
+      const auto figures = nlohmann::json::parse(run);
+      const auto own = std::find_if(figures["claims"].begin(), figures["claims"].end(),
+                                    [&](const auto& f) { return f["claim"] == c["claim"]; });
+      ASSERT_NE(own, figures["claims"].end());
+      const nlohmann::json::json_pointer at(c["measure"].get<std::string>());
+      EXPECT_EQ(p["value"], (*own)["numbers"].at(at)) << c["claim"] << " at " << n;
+      EXPECT_NE(p["command"].get<std::string>().find("--tessellation " + std::to_string(n)), std::string::npos);
+    }
+  }
+  const auto& flat = j["claims"][0];
+  ASSERT_EQ(flat["measure"], "/flat_step_over_exact_step");
+  EXPECT_GT(flat["points"][0]["value"].get<double>(), flat["points"][1]["value"].get<double>());
+  std::ifstream csv(out / "sweep.csv");
+  std::string line;
+  int lines = 0;
+  while (std::getline(csv, line)) ++lines;
+  EXPECT_EQ(lines, 1 + 10 * 2) << "a header and a row per claim and tessellation";
+
+  const valo::test::Result page = valo::test::chromiumDom(out / "sweep.html", out / "profile", out / "chromium.log");
+  ASSERT_EQ(page.code, 0) << page.out;
+  const std::string html = page.out.substr(0, page.out.find("<head>"));
+  EXPECT_NE(html.find("data-errors=\"0\""), std::string::npos) << html;
+  const auto painted = nlohmann::json::parse(valo::test::htmlAttribute(html, "data-charts"));
+  EXPECT_EQ(painted.size(), 10u) << html;
+  for (const auto& [chart, pixels] : painted.items()) EXPECT_GT(pixels.get<int>(), 1000) << chart;
+}
+
+TEST(Figures, ASweepNeedsAnAnalyticShape) {
+  const fs::path out = valo::test::scratchPath("figures-sweep-meshes");
+  fs::remove_all(out);
+  const std::string scene = std::string(VALO_DATA_DIR) + "/scenes/meshes.json";
+  const valo::test::Result r = valo::test::valo("figures --scene " + scene + " --sweep 8,16 -o " + out.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(scene + ": --sweep"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out / "sweep.json"));
+  const valo::test::Result both = valo::test::valo("figures --sweep 8,16 --tessellation 8 -o " + out.string());
+  EXPECT_EQ(both.code, 2) << both.out;
+}
+
 TEST(Figures, AnUnknownBackendIsABadInput) {
   const valo::test::Result r =
       valo::test::valo("figures --backend metal -o " + valo::test::scratchPath("figures-metal").string());
