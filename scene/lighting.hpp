@@ -86,7 +86,8 @@ void addLight(LightingTerms<T>& terms, const MaterialT<T>& material, const Vec3<
   terms.diffuse += light.intensity * material.kd * NdotL;
   if constexpr (Specular) {
     const T base = specularBase<M>(N, light.toLight, V, NdotL);
-    if (base > T(0)) terms.specular += light.intensity * material.ks * std::pow(base, material.shininess);
+    using std::pow;  // and a counting number type's own (app/studies/operation_count.hpp)
+    if (base > T(0)) terms.specular += light.intensity * material.ks * pow(base, material.shininess);
   }
 }
 

@@ -38,7 +38,7 @@ valo_discover_tests(valo_scene_tests)
 add_executable(valo_app_tests app/cli_test.cpp app/bad_input_test.cpp app/bench_test.cpp app/cache_test.cpp app/distributed_examples_test.cpp app/external_renderer_test.cpp app/shard_environment_test.cpp app/figures_test.cpp app/stress_test.cpp app/stress_numbers_test.cpp
   app/baseline_store_test.cpp app/ci_output_test.cpp app/expectation_test.cpp app/gating_test.cpp app/mismatch_test.cpp
   app/diff_viewer_test.cpp app/retries_test.cpp app/report_test.cpp app/suite_test.cpp app/timing_verdict_test.cpp app/highlight_shape_test.cpp
-  app/outline_deviation_test.cpp app/slope_change_test.cpp app/claim_scenes_test.cpp)
+  app/outline_deviation_test.cpp app/slope_change_test.cpp app/claim_scenes_test.cpp app/operation_count_test.cpp)
 target_compile_definitions(valo_app_tests PRIVATE ${VALO_TEST_DEFINITIONS} VALO_EXECUTABLE="$<TARGET_FILE:valo>"
                            VALO_MINIMAL_RENDERER="$<TARGET_FILE:minimal-renderer>"
                            VALO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,6 +1,6 @@
 # Studies over the renderers: the thesis' figures and claims (valo figures), the time-against-error
 # sweep (valo bench) and the numerical-stability catalogue (valo stress).
-add_library(valo_studies claim_scenes.cpp figures_sweep.cpp stress_catalogue.cpp stress_report.cpp stress_run.cpp sweep_report.cpp thesis_figures.cpp
+add_library(valo_studies claim_scenes.cpp figures_sweep.cpp operation_count.cpp stress_catalogue.cpp stress_report.cpp stress_run.cpp sweep_report.cpp thesis_figures.cpp
   time_error_sweep.cpp timing_verdict.cpp thesis_costs.cpp timed_frame.cpp highlight_shape.cpp
   outline_deviation.cpp slope_change.cpp vector_diagram.cpp)
 add_library(valo::studies ALIAS valo_studies)

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "app/studies/operation_count.hpp"
 #include "app/studies/timed_frame.hpp"
 #include "scene/frame_channels.hpp"
 
@@ -30,6 +31,30 @@ std::size_t coveredPixels(const scene::Image& image) {
   for (int y = 0; y < image.height(); ++y)
     for (int x = 0; x < image.width(); ++x) n += image.at(x, y, a) > 0;
   return n;
+}
+
+// The lighting equation's operations per evaluation under each model and light kind
+// (operation_count.hpp).
+nlohmann::json operationsPerEvaluation() {
+  nlohmann::json j;
+  for (const scene::LightingModel model : {scene::LightingModel::Phong, scene::LightingModel::BlinnPhong})
+    for (const auto& [name, kind] :
+         {std::pair{"directional", LightKind::Directional}, std::pair{"point", LightKind::Point}})
+      j[scene::lightingModelName(model)][name] = toJson(countLighting(model, kind).operations);
+  return j;
+}
+
+// The arithmetic of one evaluation under the scene's lights, each lit with its highlight on: the
+// ambient term once, each light's terms once (operation_count.hpp's counts).
+long operationsForLights(const scene::Scene& s) {
+  const auto arithmetic = [&](LightKind kind) { return countLighting(s.lightingModel, kind).operations.arithmetic(); };
+  constexpr long kAmbient = 3;  // k_a I_a
+  long ops = kAmbient;
+  for (const scene::Light& light : s.lights)
+    ops +=
+        arithmetic(std::holds_alternative<scene::DirectionalLight>(light) ? LightKind::Directional : LightKind::Point) -
+        kAmbient;
+  return ops;
 }
 
 // Blinn's claim: the half vector costs less per pixel than the reflection vector. Phong shading
@@ -57,7 +82,8 @@ Claim blinnCost(const scene::Scene& shiny, const CostOptions& c) {
                       {"timed", c.backend == "soft" ? "shade stage" : "the draws (app/studies/timed_frame.hpp)"},
                       {"phong_ms", intervalJson(medianInterval(times[0]))},
                       {"blinn_phong_ms", intervalJson(medianInterval(times[1]))},
-                      {"blinn_over_phong", {{"median_ratio", r.ratio}, {"ci95", {r.low, r.high}}}}},
+                      {"blinn_over_phong", {{"median_ratio", r.ratio}, {"ci95", {r.low, r.high}}}},
+                      {"operations_per_evaluation", operationsPerEvaluation()}},
           .measure = {"/blinn_over_phong/median_ratio", 1}};
 }
 
@@ -87,9 +113,19 @@ Claim perVertexCost(const scene::Scene& shiny, const CostOptions& c) {
       const auto times = alternatedTimes(runs, c.rounds);
       const RatioInterval r = medianRatio(times[0], times[1]);
       if (segments == 0 && width == shiny.camera.width) atThesisScale = costsLess(r);
+      // Lighting evaluations per covered pixel: Gouraud lights each vertex once, Phong each pixel.
+      std::size_t vertices = 0;
+      for (const scene::Object& o : s.objects) vertices += scene::objectMesh(o, segments).vertexCount();
+      const std::size_t covered = coveredPixels(one.image);
+      const double gouraudEvaluations = double(vertices) / double(std::max<std::size_t>(covered, 1));
+      const long perEvaluation = operationsForLights(s);
       rows.push_back({{"size", fmt::format("{}x{}", width, height)},
                       {"triangles", one.stats.triangles},
-                      {"covered_pixels", coveredPixels(one.image)},
+                      {"vertices", vertices},
+                      {"covered_pixels", covered},
+                      {"lighting_evaluations_per_covered_pixel", {{"gouraud", gouraudEvaluations}, {"phong", 1}}},
+                      {"lighting_operations_per_covered_pixel",
+                       {{"gouraud", gouraudEvaluations * double(perEvaluation)}, {"phong", perEvaluation}}},
                       {"gouraud_ms", intervalJson(medianInterval(times[0]))},
                       {"phong_ms", intervalJson(medianInterval(times[1]))},
                       {"gouraud_over_phong", {{"median_ratio", r.ratio}, {"ci95", {r.low, r.high}}}},
