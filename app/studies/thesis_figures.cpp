@@ -195,7 +195,9 @@ Claim machBands(const scene::Scene& matte, const scene::Image& reference,
   for (const auto& [name, image] : images) change[name] = slopeChange(luminance(image), region, reference.width());
   nlohmann::json json;
   for (const auto& [name, c] : change)
-    json[name] = {{"slope_change_across_edges", c.across}, {"slope_change_within_triangles", c.within}};
+    json[name] = {{"slope_change_across_edges", c.across},
+                  {"slope_change_within_triangles", c.within},
+                  {"sharpness_across_edges", c.sharpness}};
   const auto ratio = [&](const char* name) { return change[name].across / change["exact"].across; };
   return {.claim = "Gouraud shading shows Mach bands at the triangle edges, Phong shading weakens them",
           .criterion =

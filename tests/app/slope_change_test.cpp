@@ -32,6 +32,25 @@ TEST(SlopeChange, ATentProfileChangesSlopeOnlyAtItsEdges) {
   EXPECT_NEAR(c.across, 0.02, 1e-12);
   EXPECT_NEAR(c.within, 0.0, 1e-12);
   EXPECT_EQ(c.acrossCount, std::size_t(5 * kH)) << "five edges, one quadruple each per row";
+  EXPECT_NEAR(c.sharpness, 2.0, 1e-9) << "the slope reverses: a change of twice the slope";
+}
+
+// The sharpness is contrast-invariant; the change is not. A tent's slope reverses, sharpness 2 (as
+// for a ramp turning flat: a change of s over a mean slope of s / 2); a ramp whose slope halves
+// (0.02 to 0.01) has sharpness 0.01 / 0.015.
+TEST(SlopeChange, SharpnessIsTheSameAtAnyContrast) {
+  std::vector<double> y(kW * kH), brighter(kW * kH), halving(kW * kH);
+  for (int j = 0; j < kH; ++j)
+    for (int x = 0; x < kW; ++x) {
+      const int s = x / 10, i = x % 10;
+      y[j * kW + x] = s % 2 == 0 ? 0.01 * i : 0.09 - 0.01 * i;
+      brighter[j * kW + x] = 5 * y[j * kW + x];
+      halving[j * kW + x] = s % 2 == 0 ? 0.02 * (10 * s + i) : 0.02 * 10 * s + 0.01 * i;
+    }
+  const SlopeChange low = slopeChange(y, stripes(), kW), high = slopeChange(brighter, stripes(), kW);
+  EXPECT_NEAR(high.across, 5 * low.across, 1e-12);
+  EXPECT_NEAR(high.sharpness, low.sharpness, 1e-9);
+  EXPECT_NEAR(slopeChange(halving, stripes(), kW).sharpness, 0.01 / 0.015, 1e-9);
 }
 
 TEST(SlopeChange, AParabolaChangesSlopeEverywhereAlike) {
