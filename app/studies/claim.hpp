@@ -37,4 +37,10 @@ struct Claim {
   }
 };
 
+// A ratio's interval and a median's, as figures.json writes them.
+inline nlohmann::json ratioJson(const RatioInterval& r) {
+  return {{"median_ratio", r.ratio}, {"ci95", {r.low, r.high}}};
+}
+inline nlohmann::json medianJson(const RatioInterval& m) { return {{"median", m.ratio}, {"ci95", {m.low, m.high}}}; }
+
 }  // namespace valo::studies

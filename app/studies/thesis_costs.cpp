@@ -23,8 +23,6 @@ scene::Scene sized(scene::Scene s, int width, int height) {
   return s;
 }
 
-nlohmann::json intervalJson(const RatioInterval& r) { return {{"median", r.ratio}, {"ci95", {r.low, r.high}}}; }
-
 std::size_t coveredPixels(const scene::Image& image) {
   const int a = image.channel(scene::channelName(scene::FrameChannel::A));
   std::size_t n = 0;
@@ -80,9 +78,9 @@ Claim blinnCost(const scene::Scene& shiny, const CostOptions& c) {
           .verdict = costsLess(r),
           .numbers = {{"backend", c.backend},
                       {"timed", c.backend == "soft" ? "shade stage" : "the draws (app/studies/timed_frame.hpp)"},
-                      {"phong_ms", intervalJson(medianInterval(times[0]))},
-                      {"blinn_phong_ms", intervalJson(medianInterval(times[1]))},
-                      {"blinn_over_phong", {{"median_ratio", r.ratio}, {"ci95", {r.low, r.high}}}},
+                      {"phong_ms", medianJson(medianInterval(times[0]))},
+                      {"blinn_phong_ms", medianJson(medianInterval(times[1]))},
+                      {"blinn_over_phong", ratioJson(r)},
                       {"operations_per_evaluation", operationsPerEvaluation()}},
           .measure = {"/blinn_over_phong/median_ratio", 1}};
 }
@@ -126,9 +124,9 @@ Claim perVertexCost(const scene::Scene& shiny, const CostOptions& c) {
                       {"lighting_evaluations_per_covered_pixel", {{"gouraud", gouraudEvaluations}, {"phong", 1}}},
                       {"lighting_operations_per_covered_pixel",
                        {{"gouraud", gouraudEvaluations * double(perEvaluation)}, {"phong", perEvaluation}}},
-                      {"gouraud_ms", intervalJson(medianInterval(times[0]))},
-                      {"phong_ms", intervalJson(medianInterval(times[1]))},
-                      {"gouraud_over_phong", {{"median_ratio", r.ratio}, {"ci95", {r.low, r.high}}}},
+                      {"gouraud_ms", medianJson(medianInterval(times[0]))},
+                      {"phong_ms", medianJson(medianInterval(times[1]))},
+                      {"gouraud_over_phong", ratioJson(r)},
                       {"verdict", scene::nameOf(kVerdictNames, costsLess(r))}});
     }
   return {.claim = "lighting per vertex (Gouraud) costs less than per pixel (Phong)",
@@ -164,7 +162,7 @@ Claim realtimeBudget(const scene::Scene& shiny, const CostOptions& c) {
       rows.push_back(
           {{"size", fmt::format("{}x{}", width, height)},
            {"technique", realtime::shadingName(std::array{Shading::Flat, Shading::Gouraud, Shading::Phong}[t])},
-           {"frame_ms", intervalJson(m)},
+           {"frame_ms", medianJson(m)},
            {"verdict", scene::nameOf(kVerdictNames, v)}});
     }
   }

@@ -500,8 +500,6 @@ double objectRmse(const scene::Image& reference, const scene::Image& test, int k
   return n ? std::sqrt(sum / double(n)) : std::numeric_limits<double>::quiet_NaN();
 }
 
-nlohmann::json intervalJson(const RatioInterval& r) { return {{"median_ratio", r.ratio}, {"ci95", {r.low, r.high}}}; }
-
 std::vector<std::uint8_t> coverage(const scene::Image& image) {
   std::vector<std::uint8_t> mask(std::size_t(image.width()) * image.height());
   for (int y = 0; y < image.height(); ++y)
@@ -512,9 +510,8 @@ std::vector<std::uint8_t> coverage(const scene::Image& image) {
 // Claim (fig. 12): under Phong shading the mesh can no longer be seen, but for its outline. Inside,
 // Phong's luminance step across triangle edges against the exact image's there (claim 1's
 // measurement, `steps`); at the silhouette, the Hausdorff distance between the pixels the exact
-// sphere and the tessellated one cover.
-// A scene of meshes alone has no outline but its polygonal one: the exact surface of a mesh is
-// the mesh (reference.hpp, Surface::Exact), so the claim does not apply.
+// sphere and the tessellated one cover. It does not apply to a scene of meshes alone: a mesh's
+// exact surface is the mesh (reference.hpp, Surface::Exact), its outline the polygonal one.
 Claim phongOutline(const scene::Scene& shiny, const scene::Image& shinyExact, const scene::Image& shinyPhong,
                    const nlohmann::json& steps) {
   const OutlineDeviation outline = outlineDeviation(coverage(shinyExact), coverage(shinyPhong), shinyExact.width());
@@ -585,9 +582,9 @@ Claim hybridShading(const scene::Scene& s, const Raster& raster, int rounds) {
                   {"rounds", rounds},
                   {"error_against_exact", error},
                   {"frame", frame},
-                  {"hybrid_over_phong", intervalJson(overPhong)},
+                  {"hybrid_over_phong", ratioJson(overPhong)},
                   {"costs_less_than_phong", scene::nameOf(kVerdictNames, costsLess(overPhong))},
-                  {"hybrid_over_gouraud", intervalJson(overGouraud)}},
+                  {"hybrid_over_gouraud", ratioJson(overGouraud)}},
       .measure = {"/hybrid_over_phong/median_ratio", 1}};
 }
 
@@ -639,6 +636,8 @@ std::string markdown(const ThesisFigures& r) {
   for (const DefinitionCost& d : r.definitions)
     md += fmt::format("| `{}: {}` | {} | {:.4g} | {:.4g} | {:.2f} |\n", d.variant, d.value, d.technique, d.valoRmse,
                       d.thesisRmse, d.thesisRmse / d.valoRmse);
+  md += fmt::format("\n## What the claims were measured on ({} triangles)\n\n", r.triangles);
+  for (const auto& [role, how] : r.scenes.items()) md += fmt::format("- **{}**: {}\n", role, how.get<std::string>());
   md += fmt::format("\n## The claims, measured\n\nEach number below is reproduced by `{}`.\n\n", r.command);
   for (const Claim& c : r.claims)
     md += fmt::format("- **{}**: {}{}. Criterion: {}.\n  Numbers: `{}`\n", c.claim,
