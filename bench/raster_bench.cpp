@@ -45,6 +45,12 @@ void frame(benchmark::State& state, realtime::Shading shading) {
   state.counters["setup_ms"] = r.stats.setupMs;
   state.counters["raster_ms"] = r.stats.rasterMs;
   state.counters["shade_ms"] = r.stats.shadeMs;
+  // The shade stage per covered pixel (alpha 1), on all the cores: it also writes the background.
+  std::size_t covered = 0;
+  for (int y = 0; y < r.image.height(); ++y)
+    for (int x = 0; x < r.image.width(); ++x) covered += r.image.at(x, y, 3) > 0;
+  state.counters["covered_px"] = double(covered);
+  state.counters["shade_ns_per_px"] = r.stats.shadeMs * 1e6 / double(covered);
 }
 
 void BM_Phong(benchmark::State& state) { frame(state, realtime::Shading::Phong); }

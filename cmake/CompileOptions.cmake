@@ -5,6 +5,10 @@
 # loops compiled again for x86-64-v3 and v4 and picked at run time (scene/isa.hpp); the same bits
 # either way, and the cost of portability is in docs/performance.md, "Instruction sets".
 option(VALO_NATIVE "Generate code for the building machine's instruction set (SIMD width)" ${PROJECT_IS_TOP_LEVEL})
+# What a native build targets (GCC's -march): the building machine, or a named one, so that a fleet
+# builds for its runners (znver3) and a wide machine can build, profile and run the code a
+# narrower one would get (docs/performance.md, "Instruction sets").
+set(VALO_ARCH "native" CACHE STRING "Target of a native build (-march): native, znver3, x86-64-v3, ...")
 # A portable build's tuning (GCC's -mtune), the same for its baseline and its levels' loops
 # (scene/isa.hpp): docs/performance.md, "Instruction sets", has what it was chosen by.
 set(VALO_PORTABLE_TUNE "znver3" CACHE STRING "Tuning of a portable build (-mtune)")
@@ -30,7 +34,7 @@ target_compile_options(valo_options INTERFACE
   # Clang notes each `omp simd` loop over a vector's lanes (scene/lanes.hpp) that it does not
   # vectorize as a loop; the result is the same either way.
   $<$<CXX_COMPILER_ID:Clang>:-Wno-pass-failed>
-  $<$<AND:$<BOOL:${VALO_NATIVE}>,$<CXX_COMPILER_ID:GNU,Clang>>:-march=native>)
+  $<$<AND:$<BOOL:${VALO_NATIVE}>,$<CXX_COMPILER_ID:GNU,Clang>>:-march=${VALO_ARCH}>)
 if(VALO_ISA_LEVELS)
   target_compile_options(valo_options INTERFACE -march=x86-64-v2 -mtune=${VALO_PORTABLE_TUNE})
   target_compile_definitions(valo_options INTERFACE VALO_ISA_LEVELS VALO_TUNE="${VALO_PORTABLE_TUNE}")

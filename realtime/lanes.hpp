@@ -10,7 +10,7 @@ namespace valo::realtime {
 using scene::kLanes;
 using F32x = scene::Lanes<float>;
 using I32x = scene::LaneMask<float>;
-using I64x = std::int64_t __attribute__((vector_size(8 * kLanes)));
+using I64x = std::int64_t __attribute__((vector_size(8 * kLanes)));  // edge functions of long edges
 using Vec3x = scene::Vec3L<float>;
 using TermsX = scene::TermsL<float>;
 using LaneMaterial = scene::LaneMaterial<float>;
@@ -24,7 +24,7 @@ using scene::splat;
 using scene::streamFence;
 using scene::streamPixels;
 
-inline constexpr I64x kLaneIndex64 = {0, 1, 2, 3, 4, 5, 6, 7};
+inline constexpr I32x kLaneIndex = {0, 1, 2, 3, 4, 5, 6, 7};
 inline constexpr F32x kLaneIndexF = {0, 1, 2, 3, 4, 5, 6, 7};
 
 }  // namespace valo::realtime

@@ -40,9 +40,8 @@ constexpr int kTile = 64;  // screen tiles of 64 x 64 pixels
 // Boxes of up to 6 (with 2 x 2 and 2 x 3, 22-24% empty) cost setup what they saved raster.
 constexpr int kSmallCandidates = 3;
 static_assert(kTile % kLanes == 0);
-struct I64s {
-  std::int64_t x, y, z;
-};
+// A tile's rows are padded by one SIMD span, so a span starting at its last pixel stays in its row.
+constexpr int kTileRow = kTile + kLanes;
 constexpr std::uint32_t kPrefetch = 8;   // triangles ahead in a tile's bin
 constexpr std::size_t kChunk = 1 << 14;  // triangles per setup task; bins keep chunk order
 // Guard band: vertices up to this many viewports away need no clipping (x, y <= G w in clip
@@ -135,7 +134,7 @@ struct Chunk {
 // A span laid over the candidate pixels of a triangle w < kLanes pixels wide: lane l is column
 // l % w and row l / w of them.
 struct NarrowLayout {
-  std::int64_t column[kLanes], row[kLanes];
+  std::int32_t column[kLanes], row[kLanes];
 };
 constexpr std::array<NarrowLayout, kLanes> kNarrowLayouts = [] {
   std::array<NarrowLayout, kLanes> layouts{};
@@ -163,6 +162,99 @@ bool coversACentre(const FixedPoint (&v)[3], int x0, int y0, int w, int h) {
 
 std::int64_t ceilDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); }
 std::int64_t floorDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+// Edge functions in lanes: 64-bit integers hold any triangle's exactly (realtime/fixed_point.hpp),
+// but AVX2 has no 64-bit multiply, arithmetic shift or conversion, and its 64-bit lanes take two
+// registers per span. So a triangle whose edges are short enough takes 32-bit lanes: a row's
+// value s, exact in a 64-bit scalar, is clamped to ±2^30, and its lanes' offsets from s, below
+// 2^30 (kMaxEdgeStep32), keep every lane's sign the exact one's: |s| > 2^30 > |offset|.
+constexpr std::int64_t kEdgeClamp32 = std::int64_t(1) << 30;
+// A lane's offset from its row's s: at most kTile + kLanes pixel steps on a wide triangle's row,
+// kLanes - 1 columns plus kLanes - 1 rows on a narrow one's.
+constexpr std::int64_t kMaxEdgeStep32 = kEdgeClamp32 / (kSubpixel * (kTile + kLanes));
+bool fitsEdgeLanes32(const Edge (&e)[3]) {
+  const auto extent = [](const Edge& edge) { return std::abs(edge.A) + std::abs(edge.B); };
+  return std::max({extent(e[0]), extent(e[1]), extent(e[2])}) < kMaxEdgeStep32;
+}
+
+// Rasterization of one triangle within a tile, with the edge functions in lanes of I (I32x or
+// I64x): coverage by the exact edge functions, then the depth test GREATER on reversed depth.
+// `visible` takes the triangle's reference in the tile, `ref` (32 bits, as the depth: one blend
+// per span, where 64-bit pointers took a scalar select per lane on AVX2).
+template <typename I>
+[[gnu::always_inline]] inline void rasterizeTriangle(const SetupTriangle& t, std::uint32_t ref, const Edge (&e)[3],
+                                                     int x0, int x1, int y0, int y1, int tx0, int ty0, int width,
+                                                     float* depth, std::uint32_t* visible, std::uint32_t* writes) {
+  using Int = std::remove_cvref_t<decltype(I{}[0])>;
+  const I laneIndex = __builtin_convertvector(kLaneIndex, I);
+  // Lanes s + offset: s clamped where lanes are 32-bit (above), exact where they are 64-bit.
+  const auto lanes = [](std::int64_t s, const I& offset) {
+    return offset + Int(sizeof(Int) == 8 ? s : std::clamp(s, -kEdgeClamp32, kEdgeClamp32));
+  };
+  const auto step = [](std::int64_t v) { return Int(v * kSubpixel); };
+  if (const int w = x1 - x0 + 1; w < kLanes) {
+    // Narrow triangles (most of a dense mesh's, 1.4 pixels each at 1M): their candidate pixels
+    // kLanes at a time, as many rows as fit, then the covered ones through the depth test one
+    // by one (a branch per candidate pixel was mostly mispredicted).
+    const NarrowLayout& layout = kNarrowLayouts[std::size_t(w)];
+    I32x column, row;
+    std::memcpy(&column, layout.column, sizeof column), std::memcpy(&row, layout.row, sizeof row);
+    const int rows = kLanes / w;
+    const std::int64_t px0 = pixelCentre(x0);
+    const auto ramp = [&](const Edge& edge) {
+      return __builtin_convertvector(column, I) * step(edge.A) + __builtin_convertvector(row, I) * step(edge.B);
+    };
+    const I offsets[3] = {ramp(e[0]), ramp(e[1]), ramp(e[2])};
+    for (int y = y0; y <= y1; y += rows) {
+      const std::int64_t py = pixelCentre(y);
+      const I inside = (laneIndex < Int(w * std::min(rows, y1 - y + 1))) &
+                       (lanes(e[0].at(px0, py) + e[0].bias, offsets[0]) >= 0) &
+                       (lanes(e[1].at(px0, py) + e[1].bias, offsets[1]) >= 0) &
+                       (lanes(e[2].at(px0, py) + e[2].bias, offsets[2]) >= 0);
+      for (unsigned bits = laneBits(inside); bits != 0; bits &= bits - 1) {
+        const int l = std::countr_zero(bits), x = x0 + layout.column[l], yl = y + layout.row[l];
+        if (writes) ++writes[std::size_t(yl) * width + x];
+        const float z = (t.z0 + t.zDy * float(yl - t.y0)) + t.zDx * float(x - t.x0);
+        const int p = (yl - ty0) * kTileRow + (x - tx0);
+        if (z > depth[p] && z <= 1.0f) depth[p] = z, visible[p] = ref;
+      }
+    }
+    return;
+  }
+  // Wider ones kLanes pixels of a row at once: edge functions in integer lanes, depth in float
+  // lanes, the same arithmetic as above.
+  const I spanStep[3] = {I{} + step(e[0].A * kLanes), I{} + step(e[1].A * kLanes), I{} + step(e[2].A * kLanes)};
+  const I ramp[3] = {laneIndex * step(e[0].A), laneIndex * step(e[1].A), laneIndex * step(e[2].A)};
+  for (int y = y0; y <= y1; ++y) {
+    const std::int64_t py = pixelCentre(y), px0 = pixelCentre(x0);
+    I w0 = lanes(e[0].at(px0, py) + e[0].bias, ramp[0]), w1 = lanes(e[1].at(px0, py) + e[1].bias, ramp[1]),
+      w2 = lanes(e[2].at(px0, py) + e[2].bias, ramp[2]);
+    const float zRow = t.z0 + t.zDy * float(y - t.y0);
+    float* depthRow = depth + (y - ty0) * kTileRow;
+    std::uint32_t* visibleRow = visible + (y - ty0) * kTileRow;
+    for (int x = x0; x <= x1; x += kLanes) {
+      const I inside = ((w0 | w1 | w2) >= 0) & (laneIndex <= Int(x1 - x));
+      // Uncovered lanes take depth 0, which passes no test (the buffer is cleared to 0 and only
+      // takes depths above it): an integer mask joined to the float tests' was built bit by bit
+      // in scalar registers with AVX-512's mask registers (GCC 12).
+      const F32x z =
+          __builtin_convertvector(inside, I32x) ? (zRow + t.zDx * float(x - t.x0)) + t.zDx * kLaneIndexF : F32x{};
+      F32x d;
+      std::memcpy(&d, depthRow + (x - tx0), sizeof d);
+      const I32x pass = (z > d) & (z <= 1.0f);
+      if (writes)
+        for (int l = 0; l < kLanes; ++l)
+          if (inside[l]) ++writes[std::size_t(y) * width + x + l];  // lanes past x1 are outside the image
+      d = pass ? z : d;
+      std::memcpy(depthRow + (x - tx0), &d, sizeof d);
+      I32x v;
+      std::memcpy(&v, visibleRow + (x - tx0), sizeof v);
+      v = pass ? std::int32_t(ref) : v;
+      std::memcpy(visibleRow + (x - tx0), &v, sizeof v);
+      w0 += spanStep[0], w1 += spanStep[1], w2 += spanStep[2];
+    }
+  }
+}
 
 // One triangle's barycentrics over a span: the kLanes pixel centres from (x, y) on.
 struct SpanWeights {
@@ -279,7 +371,8 @@ struct Rasterizer::Impl {
   template <Shading S, bool Perspective, typename Kernel>
   void drawTile(int tile, scene::Image& image, std::uint32_t* writes, double& rasterMs, double& shadeMs) const;
   template <Shading S, bool Perspective, typename Kernel>
-  void shadeSpan(const SetupTriangle* const* visible, int count, int x, int y, float* out, int stride) const;
+  void shadeSpan(const std::uint32_t* visible, const SetupTriangle* const* triangles, int count, int x, int y,
+                 float* out, int stride) const;
   // Phong: per-pixel lighting (scene/lighting_lanes.hpp) of the covered lanes, once per object
   // among them (one, but at an object's silhouette). Without `position`, V is the pixel's view ray.
   template <bool kPosition, typename Kernel>
@@ -568,19 +661,25 @@ void Rasterizer::Impl::drawTile(int tile, scene::Image& image, std::uint32_t* wr
                                 double& shadeMs) const {
   const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
   const int tx1 = std::min(width, tx0 + kTile) - 1, ty1 = std::min(height, ty0 + kTile) - 1;
-  // Rows padded by one SIMD span, so a span starting at the tile's last pixel stays in its row.
-  constexpr int kRow = kTile + kLanes;
+  constexpr int kRow = kTileRow;
   alignas(64) float depth[kTile * kRow];
-  alignas(64) const SetupTriangle* visible[kTile * kRow];
+  // Each pixel's visible triangle as its reference in the tile: 0 for none, else 1 + its place
+  // among the tile's binned triangles, whose setups `triangles` holds in that order.
+  alignas(64) std::uint32_t visible[kTile * kRow];
+  thread_local std::vector<const SetupTriangle*> tileTriangles;
   // A tile no triangle touches (half of the benchmarks' frames) is only written as background,
   // every row from the same empty row.
-  alignas(64) static constexpr const SetupTriangle* kNoneVisible[kRow] = {};
-  bool empty = true;
-  for (const Chunk& chunk : chunks) empty &= chunk.binStart[tile] == chunk.binStart[tile + 1];
+  alignas(64) static constexpr std::uint32_t kNoneVisible[kRow] = {};
+  std::size_t binned = 0;
+  for (const Chunk& chunk : chunks) binned += chunk.binStart[tile + 1] - chunk.binStart[tile];
+  const bool empty = binned == 0;
   if (!empty) {
     std::fill(depth, depth + kTile * kRow, 0.0f);  // reversed depth (realtime/reversed_depth.hpp): far is 0
-    std::fill(visible, visible + kTile * kRow, nullptr);
+    std::fill(visible, visible + kTile * kRow, 0u);
+    if (tileTriangles.size() < binned) tileTriangles.resize(binned);
   }
+  const SetupTriangle** const triangles = tileTriangles.data();
+  std::uint32_t refs = 0;
 
   // Rasterization: coverage by exact edge functions, then the depth test GREATER on reversed depth.
   const auto rasterStart = Clock::now();
@@ -593,67 +692,14 @@ void Rasterizer::Impl::drawTile(int tile, scene::Image& image, std::uint32_t* wr
         __builtin_prefetch(ahead), __builtin_prefetch(ahead + 64);
       }
       const SetupTriangle& t = chunk.triangles[chunk.binTriangles[b]];
+      triangles[refs++] = &t;
+      const std::uint32_t ref = refs;
       const Edge e[3] = {Edge::between(t.v[1], t.v[2]), Edge::between(t.v[2], t.v[0]), Edge::between(t.v[0], t.v[1])};
       const int x0 = std::max(t.x0, tx0), x1 = std::min(t.x1, tx1), y0 = std::max(t.y0, ty0), y1 = std::min(t.y1, ty1);
-      if (const int w = x1 - x0 + 1; w < kLanes) {
-        // Narrow triangles (most of a dense mesh's, 1.4 pixels each at 1M): their candidate pixels
-        // kLanes at a time, as many rows as fit, then the covered ones through the depth test one
-        // by one (a branch per candidate pixel was mostly mispredicted).
-        const NarrowLayout& layout = kNarrowLayouts[std::size_t(w)];
-        I64x column, row;
-        std::memcpy(&column, layout.column, sizeof column), std::memcpy(&row, layout.row, sizeof row);
-        const int rows = kLanes / w;
-        const std::int64_t px0 = pixelCentre(x0);
-        const I64x ramp[3] = {column * (e[0].A * kSubpixel) + row * (e[0].B * kSubpixel),
-                              column * (e[1].A * kSubpixel) + row * (e[1].B * kSubpixel),
-                              column * (e[2].A * kSubpixel) + row * (e[2].B * kSubpixel)};
-        for (int y = y0; y <= y1; y += rows) {
-          const std::int64_t py = pixelCentre(y);
-          const I64x inside = (kLaneIndex64 < std::int64_t(w * std::min(rows, y1 - y + 1))) &
-                              ((ramp[0] + (e[0].at(px0, py) + e[0].bias)) >= 0) &
-                              ((ramp[1] + (e[1].at(px0, py) + e[1].bias)) >= 0) &
-                              ((ramp[2] + (e[2].at(px0, py) + e[2].bias)) >= 0);
-          for (unsigned lanes = laneBits(inside); lanes != 0; lanes &= lanes - 1) {
-            const int l = std::countr_zero(lanes), x = x0 + int(layout.column[l]), yl = y + int(layout.row[l]);
-            if (writes) ++writes[std::size_t(yl) * width + x];
-            const float z = (t.z0 + t.zDy * float(yl - t.y0)) + t.zDx * float(x - t.x0);
-            const int p = (yl - ty0) * kRow + (x - tx0);
-            if (z > depth[p] && z <= 1.0f) depth[p] = z, visible[p] = &t;
-          }
-        }
-        continue;
-      }
-      // Wider ones kLanes pixels of a row at once: edge functions in 64-bit lanes, depth in float
-      // lanes, the same arithmetic as above.
-      const I64s step = {e[0].A * kSubpixel * kLanes, e[1].A * kSubpixel * kLanes, e[2].A * kSubpixel * kLanes};
-      const I64x ramp[3] = {kLaneIndex64 * (e[0].A * kSubpixel), kLaneIndex64 * (e[1].A * kSubpixel),
-                            kLaneIndex64 * (e[2].A * kSubpixel)};
-      const auto tptr = reinterpret_cast<std::int64_t>(&t);
-      for (int y = y0; y <= y1; ++y) {
-        const std::int64_t py = pixelCentre(y), px0 = pixelCentre(x0);
-        I64x w0 = ramp[0] + (e[0].at(px0, py) + e[0].bias), w1 = ramp[1] + (e[1].at(px0, py) + e[1].bias),
-             w2 = ramp[2] + (e[2].at(px0, py) + e[2].bias);
-        const float zRow = t.z0 + t.zDy * float(y - t.y0);
-        float* depthRow = depth + (y - ty0) * kRow;
-        auto* visibleRow = reinterpret_cast<std::int64_t*>(visible + (y - ty0) * kRow);
-        for (int x = x0; x <= x1; x += kLanes) {
-          const I64x inside = ((w0 | w1 | w2) >= 0) & (kLaneIndex64 <= std::int64_t(x1 - x));
-          const F32x z = (zRow + t.zDx * float(x - t.x0)) + t.zDx * kLaneIndexF;
-          F32x d;
-          std::memcpy(&d, depthRow + (x - tx0), sizeof d);
-          const I32x pass = __builtin_convertvector(inside, I32x) & (z > d) & (z <= 1.0f);
-          if (writes)
-            for (int l = 0; l < kLanes; ++l)
-              if (inside[l]) ++writes[std::size_t(y) * width + x + l];  // lanes past x1 are outside the image
-          d = pass ? z : d;
-          std::memcpy(depthRow + (x - tx0), &d, sizeof d);
-          I64x v;
-          std::memcpy(&v, visibleRow + (x - tx0), sizeof v);
-          v = __builtin_convertvector(pass, I64x) ? tptr : v;
-          std::memcpy(visibleRow + (x - tx0), &v, sizeof v);
-          w0 += step.x, w1 += step.y, w2 += step.z;
-        }
-      }
+      if (fitsEdgeLanes32(e))
+        rasterizeTriangle<I32x>(t, ref, e, x0, x1, y0, y1, tx0, ty0, width, depth, visible, writes);
+      else
+        rasterizeTriangle<I64x>(t, ref, e, x0, x1, y0, y1, tx0, ty0, width, depth, visible, writes);
     }
   const auto shadeStart = Clock::now();
   rasterMs += std::chrono::duration<double, std::milli>(shadeStart - rasterStart).count();
@@ -661,10 +707,10 @@ void Rasterizer::Impl::drawTile(int tile, scene::Image& image, std::uint32_t* wr
   // Per-pixel stage: each visible pixel shaded once (visibility first), kLanes pixels at a time.
   const int stride = image.channelCount();
   for (int y = ty0; y <= ty1; ++y) {
-    const SetupTriangle* const* row = empty ? kNoneVisible : visible + (y - ty0) * kRow;
+    const std::uint32_t* row = empty ? kNoneVisible : visible + (y - ty0) * kRow;
     float* out = image.row(y);
     for (int x = tx0; x <= tx1; x += kLanes)
-      shadeSpan<S, Perspective, Kernel>(row + (x - tx0), std::min(kLanes, tx1 - x + 1), x, y,
+      shadeSpan<S, Perspective, Kernel>(row + (x - tx0), triangles, std::min(kLanes, tx1 - x + 1), x, y,
                                         out + std::size_t(x) * stride, stride);
   }
   streamFence();
@@ -672,13 +718,13 @@ void Rasterizer::Impl::drawTile(int tile, scene::Image& image, std::uint32_t* wr
 }
 
 template <Shading S, bool Perspective, typename Kernel>
-void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count, int x, int y, float* out,
-                                 int stride) const {
+void Rasterizer::Impl::shadeSpan(const std::uint32_t* visible, const SetupTriangle* const* triangles, int count, int x,
+                                 int y, float* out, int stride) const {
   VALO_DCHECK(count >= 1 && count <= kLanes && x % kLanes == 0 && x + count <= width && y >= 0 && y < height,
               "a span is up to kLanes pixels of one row, starting on a lane group");
-  I64x triangle;  // each lane's SetupTriangle*, 0 for the background
+  I32x triangle;  // each lane's reference in the tile, 0 for the background
   std::memcpy(&triangle, visible, sizeof triangle);
-  I64x pending = (triangle != 0) & (kLaneIndex64 < count);
+  I32x pending = (triangle != 0) & (kLaneIndex < count);
   const glm::vec3 background(scene.background);
   // A span of background only (two thirds of the benchmarks' frames): its colour, nothing else.
   if (stride == 4 && count == kLanes && laneBits(pending) == 0) {
@@ -706,10 +752,9 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
   // holds triangles (one inside a large triangle, up to kLanes on a dense mesh).
   for (unsigned left = laneBits(pending); left != 0; left = laneBits(pending)) {
     const int first = std::countr_zero(left);
-    const I64x wide = pending & (triangle == triangle[first]);
-    pending &= ~wide;
-    const I32x mine = __builtin_convertvector(wide, I32x);
-    const auto& t = *reinterpret_cast<const SetupTriangle*>(triangle[first]);
+    const I32x mine = pending & (triangle == triangle[first]);
+    pending &= ~mine;
+    const SetupTriangle& t = *triangles[triangle[first] - 1];
     const ObjectDraw& o = objects[t.object];
     const Shading technique = kMixed ? o.shading : S;  // a constant but in Scene's kernels
     const glm::uvec3 tri = o.mesh.triangles[t.triangle];
@@ -793,7 +838,7 @@ void Rasterizer::Impl::shadeSpan(const SetupTriangle* const* visible, int count,
       terms = select(gouraudLanes,
                      TermsX{terms.ambient / weightSum, terms.diffuse / weightSum, terms.specular / weightSum}, terms);
   }
-  const I32x covered = __builtin_convertvector(triangle != 0, I32x);
+  const I32x covered = triangle != 0;
   const F32x alpha = covered ? F32x{} + 1.0f : F32x{};
   if constexpr (S == Shading::Phong)
     lightSpan<kPosition, Kernel>(x, y, covered, objectIndex, position, interpolated, colour, terms);

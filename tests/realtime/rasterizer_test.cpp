@@ -60,6 +60,36 @@ bool coveredExact(const std::int64_t (&X)[3], const std::int64_t (&Y)[3], int i,
   return true;
 }
 
+// Draws the triangle (X, Y), in 1/256 px, on an S x S image: the pixels whose coverage differs
+// from the rule's, the first `report` of them reported. Adds the rule's covered pixels to `covered`.
+int coverageMismatches(const std::int64_t (&X)[3], const std::int64_t (&Y)[3], int S, int n, int& covered, int report) {
+  scene::Mesh m;
+  for (int k = 0; k < 3; ++k) {
+    // Exactly representable: pixel coordinates k / 256 map to x = k / (128 S) - 1.
+    const double x = double(X[k]) / (128.0 * S) - 1, y = 1 - double(Y[k]) / (128.0 * S);
+    m.positions.emplace_back(float(x), float(y), -1.0f);
+    m.normals.emplace_back(0, 0, 1);
+  }
+  m.triangles = {{0, 1, 2}};
+  scene::Scene s = flatCamera(S);
+  s.objects = {meshObject(m)};
+  s.objects[0].visibility.cull = scene::CullMode::None;  // drawn whichever way it faces
+  RasterOptions options;
+  options.shading = Shading::Unlit;
+  options.countWrites = true;
+  const RasterResult r = rasterize(s, options);
+  int mismatches = 0;
+  for (int j = 0; j < S; ++j)
+    for (int i = 0; i < S; ++i) {
+      const bool expected = coveredExact(X, Y, i, j);
+      covered += expected;
+      if (expected != (r.writes[std::size_t(j) * S + i] > 0) && ++mismatches <= report)
+        ADD_FAILURE() << "triangle " << n << " (" << X[0] << "," << Y[0] << ") (" << X[1] << "," << Y[1] << ") ("
+                      << X[2] << "," << Y[2] << ") pixel " << i << "," << j << ": rule says " << expected;
+    }
+  return mismatches;
+}
+
 TEST(Coverage, RandomTrianglesMatchTheExactRule) {
   constexpr int S = 32;
   std::mt19937 rng(1234);
@@ -78,33 +108,37 @@ TEST(Coverage, RandomTrianglesMatchTheExactRule) {
       if (lattice(rng) == 0) X[k] = X[k] / 256 * 256 + 128;
       if (lattice(rng) == 0) Y[k] = Y[k] / 256 * 256 + 128;
     }
-    scene::Mesh m;
-    for (int k = 0; k < 3; ++k) {
-      // Exactly representable: pixel coordinates k / 256 map to x = k / (128 S) - 1.
-      const double x = double(X[k]) / (128.0 * S) - 1, y = 1 - double(Y[k]) / (128.0 * S);
-      m.positions.emplace_back(float(x), float(y), -1.0f);
-      m.normals.emplace_back(0, 0, 1);
-    }
-    m.triangles = {{0, 1, 2}};
-    scene::Scene s = flatCamera(S);
-    s.objects = {meshObject(m)};
-    s.objects[0].visibility.cull = scene::CullMode::None;  // drawn whichever way it faces
-    RasterOptions options;
-    options.shading = Shading::Unlit;
-    options.countWrites = true;
-    const RasterResult r = rasterize(s, options);
-    for (int j = 0; j < S; ++j)
-      for (int i = 0; i < S; ++i) {
-        const bool expected = coveredExact(X, Y, i, j);
-        const bool got = r.writes[std::size_t(j) * S + i] > 0;
-        covered += expected;
-        if (expected != got && ++mismatches <= 5)
-          ADD_FAILURE() << "triangle " << n << " (" << X[0] << "," << Y[0] << ") (" << X[1] << "," << Y[1] << ") ("
-                        << X[2] << "," << Y[2] << ") pixel " << i << "," << j << ": rule says " << expected;
-      }
+    mismatches += coverageMismatches(X, Y, S, n, covered, 5 - mismatches);
   }
   EXPECT_EQ(mismatches, 0);
   EXPECT_GT(covered, 100000);
+}
+
+// Triangles with long edges, vertices far outside the image (within the guard band, so not
+// clipped) and slivers a few pixels wide but hundreds long: the rasterizer holds the edge
+// functions of short edges in 32-bit lanes and of these in 64-bit ones, and both must follow the
+// exact rule.
+TEST(Coverage, LongEdgesAndFarVerticesMatchTheExactRule) {
+  constexpr int S = 512;  // a power of two: the vertices are exact in float (as above)
+  std::mt19937 rng(99);
+  std::uniform_int_distribution<std::int64_t> far(-3 * S * 256, 4 * S * 256), full(0, S * 256), thin(0, 6 * 256);
+  int mismatches = 0, covered = 0;
+  for (int n = 0; n < 120 && mismatches < 5; ++n) {
+    std::int64_t X[3], Y[3];
+    const std::int64_t x0 = full(rng);
+    for (int k = 0; k < 3; ++k) {
+      if (n < 60) {
+        X[k] = far(rng), Y[k] = far(rng);
+      } else if (n < 90) {  // a tall sliver
+        X[k] = x0 + thin(rng), Y[k] = full(rng);
+      } else {  // a wide one
+        X[k] = full(rng), Y[k] = x0 + thin(rng);
+      }
+    }
+    mismatches += coverageMismatches(X, Y, S, n, covered, 5 - mismatches);
+  }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_GT(covered, 1000000) << "the triangles must cover much of the image";
 }
 
 TEST(Coverage, ClosedMeshHasNoCracksAndNoDoubleCoverage) {
