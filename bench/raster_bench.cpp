@@ -3,6 +3,8 @@
 // argument, 0 or 1), Blinn-Phong, a UV sphere filling about a third of the frame at 10k, 100k and
 // 1M triangles, for each technique.
 // Run: build/release/bench/valo_raster_bench --benchmark_repetitions=3 --benchmark_min_time=20x
+// Soft against the drivers in separate alternated runs: --benchmark_filter='BM_Phong|BM_GlPhong'
+// --benchmark_enable_random_interleaving=true --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
 #include "bench/sphere_scene.hpp"
@@ -63,6 +65,34 @@ void BM_Flat(benchmark::State& state) { frame(state, realtime::Shading::Flat); }
 BENCHMARK(BM_Phong)->ArgsProduct({{100, 317, 1000}, {0, 1}}) VALO_UNITS->MinTime(1.0);
 BENCHMARK(BM_Gouraud) VALO_SIZES;
 BENCHMARK(BM_Flat) VALO_SIZES;
+
+// The driver backends' Phong frame with its readback, each in a run of its own: with
+// --benchmark_enable_random_interleaving=true and --benchmark_repetitions=N, Google Benchmark
+// alternates these runs with BM_Phong's (the software rasterizer on the same scene), so the
+// backends are compared in separate runs, in the same process, none slowing another's frames.
+template <typename Renderer>
+void driverPhong(benchmark::State& state) {
+  realtime::RasterOptions options;
+  options.shading = realtime::Shading::Phong;
+  const Renderer renderer(sphereScene(int(state.range(0)), state.range(1)), options);
+  realtime::RasterResult r = renderer.render();  // the first frame compiles the driver's shaders
+  std::vector<double> drawMs;
+  for (auto _ : state) {
+    r = renderer.render();
+    benchmark::DoNotOptimize(r.image.pixels().data());
+    drawMs.push_back(r.stats.rasterMs);
+  }
+  std::sort(drawMs.begin(), drawMs.end());
+  state.counters["draw_ms"] = drawMs[drawMs.size() / 2];  // to glFinish, or to the fence
+}
+#ifdef VALO_HAS_GL
+void BM_GlPhong(benchmark::State& state) { driverPhong<realtime::gl::GlRasterizer>(state); }
+BENCHMARK(BM_GlPhong)->ArgsProduct({{100, 317, 1000}, {0, 1}}) VALO_UNITS->MinTime(1.0);
+#endif
+#ifdef VALO_HAS_VULKAN
+void BM_VulkanPhong(benchmark::State& state) { driverPhong<realtime::vulkan::VulkanRasterizer>(state); }
+BENCHMARK(BM_VulkanPhong)->ArgsProduct({{100, 317, 1000}, {0, 1}}) VALO_UNITS->MinTime(1.0);
+#endif
 
 // Every backend built here on the identical scene, in the same run: the software rasterizer, the
 // OpenGL backend (Mesa's llvmpipe without a GPU) and the Vulkan backend (lavapipe). Each round
