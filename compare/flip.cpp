@@ -141,16 +141,24 @@ Filters makeFilters(float ppd) {
   return f;
 }
 
-using F16 = float __attribute__((vector_size(64)));
-inline F16 load16(const float* p) {
-  F16 v;
+// The filters' columns per register: 16 floats where the build targets AVX-512, else 8. GCC 12
+// keeps a 16-float vector that AVX2 must split in two on the stack through the taps' loop
+// (LDR-FLIP 4x slower). The width changes no result: each column sums the same taps in order.
+#if defined(__AVX512F__)
+constexpr int kColumns = 16;
+#else
+constexpr int kColumns = 8;
+#endif
+using Columns = float __attribute__((vector_size(4 * kColumns)));
+inline Columns loadColumns(const float* p) {
+  Columns v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
 
 // out[x] = Σ_{i=−r..r} weight(i) · at(i)[x] for x in [0, n): at(i) is tap i's row (the input
 // shifted by i for the horizontal pass, image row y + i for the vertical one).
-// Sixteen columns at a time are summed over every tap in a register and stored once (summing
+// kColumns columns at a time are summed over every tap in a register and stored once (summing
 // tap by tap over the whole row instead is bound by loading and storing the partial sums).
 template <bool Odd, class At>
 void filterRow(const std::vector<float>& half, At at, int n, float* __restrict out) {
@@ -163,22 +171,25 @@ void filterRow(const std::vector<float>& half, At at, int n, float* __restrict o
   };
   auto centre = [&](auto v) { return Odd ? decltype(v){} : half[0] * v; };
   int x = 0;
-  for (; x + 64 <= n; x += 64) {  // four independent sums hide the adds' latency
+  constexpr int C = kColumns;
+  for (; x + 4 * C <= n; x += 4 * C) {  // four independent sums hide the adds' latency
     const float* c = at(0) + x;
-    F16 s0 = centre(load16(c)), s1 = centre(load16(c + 16)), s2 = centre(load16(c + 32)), s3 = centre(load16(c + 48));
+    Columns s0 = centre(loadColumns(c)), s1 = centre(loadColumns(c + C)), s2 = centre(loadColumns(c + 2 * C)),
+            s3 = centre(loadColumns(c + 3 * C));
     for (int i = 1; i <= r; ++i) {
       const float* p = at(i) + x;
       const float* q = at(-i) + x;
       const float k = half[std::size_t(i)];
-      s0 += k * pair(load16(p), load16(q)), s1 += k * pair(load16(p + 16), load16(q + 16));
-      s2 += k * pair(load16(p + 32), load16(q + 32)), s3 += k * pair(load16(p + 48), load16(q + 48));
+      s0 += k * pair(loadColumns(p), loadColumns(q)), s1 += k * pair(loadColumns(p + C), loadColumns(q + C));
+      s2 += k * pair(loadColumns(p + 2 * C), loadColumns(q + 2 * C));
+      s3 += k * pair(loadColumns(p + 3 * C), loadColumns(q + 3 * C));
     }
-    std::memcpy(out + x, &s0, sizeof s0), std::memcpy(out + x + 16, &s1, sizeof s1);
-    std::memcpy(out + x + 32, &s2, sizeof s2), std::memcpy(out + x + 48, &s3, sizeof s3);
+    std::memcpy(out + x, &s0, sizeof s0), std::memcpy(out + x + C, &s1, sizeof s1);
+    std::memcpy(out + x + 2 * C, &s2, sizeof s2), std::memcpy(out + x + 3 * C, &s3, sizeof s3);
   }
-  for (; x + 16 <= n; x += 16) {
-    F16 s = centre(load16(at(0) + x));
-    for (int i = 1; i <= r; ++i) s += half[std::size_t(i)] * pair(load16(at(i) + x), load16(at(-i) + x));
+  for (; x + C <= n; x += C) {
+    Columns s = centre(loadColumns(at(0) + x));
+    for (int i = 1; i <= r; ++i) s += half[std::size_t(i)] * pair(loadColumns(at(i) + x), loadColumns(at(-i) + x));
     std::memcpy(out + x, &s, sizeof s);
   }
   for (; x < n; ++x) {

@@ -112,7 +112,8 @@ LaneHits intersectLanes(const scene::Sphere& s, const glm::dvec3& origin, const 
   const Lanes q = -(b + Lanes(Mask(scene::sqrtLanes(disc)) | sign));
   const Lanes r0 = q / a, r1 = q != 0 ? c / q : -b / a;
   const Lanes t0 = r0 > r1 ? r1 : r0, t1 = r0 > r1 ? r0 : r1;
-  const Mask in0 = t0 > tMin && t0<tMax, in1 = t1> tMin && t1 < tMax, real = disc >= 0;
+  // Masks joined with & (each lane -1 or 0): GCC evaluates a vector && lane by lane in scalars.
+  const Mask in0 = (t0 > tMin) & (t0 < tMax), in1 = (t1 > tMin) & (t1 < tMax), real = disc >= 0;
   // The ray enters the sphere at t0 (its front) and leaves it at t1 (its back).
   if (cull == CullMode::Back) return {t0, real & in0};
   if (cull == CullMode::Front) return {t1, real & in1};
@@ -127,10 +128,10 @@ LaneHits intersectLanes(const scene::Plane& p, const glm::dvec3& origin, const s
   const scene::AxisFrame f = scene::axisFrame(p.normal);
   const scene::Vec3L<double> offset = d * t - scene::splat(toCenter);  // hit - centre
   const Lanes u = dot(offset, scene::splat(f.u)), w = dot(offset, scene::splat(f.w));
-  const Mask inside = (u < 0 ? -u : u) <= 0.5 * p.size.x && (w < 0 ? -w : w) <= 0.5 * p.size.y;
+  const Mask inside = ((u < 0 ? -u : u) <= 0.5 * p.size.x) & ((w < 0 ? -w : w) <= 0.5 * p.size.y);
   // The front is the side the normal points to: the ray meets it where d . n < 0.
   const Mask side = cull == CullMode::Back ? denom < 0 : cull == CullMode::Front ? denom > 0 : denom != 0;
-  return {t, side && t > tMin && t < tMax && inside};
+  return {t, side & (t > tMin) & (t < tMax) & inside};
 }
 
 std::optional<double> intersect(const scene::Sphere& s, const Ray& ray, double tMin, double tMax, CullMode cull) {

@@ -737,7 +737,7 @@ void Reference::Impl::fillPacket(RayPacket& p, const scene::Camera::PrimaryRays&
   for (int v = 0; v < RayPacket::kVectors; ++v) {
     const DLanes x = double(bx) + column, y = (double(by) + v * rowsPerVector) + row;
     p.direction[v] = throughPixels(rays, x + 0.5, y + 0.5);
-    p.active |= scene::laneBits(x >= x0 && x < x1 && y >= y0 && y < y1) << (v * kLanes);
+    p.active |= scene::laneBits((x >= x0) & (x < x1) & (y >= y0) & (y < y1)) << (v * kLanes);
   }
 }
 
