@@ -60,26 +60,48 @@ V weighted(const std::array<V, kRadius + 1>& w, At at) {
   return sum;
 }
 
-// The window's taps 0 .. 5 (the rest mirror them) for one column (double) and for eight (D8),
-// broadcast once: GCC 12 builds an eight-double vector from a double through the stack where
-// the target's vectors are narrower (AVX2), and a store-forwarding stall per weight per output
-// in the loops was most of SSIM's time there.
+// The columns summed at once, one register of doubles: eight where the build targets AVX-512,
+// else four. GCC 12 keeps an eight-double vector that AVX2 must split in two on the stack (the
+// vertical sums' five accumulators spilled). Each column's operations are the same either way.
+#if defined(__AVX512F__)
+using Columns = D8;
+inline Columns widenColumns(const float* p) { return widen(load8(p)); }
+#else
+using Columns = double __attribute__((vector_size(32)));
+inline Columns widenColumns(const float* p) {
+  float __attribute__((vector_size(16))) v;
+  std::memcpy(&v, p, sizeof v);
+  return __builtin_convertvector(v, Columns);
+}
+#endif
+constexpr int kColumns = int(sizeof(Columns) / sizeof(double));
+inline Columns loadColumns(const double* p) {
+  Columns v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void storeColumns(double* p, Columns v) { std::memcpy(p, &v, sizeof v); }
+
+// The window's taps 0 .. 5 (the rest mirror them) for one column (double) and for kColumns,
+// broadcast once: GCC 12 builds a vector wider than the target's from a double through the
+// stack, and a store-forwarding stall per weight per output in the loops was most of SSIM's
+// time on AVX2.
 struct Halves {
   std::array<double, kRadius + 1> one;
-  std::array<D8, kRadius + 1> eight;
+  std::array<Columns, kRadius + 1> columns;
   explicit Halves(const Window& g) {
-    for (std::size_t k = 0; k <= kRadius; ++k) one[k] = g[k], eight[k] = g[k] - D8{};
+    for (std::size_t k = 0; k <= kRadius; ++k) one[k] = g[k], columns[k] = g[k] - Columns{};
   }
 };
 
 // The vertical sums of x, y, x², y² and xy over input rows top .. top + 10 of a w-wide image, at
-// input columns [c0, c1). Eight columns at a time are summed over every row in registers and
+// input columns [c0, c1). kColumns columns at a time are summed over every row in registers and
 // stored once (row by row, the five partial sums were loaded and stored eleven times over).
 void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, int c0, int c1, const Window& g) {
   // The centre row, then the pairs of rows that share a weight, in weighted()'s order.
   std::array<const float*, kTaps> xr, yr;
   for (int k = 0; k < kTaps; ++k) xr[k] = x + std::size_t(top + k) * w, yr[k] = y + std::size_t(top + k) * w;
-  // One column group's sums: V is double (one column) or D8 (eight), load(p) reads V's columns at p.
+  // One column group's sums: V is double (one column) or Columns, load(p) reads V's columns at p.
   // x and y take the same operations in the same order, so equal images give equal sums (and
   // SSIM exactly 1, below).
   const auto sums = [&]<class V>(int c, auto load, const std::array<V, kRadius + 1>& weight) {
@@ -99,10 +121,10 @@ void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, i
   };
   const Halves weight(g);
   int c = c0;
-  for (; c + 8 <= c1; c += 8) {
-    const std::array<D8, 5> s = sums(
-        c, [](const float* p) { return widen(load8(p)); }, weight.eight);
-    for (int p = 0; p < 5; ++p) store8(buf.vertical[std::size_t(p)].data() + c, s[std::size_t(p)]);
+  for (; c + kColumns <= c1; c += kColumns) {
+    const std::array<Columns, 5> s = sums(
+        c, [](const float* p) { return widenColumns(p); }, weight.columns);
+    for (int p = 0; p < 5; ++p) storeColumns(buf.vertical[std::size_t(p)].data() + c, s[std::size_t(p)]);
   }
   for (; c < c1; ++c) {
     const std::array<double, 5> s = sums(
@@ -113,17 +135,17 @@ void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, i
 
 // SSIM at output columns [c0, c1) (output column c's window covers input columns c .. c + 10):
 // the horizontal sums of the vertical ones, then eq. 13 from the window's means and second
-// moments, eight columns at a time in registers.
+// moments, kColumns columns at a time in registers.
 void horizontalSsim(RowBuffers& buf, int c0, int c1, const Window& window) {
   const Halves g(window);  // a local copy: the stores below cannot change it
   std::array<const double*, 5> v;
   for (int p = 0; p < 5; ++p) v[std::size_t(p)] = buf.vertical[std::size_t(p)].data();
   double* __restrict out = buf.ssim.data();
-  // V is double (one column) or D8 (eight); load(p) reads V's columns at p.
+  // V is double (one column) or Columns; load(p) reads V's columns at p.
   const auto ssim = [&]<class V>(int c, auto load) {
     const auto& w = [&]() -> const auto& {
-      if constexpr (std::is_same_v<V, D8>)
-        return g.eight;
+      if constexpr (std::is_same_v<V, Columns>)
+        return g.columns;
       else
         return g.one;
     }
@@ -135,8 +157,8 @@ void horizontalSsim(RowBuffers& buf, int c0, int c1, const Window& window) {
     return ((2 * mx * my + kC1) * (2 * cov + kC2)) / ((mx * mx + my * my + kC1) * (vx + vy + kC2));
   };
   int c = c0;
-  for (; c + 8 <= c1; c += 8) {
-    store8(out + c, ssim.template operator()<D8>(c, [](const double* p) { return load8(p); }));
+  for (; c + kColumns <= c1; c += kColumns) {
+    storeColumns(out + c, ssim.template operator()<Columns>(c, [](const double* p) { return loadColumns(p); }));
   }
   for (; c < c1; ++c) out[c] = ssim.template operator()<double>(c, [](const double* p) { return *p; });
 }

@@ -59,6 +59,7 @@ template <typename V>
   } else {
 #if defined(__FMA__)
     if constexpr (sizeof(V) == 32 && sizeof(a[0]) == 4) return V(_mm256_fmadd_ps(__m256(a), __m256(b), __m256(c)));
+    if constexpr (sizeof(V) == 32 && sizeof(a[0]) == 8) return V(_mm256_fmadd_pd(__m256d(a), __m256d(b), __m256d(c)));
 #endif
 #if defined(__AVX512F__)
     if constexpr (sizeof(V) == 64 && sizeof(a[0]) == 8) return V(_mm512_fmadd_pd(__m512d(a), __m512d(b), __m512d(c)));
@@ -74,7 +75,7 @@ template <typename V>
       r[6] = std::fma(a[6], b[6], c[6]), r[7] = std::fma(a[7], b[7], c[7]);
     } else {
 #pragma omp simd
-      for (int i = 0; i < kLanes; ++i) r[i] = std::fma(a[i], b[i], c[i]);
+      for (int i = 0; i < int(sizeof(V) / sizeof(a[0])); ++i) r[i] = std::fma(a[i], b[i], c[i]);
     }
     return r;
   }
