@@ -103,21 +103,23 @@ LaneHits intersectLanes(const scene::Sphere& s, const glm::dvec3& origin, const 
   // cancellation of b^2 - a c for rays that pass far from the centre or graze the sphere.
   const scene::Vec3L<double> f = scene::splat(origin - s.center);
   const Lanes a = dot(d, d), b = dot(f, d), c = dot(f, f) - s.radius * s.radius;
-  const scene::Vec3L<double> closest = f - d * (b / a);
+  const Lanes ba = b / a;
+  const scene::Vec3L<double> closest = f - d * ba;
   const Lanes disc = a * (s.radius * s.radius - dot(closest, closest));
   // The roots from the cancellation-free pairing q = -(b + sign(b) sqrt(disc)): q / a and c / q
   // (Press et al., Numerical Recipes, 5.6), then ordered. sign(b) is b's sign bit, as copysign
   // takes it.
   const Mask sign = Mask(b) & std::numeric_limits<std::int64_t>::min();
   const Lanes q = -(b + Lanes(Mask(scene::sqrtLanes(disc)) | sign));
-  const Lanes r0 = q / a, r1 = q != 0 ? c / q : -b / a;
-  const Lanes t0 = r0 > r1 ? r1 : r0, t1 = r0 > r1 ? r0 : r1;
-  // Masks joined with & (each lane -1 or 0): GCC evaluates a vector && lane by lane in scalars.
-  const Mask in0 = (t0 > tMin) & (t0 < tMax), in1 = (t1 > tMin) & (t1 < tMax), real = disc >= 0;
+  const Lanes r0 = q / a, r1 = scene::choose(scene::notEqual(q, 0.0), c / q, -ba);  // -b / a
+  const Mask swap = scene::greater(r0, r1);
+  const Lanes t0 = scene::choose(swap, r1, r0), t1 = scene::choose(swap, r0, r1);
+  const Mask in0 = scene::greater(t0, tMin) & scene::less(t0, tMax);
+  const Mask in1 = scene::greater(t1, tMin) & scene::less(t1, tMax), real = scene::greaterEqual(disc, 0.0);
   // The ray enters the sphere at t0 (its front) and leaves it at t1 (its back).
   if (cull == CullMode::Back) return {t0, real & in0};
   if (cull == CullMode::Front) return {t1, real & in1};
-  return {in0 ? t0 : t1, real & (in0 | in1)};
+  return {scene::choose(in0, t0, t1), real & (in0 | in1)};
 }
 
 LaneHits intersectLanes(const scene::Plane& p, const glm::dvec3& origin, const scene::Vec3L<double>& d, double tMin,
@@ -128,10 +130,13 @@ LaneHits intersectLanes(const scene::Plane& p, const glm::dvec3& origin, const s
   const scene::AxisFrame f = scene::axisFrame(p.normal);
   const scene::Vec3L<double> offset = d * t - scene::splat(toCenter);  // hit - centre
   const Lanes u = dot(offset, scene::splat(f.u)), w = dot(offset, scene::splat(f.w));
-  const Mask inside = ((u < 0 ? -u : u) <= 0.5 * p.size.x) & ((w < 0 ? -w : w) <= 0.5 * p.size.y);
+  const auto abs = [](Lanes v) { return scene::choose(scene::less(v, 0.0), -v, v); };
+  const Mask inside = scene::lessEqual(abs(u), 0.5 * p.size.x) & scene::lessEqual(abs(w), 0.5 * p.size.y);
   // The front is the side the normal points to: the ray meets it where d . n < 0.
-  const Mask side = cull == CullMode::Back ? denom < 0 : cull == CullMode::Front ? denom > 0 : denom != 0;
-  return {t, side & (t > tMin) & (t < tMax) & inside};
+  const Mask side = cull == CullMode::Back    ? scene::less(denom, 0.0)
+                    : cull == CullMode::Front ? scene::greater(denom, 0.0)
+                                              : scene::notEqual(denom, 0.0);
+  return {t, side & scene::greater(t, tMin) & scene::less(t, tMax) & inside};
 }
 
 std::optional<double> intersect(const scene::Sphere& s, const Ray& ray, double tMin, double tMax, CullMode cull) {

@@ -114,7 +114,7 @@ void intersectCallback(const RTCIntersectFunctionNArguments* args) {
       const auto update = [](auto* at, auto value, auto mask) {
         decltype(value) v;
         std::memcpy(&v, at, sizeof v);
-        v = mask ? value : v;
+        v = scene::choose(mask, value, v);
         std::memcpy(at, &v, sizeof v);
       };
       update(ctx->analyticTMax + first, found.t, scene::maskOfBits<double>(hitLanes));

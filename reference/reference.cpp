@@ -459,11 +459,11 @@ std::uint32_t Reference::Impl::meshSurfaces(const HitOf& hitOf, std::uint32_t me
   const DVec3L faceNormal = cross(B - A, C - A);
   const DVec3L& b = hit.barycentric;
   s.outside |= mesh & ~inside;
-  const std::uint32_t back = mesh & scene::laneBits(dot(faceNormal, s.D) > 0);
+  const std::uint32_t back = mesh & scene::laneBits(scene::greater(dot(faceNormal, s.D), 0.0));
   s.leak |= back & leakable;
   const std::uint32_t flip = back & twoSided;  // lit with the normal flipped
   const scene::LaneMask<double> lanes = scene::maskOfBits<double>(mesh);
-  s.t = lanes ? hit.t : s.t;
+  s.t = scene::choose(lanes, hit.t, s.t);
   s.P = select<double>(lanes, scene::splat(eye) + s.D * hit.t, s.P);
   s.barycentric = select<double>(lanes, b, s.barycentric);
   flat &= mesh, gouraud &= mesh;
@@ -522,7 +522,7 @@ void Reference::Impl::analyticSurfaces(SampleLanes& s) const {
     const scene::LaneMask<double> mask = scene::maskOfBits<double>(lanes);
     DVec3L N = normalize(o.normalWorldFromObject * localN);
     // Two-sided lighting: where the ray meets the back (the outward normal faces away), flipped.
-    if (o.object->visibility.twoSided) N = select<double>(dot(N, s.D) > 0, -N, N);
+    if (o.object->visibility.twoSided) N = select<double>(scene::greater(dot(N, s.D), 0.0), -N, N);
     s.P = scene::select<double>(mask, P, s.P);
     s.N = scene::select<double>(mask, N, s.N);
   }
@@ -737,7 +737,9 @@ void Reference::Impl::fillPacket(RayPacket& p, const scene::Camera::PrimaryRays&
   for (int v = 0; v < RayPacket::kVectors; ++v) {
     const DLanes x = double(bx) + column, y = (double(by) + v * rowsPerVector) + row;
     p.direction[v] = throughPixels(rays, x + 0.5, y + 0.5);
-    p.active |= scene::laneBits((x >= x0) & (x < x1) & (y >= y0) & (y < y1)) << (v * kLanes);
+    p.active |= scene::laneBits(scene::greaterEqual(x, x0) & scene::less(x, x1) & scene::greaterEqual(y, y0) &
+                                scene::less(y, y1))
+                << (v * kLanes);
   }
 }
 

@@ -42,10 +42,12 @@ struct TriangleHitLanes {
   scene::LaneMask<double> hit;
 
   scene::LaneMask<double> strictlyInside() const {
-    return hit & (barycentric.x > 0) & (barycentric.y > 0) & (barycentric.z > 0);
+    return hit & scene::greater(barycentric.x, 0.0) & scene::greater(barycentric.y, 0.0) &
+           scene::greater(barycentric.z, 0.0);
   }
   scene::LaneMask<double> inside() const {
-    return hit & (barycentric.x >= 0) & (barycentric.y >= 0) & (barycentric.z >= 0);
+    return hit & scene::greaterEqual(barycentric.x, 0.0) & scene::greaterEqual(barycentric.y, 0.0) &
+           scene::greaterEqual(barycentric.z, 0.0);
   }
 };
 
@@ -62,9 +64,10 @@ inline TriangleHitLanes intersectTriangleLanes(const glm::dvec3& origin, const s
   const scene::Lanes<double> v = dot(direction, q) * inv;
   // det != 0 and finite (det - det is 0 exactly for finite det, NaN otherwise); where it is not,
   // t and the barycentrics are 0, as intersectTriangle leaves them.
-  const scene::LaneMask<double> hit = (det != 0) & (det - det == 0);
+  const scene::LaneMask<double> hit = scene::notEqual(det, 0.0) & scene::equal(det - det, 0.0);
   const scene::Lanes<double> none{};
-  return {hit ? dot(e2, q) * inv : none, scene::select<double>(hit, {(1.0 - u) - v, u, v}, {none, none, none}), hit};
+  return {scene::choose(hit, dot(e2, q) * inv, none),
+          scene::select<double>(hit, {(1.0 - u) - v, u, v}, {none, none, none}), hit};
 }
 
 }  // namespace valo::reference

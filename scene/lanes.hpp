@@ -41,8 +41,76 @@ Lanes<T> broadcast(T v) {
   return v - Lanes<T>{};
 }
 
+// Eight doubles on AVX2 are two registers. GCC 12 splits such a vector's arithmetic and bitwise
+// operations into the target's registers, but evaluates its comparisons and `mask ? a : b` lane by
+// lane, in scalars and branches, and moves its lanes through memory. The double lanes' hot loops
+// (the reference's intersections and lighting) compare and choose through the functions below,
+// which work register by register where a vector is wider than the target's (a native build for
+// AVX or AVX2), and are the plain operators elsewhere.
+#if defined(__AVX__) && !defined(__AVX512F__)
+inline constexpr int kRegisterBytes = 32;
+#else
+inline constexpr int kRegisterBytes = 0;  // no splitting
+#endif
 template <typename V>
-V sqrtLanes(V v) {
+inline constexpr bool kSplitLanes = kRegisterBytes != 0 && sizeof(V) == 2 * kRegisterBytes;
+
+// op on the low and the high half of a and b, joined: a vector (or mask) of the same lanes.
+template <typename V, typename W, typename Op>
+[[gnu::always_inline]] inline auto byHalves(V a, W b, Op op) {
+  static_assert(kLanes == 8);
+  const auto low = [](auto v) { return __builtin_shufflevector(v, v, 0, 1, 2, 3); };
+  const auto high = [](auto v) { return __builtin_shufflevector(v, v, 4, 5, 6, 7); };
+  return __builtin_shufflevector(op(low(a), low(b)), op(high(a), high(b)), 0, 1, 2, 3, 4, 5, 6, 7);
+}
+template <typename V, typename Op>
+[[gnu::always_inline]] inline auto compareLanes(V a, V b, Op op) {
+  if constexpr (kSplitLanes<V>)
+    return byHalves(a, b, op);
+  else
+    return op(a, b);
+}
+// a < b, a <= b, a > b, a >= b, a != b per lane (-1 or 0); b may be one value for every lane.
+template <typename V, typename S>
+[[gnu::always_inline]] inline auto less(V a, S b) {
+  return compareLanes(a, b - V{}, [](auto x, auto y) { return x < y; });
+}
+template <typename V, typename S>
+[[gnu::always_inline]] inline auto lessEqual(V a, S b) {
+  return compareLanes(a, b - V{}, [](auto x, auto y) { return x <= y; });
+}
+template <typename V, typename S>
+[[gnu::always_inline]] inline auto greater(V a, S b) {
+  return compareLanes(a, b - V{}, [](auto x, auto y) { return x > y; });
+}
+template <typename V, typename S>
+[[gnu::always_inline]] inline auto greaterEqual(V a, S b) {
+  return compareLanes(a, b - V{}, [](auto x, auto y) { return x >= y; });
+}
+template <typename V, typename S>
+[[gnu::always_inline]] inline auto equal(V a, S b) {
+  return compareLanes(a, b - V{}, [](auto x, auto y) { return x == y; });
+}
+template <typename V, typename S>
+[[gnu::always_inline]] inline auto notEqual(V a, S b) {
+  return compareLanes(a, b - V{}, [](auto x, auto y) { return x != y; });
+}
+
+// mask ? a : b per lane, for a mask of -1 or 0 lanes: by its bits where the vector is split.
+template <typename V, typename M>
+[[gnu::always_inline]] inline V choose(M mask, V a, V b) {
+  if constexpr (kSplitLanes<V>)
+    return V((M(a) & mask) | (M(b) & ~mask));
+  else
+    return mask ? a : b;
+}
+
+template <typename V>
+[[gnu::always_inline]] inline V sqrtLanes(V v) {
+#if defined(__AVX__)
+  if constexpr (kSplitLanes<V> && sizeof(v[0]) == 8)
+    return byHalves(v, v, [](auto x, auto) { return decltype(x)(_mm256_sqrt_pd(__m256d(x))); });
+#endif
   V r{};
 #pragma omp simd
   for (int i = 0; i < kLanes; ++i) r[i] = std::sqrt(v[i]);
@@ -63,6 +131,16 @@ template <typename V>
 #endif
 #if defined(__AVX512F__)
     if constexpr (sizeof(V) == 64 && sizeof(a[0]) == 8) return V(_mm512_fmadd_pd(__m512d(a), __m512d(b), __m512d(c)));
+#elif defined(__FMA__)
+    if constexpr (sizeof(V) == 64 && sizeof(a[0]) == 8) {
+      const auto fmaHalf = [](auto x, auto y, auto z) {
+        return decltype(x)(_mm256_fmadd_pd(__m256d(x), __m256d(y), __m256d(z)));
+      };
+      const auto low = [](V v) { return __builtin_shufflevector(v, v, 0, 1, 2, 3); };
+      const auto high = [](V v) { return __builtin_shufflevector(v, v, 4, 5, 6, 7); };
+      return __builtin_shufflevector(fmaHalf(low(a), low(b), low(c)), fmaHalf(high(a), high(b), high(c)), 0, 1, 2, 3, 4,
+                                     5, 6, 7);
+    }
 #endif
     // Portable builds: the lanes written out for floats, which the compiler joins into one
     // instruction where the loop is compiled for FMA (scene/isa.hpp), and a simd loop for doubles.
@@ -148,7 +226,7 @@ inline Lanes<double> powLanes(Lanes<double> x, double n) {
   // x = 2^e m: m's mantissa is x's, and where it is above sqrt(2)'s, m is halved and e grows by 1.
   const U bits = U(x);
   const U mantissa = bits & 0x000fffffffffffffu;
-  const U high = U(I(mantissa) > 0x6a09e667f3bcdL);  // all ones where m > sqrt(2)
+  const U high = U(greater(I(mantissa), 0x6a09e667f3bcdL));  // all ones where m > sqrt(2)
   const D e = D(((bits >> 52) - high) | 0x4330000000000000u) - c(0x1p52 + 1023.0);
   const D m = D((mantissa | 0x3ff0000000000000u) + (high & 0xfff0000000000000u));
   // s + sLo = f / u, f = m - 1 (exact: Sterbenz), u = m + 1 + uLo (Knuth's TwoSum); the
@@ -180,9 +258,8 @@ inline Lanes<double> powLanes(Lanes<double> x, double n) {
   const D nLo = fmaLanes(c(n), hi, -nHi) + n * lo;
   const D yHi = nHi + nLo, yLo = nLo - (yHi - nHi);
   // exp(y) = 2^k exp(r), r = y - k ln 2 = rHi + rLo; yHi - k ln2Hi is exact (Sterbenz).
-  const D clamped = yHi < -1022 * 0x1.62e42fefa39efp-1  ? c(-1022 * 0x1.62e42fefa39efp-1)
-                    : yHi > 1023 * 0x1.62e42fefa39efp-1 ? c(1023 * 0x1.62e42fefa39efp-1)
-                                                        : yHi;
+  constexpr double yMin = -1022 * 0x1.62e42fefa39efp-1, yMax = 1023 * 0x1.62e42fefa39efp-1;
+  const D clamped = choose(less(yHi, yMin), c(yMin), choose(greater(yHi, yMax), c(yMax), yHi));
   const D shifted = clamped * 0x1.71547652b82fep0 + roundingShift;  // y / ln 2, rounded
   const D k = shifted - roundingShift;
   const D ra = clamped - k * ln2Hi, rb = yLo - k * ln2Lo;
@@ -220,7 +297,7 @@ unsigned laneBits(M mask) {
   }
 #elif defined(__SSE2__)
   // The lanes' sign bits, four (or two) at a time: SSE2 is every x86-64 machine's.
-  const auto set = mask != 0;  // -1 where not 0
+  const auto set = notEqual(mask, 0);  // -1 where not 0
   if constexpr (sizeof(mask[0]) == 4) {
     return unsigned(_mm_movemask_ps(__m128(__builtin_shufflevector(set, set, 0, 1, 2, 3)))) |
            unsigned(_mm_movemask_ps(__m128(__builtin_shufflevector(set, set, 4, 5, 6, 7)))) << 4;
@@ -244,7 +321,7 @@ template <typename T>
 LaneMask<T> maskOfBits(unsigned bits) {
   static_assert(kLanes == 8);
   constexpr LaneMask<T> bit = {1, 2, 4, 8, 16, 32, 64, 128};
-  return (bit & static_cast<std::remove_cvref_t<decltype(bit[0])>>(bits)) != 0;
+  return notEqual(bit & static_cast<std::remove_cvref_t<decltype(bit[0])>>(bits), 0);
 }
 
 // Writes eight RGBA pixels, interleaved, to 32-byte-aligned `out` (16 in a portable build), with
@@ -348,7 +425,7 @@ Vec3L<T> normalize(const Vec3L<T>& v) {
 }
 template <typename T>
 Vec3L<T> select(LaneMask<T> mask, const Vec3L<T>& a, const Vec3L<T>& b) {
-  return {mask ? a.x : b.x, mask ? a.y : b.y, mask ? a.z : b.z};
+  return {choose(mask, a.x, b.x), choose(mask, a.y, b.y), choose(mask, a.z, b.z)};
 }
 // glm's mat3 * vec3: column by column.
 template <typename T>

@@ -54,7 +54,7 @@ template <typename T>
 LightSampleL<T> sampleLight(const PointLightT<T>& light, const Vec3L<T>& P) {
   const Vec3L<T> d = splat(light.position) - P;
   const Lanes<T> distance = sqrtLanes(dot(d, d));
-  const LaneMask<T> away = distance > T(0);
+  const LaneMask<T> away = greater(distance, T(0));
   const Vec3<T>& a = light.attenuation;
   const Lanes<T> factor = T(1) / (a.x + a.y * distance + a.z * distance * distance);
   const Vec3L<T> none{};
@@ -67,7 +67,7 @@ template <LightingModel M, bool Specular, typename T>
                                             const Vec3L<T>& V, const LightSampleL<T>& light) {
   const MaterialT<T>& material = lane.material;
   const Lanes<T> NdotL = dot(N, light.toLight);
-  const LaneMask<T> lit = NdotL > T(0);  // false on the unlit side and for NaN
+  const LaneMask<T> lit = greater(NdotL, T(0));  // false on the unlit side and for NaN
   if (!anyLane(lit)) return;
   terms.diffuse = select<T>(lit, terms.diffuse + light.intensity * material.kd * NdotL, terms.diffuse);
   if constexpr (Specular) {
@@ -78,11 +78,11 @@ template <LightingModel M, bool Specular, typename T>
     } else {
       const Vec3L<T> sum = light.toLight + V;
       const Lanes<T> length = sqrtLanes(dot(sum, sum));
-      base = length > T(0) ? dot(N, sum) / length : Lanes<T>{};  // L = -V: no specular
+      base = choose(greater(length, T(0)), dot(N, sum) / length, Lanes<T>{});  // L = -V: no specular
     }
-    const LaneMask<T> shiny = lit & (base >= lane.smallestBase);
+    const LaneMask<T> shiny = lit & greaterEqual(base, lane.smallestBase);
     if (!anyLane(shiny)) return;
-    const Lanes<T> power = powLanes(shiny ? base : Lanes<T>{} + T(1), material.shininess);
+    const Lanes<T> power = powLanes(choose(shiny, base, Lanes<T>{} + T(1)), material.shininess);
     terms.specular = select<T>(shiny, terms.specular + light.intensity * material.ks * power, terms.specular);
   }
 }
