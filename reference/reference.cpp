@@ -1,6 +1,7 @@
 #include "reference/reference.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <bit>
 #include <chrono>
@@ -11,6 +12,7 @@
 #include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "reference/embree_scene.hpp"
 #include "reference/triangle_intersect.hpp"
@@ -338,10 +340,36 @@ bool Reference::Impl::beyondNear(const scene::Mesh& mesh) const {
                      [&](const glm::vec3& p) { return glm::dot(glm::dvec3(p) - eye, forward) > scene.camera.near; });
 }
 
+namespace {
+
+// The clip-space x (or y, row 1) range, over w, of a sphere under an affine transform (an
+// ellipsoid) wholly in front of the eye: where the planes x - u w = 0 touch it. A plane pi touches
+// the quadric whose dual is Q* where pi^T Q* pi = 0 (Hartley and Zisserman, "Multiple View
+// Geometry", 2nd ed., 8.3); the sphere's dual is T diag(r^2, r^2, r^2, -1) T^T, T its centre's
+// translation, carried to clip space as M Q* M^T. The plane x - u w is (1, 0, 0, -u) there:
+// C00 - 2 u C03 + u^2 C33 = 0, whose two roots are the range's ends (C33 < 0: the plane w = 0
+// misses the sphere).
+std::array<double, 2> sphereClipRange(const glm::dmat4& clipFromObject, const scene::Sphere& sphere, int row) {
+  const glm::dmat4 centre = glm::translate(glm::dmat4(1), sphere.center);
+  const double r2 = sphere.radius * sphere.radius;
+  const glm::dmat4 dual =
+      centre *
+      glm::dmat4(glm::dvec4(r2, 0, 0, 0), glm::dvec4(0, r2, 0, 0), glm::dvec4(0, 0, r2, 0), glm::dvec4(0, 0, 0, -1)) *
+      glm::transpose(centre);
+  const glm::dmat4 C = clipFromObject * dual * glm::transpose(clipFromObject);
+  const double a = C[3][3], b = C[3][row], c = C[row][row];
+  const double root = std::sqrt(std::max(0.0, b * b - a * c));
+  return {(b + root) / a, (b - root) / a};
+}
+
+}  // namespace
+
 PixelRect Reference::Impl::screenRect() const {
   // A mesh's pixels lie within its projected vertices' bounds (each triangle is their convex
   // hull), an analytic shape's within its box's projected corners, as long as every point
-  // projected is in front of the camera; otherwise the whole image is cast.
+  // projected is in front of the camera; otherwise the whole image is cast. A sphere's box is
+  // loose (at a distance of four radii its corners reach 29 % past its outline on each side):
+  // its outline's own range is taken instead (sphereClipRange).
   const PixelRect full{0, 0, width, height};
   const glm::dmat4 clipFromWorld = scene.camera.clipFromWorld();
   struct Extent {
@@ -372,10 +400,19 @@ PixelRect Reference::Impl::screenRect() const {
         });
         continue;
       }
-      Extent& e = extents.local();
+      Extent box;
       for (int c = 0; c < 8; ++c)
-        project(e, {(c & 1) ? o.bounds.max.x : o.bounds.min.x, (c & 2) ? o.bounds.max.y : o.bounds.min.y,
-                    (c & 4) ? o.bounds.max.z : o.bounds.min.z});
+        project(box, {(c & 1) ? o.bounds.max.x : o.bounds.min.x, (c & 2) ? o.bounds.max.y : o.bounds.min.y,
+                      (c & 4) ? o.bounds.max.z : o.bounds.min.z});
+      if (const auto* sphere = std::get_if<scene::Sphere>(&o.object->shape); sphere && !box.behind) {
+        const glm::dmat4 clipFromObject = clipFromWorld * o.object->transform.worldFromObject();
+        const auto [xa, xb] = sphereClipRange(clipFromObject, *sphere, 0);
+        const auto [ya, yb] = sphereClipRange(clipFromObject, *sphere, 1);
+        box = {};
+        box.add((xa + 1) * 0.5 * width, (1 - ya) * 0.5 * height);
+        box.add((xb + 1) * 0.5 * width, (1 - yb) * 0.5 * height);
+      }
+      extents.local().add(box);
     }
   });
   Extent e;

@@ -1,12 +1,15 @@
 // The reference against an independent closed-form evaluation in long double written here (ray,
 // intersection and lighting equations all re-derived), at random pixels of a 1080p image and at
 // pixels on the silhouette; then refinement, determinism and the specialized kernels.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <functional>
 #include <optional>
 #include <random>
+#include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "reference/reference.hpp"
@@ -366,6 +369,41 @@ TEST(ScreenBounds, CullingLosesNoPixel) {
     EXPECT_GT(coveredPixels(r.image), 1000u) << surfaceName(surface);
     EXPECT_LT(r.stats.rays, std::size_t(480) * 270 / 4) << surfaceName(surface);
     EXPECT_EQ(mismatched, 0u) << surfaceName(surface) << ": pixels where render() and probe() disagree on coverage";
+  }
+}
+
+// A sphere's rays are bounded by its outline's own range, not its box's (reference.cpp,
+// sphereClipRange), also where a transform makes it an ellipsoid: probe() finds nothing outside
+// what render() covered, and the rays cast are the covered pixels' bounding box with a few
+// pixels of margin (the box's corners would cast about 1.6 times as many for these).
+TEST(ScreenBounds, EllipsoidsAreCastWithinTheirOutline) {
+  struct Case {
+    glm::dvec3 centre, scale, rotateDeg;
+  };
+  const Case cases[] = {{{0, 0, 0}, {1.5, 1, 1}, {0, 0, 30}},
+                        {{0.6, -0.3, 1.5}, {0.5, 1.2, 0.7}, {20, 40, 10}},
+                        {{-1.1, 0.5, -0.5}, {1, 1, 1}, {0, 0, 0}},    // partly outside the frame
+                        {{0.2, 0.1, 3.6}, {1, 0.4, 1}, {60, 0, 0}}};  // near the eye
+  for (const Case& c : cases) {
+    scene::Scene s = testScene(scene::Sphere{{0.05, 0, 0}, 0.4}, scene::LightingModel::Phong, 10);
+    s.objects[0].transform = {c.centre, c.rotateDeg, c.scale};
+    ReferenceOptions options;
+    options.width = 480, options.height = 270;
+    const Reference ref(s, options);
+    const ReferenceResult r = ref.render();
+    std::size_t mismatched = 0;
+    int x0 = options.width, y0 = options.height, x1 = -1, y1 = -1;
+    for (int y = 0; y < options.height; ++y)
+      for (int x = 0; x < options.width; ++x) {
+        const bool found = ref.probe(x + 0.5, y + 0.5).has_value();
+        mismatched += found != isCovered(r.image, x, y);
+        if (found) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+      }
+    const std::string at = fmt::format("sphere at ({}, {}, {})", c.centre.x, c.centre.y, c.centre.z);
+    ASSERT_GT(coveredPixels(r.image), 500u) << at;
+    EXPECT_EQ(mismatched, 0u) << at << ": pixels where render() and probe() disagree on coverage";
+    const std::size_t tight = std::size_t(x1 - x0 + 1 + 6) * std::size_t(y1 - y0 + 1 + 6);
+    EXPECT_LE(r.stats.rays, tight) << at << ": covered x " << x0 << ".." << x1 << ", y " << y0 << ".." << y1;
   }
 }
 
