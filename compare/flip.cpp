@@ -1,6 +1,7 @@
 #include "compare/flip.hpp"
 
 #include "compare/flip_math.hpp"
+#include "compare/vec8.hpp"
 #include "scene/error.hpp"
 #include "scene/isa.hpp"
 
@@ -141,20 +142,11 @@ Filters makeFilters(float ppd) {
   return f;
 }
 
-// The filters' columns per register: 16 floats where the build targets AVX-512, else 8. GCC 12
-// keeps a 16-float vector that AVX2 must split in two on the stack through the taps' loop
-// (LDR-FLIP 4x slower). The width changes no result: each column sums the same taps in order.
-#if defined(__AVX512F__)
-constexpr int kColumns = 16;
-#else
-constexpr int kColumns = 8;
-#endif
-using Columns = float __attribute__((vector_size(4 * kColumns)));
-inline Columns loadColumns(const float* p) {
-  Columns v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
+// The filters' columns: one register of floats for the target (compare/vec8.hpp). The width
+// changes no result: each column sums the same taps in order.
+using Columns = FloatRegister;
+constexpr int kColumns = int(sizeof(Columns) / sizeof(float));
+inline Columns loadColumns(const float* p) { return loadRegister<Columns>(p); }
 
 // out[x] = Σ_{i=−r..r} weight(i) · at(i)[x] for x in [0, n): at(i) is tap i's row (the input
 // shifted by i for the horizontal pass, image row y + i for the vertical one).

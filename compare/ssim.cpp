@@ -60,27 +60,21 @@ V weighted(const std::array<V, kRadius + 1>& w, At at) {
   return sum;
 }
 
-// The columns summed at once, one register of doubles: eight where the build targets AVX-512,
-// else four. GCC 12 keeps an eight-double vector that AVX2 must split in two on the stack (the
-// vertical sums' five accumulators spilled). Each column's operations are the same either way.
-#if defined(__AVX512F__)
-using Columns = D8;
-inline Columns widenColumns(const float* p) { return widen(load8(p)); }
-#else
-using Columns = double __attribute__((vector_size(32)));
+// The columns summed at once: one register of doubles for the target (compare/vec8.hpp), each
+// column's operations the same at either width.
+using Columns = DoubleRegister;
+constexpr int kColumns = int(sizeof(Columns) / sizeof(double));
 inline Columns widenColumns(const float* p) {
+#if defined(__AVX512F__)
+  return widen(load8(p));
+#else
   float __attribute__((vector_size(16))) v;
   std::memcpy(&v, p, sizeof v);
   return __builtin_convertvector(v, Columns);
-}
 #endif
-constexpr int kColumns = int(sizeof(Columns) / sizeof(double));
-inline Columns loadColumns(const double* p) {
-  Columns v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
 }
-inline void storeColumns(double* p, Columns v) { std::memcpy(p, &v, sizeof v); }
+inline Columns loadColumns(const double* p) { return loadRegister<Columns>(p); }
+inline void storeColumns(double* p, Columns v) { storeRegister(p, v); }
 
 // The window's taps 0 .. 5 (the rest mirror them) for one column (double) and for kColumns,
 // broadcast once: GCC 12 builds a vector wider than the target's from a double through the

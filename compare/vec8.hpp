@@ -32,6 +32,29 @@ void store8(T* p, V v) {
   std::memcpy(p, &v, sizeof v);
 }
 
+// One register of lanes for the build's target: 64 bytes where it has AVX-512, else 32. GCC 12
+// keeps a vector the target must split in two on the stack through a loop (LDR-FLIP was 4x
+// slower on AVX2 with 16 floats, SSIM's vertical sums spilled their accumulators with 8
+// doubles). Kernels whose width changes no result, each lane's arithmetic being its own, take it.
+#if defined(__AVX512F__)
+inline constexpr int kRegisterBytes = 64;
+#else
+inline constexpr int kRegisterBytes = 32;
+#endif
+using FloatRegister = float __attribute__((vector_size(kRegisterBytes)));
+using DoubleRegister = double __attribute__((vector_size(kRegisterBytes)));
+template <class V, class T>
+V loadRegister(const T* p) {
+  static_assert(sizeof(V) == kRegisterBytes);
+  V v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+template <class V, class T>
+void storeRegister(T* p, V v) {
+  std::memcpy(p, &v, sizeof v);
+}
+
 // Float lanes widened to double, exactly. GCC 12 lowers __builtin_convertvector here to two
 // 4-lane conversions and a lane insert; AVX-512 has one instruction for it (vcvtps2pd zmm). The
 // zero-masking form with every lane selected is that instruction, without the unmasked form's

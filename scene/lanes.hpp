@@ -48,12 +48,12 @@ Lanes<T> broadcast(T v) {
 // which work register by register where a vector is wider than the target's (a native build for
 // AVX or AVX2), and are the plain operators elsewhere.
 #if defined(__AVX__) && !defined(__AVX512F__)
-inline constexpr int kRegisterBytes = 32;
-#else
-inline constexpr int kRegisterBytes = 0;  // no splitting
-#endif
 template <typename V>
-inline constexpr bool kSplitLanes = kRegisterBytes != 0 && sizeof(V) == 2 * kRegisterBytes;
+inline constexpr bool kSplitLanes = sizeof(V) == 64;  // two 32-byte registers
+#else
+template <typename V>
+inline constexpr bool kSplitLanes = false;
+#endif
 
 // op on the low and the high half of a and b, joined: a vector (or mask) of the same lanes.
 template <typename V, typename W, typename Op>
@@ -70,7 +70,7 @@ template <typename V, typename Op>
   else
     return op(a, b);
 }
-// a < b, a <= b, a > b, a >= b, a != b per lane (-1 or 0); b may be one value for every lane.
+// a < b, a <= b, a > b, a >= b, a == b, a != b per lane (-1 or 0); b may be one value for every lane.
 template <typename V, typename S>
 [[gnu::always_inline]] inline auto less(V a, S b) {
   return compareLanes(a, b - V{}, [](auto x, auto y) { return x < y; });
