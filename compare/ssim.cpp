@@ -67,6 +67,10 @@ constexpr int kColumns = int(sizeof(Columns) / sizeof(double));
 inline Columns widenColumns(const float* p) {
 #if defined(__AVX512F__)
   return widen(load8(p));
+#elif defined(__AVX__)
+  // One vcvtps2pd from memory: GCC 12 lowers the conversion below to two two-lane ones and an
+  // insert, through the stack.
+  return Columns(_mm256_cvtps_pd(_mm_loadu_ps(p)));
 #else
   float __attribute__((vector_size(16))) v;
   std::memcpy(&v, p, sizeof v);
