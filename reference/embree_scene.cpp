@@ -132,6 +132,46 @@ void intersectCallback(const RTCIntersectFunctionNArguments* args) {
   }
 }
 
+// A scene of at most kDirectShapes spheres and planes and nothing else is traced without
+// Embree: its traversal of their boxes costs more than the closed forms it calls (the exact
+// sphere's hit stage, 1.09 M rays, took 5.1 ms through Embree and takes 2.7 directly, native
+// AVX-512 on 2 cores). Tori keep their boxes' culling: a quartic per ray that misses the box
+// would cost more than the traversal.
+constexpr std::size_t kDirectShapes = 4;
+
+bool tracedDirectly(const std::vector<Geometry>& geometries) {
+  return !geometries.empty() && geometries.size() <= kDirectShapes &&
+         std::all_of(geometries.begin(), geometries.end(), [](const Geometry& g) {
+           const auto* a = std::get_if<AnalyticGeometry>(&g);
+           return a && !std::holds_alternative<scene::Torus>(*a->shape.shape);
+         });
+}
+
+// What intersectCallback records, without Embree: each shape in turn on each vector of the
+// packet, the nearest hit in double kept (a later shape's must be nearer, as the callback's
+// tMax asks).
+void traceShapes(const std::vector<Geometry>& geometries, const RayPacket& p, PrimaryHit* hits) {
+  constexpr int kLanes = scene::kLanes;
+  std::fill(hits, hits + RayPacket::kSize, PrimaryHit{});
+  for (int v = 0; v < RayPacket::kVectors; ++v) {
+    const std::uint32_t active = (p.active >> (v * kLanes)) & ((1u << kLanes) - 1);
+    if (active == 0) continue;
+    PrimaryHit* out = hits + v * kLanes;
+    scene::Lanes<double> tMax = scene::broadcast(p.tMax);
+    for (std::size_t id = 0; id < geometries.size(); ++id) {
+      const PlacedShape& shape = std::get<AnalyticGeometry>(geometries[id]).shape;
+      const LaneHits found = shape.intersect(shape.localPoint(p.origin), p.direction[v], p.tMin, tMax);
+      const std::uint32_t hit = active & scene::laneBits(found.hit);
+      for (std::uint32_t rest = hit; rest != 0; rest &= rest - 1) {
+        const int k = std::countr_zero(rest);
+        out[k].analyticObject = static_cast<std::uint32_t>(id);
+        out[k].analyticT = found.t[k];
+      }
+      tMax = scene::choose(scene::maskOfBits<double>(hit), found.t, tMax);
+    }
+  }
+}
+
 }  // namespace
 
 struct EmbreeScene::Impl {
@@ -139,6 +179,7 @@ struct EmbreeScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   std::vector<Geometry> geometries;
+  bool direct = false;  // tracedDirectly
 
   void check(const char* what) {
     if (!lastError.empty()) throw std::runtime_error(std::string("Embree: ") + what + ": " + lastError);
@@ -153,6 +194,7 @@ struct EmbreeScene::Impl {
 EmbreeScene::EmbreeScene(std::vector<Geometry> geometries, scene::Isa isa) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.geometries = std::move(geometries);
+  m.direct = tracedDirectly(m.geometries);
   // Embree's configuration string (Embree 3 API, rtcNewDevice): its ISA names.
   const char* config = isa == scene::Isa::X86_64_V2   ? "max_isa=sse4.2"
                        : isa == scene::Isa::X86_64_V3 ? "max_isa=avx2"
@@ -199,7 +241,10 @@ EmbreeScene::EmbreeScene(std::vector<Geometry> geometries, scene::Isa isa) : imp
 
 EmbreeScene::~EmbreeScene() = default;
 
+bool EmbreeScene::tracesDirectly() const { return impl_->direct; }
+
 void EmbreeScene::trace(const RayPacket& p, PrimaryHit* hits) const {
+  if (impl_->direct) return traceShapes(impl_->geometries, p, hits);
   alignas(64) RTCRayHit16 rh;
   alignas(64) int valid[RayPacket::kSize];
   alignas(64) double analyticTMax[RayPacket::kSize];

@@ -63,7 +63,9 @@ class EmbreeScene {
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
   // A 16-wide coherent packet (rtcIntersect16); hits[k] is ray k's (empty where it is inactive).
+  // A scene of a few spheres and planes only is intersected without Embree (tracesDirectly).
   void trace(const RayPacket& packet, PrimaryHit* hits) const;
+  bool tracesDirectly() const;
   // One ray at a time (rtcIntersect1): the naive baseline.
   void traceSingle(const glm::dvec3& origin, const glm::dvec3& direction, double tMin, double tMax,
                    PrimaryHit& hit) const;

@@ -729,8 +729,10 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
   stats.explain.push_back(fmt::format("screen bounds: x {}..{}, y {}..{}: {} of {} pixels cast ({:.1f}%)", rect.x0,
                                       rect.x1, rect.y0, rect.y1, rect.area(), std::size_t(width) * height,
                                       100.0 * double(rect.area()) / (double(width) * height)));
-  stats.explain.push_back(options.packets ? "rays: 16-wide coherent packets over 32x32-pixel tiles"
-                                          : "rays: one rtcIntersect1 per pixel (naive baseline)");
+  stats.explain.push_back(!options.packets           ? "rays: one rtcIntersect1 per pixel (naive baseline)"
+                          : embree->tracesDirectly() ? "rays: 16-wide packets over 32x32-pixel tiles, each shape "
+                                                       "intersected directly (a few spheres and planes: no BVH)"
+                                                     : "rays: 16-wide coherent packets over 32x32-pixel tiles");
   stats.explain.push_back(options.refine
                               ? fmt::format("refinement: on ({} hits moved to a neighbouring triangle, {} unresolved)",
                                             total.moved, total.unresolved)

@@ -407,6 +407,52 @@ TEST(ScreenBounds, EllipsoidsAreCastWithinTheirOutline) {
   }
 }
 
+// A scene of a few spheres and planes is traced without Embree (embree_scene.cpp,
+// traceShapes); probe() traces each pixel's ray through Embree's user geometry instead. Both
+// must find the same nearest object, at the same depth, lit the same, where two spheres (one
+// stretched and turned) cut into each other above a plane.
+TEST(HitStage, AFewShapesTracedDirectlyMatchEmbree) {
+  scene::Scene s = testScene(scene::Sphere{{0, 0, 0}, 0.5}, scene::LightingModel::BlinnPhong, 30);
+  scene::Object second = s.objects[0];
+  second.name = "stretched";
+  second.shape = scene::Sphere{{0, 0, 0}, 0.35};
+  second.transform = {{0.4, 0.1, 0.3}, {0, 0, 20}, {1, 1.5, 1}};
+  scene::Object floor = s.objects[0];
+  floor.name = "floor";
+  floor.shape = scene::Plane{{0, -0.5, 0}, {0, 1, 0}, {3, 3}};
+  s.objects = {s.objects[0], second, floor};
+  ReferenceOptions options;
+  options.width = 320, options.height = 180;
+  options.aov = true;
+  const Reference ref(s, options);
+  const ReferenceResult r = ref.render();
+  ASSERT_NE(std::find_if(r.stats.explain.begin(), r.stats.explain.end(),
+                         [](const std::string& line) { return line.find("directly") != std::string::npos; }),
+            r.stats.explain.end())
+      << "the scene is not traced directly";
+  const int id = r.image.channel("id"), z = r.image.channel("Z");
+  std::size_t differ = 0, objects[3] = {};
+  for (int y = 0; y < options.height; ++y)
+    for (int x = 0; x < options.width; ++x) {
+      const std::optional<Sample> embree = ref.probe(x + 0.5, y + 0.5);
+      const float object = r.image.at(x, y, id);
+      if (!embree) {
+        differ += object != -1;
+        continue;
+      }
+      ++objects[std::min<std::size_t>(embree->object, 2)];
+      const glm::dvec3 colour = embree->terms.ambient + embree->terms.diffuse + embree->terms.specular;
+      const bool same = object == float(embree->object) && r.image.at(x, y, z) == float(embree->t) &&
+                        r.image.at(x, y, 0) == float(colour.x) && r.image.at(x, y, 1) == float(colour.y) &&
+                        r.image.at(x, y, 2) == float(colour.z);
+      if (!same && ++differ <= 3)
+        ADD_FAILURE() << "pixel " << x << "," << y << ": object " << object << " at depth " << r.image.at(x, y, z)
+                      << " in the frame, " << embree->object << " at " << embree->t << " through Embree";
+    }
+  EXPECT_EQ(differ, 0u);
+  for (const std::size_t n : objects) EXPECT_GT(n, 500u) << "pixels of each object";
+}
+
 // The hit stage alone, which bench/ times for its throughput, casts the frame's rays: it hits
 // every pixel render() covers, and no other, for analytic and mesh hits alike.
 TEST(HitStage, HitsWhatTheFrameCovers) {
