@@ -50,6 +50,8 @@ endif()
 option(VALO_VULKAN "Build the Vulkan backend (realtime/vulkan/)" ${_valo_vulkan_found})
 
 include(GNUInstallDirs)
+# Where OpenImageIO's module is installed (scene/oiio_module.hpp), relative to the prefix.
+set(VALO_OIIO_MODULE_DIR ${CMAKE_INSTALL_LIBDIR}/valo)
 include(cmake/CompileOptions.cmake)
 include(cmake/LoaderOrder.cmake)
 

@@ -37,10 +37,12 @@ add_executable(valo
 target_include_directories(valo PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(valo PRIVATE VALO_VERSION="${PROJECT_VERSION}" VALO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(valo PRIVATE valo::scene valo::reference valo::realtime valo::compare valo::backend valo::export valo::suite valo::studies valo::options CLI11::CLI11 fmt::fmt TBB::tbb)
-valo_loader_first(valo)
 if(VALO_GL)
   target_link_libraries(valo PRIVATE valo::realtime_gl)
 endif()
 # The command line beside the libraries (cmake/Install.cmake). It finds data/ through --data or
 # the source tree it was built from.
 install(TARGETS valo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Installed, it finds OpenImageIO's module (scene/oiio_module.hpp) in the installed library folder.
+file(RELATIVE_PATH _valo_to_module ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_PREFIX}/${VALO_OIIO_MODULE_DIR})
+set_target_properties(valo PROPERTIES INSTALL_RPATH "$ORIGIN/${_valo_to_module}")

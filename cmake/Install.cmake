@@ -26,6 +26,9 @@ endif()
 # Modules include each other as "scene/scene.hpp"; the facade is included as <valo/valo.hpp>.
 install(TARGETS ${_valo_targets} EXPORT valoTargets
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/valo ${CMAKE_INSTALL_INCLUDEDIR})
+# OpenImageIO's module, which valo::scene opens at run time (scene/oiio_module.hpp): not linked,
+# so not exported.
+install(TARGETS valo_oiio LIBRARY DESTINATION ${VALO_OIIO_MODULE_DIR})
 foreach(_module scene reference realtime compare)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${_module}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/valo/${_module}
           FILES_MATCHING PATTERN "*.hpp")
@@ -41,4 +44,4 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/valoConfig.cmake.in
 # 0.x: a minor version may change the interface.
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/valoConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/valoConfig.cmake ${PROJECT_BINARY_DIR}/valoConfigVersion.cmake
-              ${PROJECT_SOURCE_DIR}/cmake/OpenImageIOIncludes.cmake DESTINATION ${_valo_cmake_dir})
+        DESTINATION ${_valo_cmake_dir})

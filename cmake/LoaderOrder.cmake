@@ -1,19 +1,20 @@
 # valo_loader_first(TARGET): the shared libraries that take most of the dynamic loader's symbol
-# lookups at startup are named first in TARGET's DT_NEEDED list.
+# lookups when it is loaded are named first in TARGET's DT_NEEDED list.
 #
 # Why: OpenImageIO as Debian 12 builds it brings in about 260 shared libraries (GDAL, OpenVDB,
-# Poppler, DCMTK, ...). At startup the loader resolves about 160,000 symbol references, each by
-# probing the libraries' hash tables in breadth-first load order until one defines the symbol.
+# Poppler, DCMTK, ...). Loading it (valo's OpenImageIO module, scene/oiio_module.hpp), the loader
+# resolves about 160,000 symbol references, each by probing the libraries' hash tables in
+# breadth-first load order until one defines the symbol.
 # The libraries below receive most of those references (most of them their own: C++ libraries
 # export every inline function and template they instantiate), yet sit 40 to 260 places deep in
-# that order. Named first, they are probed first: `valo --version` took 0.57 s and takes 0.39 s,
-# and every valo command starts that much sooner (docs/compare.md, "Reading").
+# that order. Named first, they are probed first: `valo --version` took 0.57 s and took 0.39 s
+# when valo linked OpenImageIO (docs/compare.md, "Reading").
 #
 # What it changes besides time: for a symbol defined in several libraries, the loader binds the
 # first in its order. Among these libraries that happens only for vague-linkage definitions
 # (inline functions, template instantiations, their guard variables), which the C++ ABI lets any
 # one copy serve. Libraries not found (another distribution or version) are left out: only the
-# startup time changes.
+# loading time changes.
 set(VALO_LOADER_FIRST
   libopenvdb.so.10.0 libxerces-c-3.2.so libgdal.so.32 libgeos.so.3.11.1 libcrypto.so.3 libproj.so.25
   libOpenImageIO.so.2.4 libdraco.so.7 libdcmdata.so.17 libpoppler.so.126 libgdcmMSFF.so.3.0 libkmldom.so.1

@@ -1,7 +1,6 @@
 # Debian 12's OpenImageIO config lists /usr/include/opencv4 as an include directory although valo
 # needs no OpenCV headers: include directories that do not exist are dropped rather than OpenCV
-# installed. Included after find_package(OpenImageIO) by valo's build and by its installed
-# package's config (valoConfig.cmake), whose consumers meet the same target.
+# installed. Included after find_package(OpenImageIO) by valo's build.
 get_target_property(_valo_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
 foreach(_dir IN LISTS _valo_oiio_includes)
   if(NOT EXISTS "${_dir}")

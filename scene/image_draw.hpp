@@ -1,7 +1,7 @@
 #pragma once
 // Drawing into display images (values already sRGB-encoded, as written by writePng with
 // PngValues::Display): named colormaps and text. OpenImageIO does both (ImageBufAlgo::color_map,
-// ImageBufAlgo::render_text through FreeType); this is the only drawing code that includes it.
+// ImageBufAlgo::render_text through FreeType), through valo's module of it (scene/oiio_module.hpp).
 
 #include <array>
 #include <string>

@@ -4,11 +4,11 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
 
-#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <tbb/parallel_for.h>
@@ -18,18 +18,26 @@
 #include "scene/error.hpp"
 #include "scene/exr_reader.hpp"
 #include "scene/frame_channels.hpp"
+#include "scene/oiio_module.hpp"
 
 namespace valo::scene {
 namespace {
 
-void writeWith(const std::filesystem::path& file, const char* format, const OIIO::ImageSpec& spec, OIIO::TypeDesc type,
-               const void* data) {
+void writeWith(const std::filesystem::path& file, const char* format, const oiio::ImageHeader& header,
+               const void* pixels) {
+  const oiio::Functions& oiio = oiio::functions();
   writeAtomically(file, [&](const std::filesystem::path& temporary) {
-    auto out = OIIO::ImageOutput::create(format);
-    if (!out) throw InputError(fmt::format("{}: no {} writer: {}", file.string(), format, OIIO::geterror()));
-    if (!out->open(temporary.string(), spec) || !out->write_image(type, data) || !out->close())
-      throw InputError(fmt::format("{}: cannot write: {}", file.string(), out->geterror()));
+    if (const std::string error = oiio.write(temporary.c_str(), format, header, pixels); !error.empty())
+      throw InputError(fmt::format("{}: cannot write: {}", file.string(), error));
   });
+}
+
+oiio::ImageHeader headerOf(const Image& image) {
+  oiio::ImageHeader header;
+  header.width = image.width();
+  header.height = image.height();
+  header.channels = image.channels();
+  return header;
 }
 
 // What the image libraries print on stderr while an image is read (libpng's default error and
@@ -98,16 +106,14 @@ float srgbFromLinear(float x) { return x <= 0.0031308f ? 12.92f * x : 1.055f * s
 float linearFromSrgb(float x) { return x <= 0.04045f ? x / 12.92f : std::pow((x + 0.055f) / 1.055f, 2.4f); }
 
 void writeExr(const Image& image, const std::filesystem::path& file) {
-  OIIO::ImageSpec spec(image.width(), image.height(), image.channelCount(), OIIO::TypeDesc::FLOAT);
-  spec.channelnames = image.channels();
-  spec.alpha_channel = image.channel(channelName(FrameChannel::A));
-  spec.z_channel = image.channel(channelName(FrameChannel::Z));
-  spec.attribute("compression", "zip");
-  // No write time in the header (OpenImageIO adds one unless told otherwise): the same image
-  // gives the same file, byte for byte, so outputs can be compared and cached by content.
-  spec.attribute("DateTime", "");
-  for (const auto& [key, value] : image.metadata) spec.attribute(key, value);
-  writeWith(file, "openexr", spec, OIIO::TypeDesc::FLOAT, image.pixels().data());
+  oiio::ImageHeader header = headerOf(image);
+  header.alphaChannel = image.channel(channelName(FrameChannel::A));
+  header.zChannel = image.channel(channelName(FrameChannel::Z));
+  // No write time in the header (OpenImageIO adds one unless told otherwise): the same image gives
+  // the same file, byte for byte, so outputs can be compared and cached by content.
+  header.strings = {{"compression", "zip"}, {"DateTime", ""}};
+  for (const auto& [key, value] : image.metadata) header.strings.emplace_back(key, value);
+  writeWith(file, "openexr", header, image.pixels().data());
 }
 
 void writePng(const Image& image, const std::filesystem::path& file, PngValues values) {
@@ -128,13 +134,14 @@ void writePng(const Image& image, const std::filesystem::path& file, PngValues v
       }
     }
   });
-  OIIO::ImageSpec spec(image.width(), image.height(), 3, OIIO::TypeDesc::UINT8);
-  spec.attribute("oiio:ColorSpace", "sRGB");
+  oiio::ImageHeader header = headerOf(image);
+  header.channels = {"R", "G", "B"};
+  header.uint8 = true;
+  header.strings = {{"oiio:ColorSpace", "sRGB"}};
   // zlib's fastest level with libpng's "sub" filter only: much faster to write than the defaults
   // (every filter tried per row, level 6), for somewhat larger files (docs/performance.md).
-  spec.attribute("png:compressionLevel", 1);
-  spec.attribute("png:filter", 0x10);  // PNG_FILTER_SUB
-  writeWith(file, "png", spec, OIIO::TypeDesc::UINT8, rgb.data());
+  header.ints = {{"png:compressionLevel", 1}, {"png:filter", 0x10 /* PNG_FILTER_SUB */}};
+  writeWith(file, "png", header, rgb.data());
 }
 
 void checkPixelCount(const std::filesystem::path& file, int width, int height, std::size_t maxPixels) {
@@ -148,23 +155,21 @@ LoadedImage readImage(const std::filesystem::path& file, std::size_t maxPixels) 
   if (const std::string why = notAFile(file); !why.empty()) throw InputError(fmt::format("{}: {}", file.string(), why));
   if (isExrFile(file))
     if (std::optional<LoadedImage> exr = readScanlineExr(file, maxPixels)) return std::move(*exr);
+  const oiio::Functions& oiio = oiio::functions();
   StderrCapture capture;
-  auto in = OIIO::ImageInput::open(file.string());
-  if (!in)
-    throw InputError(fmt::format("{}: cannot read image: {}", file.string(), readError(OIIO::geterror(), capture)));
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.depth > 1) throw InputError(fmt::format("{}: volume images are not supported", file.string()));
-  checkPixelCount(file, spec.width, spec.height, maxPixels);
-  std::vector<std::string> names = spec.channelnames;
+  oiio::ImageHeader header;
+  std::string error;
+  const std::unique_ptr<oiio::Reader, void (*)(oiio::Reader*)> in(oiio.open(file.c_str(), header, error), oiio.close);
+  if (!in) throw InputError(fmt::format("{}: cannot read image: {}", file.string(), readError(error, capture)));
+  if (header.depth > 1) throw InputError(fmt::format("{}: volume images are not supported", file.string()));
+  checkPixelCount(file, header.width, header.height, maxPixels);
   // A file without channel names (rare; OpenImageIO names most) gets positional ones.
-  for (int c = 0; c < spec.nchannels; ++c)
-    if (names[c].empty()) names[c] = fmt::format("channel{}", c);
-  LoadedImage loaded{Image(spec.width, spec.height, names), spec.get_string_attribute("oiio:ColorSpace")};
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, loaded.image.pixels().data()))
-    throw InputError(fmt::format("{}: cannot read image: {}", file.string(), readError(in->geterror(), capture)));
-  for (const OIIO::ParamValue& p : spec.extra_attribs)
-    if (p.type() == OIIO::TypeDesc::STRING) loaded.image.metadata[p.name().string()] = p.get_string();
-  in->close();
+  for (std::size_t c = 0; c < header.channels.size(); ++c)
+    if (header.channels[c].empty()) header.channels[c] = fmt::format("channel{}", c);
+  LoadedImage loaded{Image(header.width, header.height, header.channels), header.colorSpace};
+  if (error = oiio.read(in.get(), loaded.image.pixels().data()); !error.empty())
+    throw InputError(fmt::format("{}: cannot read image: {}", file.string(), readError(error, capture)));
+  for (auto& [key, value] : header.strings) loaded.image.metadata[key] = std::move(value);
   return loaded;
 }
 

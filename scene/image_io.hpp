@@ -1,7 +1,7 @@
 #pragma once
-// Image files through OpenImageIO, the only code that includes it, except that scanline EXR
-// files are read through OpenEXR's core library (scene/exr_reader.hpp), which is faster. Every
-// write is atomic.
+// Image files through OpenImageIO (its module, scene/oiio_module.hpp, opened on first use), except
+// that scanline EXR files are read through OpenEXR's core library (scene/exr_reader.hpp), which is
+// faster. Every write is atomic.
 
 #include <filesystem>
 

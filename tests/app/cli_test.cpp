@@ -185,6 +185,34 @@ TEST(Cli, CompareWritesMetricsMapsAndGates) {
   EXPECT_EQ(valo("compare " + ref + " " + test + " --flip-exposures 3:1").code, 2);
 }
 
+// OpenImageIO (260 shared libraries) is a module valo opens only when an image needs it
+// (scene/oiio_module.hpp). The oracle is the dynamic loader's own trace (glibc's LD_DEBUG=files),
+// which names every library a process loads.
+TEST(Cli, OpenImageIOIsLoadedOnlyWhereAnImageNeedsIt) {
+  const fs::path dir = scratch("lazy-oiio");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string scene = kData + "/scenes/thesis-sphere.json";
+  const std::string ref = (dir / "ref.exr").string(), test = (dir / "test.exr").string();
+  ASSERT_EQ(valo("reference " + scene + " -o " + ref + " --size 48x32").code, 0);
+  ASSERT_EQ(valo("raster " + scene + " -o " + test + " --size 48x32 --shading gouraud").code, 0);
+  const auto loads = [](const Result& r, const char* library) {
+    return r.out.find(std::string("file=") + library) != std::string::npos;
+  };
+  for (const std::string& args : {std::string("--version"), "compare " + ref + " " + test}) {
+    const Result r = valo(args, "LD_DEBUG=files");
+    ASSERT_EQ(r.code, 0) << args << "\n" << r.out;
+    EXPECT_FALSE(loads(r, "libOpenImageIO.so")) << args << " loaded OpenImageIO";
+    EXPECT_FALSE(loads(r, "libvalo_oiio.so")) << args << " loaded valo's OpenImageIO module";
+  }
+  // A PNG map to write: the module, and OpenImageIO through it.
+  const Result png = valo("compare " + ref + " " + test + " --heatmap " + (dir / "h.png").string(), "LD_DEBUG=files");
+  ASSERT_EQ(png.code, 0) << png.out;
+  EXPECT_TRUE(loads(png, "libvalo_oiio.so")) << png.out.substr(0, 4000);
+  EXPECT_TRUE(loads(png, "libOpenImageIO.so")) << png.out.substr(0, 4000);
+  EXPECT_TRUE(fs::exists(dir / "h.png"));
+}
+
 TEST(Cli, DemoRunsTheDefaultSuiteAndSaysWhereTheReportIs) {
   const fs::path out = scratch("demo");
   fs::remove_all(out);
