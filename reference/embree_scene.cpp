@@ -153,14 +153,18 @@ bool tracedDirectly(const std::vector<Geometry>& geometries) {
 void traceShapes(const std::vector<Geometry>& geometries, const RayPacket& p, PrimaryHit* hits) {
   constexpr int kLanes = scene::kLanes;
   std::fill(hits, hits + RayPacket::kSize, PrimaryHit{});
+  const auto shapeOf = [&](std::size_t id) -> const PlacedShape& {
+    return std::get<AnalyticGeometry>(geometries[id]).shape;
+  };
+  std::array<glm::dvec3, kDirectShapes> origins;  // the packet's one origin, in each shape's frame
+  for (std::size_t id = 0; id < geometries.size(); ++id) origins[id] = shapeOf(id).localPoint(p.origin);
   for (int v = 0; v < RayPacket::kVectors; ++v) {
     const std::uint32_t active = (p.active >> (v * kLanes)) & ((1u << kLanes) - 1);
     if (active == 0) continue;
     PrimaryHit* out = hits + v * kLanes;
     scene::Lanes<double> tMax = scene::broadcast(p.tMax);
     for (std::size_t id = 0; id < geometries.size(); ++id) {
-      const PlacedShape& shape = std::get<AnalyticGeometry>(geometries[id]).shape;
-      const LaneHits found = shape.intersect(shape.localPoint(p.origin), p.direction[v], p.tMin, tMax);
+      const LaneHits found = shapeOf(id).intersect(origins[id], p.direction[v], p.tMin, tMax);
       const std::uint32_t hit = active & scene::laneBits(found.hit);
       for (std::uint32_t rest = hit; rest != 0; rest &= rest - 1) {
         const int k = std::countr_zero(rest);

@@ -55,18 +55,18 @@ template <typename V>
 inline constexpr bool kSplitLanes = false;
 #endif
 
-// op on the low and the high half of a and b, joined: a vector (or mask) of the same lanes.
-template <typename V, typename W, typename Op>
-[[gnu::always_inline]] inline auto byHalves(V a, W b, Op op) {
+// op on the low and the high halves of its operands, joined: a vector (or mask) of the same lanes.
+template <typename Op, typename... V>
+[[gnu::always_inline]] inline auto byHalves(Op op, V... operands) {
   static_assert(kLanes == 8);
   const auto low = [](auto v) { return __builtin_shufflevector(v, v, 0, 1, 2, 3); };
   const auto high = [](auto v) { return __builtin_shufflevector(v, v, 4, 5, 6, 7); };
-  return __builtin_shufflevector(op(low(a), low(b)), op(high(a), high(b)), 0, 1, 2, 3, 4, 5, 6, 7);
+  return __builtin_shufflevector(op(low(operands)...), op(high(operands)...), 0, 1, 2, 3, 4, 5, 6, 7);
 }
 template <typename V, typename Op>
 [[gnu::always_inline]] inline auto compareLanes(V a, V b, Op op) {
   if constexpr (kSplitLanes<V>)
-    return byHalves(a, b, op);
+    return byHalves(op, a, b);
   else
     return op(a, b);
 }
@@ -109,7 +109,7 @@ template <typename V>
 [[gnu::always_inline]] inline V sqrtLanes(V v) {
 #if defined(__AVX__)
   if constexpr (kSplitLanes<V> && sizeof(v[0]) == 8)
-    return byHalves(v, v, [](auto x, auto) { return decltype(x)(_mm256_sqrt_pd(__m256d(x))); });
+    return byHalves([](auto x) { return decltype(x)(_mm256_sqrt_pd(__m256d(x))); }, v);
 #endif
   V r{};
 #pragma omp simd
@@ -133,13 +133,10 @@ template <typename V>
     if constexpr (sizeof(V) == 64 && sizeof(a[0]) == 8) return V(_mm512_fmadd_pd(__m512d(a), __m512d(b), __m512d(c)));
 #elif defined(__FMA__)
     if constexpr (sizeof(V) == 64 && sizeof(a[0]) == 8) {
-      const auto fmaHalf = [](auto x, auto y, auto z) {
+      const auto fma = [](auto x, auto y, auto z) {
         return decltype(x)(_mm256_fmadd_pd(__m256d(x), __m256d(y), __m256d(z)));
       };
-      const auto low = [](V v) { return __builtin_shufflevector(v, v, 0, 1, 2, 3); };
-      const auto high = [](V v) { return __builtin_shufflevector(v, v, 4, 5, 6, 7); };
-      return __builtin_shufflevector(fmaHalf(low(a), low(b), low(c)), fmaHalf(high(a), high(b), high(c)), 0, 1, 2, 3, 4,
-                                     5, 6, 7);
+      return byHalves(fma, a, b, c);
     }
 #endif
     // Portable builds: the lanes written out for floats, which the compiler joins into one
