@@ -60,30 +60,47 @@ V weighted(const std::array<V, kRadius + 1>& w, At at) {
   return sum;
 }
 
-// The columns summed at once: one register of doubles for the target (compare/vec8.hpp), each
-// column's operations the same at either width.
-using Columns = DoubleRegister;
+// The columns summed at once, Columns: one register of doubles for the level the loops run at,
+// D4 or D8 (compare/vec8.hpp, registerBytes); each column's operations are the same at either
+// width, so the result is too.
+template <class Columns>
 constexpr int kColumns = int(sizeof(Columns) / sizeof(double));
-inline Columns widenColumns(const float* p) {
+template <class Columns>
+Columns widenColumns(const float* p) {
+  if constexpr (sizeof(Columns) == 64) {
 #if defined(__AVX512F__)
-  return widen(load8(p));
-#elif defined(__AVX__)
-  // One vcvtps2pd from memory: GCC 12 lowers the conversion below to two two-lane ones and an
-  // insert, through the stack.
-  return Columns(_mm256_cvtps_pd(_mm_loadu_ps(p)));
+    return widen(load8(p));
 #else
-  float __attribute__((vector_size(16))) v;
-  std::memcpy(&v, p, sizeof v);
-  return __builtin_convertvector(v, Columns);
+    return __builtin_convertvector(load8(p), Columns);
 #endif
+  } else {
+#if defined(__AVX__)
+    // One vcvtps2pd from memory: GCC 12 lowers the conversion below to two two-lane ones and an
+    // insert, through the stack.
+    return Columns(_mm256_cvtps_pd(_mm_loadu_ps(p)));
+#else
+    float __attribute__((vector_size(16))) v;
+    std::memcpy(&v, p, sizeof v);
+    return __builtin_convertvector(v, Columns);
+#endif
+  }
 }
-inline Columns loadColumns(const double* p) { return loadRegister<Columns>(p); }
-inline void storeColumns(double* p, Columns v) { storeRegister(p, v); }
+template <class Columns>
+Columns loadColumns(const double* p) {
+  Columns v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+template <class Columns>
+void storeColumns(double* p, Columns v) {
+  std::memcpy(p, &v, sizeof v);
+}
 
 // The window's taps 0 .. 5 (the rest mirror them) for one column (double) and for kColumns,
 // broadcast once: GCC 12 builds a vector wider than the target's from a double through the
 // stack, and a store-forwarding stall per weight per output in the loops was most of SSIM's
 // time on AVX2.
+template <class Columns>
 struct Halves {
   std::array<double, kRadius + 1> one;
   std::array<Columns, kRadius + 1> columns;
@@ -95,6 +112,7 @@ struct Halves {
 // The vertical sums of x, y, x², y² and xy over input rows top .. top + 10 of a w-wide image, at
 // input columns [c0, c1). kColumns columns at a time are summed over every row in registers and
 // stored once (row by row, the five partial sums were loaded and stored eleven times over).
+template <class Columns>
 void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, int c0, int c1, const Window& g) {
   // The centre row, then the pairs of rows that share a weight, in weighted()'s order.
   std::array<const float*, kTaps> xr, yr;
@@ -117,11 +135,11 @@ void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, i
     }
     return s;
   };
-  const Halves weight(g);
+  const Halves<Columns> weight(g);
   int c = c0;
-  for (; c + kColumns <= c1; c += kColumns) {
+  for (; c + kColumns<Columns> <= c1; c += kColumns<Columns>) {
     const std::array<Columns, 5> s = sums(
-        c, [](const float* p) { return widenColumns(p); }, weight.columns);
+        c, [](const float* p) { return widenColumns<Columns>(p); }, weight.columns);
     for (int p = 0; p < 5; ++p) storeColumns(buf.vertical[std::size_t(p)].data() + c, s[std::size_t(p)]);
   }
   for (; c < c1; ++c) {
@@ -134,8 +152,9 @@ void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, i
 // SSIM at output columns [c0, c1) (output column c's window covers input columns c .. c + 10):
 // the horizontal sums of the vertical ones, then eq. 13 from the window's means and second
 // moments, kColumns columns at a time in registers.
+template <class Columns>
 void horizontalSsim(RowBuffers& buf, int c0, int c1, const Window& window) {
-  const Halves g(window);  // a local copy: the stores below cannot change it
+  const Halves<Columns> g(window);  // a local copy: the stores below cannot change it
   std::array<const double*, 5> v;
   for (int p = 0; p < 5; ++p) v[std::size_t(p)] = buf.vertical[std::size_t(p)].data();
   double* __restrict out = buf.ssim.data();
@@ -155,8 +174,9 @@ void horizontalSsim(RowBuffers& buf, int c0, int c1, const Window& window) {
     return ((2 * mx * my + kC1) * (2 * cov + kC2)) / ((mx * mx + my * my + kC1) * (vx + vy + kC2));
   };
   int c = c0;
-  for (; c + kColumns <= c1; c += kColumns) {
-    storeColumns(out + c, ssim.template operator()<Columns>(c, [](const double* p) { return loadColumns(p); }));
+  for (; c + kColumns<Columns> <= c1; c += kColumns<Columns>) {
+    storeColumns(out + c,
+                 ssim.template operator()<Columns>(c, [](const double* p) { return loadColumns<Columns>(p); }));
   }
   for (; c < c1; ++c) out[c] = ssim.template operator()<double>(c, [](const double* p) { return *p; });
 }
@@ -206,7 +226,7 @@ std::array<SsimMean, 4> meanSsim(const ImagePair& pair) {
     while (hi > lo && a[hi - 1] == b[hi - 1]) --hi;
     differing[std::size_t(r)] = {lo, hi};
   });
-  const auto band = [&](std::size_t index) {
+  const auto band = [&]<class Columns>(std::size_t index) {
     const int first = int(index) * kBand, last = std::min(oh, first + kBand);
     int lo = w, hi = 0;
     for (int r = first; r < last + kTaps - 1; ++r)
@@ -219,8 +239,8 @@ std::array<SsimMean, 4> meanSsim(const ImagePair& pair) {
     Sums& sums = bands[index];
     for (int r = first; r < last; ++r) {
       if (c1 > c0) {
-        vertical(buf, x, y, w, r, c0, c1 + kTaps - 1, g);
-        horizontalSsim(buf, c0, c1, g);
+        vertical<Columns>(buf, x, y, w, r, c0, c1 + kTaps - 1, g);
+        horizontalSsim<Columns>(buf, c0, c1, g);
       }
       const Mask* mask = masks + std::size_t(r + kRadius) * w + kRadius;
       forEachMaskRun(mask, ow, [&](int r0, int r1, Mask m) {
@@ -229,7 +249,15 @@ std::array<SsimMean, 4> meanSsim(const ImagePair& pair) {
       });
     }
   };
-  tbb::parallel_for(std::size_t(0), bands.size(), scene::atIsa(scene::kernelIsa(), band));
+  const scene::Isa isa = scene::kernelIsa();
+  const auto run = [&]<class Columns>() {
+    const auto columns = [&](std::size_t index) { band.template operator()<Columns>(index); };
+    tbb::parallel_for(std::size_t(0), bands.size(), scene::atIsa(isa, columns));
+  };
+  if (registerBytes(isa) == 64)
+    run.template operator()<D8>();
+  else
+    run.template operator()<D4>();
   Sums total;
   for (const Sums& s : bands)
     for (int m = 0; m < 3; ++m) total.sum[m] += s.sum[m], total.count[m] += s.count[m];

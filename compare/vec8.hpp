@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "scene/isa.hpp"
+
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
@@ -15,6 +17,7 @@ namespace valo::compare {
 using F8 = float __attribute__((vector_size(32)));
 using I8 = std::int32_t __attribute__((vector_size(32)));
 using D8 = double __attribute__((vector_size(64)));
+using D4 = double __attribute__((vector_size(32)));
 
 inline F8 load8(const float* p) {
   F8 v;
@@ -42,17 +45,18 @@ inline constexpr int kRegisterBytes = 64;
 inline constexpr int kRegisterBytes = 32;
 #endif
 using FloatRegister = float __attribute__((vector_size(kRegisterBytes)));
-using DoubleRegister = double __attribute__((vector_size(kRegisterBytes)));
+// The same for the loops that run at `isa` (scene/isa.hpp): a portable build's x86-64-v4 loops
+// have AVX-512's registers although the build's target has not. Kernels that take their width as
+// a template parameter pick it by this.
+inline int registerBytes(scene::Isa isa) {
+  return isa == scene::Isa::X86_64_V4 || (isa == scene::Isa::Native && kRegisterBytes == 64) ? 64 : 32;
+}
 template <class V, class T>
 V loadRegister(const T* p) {
   static_assert(sizeof(V) == kRegisterBytes);
   V v;
   std::memcpy(&v, p, sizeof v);
   return v;
-}
-template <class V, class T>
-void storeRegister(T* p, V v) {
-  std::memcpy(p, &v, sizeof v);
 }
 
 // Float lanes widened to double, exactly. GCC 12 lowers __builtin_convertvector here to two
