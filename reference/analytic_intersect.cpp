@@ -96,49 +96,6 @@ int polynomialRoots(const std::array<double, N>& c, double lo, double hi, double
 
 }  // namespace
 
-LaneHits intersectLanes(const scene::Sphere& s, const glm::dvec3& origin, const scene::Vec3L<double>& d, double tMin,
-                        Lanes tMax, CullMode cull) {
-  // Haines et al., "Precision Improvements for Ray/Sphere Intersection" (Ray Tracing Gems, 2019):
-  // b^2 - a c = a (r^2 - |f - (b / a) d|^2) with f = o - centre, b = f.d, which avoids the
-  // cancellation of b^2 - a c for rays that pass far from the centre or graze the sphere.
-  const scene::Vec3L<double> f = scene::splat(origin - s.center);
-  const Lanes a = dot(d, d), b = dot(f, d), c = dot(f, f) - s.radius * s.radius;
-  const Lanes ba = b / a;
-  const scene::Vec3L<double> closest = f - d * ba;
-  const Lanes disc = a * (s.radius * s.radius - dot(closest, closest));
-  // The roots from the cancellation-free pairing q = -(b + sign(b) sqrt(disc)): q / a and c / q
-  // (Press et al., Numerical Recipes, 5.6), then ordered. sign(b) is b's sign bit, as copysign
-  // takes it.
-  const Mask sign = Mask(b) & std::numeric_limits<std::int64_t>::min();
-  const Lanes q = -(b + Lanes(Mask(scene::sqrtLanes(disc)) | sign));
-  const Lanes r0 = q / a, r1 = scene::choose(scene::notEqual(q, 0.0), c / q, -ba);  // -b / a
-  const Mask swap = scene::greater(r0, r1);
-  const Lanes t0 = scene::choose(swap, r1, r0), t1 = scene::choose(swap, r0, r1);
-  const Mask in0 = scene::greater(t0, tMin) & scene::less(t0, tMax);
-  const Mask in1 = scene::greater(t1, tMin) & scene::less(t1, tMax), real = scene::greaterEqual(disc, 0.0);
-  // The ray enters the sphere at t0 (its front) and leaves it at t1 (its back).
-  if (cull == CullMode::Back) return {t0, real & in0};
-  if (cull == CullMode::Front) return {t1, real & in1};
-  return {scene::choose(in0, t0, t1), real & (in0 | in1)};
-}
-
-LaneHits intersectLanes(const scene::Plane& p, const glm::dvec3& origin, const scene::Vec3L<double>& d, double tMin,
-                        Lanes tMax, CullMode cull) {
-  const Lanes denom = dot(d, scene::splat(p.normal));
-  const glm::dvec3 toCenter = p.center - origin;
-  const Lanes t = glm::dot(toCenter, p.normal) / denom;
-  const scene::AxisFrame f = scene::axisFrame(p.normal);
-  const scene::Vec3L<double> offset = d * t - scene::splat(toCenter);  // hit - centre
-  const Lanes u = dot(offset, scene::splat(f.u)), w = dot(offset, scene::splat(f.w));
-  const auto abs = [](Lanes v) { return scene::choose(scene::less(v, 0.0), -v, v); };
-  const Mask inside = scene::lessEqual(abs(u), 0.5 * p.size.x) & scene::lessEqual(abs(w), 0.5 * p.size.y);
-  // The front is the side the normal points to: the ray meets it where d . n < 0.
-  const Mask side = cull == CullMode::Back    ? scene::less(denom, 0.0)
-                    : cull == CullMode::Front ? scene::greater(denom, 0.0)
-                                              : scene::notEqual(denom, 0.0);
-  return {t, side & scene::greater(t, tMin) & scene::less(t, tMax) & inside};
-}
-
 std::optional<double> intersect(const scene::Sphere& s, const Ray& ray, double tMin, double tMax, CullMode cull) {
   const LaneHits h = intersectLanes(s, ray.origin, scene::splat(ray.direction), tMin, Lanes{} + tMax, cull);
   return h.hit[0] ? std::optional(h.t[0]) : std::nullopt;
@@ -196,27 +153,6 @@ std::optional<double> intersect(const scene::Torus& torus, const Ray& ray, doubl
     a = b, ga = gb;
   }
   return std::nullopt;
-}
-
-LaneHits PlacedShape::intersect(const glm::dvec3& localOrigin, const scene::Vec3L<double>& worldDirection, double tMin,
-                                Lanes tMax) const {
-  const scene::Vec3L<double> d = objectFromWorldLinear * worldDirection;
-  return std::visit(
-      [&](const auto& s) -> LaneHits {
-        using S = std::decay_t<decltype(s)>;
-        if constexpr (requires { intersectLanes(s, localOrigin, d, tMin, tMax, cull); }) {
-          return intersectLanes(s, localOrigin, d, tMin, tMax, cull);
-        } else {
-          LaneHits h{tMax, Mask{}};
-          if constexpr (!std::is_same_v<S, scene::MeshShape>)  // meshes are triangles, never placed shapes
-            for (int k = 0; k < scene::kLanes; ++k)
-              if (const auto t =
-                      reference::intersect(s, Ray{localOrigin, {d.x[k], d.y[k], d.z[k]}}, tMin, tMax[k], cull))
-                h.t[k] = *t, h.hit[k] = -1;
-          return h;
-        }
-      },
-      *shape);
 }
 
 scene::Vec3L<double> normalAt(const scene::Sphere& s, const scene::Vec3L<double>& p) {

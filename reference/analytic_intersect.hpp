@@ -4,9 +4,12 @@
 // their own.
 
 #include <optional>
+#include <type_traits>
+#include <variant>
 
 #include <glm/glm.hpp>
 
+#include "reference/analytic_lanes.hpp"
 #include "scene/lanes.hpp"
 #include "scene/shape.hpp"
 #include "scene/visibility.hpp"
@@ -21,25 +24,14 @@ struct Ray {
 
 // The smallest t in (tMin, tMax) where the ray meets a visible side of the shape, or nullopt.
 // `cull` Back keeps only the crossings into the shape (its front: the outward normal faces the
-// ray), Front only those out of it, None every crossing.
-using scene::CullMode;
+// ray), Front only those out of it, None every crossing. The lane forms for kLanes rays at once
+// are in reference/analytic_lanes.hpp.
 std::optional<double> intersect(const scene::Sphere& sphere, const Ray& ray, double tMin, double tMax,
                                 CullMode cull = CullMode::None);
 std::optional<double> intersect(const scene::Plane& plane, const Ray& ray, double tMin, double tMax,
                                 CullMode cull = CullMode::None);
 std::optional<double> intersect(const scene::Torus& torus, const Ray& ray, double tMin, double tMax,
                                 CullMode cull = CullMode::None);
-
-// kLanes rays from one origin at once: lane k's t is what intersect() returns for ray k, from the
-// same operations lane by lane (intersect() is lane 0 of it); `hit` is set where it found one.
-struct LaneHits {
-  scene::Lanes<double> t;
-  scene::LaneMask<double> hit;
-};
-LaneHits intersectLanes(const scene::Sphere& sphere, const glm::dvec3& origin, const scene::Vec3L<double>& direction,
-                        double tMin, scene::Lanes<double> tMax, CullMode cull = CullMode::None);
-LaneHits intersectLanes(const scene::Plane& plane, const glm::dvec3& origin, const scene::Vec3L<double>& direction,
-                        double tMin, scene::Lanes<double> tMax, CullMode cull = CullMode::None);
 
 // The outward normal at kLanes points on the shape, of any length: the caller normalizes it once
 // it is in world space (which a normal's length does not change), so it is not normalized twice.
@@ -72,5 +64,28 @@ struct PlacedShape {
   LaneHits intersect(const glm::dvec3& localOrigin, const scene::Vec3L<double>& worldDirection, double tMin,
                      scene::Lanes<double> tMax) const;
 };
+
+// Inline, as the lane kernels it calls (reference/analytic_lanes.hpp).
+[[gnu::always_inline]] inline LaneHits PlacedShape::intersect(const glm::dvec3& localOrigin,
+                                                              const scene::Vec3L<double>& worldDirection, double tMin,
+                                                              scene::Lanes<double> tMax) const {
+  const scene::Vec3L<double> d = objectFromWorldLinear * worldDirection;
+  return std::visit(
+      [&](const auto& s) -> LaneHits {
+        using S = std::decay_t<decltype(s)>;
+        if constexpr (requires { intersectLanes(s, localOrigin, d, tMin, tMax, cull); }) {
+          return intersectLanes(s, localOrigin, d, tMin, tMax, cull);
+        } else {
+          LaneHits h{tMax, scene::LaneMask<double>{}};
+          if constexpr (!std::is_same_v<S, scene::MeshShape>)  // meshes are triangles, never placed shapes
+            for (int k = 0; k < scene::kLanes; ++k)
+              if (const auto t =
+                      reference::intersect(s, Ray{localOrigin, {d.x[k], d.y[k], d.z[k]}}, tMin, tMax[k], cull))
+                h.t[k] = *t, h.hit[k] = -1;
+          return h;
+        }
+      },
+      *shape);
+}
 
 }  // namespace valo::reference

@@ -25,6 +25,7 @@ struct TraceContext {
   double tMin;
   PrimaryHit* hits;
   double* analyticTMax;  // per ray: the nearest analytic hit so far (initially tMax)
+  scene::Isa isa;        // the level the analytic shapes' lanes run at
 };
 
 void errorCallback(void* userPtr, RTCError, const char* message) {
@@ -63,7 +64,7 @@ void boundsCallback(const RTCBoundsFunctionArguments* args) {
   b.upper_z = std::nextafter(float(g.bounds.max.z), inf);
 }
 
-void intersectCallback(const RTCIntersectFunctionNArguments* args) {
+void intersectAnalytic(const RTCIntersectFunctionNArguments* args) {
   const auto& g = *static_cast<const AnalyticGeometry*>(args->geometryUserPtr);
   auto* ctx = reinterpret_cast<TraceContext*>(args->context);
   RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, args->N);
@@ -132,6 +133,12 @@ void intersectCallback(const RTCIntersectFunctionNArguments* args) {
   }
 }
 
+// Embree's callback for the analytic shapes, at the renderer's level (scene/isa.hpp): the lane
+// kernels (reference/analytic_lanes.hpp) are compiled into it there.
+void intersectCallback(const RTCIntersectFunctionNArguments* args) {
+  scene::runAt(reinterpret_cast<TraceContext*>(args->context)->isa, [&] { intersectAnalytic(args); });
+}
+
 // A scene of at most kDirectShapes spheres and planes and nothing else is traced without
 // Embree: its traversal of their boxes costs more than the closed forms it calls (the exact
 // sphere's hit stage, 1.09 M rays, took 5.1 ms through Embree and takes 2.7 directly, native
@@ -184,6 +191,7 @@ struct EmbreeScene::Impl {
   RTCScene scene = nullptr;
   std::vector<Geometry> geometries;
   bool direct = false;  // tracedDirectly
+  scene::Isa isa = scene::Isa::Native;
 
   void check(const char* what) {
     if (!lastError.empty()) throw std::runtime_error(std::string("Embree: ") + what + ": " + lastError);
@@ -199,6 +207,7 @@ EmbreeScene::EmbreeScene(std::vector<Geometry> geometries, scene::Isa isa) : imp
   Impl& m = *impl_;
   m.geometries = std::move(geometries);
   m.direct = tracedDirectly(m.geometries);
+  m.isa = isa;
   // Embree's configuration string (Embree 3 API, rtcNewDevice): its ISA names.
   const char* config = isa == scene::Isa::X86_64_V2   ? "max_isa=sse4.2"
                        : isa == scene::Isa::X86_64_V3 ? "max_isa=avx2"
@@ -248,7 +257,7 @@ EmbreeScene::~EmbreeScene() = default;
 bool EmbreeScene::tracesDirectly() const { return impl_->direct; }
 
 void EmbreeScene::trace(const RayPacket& p, PrimaryHit* hits) const {
-  if (impl_->direct) return traceShapes(impl_->geometries, p, hits);
+  if (impl_->direct) return scene::runAt(impl_->isa, [&] { traceShapes(impl_->geometries, p, hits); });
   alignas(64) RTCRayHit16 rh;
   alignas(64) int valid[RayPacket::kSize];
   alignas(64) double analyticTMax[RayPacket::kSize];
@@ -276,7 +285,7 @@ void EmbreeScene::trace(const RayPacket& p, PrimaryHit* hits) const {
   fill(rh.ray.flags, 0u);
   fill(rh.hit.geomID, RTC_INVALID_GEOMETRY_ID);
   fill(rh.hit.instID[0], RTC_INVALID_GEOMETRY_ID);
-  TraceContext ctx{{}, p.origin, p.direction, p.tMin, hits, analyticTMax};
+  TraceContext ctx{{}, p.origin, p.direction, p.tMin, hits, analyticTMax, impl_->isa};
   rtcInitIntersectContext(&ctx.rtc);
   ctx.rtc.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // primary rays of a 4x4 pixel block
   rtcIntersect16(valid, impl_->scene, &ctx.rtc, &rh);
@@ -307,7 +316,7 @@ void EmbreeScene::traceSingle(const glm::dvec3& origin, const glm::dvec3& direct
   hit = PrimaryHit{};
   double analyticTMax = tMax;
   const scene::Vec3L<double> lanes = scene::splat(direction);  // ray 0 is lane 0
-  TraceContext ctx{{}, origin, &lanes, tMin, &hit, &analyticTMax};
+  TraceContext ctx{{}, origin, &lanes, tMin, &hit, &analyticTMax, impl_->isa};
   rtcInitIntersectContext(&ctx.rtc);
   rtcIntersect1(impl_->scene, &ctx.rtc, &rh);
   if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
