@@ -97,12 +97,12 @@ int polynomialRoots(const std::array<double, N>& c, double lo, double hi, double
 }  // namespace
 
 std::optional<double> intersect(const scene::Sphere& s, const Ray& ray, double tMin, double tMax, CullMode cull) {
-  const LaneHits h = intersectLanes(s, ray.origin, scene::splat(ray.direction), tMin, Lanes{} + tMax, cull);
+  const LaneHits<> h = intersectLanes(s, ray.origin, scene::splat(ray.direction), tMin, Lanes{} + tMax, cull);
   return h.hit[0] ? std::optional(h.t[0]) : std::nullopt;
 }
 
 std::optional<double> intersect(const scene::Plane& p, const Ray& ray, double tMin, double tMax, CullMode cull) {
-  const LaneHits h = intersectLanes(p, ray.origin, scene::splat(ray.direction), tMin, Lanes{} + tMax, cull);
+  const LaneHits<> h = intersectLanes(p, ray.origin, scene::splat(ray.direction), tMin, Lanes{} + tMax, cull);
   return h.hit[0] ? std::optional(h.t[0]) : std::nullopt;
 }
 
@@ -155,20 +155,30 @@ std::optional<double> intersect(const scene::Torus& torus, const Ray& ray, doubl
   return std::nullopt;
 }
 
-scene::Vec3L<double> normalAt(const scene::Sphere& s, const scene::Vec3L<double>& p) {
-  return p - scene::splat(s.center);
+template <int W>
+scene::Vec3L<double, W> normalAt(const scene::Sphere& s, const scene::Vec3L<double, W>& p) {
+  return p - scene::splat<double, W>(s.center);
 }
 
-scene::Vec3L<double> normalAt(const scene::Plane& plane, const scene::Vec3L<double>&) {
-  return scene::splat(plane.normal);
+template <int W>
+scene::Vec3L<double, W> normalAt(const scene::Plane& plane, const scene::Vec3L<double, W>&) {
+  return scene::splat<double, W>(plane.normal);
 }
 
-scene::Vec3L<double> normalAt(const scene::Torus& t, const scene::Vec3L<double>& p) {
+template <int W>
+scene::Vec3L<double, W> normalAt(const scene::Torus& t, const scene::Vec3L<double, W>& p) {
   // Away from the nearest point of the core circle.
-  const scene::Vec3L<double> q = p - scene::splat(t.center), axis = scene::splat(t.axis);
-  const scene::Vec3L<double> inPlane = q - axis * dot(q, axis);
-  return q - normalize(inPlane) * (Lanes{} + t.majorRadius);
+  const scene::Vec3L<double, W> q = p - scene::splat<double, W>(t.center), axis = scene::splat<double, W>(t.axis);
+  const scene::Vec3L<double, W> inPlane = q - axis * dot(q, axis);
+  return q - normalize(inPlane) * (scene::Lanes<double, W>{} + t.majorRadius);
 }
+
+template scene::Vec3L<double, 8> normalAt(const scene::Sphere&, const scene::Vec3L<double, 8>&);
+template scene::Vec3L<double, 8> normalAt(const scene::Plane&, const scene::Vec3L<double, 8>&);
+template scene::Vec3L<double, 8> normalAt(const scene::Torus&, const scene::Vec3L<double, 8>&);
+template scene::Vec3L<double, 4> normalAt(const scene::Sphere&, const scene::Vec3L<double, 4>&);
+template scene::Vec3L<double, 4> normalAt(const scene::Plane&, const scene::Vec3L<double, 4>&);
+template scene::Vec3L<double, 4> normalAt(const scene::Torus&, const scene::Vec3L<double, 4>&);
 
 scene::Bounds boundsOf(const scene::Sphere& s) { return {s.center - s.radius, s.center + s.radius}; }
 

@@ -33,11 +33,15 @@ std::optional<double> intersect(const scene::Plane& plane, const Ray& ray, doubl
 std::optional<double> intersect(const scene::Torus& torus, const Ray& ray, double tMin, double tMax,
                                 CullMode cull = CullMode::None);
 
-// The outward normal at kLanes points on the shape, of any length: the caller normalizes it once
-// it is in world space (which a normal's length does not change), so it is not normalized twice.
-scene::Vec3L<double> normalAt(const scene::Sphere& sphere, const scene::Vec3L<double>& p);
-scene::Vec3L<double> normalAt(const scene::Plane& plane, const scene::Vec3L<double>& p);
-scene::Vec3L<double> normalAt(const scene::Torus& torus, const scene::Vec3L<double>& p);
+// The outward normal at W points on the shape (W = kLanes or half of it), of any length: the
+// caller normalizes it once it is in world space (which a normal's length does not change), so
+// it is not normalized twice.
+template <int W>
+scene::Vec3L<double, W> normalAt(const scene::Sphere& sphere, const scene::Vec3L<double, W>& p);
+template <int W>
+scene::Vec3L<double, W> normalAt(const scene::Plane& plane, const scene::Vec3L<double, W>& p);
+template <int W>
+scene::Vec3L<double, W> normalAt(const scene::Torus& torus, const scene::Vec3L<double, W>& p);
 
 // An axis-aligned box that contains the shape.
 scene::Bounds boundsOf(const scene::Sphere& sphere);
@@ -58,27 +62,38 @@ struct PlacedShape {
 
   glm::dvec3 localPoint(const glm::dvec3& p) const { return glm::dvec3(objectFromWorld * glm::dvec4(p, 1.0)); }
 
-  // For kLanes world-space rays, the smallest world-space t in (tMin, tMax) where each meets the
+  // For W world-space rays, the smallest world-space t in (tMin, tMax) where each meets the
   // shape. Affine maps keep the ray parameter, so the object-space solution is the world-space t.
   // The caller passes the rays' shared origin already in object space (localPoint).
-  LaneHits intersect(const glm::dvec3& localOrigin, const scene::Vec3L<double>& worldDirection, double tMin,
-                     scene::Lanes<double> tMax) const;
+  template <int W>
+  LaneHits<W> intersect(const glm::dvec3& localOrigin, const scene::Vec3L<double, W>& worldDirection, double tMin,
+                        scene::Lanes<double, W> tMax) const;
 };
 
-// Inline, as the lane kernels it calls (reference/analytic_lanes.hpp).
-[[gnu::always_inline]] inline LaneHits PlacedShape::intersect(const glm::dvec3& localOrigin,
-                                                              const scene::Vec3L<double>& worldDirection, double tMin,
-                                                              scene::Lanes<double> tMax) const {
-  const scene::Vec3L<double> d = objectFromWorldLinear * worldDirection;
+// Inline, as the lane kernels it calls (reference/analytic_lanes.hpp). Where a vector of W
+// doubles is split into two registers (scene::kSplitLanes: kLanes on AVX2), each half is
+// intersected on its own: the chain of divisions and a square root then stays in registers,
+// where GCC 12 moved the split vectors' lanes through memory (docs/performance.md,
+// "Instruction sets").
+template <int W>
+[[gnu::always_inline]] inline LaneHits<W> PlacedShape::intersect(const glm::dvec3& localOrigin,
+                                                                 const scene::Vec3L<double, W>& worldDirection,
+                                                                 double tMin, scene::Lanes<double, W> tMax) const {
+  if constexpr (scene::kSplitLanes<scene::Lanes<double, W>>) {
+    const LaneHits<W / 2> low = intersect(localOrigin, scene::lowHalf(worldDirection), tMin, scene::lowHalf(tMax));
+    const LaneHits<W / 2> high = intersect(localOrigin, scene::highHalf(worldDirection), tMin, scene::highHalf(tMax));
+    return {scene::joinHalves(low.t, high.t), scene::joinHalves(low.hit, high.hit)};
+  }
+  const scene::Vec3L<double, W> d = objectFromWorldLinear * worldDirection;
   return std::visit(
-      [&](const auto& s) -> LaneHits {
+      [&](const auto& s) -> LaneHits<W> {
         using S = std::decay_t<decltype(s)>;
         if constexpr (requires { intersectLanes(s, localOrigin, d, tMin, tMax, cull); }) {
           return intersectLanes(s, localOrigin, d, tMin, tMax, cull);
         } else {
-          LaneHits h{tMax, scene::LaneMask<double>{}};
+          LaneHits<W> h{tMax, scene::LaneMask<double, W>{}};
           if constexpr (!std::is_same_v<S, scene::MeshShape>)  // meshes are triangles, never placed shapes
-            for (int k = 0; k < scene::kLanes; ++k)
+            for (int k = 0; k < W; ++k)
               if (const auto t =
                       reference::intersect(s, Ray{localOrigin, {d.x[k], d.y[k], d.z[k]}}, tMin, tMax[k], cull))
                 h.t[k] = *t, h.hit[k] = -1;

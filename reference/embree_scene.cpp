@@ -95,7 +95,7 @@ void intersectAnalytic(const RTCIntersectFunctionNArguments* args) {
         tMax[k] = ctx->analyticTMax[lanes[k]];
       }
     }
-    const LaneHits found = g.shape.intersect(localOrigin, d, ctx->tMin, tMax);
+    const LaneHits<> found = g.shape.intersect(localOrigin, d, ctx->tMin, tMax);
     const std::uint32_t hitLanes = active & scene::laneBits(found.hit);
     if (hitLanes == 0) continue;
     for (std::uint32_t rest = hitLanes; rest != 0; rest &= rest - 1) {
@@ -171,7 +171,7 @@ void traceShapes(const std::vector<Geometry>& geometries, const RayPacket& p, Pr
     PrimaryHit* out = hits + v * kLanes;
     scene::Lanes<double> tMax = scene::broadcast(p.tMax);
     for (std::size_t id = 0; id < geometries.size(); ++id) {
-      const LaneHits found = shapeOf(id).intersect(origins[id], p.direction[v], p.tMin, tMax);
+      const LaneHits<> found = shapeOf(id).intersect(origins[id], p.direction[v], p.tMin, tMax);
       const std::uint32_t hit = active & scene::laneBits(found.hit);
       for (std::uint32_t rest = hit; rest != 0; rest &= rest - 1) {
         const int k = std::countr_zero(rest);

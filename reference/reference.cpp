@@ -547,19 +547,30 @@ void Reference::Impl::analyticSurfaces(SampleLanes& s) const {
     const std::uint32_t lanes = lanesOfObject(s.object, pending);
     pending &= ~lanes;
     const ObjectData& o = objects[s.object[std::countr_zero(lanes)]];
-    const DVec3L local = scene::transformPoint(o.objectFromWorld, P);
-    const DVec3L localN = std::visit(
-        [&](const auto& shape) -> DVec3L {
-          if constexpr (requires { normalAt(shape, local); })
-            return normalAt(shape, local);
-          else
-            return scene::splat(glm::dvec3(0, 0, 1));
-        },
-        o.object->shape);
+    // The world normals at points p, rays d: W of each, W = kLanes or half of it.
+    const auto normals = [&]<int W>(const scene::Vec3L<double, W>& p, const scene::Vec3L<double, W>& d) {
+      const scene::Vec3L<double, W> local = scene::transformPoint(o.objectFromWorld, p);
+      const scene::Vec3L<double, W> localN = std::visit(
+          [&](const auto& shape) -> scene::Vec3L<double, W> {
+            if constexpr (requires { normalAt(shape, local); })
+              return normalAt(shape, local);
+            else
+              return scene::splat<double, W>(glm::dvec3(0, 0, 1));
+          },
+          o.object->shape);
+      scene::Vec3L<double, W> N = normalize(o.normalWorldFromObject * localN);
+      // Two-sided lighting: where the ray meets the back (the outward normal faces away), flipped.
+      if (o.object->visibility.twoSided) N = select<double>(scene::greater(dot(N, d), 0.0), -N, N);
+      return N;
+    };
+    // A half at a time where a vector of kLanes doubles is split (scene::kSplitLanes).
+    DVec3L N;
+    if constexpr (scene::kSplitLanes<DLanes>)
+      N = scene::joinHalves(normals(scene::lowHalf(P), scene::lowHalf(s.D)),
+                            normals(scene::highHalf(P), scene::highHalf(s.D)));
+    else
+      N = normals(P, s.D);
     const scene::LaneMask<double> mask = scene::maskOfBits<double>(lanes);
-    DVec3L N = normalize(o.normalWorldFromObject * localN);
-    // Two-sided lighting: where the ray meets the back (the outward normal faces away), flipped.
-    if (o.object->visibility.twoSided) N = select<double>(scene::greater(dot(N, s.D), 0.0), -N, N);
     s.P = scene::select<double>(mask, P, s.P);
     s.N = scene::select<double>(mask, N, s.N);
   }

@@ -67,7 +67,7 @@ inline TriangleHitLanes intersectTriangleLanes(const glm::dvec3& origin, const s
   const scene::LaneMask<double> hit = scene::notEqual(det, 0.0) & scene::equal(det - det, 0.0);
   const scene::Lanes<double> none{};
   return {scene::choose(hit, dot(e2, q) * inv, none),
-          scene::select<double>(hit, {(1.0 - u) - v, u, v}, {none, none, none}), hit};
+          scene::select<double, scene::kLanes>(hit, {(1.0 - u) - v, u, v}, {none, none, none}), hit};
 }
 
 }  // namespace valo::reference

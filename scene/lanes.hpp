@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 #if defined(__SSE2__)
@@ -18,35 +19,39 @@ namespace valo::scene {
 
 inline constexpr int kLanes = 8;
 
-template <typename T>
+// W values of type T: kLanes, or half of them for a kernel that runs a register at a time where
+// kLanes are split (kSplitLanes, below). Each width is spelled out: GCC ignores vector_size on a
+// type that depends on a template parameter.
+template <typename T, int W>
 struct LaneTypes;
 template <>
-struct LaneTypes<float> {
-  using Value = float __attribute__((vector_size(4 * kLanes)));
-  using Mask = std::int32_t __attribute__((vector_size(4 * kLanes)));  // -1 (true) or 0 per lane
+struct LaneTypes<float, 8> {
+  using Value = float __attribute__((vector_size(32)));
+  using Mask = std::int32_t __attribute__((vector_size(32)));  // -1 (true) or 0 per lane
 };
 template <>
-struct LaneTypes<double> {
-  using Value = double __attribute__((vector_size(8 * kLanes)));
-  using Mask = std::int64_t __attribute__((vector_size(8 * kLanes)));
+struct LaneTypes<double, 8> {
+  using Value = double __attribute__((vector_size(64)));
+  using Mask = std::int64_t __attribute__((vector_size(64)));
 };
-template <typename T>
-using Lanes = typename LaneTypes<T>::Value;
-template <typename T>
-using LaneMask = typename LaneTypes<T>::Mask;
-
-// Every lane v: `v − 0` is v exactly, also for −0 (`0 + v` is not, so the compiler must add).
-template <typename T>
-Lanes<T> broadcast(T v) {
-  return v - Lanes<T>{};
-}
+template <>
+struct LaneTypes<double, 4> {
+  using Value = double __attribute__((vector_size(32)));
+  using Mask = std::int64_t __attribute__((vector_size(32)));
+};
+template <typename T, int W = kLanes>
+using Lanes = typename LaneTypes<T, W>::Value;
+template <typename T, int W = kLanes>
+using LaneMask = typename LaneTypes<T, W>::Mask;
 
 // Eight doubles on AVX2 are two registers. GCC 12 splits such a vector's arithmetic and bitwise
 // operations into the target's registers, but evaluates its comparisons and `mask ? a : b` lane by
 // lane, in scalars and branches, and moves its lanes through memory. The double lanes' hot loops
 // (the reference's intersections and lighting) compare and choose through the functions below,
 // which work register by register where a vector is wider than the target's (a native build for
-// AVX or AVX2), and are the plain operators elsewhere.
+// AVX or AVX2), and are the plain operators elsewhere. Long chains of operations (the double
+// powLanes, the analytic shapes' intersections and normals) run on each half as a vector of
+// kLanes / 2 (LaneTypes), which keeps them in registers: 25 % off the exact sphere's frame.
 #if defined(__AVX__) && !defined(__AVX512F__)
 template <typename V>
 inline constexpr bool kSplitLanes = sizeof(V) == 64;  // two 32-byte registers
@@ -55,14 +60,45 @@ template <typename V>
 inline constexpr bool kSplitLanes = false;
 #endif
 
+// A vector's first four lanes and its last four, and the vector of low's lanes then high's. The
+// join is written as two stores: GCC 12 assembles a vector wider than the target's registers (a
+// shuffle, or a broadcast, of its lanes) a lane at a time in memory and reads it back a register
+// at a time, each read a failed store-to-load forwarding.
+template <typename V>
+[[gnu::always_inline]] inline auto lowHalf(V v) {
+  static_assert(kLanes == 8);
+  return __builtin_shufflevector(v, v, 0, 1, 2, 3);
+}
+template <typename V>
+[[gnu::always_inline]] inline auto highHalf(V v) {
+  return __builtin_shufflevector(v, v, 4, 5, 6, 7);
+}
+template <typename H>
+[[gnu::always_inline]] inline auto joinHalves(H low, H high) {
+  auto joined = __builtin_shufflevector(low, high, 0, 1, 2, 3, 4, 5, 6, 7);  // its type; overwritten
+  std::memcpy(&joined, &low, sizeof low);
+  std::memcpy(reinterpret_cast<char*>(&joined) + sizeof low, &high, sizeof high);
+  return joined;
+}
+
 // op on the low and the high halves of its operands, joined: a vector (or mask) of the same lanes.
 template <typename Op, typename... V>
 [[gnu::always_inline]] inline auto byHalves(Op op, V... operands) {
-  static_assert(kLanes == 8);
-  const auto low = [](auto v) { return __builtin_shufflevector(v, v, 0, 1, 2, 3); };
-  const auto high = [](auto v) { return __builtin_shufflevector(v, v, 4, 5, 6, 7); };
-  return __builtin_shufflevector(op(low(operands)...), op(high(operands)...), 0, 1, 2, 3, 4, 5, 6, 7);
+  return joinHalves(op(lowHalf(operands)...), op(highHalf(operands)...));
 }
+
+// Every lane v: `v − 0` is v exactly, also for −0 (`0 + v` is not, so the compiler must add).
+// Where the lanes are split, a register's worth is broadcast and joined to itself.
+template <typename T, int W = kLanes>
+[[gnu::always_inline]] inline Lanes<T, W> broadcast(T v) {
+  if constexpr (kSplitLanes<Lanes<T, W>>) {
+    const Lanes<T, W / 2> half = v - Lanes<T, W / 2>{};
+    return joinHalves(half, half);
+  } else {
+    return v - Lanes<T, W>{};
+  }
+}
+
 template <typename V, typename Op>
 [[gnu::always_inline]] inline auto compareLanes(V a, V b, Op op) {
   if constexpr (kSplitLanes<V>)
@@ -113,7 +149,7 @@ template <typename V>
 #endif
   V r{};
 #pragma omp simd
-  for (int i = 0; i < kLanes; ++i) r[i] = std::sqrt(v[i]);
+  for (int i = 0; i < int(sizeof(V) / sizeof(v[0])); ++i) r[i] = std::sqrt(v[i]);
   return r;
 }
 
@@ -211,12 +247,11 @@ inline Lanes<float> powLanes(Lanes<float> x, float n) {
 //   below 2^-70 of ln m). exp(y) = 2^k exp(r), k = round(y / ln 2), |r| <= ln(2)/2, by Taylor's
 //   series to r^13 (the rest is below 2^-57).
 // The lanes' exponents and scales are made from the bits: AVX2 has no conversion between 64-bit
-// integers and doubles.
-inline Lanes<double> powLanes(Lanes<double> x, double n) {
-  using D = Lanes<double>;
-  using I = LaneMask<double>;
-  using U = std::uint64_t __attribute__((vector_size(8 * kLanes)));
-  const auto c = [](double v) { return broadcast(v); };
+// integers and doubles. D is a vector of doubles, I and U the signed and unsigned 64-bit lanes of
+// its width.
+template <typename D, typename I, typename U>
+[[gnu::always_inline]] inline D powDoubles(D x, double n) {
+  const auto c = [](double v) { return v - D{}; };
   constexpr double ln2Hi = 0x1.62e42fee00000p-1, ln2Lo = 0x1.a39ef35793c76p-33;  // fdlibm's split
   constexpr double twoThirdsHi = 0x1.5555555555555p-1, twoThirdsLo = 0x1.5555555555555p-55;
   constexpr double roundingShift = 0x1.8p52;  // adding it rounds |v| < 2^51 to an integer
@@ -276,6 +311,17 @@ inline Lanes<double> powLanes(Lanes<double> x, double n) {
   // 2^k from its bits: the shifted sum's low bits are k.
   const U scale = ((U(shifted) - U(c(roundingShift))) + 1023u) << 52;
   return expR * D(scale);
+}
+inline Lanes<double> powLanes(Lanes<double> x, double n) {
+  // A register at a time where the vector is split: through it, GCC 12 moves this long chain's
+  // lanes through memory.
+  using U4 = std::uint64_t __attribute__((vector_size(32)));
+  using U8 = std::uint64_t __attribute__((vector_size(64)));
+  if constexpr (kSplitLanes<Lanes<double>>)
+    return byHalves(
+        [n](Lanes<double, 4> half) { return powDoubles<Lanes<double, 4>, LaneMask<double, 4>, U4>(half, n); }, x);
+  else
+    return powDoubles<Lanes<double>, LaneMask<double>, U8>(x, n);
 }
 
 // Bit i set where lane i of a mask (or of any integer lanes) is not 0: one instruction where the
@@ -366,74 +412,87 @@ inline void streamFence() {
 }
 
 // A 3-vector per lane, and glm's operations on it with glm's evaluation order.
-template <typename T>
+template <typename T, int W = kLanes>
 struct Vec3L {
-  Lanes<T> x, y, z;
+  Lanes<T, W> x, y, z;
 };
-template <typename T>
-Vec3L<T> splat(const glm::vec<3, T>& v) {
-  return {broadcast(v.x), broadcast(v.y), broadcast(v.z)};
+template <typename T, int W = kLanes>
+Vec3L<T, W> splat(const glm::vec<3, T>& v) {
+  return {broadcast<T, W>(v.x), broadcast<T, W>(v.y), broadcast<T, W>(v.z)};
 }
-template <typename T>
-const Lanes<T>& component(const Vec3L<T>& v, int k) {
+// A 3-vector's halves, and the 3-vector of two halves (lowHalf, joinHalves above).
+template <typename T, int W>
+[[gnu::always_inline]] inline Vec3L<T, W / 2> lowHalf(const Vec3L<T, W>& v) {
+  return {lowHalf(v.x), lowHalf(v.y), lowHalf(v.z)};
+}
+template <typename T, int W>
+[[gnu::always_inline]] inline Vec3L<T, W / 2> highHalf(const Vec3L<T, W>& v) {
+  return {highHalf(v.x), highHalf(v.y), highHalf(v.z)};
+}
+template <typename T, int W>
+[[gnu::always_inline]] inline Vec3L<T, 2 * W> joinHalves(const Vec3L<T, W>& low, const Vec3L<T, W>& high) {
+  return {joinHalves(low.x, high.x), joinHalves(low.y, high.y), joinHalves(low.z, high.z)};
+}
+template <typename T, int W>
+const Lanes<T, W>& component(const Vec3L<T, W>& v, int k) {
   return k == 0 ? v.x : k == 1 ? v.y : v.z;
 }
-template <typename T>
-Lanes<T>& component(Vec3L<T>& v, int k) {
+template <typename T, int W>
+Lanes<T, W>& component(Vec3L<T, W>& v, int k) {
   return k == 0 ? v.x : k == 1 ? v.y : v.z;
 }
-template <typename T>
-Vec3L<T> operator+(const Vec3L<T>& a, const Vec3L<T>& b) {
+template <typename T, int W>
+Vec3L<T, W> operator+(const Vec3L<T, W>& a, const Vec3L<T, W>& b) {
   return {a.x + b.x, a.y + b.y, a.z + b.z};
 }
-template <typename T>
-Vec3L<T> operator-(const Vec3L<T>& a, const Vec3L<T>& b) {
+template <typename T, int W>
+Vec3L<T, W> operator-(const Vec3L<T, W>& a, const Vec3L<T, W>& b) {
   return {a.x - b.x, a.y - b.y, a.z - b.z};
 }
-template <typename T>
-Vec3L<T> operator-(const Vec3L<T>& a) {
+template <typename T, int W>
+Vec3L<T, W> operator-(const Vec3L<T, W>& a) {
   return {-a.x, -a.y, -a.z};
 }
-template <typename T>
-Vec3L<T> operator*(const Vec3L<T>& a, Lanes<T> s) {
+template <typename T, int W>
+Vec3L<T, W> operator*(const Vec3L<T, W>& a, Lanes<T, W> s) {
   return {a.x * s, a.y * s, a.z * s};
 }
-template <typename T>
-Vec3L<T> operator*(const Vec3L<T>& a, const glm::vec<3, T>& b) {
+template <typename T, int W>
+Vec3L<T, W> operator*(const Vec3L<T, W>& a, const glm::vec<3, T>& b) {
   return {a.x * b.x, a.y * b.y, a.z * b.z};
 }
-template <typename T>
-Vec3L<T> operator/(const Vec3L<T>& a, Lanes<T> s) {
+template <typename T, int W>
+Vec3L<T, W> operator/(const Vec3L<T, W>& a, Lanes<T, W> s) {
   return {a.x / s, a.y / s, a.z / s};
 }
-template <typename T>
-Lanes<T> dot(const Vec3L<T>& a, const Vec3L<T>& b) {
+template <typename T, int W>
+Lanes<T, W> dot(const Vec3L<T, W>& a, const Vec3L<T, W>& b) {
   return a.x * b.x + a.y * b.y + a.z * b.z;
 }
 // glm::cross.
-template <typename T>
-Vec3L<T> cross(const Vec3L<T>& x, const Vec3L<T>& y) {
+template <typename T, int W>
+Vec3L<T, W> cross(const Vec3L<T, W>& x, const Vec3L<T, W>& y) {
   return {x.y * y.z - y.y * x.z, x.z * y.x - y.z * x.x, x.x * y.y - y.x * x.y};
 }
 // glm::normalize: x · inversesqrt(dot(x, x)), with inversesqrt = 1 / sqrt.
-template <typename T>
-Vec3L<T> normalize(const Vec3L<T>& v) {
+template <typename T, int W>
+Vec3L<T, W> normalize(const Vec3L<T, W>& v) {
   return v * (T(1) / sqrtLanes(dot(v, v)));
 }
-template <typename T>
-Vec3L<T> select(LaneMask<T> mask, const Vec3L<T>& a, const Vec3L<T>& b) {
+template <typename T, int W>
+Vec3L<T, W> select(LaneMask<T, W> mask, const Vec3L<T, W>& a, const Vec3L<T, W>& b) {
   return {choose(mask, a.x, b.x), choose(mask, a.y, b.y), choose(mask, a.z, b.z)};
 }
 // glm's mat3 * vec3: column by column.
-template <typename T>
-Vec3L<T> operator*(const glm::mat<3, 3, T>& m, const Vec3L<T>& v) {
+template <typename T, int W>
+Vec3L<T, W> operator*(const glm::mat<3, 3, T>& m, const Vec3L<T, W>& v) {
   return {m[0][0] * v.x + m[1][0] * v.y + m[2][0] * v.z, m[0][1] * v.x + m[1][1] * v.y + m[2][1] * v.z,
           m[0][2] * v.x + m[1][2] * v.y + m[2][2] * v.z};
 }
 
 // glm's mat4 * vec4(p, 1), its xyz: (m0 x + m1 y) + (m2 z + m3).
-template <typename T>
-Vec3L<T> transformPoint(const glm::mat<4, 4, T>& m, const Vec3L<T>& p) {
+template <typename T, int W>
+Vec3L<T, W> transformPoint(const glm::mat<4, 4, T>& m, const Vec3L<T, W>& p) {
   return {(m[0][0] * p.x + m[1][0] * p.y) + (m[2][0] * p.z + m[3][0]),
           (m[0][1] * p.x + m[1][1] * p.y) + (m[2][1] * p.z + m[3][1]),
           (m[0][2] * p.x + m[1][2] * p.y) + (m[2][2] * p.z + m[3][2])};
