@@ -85,16 +85,6 @@ Columns widenColumns(const float* p) {
 #endif
   }
 }
-template <class Columns>
-Columns loadColumns(const double* p) {
-  Columns v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-template <class Columns>
-void storeColumns(double* p, Columns v) {
-  std::memcpy(p, &v, sizeof v);
-}
 
 // The window's taps 0 .. 5 (the rest mirror them) for one column (double) and for kColumns,
 // broadcast once: GCC 12 builds a vector wider than the target's from a double through the
@@ -140,7 +130,7 @@ void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, i
   for (; c + kColumns<Columns> <= c1; c += kColumns<Columns>) {
     const std::array<Columns, 5> s = sums(
         c, [](const float* p) { return widenColumns<Columns>(p); }, weight.columns);
-    for (int p = 0; p < 5; ++p) storeColumns(buf.vertical[std::size_t(p)].data() + c, s[std::size_t(p)]);
+    for (int p = 0; p < 5; ++p) storeLanes(buf.vertical[std::size_t(p)].data() + c, s[std::size_t(p)]);
   }
   for (; c < c1; ++c) {
     const std::array<double, 5> s = sums(
@@ -175,8 +165,7 @@ void horizontalSsim(RowBuffers& buf, int c0, int c1, const Window& window) {
   };
   int c = c0;
   for (; c + kColumns<Columns> <= c1; c += kColumns<Columns>) {
-    storeColumns(out + c,
-                 ssim.template operator()<Columns>(c, [](const double* p) { return loadColumns<Columns>(p); }));
+    storeLanes(out + c, ssim.template operator()<Columns>(c, [](const double* p) { return loadLanes<Columns>(p); }));
   }
   for (; c < c1; ++c) out[c] = ssim.template operator()<double>(c, [](const double* p) { return *p; });
 }

@@ -19,20 +19,24 @@ using I8 = std::int32_t __attribute__((vector_size(32)));
 using D8 = double __attribute__((vector_size(64)));
 using D4 = double __attribute__((vector_size(32)));
 
-inline F8 load8(const float* p) {
-  F8 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-inline D8 load8(const double* p) {
-  D8 v;
+// A vector of any width from (or to) p, which need not be aligned.
+template <class V, class T>
+V loadLanes(const T* p) {
+  V v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
 template <class V, class T>
+void storeLanes(T* p, V v) {
+  std::memcpy(p, &v, sizeof v);
+}
+// Eight lanes.
+inline F8 load8(const float* p) { return loadLanes<F8>(p); }
+inline D8 load8(const double* p) { return loadLanes<D8>(p); }
+template <class V, class T>
 void store8(T* p, V v) {
   static_assert(sizeof(V) == 8 * sizeof(T));
-  std::memcpy(p, &v, sizeof v);
+  storeLanes(p, v);
 }
 
 // One register of lanes for the build's target: 64 bytes where it has AVX-512, else 32. GCC 12
@@ -51,12 +55,11 @@ using FloatRegister = float __attribute__((vector_size(kRegisterBytes)));
 inline int registerBytes(scene::Isa isa) {
   return isa == scene::Isa::X86_64_V4 || (isa == scene::Isa::Native && kRegisterBytes == 64) ? 64 : 32;
 }
+// One register of the build's target (kRegisterBytes).
 template <class V, class T>
 V loadRegister(const T* p) {
   static_assert(sizeof(V) == kRegisterBytes);
-  V v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
+  return loadLanes<V>(p);
 }
 
 // Float lanes widened to double, exactly. GCC 12 lowers __builtin_convertvector here to two
