@@ -13,7 +13,7 @@ packages=(
   libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev libassimp-dev zlib1g-dev
   libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
-  libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-dev spirv-tools
+  libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-dev glslang-tools spirv-tools
   fonts-dejavu-core libxxhash-dev libpugixml-dev libtinygltf-dev
   chromium python3 python3-jsonschema python3-yaml
   clang-14 libclang-rt-14-dev clang-format-14
