@@ -83,24 +83,25 @@ template <int W>
     const LaneHits<W / 2> low = intersect(localOrigin, scene::lowHalf(worldDirection), tMin, scene::lowHalf(tMax));
     const LaneHits<W / 2> high = intersect(localOrigin, scene::highHalf(worldDirection), tMin, scene::highHalf(tMax));
     return {scene::joinHalves(low.t, high.t), scene::joinHalves(low.hit, high.hit)};
+  } else {
+    const scene::Vec3L<double, W> d = objectFromWorldLinear * worldDirection;
+    return std::visit(
+        [&](const auto& s) -> LaneHits<W> {
+          using S = std::decay_t<decltype(s)>;
+          if constexpr (requires { intersectLanes(s, localOrigin, d, tMin, tMax, cull); }) {
+            return intersectLanes(s, localOrigin, d, tMin, tMax, cull);
+          } else {
+            LaneHits<W> h{tMax, scene::LaneMask<double, W>{}};
+            if constexpr (!std::is_same_v<S, scene::MeshShape>)  // meshes are triangles, never placed shapes
+              for (int k = 0; k < W; ++k)
+                if (const auto t =
+                        reference::intersect(s, Ray{localOrigin, {d.x[k], d.y[k], d.z[k]}}, tMin, tMax[k], cull))
+                  h.t[k] = *t, h.hit[k] = -1;
+            return h;
+          }
+        },
+        *shape);
   }
-  const scene::Vec3L<double, W> d = objectFromWorldLinear * worldDirection;
-  return std::visit(
-      [&](const auto& s) -> LaneHits<W> {
-        using S = std::decay_t<decltype(s)>;
-        if constexpr (requires { intersectLanes(s, localOrigin, d, tMin, tMax, cull); }) {
-          return intersectLanes(s, localOrigin, d, tMin, tMax, cull);
-        } else {
-          LaneHits<W> h{tMax, scene::LaneMask<double, W>{}};
-          if constexpr (!std::is_same_v<S, scene::MeshShape>)  // meshes are triangles, never placed shapes
-            for (int k = 0; k < W; ++k)
-              if (const auto t =
-                      reference::intersect(s, Ray{localOrigin, {d.x[k], d.y[k], d.z[k]}}, tMin, tMax[k], cull))
-                h.t[k] = *t, h.hit[k] = -1;
-          return h;
-        }
-      },
-      *shape);
 }
 
 }  // namespace valo::reference

@@ -154,31 +154,42 @@ bool tracedDirectly(const std::vector<Geometry>& geometries) {
          });
 }
 
-// What intersectCallback records, without Embree: each shape in turn on each vector of the
-// packet, the nearest hit in double kept (a later shape's must be nearer, as the callback's
-// tMax asks).
+// Ray directions v * W .. v * W + W - 1 of the packet: a vector of it, or half of one.
+template <int W>
+[[gnu::always_inline]] inline scene::Vec3L<double, W> packetDirections(const RayPacket& p, int v) {
+  if constexpr (W == scene::kLanes)
+    return p.direction[v];
+  else
+    return v % 2 == 0 ? scene::lowHalf(p.direction[v / 2]) : scene::highHalf(p.direction[v / 2]);
+}
+
+// What intersectCallback records, without Embree: each shape in turn on each register of the
+// packet's rays, the nearest hit in double kept (a later shape's must be nearer, as the
+// callback's tMax asks). A register is half a vector where a vector of kLanes doubles is split
+// (scene::kSplitLanes): joining the halves of each shape's hits and tMax went through memory.
 void traceShapes(const std::vector<Geometry>& geometries, const RayPacket& p, PrimaryHit* hits) {
-  constexpr int kLanes = scene::kLanes;
+  constexpr int kLanes = scene::kSplitLanes<scene::Lanes<double>> ? scene::kLanes / 2 : scene::kLanes;
   std::fill(hits, hits + RayPacket::kSize, PrimaryHit{});
   const auto shapeOf = [&](std::size_t id) -> const PlacedShape& {
     return std::get<AnalyticGeometry>(geometries[id]).shape;
   };
   std::array<glm::dvec3, kDirectShapes> origins;  // the packet's one origin, in each shape's frame
   for (std::size_t id = 0; id < geometries.size(); ++id) origins[id] = shapeOf(id).localPoint(p.origin);
-  for (int v = 0; v < RayPacket::kVectors; ++v) {
+  for (int v = 0; v < RayPacket::kSize / kLanes; ++v) {
     const std::uint32_t active = (p.active >> (v * kLanes)) & ((1u << kLanes) - 1);
     if (active == 0) continue;
     PrimaryHit* out = hits + v * kLanes;
-    scene::Lanes<double> tMax = scene::broadcast(p.tMax);
+    const scene::Vec3L<double, kLanes> direction = packetDirections<kLanes>(p, v);
+    scene::Lanes<double, kLanes> tMax = scene::broadcast<double, kLanes>(p.tMax);
     for (std::size_t id = 0; id < geometries.size(); ++id) {
-      const LaneHits<> found = shapeOf(id).intersect(origins[id], p.direction[v], p.tMin, tMax);
+      const LaneHits<kLanes> found = shapeOf(id).intersect(origins[id], direction, p.tMin, tMax);
       const std::uint32_t hit = active & scene::laneBits(found.hit);
       for (std::uint32_t rest = hit; rest != 0; rest &= rest - 1) {
         const int k = std::countr_zero(rest);
         out[k].analyticObject = static_cast<std::uint32_t>(id);
         out[k].analyticT = found.t[k];
       }
-      tMax = scene::choose(scene::maskOfBits<double>(hit), found.t, tMax);
+      tMax = scene::choose(scene::maskOfBits<double, kLanes>(hit), found.t, tMax);
     }
   }
 }

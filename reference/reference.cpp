@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/combinable.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -116,6 +117,10 @@ struct SampleLanes {
   DVec3L D, P{}, N{}, barycentric{};  // D: the rays (PrimaryRays::throughPixel)
   scene::TermsL<double> terms;
 };
+
+// A tile's hits, one array per worker: traceTile writes each before it is read, so an array per
+// task (TBB's tasks are a tile or a few) would only be constructed again, 24 KB each time.
+using TileHits = tbb::enumerable_thread_specific<std::vector<PrimaryHit>>;
 
 // The lanes of `among` (bits) whose object is the lowest one's: one pass of a per-object loop.
 std::uint32_t lanesOfObject(const std::uint32_t* object, std::uint32_t among) {
@@ -564,12 +569,7 @@ void Reference::Impl::analyticSurfaces(SampleLanes& s) const {
       return N;
     };
     // A half at a time where a vector of kLanes doubles is split (scene::kSplitLanes).
-    DVec3L N;
-    if constexpr (scene::kSplitLanes<DLanes>)
-      N = scene::joinHalves(normals(scene::lowHalf(P), scene::lowHalf(s.D)),
-                            normals(scene::highHalf(P), scene::highHalf(s.D)));
-    else
-      N = normals(P, s.D);
+    const DVec3L N = scene::kSplitLanes<DLanes> ? scene::byHalves(normals, P, s.D) : normals(P, s.D);
     const scene::LaneMask<double> mask = scene::maskOfBits<double>(lanes);
     s.P = scene::select<double>(mask, P, s.P);
     s.N = scene::select<double>(mask, N, s.N);
@@ -701,10 +701,10 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
   image.metadata.clear();
 
   tbb::combinable<TileCounts> counts;
+  TileHits tileHits(std::size_t(kTile) * kTile);
   arena->execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, tileCount(), 1), [&](const tbb::blocked_range<int>& tiles) {
-      // Per task, not per tile: the array's constructors would otherwise write it for every tile.
-      PrimaryHit hits[kTile * kTile];
+      PrimaryHit* hits = tileHits.local().data();
       scene::runAt(isa, [&] {
         for (int tile = tiles.begin(); tile < tiles.end(); ++tile)
           renderTile<Kernel>(rays, tile, hits, image, counts.local());
@@ -860,9 +860,10 @@ std::size_t Reference::trace() const {
   const Impl& m = *impl_;
   const scene::Camera::PrimaryRays rays = m.scene.camera.primaryRays();
   tbb::combinable<std::size_t> hits;
+  TileHits tileHits(std::size_t(kTile) * kTile);
   m.arena->execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, m.tileCount(), 1), [&](const tbb::blocked_range<int>& tiles) {
-      PrimaryHit out[kTile * kTile];
+      PrimaryHit* out = tileHits.local().data();
       std::size_t& n = hits.local();
       scene::runAt(m.isa, [&] {
         for (int tile = tiles.begin(); tile < tiles.end(); ++tile)

@@ -329,7 +329,11 @@ inline Lanes<double> powLanes(Lanes<double> x, double n) {
 // extractions.
 template <typename M>
 unsigned laneBits(M mask) {
-  static_assert(kLanes == 8);
+  constexpr int n = sizeof(M) / sizeof(mask[0]);
+#if defined(__AVX__)
+  // Four doubles: a register of AVX's (half a split vector, scene::kSplitLanes).
+  if constexpr (n == 4 && sizeof(mask[0]) == 8) return unsigned(_mm256_movemask_pd(__m256d(notEqual(mask, 0))));
+#endif
 #if defined(__AVX512F__) && defined(__AVX512VL__)
   if constexpr (sizeof(M) == 32 && sizeof(mask[0]) == 4) {
     const __m256i v = __m256i(mask);
@@ -341,10 +345,10 @@ unsigned laneBits(M mask) {
 #elif defined(__SSE2__)
   // The lanes' sign bits, four (or two) at a time: SSE2 is every x86-64 machine's.
   const auto set = notEqual(mask, 0);  // -1 where not 0
-  if constexpr (sizeof(mask[0]) == 4) {
+  if constexpr (n == 8 && sizeof(mask[0]) == 4) {
     return unsigned(_mm_movemask_ps(__m128(__builtin_shufflevector(set, set, 0, 1, 2, 3)))) |
            unsigned(_mm_movemask_ps(__m128(__builtin_shufflevector(set, set, 4, 5, 6, 7)))) << 4;
-  } else if constexpr (sizeof(mask[0]) == 8) {
+  } else if constexpr (n == 8 && sizeof(mask[0]) == 8) {
     return unsigned(_mm_movemask_pd(__m128d(__builtin_shufflevector(set, set, 0, 1)))) |
            unsigned(_mm_movemask_pd(__m128d(__builtin_shufflevector(set, set, 2, 3)))) << 2 |
            unsigned(_mm_movemask_pd(__m128d(__builtin_shufflevector(set, set, 4, 5)))) << 4 |
@@ -352,7 +356,7 @@ unsigned laneBits(M mask) {
   }
 #endif
   unsigned bits = 0;
-  for (int i = 0; i < kLanes; ++i) bits |= unsigned(mask[i] != 0) << i;
+  for (int i = 0; i < n; ++i) bits |= unsigned(mask[i] != 0) << i;
   return bits;
 }
 template <typename M>
@@ -360,10 +364,15 @@ bool anyLane(M mask) {
   return laneBits(mask) != 0;
 }
 // laneBits' inverse: the mask whose lane i is set where bit i of `bits` is.
-template <typename T>
-LaneMask<T> maskOfBits(unsigned bits) {
-  static_assert(kLanes == 8);
-  constexpr LaneMask<T> bit = {1, 2, 4, 8, 16, 32, 64, 128};
+template <typename T, int W = kLanes>
+LaneMask<T, W> maskOfBits(unsigned bits) {
+  static_assert(W == 8 || W == 4);
+  constexpr LaneMask<T, W> bit = [] {
+    if constexpr (W == 8)
+      return LaneMask<T, W>{1, 2, 4, 8, 16, 32, 64, 128};
+    else
+      return LaneMask<T, W>{1, 2, 4, 8};
+  }();
   return notEqual(bit & static_cast<std::remove_cvref_t<decltype(bit[0])>>(bits), 0);
 }
 

@@ -1,8 +1,12 @@
 // The closed-form intersections on rays chosen to break naive formulas: far from the shape,
 // grazing it, and from inside it.
 #include <cmath>
+#include <optional>
+#include <type_traits>
+#include <variant>
 
 #include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "reference/analytic_intersect.hpp"
 
@@ -73,6 +77,68 @@ TEST(AnalyticIntersect, TorusBoundsAreExactForATiltedAxis) {
   EXPECT_NEAR(b.max.x - 1, 1.25, 1e-15);
   EXPECT_NEAR(b.max.y - 2, std::sqrt(0.5) + 0.25, 1e-15);
   EXPECT_NEAR(3 - b.min.z, std::sqrt(0.5) + 0.25, 1e-15);
+}
+
+TEST(AnalyticIntersect, PlacedShapeLanesAgreeWithTheScalarIntersection) {
+  // PlacedShape::intersect runs kLanes rays at once, by halves where the build splits a vector
+  // of kLanes doubles (AVX2): lane k must be the scalar intersect() of ray k in object space, and
+  // each hit must lie on the shape.
+  const glm::dmat4 worldFromObject = glm::translate(glm::dmat4(1), glm::dvec3(0.3, -0.2, 0.1)) *
+                                     glm::rotate(glm::dmat4(1), 0.7, glm::normalize(glm::dvec3(1, 2, 3))) *
+                                     glm::scale(glm::dmat4(1), glm::dvec3(1.5, 0.8, 1.2));
+  const glm::dmat4 objectFromWorld = glm::inverse(worldFromObject);
+  const scene::Shape shapes[] = {scene::Sphere{{0.1, 0, 0}, 1}, scene::Plane{{0, 0, 0}, {0, 0, 1}, {2, 3}},
+                                 scene::Torus{{0, 0, 0}, {0, 0, 1}, 1.0, 0.3}};
+  const auto onSurface = [](const scene::Shape& shape, const glm::dvec3& p) {
+    return std::visit(
+        [&](const auto& s) -> double {
+          using S = std::decay_t<decltype(s)>;
+          if constexpr (std::is_same_v<S, scene::Sphere>) return glm::length(p - s.center) - s.radius;
+          if constexpr (std::is_same_v<S, scene::Plane>) return glm::dot(p - s.center, s.normal);
+          if constexpr (std::is_same_v<S, scene::Torus>)
+            return std::hypot(std::hypot(p.x, p.y) - s.majorRadius, p.z) - s.minorRadius;
+          return 0.0;
+        },
+        shape);
+  };
+  const glm::dvec3 origin(0.2, 0.1, 5);
+  int hits = 0;
+  for (const scene::Shape& shape : shapes)
+    for (CullMode cull : {CullMode::None, CullMode::Back, CullMode::Front}) {
+      const PlacedShape placed(shape, objectFromWorld, cull);
+      const glm::dvec3 localOrigin = placed.localPoint(origin);
+      for (int fan = 0; fan < 16; ++fan) {
+        scene::Vec3L<double> d;
+        scene::Lanes<double> tMax;
+        for (int k = 0; k < scene::kLanes; ++k) {
+          // A fan of rays across the shape, some missing it; every third lane's tMax cuts it off.
+          const double u = (k - 3.5) / 3.0, v = (fan - 7.5) / 6.0;
+          d.x[k] = u - 0.2, d.y[k] = v - 0.1, d.z[k] = -5 - 0.1 * k;
+          tMax[k] = k % 3 == 2 ? 4.2 : 100.0;
+        }
+        const LaneHits<> lanes = placed.intersect(localOrigin, d, 1e-9, tMax);
+        for (int k = 0; k < scene::kLanes; ++k) {
+          const glm::dvec3 dk(d.x[k], d.y[k], d.z[k]);
+          const Ray local{localOrigin, glm::dmat3(objectFromWorld) * dk};
+          const auto t = std::visit(
+              [&](const auto& s) -> std::optional<double> {
+                if constexpr (std::is_same_v<std::decay_t<decltype(s)>, scene::MeshShape>)
+                  return std::nullopt;
+                else
+                  return intersect(s, local, 1e-9, tMax[k], cull);
+              },
+              shape);
+          ASSERT_EQ(bool(lanes.hit[k]), t.has_value())
+              << "shape " << shape.index() << ", fan " << fan << ", lane " << k;
+          if (!t) continue;
+          ++hits;
+          EXPECT_EQ(lanes.t[k], *t) << "shape " << shape.index() << ", fan " << fan << ", lane " << k;
+          const glm::dvec3 p = placed.localPoint(origin + lanes.t[k] * dk);
+          EXPECT_NEAR(onSurface(shape, p), 0.0, 1e-12) << "shape " << shape.index() << ", lane " << k;
+        }
+      }
+    }
+  EXPECT_GT(hits, 300) << "the fans must hit every shape";
 }
 
 }  // namespace
