@@ -35,6 +35,24 @@ target_compile_options(valo_options INTERFACE
   # vectorize as a loop; the result is the same either way.
   $<$<CXX_COMPILER_ID:Clang>:-Wno-pass-failed>
   $<$<AND:$<BOOL:${VALO_NATIVE}>,$<CXX_COMPILER_ID:GNU,Clang>>:-march=${VALO_ARCH}>)
+# GCC moves a vector wider than the target's registers (eight doubles where they are 32 bytes,
+# scene/lanes.hpp's kSplitLanes) 16 bytes at a time under its znver tunings, and the code reads it
+# back 32 bytes at a time: a failed store-to-load forwarding each. A native AVX2 build moves and
+# stores 32 bytes at a time (GCC 12's -mmove-max, -mstore-max); docs/performance.md, "AVX2".
+if(VALO_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  include(CheckCXXSourceCompiles)
+  string(MAKE_C_IDENTIFIER "VALO_SPLIT_VECTORS_${VALO_ARCH}" split_check)
+  set(CMAKE_REQUIRED_FLAGS "-march=${VALO_ARCH} -mmove-max=256 -mstore-max=256")
+  check_cxx_source_compiles("
+    #if !defined(__AVX2__) || defined(__AVX512F__)
+    #error not a target whose vectors are 32 bytes
+    #endif
+    int main() {}" ${split_check})
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(${split_check})
+    target_compile_options(valo_options INTERFACE -mmove-max=256 -mstore-max=256)
+  endif()
+endif()
 if(VALO_ISA_LEVELS)
   target_compile_options(valo_options INTERFACE -march=x86-64-v2 -mtune=${VALO_PORTABLE_TUNE})
   target_compile_definitions(valo_options INTERFACE VALO_ISA_LEVELS VALO_TUNE="${VALO_PORTABLE_TUNE}")

@@ -97,11 +97,21 @@ struct MeshHit {
   bool unresolved = false;  // no candidate contains the double hit
 };
 
-// PrimaryRays::throughPixel for kLanes image points, operation for operation: the hit stage traces
-// these rays and the shade stage recomputes them, so both must be the same to the last bit.
-DVec3L throughPixels(const scene::Camera::PrimaryRays& rays, DLanes x, DLanes y) {
-  const DLanes sx = (x - rays.halfWidth) * rays.scaleX, sy = (rays.halfHeight - y) * rays.scaleY;
-  return (scene::splat(rays.right) * sx + scene::splat(rays.up) * sy) - scene::splat(rays.back);
+// PrimaryRays::throughPixel for W image points, operation for operation: the hit stage traces
+// these rays and the shade stage recomputes them, so both must be the same to the last bit. A
+// half at a time where a vector of W doubles is split (scene::kSplitLanes): the camera's vectors
+// are then broadcast to a register each, not joined into split vectors.
+template <int W = kLanes>
+[[gnu::always_inline]] inline scene::Vec3L<double, W> throughPixels(const scene::Camera::PrimaryRays& rays,
+                                                                    scene::Lanes<double, W> x,
+                                                                    scene::Lanes<double, W> y) {
+  if constexpr (scene::kSplitLanes<scene::Lanes<double, W>>) {
+    return scene::byHalves([&](auto xHalf, auto yHalf) { return throughPixels<W / 2>(rays, xHalf, yHalf); }, x, y);
+  } else {
+    const scene::Lanes<double, W> sx = (x - rays.halfWidth) * rays.scaleX, sy = (rays.halfHeight - y) * rays.scaleY;
+    return (scene::splat<double, W>(rays.right) * sx + scene::splat<double, W>(rays.up) * sy) -
+           scene::splat<double, W>(rays.back);
+  }
 }
 
 glm::dvec3 lane(const DVec3L& v, int k) { return {v.x[k], v.y[k], v.z[k]}; }

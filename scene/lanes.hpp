@@ -330,18 +330,26 @@ inline Lanes<double> powLanes(Lanes<double> x, double n) {
 template <typename M>
 unsigned laneBits(M mask) {
   constexpr int n = sizeof(M) / sizeof(mask[0]);
-#if defined(__AVX__)
-  // Four doubles: a register of AVX's (half a split vector, scene::kSplitLanes).
-  if constexpr (n == 4 && sizeof(mask[0]) == 8) return unsigned(_mm256_movemask_pd(__m256d(notEqual(mask, 0))));
-#endif
 #if defined(__AVX512F__) && defined(__AVX512VL__)
   if constexpr (sizeof(M) == 32 && sizeof(mask[0]) == 4) {
     const __m256i v = __m256i(mask);
     return _mm256_test_epi32_mask(v, v);
+  } else if constexpr (sizeof(M) == 32 && sizeof(mask[0]) == 8) {
+    const __m256i v = __m256i(mask);
+    return _mm256_test_epi64_mask(v, v);
   } else if constexpr (sizeof(M) == 64 && sizeof(mask[0]) == 8) {
     const __m512i v = __m512i(mask);
     return _mm512_test_epi64_mask(v, v);
   }
+#elif defined(__AVX__)
+  // A register's sign bits at a time: eight floats or four doubles are one register, eight
+  // doubles two (kSplitLanes).
+  if constexpr (sizeof(M) == 32 && sizeof(mask[0]) == 4)
+    return unsigned(_mm256_movemask_ps(__m256(notEqual(mask, 0))));
+  else if constexpr (sizeof(M) == 32 && sizeof(mask[0]) == 8)
+    return unsigned(_mm256_movemask_pd(__m256d(notEqual(mask, 0))));
+  else if constexpr (sizeof(M) == 64 && sizeof(mask[0]) == 8)
+    return laneBits(lowHalf(mask)) | laneBits(highHalf(mask)) << 4;
 #elif defined(__SSE2__)
   // The lanes' sign bits, four (or two) at a time: SSE2 is every x86-64 machine's.
   const auto set = notEqual(mask, 0);  // -1 where not 0
