@@ -168,28 +168,28 @@ template <int W>
 // callback's tMax asks). A register is half a vector where a vector of kLanes doubles is split
 // (scene::kSplitLanes): joining the halves of each shape's hits and tMax went through memory.
 void traceShapes(const std::vector<Geometry>& geometries, const RayPacket& p, PrimaryHit* hits) {
-  constexpr int kLanes = scene::kSplitLanes<scene::Lanes<double>> ? scene::kLanes / 2 : scene::kLanes;
+  constexpr int W = scene::kSplitLanes<scene::Lanes<double>> ? scene::kLanes / 2 : scene::kLanes;  // a register
   std::fill(hits, hits + RayPacket::kSize, PrimaryHit{});
   const auto shapeOf = [&](std::size_t id) -> const PlacedShape& {
     return std::get<AnalyticGeometry>(geometries[id]).shape;
   };
   std::array<glm::dvec3, kDirectShapes> origins;  // the packet's one origin, in each shape's frame
   for (std::size_t id = 0; id < geometries.size(); ++id) origins[id] = shapeOf(id).localPoint(p.origin);
-  for (int v = 0; v < RayPacket::kSize / kLanes; ++v) {
-    const std::uint32_t active = (p.active >> (v * kLanes)) & ((1u << kLanes) - 1);
+  for (int v = 0; v < RayPacket::kSize / W; ++v) {
+    const std::uint32_t active = (p.active >> (v * W)) & ((1u << W) - 1);
     if (active == 0) continue;
-    PrimaryHit* out = hits + v * kLanes;
-    const scene::Vec3L<double, kLanes> direction = packetDirections<kLanes>(p, v);
-    scene::Lanes<double, kLanes> tMax = scene::broadcast<double, kLanes>(p.tMax);
+    PrimaryHit* out = hits + v * W;
+    const scene::Vec3L<double, W> direction = packetDirections<W>(p, v);
+    scene::Lanes<double, W> tMax = scene::broadcast<double, W>(p.tMax);
     for (std::size_t id = 0; id < geometries.size(); ++id) {
-      const LaneHits<kLanes> found = shapeOf(id).intersect(origins[id], direction, p.tMin, tMax);
+      const LaneHits<W> found = shapeOf(id).intersect(origins[id], direction, p.tMin, tMax);
       const std::uint32_t hit = active & scene::laneBits(found.hit);
       for (std::uint32_t rest = hit; rest != 0; rest &= rest - 1) {
         const int k = std::countr_zero(rest);
         out[k].analyticObject = static_cast<std::uint32_t>(id);
         out[k].analyticT = found.t[k];
       }
-      tMax = scene::choose(scene::maskOfBits<double, kLanes>(hit), found.t, tMax);
+      tMax = scene::choose(scene::maskOfBits<double, W>(hit), found.t, tMax);
     }
   }
 }
