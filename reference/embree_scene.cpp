@@ -154,6 +154,17 @@ bool tracedDirectly(const std::vector<Geometry>& geometries) {
          });
 }
 
+// The most Embree may use in a native build: what the build's target has.
+#if defined(__AVX512F__)
+constexpr const char* kNativeEmbreeIsa = nullptr;  // whatever the machine has
+#elif defined(__AVX2__)
+constexpr const char* kNativeEmbreeIsa = "max_isa=avx2";
+#elif defined(__AVX__)
+constexpr const char* kNativeEmbreeIsa = "max_isa=avx";
+#else
+constexpr const char* kNativeEmbreeIsa = "max_isa=sse4.2";
+#endif
+
 // Ray directions v * W .. v * W + W - 1 of the packet: a vector of it, or half of one.
 template <int W>
 [[gnu::always_inline]] inline scene::Vec3L<double, W> packetDirections(const RayPacket& p, int v) {
@@ -219,9 +230,12 @@ EmbreeScene::EmbreeScene(std::vector<Geometry> geometries, scene::Isa isa) : imp
   m.geometries = std::move(geometries);
   m.direct = tracedDirectly(m.geometries);
   m.isa = isa;
-  // Embree's configuration string (Embree 3 API, rtcNewDevice): its ISA names.
+  // Embree's configuration string (Embree 3 API, rtcNewDevice): its ISA names. Embree picks its
+  // own at run time, so a native build caps it at the level the build targets (VALO_ARCH): a
+  // build for an AVX2 machine traces as it would there, on whichever machine runs it.
   const char* config = isa == scene::Isa::X86_64_V2   ? "max_isa=sse4.2"
                        : isa == scene::Isa::X86_64_V3 ? "max_isa=avx2"
+                       : isa == scene::Isa::Native    ? kNativeEmbreeIsa
                                                       : nullptr;
   m.device = rtcNewDevice(config);
   if (!m.device) throw std::runtime_error("Embree: cannot create a device");
@@ -266,6 +280,13 @@ EmbreeScene::EmbreeScene(std::vector<Geometry> geometries, scene::Isa isa) : imp
 EmbreeScene::~EmbreeScene() = default;
 
 bool EmbreeScene::tracesDirectly() const { return impl_->direct; }
+
+int EmbreeScene::nativePacketWidth() const {
+  const auto native = [&](RTCDeviceProperty p) { return rtcGetDeviceProperty(impl_->device, p) != 0; };
+  return native(RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)  ? 16
+         : native(RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED) ? 8
+                                                             : 4;
+}
 
 void EmbreeScene::trace(const RayPacket& p, PrimaryHit* hits) const {
   if (impl_->direct) return scene::runAt(impl_->isa, [&] { traceShapes(impl_->geometries, p, hits); });

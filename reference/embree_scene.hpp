@@ -55,8 +55,8 @@ struct RayPacket {
 class EmbreeScene {
  public:
   // Geometry i is valo object i. Builds the BVH (robust, medium quality); throws on an Embree error.
-  // Embree's own kernels are capped at `isa`'s (SSE4.2 at x86-64-v2, AVX2 at v3), so that a
-  // capped run traces as a machine of that level would.
+  // Embree's own kernels are capped at `isa`'s (SSE4.2 at x86-64-v2, AVX2 at v3, and in a
+  // native build the target's), so that a capped run traces as a machine of that level would.
   explicit EmbreeScene(std::vector<Geometry> geometries, scene::Isa isa = scene::Isa::Native);
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
@@ -66,6 +66,9 @@ class EmbreeScene {
   // A scene of a few spheres and planes only is intersected without Embree (tracesDirectly).
   void trace(const RayPacket& packet, PrimaryHit* hits) const;
   bool tracesDirectly() const;
+  // The widest ray packet Embree traverses natively at the level it is capped to: 4, 8 or 16 rays
+  // (SSE, AVX2, AVX-512). A wider call is taken apart into packets of this width.
+  int nativePacketWidth() const;
   // One ray at a time (rtcIntersect1): the naive baseline.
   void traceSingle(const glm::dvec3& origin, const glm::dvec3& direction, double tMin, double tMax,
                    PrimaryHit& hit) const;

@@ -753,7 +753,9 @@ ReferenceResult Reference::Impl::renderWith(Kernel, scene::Image&& reuse) const 
   stats.explain.push_back(!options.packets           ? "rays: one rtcIntersect1 per pixel (naive baseline)"
                           : embree->tracesDirectly() ? "rays: 16-wide packets over 32x32-pixel tiles, each shape "
                                                        "intersected directly (a few spheres and planes: no BVH)"
-                                                     : "rays: 16-wide coherent packets over 32x32-pixel tiles");
+                                                     : fmt::format("rays: 16-wide coherent packets over 32x32-pixel "
+                                                                   "tiles, Embree's native packets {} rays wide",
+                                                                   embree->nativePacketWidth()));
   stats.explain.push_back(options.refine
                               ? fmt::format("refinement: on ({} hits moved to a neighbouring triangle, {} unresolved)",
                                             total.moved, total.unresolved)

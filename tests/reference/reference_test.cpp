@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "reference/reference.hpp"
+#include "scene/isa.hpp"
 #include "tests/hybrid_scene.hpp"
 #include "tests/reference/brute_force_caster.hpp"
 
@@ -465,6 +466,49 @@ TEST(HitStage, HitsWhatTheFrameCovers) {
     const std::size_t n = coveredPixels(r.image);
     EXPECT_GT(n, 0u);
     EXPECT_EQ(ref.trace(), n) << surfaceName(surface);
+  }
+}
+
+// Embree picks its kernels at run time; the reference caps them at the level its own tiles run at
+// (scene/isa.hpp), so that a run capped by VALO_MAX_ISA, or a native build for an AVX2 machine on
+// a wider one, traces as a machine of that level would. Embree's own account of its device (the
+// packets it traverses natively) must give the level's register width in floats.
+TEST(HitStage, EmbreeRunsAtTheRenderersLevel) {
+  struct Reset {
+    ~Reset() { scene::setMaxIsa(std::nullopt); }
+  } reset;
+  const auto floatsPerRegister = [](scene::Isa isa) {
+    switch (isa) {
+      case scene::Isa::X86_64_V2:
+        return 4;
+      case scene::Isa::X86_64_V3:
+        return 8;
+      case scene::Isa::X86_64_V4:
+        return 16;
+      case scene::Isa::Native:
+        break;
+    }
+#if defined(__AVX512F__)
+    return 16;
+#elif defined(__AVX__)
+    return 8;
+#else
+    return 4;
+#endif
+  };
+  const scene::Scene s = testScene(scene::Sphere{{0, 0, 0}, 0.3}, scene::LightingModel::Phong, 10);
+  for (const scene::Isa isa : scene::runnableIsas()) {
+    scene::setMaxIsa(isa);
+    ReferenceOptions options;
+    options.surface = Surface::Phong;  // the tessellated sphere, through Embree
+    options.width = 64, options.height = 48;
+    const ReferenceResult r = Reference(s, options).render();
+    const auto rays = std::find_if(r.stats.explain.begin(), r.stats.explain.end(),
+                                   [](const std::string& line) { return line.starts_with("rays:"); });
+    ASSERT_NE(rays, r.stats.explain.end()) << "no rays line in explain";
+    const std::string expected = fmt::format("Embree's native packets {} rays wide", floatsPerRegister(isa));
+    EXPECT_NE(rays->find(expected), std::string::npos)
+        << scene::nameOf(scene::kIsaNames, isa) << ": '" << *rays << "' lacks '" << expected << "'";
   }
 }
 
