@@ -223,7 +223,7 @@ template <typename I>
   }
   // Wider ones kLanes pixels of a row at once: edge functions in integer lanes, depth in float
   // lanes, the same arithmetic as above.
-  const I spanStep[3] = {I{} + step(e[0].A * kLanes), I{} + step(e[1].A * kLanes), I{} + step(e[2].A * kLanes)};
+  const I span0 = I{} + step(e[0].A * kLanes), span1 = I{} + step(e[1].A * kLanes), span2 = I{} + step(e[2].A * kLanes);
   const I ramp[3] = {laneIndex * step(e[0].A), laneIndex * step(e[1].A), laneIndex * step(e[2].A)};
   for (int y = y0; y <= y1; ++y) {
     const std::int64_t py = pixelCentre(y), px0 = pixelCentre(x0);
@@ -251,7 +251,7 @@ template <typename I>
       std::memcpy(&v, visibleRow + (x - tx0), sizeof v);
       v = pass ? std::int32_t(ref) : v;
       std::memcpy(visibleRow + (x - tx0), &v, sizeof v);
-      w0 += spanStep[0], w1 += spanStep[1], w2 += spanStep[2];
+      w0 += span0, w1 += span1, w2 += span2;
     }
   }
 }
