@@ -490,15 +490,21 @@ void Rasterizer::Impl::lightFaces(const ObjectDraw& o, const Chunk& chunk) const
         triangles[n++] = st.triangle;
       }
     }
-    Vec3x a, b, c, na;
+    // The corners, or under the provoking variant the first corner and its normal only.
+    const bool provoking = scene.variants.flatNormal == scene::FlatNormal::Provoking;
+    Vec3x a, b{}, c{}, na{};
     for (int l = 0; l < kLanes; ++l) {
       const glm::uvec3 tri = mesh.triangles[triangles[std::min(l, n - 1)]];
-      for (int k = 0; k < 3; ++k)
-        component(a, k)[l] = mesh.positions[tri.x][k], component(b, k)[l] = mesh.positions[tri.y][k],
-                     component(c, k)[l] = mesh.positions[tri.z][k], component(na, k)[l] = mesh.normals[tri.x][k];
+      for (int k = 0; k < 3; ++k) {
+        component(a, k)[l] = mesh.positions[tri.x][k];
+        if (provoking)
+          component(na, k)[l] = mesh.normals[tri.x][k];
+        else
+          component(b, k)[l] = mesh.positions[tri.y][k], component(c, k)[l] = mesh.positions[tri.z][k];
+      }
     }
     Vec3x N, P;
-    if (scene.variants.flatNormal == scene::FlatNormal::Provoking) {
+    if (provoking) {
       N = na, P = a;  // the first vertex's lighting, as GL's `flat` passes it on
     } else {
       // glm's cross, length and normalize, lane by lane.
