@@ -44,9 +44,10 @@ inline void expectVisibilityContract(const DrawFrame& draw) {
         }
 }
 
-// Every technique and interpolation of multi-object.json at 160x90 with AOVs: lit pixels, the 18
-// channels, and row 0 at the top (the floor, object 0, fills the bottom row; the top row is sky).
-inline void expectEveryTechniqueRendersTopRowFirst(const DrawFrame& draw) {
+// check(scene, options, what) for multi-object.json under every technique and interpolation, at
+// 160x90 with AOVs; `what` names the technique and interpolation.
+template <typename Check>
+void forEveryTechniqueAndInterpolation(const Check& check) {
   const scene::Scene s =
       scene::loadScene(std::filesystem::path(VALO_DATA_DIR) / "scenes" / "multi-object.json", scene::DataPath());
   for (Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::Unlit, Shading::Wireframe})
@@ -56,18 +57,25 @@ inline void expectEveryTechniqueRendersTopRowFirst(const DrawFrame& draw) {
       options.interpolation = interpolation;
       options.aov = true;
       options.width = 160, options.height = 90;
-      const RasterResult r = draw(s, options);
-      const std::string what = fmt::format("{} {}", shadingName(shading), interpolationName(interpolation));
-      std::size_t covered = 0;
-      for (int y = 0; y < 90; ++y)
-        for (int x = 0; x < 160; ++x) covered += r.image.at(x, y, 3) > 0;
-      EXPECT_GT(covered, 1000u) << what;
-      ASSERT_EQ(r.image.channelCount(), 18) << what;
-      EXPECT_EQ(r.image.at(80, 89, r.image.channel("id")), 0.0f) << what;
-      EXPECT_EQ(r.image.at(80, 0, 3), 0.0f) << what;
-      EXPECT_EQ(r.image.at(80, 0, r.image.channel("id")), -1.0f) << what;
-      EXPECT_GT(r.stats.frameMs, 0.0) << what;
+      check(s, options, fmt::format("{} {}", shadingName(shading), interpolationName(interpolation)));
     }
+}
+
+// Every technique and interpolation: lit pixels, the 18 channels, and row 0 at the top (the
+// floor, object 0, fills the bottom row; the top row is sky).
+inline void expectEveryTechniqueRendersTopRowFirst(const DrawFrame& draw) {
+  forEveryTechniqueAndInterpolation([&](const scene::Scene& s, const RasterOptions& options, const std::string& what) {
+    const RasterResult r = draw(s, options);
+    std::size_t covered = 0;
+    for (int y = 0; y < 90; ++y)
+      for (int x = 0; x < 160; ++x) covered += r.image.at(x, y, 3) > 0;
+    EXPECT_GT(covered, 1000u) << what;
+    ASSERT_EQ(r.image.channelCount(), 18) << what;
+    EXPECT_EQ(r.image.at(80, 89, r.image.channel("id")), 0.0f) << what;
+    EXPECT_EQ(r.image.at(80, 0, 3), 0.0f) << what;
+    EXPECT_EQ(r.image.at(80, 0, r.image.channel("id")), -1.0f) << what;
+    EXPECT_GT(r.stats.frameMs, 0.0) << what;
+  });
 }
 
 }  // namespace valo::realtime::test

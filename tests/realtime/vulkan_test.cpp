@@ -89,22 +89,15 @@ TEST(VulkanBackend, EveryTechniqueAndInterpolationRendersTopRowFirst) {
 // Every technique and interpolation, unlit and wireframe included, draws GL's pixels on the same
 // machine, to the float rounding of two compilers of one GLSL (and edges a snapped vertex moves).
 TEST(VulkanBackend, EveryTechniqueAndInterpolationDrawsGlsPixels) {
-  const scene::Scene s = scene::loadScene(fs::path(VALO_DATA_DIR) / "scenes" / "multi-object.json", scene::DataPath());
-  for (Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::Unlit, Shading::Wireframe})
-    for (Interpolation interpolation : {Interpolation::Perspective, Interpolation::Screen}) {
-      RasterOptions options;
-      options.shading = shading;
-      options.interpolation = interpolation;
-      options.aov = true;
-      options.width = 160, options.height = 90;
-      const scene::Image vk = drawVulkan(s, options).image, gl = gl::GlRasterizer(s, options).render().image;
-      ASSERT_EQ(vk.pixels().size(), gl.pixels().size());
-      std::size_t differ = 0;
-      for (std::size_t i = 0; i < gl.pixels().size(); ++i)
-        differ += !(std::abs(gl.pixels()[i] - vk.pixels()[i]) <= 1e-4f * std::max(1.0f, std::abs(gl.pixels()[i])));
-      EXPECT_LT(differ, gl.pixels().size() / 100)
-          << shadingName(shading) << " " << interpolationName(interpolation) << ": values that differ from GL's";
-    }
+  test::forEveryTechniqueAndInterpolation(
+      [](const scene::Scene& s, const RasterOptions& options, const std::string& what) {
+        const scene::Image vk = drawVulkan(s, options).image, gl = gl::GlRasterizer(s, options).render().image;
+        ASSERT_EQ(vk.pixels().size(), gl.pixels().size()) << what;
+        std::size_t differ = 0;
+        for (std::size_t i = 0; i < gl.pixels().size(); ++i)
+          differ += !(std::abs(gl.pixels()[i] - vk.pixels()[i]) <= 1e-4f * std::max(1.0f, std::abs(gl.pixels()[i])));
+        EXPECT_LT(differ, gl.pixels().size() / 100) << what << ": values that differ from GL's";
+      });
 }
 #endif
 
