@@ -126,6 +126,12 @@ struct SampleLanes {
   DLanes t{};
   DVec3L D, P{}, N{}, barycentric{};  // D: the rays (PrimaryRays::throughPixel)
   scene::TermsL<double> terms;
+
+  // For the next pixels: no lane hit anything yet. The lanes keep the last pixels' values, which
+  // only a lane the new masks leave out still holds, and no such lane is read into a result, so
+  // one SampleLanes serves a whole tile (value-initializing its 1.2 KB for every eight pixels was
+  // 5 % of the exact sphere's frame).
+  void clearMasks() { hit = analytic = moved = unresolved = outside = leak = 0; }
 };
 
 // A tile's hits, one array per worker: traceTile writes each before it is read, so an array per
@@ -532,7 +538,9 @@ std::uint32_t Reference::Impl::meshSurfaces(const HitOf& hitOf, std::uint32_t me
     s.N = select<double>(scene::maskOfBits<double>(flat), normalize(NA), s.N);  // the normal it is lit with
   } else if (flat != 0) {
     const DLanes length = scene::sqrtLanes(dot(faceNormal, faceNormal));  // glm::length
-    s.N = select<double>(scene::maskOfBits<double>(flat) & (length > 0), normalize(faceNormal), s.N);
+    // A degenerate triangle's face normal is 0 (as scene/vertex_normals.cpp takes it).
+    s.N = select<double>(scene::maskOfBits<double>(flat),
+                         select<double>(scene::greater(length, 0.0), normalize(faceNormal), DVec3L{}), s.N);
   }
   if (flip != 0) s.N = select<double>(scene::maskOfBits<double>(flip), -s.N, s.N);
   for (std::uint32_t rest = flat | gouraud; rest != 0; rest &= rest - 1) {
@@ -639,10 +647,11 @@ void Reference::Impl::renderTile(const scene::Camera::PrimaryRays& rays, int til
   // Shade stage: every hit recomputed in double and lit in double, kLanes pixels of a row at a time.
   constexpr DLanes column = {0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5};
   const int stride = image.channelCount();
+  SampleLanes s;
   for (int y = ty0; y < ty1; ++y)
     for (int x0 = tx0; x0 < tx1; x0 += kLanes) {
       const int count = std::min(kLanes, tx1 - x0);
-      SampleLanes s;
+      s.clearMasks();
       if (cast) {
         s.D = throughPixels(rays, double(x0) + column, scene::broadcast(double(y) + 0.5));
         shade<Kernel>([&](int k) -> const PrimaryHit& { return hits[hitIndex(x0 - tx0 + k, y - ty0)]; }, count, s);
