@@ -424,25 +424,29 @@ void automaticExposures(const ImagePair& pair, FlipResult& result) {
   const double xMax = (-qb + std::sqrt(qb * qb - 4 * qa * qc)) / (2 * qa);  // qa > 0
   const float* lum = pair.plane(false, Channel::Y);
   const float* lumTest = pair.plane(true, Channel::Y);
+  // One allocation, for the largest gather: growing the vector copied its values at every
+  // doubling, into fresh pages each time.
   std::vector<float> values;
-  auto gather = [&](const float* plane, auto keep) {
+  values.reserve(pair.pixels());
+  // The kept values and their upper median (as FLIP's tool), 0 where none is kept.
+  auto median = [&](const float* plane, auto keep) {
     values.clear();
     for (std::size_t p = 0; p < pair.pixels(); ++p)
       if (std::isfinite(plane[p]) && keep(p, plane[p])) values.push_back(plane[p]);
-  };
-  auto median = [&] {
-    auto mid = values.begin() + std::ptrdiff_t(values.size() / 2);  // the upper median, as FLIP's tool
+    if (values.empty()) return 0.0;
+    const auto mid = values.begin() + std::ptrdiff_t(values.size() / 2);
     std::nth_element(values.begin(), mid, values.end());
     return double(*mid);
   };
-  gather(lum, [&](std::size_t p, float) { return pair.referenceCovers(p); });
+  const auto positive = [](std::size_t, float v) { return v > 0; };
+  double med = median(lum, [&](std::size_t p, float) { return pair.referenceCovers(p); });
   result.exposureSource = pair.coverage(false) ? "reference's covered pixels (A > 0)" : "all reference pixels";
-  if (values.empty() || median() <= 0) {
-    gather(lum, [](std::size_t, float v) { return v > 0; });
+  if (med <= 0) {
+    med = median(lum, positive);
     result.exposureSource = "reference pixels of non-zero luminance";
   }
   if (values.empty()) {
-    gather(lumTest, [](std::size_t, float v) { return v > 0; });
+    med = median(lumTest, positive);
     result.exposureSource = "test pixels of non-zero luminance (the reference is black)";
   }
   if (values.empty()) {
@@ -450,7 +454,6 @@ void automaticExposures(const ImagePair& pair, FlipResult& result) {
     result.exposureSource = "none (both images are black)";
     return;
   }
-  const double med = median();
   const double max = *std::max_element(values.begin(), values.end());
   result.startExposure = std::log2(xMax / max);
   result.stopExposure = std::log2(xMax / med);
@@ -463,7 +466,7 @@ FlipResult flip(const ImagePair& pair, const FlipOptions& options) {
   FlipResult result;
   result.pixelsPerDegree = options.pixelsPerDegree;
   result.hdr = options.mode == FlipMode::Hdr || (options.mode == FlipMode::Auto && !pair.display());
-  result.error.resize(pair.pixels());
+  result.error = scene::BigArray<float>(pair.pixels());  // ldrFlip writes every pixel
   const Filters filters = makeFilters(float(options.pixelsPerDegree));
   Buffers buffers;
   std::array<std::array<const float*, 3>, 2> rgb;

@@ -14,9 +14,9 @@
 #include <cmath>
 #include <optional>
 #include <string>
-#include <vector>
 
 #include "compare/image_pair.hpp"
+#include "scene/big_array.hpp"
 #include "scene/enum_names.hpp"
 
 namespace valo::compare {
@@ -45,7 +45,7 @@ struct FlipSettings {
 };
 
 struct FlipResult : FlipSettings {
-  std::vector<float> error;  // per pixel, in [0, 1], row-major
+  scene::BigArray<float> error;  // per pixel, in [0, 1], row-major
 };
 
 FlipResult flip(const ImagePair& pair, const FlipOptions& options);
