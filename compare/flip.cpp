@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <vector>
 
 #include <fmt/format.h>
 #include <tbb/enumerable_thread_specific.h>
