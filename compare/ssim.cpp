@@ -60,6 +60,22 @@ V weighted(const std::array<V, kRadius + 1>& w, At at) {
   return sum;
 }
 
+// weighted() for two groups of columns at once, the second's taps `shift` to the right of the
+// first's, step by step together, so that most taps both windows hold are loaded once and used
+// by both while still in a register (summing one group after the other, GCC 12 loads them again
+// rather than keep them).
+template <class V, class At>
+std::array<V, 2> weightedPair(const std::array<V, kRadius + 1>& w, int shift, At at) {
+  std::array<V, 2> sum = {w[kRadius] * at(kRadius), w[kRadius] * at(shift + kRadius)};
+#pragma GCC unroll 5
+  for (int k = 0; k < kRadius; ++k) {
+    const V wk = w[std::size_t(k)];
+    sum[0] = fmaLanes(wk, at(k) + at(kTaps - 1 - k), sum[0]);
+    sum[1] = fmaLanes(wk, at(shift + k) + at(shift + kTaps - 1 - k), sum[1]);
+  }
+  return sum;
+}
+
 // The columns summed at once, Columns: one register of doubles for the level the loops run at,
 // D4 or D8 (compare/vec8.hpp, registerBytes); each column's operations are the same at either
 // width, so the result is too.
@@ -141,33 +157,44 @@ void vertical(RowBuffers& buf, const float* x, const float* y, int w, int top, i
 
 // SSIM at output columns [c0, c1) (output column c's window covers input columns c .. c + 10):
 // the horizontal sums of the vertical ones, then eq. 13 from the window's means and second
-// moments, kColumns columns at a time in registers.
+// moments, kColumns columns at a time in registers. Two groups of kColumns are summed together
+// (weightedPair), the second's window kColumns to the right: on AVX2, where the loads bounded
+// the loop, eight columns take 15 to 18 loads of four doubles per plane instead of 22.
 template <class Columns>
 void horizontalSsim(RowBuffers& buf, int c0, int c1, const Window& window) {
   const Halves<Columns> g(window);  // a local copy: the stores below cannot change it
   std::array<const double*, 5> v;
   for (int p = 0; p < 5; ++p) v[std::size_t(p)] = buf.vertical[std::size_t(p)].data();
   double* __restrict out = buf.ssim.data();
-  // V is double (one column) or Columns; load(p) reads V's columns at p.
-  const auto ssim = [&]<class V>(int c, auto load) {
-    const auto& w = [&]() -> const auto& {
-      if constexpr (std::is_same_v<V, Columns>)
-        return g.columns;
-      else
-        return g.one;
-    }
-    ();
-    std::array<V, 5> m;
-    for (std::size_t p = 0; p < 5; ++p) m[p] = weighted(w, [&](int k) { return load(v[p] + c + k); });
+  // Eq. 13 from the window sums m of x, y, x², y² and xy.
+  const auto ssim = []<class V>(const std::array<V, 5>& m) {
     const V mx = m[0], my = m[1];
     const V vx = m[2] - mx * mx, vy = m[3] - my * my, cov = m[4] - mx * my;
     return ((2 * mx * my + kC1) * (2 * cov + kC2)) / ((mx * mx + my * my + kC1) * (vx + vy + kC2));
   };
+  constexpr int n = kColumns<Columns>;
+  const auto load = [](const double* p) { return loadLanes<Columns>(p); };
   int c = c0;
-  for (; c + kColumns<Columns> <= c1; c += kColumns<Columns>) {
-    storeLanes(out + c, ssim.template operator()<Columns>(c, [](const double* p) { return loadLanes<Columns>(p); }));
+  for (; c + 2 * n <= c1; c += 2 * n) {
+    std::array<Columns, 5> left, right;
+    for (std::size_t p = 0; p < 5; ++p) {
+      const double* at = v[p] + c;
+      const std::array<Columns, 2> sums = weightedPair(g.columns, n, [&](int k) { return load(at + k); });
+      left[p] = sums[0], right[p] = sums[1];
+    }
+    storeLanes(out + c, ssim(left));
+    storeLanes(out + c + n, ssim(right));
   }
-  for (; c < c1; ++c) out[c] = ssim.template operator()<double>(c, [](const double* p) { return *p; });
+  for (; c + n <= c1; c += n) {
+    std::array<Columns, 5> m;
+    for (std::size_t p = 0; p < 5; ++p) m[p] = weighted(g.columns, [&](int k) { return load(v[p] + c + k); });
+    storeLanes(out + c, ssim(m));
+  }
+  for (; c < c1; ++c) {
+    std::array<double, 5> m;
+    for (std::size_t p = 0; p < 5; ++p) m[p] = weighted(g.one, [&](int k) { return v[p][c + k]; });
+    out[c] = ssim(m);
+  }
 }
 
 // Σ v[c] over a run, in four interleaved partial sums (a fixed order, and no add latency chain).
