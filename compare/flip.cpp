@@ -143,17 +143,17 @@ Filters makeFilters(float ppd) {
   return f;
 }
 
-// The filters' columns: one register of floats for the target (compare/vec8.hpp). The width
-// changes no result: each column sums the same taps in order.
-using Columns = FloatRegister;
+// The filters' columns, Columns: one register of floats for the level the loops run at, F8 or
+// F16 (compare/vec8.hpp, registerBytes). The width changes no result: each column sums the same
+// taps in order.
+template <class Columns>
 constexpr int kColumns = int(sizeof(Columns) / sizeof(float));
-inline Columns loadColumns(const float* p) { return loadRegister<Columns>(p); }
 
 // out[x] = Σ_{i=−r..r} weight(i) · at(i)[x] for x in [0, n): at(i) is tap i's row (the input
 // shifted by i for the horizontal pass, image row y + i for the vertical one).
 // kColumns columns at a time are summed over every tap in a register and stored once (summing
 // tap by tap over the whole row instead is bound by loading and storing the partial sums).
-template <bool Odd, class At>
+template <class Columns, bool Odd, class At>
 void filterRow(const std::vector<float>& half, At at, int n, float* __restrict out) {
   const int r = int(half.size()) - 1;
   auto pair = [](auto a, auto b) {
@@ -163,8 +163,9 @@ void filterRow(const std::vector<float>& half, At at, int n, float* __restrict o
       return a + b;
   };
   auto centre = [&](auto v) { return Odd ? decltype(v){} : half[0] * v; };
+  const auto loadColumns = [](const float* p) { return loadLanes<Columns>(p); };
   int x = 0;
-  constexpr int C = kColumns;
+  constexpr int C = kColumns<Columns>;
   for (; x + 4 * C <= n; x += 4 * C) {  // four independent sums hide the adds' latency
     const float* c = at(0) + x;
     Columns s0 = centre(loadColumns(c)), s1 = centre(loadColumns(c + C)), s2 = centre(loadColumns(c + 2 * C)),
@@ -192,12 +193,12 @@ void filterRow(const std::vector<float>& half, At at, int n, float* __restrict o
   }
 }
 
-template <class At>
+template <class Columns, class At>
 void filter(const Kernel& k, At at, int n, float* out) {
   if (k.odd)
-    filterRow<true>(k.half, at, n, out);
+    filterRow<Columns, true>(k.half, at, n, out);
   else
-    filterRow<false>(k.half, at, n, out);
+    filterRow<Columns, false>(k.half, at, n, out);
 }
 
 // FLIP is evaluated in tiles of rows × columns whose filtered rows stay in L2: 7 planes of
@@ -246,7 +247,7 @@ void toOpponent(const float* __restrict red, const float* __restrict green, cons
 // The horizontal pass of one image row: YyCxCz (padded by clamping to the edge), then the four
 // CSF filters and the three feature filters on normalized luminance.
 // Only the columns [x0, x0 + n) are filtered; inputs beyond the image are clamped to its edge.
-template <class Input>
+template <class Columns, class Input>
 void horizontal(const std::array<const float*, 3>& rgb, const Input& input, int w, int x0, int n, int row,
                 const Filters& f, TileBuffers& buffers, TileBuffers::Image& out, std::size_t offset) {
   const int R = f.radius;
@@ -265,23 +266,24 @@ void horizontal(const std::array<const float*, 3>& rgb, const Input& input, int 
   put(left, x0 - R + left, right - left);
   for (int i = right; i < total; ++i) put(i, w - 1, 1);
   auto shifted = [R](const float* pad) { return [c = pad + R](int i) { return c + i; }; };
-  filter(f.y, shifted(yPad), n, out.y.data() + offset);
-  filter(f.cx, shifted(cxPad), n, out.cx.data() + offset);
-  filter(f.cz1, shifted(czPad), n, out.cz1.data() + offset);
-  filter(f.cz2, shifted(czPad), n, out.cz2.data() + offset);
-  filter(f.dg, shifted(grey), n, out.d.data() + offset);
-  filter(f.ddg, shifted(grey), n, out.dd.data() + offset);
-  filter(f.g, shifted(grey), n, out.g.data() + offset);
+  filter<Columns>(f.y, shifted(yPad), n, out.y.data() + offset);
+  filter<Columns>(f.cx, shifted(cxPad), n, out.cx.data() + offset);
+  filter<Columns>(f.cz1, shifted(czPad), n, out.cz1.data() + offset);
+  filter<Columns>(f.cz2, shifted(czPad), n, out.cz2.data() + offset);
+  filter<Columns>(f.dg, shifted(grey), n, out.d.data() + offset);
+  filter<Columns>(f.ddg, shifted(grey), n, out.dd.data() + offset);
+  filter<Columns>(f.g, shifted(grey), n, out.g.data() + offset);
 }
 
 // The vertical pass of output row y: rows (stride n) hold image rows from `first` on; rows
 // beyond the image are clamped to its edge.
+template <class Columns>
 void vertical(const std::vector<float>& rows, const Kernel& k, int y, int h, int first, int n,
               std::vector<const float*>& src, std::vector<float>& out) {
   const int r = int(k.half.size()) - 1;
   for (int i = -r; i <= r; ++i)
     src[std::size_t(i + r)] = rows.data() + std::size_t(std::clamp(y + i, 0, h - 1) - first) * n;
-  filter(
+  filter<Columns>(
       k, [tap = src.data() + r](int i) { return tap[i]; }, n, out.data());
 }
 
@@ -370,7 +372,7 @@ void ldrFlip(const std::array<std::array<const float*, 3>, 2>& rgb, const Input&
     const int width = strips > 0 ? ((x1 - x0 + strips - 1) / strips + 15) / 16 * 16 : 0;  // equal, whole vectors
     for (int x = x0; x < x1; x += width) tiles.push_back({band, x, std::min(width, x1 - x)});
   }
-  const auto tile = [&](std::size_t t) {
+  const auto tile = [&]<class Columns>(std::size_t t) {
     const auto [band, x0, n] = tiles[t];
     const int y0 = band * kTileRows, y1 = std::min(h, y0 + kTileRows);
     const int first = std::max(0, y0 - f.radius), last = std::min(h, y1 + f.radius);
@@ -378,17 +380,17 @@ void ldrFlip(const std::array<std::array<const float*, 3>, 2>& rgb, const Input&
     buf.size(std::size_t(last - first), n, f.radius);
     for (int i = 0; i < 2; ++i)
       for (int row = first; row < last; ++row)
-        horizontal(rgb[i], input, w, x0, n, row, f, buf, buf.image[i], std::size_t(row - first) * n);
+        horizontal<Columns>(rgb[i], input, w, x0, n, row, f, buf, buf.image[i], std::size_t(row - first) * n);
     for (int y = y0; y < y1; ++y) {
       for (TileBuffers::Image& im : buf.image) {
-        vertical(im.y, f.y, y, h, first, n, buf.rows, im.fy);
-        vertical(im.cx, f.cx, y, h, first, n, buf.rows, im.fcx);
-        vertical(im.cz1, f.cz1, y, h, first, n, buf.rows, im.fcz1);
-        vertical(im.cz2, f.cz2, y, h, first, n, buf.rows, im.fcz2);
-        vertical(im.d, f.g, y, h, first, n, buf.rows, im.dx);
-        vertical(im.dd, f.g, y, h, first, n, buf.rows, im.ddx);
-        vertical(im.g, f.dg, y, h, first, n, buf.rows, im.dy);
-        vertical(im.g, f.ddg, y, h, first, n, buf.rows, im.ddy);
+        vertical<Columns>(im.y, f.y, y, h, first, n, buf.rows, im.fy);
+        vertical<Columns>(im.cx, f.cx, y, h, first, n, buf.rows, im.fcx);
+        vertical<Columns>(im.cz1, f.cz1, y, h, first, n, buf.rows, im.fcz1);
+        vertical<Columns>(im.cz2, f.cz2, y, h, first, n, buf.rows, im.fcz2);
+        vertical<Columns>(im.d, f.g, y, h, first, n, buf.rows, im.dx);
+        vertical<Columns>(im.dd, f.g, y, h, first, n, buf.rows, im.ddx);
+        vertical<Columns>(im.g, f.dg, y, h, first, n, buf.rows, im.dy);
+        vertical<Columns>(im.g, f.ddg, y, h, first, n, buf.rows, im.ddy);
         toLab(im.fy.data(), im.fcx.data(), im.fcz1.data(), im.fcz2.data(), im.l.data(), im.a.data(), im.b.data(), n);
         magnitudes(im.dx.data(), im.dy.data(), im.edge.data(), n);
         magnitudes(im.ddx.data(), im.ddy.data(), im.point.data(), n);
@@ -400,7 +402,15 @@ void ldrFlip(const std::array<std::array<const float*, 3>, 2>& rgb, const Input&
               error + std::size_t(y) * w + x0);
     }
   };
-  tbb::parallel_for(std::size_t(0), tiles.size(), scene::atIsa(scene::kernelIsa(), tile));
+  const scene::Isa isa = scene::kernelIsa();
+  const auto run = [&]<class Columns>() {
+    const auto tileAt = [&](std::size_t t) { tile.template operator()<Columns>(t); };
+    tbb::parallel_for(std::size_t(0), tiles.size(), scene::atIsa(isa, tileAt));
+  };
+  if (registerBytes(isa) == 64)
+    run.template operator()<F16>();
+  else
+    run.template operator()<F8>();
 }
 
 // Narkowicz's fit of the ACES filmic curve, with HDR-FLIP's 0.6 pre-exposure folded in:

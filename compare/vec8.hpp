@@ -15,6 +15,7 @@
 namespace valo::compare {
 
 using F8 = float __attribute__((vector_size(32)));
+using F16 = float __attribute__((vector_size(64)));
 using I8 = std::int32_t __attribute__((vector_size(32)));
 using D8 = double __attribute__((vector_size(64)));
 using D4 = double __attribute__((vector_size(32)));
@@ -39,27 +40,19 @@ void store8(T* p, V v) {
   storeLanes(p, v);
 }
 
-// One register of lanes for the build's target: 64 bytes where it has AVX-512, else 32. GCC 12
-// keeps a vector the target must split in two on the stack through a loop (LDR-FLIP was 4x
-// slower on AVX2 with 16 floats, SSIM's vertical sums spilled their accumulators with 8
-// doubles). Kernels whose width changes no result, each lane's arithmetic being its own, take it.
+// One register of lanes for the loops that run at `isa` (scene/isa.hpp): 64 bytes where they
+// have AVX-512, else 32. A portable build's x86-64-v4 loops have AVX-512's registers although the
+// build's target has not. GCC 12 keeps a vector the target must split in two on the stack
+// through a loop (LDR-FLIP was 4x slower on AVX2 with 16 floats, SSIM's vertical sums spilled
+// their accumulators with 8 doubles). Kernels whose width changes no result, each lane's
+// arithmetic being its own, take their width as a template parameter and pick it by this.
 #if defined(__AVX512F__)
-inline constexpr int kRegisterBytes = 64;
+inline constexpr int kRegisterBytes = 64;  // the build's target
 #else
 inline constexpr int kRegisterBytes = 32;
 #endif
-using FloatRegister = float __attribute__((vector_size(kRegisterBytes)));
-// The same for the loops that run at `isa` (scene/isa.hpp): a portable build's x86-64-v4 loops
-// have AVX-512's registers although the build's target has not. Kernels that take their width as
-// a template parameter pick it by this.
 inline int registerBytes(scene::Isa isa) {
   return isa == scene::Isa::X86_64_V4 || (isa == scene::Isa::Native && kRegisterBytes == 64) ? 64 : 32;
-}
-// One register of the build's target (kRegisterBytes).
-template <class V, class T>
-V loadRegister(const T* p) {
-  static_assert(sizeof(V) == kRegisterBytes);
-  return loadLanes<V>(p);
 }
 
 // Float lanes widened to double, exactly. GCC 12 lowers __builtin_convertvector here to two
