@@ -3,7 +3,6 @@
 #include "compare/flip_math.hpp"
 #include "compare/vec8.hpp"
 #include "scene/error.hpp"
-#include "scene/isa.hpp"
 
 #include <algorithm>
 #include <array>
@@ -402,15 +401,7 @@ void ldrFlip(const std::array<std::array<const float*, 3>, 2>& rgb, const Input&
               error + std::size_t(y) * w + x0);
     }
   };
-  const scene::Isa isa = scene::kernelIsa();
-  const auto run = [&]<class Columns>() {
-    const auto tileAt = [&](std::size_t t) { tile.template operator()<Columns>(t); };
-    tbb::parallel_for(std::size_t(0), tiles.size(), scene::atIsa(isa, tileAt));
-  };
-  if (registerBytes(isa) == 64)
-    run.template operator()<F16>();
-  else
-    run.template operator()<F8>();
+  parallelForInRegisters<F8, F16>(tiles.size(), tile);
 }
 
 // Narkowicz's fit of the ACES filmic curve, with HDR-FLIP's 0.6 pre-exposure folded in:

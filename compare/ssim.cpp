@@ -11,7 +11,6 @@
 #include <tbb/parallel_for.h>
 
 #include "compare/vec8.hpp"
-#include "scene/isa.hpp"
 #include "scene/lanes.hpp"
 
 namespace valo::compare {
@@ -265,15 +264,7 @@ std::array<SsimMean, 4> meanSsim(const ImagePair& pair) {
       });
     }
   };
-  const scene::Isa isa = scene::kernelIsa();
-  const auto run = [&]<class Columns>() {
-    const auto columns = [&](std::size_t index) { band.template operator()<Columns>(index); };
-    tbb::parallel_for(std::size_t(0), bands.size(), scene::atIsa(isa, columns));
-  };
-  if (registerBytes(isa) == 64)
-    run.template operator()<D8>();
-  else
-    run.template operator()<D4>();
+  parallelForInRegisters<D4, D8>(bands.size(), band);
   Sums total;
   for (const Sums& s : bands)
     for (int m = 0; m < 3; ++m) total.sum[m] += s.sum[m], total.count[m] += s.count[m];

@@ -3,8 +3,11 @@
 // (one source for every instruction set), with the few operations GCC lowers badly written out.
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
+
+#include <tbb/parallel_for.h>
 
 #include "scene/isa.hpp"
 
@@ -53,6 +56,22 @@ inline constexpr int kRegisterBytes = 32;
 #endif
 inline int registerBytes(scene::Isa isa) {
   return isa == scene::Isa::X86_64_V4 || (isa == scene::Isa::Native && kRegisterBytes == 64) ? 64 : 32;
+}
+
+// body.template operator()<V>(i) for every i in [0, n), in parallel, compiled for the level the
+// kernels run at (scene::kernelIsa) with V its register: Narrow (32 bytes) or Wide (64).
+template <class Narrow, class Wide, class Body>
+void parallelForInRegisters(std::size_t n, const Body& body) {
+  static_assert(sizeof(Narrow) == 32 && sizeof(Wide) == 64);
+  const scene::Isa isa = scene::kernelIsa();
+  const auto run = [&]<class V>() {
+    const auto at = [&](std::size_t i) { body.template operator()<V>(i); };
+    tbb::parallel_for(std::size_t(0), n, scene::atIsa(isa, at));
+  };
+  if (registerBytes(isa) == 64)
+    run.template operator()<Wide>();
+  else
+    run.template operator()<Narrow>();
 }
 
 // Float lanes widened to double, exactly. GCC 12 lowers __builtin_convertvector here to two
