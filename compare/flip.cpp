@@ -143,7 +143,7 @@ Filters makeFilters(float ppd) {
 }
 
 // The filters' columns, Columns: one register of floats for the level the loops run at, F8 or
-// F16 (compare/vec8.hpp, registerBytes). The width changes no result: each column sums the same
+// F16 (scene/isa.hpp, registerBytes). The width changes no result: each column sums the same
 // taps in order.
 template <class Columns>
 constexpr int kColumns = int(sizeof(Columns) / sizeof(float));

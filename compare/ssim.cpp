@@ -76,7 +76,7 @@ std::array<V, 2> weightedPair(const std::array<V, kRadius + 1>& w, int shift, At
 }
 
 // The columns summed at once, Columns: one register of doubles for the level the loops run at,
-// D4 or D8 (compare/vec8.hpp, registerBytes); each column's operations are the same at either
+// D4 or D8 (scene/isa.hpp, registerBytes); each column's operations are the same at either
 // width, so the result is too.
 template <class Columns>
 constexpr int kColumns = int(sizeof(Columns) / sizeof(double));

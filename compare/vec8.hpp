@@ -43,21 +43,6 @@ void store8(T* p, V v) {
   storeLanes(p, v);
 }
 
-// One register of lanes for the loops that run at `isa` (scene/isa.hpp): 64 bytes where they
-// have AVX-512, else 32. A portable build's x86-64-v4 loops have AVX-512's registers although the
-// build's target has not. GCC 12 keeps a vector the target must split in two on the stack
-// through a loop (LDR-FLIP was 4x slower on AVX2 with 16 floats, SSIM's vertical sums spilled
-// their accumulators with 8 doubles). Kernels whose width changes no result, each lane's
-// arithmetic being its own, take their width as a template parameter and pick it by this.
-#if defined(__AVX512F__)
-inline constexpr int kRegisterBytes = 64;  // the build's target
-#else
-inline constexpr int kRegisterBytes = 32;
-#endif
-inline int registerBytes(scene::Isa isa) {
-  return isa == scene::Isa::X86_64_V4 || (isa == scene::Isa::Native && kRegisterBytes == 64) ? 64 : 32;
-}
-
 // body.template operator()<V>(i) for every i in [0, n), in parallel, compiled for the level the
 // kernels run at (scene::kernelIsa) with V its register: Narrow (32 bytes) or Wide (64).
 template <class Narrow, class Wide, class Body>
@@ -68,7 +53,7 @@ void parallelForInRegisters(std::size_t n, const Body& body) {
     const auto at = [&](std::size_t i) { body.template operator()<V>(i); };
     tbb::parallel_for(std::size_t(0), n, scene::atIsa(isa, at));
   };
-  if (registerBytes(isa) == 64)
+  if (scene::registerBytes(isa) == 64)
     run.template operator()<Wide>();
   else
     run.template operator()<Narrow>();

@@ -256,65 +256,83 @@ template <typename I>
   }
 }
 
-// One triangle's barycentrics over a span: the kLanes pixel centres from (x, y) on.
+// One triangle's barycentrics over a span: the W pixel centres from (x, y) on.
+template <int W>
 struct SpanWeights {
   const SetupTriangle& t;
-  F32x dx;  // each lane's offset from the triangle's first candidate pixel
+  Floats<W> dx;  // each lane's offset from the triangle's first candidate pixel
   float dy;
 
   SpanWeights(const SetupTriangle& triangle, int x, int y)
-      : t(triangle), dx(float(x - triangle.x0) + kLaneIndexF), dy(float(y - triangle.y0)) {}
+      : t(triangle), dx(float(x - triangle.x0) + kLaneIndexFOf<W>), dy(float(y - triangle.y0)) {}
 
   // Screen-space barycentrics, from the unsnapped vertices, at the centres offset by (ox, oy).
-  [[gnu::always_inline]] Vec3x lambdaAt(F32x ox, float oy) const {
-    return Vec3x{(t.lambda0.x + ox * t.lambdaDx.x) + oy * t.lambdaDy.x,
-                 (t.lambda0.y + ox * t.lambdaDx.y) + oy * t.lambdaDy.y,
-                 (t.lambda0.z + ox * t.lambdaDx.z) + oy * t.lambdaDy.z};
+  [[gnu::always_inline]] Vec3s<W> lambdaAt(Floats<W> ox, float oy) const {
+    return Vec3s<W>{(t.lambda0.x + ox * t.lambdaDx.x) + oy * t.lambdaDy.x,
+                    (t.lambda0.y + ox * t.lambdaDx.y) + oy * t.lambdaDy.y,
+                    (t.lambda0.z + ox * t.lambdaDx.z) + oy * t.lambdaDy.z};
   }
-  Vec3x lambda() const { return lambdaAt(dx, dy); }
+  Vec3s<W> lambda() const { return lambdaAt(dx, dy); }
   // lambda_i / w_i: perspective-correct weights, unnormalized (GL 4.6 eq. 14.9).
-  Vec3x weighted(const Vec3x& l) const { return Vec3x{l.x * t.invW[0], l.y * t.invW[1], l.z * t.invW[2]}; }
+  Vec3s<W> weighted(const Vec3s<W>& l) const { return Vec3s<W>{l.x * t.invW[0], l.y * t.invW[1], l.z * t.invW[2]}; }
   // Weights of the setup vertices as weights of the original triangle's vertices.
-  Vec3x originalOf(const Vec3x& l) const {
-    if (t.bary) return splat(t.bary[0]) * l.x + splat(t.bary[1]) * l.y + splat(t.bary[2]) * l.z;
-    return t.swapped ? Vec3x{l.x, l.z, l.y} : l;
+  Vec3s<W> originalOf(const Vec3s<W>& l) const {
+    if (t.bary)
+      return splat<float, W>(t.bary[0]) * l.x + splat<float, W>(t.bary[1]) * l.y + splat<float, W>(t.bary[2]) * l.z;
+    return t.swapped ? Vec3s<W>{l.x, l.z, l.y} : l;
   }
 };
 
 // Wireframe (the thesis' figure 1): k_d on pixels within half a pixel of one of the original
 // triangle's edges (beta_i = 0), the background elsewhere. `beta` sums to `betaSum`.
-template <bool Perspective>
-Vec3x wireframeColour(const SpanWeights& weights, const Vec3x& beta, F32x betaSum, const glm::vec3& kd,
-                      const glm::vec3& background) {
+template <bool Perspective, int W>
+Vec3s<W> wireframeColour(const SpanWeights<W>& weights, const Vec3s<W>& beta, Floats<W> betaSum, const glm::vec3& kd,
+                         const glm::vec3& background) {
   const auto betaAt = [&](float ox, float oy) {
-    Vec3x lo = weights.lambdaAt(weights.dx + ox, weights.dy + oy);
+    Vec3s<W> lo = weights.lambdaAt(weights.dx + ox, weights.dy + oy);
     if constexpr (Perspective) {
       lo = weights.weighted(lo);
       lo = lo / (lo.x + lo.y + lo.z);
     }
     return weights.originalOf(lo);
   };
-  const Vec3x b = beta / betaSum, gx = betaAt(1, 0) - b, gy = betaAt(0, 1) - b;
-  F32x distance = F32x{} + INFINITY;
-  for (int i = 0; i < kLanes; ++i)
+  const Vec3s<W> b = beta / betaSum, gx = betaAt(1, 0) - b, gy = betaAt(0, 1) - b;
+  Floats<W> distance = Floats<W>{} + INFINITY;
+  for (int i = 0; i < W; ++i)
     for (int k = 0; k < 3; ++k) {
       const float g = std::max(1e-20f, std::hypot(component(gx, k)[i], component(gy, k)[i]));
       distance[i] = std::min(distance[i], component(b, k)[i] / g);
     }
-  return select(distance < 0.5f, splat(kd), splat(background));
+  return select(distance < 0.5f, splat<float, W>(kd), splat<float, W>(background));
+}
+
+// W pixels of colour and coverage, streamed kLanes at a time (scene::streamPixels): false where
+// nothing was written. Each group starts 4 kLanes floats after the last, as aligned as the first.
+template <int W>
+[[gnu::always_inline]] inline bool streamSpan(float* out, const Vec3s<W>& colour, const Floats<W>& alpha) {
+  if constexpr (W == kLanes) {
+    return streamPixels(out, colour.x, colour.y, colour.z, alpha);
+  } else {
+    static_assert(W == 2 * kLanes);
+    const auto low = [](auto v) { return __builtin_shufflevector(v, v, 0, 1, 2, 3, 4, 5, 6, 7); };
+    const auto high = [](auto v) { return __builtin_shufflevector(v, v, 8, 9, 10, 11, 12, 13, 14, 15); };
+    return streamPixels(out, low(colour.x), low(colour.y), low(colour.z), low(alpha)) &&
+           streamPixels(out + 4 * kLanes, high(colour.x), high(colour.y), high(colour.z), high(alpha));
+  }
 }
 
 // Lanes 0 .. count - 1 into a row of pixels from `out` on: streamed where they are a whole span of
 // colour and coverage only, else channel by channel (scene/frame_channels.hpp).
 // The values are apart, not in one struct: GCC keeps a struct of this size in memory through the
 // passes that build it (7% of a flat frame's shade stage).
-[[gnu::always_inline]] inline void writeSpan(int count, bool aov, float* out, int stride, const Vec3x& colour,
-                                             const F32x& alpha, const Vec3x& normal, const F32x& viewDepth,
-                                             const F32x& object, const TermsX& terms) {
-  if (stride == 4 && count == kLanes && streamPixels(out, colour.x, colour.y, colour.z, alpha)) return;
+template <int W>
+[[gnu::always_inline]] inline void writeSpan(int count, bool aov, float* out, int stride, const Vec3s<W>& colour,
+                                             const Floats<W>& alpha, const Vec3s<W>& normal, const Floats<W>& viewDepth,
+                                             const Floats<W>& object, const TermsOf<W>& terms) {
+  if (stride == 4 && count == W && streamSpan(out, colour, alpha)) return;
   for (int i = 0; i < count; ++i) {
     float* px = out + std::size_t(i) * stride;
-    const auto put = [&](Channel first, const Vec3x& c) {
+    const auto put = [&](Channel first, const Vec3s<W>& c) {
       px[offset(first)] = c.x[i], px[offset(first) + 1] = c.y[i], px[offset(first) + 2] = c.z[i];
     };
     put(Channel::R, colour);
@@ -343,6 +361,9 @@ struct Rasterizer::Impl {
   std::vector<ObjectDraw> objects;
   std::unique_ptr<tbb::task_arena> arena;
   scene::Isa isa = scene::kernelIsa();  // what the parallel loops' bodies run at (scene/isa.hpp)
+  // The per-pixel stage's spans: sixteen pixels where those loops have AVX-512's registers, else
+  // kLanes. The same values either way, each lane's arithmetic being its own.
+  bool wideSpans = scene::kWideRegisters && scene::registerBytes(isa) == 64;
 
   void vertexStage() const;
   // Per frame, kept between frames so that their storage is reused: a fresh 1M-triangle frame
@@ -368,16 +389,16 @@ struct Rasterizer::Impl {
   // triangle at its centroid with the face normal (docs/design.md, "Shading techniques"), kLanes at a time.
   template <typename Kernel>
   void lightFaces(const ObjectDraw& o, const Chunk& chunk) const;
-  template <Shading S, bool Perspective, typename Kernel>
+  template <Shading S, bool Perspective, typename Kernel, int W>
   void drawTile(int tile, scene::Image& image, std::uint32_t* writes, double& rasterMs, double& shadeMs) const;
-  template <Shading S, bool Perspective, typename Kernel>
+  template <Shading S, bool Perspective, typename Kernel, int W>
   void shadeSpan(const std::uint32_t* visible, const SetupTriangle* const* triangles, int count, int x, int y,
                  float* out, int stride) const;
   // Phong: per-pixel lighting (scene/lighting_lanes.hpp) of the covered lanes, once per object
   // among them (one, but at an object's silhouette). Without `position`, V is the pixel's view ray.
-  template <bool kPosition, typename Kernel>
-  void lightSpan(int x, int y, const I32x& covered, const I32x& objectIndex, const Vec3x& position,
-                 const Vec3x& interpolated, Vec3x& colour, TermsX& terms) const;
+  template <bool kPosition, typename Kernel, int W>
+  void lightSpan(int x, int y, const Ints<W>& covered, const Ints<W>& objectIndex, const Vec3s<W>& position,
+                 const Vec3s<W>& interpolated, Vec3s<W>& colour, TermsOf<W>& terms) const;
 };
 
 Rasterizer::Rasterizer(const scene::Scene& s, const RasterOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -662,7 +683,7 @@ void Rasterizer::Impl::setupChunk(std::uint32_t object, std::size_t first, std::
   binChunk(chunk);
 }
 
-template <Shading S, bool Perspective, typename Kernel>
+template <Shading S, bool Perspective, typename Kernel, int W>
 void Rasterizer::Impl::drawTile(int tile, scene::Image& image, std::uint32_t* writes, double& rasterMs,
                                 double& shadeMs) const {
   const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
@@ -710,32 +731,33 @@ void Rasterizer::Impl::drawTile(int tile, scene::Image& image, std::uint32_t* wr
   const auto shadeStart = Clock::now();
   rasterMs += std::chrono::duration<double, std::milli>(shadeStart - rasterStart).count();
 
-  // Per-pixel stage: each visible pixel shaded once (visibility first), kLanes pixels at a time.
+  // Per-pixel stage: each visible pixel shaded once (visibility first), a span of W pixels at a
+  // time, spans starting on multiples of W (streamPixels' alignment) and never crossing a tile.
+  static_assert(kTile % W == 0);
   const int stride = image.channelCount();
   for (int y = ty0; y <= ty1; ++y) {
     const std::uint32_t* row = empty ? kNoneVisible : visible + (y - ty0) * kRow;
     float* out = image.row(y);
-    for (int x = tx0; x <= tx1; x += kLanes)
-      shadeSpan<S, Perspective, Kernel>(row + (x - tx0), triangles, std::min(kLanes, tx1 - x + 1), x, y,
-                                        out + std::size_t(x) * stride, stride);
+    for (int x = tx0; x <= tx1; x += W)
+      shadeSpan<S, Perspective, Kernel, W>(row + (x - tx0), triangles, std::min(W, tx1 - x + 1), x, y,
+                                           out + std::size_t(x) * stride, stride);
   }
   streamFence();
   shadeMs += msSince(shadeStart);
 }
 
-template <Shading S, bool Perspective, typename Kernel>
+template <Shading S, bool Perspective, typename Kernel, int W>
 void Rasterizer::Impl::shadeSpan(const std::uint32_t* visible, const SetupTriangle* const* triangles, int count, int x,
                                  int y, float* out, int stride) const {
-  VALO_DCHECK(count >= 1 && count <= kLanes && x % kLanes == 0 && x + count <= width && y >= 0 && y < height,
-              "a span is up to kLanes pixels of one row, starting on a lane group");
-  I32x triangle;  // each lane's reference in the tile, 0 for the background
+  VALO_DCHECK(count >= 1 && count <= W && x % W == 0 && x + count <= width && y >= 0 && y < height,
+              "a span is up to W pixels of one row, starting on a lane group");
+  Ints<W> triangle;  // each lane's reference in the tile, 0 for the background
   std::memcpy(&triangle, visible, sizeof triangle);
-  I32x pending = (triangle != 0) & (kLaneIndex < count);
+  Ints<W> pending = (triangle != 0) & (kLaneIndexOf<W> < count);
   const glm::vec3 background(scene.background);
   // A span of background only (two thirds of the benchmarks' frames): its colour, nothing else.
-  if (stride == 4 && count == kLanes && laneBits(pending) == 0) {
-    const Vec3x b = splat(background);
-    if (streamPixels(out, b.x, b.y, b.z, F32x{})) return;
+  if (stride == 4 && count == W && laneBits(pending) == 0) {
+    if (streamSpan(out, splat<float, W>(background), Floats<W>{})) return;
   }
   // Phong needs each pixel's position for point lights, and for V where it is interpolated in
   // screen space. Otherwise V is the pixel's view ray reversed: the perspective-correct position
@@ -744,47 +766,47 @@ void Rasterizer::Impl::shadeSpan(const std::uint32_t* visible, const SetupTriang
   // Shading::Scene: each pass takes its object's technique; the lanes lit per pixel (Phong) and
   // those whose interpolated colour waits for weightSum (Gouraud) are kept apart.
   constexpr bool kMixed = S == Shading::Scene;
-  I32x phongLanes{}, gouraudLanes{};
-  Vec3x colour = splat(background), normal{};
-  TermsX terms;
-  F32x viewDepth{}, object = F32x{} - 1.0f;
-  Vec3x position{}, interpolated{};  // Phong: each lane's P and (unnormalized) N
-  I32x objectIndex{};
+  Ints<W> phongLanes{}, gouraudLanes{};
+  Vec3s<W> colour = splat<float, W>(background), normal{};
+  TermsOf<W> terms;
+  Floats<W> viewDepth{}, object = Floats<W>{} - 1.0f;
+  Vec3s<W> position{}, interpolated{};  // Phong: each lane's P and (unnormalized) N
+  Ints<W> objectIndex{};
   // Each lane's interpolation weights sum to weightSum, by which the interpolated values are
   // divided once the passes are done (once per span rather than once per triangle in it; 1 where
   // nothing is covered, so that the background's values stay as they are).
-  F32x weightSum = broadcast(1.0f);
+  Floats<W> weightSum = broadcast<float, W>(1.0f);
   // Once per triangle among the lanes: with broadcast triangle data, as many passes as the span
-  // holds triangles (one inside a large triangle, up to kLanes on a dense mesh).
+  // holds triangles (one inside a large triangle, up to W on a dense mesh).
   for (unsigned left = laneBits(pending); left != 0; left = laneBits(pending)) {
     const int first = std::countr_zero(left);
-    const I32x mine = pending & (triangle == triangle[first]);
+    const Ints<W> mine = pending & (triangle == triangle[first]);
     pending &= ~mine;
     const SetupTriangle& t = *triangles[triangle[first] - 1];
     const ObjectDraw& o = objects[t.object];
     const Shading technique = kMixed ? o.shading : S;  // a constant but in Scene's kernels
     const glm::uvec3 tri = o.mesh.triangles[t.triangle];
-    const SpanWeights weights(t, x, y);
+    const SpanWeights<W> weights(t, x, y);
     // Perspective-correct weights (GL 4.6 eq. 14.9): lambda_i / w_i, normalized (by weightSum,
     // after the passes). A centre covered by the snapped triangle may lie just outside the
     // unsnapped one; its weights are clamped onto the triangle (as GL's `centroid` moves a sample
     // inside) rather than extrapolated, which near a horizon, where 1/256 px spans a vast depth
     // range, would give values the surface never takes (valo stress, view-to-horizon).
-    Vec3x l = weights.lambda();
-    l = {l.x < 0.0f ? F32x{} : l.x, l.y < 0.0f ? F32x{} : l.y, l.z < 0.0f ? F32x{} : l.z};
-    const Vec3x q = Perspective ? weights.weighted(l) : l;
-    const F32x qs = q.x + q.y + q.z;
+    Vec3s<W> l = weights.lambda();
+    l = {l.x < 0.0f ? Floats<W>{} : l.x, l.y < 0.0f ? Floats<W>{} : l.y, l.z < 0.0f ? Floats<W>{} : l.z};
+    const Vec3s<W> q = Perspective ? weights.weighted(l) : l;
+    const Floats<W> qs = q.x + q.y + q.z;
     weightSum = mine ? qs : weightSum;
-    const Vec3x beta = weights.originalOf(q);  // the original vertices' weights, also summing to qs
+    const Vec3s<W> beta = weights.originalOf(q);  // the original vertices' weights, also summing to qs
     const auto interpolate = [&](const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
-      return splat(a) * beta.x + splat(b) * beta.y + splat(c) * beta.z;
+      return splat<float, W>(a) * beta.x + splat<float, W>(b) * beta.y + splat<float, W>(c) * beta.z;
     };
     // Two-sided lighting lights a back face with its normal flipped (gl_FrontFacing false).
     const bool flip = o.visibility.twoSided && !t.front();
-    Vec3x n = interpolate(o.mesh.normals[tri.x], o.mesh.normals[tri.y], o.mesh.normals[tri.z]);
+    Vec3s<W> n = interpolate(o.mesh.normals[tri.x], o.mesh.normals[tri.y], o.mesh.normals[tri.z]);
     if (flip) n = -n;
-    TermsX tt;
-    Vec3x c;
+    TermsOf<W> tt;
+    Vec3s<W> c;
     if (technique == Shading::Phong) {  // lit by lightSpan, once per object
       if constexpr (kPosition)
         position = select(mine, interpolate(o.mesh.positions[tri.x], o.mesh.positions[tri.y], o.mesh.positions[tri.z]),
@@ -806,29 +828,29 @@ void Rasterizer::Impl::shadeSpan(const std::uint32_t* visible, const SetupTriang
       if constexpr (kMixed) gouraudLanes |= mine;
     } else if (technique == Shading::Flat) {
       const Terms& f = o.faceTerms[t.triangle];
-      tt = {splat(f.ambient), splat(f.diffuse), splat(f.specular)};
+      tt = {splat<float, W>(f.ambient), splat<float, W>(f.diffuse), splat<float, W>(f.specular)};
       c = tt.ambient + tt.diffuse + tt.specular;
     } else if (technique == Shading::Unlit) {
-      c = splat(o.kd);  // the thesis' figure 3
+      c = splat<float, W>(o.kd);  // the thesis' figure 3
     } else {
       c = wireframeColour<Perspective>(weights, beta, qs, o.kd, background);
     }
     if (technique != Shading::Phong) colour = select(mine, c, colour);
     if (options.aov) {
       // The normal the pixel is lit with.
-      Vec3x shadingNormal = technique == Shading::Phong && !renormalize ? n / qs : normalize(n);
+      Vec3s<W> shadingNormal = technique == Shading::Phong && !renormalize ? n / qs : normalize(n);
       if (technique == Shading::Flat && scene.variants.flatNormal == scene::FlatNormal::Provoking) {
-        shadingNormal = splat(flip ? -o.mesh.normals[tri.x] : o.mesh.normals[tri.x]);
+        shadingNormal = splat<float, W>(flip ? -o.mesh.normals[tri.x] : o.mesh.normals[tri.x]);
       } else if (technique == Shading::Flat) {
         const glm::vec3 a = o.mesh.positions[tri.x];
         const glm::vec3 face = glm::cross(o.mesh.positions[tri.y] - a, o.mesh.positions[tri.z] - a);
-        shadingNormal = splat(glm::length(face) > 0 ? glm::normalize(flip ? -face : face) : glm::vec3(0));
+        shadingNormal = splat<float, W>(glm::length(face) > 0 ? glm::normalize(flip ? -face : face) : glm::vec3(0));
       }
       normal = select(mine, shadingNormal, normal);
       if (technique != Shading::Phong) terms = select(mine, tt, terms);
-      const Vec3x w = weights.weighted(l);
+      const Vec3s<W> w = weights.weighted(l);
       viewDepth = mine ? 1.0f / (w.x + w.y + w.z) : viewDepth;
-      object = mine ? broadcast(float(t.object)) : object;
+      object = mine ? broadcast<float, W>(float(t.object)) : object;
     }
   }
   if constexpr ((S == Shading::Phong || kMixed) && kPosition) position = position / weightSum;
@@ -841,36 +863,38 @@ void Rasterizer::Impl::shadeSpan(const std::uint32_t* visible, const SetupTriang
   } else if constexpr (kMixed) {
     colour = select(gouraudLanes, colour / weightSum, colour);
     if (options.aov)
-      terms = select(gouraudLanes,
-                     TermsX{terms.ambient / weightSum, terms.diffuse / weightSum, terms.specular / weightSum}, terms);
+      terms =
+          select(gouraudLanes,
+                 TermsOf<W>{terms.ambient / weightSum, terms.diffuse / weightSum, terms.specular / weightSum}, terms);
   }
-  const I32x covered = triangle != 0;
-  const F32x alpha = covered ? F32x{} + 1.0f : F32x{};
+  const Ints<W> covered = triangle != 0;
+  const Floats<W> alpha = covered ? Floats<W>{} + 1.0f : Floats<W>{};
   if constexpr (S == Shading::Phong)
-    lightSpan<kPosition, Kernel>(x, y, covered, objectIndex, position, interpolated, colour, terms);
+    lightSpan<kPosition, Kernel, W>(x, y, covered, objectIndex, position, interpolated, colour, terms);
   else if constexpr (kMixed)
-    lightSpan<kPosition, Kernel>(x, y, phongLanes, objectIndex, position, interpolated, colour, terms);
+    lightSpan<kPosition, Kernel, W>(x, y, phongLanes, objectIndex, position, interpolated, colour, terms);
   writeSpan(count, options.aov, out, stride, colour, alpha, normal, viewDepth, object, terms);
 }
 
-template <bool kPosition, typename Kernel>
-void Rasterizer::Impl::lightSpan(int x, int y, const I32x& covered, const I32x& objectIndex, const Vec3x& position,
-                                 const Vec3x& interpolated, Vec3x& colour, TermsX& terms) const {
-  const Vec3x N = renormalize ? normalize(interpolated) : interpolated;
-  Vec3x V;
+template <bool kPosition, typename Kernel, int W>
+void Rasterizer::Impl::lightSpan(int x, int y, const Ints<W>& covered, const Ints<W>& objectIndex,
+                                 const Vec3s<W>& position, const Vec3s<W>& interpolated, Vec3s<W>& colour,
+                                 TermsOf<W>& terms) const {
+  const Vec3s<W> N = renormalize ? normalize(interpolated) : interpolated;
+  Vec3s<W> V;
   if constexpr (kPosition) {
-    V = normalize(splat(glm::vec3(scene.camera.position)) - position);
+    V = normalize(splat<float, W>(glm::vec3(scene.camera.position)) - position);
   } else {  // -throughPixel(x + 0.5, y + 0.5) = (back - b up) - a right
-    const F32x a = ((float(x) + 0.5f - float(rays.halfWidth)) + kLaneIndexF) * float(rays.scaleX);
+    const Floats<W> a = ((float(x) + 0.5f - float(rays.halfWidth)) + kLaneIndexFOf<W>)*float(rays.scaleX);
     const double b = (rays.halfHeight - (y + 0.5)) * rays.scaleY;
-    V = normalize(splat(glm::vec3(rays.back - b * rays.up)) - splat(glm::vec3(rays.right)) * a);
+    V = normalize(splat<float, W>(glm::vec3(rays.back - b * rays.up)) - splat<float, W>(glm::vec3(rays.right)) * a);
   }
-  I32x unlit = covered;
+  Ints<W> unlit = covered;
   for (unsigned left = laneBits(unlit); left != 0; left = laneBits(unlit)) {
     const int first = std::countr_zero(left);
-    const I32x mine = unlit & (objectIndex == objectIndex[first]);
+    const Ints<W> mine = unlit & (objectIndex == objectIndex[first]);
     unlit &= ~mine;
-    const TermsX tt = shadeLanes<Kernel>(lights, objects[std::size_t(objectIndex[first])].lane, position, N, V);
+    const TermsOf<W> tt = shadeLanes<Kernel>(lights, objects[std::size_t(objectIndex[first])].lane, position, N, V);
     colour = select(mine, tt.ambient + tt.diffuse + tt.specular, colour);
     terms = select(mine, tt, terms);
   }
@@ -922,13 +946,19 @@ RasterResult Rasterizer::render(scene::Image reuse) const {
     stats.tiles = std::size_t(tiles);
     tbb::combinable<std::pair<double, double>> times;
     tbb::combinable<std::size_t> touched;
-    const auto run = [&](auto draw) {
+    // Spans of W pixels (Impl::wideSpans): sixteen run at the one level whose registers hold
+    // them, so a portable build compiles them once, not at every level.
+    const auto run = [&]<int W>(auto draw) {
       tbb::parallel_for(0, tiles, [&](int tile) {
         auto& [rasterMs, shadeMs] = times.local();
         bool any = false;
         for (const Chunk& c : chunks) any |= c.binStart[tile + 1] > c.binStart[tile];
         touched.local() += any;
-        scene::runAt(m.isa, [&] { draw(tile, rasterMs, shadeMs); });
+        const auto body = [&] { draw(tile, rasterMs, shadeMs); };
+        if constexpr (W == kLanes)
+          scene::runAt(m.isa, body);
+        else
+          scene::runWide(body);
       });
     };
     const bool perspective = m.options.interpolation == Interpolation::Perspective;
@@ -936,10 +966,23 @@ RasterResult Rasterizer::render(scene::Image reuse) const {
     const auto withShading = [&](auto shading, auto kernel) {
       constexpr Shading S = decltype(shading)::value;
       using Kernel = decltype(kernel);
-      if (perspective)
-        run([&](int tile, double& r, double& s) { m.drawTile<S, true, Kernel>(tile, result.image, writes, r, s); });
-      else
-        run([&](int tile, double& r, double& s) { m.drawTile<S, false, Kernel>(tile, result.image, writes, r, s); });
+      const auto spans = [&]<int W>() {
+        if (perspective)
+          run.template operator()<W>([&](int tile, double& r, double& s) {
+            m.drawTile<S, true, Kernel, W>(tile, result.image, writes, r, s);
+          });
+        else
+          run.template operator()<W>([&](int tile, double& r, double& s) {
+            m.drawTile<S, false, Kernel, W>(tile, result.image, writes, r, s);
+          });
+      };
+      if constexpr (scene::kWideRegisters) {
+        if (m.wideSpans) {
+          spans.template operator()<2 * kLanes>();
+          return;
+        }
+      }
+      spans.template operator()<kLanes>();
     };
     using Unused = scene::LightingKernel<scene::LightingModel::Phong, true, true, scene::LightSet::Mixed>;
     switch (m.shading) {
@@ -992,6 +1035,7 @@ RasterResult Rasterizer::render(scene::Image reuse) const {
   stats.explain.push_back(fmt::format("tiles: {} of {} ({}x{} px) touched; empty tiles only cleared",
                                       stats.tilesTouched, stats.tiles, kTile, kTile));
   stats.explain.push_back("instruction set: " + scene::isaDescription(m.isa));
+  stats.explain.push_back(fmt::format("per-pixel stage: spans of {} pixels", m.wideSpans ? 2 * kLanes : kLanes));
   result.image.metadata["valo:shading"] = shadingName(m.options.shading);
   result.image.metadata["valo:lighting_model"] = scene::lightingModelName(m.scene.lightingModel);
   result.image.metadata["valo:interpolation"] =

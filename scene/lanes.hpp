@@ -1,13 +1,15 @@
 #pragma once
 // SIMD lanes: kLanes values at once through the compiler's vector extensions (GCC, Clang), which
 // map them onto the target's vector registers or split them where those are narrower. Eight
-// floats (the rasterizer's pixels) or eight doubles (the reference's). Every lane does the
-// arithmetic a scalar would, in the same order, so a lane's result is the scalar's.
+// floats (the rasterizer's pixels, sixteen in its per-pixel stage at AVX-512) or eight doubles
+// (the reference's). Every lane does the arithmetic a scalar would, in the same order, so a
+// lane's result is the scalar's.
 
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
+#include <utility>
 
 #if defined(__SSE2__)
 #include <immintrin.h>
@@ -28,6 +30,12 @@ template <>
 struct LaneTypes<float, 8> {
   using Value = float __attribute__((vector_size(32)));
   using Mask = std::int32_t __attribute__((vector_size(32)));  // -1 (true) or 0 per lane
+};
+// Sixteen floats: one AVX-512 register, the rasterizer's per-pixel spans where its loops have one.
+template <>
+struct LaneTypes<float, 16> {
+  using Value = float __attribute__((vector_size(64)));
+  using Mask = std::int32_t __attribute__((vector_size(64)));
 };
 template <>
 struct LaneTypes<double, 8> {
@@ -166,6 +174,7 @@ template <typename V>
     if constexpr (sizeof(V) == 32 && sizeof(a[0]) == 8) return V(_mm256_fmadd_pd(__m256d(a), __m256d(b), __m256d(c)));
 #endif
 #if defined(__AVX512F__)
+    if constexpr (sizeof(V) == 64 && sizeof(a[0]) == 4) return V(_mm512_fmadd_ps(__m512(a), __m512(b), __m512(c)));
     if constexpr (sizeof(V) == 64 && sizeof(a[0]) == 8) return V(_mm512_fmadd_pd(__m512d(a), __m512d(b), __m512d(c)));
 #elif defined(__FMA__)
     if constexpr (sizeof(V) == 64 && sizeof(a[0]) == 8) {
@@ -179,11 +188,8 @@ template <typename V>
     // instruction where the loop is compiled for FMA (scene/isa.hpp), and a simd loop for doubles.
     V r{};
     if constexpr (sizeof(a[0]) == 4) {
-      static_assert(kLanes == 8);
-      r[0] = std::fma(a[0], b[0], c[0]), r[1] = std::fma(a[1], b[1], c[1]);
-      r[2] = std::fma(a[2], b[2], c[2]), r[3] = std::fma(a[3], b[3], c[3]);
-      r[4] = std::fma(a[4], b[4], c[4]), r[5] = std::fma(a[5], b[5], c[5]);
-      r[6] = std::fma(a[6], b[6], c[6]), r[7] = std::fma(a[7], b[7], c[7]);
+      [&]<std::size_t... i>(std::index_sequence<i...>) { ((r[i] = std::fma(a[i], b[i], c[i])), ...); }
+      (std::make_index_sequence<sizeof(V) / sizeof(a[0])>{});
     } else {
 #pragma omp simd
       for (int i = 0; i < int(sizeof(V) / sizeof(a[0])); ++i) r[i] = std::fma(a[i], b[i], c[i]);
@@ -202,10 +208,14 @@ template <typename V>
 // The polynomials are evaluated by Estrin's scheme with fused multiply-adds (Knuth, TAOCP vol. 2,
 // §4.6.4): depth 4 each instead of Horner's 9 and 7 dependent multiply-add pairs, since a pixel's
 // lighting is one chain of dependent operations and its latency, not the arithmetic, is its cost.
-inline Lanes<float> powLanes(Lanes<float> x, float n) {
-  using F = Lanes<float>;
-  using I = LaneMask<float>;
-  const auto c = [](float v) { return broadcast(v); };
+template <int W>
+[[gnu::always_inline]] inline Lanes<float, W> powFloats(Lanes<float, W> x, float n) {
+  using F = Lanes<float, W>;
+  using I = LaneMask<float, W>;
+  // Sixteen floats only where they are one register (scene/isa.hpp, kWideRegisters): the split
+  // helpers above take eight lanes apart.
+  static_assert(W == kLanes || !kSplitLanes<F>);
+  const auto c = [](float v) { return broadcast<float, W>(v); };
   // x = 2^e m with m in [sqrt(1/2), sqrt(2)): log2 x = e + log2(1 + f), f = m - 1.
   const I bits = I(x);
   I e = ((bits >> 23) & 0xff) - 127;
@@ -234,6 +244,10 @@ inline Lanes<float> powLanes(Lanes<float> x, float n) {
   const F q = fmaLanes(g, fmaLanes(g4, r45, fmaLanes(g2, r23, r01)), c(1.0f));
   return q * F((i + 127) << 23);
 }
+inline Lanes<float> powLanes(Lanes<float> x, float n) { return powFloats<kLanes>(x, n); }
+// Sixteen lanes: a template, compiled only where called (scene/isa.hpp, kWideRegisters).
+template <typename F>
+requires std::is_same_v<F, Lanes<float, 16>> F powLanes(F x, float n) { return powFloats<16>(x, n); }
 
 // x^n per lane in double, for x > 0 normal and a normal result: exp(n ln x), valo's own so that
 // every machine and instruction set computes the same bits (a vector math library picks its
@@ -340,6 +354,9 @@ unsigned laneBits(M mask) {
   } else if constexpr (sizeof(M) == 64 && sizeof(mask[0]) == 8) {
     const __m512i v = __m512i(mask);
     return _mm512_test_epi64_mask(v, v);
+  } else if constexpr (sizeof(M) == 64 && sizeof(mask[0]) == 4) {
+    const __m512i v = __m512i(mask);
+    return _mm512_test_epi32_mask(v, v);
   }
 #elif defined(__AVX__)
   // A register's sign bits at a time: eight floats or four doubles are one register, eight
@@ -356,6 +373,11 @@ unsigned laneBits(M mask) {
   if constexpr (n == 8 && sizeof(mask[0]) == 4) {
     return unsigned(_mm_movemask_ps(__m128(__builtin_shufflevector(set, set, 0, 1, 2, 3)))) |
            unsigned(_mm_movemask_ps(__m128(__builtin_shufflevector(set, set, 4, 5, 6, 7)))) << 4;
+  } else if constexpr (n == 16 && sizeof(mask[0]) == 4) {
+    return unsigned(_mm_movemask_ps(__m128(__builtin_shufflevector(set, set, 0, 1, 2, 3)))) |
+           unsigned(_mm_movemask_ps(__m128(__builtin_shufflevector(set, set, 4, 5, 6, 7)))) << 4 |
+           unsigned(_mm_movemask_ps(__m128(__builtin_shufflevector(set, set, 8, 9, 10, 11)))) << 8 |
+           unsigned(_mm_movemask_ps(__m128(__builtin_shufflevector(set, set, 12, 13, 14, 15)))) << 12;
   } else if constexpr (n == 8 && sizeof(mask[0]) == 8) {
     return unsigned(_mm_movemask_pd(__m128d(__builtin_shufflevector(set, set, 0, 1)))) |
            unsigned(_mm_movemask_pd(__m128d(__builtin_shufflevector(set, set, 2, 3)))) << 2 |

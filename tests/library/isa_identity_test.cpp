@@ -51,10 +51,14 @@ std::string firstDifference(const Item& a, const std::string& b) {
                      a.channels[value % channels], x, y);
 }
 
+// A width that is no multiple of the rasterizer's spans (8 or 16 pixels, by level): rows end in a
+// partial span and tiles in a partial one of 32 pixels.
+constexpr int kWidth = 250, kHeight = 180;
+
 Output render(const valo::scene::Scene& scene) {
   Output out;
   valo::ReferenceOptions ref;
-  ref.width = 240, ref.height = 180, ref.aov = true;
+  ref.width = kWidth, ref.height = kHeight, ref.aov = true;
   const valo::scene::Image exact = valo::renderReference(scene, ref);
   out.add("reference exact", exact);
   ref.surface = valo::reference::Surface::Phong;
@@ -62,7 +66,8 @@ Output render(const valo::scene::Scene& scene) {
   for (const valo::Shading shading : {valo::Shading::Flat, valo::Shading::Gouraud, valo::Shading::Phong})
     for (const auto model : {valo::scene::LightingModel::Phong, valo::scene::LightingModel::BlinnPhong}) {
       valo::RasterOptions raster;
-      raster.shading = shading, raster.lighting = model, raster.width = 240, raster.height = 180, raster.aov = true;
+      raster.shading = shading, raster.lighting = model, raster.width = kWidth, raster.height = kHeight,
+      raster.aov = true;
       const valo::scene::Image frame = valo::rasterize(scene, raster);
       const std::string name =
           fmt::format("soft {} {}", valo::realtime::shadingName(shading), valo::scene::lightingModelName(model));

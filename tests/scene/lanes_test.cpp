@@ -4,7 +4,9 @@
 // docs/realtime.md's: 1e-7 absolutely, 2e-5 relatively. The double pow (valo's own, the same bits
 // at every instruction set) against glibc's, which is within 0.52 ulp of x^n.
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
 
@@ -49,6 +51,33 @@ TEST(Lanes, FloatPowOfOneIsOne) {
     for (int k = 0; k < kLanes; ++k) EXPECT_EQ(r[k], 1.0f) << "n = " << n;
   }
 }
+
+// Sixteen float lanes (the rasterizer's per-pixel spans at AVX-512) give each lane what eight do:
+// the float pow bit for bit, and the lanes' bits of a mask. Only the builds that compile them
+// (scene/isa.hpp, kWideRegisters) have them.
+#if defined(__AVX512F__) || defined(VALO_ISA_LEVELS)
+TEST(Lanes, SixteenFloatLanesGiveWhatEightGive) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> base(1e-3f, 1.0f);
+  for (int round = 0; round < 1000; ++round) {
+    Lanes<float, 16> x;
+    for (int k = 0; k < 16; ++k) x[k] = base(rng);
+    const float n = float(1 + round % 200);
+    const Lanes<float, 16> wide = powLanes(x, n);
+    const Lanes<float> low = powLanes(Lanes<float>(__builtin_shufflevector(x, x, 0, 1, 2, 3, 4, 5, 6, 7)), n);
+    const Lanes<float> high = powLanes(Lanes<float>(__builtin_shufflevector(x, x, 8, 9, 10, 11, 12, 13, 14, 15)), n);
+    for (int k = 0; k < 16; ++k) {
+      const float eight = k < 8 ? low[k] : high[k - 8];
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(wide[k]), std::bit_cast<std::uint32_t>(eight))
+          << "x = " << x[k] << ", n = " << n << ", lane " << k;
+    }
+    const LaneMask<float, 16> mask = x > 0.5f;
+    unsigned expected = 0;
+    for (int k = 0; k < 16; ++k) expected |= unsigned(x[k] > 0.5f) << k;
+    ASSERT_EQ(laneBits(mask), expected) << "round " << round;
+  }
+}
+#endif
 
 // How many units in the last place of `b` a and b are apart.
 double ulpsApart(double a, double b) { return std::abs(a - b) / (std::nextafter(b, 2 * b) - b); }

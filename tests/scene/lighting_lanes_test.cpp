@@ -1,6 +1,6 @@
 // The SIMD lighting (scene/lighting_lanes.hpp) against the scalar LightingKernel::shade it claims
 // to compute operation for operation, lane by lane, for every specialization of the kernel, in
-// float (the rasterizer) and double (the reference). Ambient and diffuse use the same operations
+// float (the rasterizer, 8 and 16 lanes) and double (the reference). Ambient and diffuse use the same operations
 // in the same order, so they must be bit-identical. The specular term differs only by the power:
 // the lanes' float pow is exp2(n log2 x) (tests/scene/lanes_test.cpp holds it to 2e-5 relative,
 // 1e-7 absolute), double lanes take valo's own pow (within 2 ulp of glibc's), and a power whose
@@ -39,8 +39,8 @@ PreparedLights<T> lightsFor(std::mt19937& rng, LightSet set) {
   return PreparedLights<T>::of(s);
 }
 
-// Scalar minus lanes, per term, for many random points; fails naming the term, lane and values.
-template <typename Kernel, typename T>
+// Scalar minus W lanes, per term, for many random points; fails naming the term, lane and values.
+template <typename Kernel, typename T, int W>
 void expectLanesMatchScalar(const std::string& name) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0.0, 1.0), p(-1.0, 1.0);
@@ -55,16 +55,16 @@ void expectLanesMatchScalar(const std::string& name) {
     m.ks = Kernel::specular ? Vec3<T>(u(rng), u(rng), u(rng)) : Vec3<T>(0);
     m.shininess = T(std::array{1.0, 8.0, 60.0, 1000.0}[round % 4]);
     const LaneMaterial<T> lane(m);
-    Vec3<T> P[kLanes], N[kLanes], V[kLanes];
-    Vec3L<T> PL, NL, VL;
-    for (int k = 0; k < kLanes; ++k) {
+    Vec3<T> P[W], N[W], V[W];
+    Vec3L<T, W> PL, NL, VL;
+    for (int k = 0; k < W; ++k) {
       P[k] = Vec3<T>(p(rng), p(rng), p(rng)), N[k] = unit<T>(rng), V[k] = unit<T>(rng);
       if (k == 0) V[k] = N[k];  // the brightest highlight: R = V where L = N
       for (int c = 0; c < 3; ++c)
         component(PL, c)[k] = P[k][c], component(NL, c)[k] = N[k][c], component(VL, c)[k] = V[k][c];
     }
-    const TermsL<T> lanes = shadeLanes<Kernel>(lights, lane, PL, NL, VL);
-    for (int k = 0; k < kLanes; ++k) {
+    const TermsL<T, W> lanes = shadeLanes<Kernel>(lights, lane, PL, NL, VL);
+    for (int k = 0; k < W; ++k) {
       const LightingTerms<T> scalar = Kernel::shade(lights, m, P[k], N[k], V[k]);
       for (int c = 0; c < 3; ++c) {
         ASSERT_EQ(component(lanes.ambient, c)[k], scalar.ambient[c])
@@ -79,29 +79,34 @@ void expectLanesMatchScalar(const std::string& name) {
       }
     }
   }
-  EXPECT_EQ(checked, 300 * kLanes * 3);
+  EXPECT_EQ(checked, 300 * W * 3);
 }
 
-template <typename T, LightingModel M, bool Specular, bool Ambient>
+template <typename T, int W, LightingModel M, bool Specular, bool Ambient>
 void everyLightSet(const std::string& type) {
   const std::string name =
       type + " " + lightingModelName(M) + (Specular ? " specular" : "") + (Ambient ? " ambient" : "");
-  expectLanesMatchScalar<LightingKernel<M, Specular, Ambient, LightSet::SingleDirectional>, T>(name + " single");
-  expectLanesMatchScalar<LightingKernel<M, Specular, Ambient, LightSet::Directional>, T>(name + " directional");
-  expectLanesMatchScalar<LightingKernel<M, Specular, Ambient, LightSet::Mixed>, T>(name + " mixed");
+  expectLanesMatchScalar<LightingKernel<M, Specular, Ambient, LightSet::SingleDirectional>, T, W>(name + " single");
+  expectLanesMatchScalar<LightingKernel<M, Specular, Ambient, LightSet::Directional>, T, W>(name + " directional");
+  expectLanesMatchScalar<LightingKernel<M, Specular, Ambient, LightSet::Mixed>, T, W>(name + " mixed");
 }
 
-template <typename T>
+template <typename T, int W = kLanes>
 void everyKernel(const std::string& type) {
-  everyLightSet<T, LightingModel::Phong, true, true>(type);
-  everyLightSet<T, LightingModel::Phong, true, false>(type);
-  everyLightSet<T, LightingModel::Phong, false, true>(type);
-  everyLightSet<T, LightingModel::BlinnPhong, true, true>(type);
-  everyLightSet<T, LightingModel::BlinnPhong, false, false>(type);
+  everyLightSet<T, W, LightingModel::Phong, true, true>(type);
+  everyLightSet<T, W, LightingModel::Phong, true, false>(type);
+  everyLightSet<T, W, LightingModel::Phong, false, true>(type);
+  everyLightSet<T, W, LightingModel::BlinnPhong, true, true>(type);
+  everyLightSet<T, W, LightingModel::BlinnPhong, false, false>(type);
 }
 
 TEST(LightingLanes, FloatLanesComputeWhatTheScalarKernelComputes) { everyKernel<float>("float"); }
 TEST(LightingLanes, DoubleLanesComputeWhatTheScalarKernelComputes) { everyKernel<double>("double"); }
+// The rasterizer's per-pixel spans at AVX-512 (realtime/rasterizer.cpp), in the builds that
+// compile them (scene/isa.hpp, kWideRegisters).
+#if defined(__AVX512F__) || defined(VALO_ISA_LEVELS)
+TEST(LightingLanes, SixteenFloatLanesComputeWhatTheScalarKernelComputes) { everyKernel<float, 16>("float x16"); }
+#endif
 
 }  // namespace
 }  // namespace valo::scene
