@@ -946,19 +946,13 @@ RasterResult Rasterizer::render(scene::Image reuse) const {
     stats.tiles = std::size_t(tiles);
     tbb::combinable<std::pair<double, double>> times;
     tbb::combinable<std::size_t> touched;
-    // Spans of W pixels (Impl::wideSpans): sixteen run at the one level whose registers hold
-    // them, so a portable build compiles them once, not at every level.
-    const auto run = [&]<int W>(auto draw) {
+    const auto run = [&](auto draw) {
       tbb::parallel_for(0, tiles, [&](int tile) {
         auto& [rasterMs, shadeMs] = times.local();
         bool any = false;
         for (const Chunk& c : chunks) any |= c.binStart[tile + 1] > c.binStart[tile];
         touched.local() += any;
-        const auto body = [&] { draw(tile, rasterMs, shadeMs); };
-        if constexpr (W == kLanes)
-          scene::runAt(m.isa, body);
-        else
-          scene::runWide(body);
+        scene::runAt(m.isa, [&] { draw(tile, rasterMs, shadeMs); });
       });
     };
     const bool perspective = m.options.interpolation == Interpolation::Perspective;
@@ -968,11 +962,11 @@ RasterResult Rasterizer::render(scene::Image reuse) const {
       using Kernel = decltype(kernel);
       const auto spans = [&]<int W>() {
         if (perspective)
-          run.template operator()<W>([&](int tile, double& r, double& s) {
+          run([&](int tile, double& r, double& s) {
             m.drawTile<S, true, Kernel, W>(tile, result.image, writes, r, s);
           });
         else
-          run.template operator()<W>([&](int tile, double& r, double& s) {
+          run([&](int tile, double& r, double& s) {
             m.drawTile<S, false, Kernel, W>(tile, result.image, writes, r, s);
           });
       };

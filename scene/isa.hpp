@@ -51,18 +51,16 @@ std::string isaDescription(Isa isa);
 // not. GCC 12 keeps a vector the target must split in two on the stack through a loop (LDR-FLIP
 // was 4x slower on AVX2 with 16 floats, SSIM's vertical sums spilled their accumulators with 8
 // doubles). Kernels whose width changes no result, each lane's arithmetic being its own, take
-// their width as a template parameter and pick it by this; kWideRegisters says whether a build
-// can run 64-byte ones at all, so that a native build for a narrower target never compiles them.
+// their width as a template parameter and pick it by this. kWideRegisters: whether a build
+// compiles the large kernels' 64-byte forms (the rasterizer's per-pixel stage), only a native
+// build for a target with AVX-512. A portable build does not: with them compiled for x86-64-v4
+// alone, its AddressSanitizer build spent over 27 minutes on the rasterizer.
 #if defined(__AVX512F__)
 inline constexpr int kRegisterBytes = 64;  // the build's target
 #else
 inline constexpr int kRegisterBytes = 32;
 #endif
-#if defined(__AVX512F__) || defined(VALO_ISA_LEVELS)
-inline constexpr bool kWideRegisters = true;
-#else
-inline constexpr bool kWideRegisters = false;
-#endif
+inline constexpr bool kWideRegisters = kRegisterBytes == 64;
 inline int registerBytes(Isa isa) {
   return isa == Isa::X86_64_V4 || (isa == Isa::Native && kRegisterBytes == 64) ? 64 : 32;
 }
@@ -108,19 +106,6 @@ void runAt(Isa isa, F&& f) {
 #endif
   (void)isa;
   f();
-}
-
-// Calls f(), compiled for the one level whose registers are 64 bytes (registerBytes): x86-64-v4 in
-// a portable build, the target in a native one that has them. For a kernel that runs only there,
-// so that a portable build does not compile it at every level.
-template <typename F>
-void runWide(F&& f) {
-  static_assert(kWideRegisters && sizeof(F) > 0, "only a build with 64-byte registers has them");
-#if defined(VALO_ISA_LEVELS)
-  detail::runV4(f);
-#else
-  f();
-#endif
 }
 
 // A parallel loop's body compiled for `isa`: tbb::parallel_for(0, n, atIsa(isa, [&](int i) { ... })).
