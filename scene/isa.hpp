@@ -53,8 +53,9 @@ std::string isaDescription(Isa isa);
 // doubles). Kernels whose width changes no result, each lane's arithmetic being its own, take
 // their width as a template parameter and pick it by this. kWideRegisters: whether a build
 // compiles the large kernels' 64-byte forms (the rasterizer's per-pixel stage), only a native
-// build for a target with AVX-512. A portable build does not: with them compiled for x86-64-v4
-// alone, its AddressSanitizer build spent over 27 minutes on the rasterizer.
+// build for a target with AVX-512. A portable build does not: its x86-64-v4 loops ran them slower
+// than eight lanes (scene/lanes.hpp's intrinsic forms exist only at the build's target), and its
+// AddressSanitizer build spent 32 minutes of CPU on the rasterizer (docs/performance.md).
 #if defined(__AVX512F__)
 inline constexpr int kRegisterBytes = 64;  // the build's target
 #else
