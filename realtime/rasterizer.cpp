@@ -361,9 +361,6 @@ struct Rasterizer::Impl {
   std::vector<ObjectDraw> objects;
   std::unique_ptr<tbb::task_arena> arena;
   scene::Isa isa = scene::kernelIsa();  // what the parallel loops' bodies run at (scene/isa.hpp)
-  // The per-pixel stage's spans: sixteen pixels where those loops have AVX-512's registers, else
-  // kLanes. The same values either way, each lane's arithmetic being its own.
-  bool wideSpans = scene::kWideRegisters && scene::registerBytes(isa) == 64;
 
   void vertexStage() const;
   // Per frame, kept between frames so that their storage is reused: a fresh 1M-triangle frame
@@ -970,13 +967,13 @@ RasterResult Rasterizer::render(scene::Image reuse) const {
             m.drawTile<S, false, Kernel, W>(tile, result.image, writes, r, s);
           });
       };
-      if constexpr (scene::kWideRegisters) {
-        if (m.wideSpans) {
-          spans.template operator()<2 * kLanes>();
-          return;
-        }
-      }
-      spans.template operator()<kLanes>();
+      // The per-pixel stage's spans: sixteen pixels where the build has AVX-512's registers, else
+      // kLanes (scene/isa.hpp, kWideRegisters). The same values either way, each lane's arithmetic
+      // being its own.
+      if constexpr (scene::kWideRegisters)
+        spans.template operator()<2 * kLanes>();
+      else
+        spans.template operator()<kLanes>();
     };
     using Unused = scene::LightingKernel<scene::LightingModel::Phong, true, true, scene::LightSet::Mixed>;
     switch (m.shading) {
@@ -1029,7 +1026,8 @@ RasterResult Rasterizer::render(scene::Image reuse) const {
   stats.explain.push_back(fmt::format("tiles: {} of {} ({}x{} px) touched; empty tiles only cleared",
                                       stats.tilesTouched, stats.tiles, kTile, kTile));
   stats.explain.push_back("instruction set: " + scene::isaDescription(m.isa));
-  stats.explain.push_back(fmt::format("per-pixel stage: spans of {} pixels", m.wideSpans ? 2 * kLanes : kLanes));
+  stats.explain.push_back(
+      fmt::format("per-pixel stage: spans of {} pixels", scene::kWideRegisters ? 2 * kLanes : kLanes));
   result.image.metadata["valo:shading"] = shadingName(m.options.shading);
   result.image.metadata["valo:lighting_model"] = scene::lightingModelName(m.scene.lightingModel);
   result.image.metadata["valo:interpolation"] =

@@ -175,11 +175,13 @@ template <int W>
 }
 
 // What intersectCallback records, without Embree: each shape in turn on each register of the
-// packet's rays, the nearest hit in double kept (a later shape's must be nearer, as the
-// callback's tMax asks). A register is half a vector where a vector of kLanes doubles is split
-// (scene::kSplitLanes): joining the halves of each shape's hits and tMax went through memory.
+// packet's rays, W of them, the nearest hit in double kept (a later shape's must be nearer, as the
+// callback's tMax asks). W is half of kLanes where the level's registers hold half of kLanes
+// doubles (AVX2: x86-64-v3, or a native build for it, scene::kSplitLanes): joining the halves
+// of each shape's hits and tMax went through memory, and a portable build's x86-64-v3 loops
+// compared the lanes one at a time (docs/performance.md, "Instruction sets").
+template <int W>
 void traceShapes(const std::vector<Geometry>& geometries, const RayPacket& p, PrimaryHit* hits) {
-  constexpr int W = scene::kSplitLanes<scene::Lanes<double>> ? scene::kLanes / 2 : scene::kLanes;  // a register
   std::fill(hits, hits + RayPacket::kSize, PrimaryHit{});
   const auto shapeOf = [&](std::size_t id) -> const PlacedShape& {
     return std::get<AnalyticGeometry>(geometries[id]).shape;
@@ -289,7 +291,12 @@ int EmbreeScene::nativePacketWidth() const {
 }
 
 void EmbreeScene::trace(const RayPacket& p, PrimaryHit* hits) const {
-  if (impl_->direct) return scene::runAt(impl_->isa, [&] { traceShapes(impl_->geometries, p, hits); });
+  if (impl_->direct) {
+    const scene::Isa isa = impl_->isa;
+    if (isa == scene::Isa::X86_64_V3 || (isa == scene::Isa::Native && scene::kSplitLanes<scene::Lanes<double>>))
+      return scene::runAt(isa, [&] { traceShapes<scene::kLanes / 2>(impl_->geometries, p, hits); });
+    return scene::runAt(isa, [&] { traceShapes<scene::kLanes>(impl_->geometries, p, hits); });
+  }
   alignas(64) RTCRayHit16 rh;
   alignas(64) int valid[RayPacket::kSize];
   alignas(64) double analyticTMax[RayPacket::kSize];

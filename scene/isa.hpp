@@ -54,8 +54,8 @@ std::string isaDescription(Isa isa);
 // their width as a template parameter and pick it by this. kWideRegisters: whether a build
 // compiles the large kernels' 64-byte forms (the rasterizer's per-pixel stage), only a native
 // build for a target with AVX-512. A portable build does not: its x86-64-v4 loops ran them slower
-// than eight lanes, and its AddressSanitizer build spent 32 minutes of CPU on the rasterizer
-// (docs/performance.md).
+// than eight lanes (GCC compares sixteen lanes one at a time there), and its AddressSanitizer
+// build spent 32 minutes of CPU on the rasterizer (docs/performance.md).
 #if defined(__AVX512F__)
 inline constexpr int kRegisterBytes = 64;  // the build's target
 #else

@@ -373,11 +373,9 @@ unsigned laneBits(M mask) {
   if constexpr (n == 8 && sizeof(mask[0]) == 4) {
     return unsigned(_mm_movemask_ps(__m128(__builtin_shufflevector(set, set, 0, 1, 2, 3)))) |
            unsigned(_mm_movemask_ps(__m128(__builtin_shufflevector(set, set, 4, 5, 6, 7)))) << 4;
-  } else if constexpr (n == 16 && sizeof(mask[0]) == 4) {
-    return unsigned(_mm_movemask_ps(__m128(__builtin_shufflevector(set, set, 0, 1, 2, 3)))) |
-           unsigned(_mm_movemask_ps(__m128(__builtin_shufflevector(set, set, 4, 5, 6, 7)))) << 4 |
-           unsigned(_mm_movemask_ps(__m128(__builtin_shufflevector(set, set, 8, 9, 10, 11)))) << 8 |
-           unsigned(_mm_movemask_ps(__m128(__builtin_shufflevector(set, set, 12, 13, 14, 15)))) << 12;
+  } else if constexpr (n == 4 && sizeof(mask[0]) == 8) {
+    return unsigned(_mm_movemask_pd(__m128d(__builtin_shufflevector(set, set, 0, 1)))) |
+           unsigned(_mm_movemask_pd(__m128d(__builtin_shufflevector(set, set, 2, 3)))) << 2;
   } else if constexpr (n == 8 && sizeof(mask[0]) == 8) {
     return unsigned(_mm_movemask_pd(__m128d(__builtin_shufflevector(set, set, 0, 1)))) |
            unsigned(_mm_movemask_pd(__m128d(__builtin_shufflevector(set, set, 2, 3)))) << 2 |

@@ -53,9 +53,9 @@ TEST(Lanes, FloatPowOfOneIsOne) {
 }
 
 // Sixteen float lanes (the rasterizer's per-pixel spans at AVX-512) give each lane what eight do:
-// the float pow bit for bit, and the lanes' bits of a mask. Only the builds that compile them
-// (scene/isa.hpp, kWideRegisters) have them.
-#if defined(__AVX512F__) || defined(VALO_ISA_LEVELS)
+// the float pow bit for bit, and the lanes' bits of a mask. Only the builds that compile them, a
+// native build for AVX-512 (scene/isa.hpp, kWideRegisters), have them.
+#if defined(__AVX512F__)
 TEST(Lanes, SixteenFloatLanesGiveWhatEightGive) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> base(1e-3f, 1.0f);
@@ -78,6 +78,31 @@ TEST(Lanes, SixteenFloatLanesGiveWhatEightGive) {
   }
 }
 #endif
+
+// laneBits, in whichever form the build's target gives it (one instruction, a register's sign
+// bits at a time, or SSE2's four or two lanes at a time), against the lanes read one by one, for
+// each lane shape the kernels pass it; and maskOfBits gives the mask back.
+template <typename T, int W>
+void laneBitsAreTheSetLanes(const char* type) {
+  std::mt19937 rng(3);
+  for (unsigned round = 0; round < 1000; ++round) {
+    LaneMask<T, W> mask{};
+    unsigned expected = 0;
+    for (int k = 0; k < W; ++k) {
+      const bool set = (rng() & 1) != 0;
+      mask[k] = set ? -1 : 0;
+      expected |= unsigned(set) << k;
+    }
+    ASSERT_EQ(laneBits(mask), expected) << type << " x " << W << ", round " << round;
+    const LaneMask<T, W> back = maskOfBits<T, W>(expected);
+    for (int k = 0; k < W; ++k) ASSERT_EQ(back[k], mask[k]) << type << " x " << W << ", lane " << k;
+  }
+}
+TEST(Lanes, LaneBitsAreTheLanesThatAreSet) {
+  laneBitsAreTheSetLanes<float, 8>("float");
+  laneBitsAreTheSetLanes<double, 8>("double");
+  laneBitsAreTheSetLanes<double, 4>("double");
+}
 
 // How many units in the last place of `b` a and b are apart.
 double ulpsApart(double a, double b) { return std::abs(a - b) / (std::nextafter(b, 2 * b) - b); }

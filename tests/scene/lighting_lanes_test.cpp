@@ -103,8 +103,8 @@ void everyKernel(const std::string& type) {
 TEST(LightingLanes, FloatLanesComputeWhatTheScalarKernelComputes) { everyKernel<float>("float"); }
 TEST(LightingLanes, DoubleLanesComputeWhatTheScalarKernelComputes) { everyKernel<double>("double"); }
 // The rasterizer's per-pixel spans at AVX-512 (realtime/rasterizer.cpp), in the builds that
-// compile them (scene/isa.hpp, kWideRegisters).
-#if defined(__AVX512F__) || defined(VALO_ISA_LEVELS)
+// compile them, a native build for AVX-512 (scene/isa.hpp, kWideRegisters).
+#if defined(__AVX512F__)
 TEST(LightingLanes, SixteenFloatLanesComputeWhatTheScalarKernelComputes) { everyKernel<float, 16>("float x16"); }
 #endif
 
