@@ -107,12 +107,26 @@ template <typename T, int W = kLanes>
   }
 }
 
+// A portable build's kernels are parsed for its baseline (scene/isa.hpp), whose comparisons give
+// masks of integer lanes; a 64-byte vector's comparisons at x86-64-v4 give AVX-512's mask
+// registers instead, and GCC 12 evaluates two such comparisons combined (`a > b & a < c`, folded
+// into one mask) lane by lane in scalars. The barrier keeps each comparison's mask a vector of
+// its own, which is then combined as integers (docs/performance.md, "Instruction sets").
+#if defined(VALO_ISA_LEVELS) && defined(__has_builtin)
+#if __has_builtin(__builtin_assoc_barrier)
+#define VALO_MASK_BARRIER 1
+#endif
+#endif
 template <typename V, typename Op>
 [[gnu::always_inline]] inline auto compareLanes(V a, V b, Op op) {
-  if constexpr (kSplitLanes<V>)
+  if constexpr (kSplitLanes<V>) {
     return byHalves(op, a, b);
-  else
+  } else {
+#if defined(VALO_MASK_BARRIER)
+    if constexpr (sizeof(V) == 64) return __builtin_assoc_barrier(op(a, b));
+#endif
     return op(a, b);
+  }
 }
 // a < b, a <= b, a > b, a >= b, a == b, a != b per lane (-1 or 0); b may be one value for every lane.
 template <typename V, typename S>
