@@ -154,10 +154,17 @@ template <typename V, typename S>
   return compareLanes(a, b - V{}, [](auto x, auto y) { return x != y; });
 }
 
-// mask ? a : b per lane, for a mask of -1 or 0 lanes: by its bits where the vector is split.
+// mask ? a : b per lane, for a mask of -1 or 0 lanes: by its bits where the vector is split, and
+// for a portable build's 64-byte vectors, whose `?:` GCC 12 evaluates lane by lane at x86-64-v3
+// and through a mask register at v4 (compareLanes above).
 template <typename V, typename M>
 [[gnu::always_inline]] inline V choose(M mask, V a, V b) {
-  if constexpr (kSplitLanes<V>)
+#if defined(VALO_ISA_LEVELS)
+  constexpr bool byBits = sizeof(V) == 64;
+#else
+  constexpr bool byBits = kSplitLanes<V>;
+#endif
+  if constexpr (byBits)
     return V((M(a) & mask) | (M(b) & ~mask));
   else
     return mask ? a : b;
