@@ -1,11 +1,14 @@
 #include "app/suite/process.hpp"
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -38,15 +41,29 @@ struct SpawnSetup {
   SpawnSetup& operator=(const SpawnSetup&) = delete;
 };
 
-// While a program runs, SIGINT, SIGTERM and SIGHUP to valo kill its process group first (it has
-// its own, so a ^C at the terminal does not reach it), then do what they did before (remove
-// valo's temporaries and end it: scene/atomic_file.hpp). Only async-signal-safe calls.
+// While programs run, SIGINT, SIGTERM and SIGHUP to valo kill their process groups first (each
+// has its own, so a ^C at the terminal does not reach it), then do what they did before (remove
+// valo's temporaries and end it: scene/atomic_file.hpp). A suite runs programs on several
+// threads at once, so the running groups are fixed slots a handler can read (no allocation, no
+// locks; only async-signal-safe calls in it), and the handler is installed once, for the rest of
+// the process: with no group running it only chains.
 constexpr int kForwarded[] = {SIGINT, SIGTERM, SIGHUP};
-std::atomic<pid_t> runningGroup{0};
+constexpr pid_t kStarting = -1;  // a slot whose program is being started: its group is not known yet
+std::array<std::atomic<pid_t>, 64> runningGroups{};
 struct sigaction previous[3];
 
-extern "C" void killGroupThenChain(int signal) {
-  if (const pid_t group = runningGroup.load(); group > 0) ::kill(-group, SIGKILL);
+extern "C" void killGroupsThenChain(int signal) {
+  for (std::atomic<pid_t>& slot : runningGroups) {
+    // A program being started is waited for (its thread has these signals blocked until its
+    // group is in the slot, so that thread is not this one), at most a second.
+    pid_t group = slot.load();
+    for (int waited = 0; group == kStarting && waited < 1000; ++waited) {
+      const timespec millisecond{0, 1000000};
+      nanosleep(&millisecond, nullptr);
+      group = slot.load();
+    }
+    if (group > 0) ::kill(-group, SIGKILL);
+  }
   for (int i = 0; i < 3; ++i)
     if (kForwarded[i] == signal && previous[i].sa_handler != SIG_DFL && previous[i].sa_handler != SIG_IGN) {
       previous[i].sa_handler(signal);
@@ -56,20 +73,52 @@ extern "C" void killGroupThenChain(int signal) {
   ::raise(signal);
 }
 
-class ForwardSignals {
- public:
-  ForwardSignals() {
+void forwardSignals() {
+  static const bool installed = [] {
     struct sigaction action {};
-    action.sa_handler = killGroupThenChain;
+    action.sa_handler = killGroupsThenChain;
     sigemptyset(&action.sa_mask);
     for (int i = 0; i < 3; ++i) sigaction(kForwarded[i], &action, &previous[i]);
+    return true;
+  }();
+  (void)installed;
+}
+
+// One program's slot, from before it is started until it has ended. The forwarded signals are
+// blocked on the starting thread until the group is in the slot: a handler running there would
+// wait for itself. With more programs than slots, the rest are killed only by their timeouts.
+class RunningGroup {
+ public:
+  RunningGroup() {
+    sigset_t forwarded;
+    sigemptyset(&forwarded);
+    for (int signal : kForwarded) sigaddset(&forwarded, signal);
+    pthread_sigmask(SIG_BLOCK, &forwarded, &unblocked_);
+    for (std::atomic<pid_t>& s : runningGroups) {
+      pid_t expected = 0;
+      if (s.compare_exchange_strong(expected, kStarting)) {
+        slot_ = &s;
+        break;
+      }
+    }
   }
-  ~ForwardSignals() {
-    runningGroup.store(0);
-    for (int i = 0; i < 3; ++i) sigaction(kForwarded[i], &previous[i], nullptr);
+  // The program started as `group` (0: it did not start); a signal blocked meanwhile is handled
+  // now, with the group in its slot.
+  void started(pid_t group) {
+    if (slot_) slot_->store(group);
+    if (blocked_) pthread_sigmask(SIG_SETMASK, &unblocked_, nullptr), blocked_ = false;
   }
-  ForwardSignals(const ForwardSignals&) = delete;
-  ForwardSignals& operator=(const ForwardSignals&) = delete;
+  ~RunningGroup() {
+    started(0);
+    if (slot_) slot_->store(0);
+  }
+  RunningGroup(const RunningGroup&) = delete;
+  RunningGroup& operator=(const RunningGroup&) = delete;
+
+ private:
+  std::atomic<pid_t>* slot_ = nullptr;
+  sigset_t unblocked_;
+  bool blocked_ = true;
 };
 
 std::vector<std::string> environment(const std::map<std::string, std::string>& extra) {
@@ -115,11 +164,12 @@ ProcessResult runProcess(const ProcessSpec& spec) {
   posix_spawn_file_actions_addchdir_np(&s.actions, spec.workingDirectory.c_str());
 
   const auto start = std::chrono::steady_clock::now();
-  const ForwardSignals forward;
+  forwardSignals();
+  RunningGroup running;
   pid_t pid = 0;
   if (const int err = posix_spawnp(&pid, argp[0], &s.actions, &s.attr, argp.data(), envp.data()); err != 0)
     throw std::runtime_error(fmt::format("cannot start {}: {}", spec.argv[0], std::strerror(err)));
-  runningGroup.store(pid);  // its process group's id is its pid (setpgroup 0)
+  running.started(pid);  // its process group's id is its pid (setpgroup 0)
 
   ProcessResult result;
   const auto deadline = start + std::chrono::duration<double>(spec.timeoutSeconds);

@@ -375,4 +375,36 @@ TEST(ExternalRenderer, StoppingValoStopsTheRendererItRuns) {
   if (!gone) ::kill(renderer, SIGKILL);
 }
 
+// Two renderers running at once, on two of the suite's threads: stopping valo stops both (each
+// thread's program has a slot of its own that the signal handler reads).
+TEST(ExternalRenderer, StoppingValoStopsEveryRendererRunningAtOnce) {
+  const fs::path dir = scratch("stopped-two");
+  const fs::path pidFiles[] = {dir / "first.pid", dir / "second.pid"};
+  nlohmann::json renderers;
+  renderers["first"] = {{"command", {"sh", "-c", "echo $$ > \"$0\"; exec sleep 120", pidFiles[0].string()}}};
+  renderers["second"] = {{"command", {"sh", "-c", "echo $$ > \"$0\"; exec sleep 120", pidFiles[1].string()}}};
+  const std::string command = "VALO_DATA_PATH=" + std::string(VALO_SHARED_MESHES) + " " + VALO_EXECUTABLE + " suite " +
+                              q(writeSuite(dir, renderers.dump(), R"(["first", "second"])")) + " -o " + q(dir / "out") +
+                              " --jobs 2 >/dev/null 2>&1 & echo $!";
+  const pid_t valoPid = std::stoi(valo::test::run(command).out);
+  pid_t running[2] = {0, 0};
+  for (int i = 0; i < 800 && !(running[0] && running[1]); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    for (int k = 0; k < 2; ++k)
+      if (!running[k]) std::ifstream(pidFiles[k]) >> running[k];
+  }
+  ASSERT_GT(running[0], 0) << "the first renderer never started";
+  ASSERT_GT(running[1], 0) << "the second renderer never started";
+  ASSERT_EQ(::kill(valoPid, SIGTERM), 0);
+  for (const pid_t renderer : running) {
+    bool gone = false;
+    for (int i = 0; i < 400 && !gone; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(25));
+      gone = ::kill(renderer, 0) != 0;
+    }
+    EXPECT_TRUE(gone) << "renderer " << renderer << " still runs after valo was stopped";
+    if (!gone) ::kill(renderer, SIGKILL);
+  }
+}
+
 }  // namespace
