@@ -108,10 +108,7 @@ class RunningGroup {
     if (slot_) slot_->store(group);
     if (blocked_) pthread_sigmask(SIG_SETMASK, &unblocked_, nullptr), blocked_ = false;
   }
-  ~RunningGroup() {
-    started(0);
-    if (slot_) slot_->store(0);
-  }
+  ~RunningGroup() { started(0); }
   RunningGroup(const RunningGroup&) = delete;
   RunningGroup& operator=(const RunningGroup&) = delete;
 

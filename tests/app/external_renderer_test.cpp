@@ -347,6 +347,17 @@ TEST(ShaderLighting, ASuitesBuggyShaderFailsItsGateAndTheCorrectOnePasses) {
 
 namespace {
 
+// The renderer ends within 10 s of valo being stopped; one that does not is killed here.
+void expectStopped(pid_t renderer) {
+  bool gone = false;
+  for (int i = 0; i < 400 && !gone; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    gone = ::kill(renderer, 0) != 0;
+  }
+  EXPECT_TRUE(gone) << "renderer " << renderer << " still runs after valo was stopped";
+  if (!gone) ::kill(renderer, SIGKILL);
+}
+
 // A valo stopped by SIGTERM while a renderer runs takes the renderer's process group with it
 // (the renderer has a group of its own, out of reach of the terminal's signals).
 TEST(ExternalRenderer, StoppingValoStopsTheRendererItRuns) {
@@ -366,13 +377,7 @@ TEST(ExternalRenderer, StoppingValoStopsTheRendererItRuns) {
   }
   ASSERT_GT(renderer, 0) << "the renderer never started";
   ASSERT_EQ(::kill(valoPid, SIGTERM), 0);
-  bool gone = false;
-  for (int i = 0; i < 400 && !gone; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    gone = ::kill(renderer, 0) != 0;
-  }
-  EXPECT_TRUE(gone) << "renderer " << renderer << " still runs after valo was stopped";
-  if (!gone) ::kill(renderer, SIGKILL);
+  expectStopped(renderer);
 }
 
 // Two renderers running at once, on two of the suite's threads: stopping valo stops both (each
@@ -396,15 +401,7 @@ TEST(ExternalRenderer, StoppingValoStopsEveryRendererRunningAtOnce) {
   ASSERT_GT(running[0], 0) << "the first renderer never started";
   ASSERT_GT(running[1], 0) << "the second renderer never started";
   ASSERT_EQ(::kill(valoPid, SIGTERM), 0);
-  for (const pid_t renderer : running) {
-    bool gone = false;
-    for (int i = 0; i < 400 && !gone; ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(25));
-      gone = ::kill(renderer, 0) != 0;
-    }
-    EXPECT_TRUE(gone) << "renderer " << renderer << " still runs after valo was stopped";
-    if (!gone) ::kill(renderer, SIGKILL);
-  }
+  for (const pid_t renderer : running) expectStopped(renderer);
 }
 
 }  // namespace
